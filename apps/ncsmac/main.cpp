@@ -1,0 +1,27 @@
+// ncsmac: the command line. Subcommands live one per file beside this one.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <iostream>
+
+#include "inspect_command.hpp"
+#include "ncsmac/core/config_error.hpp"
+#include "ncsmac/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"ncsmac: task-oriented MAC scheduling for networked control systems"};
+  app.set_version_flag("--version", std::string(ncsmac::kVersion));
+  app.require_subcommand(1);
+  ncsmac::cli::add_inspect_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const ncsmac::ConfigError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

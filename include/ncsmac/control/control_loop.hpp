@@ -1,0 +1,49 @@
+// One feedback loop as the paper runs it, without the network: the plant, the controller's
+// remote estimator with the LQR gain, the error model and the KPI accumulator. A runtime
+// (simulator, testbed) calls, at each sampling instant t, in the paper's order:
+//   x = sample()          x[t], to hand to the loop's radio as a status update (t, x[t])
+//   control()             x̂[t] from the freshest update with ν < t, u[t] = −L x̂[t], KPIs,
+//                         then the plant moves to x[t+1]
+// and offer_update(ν, x[ν]) whenever the gateway forwards an update to the controller.
+#pragma once
+
+#include "ncsmac/control/error_model.hpp"
+#include "ncsmac/control/loop_metrics.hpp"
+#include "ncsmac/control/lqr.hpp"
+#include "ncsmac/control/plant.hpp"
+#include "ncsmac/control/remote_estimator.hpp"
+
+namespace ncsmac {
+
+class ControlLoop {
+ public:
+  // The plant starts at x[0] = initial_state, which the controller knows (ν(1) = 0).
+  ControlLoop(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
+              const Vector& initial_state, EvaluationWindow window = {});
+
+  Step step() const { return plant_.step(); }
+  const Vector& sample() const { return plant_.state(); }
+  bool offer_update(Step generated_step, const Vector& state) {
+    return estimator_.offer(generated_step, state);
+  }
+  void control();
+
+  const Vector& estimate() const { return estimate_; }  // x̂[t] of the last control()
+  const Vector& input() const { return input_; }         // u[t] of the last control()
+  Step age() const { return estimator_.age(); }           // Δ[t] of the last control()
+  const LoopMetrics& metrics() const { return metrics_; }
+  const ErrorModel& error_model() const { return error_model_; }
+  // True once the state left the range where its cost is finite (a diverged loop).
+  bool diverged() const { return diverged_; }
+
+ private:
+  Matrix L_, Q_, R_;
+  Plant plant_;
+  RemoteEstimator estimator_;
+  ErrorModel error_model_;
+  LoopMetrics metrics_;
+  Vector estimate_, input_, error_;
+  bool diverged_ = false;
+};
+
+}  // namespace ncsmac

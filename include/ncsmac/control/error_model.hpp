@@ -1,0 +1,51 @@
+// The estimation error as a function of AoI (paper section "Estimation Error"):
+//   MSE(Δ)  = Σ_{d=1..Δ} tr((Aᵀ)^{d−1} A^{d−1} Σ)     (eq. MSEage), MSE(0) = 0,
+//   nMSE(Δ) = MSE(Δ) / tr(Σ)                          (eq. normalizedMSE).
+// Lookups are O(1) into tables that grow on demand (amortised O(n³) per new Δ).
+//
+// For an unstable A the values grow like ρ(A)^{2Δ} and overflow a double (A = 1.2 near
+// Δ ≈ 1950). mse()/nmse() then return +infinity, while log_mse()/log_nmse() stay finite and
+// strictly increasing, so rankings that compare logarithms keep the right order.
+//
+// Not thread-safe: a lookup may grow the table. Each simulation run owns its models.
+#pragma once
+
+#include <vector>
+
+#include "ncsmac/core/linalg.hpp"
+#include "ncsmac/core/step.hpp"
+
+namespace ncsmac {
+
+class ErrorModel {
+ public:
+  // A square, Σ symmetric positive semi-definite of the same size (ModelError otherwise).
+  ErrorModel(const Matrix& A, const Matrix& sigma);
+
+  // Δ ≥ 0 (std::out_of_range otherwise).
+  double mse(Step age) const;
+  // 0 for every Δ when tr(Σ) = 0: a noiseless loop never loses track of its state.
+  double nmse(Step age) const;
+  // ln MSE(Δ): −infinity at Δ = 0 (and for a noiseless loop), finite otherwise.
+  double log_mse(Step age) const;
+  double log_nmse(Step age) const;
+
+  double noise_trace() const { return noise_trace_; }  // tr(Σ) = MSE(1)
+
+ private:
+  void grow_to(Step age) const;
+
+  Matrix A_;
+  double noise_trace_;
+  double log_noise_trace_;
+  // Tables indexed by Δ: plain sums (inf after overflow) and their logarithms.
+  mutable std::vector<double> mse_;
+  mutable std::vector<double> log_mse_;
+  // A^k Σ (A^k)ᵀ for the next term, plain and as e^{log_scale_} · scaled_ (max entry 1).
+  mutable Matrix covariance_;
+  mutable Matrix scaled_covariance_;
+  mutable double log_scale_;
+  mutable bool plain_overflowed_ = false;  // covariance_ left the range of a double
+};
+
+}  // namespace ncsmac

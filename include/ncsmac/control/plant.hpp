@@ -1,0 +1,35 @@
+// The plant of one loop (paper eq. statespace): x[t+1] = A x[t] + B u[t] + w[t] with
+// w[t] ~ N(0, Σ) drawn from the loop's own random stream. Σ may be singular: the noise is
+// F z with Σ = F Fᵀ from a pivoted LDLᵀ factorisation and z standard normal.
+#pragma once
+
+#include "ncsmac/control/lti_system.hpp"
+#include "ncsmac/core/random_stream.hpp"
+#include "ncsmac/core/step.hpp"
+
+namespace ncsmac {
+
+// F with F Fᵀ = Σ for a symmetric positive semi-definite Σ (diagonal Σ gives F = √Σ).
+Matrix noise_factor(const Matrix& sigma);
+
+class Plant {
+ public:
+  // Starts at step 0 in `initial_state` (n entries; ModelError otherwise).
+  Plant(const LtiSystem& system, RandomStream noise, const Vector& initial_state);
+
+  Step step() const { return step_; }            // t
+  const Vector& state() const { return state_; }  // x[t]
+  // w[t − 1], the noise drawn by the last advance (zero before the first).
+  const Vector& last_noise() const { return noise_; }
+
+  // Applies u[t] (m entries), draws w[t] and moves to x[t+1]. No allocation.
+  void advance(const Vector& input);
+
+ private:
+  Matrix A_, B_, F_;
+  RandomStream rng_;
+  Vector state_, next_, noise_, standard_normal_;
+  Step step_ = 0;
+};
+
+}  // namespace ncsmac

@@ -1,0 +1,58 @@
+// The controller's remote state estimator (paper eq. estimator):
+//   x̂[t] = A^Δ x[ν] + Σ_{q=1..Δ} A^{q−1} B u[t−q],   Δ[t] = t − ν(t),
+// where (ν, x[ν]) is the freshest update received with ν < t and u the inputs applied since.
+//
+// Use per sampling instant t: x̂ = estimate(t); u = −L x̂; apply_input(t, u). Updates may be
+// offered at any time between instants. Cost: O(n²) per step while no update arrives; an
+// update generated d steps before the next estimate costs d matrix-vector products once
+// (the inputs since ν are replayed), d being the delivery delay, usually 1 or 2.
+#pragma once
+
+#include <vector>
+
+#include "ncsmac/core/linalg.hpp"
+#include "ncsmac/core/step.hpp"
+
+namespace ncsmac {
+
+class RemoteEstimator {
+ public:
+  // Before any update arrives the controller knows x[initial_step] = initial_state (the
+  // paper's runs start with Δ[1] = 1, i.e. ν(1) = 0 and a known initial state).
+  RemoteEstimator(const Matrix& A, const Matrix& B, Step initial_step, const Vector& initial_state);
+
+  // Offers the update (ν, x[ν]). Returns true and keeps it when it is fresher than the one
+  // held; an older or equally old update is ignored (false). x[ν] must have n entries.
+  bool offer(Step generated_step, const Vector& state);
+
+  // x̂[t]. Requires t ≥ the previous estimate's step and t > ν of the held update
+  // (an update generated at t cannot inform u[t]); std::logic_error otherwise.
+  const Vector& estimate(Step t);
+
+  // Records u[t] for the step of the last estimate. Steps without a recorded input count as
+  // u = 0. Requires t to be the last estimate's step.
+  void apply_input(Step t, const Vector& input);
+
+  Step freshest_step() const { return freshest_step_; }  // ν
+  Step estimate_step() const { return estimate_step_; }
+  // Δ at the last estimate: estimate_step() − ν used by it.
+  Step age() const { return estimate_step_ - used_step_; }
+
+ private:
+  const Vector& input_at(Step t) const;  // u[t] or zero, for freshest_step_ ≤ t
+
+  Matrix A_, B_;
+  Step freshest_step_;   // ν of the held update
+  Vector freshest_state_;  // x[ν]
+  Step used_step_;       // ν behind the current estimate
+  Step estimate_step_;
+  Vector estimate_, scratch_, zero_input_;
+  bool needs_replay_ = false;
+  // Ring buffer of u[first_input_step_ ..]: inputs since ν, kept for the replay.
+  std::vector<Vector> inputs_;
+  std::size_t inputs_head_ = 0;
+  std::size_t inputs_count_ = 0;
+  Step first_input_step_;
+};
+
+}  // namespace ncsmac

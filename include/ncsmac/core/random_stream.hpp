@@ -1,0 +1,56 @@
+// Reproducible random numbers. Every consumer (a loop's plant noise, a node's MAC coin
+// flips, a link's losses, ...) draws from its own named stream, derived from the experiment
+// seed, the stream's purpose and an index (loop id, node id, repetition). Results therefore
+// depend on neither thread count nor the order in which loops are stepped.
+//
+// The generator is PCG64 (Debian's libpcg-cpp-dev). std:: distributions differ between
+// standard libraries, so uniform values come from the raw 64-bit output here and normal
+// values from Boost.Random's ziggurat (header code, the same wherever Boost 1.74 is).
+#pragma once
+
+#include <cstdint>
+#include <pcg_random.hpp>
+
+namespace ncsmac {
+
+// What a stream is for; part of the derivation, so two purposes never share numbers.
+enum class StreamPurpose : std::uint64_t {
+  plant_noise = 1,
+  initial_state = 2,
+  mac_node = 3,
+  mac_gateway = 4,
+  medium = 5,
+  timing = 6,
+  test = 99,
+};
+
+class RandomStream {
+ public:
+  // The stream for (seed, purpose, index); e.g. (experiment seed, plant_noise, loop id).
+  // `repetition` separates independent repetitions of one experiment.
+  RandomStream(std::uint64_t seed, StreamPurpose purpose, std::uint64_t index,
+               std::uint64_t repetition = 0);
+
+  // 64 uniformly distributed bits.
+  std::uint64_t bits() { return engine_(); }
+
+  // Uniform on [0, 1), 53 bits of resolution.
+  double uniform01() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+
+  // True with probability p (p ≤ 0: never, p ≥ 1: always).
+  bool bernoulli(double p) { return uniform01() < p; }
+
+  // Uniform integer in [0, n) for n ≥ 1, without modulo bias (Lemire's method).
+  std::uint64_t below(std::uint64_t n);
+
+  // Standard normal N(0, 1).
+  double normal();
+
+ private:
+  pcg64 engine_;
+};
+
+// SplitMix64 finaliser: a bijective 64-bit mixer used to derive stream seeds.
+std::uint64_t mix64(std::uint64_t x);
+
+}  // namespace ncsmac

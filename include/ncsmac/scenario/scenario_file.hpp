@@ -1,0 +1,35 @@
+// A scenario file (TOML). This is the start of the format the simulator extends; so far:
+//
+//   [scenario]                    optional: name, description
+//   [loop_class.NAME]             one table per loop class, exactly one of
+//     builtin = "easy"            a catalogue class (easy, mid, hard, pendulum,
+//                                 pendulum_physical); sigma, Q, R may override its own
+//     A, B, sigma, Q, R           a discrete model given by its matrices
+//     continuous = {A, B}         a continuous model, zero-order hold with sample_period_s
+//     pendulum = {M, m, b, l, I, g}  the cart-pole from physical parameters (paper's table
+//                                 for the ones not given), zero-order hold with
+//                                 sample_period_s (default 0.01); sigma, Q, R default to
+//                                 the paper's Σ̃, diag(5000, 0, 100, 0), 1
+//     description = "..."         optional
+//
+// Unknown keys are errors; every error names the file, the key and what is allowed.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ncsmac/control/loop_catalogue.hpp"
+
+namespace ncsmac {
+
+struct ScenarioFile {
+  std::string file;
+  std::string name;
+  std::string description;
+  std::vector<LoopClass> loop_classes;  // in file order
+};
+
+// Throws ConfigError.
+ScenarioFile load_scenario_file(const std::string& file);
+
+}  // namespace ncsmac

@@ -1,0 +1,27 @@
+configure_file(${PROJECT_SOURCE_DIR}/include/ncsmac/version.hpp.in
+               ${PROJECT_BINARY_DIR}/include/ncsmac/version.hpp @ONLY)
+
+add_library(ncsmac_lib STATIC
+  core/config_error.cpp
+  core/linalg.cpp
+  core/random_stream.cpp
+  control/control_loop.cpp
+  control/error_model.cpp
+  control/inverted_pendulum.cpp
+  control/loop_catalogue.cpp
+  control/loop_metrics.cpp
+  control/lqr.cpp
+  control/lti_system.cpp
+  control/plant.cpp
+  control/remote_estimator.cpp
+  control/riccati.cpp
+  control/zero_order_hold.cpp
+  scenario/scenario_file.cpp
+  scenario/toml_reader.cpp
+)
+set_target_properties(ncsmac_lib PROPERTIES OUTPUT_NAME ncsmac)
+target_include_directories(ncsmac_lib PUBLIC
+  ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
+target_include_directories(ncsmac_lib SYSTEM PUBLIC ${PCG_INCLUDE_DIR} ${Boost_INCLUDE_DIRS})
+target_link_libraries(ncsmac_lib PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt spdlog::spdlog)
+ncsmac_warnings(ncsmac_lib)

@@ -1,0 +1,37 @@
+#include "ncsmac/control/control_loop.hpp"
+
+#include <cmath>
+
+namespace ncsmac {
+
+ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
+                         const Vector& initial_state, EvaluationWindow window)
+    : L_(design.L),
+      Q_(system.Q()),
+      R_(system.R()),
+      plant_(system, noise, initial_state),
+      estimator_(system.A(), system.B(), 0, initial_state),
+      error_model_(system.A(), system.sigma()),
+      metrics_(window),
+      estimate_(initial_state),
+      input_(Vector::Zero(system.input_dim())),
+      error_(system.state_dim()) {}
+
+void ControlLoop::control() {
+  const Step t = plant_.step();
+  estimate_ = estimator_.estimate(t);
+  input_.noalias() = -L_ * estimate_;
+  estimator_.apply_input(t, input_);
+  error_ = plant_.state() - estimate_;
+  LoopStepSample sample;
+  sample.age = estimator_.age();
+  sample.mse = error_model_.mse(sample.age);
+  sample.nmse = error_model_.nmse(sample.age);
+  sample.estimation_error_sq = error_.squaredNorm();
+  sample.lqg_cost = lqg_stage_cost(Q_, R_, plant_.state(), input_);
+  if (!std::isfinite(sample.lqg_cost)) diverged_ = true;
+  metrics_.record(t, sample);
+  plant_.advance(input_);
+}
+
+}  // namespace ncsmac

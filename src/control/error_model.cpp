@@ -1,0 +1,91 @@
+#include "ncsmac/control/error_model.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <stdexcept>
+
+#include "ncsmac/core/config_error.hpp"
+
+namespace ncsmac {
+namespace {
+
+constexpr double kNegativeInfinity = -std::numeric_limits<double>::infinity();
+
+// ln(e^a + e^b) without overflow.
+double log_add_exp(double a, double b) {
+  if (a == kNegativeInfinity) return b;
+  if (b == kNegativeInfinity) return a;
+  const double high = std::max(a, b);
+  return high + std::log1p(std::exp(std::min(a, b) - high));
+}
+
+}  // namespace
+
+ErrorModel::ErrorModel(const Matrix& A, const Matrix& sigma)
+    : A_(A), covariance_(sigma), scaled_covariance_(sigma), log_scale_(0.0) {
+  if (A.rows() == 0 || A.cols() != A.rows()) throw ModelError("A", "must be square and non-empty");
+  if (sigma.rows() != A.rows() || sigma.cols() != A.rows()) {
+    throw ModelError("sigma", fmt::format("must be {}x{}", A.rows(), A.rows()));
+  }
+  noise_trace_ = sigma.trace();
+  if (!(std::isfinite(noise_trace_) && noise_trace_ >= 0.0)) {
+    throw ModelError("sigma", "must have a finite, non-negative trace");
+  }
+  log_noise_trace_ = noise_trace_ > 0.0 ? std::log(noise_trace_) : kNegativeInfinity;
+  const double largest = scaled_covariance_.cwiseAbs().maxCoeff();
+  if (largest > 0.0) {
+    scaled_covariance_ /= largest;
+    log_scale_ = std::log(largest);
+  }
+  mse_.push_back(0.0);
+  log_mse_.push_back(kNegativeInfinity);
+}
+
+void ErrorModel::grow_to(Step age) const {
+  while (static_cast<Step>(mse_.size()) <= age) {
+    // The term for d = size: tr(A^{d−1} Σ (A^{d−1})ᵀ), which equals tr((Aᵀ)^{d−1} A^{d−1} Σ).
+    const double term =
+        plain_overflowed_ ? std::numeric_limits<double>::infinity() : covariance_.trace();
+    const double scaled_trace = scaled_covariance_.trace();
+    const double log_term =
+        scaled_trace > 0.0 ? log_scale_ + std::log(scaled_trace) : kNegativeInfinity;
+    mse_.push_back(mse_.back() + term);
+    log_mse_.push_back(log_add_exp(log_mse_.back(), log_term));
+
+    if (!plain_overflowed_) {
+      covariance_ = A_ * covariance_ * A_.transpose();
+      plain_overflowed_ = !covariance_.allFinite();
+    }
+    scaled_covariance_ = A_ * scaled_covariance_ * A_.transpose();
+    const double largest = scaled_covariance_.cwiseAbs().maxCoeff();
+    if (largest > 0.0 && std::isfinite(largest)) {
+      scaled_covariance_ /= largest;
+      log_scale_ += std::log(largest);
+    }
+  }
+}
+
+double ErrorModel::mse(Step age) const {
+  if (age < 0) throw std::out_of_range(fmt::format("ErrorModel: AoI {} < 0", age));
+  grow_to(age);
+  return mse_[static_cast<std::size_t>(age)];
+}
+
+double ErrorModel::nmse(Step age) const {
+  if (noise_trace_ == 0.0) return 0.0;
+  return mse(age) / noise_trace_;
+}
+
+double ErrorModel::log_mse(Step age) const {
+  if (age < 0) throw std::out_of_range(fmt::format("ErrorModel: AoI {} < 0", age));
+  grow_to(age);
+  return log_mse_[static_cast<std::size_t>(age)];
+}
+
+double ErrorModel::log_nmse(Step age) const {
+  if (noise_trace_ == 0.0) return kNegativeInfinity;
+  return log_mse(age) - log_noise_trace_;
+}
+
+}  // namespace ncsmac

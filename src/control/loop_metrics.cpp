@@ -1,0 +1,62 @@
+#include "ncsmac/control/loop_metrics.hpp"
+
+#include <limits>
+
+namespace ncsmac {
+
+namespace {
+
+// vᵀ W v without a temporary (this runs once per loop and step).
+double quadratic_form(const Matrix& W, const Vector& v) {
+  double sum = 0.0;
+  for (Eigen::Index j = 0; j < v.size(); ++j) {
+    double column = 0.0;
+    for (Eigen::Index i = 0; i < v.size(); ++i) column += W(i, j) * v(i);
+    sum += column * v(j);
+  }
+  return sum;
+}
+
+}  // namespace
+
+double lqg_stage_cost(const Matrix& Q, const Matrix& R, const Vector& x, const Vector& u) {
+  return quadratic_form(Q, x) + quadratic_form(R, u);
+}
+
+void LoopMetrics::record(Step t, const LoopStepSample& sample) {
+  if (!window_.contains(t)) return;
+  ++samples_;
+  age_sum_ += static_cast<double>(sample.age);
+  mse_sum_ += sample.mse;
+  nmse_sum_ += sample.nmse;
+  error_sum_ += sample.estimation_error_sq;
+  lqg_sum_ += sample.lqg_cost;
+  max_age_ = std::max(max_age_, sample.age);
+}
+
+double LoopMetrics::mean(double sum) const {
+  if (samples_ == 0) return std::numeric_limits<double>::quiet_NaN();
+  return sum / static_cast<double>(samples_);
+}
+
+NetworkMetrics network_metrics(std::span<const LoopMetrics> loops) {
+  NetworkMetrics network;
+  if (loops.empty()) return network;
+  for (const LoopMetrics& loop : loops) {
+    network.mean_age += loop.mean_age();
+    network.mean_mse += loop.mean_mse();
+    network.mean_nmse += loop.mean_nmse();
+    network.mean_estimation_error_sq += loop.mean_estimation_error_sq();
+    network.mean_lqg_cost += loop.mean_lqg_cost();
+    network.max_age = std::max(network.max_age, loop.max_age());
+  }
+  const auto n = static_cast<double>(loops.size());
+  network.mean_age /= n;
+  network.mean_mse /= n;
+  network.mean_nmse /= n;
+  network.mean_estimation_error_sq /= n;
+  network.mean_lqg_cost /= n;
+  return network;
+}
+
+}  // namespace ncsmac

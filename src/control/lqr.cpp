@@ -1,0 +1,18 @@
+#include "ncsmac/control/lqr.hpp"
+
+namespace ncsmac {
+
+LqrDesign design_lqr(const LtiSystem& system) {
+  const Matrix& A = system.A();
+  const Matrix& B = system.B();
+  const RiccatiSolution riccati = solve_discrete_riccati(A, B, system.Q(), system.R());
+  LqrDesign design;
+  design.P = riccati.P;
+  design.L = (system.R() + B.transpose() * riccati.P * B).ldlt().solve(B.transpose() * riccati.P * A);
+  design.closed_loop_spectral_radius = spectral_radius(A - B * design.L);
+  design.open_loop_spectral_radius = spectral_radius(A);
+  design.riccati_relative_residual = riccati.relative_residual;
+  return design;
+}
+
+}  // namespace ncsmac

@@ -1,0 +1,41 @@
+#include "ncsmac/control/plant.hpp"
+
+#include <fmt/format.h>
+
+#include "ncsmac/core/config_error.hpp"
+
+namespace ncsmac {
+
+Matrix noise_factor(const Matrix& sigma) {
+  const Eigen::LDLT<Matrix> ldlt(sigma);
+  const Vector d = ldlt.vectorD().cwiseMax(0.0).cwiseSqrt();
+  const Matrix lower = ldlt.matrixL();
+  return ldlt.transpositionsP().transpose() * (lower * d.asDiagonal());
+}
+
+Plant::Plant(const LtiSystem& system, RandomStream noise, const Vector& initial_state)
+    : A_(system.A()),
+      B_(system.B()),
+      F_(noise_factor(system.sigma())),
+      rng_(noise),
+      state_(initial_state),
+      next_(system.state_dim()),
+      noise_(Vector::Zero(system.state_dim())),
+      standard_normal_(system.state_dim()) {
+  if (initial_state.size() != system.state_dim()) {
+    throw ModelError("initial_state", fmt::format("must have {} entries, has {}",
+                                                  system.state_dim(), initial_state.size()));
+  }
+}
+
+void Plant::advance(const Vector& input) {
+  for (Eigen::Index i = 0; i < standard_normal_.size(); ++i) standard_normal_(i) = rng_.normal();
+  noise_.noalias() = F_ * standard_normal_;
+  next_.noalias() = A_ * state_;
+  next_.noalias() += B_ * input;
+  next_ += noise_;
+  state_.swap(next_);
+  ++step_;
+}
+
+}  // namespace ncsmac

@@ -1,0 +1,105 @@
+#include "ncsmac/control/remote_estimator.hpp"
+
+#include <fmt/format.h>
+#include <stdexcept>
+
+#include "ncsmac/core/config_error.hpp"
+
+namespace ncsmac {
+
+RemoteEstimator::RemoteEstimator(const Matrix& A, const Matrix& B, Step initial_step,
+                                 const Vector& initial_state)
+    : A_(A),
+      B_(B),
+      freshest_step_(initial_step),
+      freshest_state_(initial_state),
+      used_step_(initial_step),
+      estimate_step_(initial_step),
+      estimate_(initial_state),
+      scratch_(A.rows()),
+      zero_input_(Vector::Zero(B.cols())),
+      inputs_(8, Vector::Zero(B.cols())),
+      first_input_step_(initial_step) {
+  if (initial_state.size() != A.rows()) {
+    throw ModelError("initial_state",
+                     fmt::format("must have {} entries, has {}", A.rows(), initial_state.size()));
+  }
+}
+
+bool RemoteEstimator::offer(Step generated_step, const Vector& state) {
+  if (generated_step <= freshest_step_) return false;
+  if (state.size() != A_.rows()) {
+    throw ModelError("update state",
+                     fmt::format("must have {} entries, has {}", A_.rows(), state.size()));
+  }
+  // Inputs before the new ν are no longer needed for any replay.
+  const Step drop = std::min<Step>(generated_step - first_input_step_,
+                                   static_cast<Step>(inputs_count_));
+  inputs_head_ = (inputs_head_ + static_cast<std::size_t>(drop)) % inputs_.size();
+  inputs_count_ -= static_cast<std::size_t>(drop);
+  first_input_step_ = generated_step;
+  freshest_step_ = generated_step;
+  freshest_state_ = state;
+  needs_replay_ = true;
+  return true;
+}
+
+const Vector& RemoteEstimator::input_at(Step t) const {
+  const Step offset = t - first_input_step_;
+  if (offset < 0 || offset >= static_cast<Step>(inputs_count_)) return zero_input_;
+  return inputs_[(inputs_head_ + static_cast<std::size_t>(offset)) % inputs_.size()];
+}
+
+const Vector& RemoteEstimator::estimate(Step t) {
+  if (t < estimate_step_) {
+    throw std::logic_error(fmt::format("RemoteEstimator::estimate({}) after estimate({})", t,
+                                       estimate_step_));
+  }
+  if (t <= freshest_step_ && !(t == estimate_step_ && !needs_replay_)) {
+    throw std::logic_error(fmt::format(
+        "RemoteEstimator::estimate({}): the held update was generated at step {} and cannot "
+        "inform the estimate at step {} (paper: nu(t) < t)", t, freshest_step_, t));
+  }
+  Step from = estimate_step_;
+  if (needs_replay_) {
+    estimate_ = freshest_state_;
+    from = freshest_step_;
+    used_step_ = freshest_step_;
+    needs_replay_ = false;
+  }
+  for (Step s = from; s < t; ++s) {
+    scratch_.noalias() = A_ * estimate_;
+    scratch_.noalias() += B_ * input_at(s);
+    estimate_.swap(scratch_);
+  }
+  estimate_step_ = t;
+  return estimate_;
+}
+
+void RemoteEstimator::apply_input(Step t, const Vector& input) {
+  if (t != estimate_step_) {
+    throw std::logic_error(fmt::format(
+        "RemoteEstimator::apply_input({}): inputs are recorded for the last estimate's step {}",
+        t, estimate_step_));
+  }
+  if (input.size() != B_.cols()) {
+    throw ModelError("input", fmt::format("must have {} entries, has {}", B_.cols(), input.size()));
+  }
+  if (t < first_input_step_) return;  // before the held update: never replayed
+  // Steps skipped since the last recorded input hold u = 0.
+  while (first_input_step_ + static_cast<Step>(inputs_count_) <= t) {
+    if (inputs_count_ == inputs_.size()) {
+      std::vector<Vector> grown(2 * inputs_.size(), zero_input_);
+      for (std::size_t i = 0; i < inputs_count_; ++i) {
+        grown[i] = std::move(inputs_[(inputs_head_ + i) % inputs_.size()]);
+      }
+      inputs_ = std::move(grown);
+      inputs_head_ = 0;
+    }
+    inputs_[(inputs_head_ + inputs_count_) % inputs_.size()].setZero();
+    ++inputs_count_;
+  }
+  inputs_[(inputs_head_ + static_cast<std::size_t>(t - first_input_step_)) % inputs_.size()] = input;
+}
+
+}  // namespace ncsmac

@@ -1,0 +1,55 @@
+#include "ncsmac/core/random_stream.hpp"
+
+#include <boost/random/normal_distribution.hpp>
+
+namespace ncsmac {
+
+std::uint64_t mix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+namespace {
+
+// Seed and stream selector of a PCG64 for (seed, purpose, index, repetition): chained mixing
+// keeps nearby inputs (loop 1 vs loop 2) far apart in the generator's state space.
+pcg64 make_engine(std::uint64_t seed, StreamPurpose purpose, std::uint64_t index,
+                  std::uint64_t repetition) {
+  const std::uint64_t a = mix64(seed ^ mix64(static_cast<std::uint64_t>(purpose)));
+  const std::uint64_t b = mix64(a ^ mix64(index + 0x632be59bd9b4e019ULL));
+  const std::uint64_t c = mix64(b ^ mix64(repetition + 0x2545f4914f6cdd1dULL));
+  const pcg_extras::pcg128_t state = (pcg_extras::pcg128_t(mix64(c)) << 64) | mix64(c ^ a);
+  const pcg_extras::pcg128_t stream = (pcg_extras::pcg128_t(b) << 64) | c;
+  return pcg64(state, stream);
+}
+
+}  // namespace
+
+RandomStream::RandomStream(std::uint64_t seed, StreamPurpose purpose, std::uint64_t index,
+                           std::uint64_t repetition)
+    : engine_(make_engine(seed, purpose, index, repetition)) {}
+
+std::uint64_t RandomStream::below(std::uint64_t n) {
+  // Lemire, "Fast random integer generation in an interval", ACM TOMACS 2019.
+  using u128 = pcg_extras::pcg128_t;
+  u128 product = u128(engine_()) * n;
+  auto low = static_cast<std::uint64_t>(product);
+  if (low < n) {
+    const std::uint64_t threshold = (0 - n) % n;
+    while (low < threshold) {
+      product = u128(engine_()) * n;
+      low = static_cast<std::uint64_t>(product);
+    }
+  }
+  return static_cast<std::uint64_t>(product >> 64);
+}
+
+double RandomStream::normal() {
+  // Boost's normal_distribution is stateless (ziggurat), so the stream's whole state is the
+  // engine's: copying a RandomStream copies its future exactly.
+  return boost::random::normal_distribution<double>(0.0, 1.0)(engine_);
+}
+
+}  // namespace ncsmac
