@@ -1,1 +1,16 @@
+# One test program per area; each *_test.cpp mirrors a source file. Every GoogleTest case is
+# registered with CTest by gtest_discover_tests.
+function(ncsmac_add_test_program name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ncsmac_lib GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    NCSMAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    NCSMAC_FIXTURE_DIR="${PROJECT_SOURCE_DIR}/tests/fixtures")
+  ncsmac_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
 
+add_subdirectory(core)
+add_subdirectory(control)
+add_subdirectory(scenario)
+add_subdirectory(apps)
