@@ -3,6 +3,7 @@
 function(ncsmac_add_test_program name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE ncsmac_lib GTest::gtest GTest::gmock GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     NCSMAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     NCSMAC_FIXTURE_DIR="${PROJECT_SOURCE_DIR}/tests/fixtures")
