@@ -11,6 +11,7 @@ TomlReader::TomlReader(const toml::table& table, std::string file, std::string p
     : table_(&table), file_(std::move(file)), path_(std::move(path)) {}
 
 std::string TomlReader::key_path(const std::string& key) const {
+  if (key.empty()) return path_;
   return path_.empty() ? key : path_ + "." + key;
 }
 

@@ -1,1 +1,1 @@
-# tests/scenario
+ncsmac_add_test_program(scenario_tests scenario_file_test.cpp toml_reader_test.cpp)

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "ncsmac/control/loop_catalogue.hpp"
+#include "ncsmac/core/config_error.hpp"
 
 namespace ncsmac {
 
