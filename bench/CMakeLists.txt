@@ -1,1 +1,3 @@
-
+add_executable(control_bench control_bench.cpp)
+target_link_libraries(control_bench PRIVATE ncsmac_lib benchmark::benchmark benchmark::benchmark_main)
+ncsmac_warnings(control_bench)
