@@ -79,6 +79,7 @@ void run_inspect(const InspectOptions& options) {
                        {"open_loop_spectral_radius", design.open_loop_spectral_radius},
                        {"closed_loop_spectral_radius", design.closed_loop_spectral_radius},
                        {"riccati_relative_residual", design.riccati_relative_residual},
+                       {"riccati_iterations", design.riccati_iterations},
                        {"mse", mse},
                        {"nmse", nmse}});
     text += fmt::format("\nloop class {} ({}x{}): {}\n", loop.name, s.state_dim(), s.input_dim(),
@@ -86,8 +87,11 @@ void run_inspect(const InspectOptions& options) {
     text += matrix_text("A", s.A()) + matrix_text("B", s.B()) + matrix_text("Sigma", s.sigma()) +
             matrix_text("Q", s.Q()) + matrix_text("R", s.R()) + matrix_text("P", design.P) +
             matrix_text("L", design.L);
-    text += fmt::format("  spectral radius: open loop {:.6g}, closed loop A-BL {:.6g}\n",
-                        design.open_loop_spectral_radius, design.closed_loop_spectral_radius);
+    text += fmt::format(
+        "  spectral radius: open loop {:.6g}, closed loop A-BL {:.6g}; Riccati: {} doubling "
+        "steps, relative residual {:.1e}\n",
+        design.open_loop_spectral_radius, design.closed_loop_spectral_radius,
+        design.riccati_iterations, design.riccati_relative_residual);
     text += fmt::format("  {:>5} {:>14} {:>14}\n", "AoI", "MSE", "nMSE");
     for (int age = 1; age <= options.max_age; ++age) {
       text += fmt::format("  {:>5} {:>14.6g} {:>14.6g}\n", age, errors.mse(age), errors.nmse(age));

@@ -14,6 +14,7 @@ struct LqrDesign {
   double closed_loop_spectral_radius = 0;  // ρ(A − B L) < 1
   double open_loop_spectral_radius = 0;    // ρ(A)
   double riccati_relative_residual = 0;
+  int riccati_iterations = 0;  // doubling steps
 };
 
 // Throws ModelError when the Riccati equation has no stabilising solution (see riccati.hpp).
