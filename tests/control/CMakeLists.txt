@@ -1,1 +1,13 @@
 # tests/control
+ncsmac_add_test_program(control_tests
+  control_loop_test.cpp
+  error_model_test.cpp
+  inverted_pendulum_test.cpp
+  loop_catalogue_test.cpp
+  loop_metrics_test.cpp
+  lqr_test.cpp
+  lti_system_test.cpp
+  plant_test.cpp
+  remote_estimator_test.cpp
+  riccati_test.cpp
+  zero_order_hold_test.cpp)

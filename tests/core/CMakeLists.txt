@@ -1,1 +1,5 @@
 # tests/core
+ncsmac_add_test_program(core_tests
+  config_error_test.cpp
+  linalg_test.cpp
+  random_stream_test.cpp)
