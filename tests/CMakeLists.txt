@@ -1,14 +1,18 @@
 # One test program per area; each *_test.cpp mirrors a source file. Every GoogleTest case is
-# registered with CTest by gtest_discover_tests.
+# registered with CTest by gtest_discover_tests, its name optionally prefixed so that
+# `ctest -R <area>` selects the area:
+#   ncsmac_add_test_program(NAME [TEST_PREFIX prefix] sources...)
 function(ncsmac_add_test_program name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "TEST_PREFIX" "")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ncsmac_lib GTest::gtest GTest::gmock GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     NCSMAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     NCSMAC_FIXTURE_DIR="${PROJECT_SOURCE_DIR}/tests/fixtures")
   ncsmac_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} TEST_PREFIX "${arg_TEST_PREFIX}" DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300)
 endfunction()
 
 add_subdirectory(core)
