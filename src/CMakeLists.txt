@@ -16,6 +16,8 @@ add_library(ncsmac_lib STATIC
   control/remote_estimator.cpp
   control/riccati.cpp
   control/zero_order_hold.cpp
+  mac/crc16.cpp
+  mac/frame.cpp
   scenario/scenario_file.cpp
   scenario/toml_reader.cpp
 )

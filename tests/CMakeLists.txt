@@ -17,5 +17,6 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(control)
+add_subdirectory(mac)
 add_subdirectory(scenario)
 add_subdirectory(apps)

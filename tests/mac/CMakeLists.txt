@@ -1,0 +1,5 @@
+# tests/mac
+ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
+  crc16_test.cpp
+  frame_test.cpp
+)
