@@ -2,4 +2,5 @@
 ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
   crc16_test.cpp
   frame_test.cpp
+  wire_format_test.cpp
 )

@@ -1,0 +1,39 @@
+// The versioned binary wire format of mac::Frame, version 1 (docs/wire-format.md has the
+// byte tables). Little-endian; a 10-byte header (version, type, sequence, source,
+// destination, payload length), the payload, and a CRC-16/KERMIT trailer over all bytes before
+// it (paper, subsection "Synchronization"). States are IEEE-754 binary64: exact, at 4 bytes
+// per entry more than the float32 of the first author's GNU Radio MAC.
+//
+// The format is canonical: decode() accepts a byte string only if encode() of the decoded
+// frame gives back exactly those bytes (no padding, no reserved bits; an entry count must
+// agree with the payload length), so a frame has one encoding and a fuzzer can check that.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "ncsmac/mac/decode_result.hpp"
+#include "ncsmac/mac/frame.hpp"
+
+namespace ncsmac::mac {
+
+inline constexpr std::uint8_t wire_format_version = 1;
+inline constexpr std::size_t header_size_bytes = 10;  // version .. payload length
+inline constexpr std::size_t crc_size_bytes = 2;
+inline constexpr std::size_t frame_overhead_bytes = header_size_bytes + crc_size_bytes;
+
+// The bytes of `frame`. Throws std::invalid_argument if frame_problem(frame) finds a problem.
+std::vector<std::uint8_t> encode(const Frame& frame);
+
+// encode(frame).size() without building the bytes, e.g. for a frame's airtime. Throws like
+// encode().
+std::size_t encoded_size(const Frame& frame);
+
+// The frame in `bytes`, which must be exactly one encoded frame, or the first reason it is
+// not (see DecodeErrorCode). Never throws (std::bad_alloc ends the program), never reads
+// outside `bytes`; fuzzed by fuzz/decode_fuzzer.cpp.
+DecodeResult decode(std::span<const std::uint8_t> bytes) noexcept;
+
+}  // namespace ncsmac::mac
