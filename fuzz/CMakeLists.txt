@@ -1,0 +1,23 @@
+# libFuzzer targets, built when NCSMAC_FUZZ is on (scripts/fuzz-decode). clang only.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "NCSMAC_FUZZ=ON needs clang (CC=clang CXX=clang++), "
+                      "not ${CMAKE_CXX_COMPILER_ID}")
+endif()
+
+set(ncsmac_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+
+# The wire format's sources are compiled into the fuzzer, instrumented, instead of linking
+# ncsmac_lib: building this target builds nothing else.
+add_executable(decode_fuzzer
+  decode_fuzzer.cpp
+  ${PROJECT_SOURCE_DIR}/src/mac/crc16.cpp
+  ${PROJECT_SOURCE_DIR}/src/mac/frame.cpp
+  ${PROJECT_SOURCE_DIR}/src/mac/wire_format.cpp
+)
+target_include_directories(decode_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(decode_fuzzer SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+target_link_libraries(decode_fuzzer PRIVATE fmt::fmt)
+target_compile_options(decode_fuzzer PRIVATE ${ncsmac_fuzz_flags})
+target_link_options(decode_fuzzer PRIVATE ${ncsmac_fuzz_flags})
+ncsmac_warnings(decode_fuzzer)
