@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <bit>
+#include <optional>
 #include <stdexcept>
 #include <string_view>
 
@@ -142,14 +143,15 @@ DecodeError length_error(std::string_view type, std::size_t payload_bytes, std::
                                                         type, payload_bytes, what, needed_bytes));
 }
 
-// Each read_* gets exactly the payload bytes the header announced (the length is checked
-// against the buffer already) and checks them against the type's layout.
-DecodeResult read_beacon(const MacHeader& header, std::span<const std::uint8_t> payload) {
+// Each read_payload gets exactly the payload bytes the header announced (the length is
+// checked against the buffer already), checks them against the type's layout and fills the
+// payload, which read_payload_as constructs in place in the frame: moving a std::variant here
+// trips GCC 12's -Wmaybe-uninitialized under -fsanitize=address.
+std::optional<DecodeError> read_payload(std::span<const std::uint8_t> payload, Beacon& beacon) {
   if (payload.size() < beacon_fixed_bytes) {
     return length_error("beacon", payload.size(), beacon_fixed_bytes, "the fixed part");
   }
   ByteReader in(payload);
-  Beacon beacon;
   beacon.frame_length_slots = in.u16();
   beacon.slot_duration_us = in.u32();
   beacon.slot_index = in.u64();
@@ -163,23 +165,23 @@ DecodeResult read_beacon(const MacHeader& header, std::span<const std::uint8_t> 
   for (LoopId& loop : beacon.schedule) {
     loop = in.u16();
   }
-  return Frame{header, std::move(beacon)};
+  return std::nullopt;
 }
 
-DecodeResult read_poll(const MacHeader& header, std::span<const std::uint8_t> payload) {
+std::optional<DecodeError> read_payload(std::span<const std::uint8_t> payload, Poll& poll) {
   if (payload.size() != poll_bytes) {
     return length_error("poll", payload.size(), poll_bytes, "a poll");
   }
   ByteReader in(payload);
-  return Frame{header, Poll{in.u16()}};
+  poll.loop_id = in.u16();
+  return std::nullopt;
 }
 
-DecodeResult read_data(const MacHeader& header, std::span<const std::uint8_t> payload) {
+std::optional<DecodeError> read_payload(std::span<const std::uint8_t> payload, Data& data) {
   if (payload.size() < data_fixed_bytes) {
     return length_error("data", payload.size(), data_fixed_bytes, "the fixed part");
   }
   ByteReader in(payload);
-  Data data;
   data.loop_id = in.u16();
   data.update_sequence = in.u32();
   data.generation_step = in.i64();
@@ -193,19 +195,23 @@ DecodeResult read_data(const MacHeader& header, std::span<const std::uint8_t> pa
   for (double& x : data.state) {
     x = in.f64();
   }
-  return Frame{header, std::move(data)};
+  return std::nullopt;
 }
 
-DecodeResult read_ack(const MacHeader& header, std::span<const std::uint8_t> payload) {
+std::optional<DecodeError> read_payload(std::span<const std::uint8_t> payload, Ack& ack) {
   if (payload.size() != ack_bytes) {
     return length_error("ack", payload.size(), ack_bytes, "an ack");
   }
   ByteReader in(payload);
-  Ack ack;
   ack.loop_id = in.u16();
   ack.acked_update_sequence = in.u32();
   ack.generation_step = in.i64();
-  return Frame{header, ack};
+  return std::nullopt;
+}
+
+template <class P>
+std::optional<DecodeError> read_payload_as(std::span<const std::uint8_t> payload, Payload& out) {
+  return read_payload(payload, out.emplace<P>());
 }
 
 }  // namespace
@@ -276,29 +282,33 @@ DecodeResult decode(std::span<const std::uint8_t> bytes) noexcept {
   }
 
   const std::span<const std::uint8_t> payload = covered.subspan(header_size_bytes);
-  DecodeResult result = [&]() -> DecodeResult {
-    switch (type) {
-      case static_cast<std::uint8_t>(FrameType::beacon):
-        return read_beacon(header, payload);
-      case static_cast<std::uint8_t>(FrameType::poll):
-        return read_poll(header, payload);
-      case static_cast<std::uint8_t>(FrameType::data):
-        return read_data(header, payload);
-      case static_cast<std::uint8_t>(FrameType::ack):
-        return read_ack(header, payload);
-      default:
-        return error(DecodeErrorCode::bad_type,
-                     fmt::format("frame type {} is none of beacon (1), poll (2), data (3), "
-                                 "ack (4)",
-                                 type));
-    }
-  }();
-  if (result.ok()) {
-    if (auto problem = frame_problem(result.frame())) {
-      return error(DecodeErrorCode::bad_field, std::move(*problem));
-    }
+  Frame frame{header, Poll{}};
+  std::optional<DecodeError> problem;
+  switch (type) {
+    case static_cast<std::uint8_t>(FrameType::beacon):
+      problem = read_payload_as<Beacon>(payload, frame.payload);
+      break;
+    case static_cast<std::uint8_t>(FrameType::poll):
+      problem = read_payload_as<Poll>(payload, frame.payload);
+      break;
+    case static_cast<std::uint8_t>(FrameType::data):
+      problem = read_payload_as<Data>(payload, frame.payload);
+      break;
+    case static_cast<std::uint8_t>(FrameType::ack):
+      problem = read_payload_as<Ack>(payload, frame.payload);
+      break;
+    default:
+      return error(
+          DecodeErrorCode::bad_type,
+          fmt::format("frame type {} is none of beacon (1), poll (2), data (3), ack (4)", type));
   }
-  return result;
+  if (problem) {
+    return std::move(*problem);
+  }
+  if (auto limit = frame_problem(frame)) {
+    return error(DecodeErrorCode::bad_field, std::move(*limit));
+  }
+  return frame;
 }
 
 }  // namespace ncsmac::mac
