@@ -1,0 +1,6 @@
+# tests/mac
+ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
+  crc16_test.cpp
+  frame_test.cpp
+  wire_format_test.cpp
+)
