@@ -1,0 +1,31 @@
+// The node side of a MAC protocol: the radio of one loop. Sans-I/O: it never reads a clock,
+// opens a socket or sleeps; every entry point gets the current time, randomness comes from the
+// RandomStream it was built with, and it answers through MacActions. A runtime calls
+//   handle_update  when the plant hands it a new status update (paper: every T_s),
+//   handle_frame   for every frame its radio decoded (any destination: the machine filters),
+//   handle_timer   when now ≥ next_wakeup(),
+// and after each call re-reads next_wakeup().
+#pragma once
+
+#include <optional>
+
+#include "ncsmac/core/time.hpp"
+#include "ncsmac/mac/mac_actions.hpp"
+
+namespace ncsmac::mac {
+
+class NodeMac {
+ public:
+  virtual ~NodeMac() = default;
+
+  virtual void handle_update(TimeNs now, const Data& update, MacActions& out) = 0;
+  virtual void handle_frame(TimeNs now, const Frame& frame, MacActions& out) = 0;
+  virtual void handle_timer(TimeNs now, MacActions& out) = 0;
+  // The earliest time the machine wants handle_timer, or nullopt for none. Non-decreasing
+  // between calls that do not change the machine's state ("deadlines move forward").
+  virtual std::optional<TimeNs> next_wakeup() const = 0;
+
+  virtual LoopId loop() const = 0;
+};
+
+}  // namespace ncsmac::mac
