@@ -18,6 +18,8 @@ add_library(ncsmac_lib STATIC
   control/zero_order_hold.cpp
   mac/crc16.cpp
   mac/frame.cpp
+  mac/slot_clock.cpp
+  mac/update_buffer.cpp
   mac/wire_format.cpp
   scenario/scenario_file.cpp
   scenario/toml_reader.cpp

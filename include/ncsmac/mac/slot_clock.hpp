@@ -1,0 +1,45 @@
+// A node's view of the slot grid, learnt only from beacons (paper subsection
+// "Synchronization": on a beacon a node marks the current time as the start of the frame and
+// takes the slot index, slot duration and frame length from the payload). Between beacons,
+// and through lost ones, it keeps counting slots from the last beacon it heard.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "ncsmac/core/time.hpp"
+#include "ncsmac/mac/frame.hpp"
+
+namespace ncsmac::mac {
+
+class SlotClock {
+ public:
+  // Re-synchronises: slot `beacon.slot_index` starts at `now`. Keeps the beacon's schedule.
+  void on_beacon(TimeNs now, const Beacon& beacon);
+
+  bool synchronised() const { return slot_duration_ns_ > 0; }
+  DurationNs slot_duration() const { return slot_duration_ns_; }
+  std::uint16_t frame_length_slots() const { return frame_length_slots_; }
+
+  // The absolute index of the slot that contains `now` (nullopt before the first beacon or
+  // before the synchronising slot started).
+  std::optional<std::uint64_t> slot_at(TimeNs now) const;
+  // When slot `slot` starts on this node's grid. Requires synchronised().
+  TimeNs slot_start(std::uint64_t slot) const;
+  // The first slot starting at or after `now` (nullopt before the first beacon).
+  std::optional<std::uint64_t> next_slot(TimeNs now) const;
+
+  // The loop the last received beacon scheduled in `slot`, if `slot` lies in that beacon's
+  // frame and the beacon carried a schedule; no_loop for an unassigned slot.
+  std::optional<LoopId> scheduled_loop(std::uint64_t slot) const;
+
+ private:
+  TimeNs sync_time_ = 0;
+  std::uint64_t sync_slot_ = 0;
+  DurationNs slot_duration_ns_ = 0;
+  std::uint16_t frame_length_slots_ = 0;
+  std::vector<LoopId> schedule_;  // of the frame starting at sync_slot_
+};
+
+}  // namespace ncsmac::mac

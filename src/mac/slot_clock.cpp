@@ -1,0 +1,43 @@
+#include "ncsmac/mac/slot_clock.hpp"
+
+#include <stdexcept>
+
+namespace ncsmac::mac {
+
+void SlotClock::on_beacon(TimeNs now, const Beacon& beacon) {
+  if (beacon.slot_duration_us == 0) return;  // not a valid beacon (frame_problem rejects it)
+  sync_time_ = now;
+  sync_slot_ = beacon.slot_index;
+  slot_duration_ns_ = static_cast<DurationNs>(beacon.slot_duration_us) * kMicrosecond;
+  frame_length_slots_ = beacon.frame_length_slots;
+  schedule_ = beacon.schedule;
+}
+
+std::optional<std::uint64_t> SlotClock::slot_at(TimeNs now) const {
+  if (!synchronised() || now < sync_time_) return std::nullopt;
+  return sync_slot_ + static_cast<std::uint64_t>((now - sync_time_) / slot_duration_ns_);
+}
+
+TimeNs SlotClock::slot_start(std::uint64_t slot) const {
+  if (!synchronised()) throw std::logic_error("SlotClock::slot_start before the first beacon");
+  const auto offset = static_cast<TimeNs>(slot) - static_cast<TimeNs>(sync_slot_);
+  return sync_time_ + offset * slot_duration_ns_;
+}
+
+std::optional<std::uint64_t> SlotClock::next_slot(TimeNs now) const {
+  if (!synchronised()) return std::nullopt;
+  if (now <= sync_time_) return sync_slot_;
+  const TimeNs elapsed = now - sync_time_;
+  auto slots = static_cast<std::uint64_t>(elapsed / slot_duration_ns_);
+  if (elapsed % slot_duration_ns_ != 0) ++slots;
+  return sync_slot_ + slots;
+}
+
+std::optional<LoopId> SlotClock::scheduled_loop(std::uint64_t slot) const {
+  if (schedule_.empty() || slot < sync_slot_ || slot - sync_slot_ >= schedule_.size()) {
+    return std::nullopt;
+  }
+  return schedule_[static_cast<std::size_t>(slot - sync_slot_)];
+}
+
+}  // namespace ncsmac::mac
