@@ -21,12 +21,16 @@ add_library(ncsmac_lib STATIC
   mac/slot_clock.cpp
   mac/update_buffer.cpp
   mac/wire_format.cpp
+  scenario/run_scenario.cpp
   scenario/scenario_file.cpp
+  sim/presets.cpp
+  sim/protocol_spec.cpp
   scenario/toml_reader.cpp
 )
 set_target_properties(ncsmac_lib PROPERTIES OUTPUT_NAME ncsmac)
 target_include_directories(ncsmac_lib PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
 target_include_directories(ncsmac_lib SYSTEM PUBLIC ${PCG_INCLUDE_DIR} ${Boost_INCLUDE_DIRS})
-target_link_libraries(ncsmac_lib PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt spdlog::spdlog)
+find_package(Threads REQUIRED)
+target_link_libraries(ncsmac_lib PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt spdlog::spdlog Threads::Threads)
 ncsmac_warnings(ncsmac_lib)

@@ -10,7 +10,8 @@
 namespace ncsmac {
 namespace {
 
-const std::vector<std::string> kTopLevelKeys = {"scenario", "loop_class"};
+const std::vector<std::string> kTopLevelKeys = {"scenario", "loop_class", "network", "protocol",
+                                                "timing",   "medium",     "run"};
 const std::vector<std::string> kScenarioKeys = {"name", "description"};
 const std::vector<std::string> kLoopClassKeys = {"builtin",    "A",         "B",
                                                  "sigma",      "Q",         "R",
@@ -120,6 +121,13 @@ LoopClass read_loop_class(TomlReader& reader, const std::string& name) {
 ScenarioFile load_scenario_file(const std::string& file) {
   const toml::table root = parse_toml_file(file);
   TomlReader top(root, file, "");
+  for (const char* section : {"network", "protocol", "timing", "medium", "run"}) top.accept(section);
+  ScenarioFile scenario = read_scenario_file(top, file);
+  top.finish(kTopLevelKeys);
+  return scenario;
+}
+
+ScenarioFile read_scenario_file(TomlReader& top, const std::string& file) {
   ScenarioFile scenario;
   scenario.file = file;
   if (auto header = top.table("scenario")) {
@@ -134,7 +142,6 @@ ScenarioFile load_scenario_file(const std::string& file) {
       table->finish(kLoopClassKeys);
     }
   }
-  top.finish(kTopLevelKeys);
   if (scenario.loop_classes.empty()) {
     throw ConfigError(file, "loop_class", "no loop class defined; add e.g. [loop_class.easy] "
                                           "with builtin = \"easy\"");

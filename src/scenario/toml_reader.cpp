@@ -48,6 +48,41 @@ std::optional<std::int64_t> TomlReader::integer(const std::string& key) {
   throw error(key, "must be a whole number");
 }
 
+std::optional<bool> TomlReader::boolean(const std::string& key) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return std::nullopt;
+  if (const auto* value = node->as_boolean()) return value->get();
+  throw error(key, "must be true or false");
+}
+
+std::optional<std::vector<std::string>> TomlReader::strings(const std::string& key) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return std::nullopt;
+  const auto* array = node->as_array();
+  if (array == nullptr) throw error(key, "must be an array of strings, e.g. [\"easy\", \"hard\"]");
+  std::vector<std::string> values;
+  for (const auto& entry : *array) {
+    const auto* text = entry.as_string();
+    if (text == nullptr) throw error(key, "must be an array of strings, e.g. [\"easy\", \"hard\"]");
+    values.push_back(text->get());
+  }
+  return values;
+}
+
+std::optional<std::vector<std::int64_t>> TomlReader::integers(const std::string& key) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return std::nullopt;
+  const auto* array = node->as_array();
+  if (array == nullptr) throw error(key, "must be an array of whole numbers, e.g. [1, 2]");
+  std::vector<std::int64_t> values;
+  for (const auto& entry : *array) {
+    const auto* number = entry.as_integer();
+    if (number == nullptr) throw error(key, "must be an array of whole numbers, e.g. [1, 2]");
+    values.push_back(number->get());
+  }
+  return values;
+}
+
 namespace {
 
 std::optional<double> as_number(const toml::node& node) {

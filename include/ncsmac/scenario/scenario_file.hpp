@@ -30,7 +30,12 @@ struct ScenarioFile {
   std::vector<LoopClass> loop_classes;  // in file order
 };
 
-// Throws ConfigError.
+// Throws ConfigError. The sections of a run scenario (network, protocol, timing, medium, run;
+// see run_scenario.hpp) are allowed and left unread.
 ScenarioFile load_scenario_file(const std::string& file);
+
+class TomlReader;
+// The same from an already parsed top-level table (the run loader reads the rest).
+ScenarioFile read_scenario_file(TomlReader& top, const std::string& file);
 
 }  // namespace ncsmac

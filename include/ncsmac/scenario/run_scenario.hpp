@@ -1,0 +1,46 @@
+// A scenario file for `ncsmac run`: the loop classes of scenario_file.hpp plus
+//
+//   [network]   classes = ["easy", "mid", "hard"]  the repeating order of classes over loops
+//               loops = 15                          N (default: one loop per listed class)
+//   [protocol]  name = "aloha" | "slotted_aloha" | "adra" | "round_robin" | "mef" |
+//                      "wifresh" | "pmef"
+//               metric = "nmse" | "mse" | "age"     (mef, pmef; default nmse)
+//               access_probability, age_threshold, stagger_initial_ages (slotted_aloha, adra)
+//               frame_length_slots = 20, slot_ms = 10, poll_timeout_ms = 8,
+//               reliability_window_ms = 500, queue = "lcfs" | "fcfs"
+//   [timing]    sample_period_ms = 10, phases = "random" | "aligned",
+//               processing_delay_ms, processing_jitter_ms
+//   [medium]    preset = "lab" | "ideal" (docs/calibration.md), then any of bit_rate_bps,
+//               preamble_us, turnaround_us, capture, capture_threshold_db, loss_probability,
+//               rx_power_dbm, rx_power_spread_db, data_airtime_ms, control_airtime_ms,
+//               gilbert_elliott = { mean_good_s, mean_bad_s, loss_good, loss_bad }
+//   [run]       duration_s = 30, evaluation_first_step = 501, evaluation_last_step = 2500,
+//               repetitions = 20, seed = 1, threads = 0 (all cores), trace_loops = []
+//
+// `overrides` are "dotted.key=value" strings (the CLI's --set), applied to the file's TOML
+// before it is read, with the value parsed as TOML (a bare word counts as a string).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ncsmac/scenario/scenario_file.hpp"
+#include "ncsmac/sim/protocol_spec.hpp"
+#include "ncsmac/sim/simulation_config.hpp"
+
+namespace ncsmac {
+
+struct RunScenario {
+  ScenarioFile file;
+  std::vector<std::string> loop_classes;  // class of loop i + 1
+  sim::ProtocolSpec protocol;
+  // Everything but the MAC factories (sim/protocol_factory.hpp adds them).
+  sim::SimulationConfig simulation;
+  std::size_t repetitions = 20;
+  std::size_t threads = 0;
+};
+
+// Throws ConfigError naming the file (or "--set") and the key.
+RunScenario load_run_scenario(const std::string& file, const std::vector<std::string>& overrides = {});
+
+}  // namespace ncsmac

@@ -1,0 +1,24 @@
+// Named settings of the medium and the radios' timing (docs/calibration.md gives the reasons):
+//   lab    calibrated to the paper's SDR lab: 802.15.4-like PHY (250 kbit/s, 192 µs preamble
+//          and turnaround), data frames of about 3 ms, processing delay 0.5 ms + U[0, 3] ms
+//          jitter, capture at 6 dB with node powers spread over 12 dB, 2 % link loss,
+//          unsynchronised sampling phases
+//   ideal  for theory checks: no loss, no jitter, no capture, no processing delay, control
+//          frames of 1 µs, a data frame fills the rest of its slot, aligned sampling phases
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string_view>
+
+#include "ncsmac/sim/simulation_config.hpp"
+
+namespace ncsmac::sim {
+
+std::span<const std::string_view> preset_names();
+
+// Sets the medium, timing and phase fields of `config` for `name` and a slot of
+// `slot_duration`; false for an unknown name.
+bool apply_preset(std::string_view name, DurationNs slot_duration, SimulationConfig& config);
+
+}  // namespace ncsmac::sim

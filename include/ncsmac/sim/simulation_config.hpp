@@ -1,0 +1,76 @@
+// Everything one simulation run needs, in memory (the scenario file layer builds it).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ncsmac/control/error_model.hpp"
+#include "ncsmac/control/loop_metrics.hpp"
+#include "ncsmac/control/lqr.hpp"
+#include "ncsmac/core/random_stream.hpp"
+#include "ncsmac/core/time.hpp"
+#include "ncsmac/mac/gateway_mac.hpp"
+#include "ncsmac/mac/node_mac.hpp"
+#include "ncsmac/medium/medium.hpp"
+
+namespace ncsmac::sim {
+
+struct LoopSetup {
+  std::string class_name;
+  LtiSystem system;
+  LqrDesign design;
+};
+
+// How loops' sampling instants sit relative to each other (each plant was its own process in
+// the paper's lab, so phases were unsynchronised).
+enum class PhaseMode {
+  random,   // phase_i uniform in [0, T_s), drawn per loop and repetition
+  aligned,  // every loop samples at t·T_s
+};
+
+// What the protocol factory gets to build the machines of one run.
+struct GatewayContext {
+  std::size_t loop_count = 0;
+  DurationNs sample_period = 0;
+  std::vector<const ErrorModel*> error_models;  // index i: loop i + 1
+};
+using NodeFactory =
+    std::function<std::unique_ptr<mac::NodeMac>(mac::LoopId loop, RandomStream rng)>;
+using GatewayFactory =
+    std::function<std::unique_ptr<mac::GatewayMac>(const GatewayContext& context, RandomStream rng)>;
+
+struct SimulationConfig {
+  std::vector<LoopSetup> loops;  // loop i + 1 is loops[i]
+  DurationNs sample_period = 10 * kMillisecond;
+  // Steps 0 .. step_count − 1 are simulated (the paper: 30 s at 100 Hz = 3000 steps).
+  Step step_count = 3000;
+  EvaluationWindow window{501, 2500};
+  PhaseMode phases = PhaseMode::random;
+
+  // Before each transmission a radio spends processing_delay + U[0, processing_jitter].
+  DurationNs processing_delay = 0;
+  DurationNs processing_jitter = 0;
+  // Airtime overrides: data frames and control frames (beacon, poll, ack); nullopt: from the
+  // frame's size by the medium (preamble + bits / bit rate).
+  std::optional<DurationNs> data_airtime;
+  std::optional<DurationNs> control_airtime;
+  medium::MediumConfig medium;
+  // Node → gateway received powers: uniform in default_link.rx_power_dbm ± spread/2, drawn
+  // per node and repetition (radios at different distances; enables capture).
+  double rx_power_spread_db = 0;
+
+  NodeFactory make_node;
+  GatewayFactory make_gateway;
+
+  std::uint64_t seed = 1;
+  // Loops (1-based ids) whose per-step trace (t, Δ, x, x̂, u) is recorded.
+  std::vector<mac::LoopId> traced_loops;
+  // A state whose squared norm exceeds this counts as diverged and ends the run.
+  double divergence_threshold = 1e200;
+};
+
+}  // namespace ncsmac::sim

@@ -1,0 +1,21 @@
+// The discrete-event simulator: drives the loops (plants, controllers), the node and gateway
+// MAC state machines and the medium with integer-nanosecond time. One run is single-threaded
+// and deterministic: the same config, seed and repetition give the same RunResult bit for bit.
+//
+// Per sampling instant t of loop i (at phase_i + t·T_s), in the paper's order: the plant
+// samples x[t]; the controller forms x̂[t] from the freshest update with ν < t and applies
+// u[t]; the node's MAC gets the update (t, x[t]). A frame a MAC asks for starts after the
+// radio's processing delay (+ jitter) once the radio is free, occupies the medium for its
+// airtime, and at its end every addressed radio that decodes it hands it to its MAC. Updates
+// the gateway delivers reach their controller at once (plant and controller share a host,
+// as in the paper's lab).
+#pragma once
+
+#include "ncsmac/sim/run_result.hpp"
+#include "ncsmac/sim/simulation_config.hpp"
+
+namespace ncsmac::sim {
+
+RunResult simulate(const SimulationConfig& config, std::uint64_t repetition);
+
+}  // namespace ncsmac::sim

@@ -1,0 +1,277 @@
+#include "ncsmac/scenario/run_scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "ncsmac/control/lqr.hpp"
+#include "ncsmac/scenario/toml_reader.hpp"
+#include "ncsmac/sim/presets.hpp"
+
+namespace ncsmac {
+namespace {
+
+const std::vector<std::string> kTopLevelKeys = {"scenario", "loop_class", "network", "protocol",
+                                                "timing",   "medium",     "run"};
+const std::vector<std::string> kNetworkKeys = {"classes", "loops"};
+const std::vector<std::string> kProtocolKeys = {
+    "name",          "metric",   "access_probability", "age_threshold", "stagger_initial_ages",
+    "frame_length_slots", "slot_ms", "poll_timeout_ms", "reliability_window_ms", "queue"};
+const std::vector<std::string> kTimingKeys = {"sample_period_ms", "phases", "processing_delay_ms",
+                                              "processing_jitter_ms"};
+const std::vector<std::string> kMediumKeys = {
+    "preset",        "bit_rate_bps",       "preamble_us",     "turnaround_us",
+    "capture",       "capture_threshold_db", "loss_probability", "rx_power_dbm",
+    "rx_power_spread_db", "data_airtime_ms", "control_airtime_ms", "gilbert_elliott"};
+const std::vector<std::string> kGilbertElliottKeys = {"mean_good_s", "mean_bad_s", "loss_good",
+                                                      "loss_bad"};
+const std::vector<std::string> kRunKeys = {"duration_s", "evaluation_first_step",
+                                           "evaluation_last_step", "repetitions", "seed",
+                                           "threads", "trace_loops"};
+
+DurationNs from_ms(double ms) { return static_cast<DurationNs>(std::llround(ms * 1e6)); }
+DurationNs from_us(double us) { return static_cast<DurationNs>(std::llround(us * 1e3)); }
+
+// --set dotted.key=value, applied to the parsed file.
+void apply_override(toml::table& root, const std::string& assignment) {
+  const auto equals = assignment.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw ConfigError("--set", assignment, "expected key=value, e.g. protocol.name=wifresh");
+  }
+  const std::string key = assignment.substr(0, equals);
+  const std::string text = assignment.substr(equals + 1);
+  toml::table* table = &root;
+  std::size_t begin = 0;
+  for (auto dot = key.find('.'); dot != std::string::npos; dot = key.find('.', begin)) {
+    const std::string part = key.substr(begin, dot - begin);
+    auto* child = table->get(part);
+    if (child == nullptr) {
+      table->insert(part, toml::table{});
+      child = table->get(part);
+    }
+    table = child->as_table();
+    if (table == nullptr) throw ConfigError("--set", key, fmt::format("{} is not a table", part));
+    begin = dot + 1;
+  }
+  const std::string leaf = key.substr(begin);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("value = " + text);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"value", text}};  // a bare word: a string
+  }
+  table->insert_or_assign(leaf, *parsed.get("value"));
+}
+
+double probability(TomlReader& reader, const std::string& key, double fallback) {
+  const double p = reader.number(key).value_or(fallback);
+  if (!(p >= 0.0 && p <= 1.0)) throw reader.error(key, "must be a probability in [0, 1]");
+  return p;
+}
+
+double positive(TomlReader& reader, const std::string& key, double fallback, const char* unit) {
+  const double v = reader.number(key).value_or(fallback);
+  if (!(std::isfinite(v) && v > 0.0)) throw reader.error(key, fmt::format("must be > 0 ({})", unit));
+  return v;
+}
+
+double non_negative(TomlReader& reader, const std::string& key, double fallback, const char* unit) {
+  const double v = reader.number(key).value_or(fallback);
+  if (!(std::isfinite(v) && v >= 0.0)) throw reader.error(key, fmt::format("must be >= 0 ({})", unit));
+  return v;
+}
+
+void read_network(TomlReader& top, RunScenario& scenario) {
+  auto network = top.table("network");
+  if (!network) {
+    throw top.error("network", "is required, e.g. [network] classes = [\"easy\", \"mid\"], loops = 15");
+  }
+  std::vector<std::string> defined;
+  for (const LoopClass& c : scenario.file.loop_classes) defined.push_back(c.name);
+  const std::vector<std::string> pattern = network->strings("classes").value_or(defined);
+  if (pattern.empty()) throw network->error("classes", "must name at least one loop class");
+  for (const std::string& name : pattern) {
+    if (std::find(defined.begin(), defined.end(), name) == defined.end()) {
+      throw network->error("classes", fmt::format("\"{}\" is not a loop class of this file; "
+                                                  "defined: {}", name, fmt::join(defined, ", ")));
+    }
+  }
+  const std::int64_t loops =
+      network->integer("loops").value_or(static_cast<std::int64_t>(pattern.size()));
+  if (loops < 1 || loops > 65534) throw network->error("loops", "must be a whole number 1..65534");
+  for (std::int64_t i = 0; i < loops; ++i) {
+    scenario.loop_classes.push_back(pattern[static_cast<std::size_t>(i) % pattern.size()]);
+  }
+  network->finish(kNetworkKeys);
+}
+
+void read_protocol(TomlReader& top, sim::ProtocolSpec& protocol) {
+  auto proto = top.table("protocol");
+  if (!proto) throw top.error("protocol", "is required, e.g. [protocol] name = \"pmef\"");
+  const auto name = proto->string("name");
+  constexpr const char* kAllowed =
+      "allowed: aloha, slotted_aloha, adra, round_robin, mef, wifresh, pmef";
+  if (!name) throw proto->error("name", fmt::format("is required; {}", kAllowed));
+  const auto parsed = sim::parse_protocol_name(*name);
+  if (!parsed) throw proto->error("name", fmt::format("unknown protocol \"{}\"; {}", *name, kAllowed));
+  protocol.name = *parsed;
+  if (const auto metric = proto->string("metric")) {
+    const auto m = sim::parse_error_metric(*metric);
+    if (!m) throw proto->error("metric", "must be \"nmse\", \"mse\" or \"age\"");
+    protocol.metric = *m;
+  }
+  if (proto->has("access_probability")) {
+    const double p = probability(*proto, "access_probability", 0.0);
+    if (p <= 0.0) throw proto->error("access_probability", "must be in (0, 1]");
+    protocol.access_probability = p;
+  }
+  if (const auto delta = proto->integer("age_threshold")) {
+    if (*delta < 1 || *delta > 100000) {
+      throw proto->error("age_threshold", "must be a whole number of sampling periods >= 1");
+    }
+    protocol.age_threshold = static_cast<int>(*delta);
+  }
+  protocol.stagger_initial_ages = proto->boolean("stagger_initial_ages").value_or(true);
+  const auto frame = proto->integer("frame_length_slots").value_or(protocol.frame_length_slots);
+  if (frame < 1 || frame > 1024) throw proto->error("frame_length_slots", "must be 1..1024");
+  protocol.frame_length_slots = static_cast<std::uint16_t>(frame);
+  protocol.slot_duration = from_ms(positive(*proto, "slot_ms", 10.0, "milliseconds"));
+  protocol.poll_timeout = from_ms(positive(*proto, "poll_timeout_ms", 8.0, "milliseconds"));
+  protocol.reliability_window =
+      from_ms(positive(*proto, "reliability_window_ms", 500.0, "milliseconds"));
+  if (const auto queue = proto->string("queue")) {
+    if (*queue == "lcfs") {
+      protocol.queue = sim::Queueing::lcfs;
+    } else if (*queue == "fcfs") {
+      protocol.queue = sim::Queueing::fcfs;
+    } else {
+      throw proto->error("queue", "must be \"lcfs\" or \"fcfs\"");
+    }
+  }
+  proto->finish(kProtocolKeys);
+}
+
+void read_timing_and_medium(TomlReader& top, const sim::ProtocolSpec& protocol,
+                            sim::SimulationConfig& sim) {
+  auto timing = top.table("timing");
+  if (timing) sim.sample_period = from_ms(positive(*timing, "sample_period_ms", 10.0, "milliseconds"));
+
+  auto medium = top.table("medium");
+  const std::string preset = medium ? medium->string("preset").value_or("lab") : "lab";
+  if (!sim::apply_preset(preset, protocol.slot_duration, sim)) {
+    throw (medium ? medium->error("preset", fmt::format("unknown preset \"{}\"; allowed: {}", preset,
+                                                         fmt::join(sim::preset_names(), ", ")))
+                  : top.error("medium", "unknown preset"));
+  }
+  if (medium) {
+    medium::MediumConfig& m = sim.medium;
+    m.bit_rate_bps = positive(*medium, "bit_rate_bps", m.bit_rate_bps, "bits per second");
+    m.preamble_ns = from_us(non_negative(*medium, "preamble_us", static_cast<double>(m.preamble_ns) / 1e3, "microseconds"));
+    m.turnaround_ns = from_us(non_negative(*medium, "turnaround_us", static_cast<double>(m.turnaround_ns) / 1e3, "microseconds"));
+    m.capture_enabled = medium->boolean("capture").value_or(m.capture_enabled);
+    m.capture_threshold_db = non_negative(*medium, "capture_threshold_db", m.capture_threshold_db, "dB");
+    m.default_link.loss_probability = probability(*medium, "loss_probability", m.default_link.loss_probability);
+    m.default_link.rx_power_dbm = medium->number("rx_power_dbm").value_or(m.default_link.rx_power_dbm);
+    sim.rx_power_spread_db = non_negative(*medium, "rx_power_spread_db", sim.rx_power_spread_db, "dB");
+    if (medium->has("data_airtime_ms")) sim.data_airtime = from_ms(positive(*medium, "data_airtime_ms", 1.0, "milliseconds"));
+    if (medium->has("control_airtime_ms")) sim.control_airtime = from_ms(positive(*medium, "control_airtime_ms", 1.0, "milliseconds"));
+    if (auto ge = medium->table("gilbert_elliott")) {
+      medium::GilbertElliott model;
+      model.mean_good_s = positive(*ge, "mean_good_s", model.mean_good_s, "seconds");
+      model.mean_bad_s = positive(*ge, "mean_bad_s", model.mean_bad_s, "seconds");
+      model.loss_good = probability(*ge, "loss_good", model.loss_good);
+      model.loss_bad = probability(*ge, "loss_bad", model.loss_bad);
+      ge->finish(kGilbertElliottKeys);
+      m.default_link.gilbert_elliott = model;
+    }
+    medium->finish(kMediumKeys);
+  }
+  // Timing after the preset, so that explicit values win.
+  if (timing) {
+    if (const auto phases = timing->string("phases")) {
+      if (*phases == "random") {
+        sim.phases = sim::PhaseMode::random;
+      } else if (*phases == "aligned") {
+        sim.phases = sim::PhaseMode::aligned;
+      } else {
+        throw timing->error("phases", "must be \"random\" or \"aligned\"");
+      }
+    }
+    if (timing->has("processing_delay_ms")) {
+      sim.processing_delay = from_ms(non_negative(*timing, "processing_delay_ms", 0.0, "milliseconds"));
+    }
+    if (timing->has("processing_jitter_ms")) {
+      sim.processing_jitter = from_ms(non_negative(*timing, "processing_jitter_ms", 0.0, "milliseconds"));
+    }
+    timing->finish(kTimingKeys);
+  }
+}
+
+void read_run(TomlReader& top, RunScenario& scenario) {
+  sim::SimulationConfig& sim = scenario.simulation;
+  auto run = top.table("run");
+  const double duration_s = run ? positive(*run, "duration_s", 30.0, "seconds") : 30.0;
+  sim.step_count = static_cast<Step>(std::llround(duration_s * 1e9 / static_cast<double>(sim.sample_period)));
+  if (!run) return;
+  if (sim.step_count < 1) throw run->error("duration_s", "must cover at least one sampling period");
+  sim.window.first = run->integer("evaluation_first_step").value_or(sim.window.first);
+  sim.window.last = run->integer("evaluation_last_step").value_or(sim.window.last);
+  if (sim.window.first < 0 || sim.window.last < sim.window.first || sim.window.last >= sim.step_count) {
+    throw run->error("evaluation_last_step",
+                     fmt::format("the evaluation window must satisfy 0 <= first <= last < {} (the "
+                                 "steps of duration_s)", sim.step_count));
+  }
+  const auto repetitions = run->integer("repetitions").value_or(20);
+  if (repetitions < 1 || repetitions > 100000) throw run->error("repetitions", "must be 1..100000");
+  scenario.repetitions = static_cast<std::size_t>(repetitions);
+  const auto seed = run->integer("seed").value_or(1);
+  if (seed < 0) throw run->error("seed", "must be a whole number >= 0");
+  sim.seed = static_cast<std::uint64_t>(seed);
+  const auto threads = run->integer("threads").value_or(0);
+  if (threads < 0 || threads > 1024) throw run->error("threads", "must be 0 (all cores) .. 1024");
+  scenario.threads = static_cast<std::size_t>(threads);
+  for (const std::int64_t loop : run->integers("trace_loops").value_or(std::vector<std::int64_t>{})) {
+    if (loop < 1 || loop > static_cast<std::int64_t>(scenario.loop_classes.size())) {
+      throw run->error("trace_loops", fmt::format("loop {} does not exist; loops are 1..{}", loop,
+                                                  scenario.loop_classes.size()));
+    }
+    sim.traced_loops.push_back(static_cast<mac::LoopId>(loop));
+  }
+  run->finish(kRunKeys);
+}
+
+}  // namespace
+
+RunScenario load_run_scenario(const std::string& file, const std::vector<std::string>& overrides) {
+  toml::table root = parse_toml_file(file);
+  for (const std::string& assignment : overrides) apply_override(root, assignment);
+  TomlReader top(root, file, "");
+  RunScenario scenario;
+  scenario.file = read_scenario_file(top, file);
+  read_network(top, scenario);
+  read_protocol(top, scenario.protocol);
+  read_timing_and_medium(top, scenario.protocol, scenario.simulation);
+  read_run(top, scenario);
+  top.finish(kTopLevelKeys);
+  // One LQR design per class, shared by its loops.
+  std::vector<sim::LoopSetup> designs;
+  for (const LoopClass& c : scenario.file.loop_classes) {
+    if (std::find(scenario.loop_classes.begin(), scenario.loop_classes.end(), c.name) ==
+        scenario.loop_classes.end()) {
+      continue;
+    }
+    try {
+      designs.push_back(sim::LoopSetup{c.name, c.system, design_lqr(c.system)});
+    } catch (const ModelError& e) {
+      throw ConfigError(file, "loop_class." + c.name, e.what());
+    }
+  }
+  for (const std::string& name : scenario.loop_classes) {
+    scenario.simulation.loops.push_back(*std::find_if(
+        designs.begin(), designs.end(), [&](const sim::LoopSetup& d) { return d.class_name == name; }));
+  }
+  return scenario;
+}
+
+}  // namespace ncsmac

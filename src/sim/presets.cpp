@@ -1,0 +1,50 @@
+#include "ncsmac/sim/presets.hpp"
+
+#include <array>
+
+namespace ncsmac::sim {
+namespace {
+
+constexpr std::array<std::string_view, 2> kPresets = {"lab", "ideal"};
+
+}  // namespace
+
+std::span<const std::string_view> preset_names() { return kPresets; }
+
+bool apply_preset(std::string_view name, DurationNs slot_duration, SimulationConfig& config) {
+  medium::MediumConfig& m = config.medium;
+  if (name == "lab") {
+    m = medium::MediumConfig{};
+    m.bit_rate_bps = 250'000.0;
+    m.preamble_ns = 192 * kMicrosecond;
+    m.turnaround_ns = 192 * kMicrosecond;
+    m.capture_enabled = true;
+    m.capture_threshold_db = 6.0;
+    m.default_link.rx_power_dbm = -60.0;
+    m.default_link.loss_probability = 0.02;
+    config.rx_power_spread_db = 12.0;
+    config.data_airtime = 3 * kMillisecond;
+    config.control_airtime.reset();
+    config.processing_delay = 500 * kMicrosecond;
+    config.processing_jitter = 3 * kMillisecond;
+    config.phases = PhaseMode::random;
+    return true;
+  }
+  if (name == "ideal") {
+    m = medium::MediumConfig{};
+    m.preamble_ns = 0;
+    m.turnaround_ns = 0;
+    m.capture_enabled = false;
+    m.default_link.loss_probability = 0.0;
+    config.rx_power_spread_db = 0.0;
+    config.control_airtime = 1 * kMicrosecond;
+    config.data_airtime = slot_duration - *config.control_airtime;
+    config.processing_delay = 0;
+    config.processing_jitter = 0;
+    config.phases = PhaseMode::aligned;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace ncsmac::sim

@@ -1,0 +1,370 @@
+#include "ncsmac/sim/simulator.hpp"
+
+#include <cmath>
+#include <deque>
+#include <fmt/format.h>
+#include <limits>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "ncsmac/control/control_loop.hpp"
+#include "ncsmac/mac/wire_format.hpp"
+#include "ncsmac/sim/event_queue.hpp"
+
+namespace ncsmac::sim {
+namespace {
+
+using mac::Frame;
+using mac::MacActions;
+using medium::RadioId;
+using medium::TransmissionId;
+
+constexpr std::uint64_t kJitterStreamOffset = 1'000'000;
+
+// One radio: the gateway (index 0) or a loop's node (index i). Frames wait in `queue` until
+// the radio is free; `timer_generation` invalidates superseded timer events.
+struct Radio {
+  std::deque<Frame> queue;
+  bool start_pending = false;
+  TimeNs free_at = 0;  // end of its last transmission
+  std::optional<TimeNs> timer;
+  std::uint64_t timer_generation = 0;
+  RandomStream jitter;
+};
+
+struct LoopRuntime {
+  ControlLoop control;
+  std::unique_ptr<mac::NodeMac> mac;
+  TimeNs phase = 0;
+  std::uint32_t next_update_sequence = 0;
+  LoopResult counters;
+};
+
+struct InFlight {
+  Frame frame;
+  RadioId sender = 0;
+};
+
+class Simulation {
+ public:
+  Simulation(const SimulationConfig& config, std::uint64_t repetition);
+  RunResult run();
+
+ private:
+  void on_sampling_instant(std::size_t loop_index, Step step, TimeNs now);
+  void on_timer(RadioId radio, std::uint64_t generation, TimeNs now);
+  void on_transmission_start(RadioId radio, TimeNs now);
+  void on_transmission_end(TransmissionId id, TimeNs now);
+
+  // Applies a MAC's actions and re-arms its timer.
+  void after_mac_call(RadioId radio, TimeNs now);
+  void rearm_timer(RadioId radio, TimeNs now);
+  void schedule_start(RadioId radio, TimeNs now);
+  void deliver_to_controller(const mac::Data& update);
+  DurationNs airtime_of(const Frame& frame) const;
+  std::optional<TimeNs> next_wakeup(RadioId radio) const;
+  void hand_frame(RadioId receiver, const Frame& frame, TimeNs now);
+
+  const SimulationConfig& config_;
+  std::uint64_t repetition_;
+  std::vector<std::unique_ptr<ErrorModel>> error_models_;
+  std::vector<LoopRuntime> loops_;
+  std::unique_ptr<mac::GatewayMac> gateway_;
+  std::vector<Radio> radios_;
+  medium::Medium medium_;
+  EventQueue events_;
+  MacActions actions_;
+  std::unordered_map<TransmissionId, InFlight> in_flight_;
+  std::unordered_map<mac::LoopId, TimeNs> outstanding_polls_;
+  RunResult result_;
+  double poll_round_trip_sum_ms_ = 0;
+  std::uint64_t events_since_forget_ = 0;
+};
+
+Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
+    : config_(config),
+      repetition_(repetition),
+      medium_(config.medium, config.loops.size() + 1, config.seed, repetition) {
+  if (config.loops.empty()) throw std::invalid_argument("simulation: no loops");
+  if (config.loops.size() > mac::max_loop_id) throw std::invalid_argument("simulation: too many loops");
+  if (config.sample_period <= 0) throw std::invalid_argument("simulation: sample period must be > 0");
+  if (!config.make_node || !config.make_gateway) {
+    throw std::invalid_argument("simulation: node and gateway factories are required");
+  }
+  const std::size_t n = config.loops.size();
+  GatewayContext context;
+  context.loop_count = n;
+  context.sample_period = config.sample_period;
+  loops_.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto loop_id = static_cast<mac::LoopId>(i + 1);
+    const LoopSetup& setup = config.loops[i];
+    error_models_.push_back(
+        std::make_unique<ErrorModel>(setup.system.A(), setup.system.sigma()));
+    context.error_models.push_back(error_models_.back().get());
+    RandomStream noise(config.seed, StreamPurpose::plant_noise, loop_id, repetition);
+    LoopRuntime runtime{ControlLoop(setup.system, setup.design, noise,
+                                    Vector::Zero(setup.system.state_dim()), config.window),
+                        config.make_node(loop_id, RandomStream(config.seed, StreamPurpose::mac_node,
+                                                               loop_id, repetition)),
+                        0, 0, LoopResult{}};
+    runtime.counters.class_name = setup.class_name;
+    if (config.phases == PhaseMode::random) {
+      RandomStream timing(config.seed, StreamPurpose::timing, loop_id, repetition);
+      runtime.phase = static_cast<TimeNs>(timing.below(static_cast<std::uint64_t>(config.sample_period)));
+    }
+    loops_.push_back(std::move(runtime));
+  }
+  gateway_ = config.make_gateway(
+      context, RandomStream(config.seed, StreamPurpose::mac_gateway, 0, repetition));
+  for (std::size_t r = 0; r <= n; ++r) {
+    radios_.push_back(Radio{{}, false, 0, std::nullopt, 0,
+                            RandomStream(config.seed, StreamPurpose::timing,
+                                         kJitterStreamOffset + r, repetition)});
+  }
+  result_.repetition = repetition;
+  result_.loops.resize(n);
+}
+
+DurationNs Simulation::airtime_of(const Frame& frame) const {
+  const bool is_data = std::holds_alternative<mac::Data>(frame.payload);
+  if (is_data && config_.data_airtime) return *config_.data_airtime;
+  if (!is_data && config_.control_airtime) return *config_.control_airtime;
+  return medium_.airtime(mac::encoded_size(frame));
+}
+
+std::optional<TimeNs> Simulation::next_wakeup(RadioId radio) const {
+  return radio == 0 ? gateway_->next_wakeup() : loops_[radio - 1].mac->next_wakeup();
+}
+
+void Simulation::rearm_timer(RadioId radio, TimeNs now) {
+  Radio& r = radios_[radio];
+  std::optional<TimeNs> wake = next_wakeup(radio);
+  if (wake && *wake < now) wake = now;
+  if (wake == r.timer) return;
+  r.timer = wake;
+  ++r.timer_generation;
+  if (wake) events_.push(*wake, EventKind::mac_timer, radio, r.timer_generation);
+}
+
+void Simulation::schedule_start(RadioId radio, TimeNs now) {
+  Radio& r = radios_[radio];
+  if (r.start_pending || r.queue.empty()) return;
+  DurationNs delay = config_.processing_delay;
+  if (config_.processing_jitter > 0) {
+    delay += static_cast<DurationNs>(
+        r.jitter.below(static_cast<std::uint64_t>(config_.processing_jitter) + 1));
+  }
+  const TimeNs start = std::max(now + delay, r.free_at);
+  r.start_pending = true;
+  events_.push(start, EventKind::transmission_start, radio);
+}
+
+void Simulation::deliver_to_controller(const mac::Data& update) {
+  if (update.loop_id == mac::no_loop || update.loop_id > loops_.size()) return;
+  LoopRuntime& loop = loops_[update.loop_id - 1];
+  const Eigen::Index n = loop.control.sample().size();
+  if (static_cast<Eigen::Index>(update.state.size()) != n) return;  // malformed: not this loop's
+  Vector state(n);
+  for (Eigen::Index k = 0; k < n; ++k) state(k) = update.state[static_cast<std::size_t>(k)];
+  loop.control.offer_update(update.generation_step, state);
+}
+
+void Simulation::after_mac_call(RadioId radio, TimeNs now) {
+  for (Frame& frame : actions_.transmit) radios_[radio].queue.push_back(std::move(frame));
+  for (const mac::Data& update : actions_.deliver) deliver_to_controller(update);
+  actions_.clear();
+  schedule_start(radio, now);
+  rearm_timer(radio, now);
+}
+
+void Simulation::hand_frame(RadioId receiver, const Frame& frame, TimeNs now) {
+  if (receiver == 0) {
+    gateway_->handle_frame(now, frame, actions_);
+  } else {
+    loops_[receiver - 1].mac->handle_frame(now, frame, actions_);
+  }
+  after_mac_call(receiver, now);
+}
+
+void Simulation::on_sampling_instant(std::size_t loop_index, Step step, TimeNs now) {
+  LoopRuntime& loop = loops_[loop_index];
+  const auto loop_id = static_cast<mac::LoopId>(loop_index + 1);
+  mac::Data update;
+  update.loop_id = loop_id;
+  update.update_sequence = loop.next_update_sequence++;
+  update.generation_step = step;
+  const Vector& x = loop.control.sample();
+  update.state.assign(x.data(), x.data() + x.size());
+  loop.control.control();
+  for (const mac::LoopId traced : config_.traced_loops) {
+    if (traced != loop_id) continue;
+    const Vector& xh = loop.control.estimate();
+    const Vector& u = loop.control.input();
+    result_.trace.push_back(TraceRow{loop_id, step, loop.control.age(), update.state,
+                                     std::vector<double>(xh.data(), xh.data() + xh.size()),
+                                     std::vector<double>(u.data(), u.data() + u.size())});
+  }
+  const double norm_sq = loop.control.sample().squaredNorm();
+  if (!std::isfinite(norm_sq) || norm_sq > config_.divergence_threshold) {
+    result_.diverged = true;
+    result_.divergence = fmt::format("loop {} ({}) diverged at step {}: |x|^2 = {:g}", loop_id,
+                                     loop.counters.class_name, step + 1, norm_sq);
+    return;
+  }
+  loop.mac->handle_update(now, update, actions_);
+  after_mac_call(loop_id, now);
+  if (step + 1 < config_.step_count) {
+    events_.push(loop.phase + (step + 1) * config_.sample_period, EventKind::sampling_instant,
+                 static_cast<std::uint32_t>(loop_index), static_cast<std::uint64_t>(step + 1));
+  }
+}
+
+void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {
+  Radio& r = radios_[radio];
+  if (generation != r.timer_generation) return;  // superseded
+  r.timer.reset();
+  if (radio == 0) {
+    gateway_->handle_timer(now, actions_);
+  } else {
+    loops_[radio - 1].mac->handle_timer(now, actions_);
+  }
+  after_mac_call(radio, now);
+}
+
+void Simulation::on_transmission_start(RadioId radio, TimeNs now) {
+  Radio& r = radios_[radio];
+  r.start_pending = false;
+  if (r.queue.empty()) return;
+  Frame frame = std::move(r.queue.front());
+  r.queue.pop_front();
+  const TransmissionId id = medium_.begin_with_airtime(now, radio, airtime_of(frame));
+  const TimeNs end = medium_.end_time(id);
+  r.free_at = end;
+  ++result_.transmissions;
+  if (radio != 0 && std::holds_alternative<mac::Data>(frame.payload)) {
+    ++loops_[radio - 1].counters.transmissions;
+  }
+  if (const auto* poll = std::get_if<mac::Poll>(&frame.payload)) outstanding_polls_[poll->loop_id] = now;
+  in_flight_.emplace(id, InFlight{std::move(frame), radio});
+  events_.push(end, EventKind::transmission_end, radio, id);
+  if (!r.queue.empty()) schedule_start(radio, end);
+}
+
+void Simulation::on_transmission_end(TransmissionId id, TimeNs now) {
+  auto it = in_flight_.find(id);
+  if (it == in_flight_.end()) return;
+  const InFlight flight = std::move(it->second);
+  in_flight_.erase(it);
+  const Frame& frame = flight.frame;
+  const mac::NodeAddress destination = frame.header.destination;
+  const auto* data = std::get_if<mac::Data>(&frame.payload);
+  if (destination == mac::broadcast_address) {
+    for (std::size_t r = 0; r < radios_.size(); ++r) {
+      const auto receiver = static_cast<RadioId>(r);
+      if (receiver == flight.sender) continue;
+      if (medium_.outcome(id, receiver) == medium::Reception::received) hand_frame(receiver, frame, now);
+    }
+  } else if (destination < radios_.size() && destination != flight.sender) {
+    const medium::Reception reception = medium_.outcome(id, destination);
+    if (data != nullptr && destination == 0 && flight.sender != 0) {
+      LoopResult& counters = loops_[flight.sender - 1].counters;
+      switch (reception) {
+        case medium::Reception::received:
+          ++counters.deliveries;
+          ++result_.deliveries;
+          break;
+        case medium::Reception::collision:
+          ++counters.collisions;
+          ++result_.collisions;
+          break;
+        case medium::Reception::link_loss:
+          ++counters.link_losses;
+          break;
+        case medium::Reception::half_duplex:
+          ++counters.half_duplex_losses;
+          break;
+      }
+      if (reception == medium::Reception::received) {
+        const auto poll = outstanding_polls_.find(data->loop_id);
+        if (poll != outstanding_polls_.end()) {
+          const double rtt_ms = to_milliseconds(now - poll->second);
+          ++result_.poll_round_trips;
+          poll_round_trip_sum_ms_ += rtt_ms;
+          result_.max_poll_round_trip_ms = std::max(result_.max_poll_round_trip_ms, rtt_ms);
+          outstanding_polls_.erase(poll);
+        }
+      }
+    }
+    if (reception == medium::Reception::received) hand_frame(destination, frame, now);
+  }
+  if (++events_since_forget_ >= 4096) {
+    events_since_forget_ = 0;
+    TimeNs oldest = now;
+    for (const auto& [other_id, other] : in_flight_) {
+      (void)other;
+      oldest = std::min(oldest, medium_.end_time(other_id) - medium_.config().preamble_ns);
+    }
+    medium_.forget_before(oldest - 1 * kSecond);
+  }
+}
+
+RunResult Simulation::run() {
+  gateway_->start(0, actions_);
+  after_mac_call(0, 0);
+  for (std::size_t i = 0; i < loops_.size(); ++i) {
+    events_.push(loops_[i].phase, EventKind::sampling_instant, static_cast<std::uint32_t>(i), 0);
+  }
+  Step sampling_events_left = config_.step_count * static_cast<Step>(loops_.size());
+  while (!events_.empty() && sampling_events_left > 0 && !result_.diverged) {
+    const Event event = events_.pop();
+    switch (event.kind) {
+      case EventKind::sampling_instant:
+        --sampling_events_left;
+        on_sampling_instant(event.target, static_cast<Step>(event.tag), event.time);
+        break;
+      case EventKind::mac_timer:
+        on_timer(static_cast<RadioId>(event.target), event.tag, event.time);
+        break;
+      case EventKind::transmission_start:
+        on_transmission_start(static_cast<RadioId>(event.target), event.time);
+        break;
+      case EventKind::transmission_end:
+        on_transmission_end(event.tag, event.time);
+        break;
+    }
+  }
+  std::vector<LoopMetrics> metrics;
+  for (std::size_t i = 0; i < loops_.size(); ++i) {
+    const LoopMetrics& m = loops_[i].control.metrics();
+    metrics.push_back(m);
+    LoopResult& out = result_.loops[i];
+    out = loops_[i].counters;
+    out.mean_age = m.mean_age();
+    out.mean_mse = m.mean_mse();
+    out.mean_nmse = m.mean_nmse();
+    out.mean_estimation_error_sq = m.mean_estimation_error_sq();
+    out.mean_lqg_cost = m.mean_lqg_cost();
+    out.max_age = m.max_age();
+    result_.steps_simulated = std::max(result_.steps_simulated, loops_[i].control.step());
+  }
+  for (LoopResult& out : result_.loops) {
+    out.delivery_share = result_.deliveries > 0 ? static_cast<double>(out.deliveries) /
+                                                      static_cast<double>(result_.deliveries)
+                                                : 0.0;
+  }
+  result_.network = network_metrics(metrics);
+  if (result_.poll_round_trips > 0) {
+    result_.mean_poll_round_trip_ms =
+        poll_round_trip_sum_ms_ / static_cast<double>(result_.poll_round_trips);
+  }
+  return result_;
+}
+
+}  // namespace
+
+RunResult simulate(const SimulationConfig& config, std::uint64_t repetition) {
+  return Simulation(config, repetition).run();
+}
+
+}  // namespace ncsmac::sim
