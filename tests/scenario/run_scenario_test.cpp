@@ -1,0 +1,104 @@
+// Reading run scenarios: sections, presets, --set overrides, and errors naming file and key.
+#include "ncsmac/scenario/run_scenario.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "scenario/scenario_test_support.hpp"
+
+namespace ncsmac {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr const char* kMinimal = R"(
+[loop_class.easy]
+builtin = "easy"
+[loop_class.hard]
+builtin = "hard"
+[network]
+classes = ["easy", "hard"]
+loops = 5
+[protocol]
+name = "round_robin"
+)";
+
+ConfigError run_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  const std::string file = testing::write_temp_toml(text);
+  try {
+    (void)load_run_scenario(file, overrides);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "loaded without error";
+  return ConfigError("", "", "");
+}
+
+TEST(RunScenario, ClassesRepeatInOrderAndDefaultsAreThePapers) {
+  const RunScenario s = load_run_scenario(testing::write_temp_toml(kMinimal));
+  EXPECT_EQ(s.loop_classes, (std::vector<std::string>{"easy", "hard", "easy", "hard", "easy"}));
+  ASSERT_EQ(s.simulation.loops.size(), 5u);
+  EXPECT_EQ(s.simulation.loops[1].system.A()(0, 0), 1.2);
+  EXPECT_EQ(s.protocol.name, sim::ProtocolName::round_robin);
+  EXPECT_EQ(s.protocol.frame_length_slots, 20);
+  EXPECT_EQ(s.protocol.slot_duration, 10 * kMillisecond);
+  EXPECT_EQ(s.simulation.step_count, 3000);  // 30 s at 100 Hz
+  EXPECT_EQ(s.simulation.window.first, 501);
+  EXPECT_EQ(s.simulation.window.last, 2500);
+  EXPECT_EQ(s.repetitions, 20u);
+  // The lab preset by default.
+  EXPECT_EQ(s.simulation.data_airtime, 3 * kMillisecond);
+  EXPECT_TRUE(s.simulation.medium.capture_enabled);
+  EXPECT_EQ(s.simulation.phases, sim::PhaseMode::random);
+}
+
+TEST(RunScenario, IdealPresetFillsTheSlotAndAlignsPhases) {
+  const RunScenario s = load_run_scenario(testing::write_temp_toml(
+      std::string(kMinimal) + "[medium]\npreset = \"ideal\"\n"));
+  EXPECT_EQ(s.simulation.control_airtime, 1 * kMicrosecond);
+  EXPECT_EQ(*s.simulation.data_airtime + *s.simulation.control_airtime, 10 * kMillisecond);
+  EXPECT_FALSE(s.simulation.medium.capture_enabled);
+  EXPECT_EQ(s.simulation.medium.default_link.loss_probability, 0.0);
+  EXPECT_EQ(s.simulation.processing_jitter, 0);
+  EXPECT_EQ(s.simulation.phases, sim::PhaseMode::aligned);
+}
+
+TEST(RunScenario, SetOverridesValuesAndAddsSections) {
+  const RunScenario s = load_run_scenario(
+      testing::write_temp_toml(kMinimal),
+      {"protocol.name=pmef", "protocol.metric=mse", "network.loops=7", "run.repetitions=3",
+       "medium.loss_probability=0.5", "timing.phases=aligned"});
+  EXPECT_EQ(s.protocol.name, sim::ProtocolName::pmef);
+  EXPECT_EQ(s.protocol.metric, sim::ErrorMetric::mse);
+  EXPECT_EQ(s.loop_classes.size(), 7u);
+  EXPECT_EQ(s.repetitions, 3u);
+  EXPECT_EQ(s.simulation.medium.default_link.loss_probability, 0.5);
+  EXPECT_EQ(s.simulation.phases, sim::PhaseMode::aligned);
+}
+
+TEST(RunScenario, ErrorsNameTheKey) {
+  EXPECT_EQ(run_error(kMinimal, {"protocol.name=token_ring"}).key(), "protocol.name");
+  EXPECT_THAT(run_error(kMinimal, {"protocol.name=token_ring"}).problem(), HasSubstr("pmef"));
+  EXPECT_EQ(run_error(kMinimal, {"protocol.nmae=pmef"}).key(), "protocol.nmae");
+  EXPECT_EQ(run_error(kMinimal, {"network.classes=[\"medium\"]"}).key(), "network.classes");
+  EXPECT_EQ(run_error(kMinimal, {"medium.preset=space"}).key(), "medium.preset");
+  EXPECT_EQ(run_error(kMinimal, {"medium.loss_probability=1.5"}).key(), "medium.loss_probability");
+  EXPECT_EQ(run_error(kMinimal, {"run.evaluation_last_step=5000"}).key(), "run.evaluation_last_step");
+  EXPECT_EQ(run_error(kMinimal, {"run.trace_loops=[9]"}).key(), "run.trace_loops");
+  EXPECT_EQ(run_error(kMinimal, {"protocol.access_probability=0"}).key(), "protocol.access_probability");
+  EXPECT_EQ(run_error(kMinimal, {"timing.phases=sometimes"}).key(), "timing.phases");
+  EXPECT_EQ(run_error(kMinimal, {"noequals"}).file(), "--set");
+}
+
+TEST(RunScenario, NetworkAndProtocolAreRequired) {
+  EXPECT_EQ(run_error("[loop_class.easy]\nbuiltin = \"easy\"\n").key(), "network");
+  EXPECT_EQ(run_error("[loop_class.easy]\nbuiltin = \"easy\"\n[network]\nloops = 2\n").key(),
+            "protocol");
+}
+
+TEST(RunScenario, InspectAcceptsARunScenario) {
+  EXPECT_EQ(load_scenario_file(testing::write_temp_toml(kMinimal)).loop_classes.size(), 2u);
+}
+
+}  // namespace
+}  // namespace ncsmac
