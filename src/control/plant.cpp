@@ -10,7 +10,11 @@ Matrix noise_factor(const Matrix& sigma) {
   const Eigen::LDLT<Matrix> ldlt(sigma);
   const Vector d = ldlt.vectorD().cwiseMax(0.0).cwiseSqrt();
   const Matrix lower = ldlt.matrixL();
-  return ldlt.transpositionsP().transpose() * (lower * d.asDiagonal());
+  // Σ = Pᵀ L D Lᵀ P. F = Pᵀ L √D P also has F Fᵀ = Σ and, for a diagonal Σ (L = I), is √Σ
+  // itself, so each noise entry comes from "its own" standard normal.
+  const Eigen::PermutationMatrix<Eigen::Dynamic> P(ldlt.transpositionsP());
+  const Matrix factor = lower * d.asDiagonal();
+  return P.transpose() * factor * P;
 }
 
 Plant::Plant(const LtiSystem& system, RandomStream noise, const Vector& initial_state)
