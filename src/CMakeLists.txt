@@ -23,6 +23,7 @@ add_library(ncsmac_lib STATIC
   mac/wire_format.cpp
   scenario/scenario_file.cpp
   scenario/toml_reader.cpp
+  theory/aoi_formulas.cpp
 )
 set_target_properties(ncsmac_lib PROPERTIES OUTPUT_NAME ncsmac)
 target_include_directories(ncsmac_lib PUBLIC
