@@ -47,11 +47,12 @@ struct AdraOptimum {
 // point (the paper mentions bisection; this is the same 1-D refinement without needing the
 // derivative).
 //
-// Why the cap on δ: minimising the formula without it picks p ≈ 1 and δ ≈ 2.0–2.6 N (the
-// formula then promises a mean AoI near (δ + 1)/2), but such settings jam in simulation:
-// once two nodes are active at the same time with p ≈ 1 they collide nearly every slot while
-// more and more nodes cross the threshold. The default cap 1.5 N keeps the optimum out of
-// that regime (protocol-notes.md, "Slotted ALOHA and ADRA").
+// Why the cap on δ: minimising the formula without it picks p = 0.8–1 and δ ≈ 2.0–2.5 N
+// (N = 3..15), but such settings jam in simulation: once two nodes are active at the same
+// time with p ≈ 1 they collide nearly every slot while more and more nodes cross the
+// threshold. The default cap 1.5 N keeps the optimum out of that regime for N ≥ 3
+// (protocol-notes.md, "Slotted ALOHA and ADRA"); at N = 2 the capped optimum is still
+// δ = 3, p = 1. The optimum always lands on the cap. docs/theory.md has the table.
 AdraOptimum adra_optimum(int n, double max_delta_factor = 1.5);
 
 // Pure (unslotted) ALOHA with Poisson offered load G per frame time (Abramson 1970): a frame
