@@ -238,16 +238,16 @@ TEST(SlottedAloha, FormulaMatchesMonteCarloWithinFiveStandardErrors) {
 // The ADRA formula rests on two approximations: successive attempts of a node succeed
 // independently with one probability q (renewal), and q comes from treating the other nodes
 // as independent (mean field). The same idealised model run by Monte Carlo shows where they
-// hold. Observed (seed below, 2e6 slots, SE about 0.15 %):
-//  - small p (p ≤ 0.3 at N = 5, i.e. ≲ 1.5/N): within 0.4 % — the tolerance here is 1.5 %;
+// hold. Observed (seed below, 2e6 slots, SE 0.1–0.3 % of the mean):
+//  - small p (p ≤ 0.3 at N = 5, i.e. ≲ 1.5/N): within 0.7 % — the tolerance here is 1.5 %;
 //  - large p (p ≈ 0.4–0.5 at N = 5, which includes the formula's own constrained optimum):
 //    the formula underestimates by 8–10 %. Collisions are sticky: the nodes that collided stay
 //    active together, so failures come in bursts, inter-delivery times are more variable than
 //    geometric, and the mean AoI is larger (the renewal part; the MC's own per-attempt
 //    success rate plugged into the formula leaves most of the gap). The check is 3 %–15 %
-//    above the formula, i.e. the formula is a lower bound there, not an estimate within 3 %.
-//  - at N = 10's optimum (δ = 15, p ≈ 0.22) the gap is +6.1 % (checked below 10 %); with
-//    p ∝ 1/N it shrinks slowly as N grows (mean field becomes exact for N → ∞).
+//    above the formula: the formula errs low there and is no estimate to within 3 %.
+//  - at N = 10's optimum (δ = 15, p ≈ 0.22) the gap is +6.1 % (checked below 10 %); at the
+//    optimum it shrinks slowly with N (+3.7 % at N = 15, table in docs/theory.md).
 TEST(Adra, FormulaMatchesMonteCarloWhereItsApproximationsHold) {
   struct Point {
     int n;
@@ -289,13 +289,20 @@ TEST(Adra, UnconstrainedOptimumJamsInMonteCarlo) {
   EXPECT_GT(mc.mean, 100.0 * adra_mean_aoi(n, free.delta, 0.95));
 }
 
+// Prints docs/theory.md's table: the constrained optimum, its formula and Monte-Carlo mean AoI,
+// SA at p = 1/N, and the optimum with δ up to 4 N (unconstrained in effect).
 TEST(DISABLED_Adra, PrintAdraOptimumTable) {
-  std::printf("| N | δ* | p* | ADRA mean AoI | SA mean AoI (p = 1/N) |\n");
-  std::printf("|---:|---:|---:|---:|---:|\n");
+  std::printf("| N | δ* | p* | ADRA formula | ADRA MC | SA (p = 1/N) | free δ | free p | free formula |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int n = 2; n <= 15; ++n) {
     const AdraOptimum best = adra_optimum(n);
-    std::printf("| %d | %d | %.4f | %.4f | %.4f |\n", n, best.delta, best.p, best.mean_aoi,
-                slotted_aloha_mean_aoi(n, slotted_aloha_optimal_p(n)));
+    const AdraOptimum free = adra_optimum(n, 4.0);
+    const MonteCarloEstimate mc =
+        simulate_threshold_aloha(n, best.delta, best.p, 2'000'000, 20261214);
+    std::printf("| %d | %d | %.4f | %.3f | %.3f | %.3f | %d (%.2f N) | %.3f | %.3f |\n", n,
+                best.delta, best.p, best.mean_aoi, mc.mean,
+                slotted_aloha_mean_aoi(n, slotted_aloha_optimal_p(n)), free.delta,
+                free.delta / static_cast<double>(n), free.p, free.mean_aoi);
   }
 }
 
