@@ -149,7 +149,7 @@ TEST(Adra, SuccessProbabilitySolvesItsFixedPointEquation) {
 // root at 1/4. p = 1, N = 2, δ = 2: g(q) = q / (1 + q), the only root 0 is double.
 TEST(Adra, FindsTheLargestRootAtATangency) {
   EXPECT_NEAR(adra_success_probability(3, 5, 1.0), 0.25, 1e-12);
-  EXPECT_NEAR(adra_success_probability(2, 2, 1.0), 0.0, 1e-4);  // the iterate's upper bound
+  EXPECT_NEAR(adra_success_probability(2, 2, 1.0), 0.0, 1e-12);
   EXPECT_NEAR(adra_mean_aoi(3, 5, 1.0), 2.5 + 4.0 - 5.0 / (2.0 * (1.25 + 1.0 - 0.25)), 1e-9);
   // Close to the tangency the largest root is still found.
   for (double p : {0.999, 0.9999, 0.99999}) {
