@@ -149,7 +149,11 @@ TEST(Adra, SuccessProbabilitySolvesItsFixedPointEquation) {
 // root at 1/4. p = 1, N = 2, δ = 2: g(q) = q / (1 + q), the only root 0 is double.
 TEST(Adra, FindsTheLargestRootAtATangency) {
   EXPECT_NEAR(adra_success_probability(3, 5, 1.0), 0.25, 1e-12);
-  EXPECT_NEAR(adra_success_probability(2, 2, 1.0), 0.0, 1e-12);
+  // A double root is fixed only to about √ε by floating point: g(q) − q = −q²/(1 + q) is
+  // below 1e-16 for q < 1e-8. The fixed-point equation still holds to 1e-12.
+  const double q_double = adra_success_probability(2, 2, 1.0);
+  EXPECT_NEAR(q_double, 0.0, 1e-7);
+  EXPECT_NEAR(adra_map(2, 2, 1.0, q_double), q_double, 1e-12);
   EXPECT_NEAR(adra_mean_aoi(3, 5, 1.0), 2.5 + 4.0 - 5.0 / (2.0 * (1.25 + 1.0 - 0.25)), 1e-9);
   // Close to the tangency the largest root is still found.
   for (double p : {0.999, 0.9999, 0.99999}) {
