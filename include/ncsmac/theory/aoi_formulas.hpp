@@ -30,8 +30,10 @@ double slotted_aloha_optimal_p(int n);
 //
 // The success probability of an attempt: the largest root in [0, 1] of
 //   q = (1 − p / (δ p q + 1 − p q))^(N − 1),
-// found by fixed-point iteration from q = 1. Throws std::runtime_error if the iteration
-// does not converge (never seen in practice; a safeguard). δ ≥ 1, N ≥ 1, p in (0, 1].
+// found by fixed-point iteration from q = 1, with a bracketing solve taking over where that
+// converges too slowly (a double root). Throws std::runtime_error if the result does not
+// satisfy the equation to 1e-12 (not seen; a safeguard). At a double root q is accurate only
+// to about √ε ≈ 1e-8. δ ≥ 1, N ≥ 1, p in (0, 1].
 double adra_success_probability(int n, int delta, double p);
 // δ/2 + 1/(p q) − δ / (2 (δ p q + 1 − p q)) with q from adra_success_probability; equals
 // slotted_aloha_mean_aoi at δ = 1; +inf when q = 0.
