@@ -26,6 +26,7 @@ add_library(ncsmac_lib STATIC
   sim/presets.cpp
   sim/protocol_spec.cpp
   scenario/toml_reader.cpp
+  theory/aoi_formulas.cpp
 )
 set_target_properties(ncsmac_lib PROPERTIES OUTPUT_NAME ncsmac)
 target_include_directories(ncsmac_lib PUBLIC
