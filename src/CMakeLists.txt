@@ -23,9 +23,9 @@ add_library(ncsmac_lib STATIC
   mac/wire_format.cpp
   scenario/run_scenario.cpp
   scenario/scenario_file.cpp
+  scenario/toml_reader.cpp
   sim/presets.cpp
   sim/protocol_spec.cpp
-  scenario/toml_reader.cpp
   theory/aoi_formulas.cpp
 )
 set_target_properties(ncsmac_lib PROPERTIES OUTPUT_NAME ncsmac)

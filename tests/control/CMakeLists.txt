@@ -1,5 +1,5 @@
 # tests/control
-ncsmac_add_test_program(control_tests
+ncsmac_add_test_program(control_tests TEST_PREFIX "control."
   control_loop_test.cpp
   error_model_test.cpp
   inverted_pendulum_test.cpp

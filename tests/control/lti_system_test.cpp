@@ -183,6 +183,32 @@ TEST(LtiSystem, AcceptsSingularCovarianceAndZeroStateWeight) {
   EXPECT_EQ(rejected_field(p), "");
 }
 
+// The source describes its 1e-9 tolerance for symmetry and definiteness as relative to the
+// matrix ("symmetric to about 1e-16 of its largest entry"). The paper's pendulum Σ̃ has
+// entries 5e-7..5e-5, so the checks must scale with the matrix, not stop at an absolute 1e-9.
+TEST(LtiSystem, SmallScaleCovarianceIsCheckedRelatively) {
+  {
+    // A negative variance of 1e-4 of the largest one: indefinite by far more than 1e-9.
+    Parts p;
+    p.sigma = Vector{{1e-6, -1e-10}}.asDiagonal();
+    EXPECT_EQ(rejected_field(p), "sigma");
+  }
+  {
+    // Mirrored entries 1e-7 and 1.005e-7 differ by 0.5 %: not a symmetric matrix.
+    Parts p;
+    p.sigma = (Matrix(2, 2) << 1e-6, 1e-7, 1.005e-7, 1e-6).finished();
+    EXPECT_EQ(rejected_field(p), "sigma");
+  }
+}
+
+TEST(LtiSystem, SmallPositiveDefiniteInputWeightIsAccepted) {
+  // R = 1e-10 (cheap control) is symmetric positive definite; relative to its own scale its
+  // smallest eigenvalue is 1, far from singular.
+  Parts p;
+  p.R = Matrix::Constant(1, 1, 1e-10);
+  EXPECT_EQ(rejected_field(p), "");
+}
+
 TEST(LtiSystem, ErrorIsAModelErrorWithMessage) {
   Parts p;
   p.sigma(0, 1) = 1.0;
