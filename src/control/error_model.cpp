@@ -28,7 +28,7 @@ ErrorModel::ErrorModel(const Matrix& A, const Matrix& sigma)
   if (sigma.rows() != A.rows() || sigma.cols() != A.rows()) {
     throw ModelError("sigma", fmt::format("must be {}x{}", A.rows(), A.rows()));
   }
-  const double scale = std::max(1.0, sigma.cwiseAbs().maxCoeff());
+  const double scale = sigma.cwiseAbs().maxCoeff();  // relative tolerances, as LtiSystem
   if (!sigma.allFinite()) throw ModelError("sigma", "has a NaN or infinite entry");
   if (asymmetry(sigma) > 1e-9 * scale) throw ModelError("sigma", "must be symmetric");
   if (min_symmetric_eigenvalue(sigma) < -1e-9 * scale) {

@@ -21,7 +21,9 @@ void require_finite(const char* field, const Matrix& m) {
   if (!all_finite(m)) throw ModelError(field, "has a NaN or infinite entry");
 }
 
-double scale_of(const Matrix& m) { return std::max(1.0, m.cwiseAbs().maxCoeff()); }
+// The largest entry: tolerances are relative to the matrix itself, so the paper's tiny
+// pendulum covariance (entries ~1e-7) is checked as strictly as a unit one.
+double scale_of(const Matrix& m) { return m.cwiseAbs().maxCoeff(); }
 
 void require_symmetric(const char* field, const Matrix& m) {
   const double tolerance = kRelativeTolerance * scale_of(m);

@@ -18,17 +18,19 @@ struct PendulumParameters {
   double gravity_m_per_s2 = 9.81;      // g
 };
 
-// ẋ = A_c x + B_c u for the parameters (the paper's table by default). Throws ModelError for
-// non-positive masses, length, inertia or gravity, or negative friction.
 struct ContinuousModel {
   Matrix A;
   Matrix B;
 };
+
+// ẋ = A_c x + B_c u for the parameters (the paper's table by default). Throws ModelError for
+// non-positive masses, length, inertia or gravity, or negative friction.
 ContinuousModel inverted_pendulum_continuous(const PendulumParameters& parameters);
 
 // The paper's printed 100 Hz discrete matrices Ã, B̃ and noise covariance Σ̃. Ã is not the
-// zero-order hold of the printed physical parameters (entries (1,2) and (3,2) differ by
-// 30 % and 7 %); reproduction uses these printed values, the physical path computes exactly.
+// zero-order hold of the printed physical parameters: entries (1,2), (3,2) and (3,1)
+// (0-based) differ by 29 %, 7 % and 8 %, the diagonal by 1–2 units of the 4th decimal; B̃
+// agrees to its 4 decimals. Reproduction uses the printed values, the physical path is exact.
 Matrix paper_pendulum_A();
 Matrix paper_pendulum_B();
 Matrix paper_pendulum_sigma();

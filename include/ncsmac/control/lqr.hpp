@@ -17,7 +17,9 @@ struct LqrDesign {
   int riccati_iterations = 0;  // doubling steps
 };
 
-// Throws ModelError when the Riccati equation has no stabilising solution (see riccati.hpp).
+// Throws ModelError when the Riccati solver finds no stabilising solution (see riccati.hpp;
+// this includes an unstable mode with zero state weight, e.g. A = 1.5, Q = 0, where a
+// stabilising solution exists but the doubling iteration, started from Q, cannot reach it).
 LqrDesign design_lqr(const LtiSystem& system);
 
 }  // namespace ncsmac
