@@ -21,6 +21,7 @@ add_library(ncsmac_lib STATIC
   mac/slot_clock.cpp
   mac/update_buffer.cpp
   mac/wire_format.cpp
+  medium/medium.cpp
   scenario/scenario_file.cpp
   scenario/toml_reader.cpp
 )

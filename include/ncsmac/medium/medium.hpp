@@ -1,20 +1,29 @@
 // The packet-level model of the shared wireless channel, used by the simulator (the GNU Radio
 // runtime has a real PHY instead). Radios are numbered like MAC addresses: 0 is the gateway,
 // i the node of loop i. Every frame is heard by every radio; whether radio r decodes it is
-// decided when the frame ends (outcome()):
-//   - half-duplex: r was itself transmitting at some time during the frame → lost;
-//   - collision: another frame overlapped it at r → lost, unless this one captures: its power
+// decided when the frame ends (outcome()), by the first rule that applies:
+//   - half-duplex: r is the sender, or r was itself transmitting at some time during the
+//     frame, or r's own transmission ended less than turnaround_ns before the frame started
+//     (the radio is still switching from transmit to receive) → lost;
+//   - collision: another frame overlapped it in time → lost, unless this one captures: its power
 //     at r is at least capture_threshold_db above every overlapping frame's, and it started no
-//     later than the end of their preambles;
+//     later than the end of their preambles (start ≤ other.start + preamble_ns);
 //   - link loss: independently with the link's loss probability, or by a two-state
 //     Gilbert–Elliott link whose state changes in continuous time.
-// Randomness comes from one RandomStream per link (seed, StreamPurpose::medium, link), so
-// outcomes do not depend on the order they are asked in.
+// Randomness: each link (sender → receiver, index sender·radio_count + receiver) has a 64-bit
+// key, the first output of RandomStream(seed, StreamPurpose::medium, link index, repetition).
+// Every random number is a counter-based function of that key (SplitMix64 over the transmission
+// id, or over the Gilbert–Elliott sojourn number), so an outcome is a pure function of the
+// frames begun so far: it does not depend on which outcomes were asked, how often or in what
+// order. Model, parameters and defaults: docs/medium.md.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
+#include <limits>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "ncsmac/core/random_stream.hpp"
@@ -43,7 +52,8 @@ struct LinkModel {
 struct MediumConfig {
   double bit_rate_bps = 250'000.0;       // PHY bit rate (IEEE 802.15.4 O-QPSK: 250 kbit/s)
   DurationNs preamble_ns = 192'000;      // PHY overhead on the air (802.15.4: 6 bytes = 192 µs)
-  DurationNs turnaround_ns = 192'000;    // receive-to-transmit switch of a half-duplex radio
+  DurationNs turnaround_ns = 192'000;    // transmit/receive switch of a half-duplex radio
+                                         // (802.15.4 aTurnaroundTime: 12 symbols = 192 µs)
   bool capture_enabled = true;
   double capture_threshold_db = 6.0;
   LinkModel default_link;                // for every (sender, receiver) pair not overridden
@@ -61,46 +71,93 @@ enum class Reception : std::uint8_t {
 
 class Medium {
  public:
+  // Throws std::invalid_argument for an invalid configuration or radio_count outside
+  // 1..65536.
   Medium(MediumConfig config, std::size_t radio_count, std::uint64_t seed,
          std::uint64_t repetition = 0);
 
-  // Overrides the link from `sender` to `receiver`.
+  // Overrides the link from `sender` to `receiver` (directional). Links are fixed for a run:
+  // call before the first begin() (std::logic_error afterwards).
   void set_link(RadioId sender, RadioId receiver, const LinkModel& link);
+  // The model of the link from `sender` to `receiver` (the override or the default link).
+  const LinkModel& link(RadioId sender, RadioId receiver) const;
 
   DurationNs airtime(std::size_t frame_bytes) const;
 
-  // `sender` transmits a frame of `frame_bytes` from `start` for airtime(frame_bytes).
-  // Transmissions must begin in non-decreasing start order.
+  // `sender` transmits a frame of `frame_bytes` from `start` for airtime(frame_bytes). Call it
+  // when the frame goes on the air, in event order. Throws std::logic_error unless `start` is
+  // at or after: the previous begin()'s start (starts are non-decreasing), the end of every
+  // frame whose outcome was already asked (so no answer can change later), the time of the
+  // last forget_before(), and busy_until(sender) (a radio sends one frame at a time).
+  // std::out_of_range if sender ≥ radio_count. Ids count up from 0 in begin() order.
   TransmissionId begin(TimeNs start, RadioId sender, std::size_t frame_bytes);
   TimeNs end_time(TransmissionId id) const;
   RadioId sender(TransmissionId id) const;
 
   // Whether `receiver` decodes transmission `id`. Ask at or after end_time(id), before
   // forget_before() drops it; the answer is the same whenever and however often it is asked.
+  // Cost: proportional to the frames that start within max airtime + turnaround_ns before
+  // `id` and before its end. std::out_of_range for an unknown or forgotten id.
   Reception outcome(TransmissionId id, RadioId receiver);
 
-  // True while `radio` transmits at `time` (start ≤ time < end).
+  // True while `radio` transmits at `time` (start ≤ time < end). Times before the radio's
+  // last transmission are answered from the transmissions still kept (see forget_before()).
   bool transmitting(RadioId radio, TimeNs time) const;
   // When `radio`'s last transmission ends (its radio is busy until then), or nullopt.
   std::optional<TimeNs> busy_until(RadioId radio) const;
 
   // Drops every transmission that ended before `time` and can no longer overlap a frame that
-  // is still to be asked about. Keeps memory bounded in long runs.
+  // is still to be asked about. Keeps memory bounded in long runs. Call it with the current
+  // time (or earlier): later frames must not start before `time`. The outcomes of frames that
+  // ended before `time` may no longer be asked (they may be dropped); every kept frame's
+  // outcome stays exact, because a frame is dropped only together with all earlier ones and
+  // only if it ends (plus turnaround_ns) no later than the first kept frame starts.
   void forget_before(TimeNs time);
 
+  // How many transmissions are kept (for tests and memory accounting).
+  std::size_t kept_transmissions() const { return transmissions_.size(); }
+  std::size_t radio_count() const { return radio_count_; }
   const MediumConfig& config() const { return config_; }
 
  private:
-  struct Transmission;
-  struct LinkState;
-  // (implementation detail, defined in medium.cpp)
+  struct Transmission {
+    TimeNs start;
+    TimeNs end;
+    RadioId sender;
+  };
+  // A link's Gilbert–Elliott sample path, held as a cursor on its sojourns: sojourn j lasts
+  // [from, to) ns; sojourn 0 starts at time 0 in the state drawn from the stationary law, and
+  // the states alternate. Durations are integer ns drawn from the counter-based stream, so the
+  // cursor walks forwards and backwards exactly and the path does not depend on the walk.
+  struct GilbertElliottPath {
+    std::uint64_t key = 0;
+    std::uint64_t sojourn = 0;
+    TimeNs from = 0;
+    TimeNs to = 0;
+    bool first_bad = false;
+  };
+
+  const Transmission& at(TransmissionId id) const;
+  std::uint64_t link_index(RadioId sender, RadioId receiver) const;
+  std::uint64_t link_key(std::uint64_t link_index) const;
+  bool gilbert_elliott_bad(std::uint64_t link_index, const GilbertElliott& model, TimeNs time);
+
+  static constexpr TimeNs kNever = std::numeric_limits<TimeNs>::min();
+
   MediumConfig config_;
   std::size_t radio_count_;
   std::uint64_t seed_;
   std::uint64_t repetition_;
-  std::vector<Transmission> transmissions_;  // by start time; front is the oldest kept
-  TransmissionId first_id_ = 0;              // id of transmissions_.front()
-  std::vector<LinkState> links_;             // created on demand
+  std::deque<Transmission> transmissions_;  // by start time; front is the oldest kept
+  TransmissionId first_id_ = 0;             // id of transmissions_.front()
+  std::unordered_map<std::uint64_t, LinkModel> links_;  // overrides, by link index
+  std::unordered_map<std::uint64_t, GilbertElliottPath> paths_;  // GE links asked about
+  std::vector<TimeNs> last_start_;  // per radio: its last transmission, or kNever
+  std::vector<TimeNs> last_end_;
+  DurationNs max_airtime_ = 0;      // longest frame begun so far
+  TimeNs latest_start_ = kNever;    // start of the last begin()
+  TimeNs asked_until_ = kNever;     // latest end of a frame whose outcome was asked
+  TimeNs forgotten_until_ = kNever; // latest forget_before() time
 };
 
 }  // namespace ncsmac::medium
