@@ -1,0 +1,733 @@
+// Medium: the packet-level channel model. Scenario tests drive time by hand (ns-3 style) and
+// start with a timeline; statistical tests use fixed seeds and state their tolerance.
+//
+// Unless a test says otherwise: radio 0 is the gateway (GW), radios 1.. are nodes, every
+// frame takes a fixed 1 ms on the air (fixed_airtime_ns), the preamble and the turnaround are
+// 192 µs, capture needs 6 dB, every link is received at -60 dBm without loss.
+#include "ncsmac/medium/medium.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <ostream>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace ncsmac::medium {
+
+// gtest prints Reception by name.
+void PrintTo(Reception r, std::ostream* os) {
+  switch (r) {
+    case Reception::received: *os << "received"; return;
+    case Reception::half_duplex: *os << "half_duplex"; return;
+    case Reception::collision: *os << "collision"; return;
+    case Reception::link_loss: *os << "link_loss"; return;
+  }
+  *os << "Reception(" << static_cast<int>(r) << ")";
+}
+
+namespace {
+
+constexpr RadioId kGw = 0;
+constexpr TimeNs us(std::int64_t v) { return v * kMicrosecond; }
+constexpr TimeNs ms(std::int64_t v) { return v * kMillisecond; }
+
+MediumConfig one_ms_frames() {
+  MediumConfig c;
+  c.fixed_airtime_ns = ms(1);
+  return c;
+}
+
+LinkModel at_power(double dbm) {
+  LinkModel l;
+  l.rx_power_dbm = dbm;
+  return l;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Airtime
+
+TEST(Airtime, PreamblePlusBitsOverTheBitRateRoundedUpToWholeNanoseconds) {
+  const Medium m(MediumConfig{}, 2, 1);
+  EXPECT_EQ(m.airtime(0), 192'000);
+  EXPECT_EQ(m.airtime(1), 192'000 + 32'000);        // 32 µs per byte at 250 kbit/s
+  EXPECT_EQ(m.airtime(39), 192'000 + 1'248'000);    // the GNU Radio MAC's data frame: 1.44 ms
+  EXPECT_EQ(m.airtime(127), 192'000 + 4'064'000);   // the largest 802.15.4 PSDU
+
+  MediumConfig odd;
+  odd.bit_rate_bps = 300'000.0;
+  odd.preamble_ns = 0;
+  const Medium o(odd, 2, 1);
+  EXPECT_EQ(o.airtime(1), 26'667);  // 8e9 / 3e5 = 26666.67 ns, rounded up
+  EXPECT_EQ(o.airtime(3), 80'000);  // exact: no rounding up
+}
+
+TEST(Airtime, FixedAirtimeReplacesTheFormula) {
+  MediumConfig c;
+  c.fixed_airtime_ns = ms(3);
+  const Medium m(c, 2, 1);
+  EXPECT_EQ(m.airtime(0), ms(3));
+  EXPECT_EQ(m.airtime(1000), ms(3));
+}
+
+TEST(Airtime, FrameEndsOneAirtimeAfterItsStart) {
+  Medium m(MediumConfig{}, 2, 1);
+  const TransmissionId id = m.begin(ms(5), 1, 39);
+  EXPECT_EQ(m.end_time(id), ms(5) + 1'440'000);
+  EXPECT_EQ(m.sender(id), 1);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Collisions and capture
+
+//   time (ms)   0         1         2
+//   node 1      [=== A ===)
+//   node 2                [=== B ===)      B starts as A ends: [start, end) do not overlap
+//   GW, node 3  receive A and B
+TEST(Collision, BackToBackFramesDoNotOverlap) {
+  Medium m(one_ms_frames(), 4, 1);
+  const TransmissionId a = m.begin(ms(0), 1, 20);
+  const TransmissionId b = m.begin(ms(1), 2, 20);
+  EXPECT_EQ(m.outcome(a, kGw), Reception::received);
+  EXPECT_EQ(m.outcome(b, kGw), Reception::received);
+  EXPECT_EQ(m.outcome(a, 3), Reception::received);
+  EXPECT_EQ(m.outcome(b, 3), Reception::received);
+  EXPECT_EQ(m.outcome(a, 2), Reception::received);  // node 2 starts sending only at A's end
+}
+
+//   time (ms)   0    0.5    1    1.5
+//   node 1      [=== A ===)               -60 dBm at the GW
+//   node 2           [=== B ===)          -60 dBm at the GW
+//   GW          both lost (equal power)
+TEST(Collision, EqualPowerOverlapLosesBoth) {
+  Medium m(one_ms_frames(), 4, 1);
+  const TransmissionId a = m.begin(ms(0), 1, 20);
+  const TransmissionId b = m.begin(us(500), 2, 20);
+  EXPECT_EQ(m.outcome(a, kGw), Reception::collision);
+  EXPECT_EQ(m.outcome(b, kGw), Reception::collision);
+  EXPECT_EQ(m.outcome(a, 3), Reception::collision);
+  EXPECT_EQ(m.outcome(b, 3), Reception::collision);
+}
+
+// The capture scenarios: node 1 is "strong" at the GW, node 2 "weak" at -60 dBm.
+Medium capture_medium(double strong_dbm, bool capture_enabled = true) {
+  MediumConfig c = one_ms_frames();
+  c.capture_enabled = capture_enabled;
+  Medium m(c, 4, 1);
+  m.set_link(1, kGw, at_power(strong_dbm));
+  m.set_link(2, kGw, at_power(-60.0));
+  return m;
+}
+
+//   time (ms)   0    0.5    1    1.5
+//   node 1      [=== S ===)               -54 dBm at the GW (6 dB stronger)
+//   node 2           [=== W ===)          -60 dBm
+//   GW          S captured, W lost;  node 3 (equal powers there): both lost
+TEST(Capture, StrongerBySixDbStartingFirstCaptures) {
+  Medium m = capture_medium(-54.0);
+  const TransmissionId s = m.begin(ms(0), 1, 20);
+  const TransmissionId w = m.begin(us(500), 2, 20);
+  EXPECT_EQ(m.outcome(s, kGw), Reception::received);
+  EXPECT_EQ(m.outcome(w, kGw), Reception::collision);
+  EXPECT_EQ(m.outcome(s, 3), Reception::collision);  // capture is decided per receiver
+  EXPECT_EQ(m.outcome(w, 3), Reception::collision);
+}
+
+//   time (µs)   0   100  192                1000  1100
+//   node 2      [pre|==== W ================)          -60 dBm
+//   node 1          [pre|===== S ==================)   -54 dBm, starts inside W's preamble
+//   GW          S captured, W lost
+TEST(Capture, StrongerStartingWithinThePreambleCaptures) {
+  Medium m = capture_medium(-54.0);
+  const TransmissionId w = m.begin(us(0), 2, 20);
+  const TransmissionId s = m.begin(us(100), 1, 20);
+  EXPECT_EQ(m.outcome(s, kGw), Reception::received);
+  EXPECT_EQ(m.outcome(w, kGw), Reception::collision);
+}
+
+//   time (µs)   0         192               1000  1192
+//   node 2      [pre======|==== W ==========)            -60 dBm
+//   node 1                [pre|==== S ==========)        -54 dBm, starts as W's preamble ends
+//   GW          S captured (start ≤ other.start + preamble), W lost
+TEST(Capture, StrongerStartingExactlyAtThePreamblesEndCaptures) {
+  Medium m = capture_medium(-54.0);
+  const TransmissionId w = m.begin(us(0), 2, 20);
+  const TransmissionId s = m.begin(us(192), 1, 20);
+  EXPECT_EQ(m.outcome(s, kGw), Reception::received);
+  EXPECT_EQ(m.outcome(w, kGw), Reception::collision);
+}
+
+//   time (µs)   0         192 193           1000  1193
+//   node 2      [pre======|==== W ==========)            -60 dBm, its receiver is locked on W
+//   node 1                    [==== S ==========)        -54 dBm, 1 ns after W's preamble
+//   GW          both lost
+TEST(Capture, StrongerStartingAfterThePreambleLosesBoth) {
+  Medium m = capture_medium(-54.0);
+  const TransmissionId w = m.begin(us(0), 2, 20);
+  const TransmissionId s = m.begin(us(192) + 1, 1, 20);
+  EXPECT_EQ(m.outcome(s, kGw), Reception::collision);
+  EXPECT_EQ(m.outcome(w, kGw), Reception::collision);
+}
+
+//   time (ms)   0    0.5    1    1.5
+//   node 1      [=== S ===)               -54.1 dBm at the GW: only 5.9 dB stronger
+//   node 2           [=== W ===)          -60 dBm
+//   GW          both lost
+TEST(Capture, StrongerByFivePointNineDbLosesBoth) {
+  Medium m = capture_medium(-54.1);
+  const TransmissionId s = m.begin(ms(0), 1, 20);
+  const TransmissionId w = m.begin(us(500), 2, 20);
+  EXPECT_EQ(m.outcome(s, kGw), Reception::collision);
+  EXPECT_EQ(m.outcome(w, kGw), Reception::collision);
+}
+
+// A margin of exactly 6 dB written in decimals (-53.7 vs -59.7 dBm is 5.999999999999996 in
+// binary floating point) still captures.
+TEST(Capture, ExactlySixDbInDecimalsCaptures) {
+  Medium m(one_ms_frames(), 4, 1);
+  m.set_link(1, kGw, at_power(-53.7));
+  m.set_link(2, kGw, at_power(-59.7));
+  const TransmissionId s = m.begin(ms(0), 1, 20);
+  const TransmissionId w = m.begin(us(500), 2, 20);
+  EXPECT_EQ(m.outcome(s, kGw), Reception::received);
+  EXPECT_EQ(m.outcome(w, kGw), Reception::collision);
+}
+
+//   time (ms)   0    0.5    1    1.5
+//   node 1      [=== S ===)               -40 dBm at the GW: 20 dB stronger
+//   node 2           [=== W ===)          -60 dBm
+//   GW          capture disabled: both lost
+TEST(Capture, DisabledLosesBoth) {
+  Medium m = capture_medium(-40.0, /*capture_enabled=*/false);
+  const TransmissionId s = m.begin(ms(0), 1, 20);
+  const TransmissionId w = m.begin(us(500), 2, 20);
+  EXPECT_EQ(m.outcome(s, kGw), Reception::collision);
+  EXPECT_EQ(m.outcome(w, kGw), Reception::collision);
+}
+
+//   time (ms)   0   0.1       0.5       1.0 1.1       1.5
+//   node 1      [====== A =======)                          -50 dBm at the GW
+//   node 2          [====== B =======)                      -60 dBm
+//   node 3                    [====== C =======)            -60 dBm (overlaps A and B)
+//   GW          A captures (10 dB above both, first to start); B and C lost
+TEST(Capture, ThreeFramePileUpTheStrongestFirstCaptures) {
+  Medium m(one_ms_frames(), 4, 1);
+  m.set_link(1, kGw, at_power(-50.0));
+  const TransmissionId a = m.begin(us(0), 1, 20);
+  const TransmissionId b = m.begin(us(100), 2, 20);
+  const TransmissionId c = m.begin(us(500), 3, 20);
+  EXPECT_EQ(m.outcome(a, kGw), Reception::received);
+  EXPECT_EQ(m.outcome(b, kGw), Reception::collision);
+  EXPECT_EQ(m.outcome(c, kGw), Reception::collision);
+}
+
+//   time (ms)   0   0.1       0.5       1.0 1.1       1.5
+//   node 1      [====== A =======)                          -50 dBm
+//   node 2          [====== B =======)                      -60 dBm
+//   node 3                    [====== C =======)            -50 dBm: as strong as A
+//   GW          all three lost: A is not 6 dB above C
+TEST(Capture, ThreeFramePileUpCaptureNeedsTheMarginOverEveryOverlap) {
+  Medium m(one_ms_frames(), 4, 1);
+  m.set_link(1, kGw, at_power(-50.0));
+  m.set_link(3, kGw, at_power(-50.0));
+  const TransmissionId a = m.begin(us(0), 1, 20);
+  const TransmissionId b = m.begin(us(100), 2, 20);
+  const TransmissionId c = m.begin(us(500), 3, 20);
+  EXPECT_EQ(m.outcome(a, kGw), Reception::collision);
+  EXPECT_EQ(m.outcome(b, kGw), Reception::collision);
+  EXPECT_EQ(m.outcome(c, kGw), Reception::collision);
+}
+
+//   time (ms)   0         0.4  0.5     1.0  1.4 1.5
+//   node 2      [====== C ======)                        -60 dBm
+//   node 3                [====== B ======)              -60 dBm
+//   node 1                     [====== A ======)         -50 dBm: inside B's preamble
+//   GW          all lost: A starts after C's preamble (0.192 ms), so C's receiver lock wins
+TEST(Capture, ThreeFramePileUpStartWithinEveryPreamble) {
+  Medium m(one_ms_frames(), 4, 1);
+  m.set_link(1, kGw, at_power(-50.0));
+  const TransmissionId c = m.begin(us(0), 2, 20);
+  const TransmissionId b = m.begin(us(400), 3, 20);
+  const TransmissionId a = m.begin(us(500), 1, 20);
+  EXPECT_EQ(m.outcome(a, kGw), Reception::collision);
+  EXPECT_EQ(m.outcome(b, kGw), Reception::collision);
+  EXPECT_EQ(m.outcome(c, kGw), Reception::collision);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Half-duplex radios
+
+//   time (ms)   0    0.5    1    1.5
+//   node 1      [=== A ===)
+//   node 2           [=== B ===)       node 2 starts while A is on the air
+//   node 1 misses B, node 2 misses A (each was transmitting); a sender never receives its own
+TEST(HalfDuplex, AReceiverThatTransmitsDuringTheFrameMissesIt) {
+  Medium m(one_ms_frames(), 4, 1);
+  const TransmissionId a = m.begin(ms(0), 1, 20);
+  const TransmissionId b = m.begin(us(500), 2, 20);
+  EXPECT_EQ(m.outcome(a, 2), Reception::half_duplex);
+  EXPECT_EQ(m.outcome(b, 1), Reception::half_duplex);
+  EXPECT_EQ(m.outcome(a, 1), Reception::half_duplex);
+  EXPECT_EQ(m.outcome(b, 2), Reception::half_duplex);
+  EXPECT_EQ(m.outcome(a, kGw), Reception::collision);
+}
+
+//   time (µs)   0       1000 1100     2100  2292    3292  3484    4484
+//   node 1      [== A ==)                   [== D ==)
+//   GW                       [== K1 ==)                   [== K2 ==)
+//   node 1 misses K1: its own A ended only 100 µs (< 192 µs turnaround) before K1 started.
+//   GW receives D: its own K1 ended exactly 192 µs before D started. node 1 receives K2.
+TEST(HalfDuplex, TheTurnaroundAfterTransmittingIsDeaf) {
+  Medium m(one_ms_frames(), 4, 1);
+  const TransmissionId a = m.begin(us(0), 1, 20);
+  const TransmissionId k1 = m.begin(us(1100), kGw, 20);
+  const TransmissionId d = m.begin(us(2292), 1, 20);
+  const TransmissionId k2 = m.begin(us(3484), kGw, 20);
+  EXPECT_EQ(m.outcome(a, kGw), Reception::received);
+  EXPECT_EQ(m.outcome(k1, 1), Reception::half_duplex);
+  EXPECT_EQ(m.outcome(k1, 2), Reception::received);
+  EXPECT_EQ(m.outcome(d, kGw), Reception::received);
+  EXPECT_EQ(m.outcome(k2, 1), Reception::received);
+}
+
+//   time (µs)   0       1000   1191     2191
+//   node 1      [== A ==)
+//   GW                         [== K ==)        starts 191 µs after A: 1 ns too early
+TEST(HalfDuplex, TurnaroundBoundaryIsOneNanosecond) {
+  Medium m(one_ms_frames(), 4, 1);
+  m.begin(us(0), 1, 20);
+  const TransmissionId early = m.begin(us(1192) - 1, kGw, 20);
+  EXPECT_EQ(m.outcome(early, 1), Reception::half_duplex);
+  EXPECT_EQ(m.outcome(early, 2), Reception::received);
+}
+
+// Half-duplex wins over collision and link loss: it is what the radio itself knows.
+TEST(HalfDuplex, TakesPrecedenceOverCollisionAndLoss) {
+  MediumConfig c = one_ms_frames();
+  c.default_link.loss_probability = 1.0;
+  Medium m(c, 4, 1);
+  const TransmissionId a = m.begin(ms(0), 1, 20);
+  const TransmissionId b = m.begin(us(100), 2, 20);
+  const TransmissionId e = m.begin(ms(3), 3, 20);
+  EXPECT_EQ(m.outcome(a, 2), Reception::half_duplex);
+  EXPECT_EQ(m.outcome(a, 3), Reception::collision);
+  EXPECT_EQ(m.outcome(e, kGw), Reception::link_loss);
+  EXPECT_EQ(m.outcome(b, kGw), Reception::collision);
+}
+
+TEST(HalfDuplex, BusyUntilAndTransmitting) {
+  Medium m(one_ms_frames(), 4, 1);
+  EXPECT_EQ(m.busy_until(1), std::nullopt);
+  EXPECT_FALSE(m.transmitting(1, 0));
+  m.begin(ms(0), 1, 20);
+  m.begin(ms(2), 2, 20);
+  m.begin(ms(3), 1, 20);
+  EXPECT_EQ(m.busy_until(1), ms(4));
+  EXPECT_EQ(m.busy_until(2), ms(3));
+  EXPECT_EQ(m.busy_until(3), std::nullopt);
+  EXPECT_TRUE(m.transmitting(1, 0));
+  EXPECT_TRUE(m.transmitting(1, ms(1) - 1));
+  EXPECT_FALSE(m.transmitting(1, ms(1)));
+  EXPECT_FALSE(m.transmitting(1, ms(2)));
+  EXPECT_TRUE(m.transmitting(1, ms(3)));
+  EXPECT_FALSE(m.transmitting(1, ms(4)));
+  EXPECT_TRUE(m.transmitting(2, us(2500)));
+  EXPECT_FALSE(m.transmitting(3, us(2500)));
+  EXPECT_FALSE(m.transmitting(1, -1));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Contract
+
+TEST(Contract, BeginRejectsOutOfOrderStartsUnknownSendersAndBusyRadios) {
+  Medium m(one_ms_frames(), 3, 1);
+  m.begin(ms(2), 1, 20);
+  EXPECT_THROW(m.begin(ms(1), 2, 20), std::logic_error);  // decreasing start
+  EXPECT_THROW(m.begin(ms(3), 3, 20), std::out_of_range);  // sender ≥ radio_count
+  EXPECT_THROW(m.begin(us(2500), 1, 20), std::logic_error);  // node 1 is on the air until 3 ms
+  EXPECT_NO_THROW(m.begin(ms(2), 2, 20));  // equal starts are fine
+  EXPECT_NO_THROW(m.begin(ms(3), 1, 20));  // back to back on one radio is fine
+}
+
+// Once an outcome is asked, no frame may start before that frame's end: the answer is final.
+TEST(Contract, NoFrameMayStartBeforeTheEndOfAnAskedFrame) {
+  Medium m(one_ms_frames(), 3, 1);
+  const TransmissionId a = m.begin(ms(0), 1, 20);
+  EXPECT_EQ(m.outcome(a, kGw), Reception::received);
+  EXPECT_THROW(m.begin(us(500), 2, 20), std::logic_error);
+  EXPECT_NO_THROW(m.begin(ms(1), 2, 20));
+}
+
+TEST(Contract, OutcomeOfUnknownIdsAndReceiversThrows) {
+  Medium m(one_ms_frames(), 3, 1);
+  EXPECT_THROW((void)m.outcome(0, kGw), std::out_of_range);
+  const TransmissionId a = m.begin(ms(0), 1, 20);
+  EXPECT_THROW((void)m.outcome(a + 1, kGw), std::out_of_range);
+  EXPECT_THROW((void)m.outcome(a, 3), std::out_of_range);
+  EXPECT_THROW((void)m.end_time(a + 1), std::out_of_range);
+}
+
+TEST(Contract, LinksAreValidatedAndFixedOnceAFrameHasBegun) {
+  Medium m(one_ms_frames(), 3, 1);
+  LinkModel bad;
+  bad.loss_probability = 1.5;
+  EXPECT_THROW(m.set_link(1, kGw, bad), std::invalid_argument);
+  LinkModel bad_ge;
+  bad_ge.gilbert_elliott = GilbertElliott{0.0, 0.1, 0.0, 1.0};
+  EXPECT_THROW(m.set_link(1, kGw, bad_ge), std::invalid_argument);
+  EXPECT_THROW(m.set_link(3, kGw, LinkModel{}), std::out_of_range);
+  m.set_link(1, kGw, at_power(-42.0));
+  EXPECT_EQ(m.link(1, kGw).rx_power_dbm, -42.0);
+  EXPECT_EQ(m.link(kGw, 1).rx_power_dbm, -60.0);  // links are directional
+  m.begin(0, 1, 20);
+  EXPECT_THROW(m.set_link(2, kGw, LinkModel{}), std::logic_error);
+}
+
+TEST(Contract, ConfigurationIsValidated) {
+  MediumConfig c;
+  c.bit_rate_bps = 0.0;
+  EXPECT_THROW(Medium(c, 2, 1), std::invalid_argument);
+  c = MediumConfig{};
+  c.fixed_airtime_ns = 0;
+  EXPECT_THROW(Medium(c, 2, 1), std::invalid_argument);
+  c = MediumConfig{};
+  c.preamble_ns = -1;
+  EXPECT_THROW(Medium(c, 2, 1), std::invalid_argument);
+  EXPECT_THROW(Medium(MediumConfig{}, 0, 1), std::invalid_argument);
+  EXPECT_THROW(Medium(MediumConfig{}, 65'537, 1), std::invalid_argument);
+  EXPECT_NO_THROW(Medium(MediumConfig{}, 65'536, 1));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Link loss
+
+// Frames 2 ms apart (no overlaps), every link loses with p = 0.1. Over n = 100000 frames the
+// loss fraction's standard error is sqrt(p(1−p)/n) = 0.000949; we allow 5 of them (0.0047).
+// The links 1→GW and 1→2 draw independently: both lose a frame with p² = 0.01, standard error
+// sqrt(0.01·0.99/n) = 0.000315, 5 of them 0.0016.
+TEST(LinkLoss, IndependentLossMatchesItsProbability) {
+  constexpr int kFrames = 100'000;
+  constexpr double kP = 0.1;
+  MediumConfig c = one_ms_frames();
+  c.default_link.loss_probability = kP;
+  Medium m(c, 3, 2024);
+  int lost_gw = 0;
+  int lost_both = 0;
+  for (int k = 0; k < kFrames; ++k) {
+    const TransmissionId id = m.begin(ms(2) * k, 1, 20);
+    const bool gw = m.outcome(id, kGw) == Reception::link_loss;
+    const bool node = m.outcome(id, 2) == Reception::link_loss;
+    lost_gw += gw ? 1 : 0;
+    lost_both += (gw && node) ? 1 : 0;
+    m.forget_before(ms(2) * k);
+  }
+  const double n = kFrames;
+  EXPECT_NEAR(lost_gw / n, kP, 5.0 * std::sqrt(kP * (1 - kP) / n));
+  EXPECT_NEAR(lost_both / n, kP * kP, 5.0 * std::sqrt(kP * kP * (1 - kP * kP) / n));
+}
+
+// A link override applies to that direction only; seeds and repetitions separate draws.
+TEST(LinkLoss, PerLinkOverridesAndSeparateRepetitions) {
+  MediumConfig c = one_ms_frames();
+  c.default_link.loss_probability = 0.5;
+  const auto pattern = [&c](std::uint64_t seed, std::uint64_t repetition) {
+    Medium m(c, 3, seed, repetition);
+    LinkModel perfect;
+    perfect.loss_probability = 0.0;
+    m.set_link(1, kGw, perfect);
+    std::vector<Reception> out;
+    for (int k = 0; k < 64; ++k) {
+      const TransmissionId up = m.begin(ms(4) * k, 1, 20);
+      const TransmissionId down = m.begin(ms(4) * k + ms(2), kGw, 20);
+      EXPECT_EQ(m.outcome(up, kGw), Reception::received);
+      out.push_back(m.outcome(down, 1));
+    }
+    return out;
+  };
+  const auto base = pattern(7, 0);
+  EXPECT_EQ(pattern(7, 0), base);
+  EXPECT_NE(pattern(7, 1), base);
+  EXPECT_NE(pattern(8, 0), base);
+  EXPECT_GT(std::count(base.begin(), base.end(), Reception::link_loss), 10);
+  EXPECT_GT(std::count(base.begin(), base.end(), Reception::received), 10);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Gilbert–Elliott
+
+// Closed form of the two-state continuous-time chain with rates a = 1/mean_good (good → bad)
+// and b = 1/mean_bad: π_bad = a/(a+b), P(bad at t+Δ | bad at t) = π_bad + π_good·e^{−(a+b)Δ},
+// P(bad at t+Δ | good at t) = π_bad·(1 − e^{−(a+b)Δ}).
+struct ChainFacts {
+  double pi_bad, p_bb, p_gb;
+};
+ChainFacts chain_facts(const GilbertElliott& ge, double delta_s) {
+  const double a = 1.0 / ge.mean_good_s;
+  const double b = 1.0 / ge.mean_bad_s;
+  const double pi_bad = a / (a + b);
+  const double decay = std::exp(-(a + b) * delta_s);
+  return {pi_bad, pi_bad + (1 - pi_bad) * decay, pi_bad * (1 - decay)};
+}
+
+// Frames every `period` on the link 1 → GW; returns each frame's loss.
+std::vector<bool> gilbert_elliott_losses(const GilbertElliott& ge, DurationNs period, int frames,
+                                         std::uint64_t seed) {
+  Medium m(one_ms_frames(), 2, seed);
+  LinkModel link;
+  link.gilbert_elliott = ge;
+  m.set_link(1, kGw, link);
+  std::vector<bool> lost;
+  lost.reserve(static_cast<std::size_t>(frames));
+  for (int k = 0; k < frames; ++k) {
+    const TransmissionId id = m.begin(period * k, 1, 20);
+    const Reception r = m.outcome(id, kGw);
+    EXPECT_TRUE(r == Reception::received || r == Reception::link_loss);
+    lost.push_back(r == Reception::link_loss);
+    m.forget_before(period * k);
+  }
+  return lost;
+}
+
+// mean_good 0.5 s, mean_bad 0.1 s, loss 0.01 / 0.8, a frame every 10 ms for 2000 s.
+// Long-run loss: π_bad·0.8 + π_good·0.01 = 0.8/6 + 0.05/6 = 0.14167. Its spread comes mostly
+// from the chain: the fraction of time spent bad over T = 2000 s has variance
+// 2·π_bad·π_good / ((a+b)·T) = 1.16e-5 (sd 0.0034), times (0.8 − 0.01) gives sd 0.0027, plus
+// the Bernoulli part sqrt(0.14·0.86/200000) = 0.0008: sd ≈ 0.0028. Tolerance 0.015 (> 5 sd).
+// Burstiness: P(loss | previous lost) = Σ π_s l_s P_ss'(10 ms) l_s' / P(loss) = 0.684 against
+// P(loss) = 0.142; estimated from ~28000 pairs in ~3300 bad sojourns. Measured over seeds
+// 1..10: loss sd 0.003, conditional sd 0.004 (mean 0.685); tolerance 0.02 for the latter.
+TEST(GilbertElliottLink, LongRunLossAndBurstiness) {
+  const GilbertElliott ge{0.5, 0.1, 0.01, 0.8};
+  const std::vector<bool> lost = gilbert_elliott_losses(ge, ms(10), 200'000, 11);
+  const ChainFacts f = chain_facts(ge, 0.010);
+  const double l_bad = ge.loss_bad;
+  const double l_good = ge.loss_good;
+  const double expected = f.pi_bad * l_bad + (1 - f.pi_bad) * l_good;
+  const double both = f.pi_bad * l_bad * (f.p_bb * l_bad + (1 - f.p_bb) * l_good) +
+                      (1 - f.pi_bad) * l_good * (f.p_gb * l_bad + (1 - f.p_gb) * l_good);
+  const double expected_conditional = both / expected;
+
+  const double n = static_cast<double>(lost.size());
+  const double lost_count = static_cast<double>(std::count(lost.begin(), lost.end(), true));
+  double pairs = 0;
+  double pairs_lost = 0;
+  for (std::size_t k = 1; k < lost.size(); ++k) {
+    if (!lost[k - 1]) continue;
+    pairs += 1;
+    pairs_lost += lost[k] ? 1 : 0;
+  }
+  const double loss = lost_count / n;
+  const double conditional = pairs_lost / pairs;
+  EXPECT_NEAR(expected, 0.14167, 1e-4);
+  EXPECT_NEAR(loss, expected, 0.015);
+  EXPECT_NEAR(conditional, expected_conditional, 0.02);
+  EXPECT_GT(conditional, loss + 0.3);  // bursty: a loss makes the next one far more likely
+}
+
+// With loss_good = 0 and loss_bad = 1 the state is visible. Frames every 50 ms, mean sojourns
+// 0.2 s each (π_bad = 0.5, a + b = 10/s): P(bad | bad) = 0.5 + 0.5·e^{−0.5} = 0.8033 and
+// P(bad | good) = 0.1967. 100000 frames give ~50000 pairs of each kind; the binomial sd is
+// 0.0018 (measured over seeds 1..10: 0.0016 for both, 0.004 for the fraction of bad frames):
+// tolerance 0.008 for the transitions (5 sd), 0.02 for π_bad.
+TEST(GilbertElliottLink, TransitionsMatchTheContinuousTimeChain) {
+  const GilbertElliott ge{0.2, 0.2, 0.0, 1.0};
+  const std::vector<bool> bad = gilbert_elliott_losses(ge, ms(50), 100'000, 5);
+  const ChainFacts f = chain_facts(ge, 0.050);
+  double from_bad = 0, bad_bad = 0, from_good = 0, good_bad = 0;
+  for (std::size_t k = 1; k < bad.size(); ++k) {
+    (bad[k - 1] ? from_bad : from_good) += 1;
+    (bad[k - 1] ? bad_bad : good_bad) += bad[k] ? 1 : 0;
+  }
+  EXPECT_NEAR(f.p_bb, 0.8033, 1e-4);
+  EXPECT_NEAR(bad_bad / from_bad, f.p_bb, 0.008);
+  EXPECT_NEAR(good_bad / from_good, f.p_gb, 0.008);
+  EXPECT_NEAR(from_bad / (from_bad + from_good), f.pi_bad, 0.02);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Order independence
+
+// One scenario on 6 radios with collisions, capture, losses and Gilbert–Elliott links; the
+// frames begin in the same order on every copy of the medium.
+struct Scenario {
+  std::vector<std::pair<TimeNs, RadioId>> frames;
+};
+
+Scenario random_scenario(int count) {
+  RandomStream rng(99, StreamPurpose::test, 1);
+  Scenario s;
+  std::vector<TimeNs> busy(6, -1);
+  TimeNs t = 0;
+  while (static_cast<int>(s.frames.size()) < count) {
+    t += static_cast<TimeNs>(rng.below(4'000'000));  // mean gap 2 ms against 1 ms frames
+    const auto sender = static_cast<RadioId>(rng.below(6));
+    if (busy[sender] > t) continue;
+    busy[sender] = t + ms(1);
+    s.frames.emplace_back(t, sender);
+  }
+  return s;
+}
+
+Medium scenario_medium(const Scenario& s, std::vector<TransmissionId>& ids) {
+  MediumConfig c = one_ms_frames();
+  c.default_link.loss_probability = 0.2;
+  Medium m(c, 6, 31337);
+  m.set_link(1, kGw, at_power(-50.0));
+  LinkModel ge;
+  ge.gilbert_elliott = GilbertElliott{0.05, 0.02, 0.05, 0.9};
+  m.set_link(2, kGw, ge);
+  m.set_link(kGw, 2, ge);
+  ge.rx_power_dbm = -45.0;
+  m.set_link(3, 4, ge);
+  for (const auto& [start, sender] : s.frames) ids.push_back(m.begin(start, sender, 20));
+  return m;
+}
+
+TEST(OrderIndependence, OutcomesDoNotDependOnTheOrderOrNumberOfQueries) {
+  const Scenario s = random_scenario(3000);
+  std::vector<TransmissionId> ids_a, ids_b, ids_c;
+  Medium a = scenario_medium(s, ids_a);
+  Medium b = scenario_medium(s, ids_b);
+  Medium c = scenario_medium(s, ids_c);
+
+  std::map<std::pair<TransmissionId, RadioId>, Reception> forward;
+  for (const TransmissionId id : ids_a) {
+    for (RadioId r = 0; r < 6; ++r) forward[{id, r}] = a.outcome(id, r);
+  }
+  // Backwards, receivers in reverse, each asked twice.
+  for (auto it = ids_b.rbegin(); it != ids_b.rend(); ++it) {
+    for (int r = 5; r >= 0; --r) {
+      const auto rx = static_cast<RadioId>(r);
+      EXPECT_EQ(b.outcome(*it, rx), (forward[{*it, rx}]));
+      EXPECT_EQ(b.outcome(*it, rx), (forward[{*it, rx}]));
+    }
+  }
+  // Only a shuffled third of the queries.
+  RandomStream rng(5, StreamPurpose::test, 2);
+  std::vector<std::pair<TransmissionId, RadioId>> some;
+  for (const auto& [key, value] : forward) {
+    if (rng.below(3) == 0) some.push_back(key);
+  }
+  for (std::size_t i = some.size(); i > 1; --i) {
+    std::swap(some[i - 1], some[static_cast<std::size_t>(rng.below(i))]);
+  }
+  for (const auto& key : some) EXPECT_EQ(c.outcome(key.first, key.second), forward[key]);
+
+  // The scenario exercises every rule.
+  std::map<Reception, int> kinds;
+  for (const auto& [key, value] : forward) ++kinds[value];
+  EXPECT_GT(kinds[Reception::received], 1000);
+  EXPECT_GT(kinds[Reception::collision], 1000);
+  EXPECT_GT(kinds[Reception::half_duplex], 3000);
+  EXPECT_GT(kinds[Reception::link_loss], 500);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Memory
+
+// 1000 nodes send 1 ms frames as a Poisson stream of 0.5 frames per ms for a million frames;
+// the caller asks each frame's GW outcome once it has ended and calls forget_before(now).
+// The medium keeps only the frames near `now`: never more than a few dozen.
+TEST(Memory, ForgetBeforeKeepsTheTransmissionCountBounded) {
+  constexpr int kFrames = 1'000'000;
+  Medium m(one_ms_frames(), 1001, 3);
+  RandomStream rng(3, StreamPurpose::test, 3);
+  std::vector<TransmissionId> pending;
+  std::size_t most_kept = 0;
+  TimeNs now = 0;
+  RadioId next = 1;
+  for (int k = 0; k < kFrames; ++k) {
+    now += static_cast<TimeNs>(-2e6 * std::log1p(-rng.uniform01()));
+    std::erase_if(pending, [&](TransmissionId id) {
+      if (m.end_time(id) > now) return false;
+      (void)m.outcome(id, kGw);
+      return true;
+    });
+    m.forget_before(now);
+    pending.push_back(m.begin(now, next, 20));
+    next = static_cast<RadioId>(next % 1000 + 1);
+    most_kept = std::max(most_kept, m.kept_transmissions());
+  }
+  EXPECT_LE(most_kept, 30u);
+  EXPECT_GE(most_kept, 2u);
+  // Frames that were dropped can no longer be asked about, nor can frames begin before `now`.
+  EXPECT_THROW((void)m.outcome(0, kGw), std::out_of_range);
+  m.forget_before(now + ms(10));
+  EXPECT_THROW(m.begin(now + ms(5), 1, 20), std::logic_error);
+}
+
+//   time (µs)   0         1000   1100   1200       2100   2292
+//   node 1      [=== A ===)
+//   node 2                       [====== B ======)               B starts 100 µs after A ends
+//   forget_before(1200): A ended before 1200, but node 1 is still turning around when B
+//   starts, so A is kept while B may be asked about: B's outcome at node 1 stays exact.
+//   B ends at 2100; node 2 turns around until 2292, so B is kept until then (a later frame
+//   starting before 2292 would be missed by node 2).
+TEST(Memory, ForgetBeforeKeepsFramesThatStillMatter) {
+  Medium m(one_ms_frames(), 3, 3);
+  const TransmissionId a = m.begin(us(0), 1, 20);
+  const TransmissionId b = m.begin(us(1100), 2, 20);
+  m.forget_before(us(1200));
+  EXPECT_EQ(m.kept_transmissions(), 2u);
+  EXPECT_EQ(m.outcome(b, 1), Reception::half_duplex);
+  EXPECT_EQ(m.outcome(a, kGw), Reception::received);
+  m.forget_before(us(2100));  // B still on the air: both stay
+  EXPECT_EQ(m.kept_transmissions(), 2u);
+  m.forget_before(us(2200));  // B ended, node 2 still turning around: both stay
+  EXPECT_EQ(m.kept_transmissions(), 2u);
+  m.forget_before(us(2292));  // nothing can reach back to A or B any more
+  EXPECT_EQ(m.kept_transmissions(), 0u);
+  EXPECT_THROW((void)m.outcome(b, 1), std::out_of_range);
+  EXPECT_THROW(m.begin(us(2291), kGw, 20), std::logic_error);
+  const TransmissionId k = m.begin(us(2292), kGw, 20);
+  EXPECT_EQ(m.outcome(k, 2), Reception::received);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Pure ALOHA
+
+// N = 1000 nodes, frame starts a Poisson process of G frames per airtime (1 ms) in total, each
+// frame from the next idle node; capture disabled, equal powers, no loss. A frame reaches the GW
+// iff no other frame starts within one airtime before or after it: S/G = e^{−2G}
+// (Abramson 1970). With 100000 frames per point the binomial standard error is at most 0.0016;
+// neighbouring frames' successes are correlated (measured sd over 20 seeds: about 0.002), and
+// the tolerance is 0.01.
+TEST(PureAloha, DeliveryRatioIsExpMinusTwoG) {
+  constexpr int kFrames = 100'000;
+  constexpr RadioId kNodes = 1000;
+  MediumConfig c = one_ms_frames();
+  c.capture_enabled = false;
+  for (const double g : {0.25, 0.5, 1.0}) {
+    Medium m(c, kNodes + 1, 17);
+    RandomStream rng(17, StreamPurpose::test, static_cast<std::uint64_t>(g * 100));
+    const double mean_gap_ns = 1e6 / g;
+    std::vector<TransmissionId> pending;
+    int delivered = 0;
+    const auto settle = [&](TimeNs now) {
+      std::erase_if(pending, [&](TransmissionId id) {
+        if (m.end_time(id) > now) return false;
+        delivered += m.outcome(id, kGw) == Reception::received ? 1 : 0;
+        return true;
+      });
+      m.forget_before(now);
+    };
+    TimeNs now = 0;
+    RadioId next = 1;
+    for (int k = 0; k < kFrames; ++k) {
+      now += static_cast<TimeNs>(std::llround(-mean_gap_ns * std::log1p(-rng.uniform01())));
+      settle(now);
+      while (m.busy_until(next).value_or(0) > now) next = static_cast<RadioId>(next % kNodes + 1);
+      pending.push_back(m.begin(now, next, 20));
+      next = static_cast<RadioId>(next % kNodes + 1);
+    }
+    settle(now + ms(2));
+    EXPECT_NEAR(delivered / static_cast<double>(kFrames), std::exp(-2 * g), 0.01) << "G = " << g;
+  }
+}
+
+}  // namespace
+}  // namespace ncsmac::medium
