@@ -548,6 +548,31 @@ TEST(GilbertElliottLink, TransitionsMatchTheContinuousTimeChain) {
   EXPECT_NEAR(from_bad / (from_bad + from_good), f.pi_bad, 0.02);
 }
 
+// Two Gilbert–Elliott links from one sender (1 → GW, 1 → 2) have independent paths: with the
+// state visible (loss 0 / 1, π_bad = 0.5), both are bad for a frame with probability
+// π_bad² = 0.25. Frames every 50 ms for 5000 s; the fraction's sd is about 0.004 (the
+// single-link π_bad sd measured above), tolerance 0.02. loss_probability is ignored.
+TEST(GilbertElliottLink, EveryLinkHasItsOwnPath) {
+  MediumConfig c = one_ms_frames();
+  c.default_link.loss_probability = 1.0;  // ignored: the link is Gilbert–Elliott
+  c.default_link.gilbert_elliott = GilbertElliott{0.2, 0.2, 0.0, 1.0};
+  Medium m(c, 3, 8);
+  constexpr int kFrames = 100'000;
+  double both = 0, gw = 0, node = 0;
+  for (int k = 0; k < kFrames; ++k) {
+    const TransmissionId id = m.begin(ms(50) * k, 1, 20);
+    const bool a = m.outcome(id, kGw) == Reception::link_loss;
+    const bool b = m.outcome(id, 2) == Reception::link_loss;
+    gw += a ? 1 : 0;
+    node += b ? 1 : 0;
+    both += (a && b) ? 1 : 0;
+    m.forget_before(ms(50) * k);
+  }
+  EXPECT_NEAR(gw / kFrames, 0.5, 0.02);
+  EXPECT_NEAR(node / kFrames, 0.5, 0.02);
+  EXPECT_NEAR(both / kFrames, 0.25, 0.02);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Order independence
 
