@@ -22,6 +22,7 @@ add_library(ncsmac_lib STATIC
   mac/update_buffer.cpp
   mac/wire_format.cpp
   scenario/run_scenario.cpp
+  medium/medium.cpp
   scenario/scenario_file.cpp
   scenario/toml_reader.cpp
   sim/presets.cpp
