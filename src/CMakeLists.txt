@@ -16,9 +16,15 @@ add_library(ncsmac_lib STATIC
   control/remote_estimator.cpp
   control/riccati.cpp
   control/zero_order_hold.cpp
+  mac/adra_node.cpp
+  mac/aloha_node.cpp
   mac/crc16.cpp
+  mac/data_frame_sequencer.cpp
   mac/frame.cpp
+  mac/random_access_gateway.cpp
   mac/slot_clock.cpp
+  mac/slot_start_timer.cpp
+  mac/slotted_aloha_node.cpp
   mac/update_buffer.cpp
   mac/wire_format.cpp
   scenario/scenario_file.cpp

@@ -1,8 +1,13 @@
 # tests/mac
 ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
+  adra_node_test.cpp
+  aloha_node_test.cpp
   crc16_test.cpp
   frame_test.cpp
+  random_access_gateway_test.cpp
   slot_clock_test.cpp
+  slot_start_timer_test.cpp
+  slotted_aloha_node_test.cpp
   update_buffer_test.cpp
   wire_format_test.cpp
 )

@@ -1,0 +1,109 @@
+// Age-dependent random access (ADRA) at a node (paper, section "MAC Protocols", ADRA, after
+// Chen, Gu, Liew 2020): a slotted ALOHA node that may transmit only while its AoI is at least
+// the threshold δ (paper eq. adrathreshold: p_i[t] = 0 if Δ_i[t] < δ, p if Δ_i[t] ≥ δ).
+//
+// The node cannot see the AoI at the controller, so it estimates it from the GW's ACKs and
+// counts every unacknowledged update as lost (paper: "every unacknowledged packet is lost on
+// the sensor-to-GW link"). With
+//   ν_ack  the generation step of the newest acknowledged update (initially
+//          0 − initial_age_offset_steps: the plant's known initial state is step 0),
+//   s      the generation step of the newest update the plant handed over,
+// the estimate at a slot start is Δ̂ = (s + 1) − ν_ack: the AoI the controller will have at the
+// next sampling instant s + 1 if nothing more arrives (paper section "Age of Information":
+// Δ[t] = t − ν(t) with ν(t) < t).
+//
+// Buffer rule: a transmitted update stays in the buffer, so that in a later slot, still
+// unacknowledged and with Δ̂ ≥ δ, it is sent again; the node always sends the update at the
+// buffer's front (LCFS: the newest update handed over, whether or not it was sent before;
+// FCFS: the oldest unacknowledged one). An ACK for step ν removes every stored update
+// generated at or before ν: the controller has it, or a newer one.
+//
+// Slot timing as in SlottedAlohaNode (SlotStartTimer: from beacons only; never transmits
+// before the first beacon; counts on through lost beacons). An ACK must reach the node before
+// the next slot start to keep it from sending a redundant copy there.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+
+#include "ncsmac/core/random_stream.hpp"
+#include "ncsmac/core/step.hpp"
+#include "ncsmac/mac/data_frame_sequencer.hpp"
+#include "ncsmac/mac/node_mac.hpp"
+#include "ncsmac/mac/slot_start_timer.hpp"
+#include "ncsmac/mac/update_buffer.hpp"
+
+namespace ncsmac::mac {
+
+struct AdraNodeConfig {
+  // δ, in sampling periods, ≥ 1. Required: the default 0 is rejected (the optimum depends on
+  // N and p, paper eq. for mean AoI of ADRA). δ = 1 makes ADRA slotted ALOHA with re-sending.
+  int age_threshold_delta = 0;
+  // p, the access probability of a node at or above the threshold, 0..1. Required: the
+  // default NaN is rejected.
+  double access_probability = std::numeric_limits<double>::quiet_NaN();
+  QueueDiscipline queue_discipline = QueueDiscipline::lcfs;
+  // How many steps older than a fresh start the node believes its loop to be: ν_ack starts at
+  // −initial_age_offset_steps. Lets the runtime stagger the nodes' starting ages, so that not
+  // every node crosses δ in the same slot (protocol notes). Any value; default 0.
+  Step initial_age_offset_steps = 0;
+};
+
+class AdraNode final : public NodeMac {
+ public:
+  // `loop` 1..max_loop_id, δ ≥ 1, p in [0, 1] (std::invalid_argument otherwise). `random` is
+  // this node's own stream, e.g. (seed, mac_node, loop).
+  AdraNode(LoopId loop, AdraNodeConfig config, RandomStream random);
+
+  // Stores `update` (of this node's loop, std::invalid_argument otherwise) and makes its
+  // generation step s if it is the newest so far.
+  void handle_update(TimeNs now, const Data& update, MacActions& out) override;
+  // A beacon from the GW to broadcast_address re-synchronises the slot grid (SlotStartTimer).
+  // An ACK from the GW to node_address(loop) for this loop moves ν_ack forward if its
+  // generation step is newer than ν_ack and not newer than s (anything else cannot be right
+  // and is ignored). Every other frame is ignored.
+  void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
+  // At a slot start (now ≥ next_wakeup()): with an update in the buffer and Δ̂ ≥ δ, draws one
+  // bernoulli(p) and on success transmits the buffer's front as one data frame
+  // (DataFrameSequencer), keeping it stored; otherwise draws nothing. An early call does
+  // nothing.
+  void handle_timer(TimeNs now, MacActions& out) override;
+  // The start of the next slot on the beacon-learnt grid; nullopt before the first beacon.
+  std::optional<TimeNs> next_wakeup() const override { return slots_.next_wakeup(); }
+
+  LoopId loop() const override { return frames_.loop(); }
+
+  // Δ̂ = (s + 1) − ν_ack in sampling periods; nullopt before the first update.
+  std::optional<Step> estimated_age() const;
+  // ν_ack, the generation step of the newest acknowledged update (or its initial value).
+  Step acknowledged_step() const { return acknowledged_step_; }
+
+  // Counters since construction, for KPIs and tests.
+  std::uint64_t frames_sent() const { return frames_.frames_sent(); }
+  std::uint64_t slots_eligible() const { return slots_eligible_; }  // coin flips drawn
+  std::uint64_t slots_below_threshold() const { return slots_below_threshold_; }
+  std::uint64_t acks_accepted() const { return acks_accepted_; }
+  std::uint64_t acks_ignored() const { return acks_ignored_; }  // this loop's, but stale
+  std::uint64_t slots_skipped() const { return slots_.slots_skipped(); }
+  const UpdateBuffer& buffer() const { return buffer_; }
+  const SlotClock& slot_clock() const { return slots_.clock(); }
+
+ private:
+  void handle_ack(const Ack& ack);
+
+  DataFrameSequencer frames_;
+  Step age_threshold_delta_;
+  double access_probability_;
+  RandomStream random_;
+  UpdateBuffer buffer_;
+  SlotStartTimer slots_;
+  std::optional<Step> newest_step_;  // s
+  Step acknowledged_step_;           // ν_ack
+  std::uint64_t slots_eligible_ = 0;
+  std::uint64_t slots_below_threshold_ = 0;
+  std::uint64_t acks_accepted_ = 0;
+  std::uint64_t acks_ignored_ = 0;
+};
+
+}  // namespace ncsmac::mac

@@ -1,0 +1,47 @@
+// Pure ALOHA at a node (paper, section "MAC Protocols", ALOHA, after Abramson 1970): every
+// status update the plant hands over goes on the air at once as one data frame. No slots, no
+// carrier sense, no ACK, no retransmission; the node ignores every frame it hears and never
+// needs a timer.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "ncsmac/mac/data_frame_sequencer.hpp"
+#include "ncsmac/mac/node_mac.hpp"
+#include "ncsmac/mac/update_buffer.hpp"
+
+namespace ncsmac::mac {
+
+struct AlohaNodeConfig {
+  // The transmit buffer's discipline. An update leaves the buffer in the call that stored it,
+  // so the choice changes nothing here; it is kept for symmetry with the slotted protocols.
+  QueueDiscipline queue_discipline = QueueDiscipline::lcfs;
+};
+
+class AlohaNode final : public NodeMac {
+ public:
+  // `loop` 1..max_loop_id (std::invalid_argument otherwise); the node's address is
+  // node_address(loop).
+  explicit AlohaNode(LoopId loop, AlohaNodeConfig config = {});
+
+  // Stores `update` and transmits it in the same call: one data frame numbered and addressed
+  // as DataFrameSequencer says. `update.loop_id` must be this node's loop
+  // (std::invalid_argument otherwise).
+  void handle_update(TimeNs now, const Data& update, MacActions& out) override;
+  // Ignores every frame: pure ALOHA listens to nothing.
+  void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
+  void handle_timer(TimeNs now, MacActions& out) override;
+  // Always nullopt.
+  std::optional<TimeNs> next_wakeup() const override { return std::nullopt; }
+
+  LoopId loop() const override { return frames_.loop(); }
+  // Data frames sent since construction.
+  std::uint64_t frames_sent() const { return frames_.frames_sent(); }
+
+ private:
+  DataFrameSequencer frames_;
+  UpdateBuffer buffer_;
+};
+
+}  // namespace ncsmac::mac

@@ -1,0 +1,38 @@
+// The data frames one node sends (paper, subsection "Synchronization": the MAC header carries
+// type, sequence number, source and destination). Shared by the random-access nodes so that
+// all of them number and address their frames alike:
+//   header.sequence     the node's frame counter: 0 for its first frame, +1 per frame sent
+//                       (a re-sent update gets a new number), wrapping at 2^16;
+//   header.source       node_address(loop);
+//   header.destination  gateway_address.
+#pragma once
+
+#include <cstdint>
+
+#include "ncsmac/mac/frame.hpp"
+
+namespace ncsmac::mac {
+
+class DataFrameSequencer {
+ public:
+  // `loop` 1..max_loop_id; std::invalid_argument otherwise.
+  explicit DataFrameSequencer(LoopId loop);
+
+  // The next frame carrying `update`, which must belong to this node's loop
+  // (std::invalid_argument otherwise: the runtime connected the wrong plant).
+  Frame next_frame(const Data& update);
+  // Throws std::invalid_argument unless `update.loop_id` is this node's loop; for checks at
+  // handle_update, before the update is stored.
+  void check_loop(const Data& update) const;
+
+  LoopId loop() const { return loop_; }
+  // Frames made by next_frame since construction.
+  std::uint64_t frames_sent() const { return frames_sent_; }
+
+ private:
+  LoopId loop_;
+  std::uint16_t next_sequence_ = 0;
+  std::uint64_t frames_sent_ = 0;
+};
+
+}  // namespace ncsmac::mac

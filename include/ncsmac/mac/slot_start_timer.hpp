@@ -1,0 +1,55 @@
+// The slot starts a slotted random-access node acts on (paper, section "MAC Protocols",
+// slotted ALOHA and ADRA: a node decides "when a slot begins"). Wraps the node's SlotClock,
+// which it learns from the GW's beacons only (subsection "Synchronization"), and hands out
+// every slot index at most once, so that a beacon arriving just after the node's own count
+// reached that slot never makes the node act twice in one slot.
+//
+// Order of events at a beacon for slot k heard at `now`:
+//   - the grid becomes "slot k starts at now" (SlotClock::on_beacon);
+//   - if slot k has not been handed out yet, the next wakeup is now, so the runtime's
+//     handle_timer(now) that follows acts on slot k at the beacon's own instant;
+//   - if slot k (or a later one) was already handed out (the node's count ran a little ahead
+//     of the beacon), the next wakeup is the start, on the new grid, of the first slot not
+//     handed out yet. Slot indices come from one GW that counts up, so this never waits for
+//     long.
+// Between beacons and through lost ones the node keeps counting on its last grid.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "ncsmac/core/time.hpp"
+#include "ncsmac/mac/frame.hpp"
+#include "ncsmac/mac/slot_clock.hpp"
+
+namespace ncsmac::mac {
+
+class SlotStartTimer {
+ public:
+  // Takes `frame` if it is a beacon from the GW to everyone (source gateway_address,
+  // destination broadcast_address, slot duration ≥ 1 µs) and re-synchronises on it; returns
+  // whether it did. Any other frame leaves the timer unchanged.
+  bool on_frame(TimeNs now, const Frame& frame);
+
+  // Start of the first slot not handed out yet; nullopt before the first beacon.
+  std::optional<TimeNs> next_wakeup() const;
+
+  // The slot to act on at `now`, if now ≥ next_wakeup(): the latest slot started at or before
+  // `now` (a runtime that wakes the node late skips the slots in between, counted by
+  // slots_skipped()); it is then handed out and next_wakeup() moves to the following slot's
+  // start. nullopt, changing nothing, for an early or unsynchronised call.
+  std::optional<std::uint64_t> take_slot(TimeNs now);
+
+  const SlotClock& clock() const { return clock_; }
+  bool synchronised() const { return clock_.synchronised(); }
+  // Slots whose start passed without a take_slot call inside them, since construction.
+  std::uint64_t slots_skipped() const { return slots_skipped_; }
+
+ private:
+  SlotClock clock_;
+  std::uint64_t next_slot_ = 0;  // first slot not handed out yet; meaningful once synchronised
+  bool any_slot_taken_ = false;
+  std::uint64_t slots_skipped_ = 0;
+};
+
+}  // namespace ncsmac::mac

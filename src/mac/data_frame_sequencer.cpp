@@ -1,0 +1,34 @@
+#include "ncsmac/mac/data_frame_sequencer.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace ncsmac::mac {
+
+DataFrameSequencer::DataFrameSequencer(LoopId loop) : loop_(loop) {
+  if (loop == no_loop || loop > max_loop_id) {
+    throw std::invalid_argument("node MAC: loop id " + std::to_string(loop) + " is outside 1.." +
+                                std::to_string(max_loop_id));
+  }
+}
+
+void DataFrameSequencer::check_loop(const Data& update) const {
+  if (update.loop_id != loop_) {
+    throw std::invalid_argument("node MAC of loop " + std::to_string(loop_) +
+                                " was handed an update of loop " + std::to_string(update.loop_id));
+  }
+}
+
+Frame DataFrameSequencer::next_frame(const Data& update) {
+  check_loop(update);
+  Frame frame;
+  frame.header.sequence = next_sequence_;
+  frame.header.source = node_address(loop_);
+  frame.header.destination = gateway_address;
+  frame.payload = update;
+  ++next_sequence_;  // unsigned: wraps at 2^16 as the header field does
+  ++frames_sent_;
+  return frame;
+}
+
+}  // namespace ncsmac::mac

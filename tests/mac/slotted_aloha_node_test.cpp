@@ -1,0 +1,237 @@
+// SlottedAlohaNode: at each slot start learnt from beacons, a node holding an update sends it
+// with probability p.
+//
+//   time (ms)   0         3     10        13     20   ...  200          210   ...  401
+//   GW          B(slot 0)                                  B(20) lost              B(40)
+//   plant             u0              u1                    (every 10 ms, phase 3 ms)
+//   node        |0 empty      |1 send u0       |2 send u1  |20 counted   |21       |40 resync
+//   (p = 1 in the timeline; other tests vary p)
+#include "ncsmac/mac/slotted_aloha_node.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "random_access_test_support.hpp"
+
+namespace ncsmac::mac {
+namespace {
+
+using testing::beacon_frame;
+using testing::sent_data;
+using testing::slot_ns;
+using testing::update;
+
+constexpr TimeNs phase_ns = 3 * kMillisecond;  // the plant samples 3 ms into each slot
+
+SlottedAlohaNode make_node(double p, std::uint64_t seed = 1, LoopId loop = 2) {
+  return SlottedAlohaNode(loop, SlottedAlohaNodeConfig{p, QueueDiscipline::lcfs},
+                          RandomStream(seed, StreamPurpose::test, loop));
+}
+
+TimeNs slot_start(std::uint64_t slot) {
+  return static_cast<TimeNs>(slot) * slot_ns;
+}
+
+// Drives one slot: the slot start (timer), then the plant's update of step `slot` 3 ms later.
+// Returns what the node sent at the slot start.
+MacActions run_slot(SlottedAlohaNode& node, std::uint64_t slot) {
+  MacActions at_start;
+  EXPECT_EQ(node.next_wakeup(), slot_start(slot));
+  node.handle_timer(slot_start(slot), at_start);
+  MacActions at_update;
+  const auto step = static_cast<Step>(slot);
+  node.handle_update(slot_start(slot) + phase_ns,
+                     update(node.loop(), step, static_cast<std::uint32_t>(slot)), at_update);
+  EXPECT_TRUE(at_update.empty());  // updates wait for a slot start
+  return at_start;
+}
+
+TEST(SlottedAlohaNode, NeverTransmitsBeforeTheFirstBeacon) {
+  SlottedAlohaNode node = make_node(1.0);
+  MacActions out;
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    node.handle_update(slot_start(k) + phase_ns, update(2, static_cast<Step>(k), 0), out);
+    node.handle_timer(slot_start(k + 1), out);
+    EXPECT_EQ(node.next_wakeup(), std::nullopt);
+  }
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.buffer().size(), 1u);  // the newest update waits (LCFS)
+}
+
+TEST(SlottedAlohaNode, TransmitsOnlyAtSlotStarts) {
+  SlottedAlohaNode node = make_node(1.0);
+  MacActions out;
+  node.handle_frame(0, beacon_frame(0), out);
+  EXPECT_EQ(node.next_wakeup(), 0);
+  node.handle_timer(0, out);  // slot 0: nothing to send yet
+  EXPECT_TRUE(out.empty());
+  node.handle_update(phase_ns, update(2, 0, 7), out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.next_wakeup(), 10 * kMillisecond);
+  node.handle_timer(9 * kMillisecond, out);  // early: nothing
+  EXPECT_TRUE(out.empty());
+  node.handle_timer(10 * kMillisecond, out);
+  ASSERT_EQ(out.transmit.size(), 1u);
+  const Frame& frame = out.transmit[0];
+  EXPECT_EQ(frame.header.sequence, 0);
+  EXPECT_EQ(frame.header.source, node_address(2));
+  EXPECT_EQ(frame.header.destination, gateway_address);
+  EXPECT_EQ(std::get<Data>(frame.payload), update(2, 0, 7));
+  EXPECT_TRUE(node.buffer().empty());  // no ACK: the sent update is gone
+  EXPECT_EQ(node.next_wakeup(), 20 * kMillisecond);
+}
+
+TEST(SlottedAlohaNode, WithPOneTransmitsInEverySlotThatHasAnUpdate) {
+  SlottedAlohaNode node = make_node(1.0);
+  MacActions out;
+  node.handle_frame(0, beacon_frame(0), out);
+  EXPECT_TRUE(run_slot(node, 0).empty());  // slot 0 has no update yet
+  for (std::uint64_t slot = 1; slot <= 50; ++slot) {
+    const auto data = sent_data(run_slot(node, slot));
+    ASSERT_EQ(data.size(), 1u) << "slot " << slot;
+    EXPECT_EQ(data[0].generation_step, static_cast<Step>(slot - 1));
+  }
+  // The plant pauses for two slots: nothing to send in the second.
+  MacActions pause;
+  node.handle_timer(slot_start(51), pause);
+  EXPECT_EQ(pause.transmit.size(), 1u);  // step 50
+  pause.clear();
+  node.handle_timer(slot_start(52), pause);
+  EXPECT_TRUE(pause.empty());
+  EXPECT_EQ(node.frames_sent(), 51u);
+  EXPECT_EQ(node.slots_with_update(), 51u);
+  EXPECT_EQ(node.slots_without_update(), 2u);
+}
+
+TEST(SlottedAlohaNode, WithPZeroNeverTransmits) {
+  SlottedAlohaNode node = make_node(0.0);
+  MacActions out;
+  node.handle_frame(0, beacon_frame(0), out);
+  for (std::uint64_t slot = 0; slot < 1000; ++slot) EXPECT_TRUE(run_slot(node, slot).empty());
+  EXPECT_EQ(node.frames_sent(), 0u);
+  EXPECT_EQ(node.slots_with_update(), 999u);
+}
+
+// Every slot but the first finds an update, so each of the n = 99 999 flips is a Bernoulli(p)
+// trial; the transmit fraction has standard error sqrt(p (1 − p) / n) (≈ 0.0014 at p = 0.3),
+// and a deviation beyond 5 of them has probability below 1e-6 for a correct coin.
+TEST(SlottedAlohaNode, TransmitFractionMatchesPOverManySlots) {
+  constexpr std::uint64_t slots = 100'000;
+  for (const double p : {0.3, 1.0 / 15.0}) {
+    SlottedAlohaNode node = make_node(p, 20261214);
+    MacActions out;
+    node.handle_frame(0, beacon_frame(0), out);
+    std::uint64_t sent = 0;
+    for (std::uint64_t slot = 0; slot < slots; ++slot) {
+      sent += run_slot(node, slot).transmit.size();
+    }
+    const auto trials = static_cast<double>(node.slots_with_update());
+    EXPECT_EQ(node.slots_with_update(), slots - 1);
+    const double fraction = static_cast<double>(sent) / trials;
+    const double standard_error = std::sqrt(p * (1.0 - p) / trials);
+    EXPECT_NEAR(fraction, p, 5.0 * standard_error) << "p = " << p;
+  }
+}
+
+// Beacons every 20 slots; the one of slot 20 (200 ms) is lost, the one of slot 40 comes 1 ms
+// late (401 ms), after the node's own count already acted on slot 40 at 400 ms.
+TEST(SlottedAlohaNode, CountsThroughALostBeaconAndResynchronisesOnTheNext) {
+  SlottedAlohaNode node = make_node(1.0);
+  MacActions out;
+  node.handle_frame(0, beacon_frame(0), out);
+  for (std::uint64_t slot = 0; slot < 40; ++slot) run_slot(node, slot);
+  EXPECT_EQ(node.frames_sent(), 39u);  // slots 1..39, through the lost beacon of slot 20
+  EXPECT_EQ(node.next_wakeup(), 400 * kMillisecond);
+  node.handle_timer(400 * kMillisecond, out);  // slot 40 by the node's own count
+  ASSERT_EQ(sent_data(out).size(), 1u);
+  EXPECT_EQ(sent_data(out)[0].generation_step, 39);
+  out.clear();
+  node.handle_frame(401 * kMillisecond, beacon_frame(40), out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.next_wakeup(), 411 * kMillisecond);  // slot 41 on the new grid
+  node.handle_update(403 * kMillisecond, update(2, 40, 40), out);
+  node.handle_timer(410 * kMillisecond, out);  // the old grid's slot 41: too early now
+  EXPECT_TRUE(out.empty());
+  node.handle_timer(411 * kMillisecond, out);
+  ASSERT_EQ(sent_data(out).size(), 1u);
+  EXPECT_EQ(sent_data(out)[0].generation_step, 40);
+  EXPECT_EQ(node.slot_clock().slot_at(411 * kMillisecond), 41u);
+  EXPECT_EQ(node.next_wakeup(), 421 * kMillisecond);
+}
+
+// A beacon at exactly the start of its slot: whether the runtime delivers the beacon before or
+// after the slot's timer, the node acts on that slot once.
+//
+//   time (ms)   200 (slot 20 on the node's count)
+//   order A     timer (sends)  → beacon(20): next wakeup 210, no second send
+//   order B     beacon(20): next wakeup 200 → timer (sends)
+TEST(SlottedAlohaNode, ABeaconAtASlotStartActsOnThatSlotOnce) {
+  for (const bool beacon_first : {false, true}) {
+    SlottedAlohaNode node = make_node(1.0);
+    MacActions out;
+    node.handle_frame(0, beacon_frame(0), out);
+    for (std::uint64_t slot = 0; slot < 20; ++slot) run_slot(node, slot);
+    out.clear();
+    if (beacon_first) node.handle_frame(200 * kMillisecond, beacon_frame(20), out);
+    EXPECT_EQ(node.next_wakeup(), 200 * kMillisecond);
+    node.handle_timer(200 * kMillisecond, out);
+    if (!beacon_first) node.handle_frame(200 * kMillisecond, beacon_frame(20), out);
+    EXPECT_EQ(out.transmit.size(), 1u) << "beacon first: " << beacon_first;
+    EXPECT_EQ(node.next_wakeup(), 210 * kMillisecond);
+    node.handle_timer(200 * kMillisecond, out);
+    EXPECT_EQ(out.transmit.size(), 1u);
+  }
+}
+
+TEST(SlottedAlohaNode, IgnoresBeaconsNotFromTheGatewayToEveryoneAndAcks) {
+  SlottedAlohaNode node = make_node(1.0);
+  MacActions out;
+  node.handle_frame(0, beacon_frame(0, gateway_address, node_address(2)), out);
+  node.handle_frame(0, beacon_frame(0, node_address(3)), out);
+  node.handle_frame(0, testing::ack_frame(2, 0, 0, node_address(2)), out);
+  EXPECT_EQ(node.next_wakeup(), std::nullopt);
+  EXPECT_TRUE(out.empty());
+}
+
+std::vector<Frame> run_seeded(std::uint64_t seed) {
+  SlottedAlohaNode node = make_node(0.5, seed);
+  MacActions out;
+  node.handle_frame(0, beacon_frame(0), out);
+  std::vector<Frame> frames;
+  for (std::uint64_t slot = 0; slot < 200; ++slot) {
+    const MacActions sent = run_slot(node, slot);
+    frames.insert(frames.end(), sent.transmit.begin(), sent.transmit.end());
+  }
+  return frames;
+}
+
+// Another seed giving the same 200 coin flips has probability 2^-199.
+TEST(SlottedAlohaNode, SameSeedSameActions) {
+  EXPECT_EQ(run_seeded(42), run_seeded(42));
+  EXPECT_NE(run_seeded(42), run_seeded(43));
+}
+
+TEST(SlottedAlohaNode, RejectsAMissingOrInvalidProbability) {
+  const RandomStream random(1, StreamPurpose::test, 1);
+  EXPECT_THROW(SlottedAlohaNode(1, SlottedAlohaNodeConfig{}, random), std::invalid_argument);
+  EXPECT_THROW(SlottedAlohaNode(1, SlottedAlohaNodeConfig{1.5, QueueDiscipline::lcfs}, random),
+               std::invalid_argument);
+  EXPECT_THROW(SlottedAlohaNode(1, SlottedAlohaNodeConfig{-0.1, QueueDiscipline::lcfs}, random),
+               std::invalid_argument);
+  EXPECT_THROW(
+      SlottedAlohaNode(no_loop, SlottedAlohaNodeConfig{0.5, QueueDiscipline::lcfs}, random),
+      std::invalid_argument);
+  EXPECT_NO_THROW(SlottedAlohaNode(1, SlottedAlohaNodeConfig{0.0, QueueDiscipline::lcfs}, random));
+}
+
+TEST(SlottedAlohaNode, AgeOptimalProbabilityIsOneOverN) {
+  EXPECT_DOUBLE_EQ(age_optimal_access_probability(1), 1.0);
+  EXPECT_DOUBLE_EQ(age_optimal_access_probability(8), 0.125);
+  EXPECT_THROW(age_optimal_access_probability(0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ncsmac::mac
