@@ -5,6 +5,7 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
   crc16_test.cpp
   frame_test.cpp
   random_access_gateway_test.cpp
+  random_access_network_test.cpp
   slot_clock_test.cpp
   slot_start_timer_test.cpp
   slotted_aloha_node_test.cpp
