@@ -38,7 +38,9 @@ namespace ncsmac::mac {
 
 struct AdraNodeConfig {
   // δ, in sampling periods, ≥ 1. Required: the default 0 is rejected (the optimum depends on
-  // N and p, paper eq. for mean AoI of ADRA). δ = 1 makes ADRA slotted ALOHA with re-sending.
+  // N and p, paper eq. for the mean AoI of ADRA). Chen et al.'s threshold applies to the AoI at
+  // a slot's start, s − ν_ack, one less than Δ̂: their δ* is age_threshold_delta = δ* + 1
+  // (docs/random-access.md). δ = 1 or 2 make ADRA slotted ALOHA that re-sends until ACKed.
   int age_threshold_delta = 0;
   // p, the access probability of a node at or above the threshold, 0..1. Required: the
   // default NaN is rejected.
