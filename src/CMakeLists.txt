@@ -16,8 +16,10 @@ add_library(ncsmac_lib STATIC
   control/remote_estimator.cpp
   control/riccati.cpp
   control/zero_order_hold.cpp
+  mac/channel_reliability.cpp
   mac/crc16.cpp
   mac/frame.cpp
+  mac/gateway_age_tracker.cpp
   mac/slot_clock.cpp
   mac/update_buffer.cpp
   mac/wire_format.cpp

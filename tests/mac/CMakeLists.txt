@@ -1,7 +1,9 @@
 # tests/mac
 ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
+  channel_reliability_test.cpp
   crc16_test.cpp
   frame_test.cpp
+  gateway_age_tracker_test.cpp
   slot_clock_test.cpp
   update_buffer_test.cpp
   wire_format_test.cpp

@@ -1,0 +1,49 @@
+#include "ncsmac/mac/gateway_age_tracker.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace ncsmac::mac {
+
+GatewayAgeTracker::GatewayAgeTracker(std::size_t loop_count, DurationNs sample_period)
+    : sample_period_(sample_period), entries_(loop_count) {
+  if (sample_period <= 0) {
+    throw std::invalid_argument("GatewayAgeTracker: the sample period must be > 0 ns");
+  }
+  if (loop_count > max_loop_id) {
+    throw std::invalid_argument("GatewayAgeTracker: at most " + std::to_string(max_loop_id) +
+                                " loops, got " + std::to_string(loop_count));
+  }
+}
+
+std::size_t GatewayAgeTracker::index(LoopId loop) const {
+  if (loop == no_loop || loop > entries_.size()) {
+    throw std::out_of_range("GatewayAgeTracker: loop " + std::to_string(loop) +
+                            " is not in 1.." + std::to_string(entries_.size()));
+  }
+  return static_cast<std::size_t>(loop) - 1;
+}
+
+bool GatewayAgeTracker::on_data(TimeNs now, LoopId loop, Step generation_step) {
+  Entry& e = entries_[index(loop)];
+  if (e.freshest_step && generation_step <= *e.freshest_step) return false;
+  e.freshest_step = generation_step;
+  e.freshest_arrival = now;
+  return true;
+}
+
+Step GatewayAgeTracker::estimated_age(LoopId loop, TimeNs now) const {
+  const Entry& e = entries_[index(loop)];
+  if (now < e.freshest_arrival) return 1;
+  return 1 + (now - e.freshest_arrival) / sample_period_;
+}
+
+std::optional<Step> GatewayAgeTracker::freshest_generation_step(LoopId loop) const {
+  return entries_[index(loop)].freshest_step;
+}
+
+TimeNs GatewayAgeTracker::freshest_arrival(LoopId loop) const {
+  return entries_[index(loop)].freshest_arrival;
+}
+
+}  // namespace ncsmac::mac
