@@ -20,6 +20,7 @@ add_library(ncsmac_lib STATIC
   mac/crc16.cpp
   mac/frame.cpp
   mac/gateway_age_tracker.cpp
+  mac/ranking_policy.cpp
   mac/slot_clock.cpp
   mac/update_buffer.cpp
   mac/wire_format.cpp

@@ -4,6 +4,7 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
   crc16_test.cpp
   frame_test.cpp
   gateway_age_tracker_test.cpp
+  ranking_policy_test.cpp
   slot_clock_test.cpp
   update_buffer_test.cpp
   wire_format_test.cpp

@@ -1,0 +1,67 @@
+// How the GW ranks loops for the next slot or poll (paper section "MAC Protocols for Real-time
+// NCSs"). A policy is a pure function of per-loop plain values, so every mechanism (beacon
+// schedule, polling) can use every policy:
+//   score_i = r_i^ch · f(Δ̃_i)   (channel_aware)      score_i = f(Δ̃_i)   (otherwise)
+// with f(Δ) = Δ (age), MSE(Δ) (eq. MSEage) or nMSE(Δ) (eq. normalizedMSE). The presets:
+//   wifresh()     max r·Δ̃            eq. wifresh
+//   mef(metric)   max MSE or nMSE     eq. mef (the paper's beacon-based MEF)
+//   pmef(metric)  max r·MSE or r·nMSE eq. polmef (the paper's proposal; nMSE by default)
+// Scores are compared as logarithms, log r + log f(Δ̃): the MSE of an unstable loop overflows
+// a double (A = 1.2 near Δ ≈ 1950) while its logarithm stays finite and keeps the order
+// (ncsmac/control/error_model.hpp).
+#pragma once
+
+#include <span>
+
+#include "ncsmac/control/error_model.hpp"
+#include "ncsmac/core/step.hpp"
+#include "ncsmac/mac/frame.hpp"
+
+namespace ncsmac::mac {
+
+// What a policy sees of one loop.
+struct LoopView {
+  LoopId loop = no_loop;
+  Step estimated_age = 1;                 // Δ̃, in sampling periods, ≥ 0
+  double reliability = 1.0;               // r^ch (eq. channelrel), > 0
+  const ErrorModel* error_model = nullptr;  // required by the mse and nmse metrics
+};
+
+enum class RankingMetric {
+  age,   // f(Δ) = Δ
+  mse,   // f(Δ) = MSE(Δ), raw: loops with a small Σ (the pendulum) starve
+  nmse,  // f(Δ) = MSE(Δ) / tr(Σ)
+};
+
+// "age", "mse", "nmse".
+const char* name(RankingMetric metric);
+
+struct RankingPolicy {
+  RankingMetric metric = RankingMetric::nmse;
+  bool channel_aware = true;
+
+  // log score_i = [channel_aware] log r + log f(Δ̃); −infinity for f = 0 (Δ̃ = 0, a noiseless
+  // loop). std::invalid_argument when the metric needs an error model and the view has none.
+  double log_score(const LoopView& view) const;
+
+  friend bool operator==(const RankingPolicy&, const RankingPolicy&) = default;
+};
+
+// eq. wifresh: {age, channel-aware}.
+constexpr RankingPolicy wifresh() {
+  return {RankingMetric::age, true};
+}
+// eq. mef: {metric, channel-unaware}.
+constexpr RankingPolicy mef(RankingMetric metric = RankingMetric::nmse) {
+  return {metric, false};
+}
+// eq. polmef: {metric, channel-aware}.
+constexpr RankingPolicy pmef(RankingMetric metric = RankingMetric::nmse) {
+  return {metric, true};
+}
+
+// The loop of largest score (argmax); ties, including all scores −infinity, go to the lowest
+// loop id, so the choice is deterministic. no_loop for an empty span.
+LoopId select(std::span<const LoopView> loops, const RankingPolicy& policy);
+
+}  // namespace ncsmac::mac

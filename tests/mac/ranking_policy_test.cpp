@@ -1,0 +1,99 @@
+// RankingPolicy: log scores, argmax with ties to the lowest loop id, and the paper's presets.
+#include "ncsmac/mac/ranking_policy.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace ncsmac::mac {
+namespace {
+
+ErrorModel scalar_model(double a, double sigma = 1.0) {
+  return ErrorModel(Matrix::Constant(1, 1, a), Matrix::Constant(1, 1, sigma));
+}
+
+TEST(RankingPolicy, PresetsFollowThePapersEquations) {
+  EXPECT_EQ(wifresh(), (RankingPolicy{RankingMetric::age, true}));
+  EXPECT_EQ(mef(), (RankingPolicy{RankingMetric::nmse, false}));
+  EXPECT_EQ(mef(RankingMetric::mse), (RankingPolicy{RankingMetric::mse, false}));
+  EXPECT_EQ(pmef(), (RankingPolicy{RankingMetric::nmse, true}));
+  EXPECT_EQ(pmef(RankingMetric::mse), (RankingPolicy{RankingMetric::mse, true}));
+  EXPECT_STREQ(name(RankingMetric::nmse), "nmse");
+}
+
+TEST(RankingPolicy, LogScoreIsLogOfReliabilityTimesPenalty) {
+  const ErrorModel hard = scalar_model(1.2, 2.0);
+  const LoopView view{4, 3, 0.5, &hard};
+  // MSE(3) = 2 (1 + 1.44 + 1.44²) = 9.0272; nMSE(3) = 4.5136.
+  EXPECT_NEAR(wifresh().log_score(view), std::log(0.5 * 3.0), 1e-12);
+  EXPECT_NEAR(mef(RankingMetric::age).log_score(view), std::log(3.0), 1e-12);
+  EXPECT_NEAR(mef(RankingMetric::mse).log_score(view), std::log(9.0272), 1e-12);
+  EXPECT_NEAR(mef().log_score(view), std::log(4.5136), 1e-12);
+  EXPECT_NEAR(pmef().log_score(view), std::log(0.5 * 4.5136), 1e-12);
+  EXPECT_EQ(wifresh().log_score(LoopView{1, 0, 1.0, nullptr}),
+            -std::numeric_limits<double>::infinity());
+}
+
+TEST(RankingPolicy, MseMetricsNeedAnErrorModel) {
+  const LoopView view{1, 3, 1.0, nullptr};
+  EXPECT_THROW((void)mef().log_score(view), std::invalid_argument);
+  EXPECT_THROW((void)pmef(RankingMetric::mse).log_score(view), std::invalid_argument);
+  EXPECT_NO_THROW((void)wifresh().log_score(view));
+}
+
+TEST(RankingPolicy, SelectTakesTheArgmax) {
+  const std::vector<LoopView> loops{{1, 4, 1.0, nullptr}, {2, 7, 1.0, nullptr},
+                                    {3, 5, 1.0, nullptr}};
+  EXPECT_EQ(select(loops, wifresh()), 2);
+  // r·Δ̃: 1·4, 0.5·7 = 3.5, 1·5: loop 3.
+  const std::vector<LoopView> unreliable{{1, 4, 1.0, nullptr}, {2, 7, 0.5, nullptr},
+                                         {3, 5, 1.0, nullptr}};
+  EXPECT_EQ(select(unreliable, wifresh()), 3);
+  EXPECT_EQ(select(unreliable, mef(RankingMetric::age)), 2);  // channel-unaware
+}
+
+TEST(RankingPolicy, TiesGoToTheLowestLoopIdInAnyOrder) {
+  const std::vector<LoopView> loops{{5, 3, 1.0, nullptr}, {2, 3, 1.0, nullptr},
+                                    {7, 3, 1.0, nullptr}, {4, 1, 1.0, nullptr}};
+  EXPECT_EQ(select(loops, wifresh()), 2);
+  // r·Δ̃ = 0.5·4 = 2 = 1·2: equal scores, loop 3 before loop 6.
+  const std::vector<LoopView> equal{{6, 2, 1.0, nullptr}, {3, 4, 0.5, nullptr}};
+  EXPECT_EQ(select(equal, wifresh()), 3);
+  const std::vector<LoopView> all_zero{{9, 0, 1.0, nullptr}, {8, 0, 1.0, nullptr}};
+  EXPECT_EQ(select(all_zero, wifresh()), 8);
+  EXPECT_EQ(select(std::vector<LoopView>{}, wifresh()), no_loop);
+}
+
+TEST(RankingPolicy, OverflowingMsesKeepTheirOrder) {
+  const ErrorModel hard = scalar_model(1.2);
+  const ErrorModel mid = scalar_model(1.1);
+  ASSERT_TRUE(std::isinf(hard.mse(5000)));
+  ASSERT_TRUE(std::isinf(mid.mse(5000)));  // plain values cannot tell them apart
+  const std::vector<LoopView> loops{{1, 5000, 1.0, &mid}, {2, 5000, 1.0, &hard}};
+  EXPECT_EQ(select(loops, mef(RankingMetric::mse)), 2);
+  EXPECT_EQ(select(loops, pmef()), 2);
+  const std::vector<LoopView> swapped{{1, 5000, 1.0, &hard}, {2, 5000, 1.0, &mid}};
+  EXPECT_EQ(select(swapped, mef(RankingMetric::mse)), 1);
+  // Even a 1e-100 reliability does not pull the hard loop below the mid one: their log MSEs
+  // differ by about 5000·2·ln(1.2/1.1) ≈ 870 ≫ ln(1e100) ≈ 230.
+  const std::vector<LoopView> weighted{{1, 5000, 1.0, &mid}, {2, 5000, 1e-100, &hard}};
+  EXPECT_EQ(select(weighted, pmef(RankingMetric::mse)), 2);
+}
+
+TEST(RankingPolicy, NormalisedMsePrefersTheHardLoopAtEqualAges) {
+  const ErrorModel easy = scalar_model(1.0, 1.0);
+  const ErrorModel hard = scalar_model(1.2, 1.0);
+  const std::vector<LoopView> loops{{1, 3, 1.0, &easy}, {2, 3, 1.0, &hard}};
+  EXPECT_EQ(select(loops, pmef()), 2);
+  EXPECT_EQ(select(loops, wifresh()), 1);  // age alone: a tie, to loop 1
+  // Raw MSE vs nMSE: a loop with tiny Σ (like the pendulum) loses under raw MSE only.
+  const ErrorModel tiny = scalar_model(1.2, 1e-6);
+  const std::vector<LoopView> mixed{{1, 3, 1.0, &easy}, {2, 3, 1.0, &tiny}};
+  EXPECT_EQ(select(mixed, mef(RankingMetric::mse)), 1);
+  EXPECT_EQ(select(mixed, mef(RankingMetric::nmse)), 2);
+}
+
+}  // namespace
+}  // namespace ncsmac::mac
