@@ -16,9 +16,12 @@ add_library(ncsmac_lib STATIC
   control/remote_estimator.cpp
   control/riccati.cpp
   control/zero_order_hold.cpp
+  mac/beacon_schedule_gateway.cpp
+  mac/beacon_schedule_node.cpp
   mac/channel_reliability.cpp
   mac/crc16.cpp
   mac/frame.cpp
+  mac/frame_schedule.cpp
   mac/gateway_age_tracker.cpp
   mac/ranking_policy.cpp
   mac/slot_clock.cpp

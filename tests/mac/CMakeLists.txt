@@ -1,7 +1,10 @@
 # tests/mac
 ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
+  beacon_schedule_gateway_test.cpp
+  beacon_schedule_node_test.cpp
   channel_reliability_test.cpp
   crc16_test.cpp
+  frame_schedule_test.cpp
   frame_test.cpp
   gateway_age_tracker_test.cpp
   ranking_policy_test.cpp

@@ -1,0 +1,73 @@
+// A node of the beacon-scheduled protocols, RR and MEF (paper, "Contention-free Protocols" and
+// "Synchronization"). It learns the slot grid and the frame's schedule from beacons (SlotClock)
+// and sends its newest buffered update at the start of every slot scheduled for its loop; it
+// never transmits in any other slot. A beacon that schedules the node in the beacon's own first
+// slot makes it send at once, right after the beacon.
+//
+// When the beacon of the current frame was lost (the node's slot count has run past the last
+// beacon's frame):
+//   round_robin_loop_count = N > 0  (RR) it keeps following eq. roundrobin on its own slot
+//                                   count, round_robin_loop(slot, N) (paper: "each source node
+//                                   i can track the current time slot index t and thus detect
+//                                   the next allocated slot");
+//   round_robin_loop_count = 0      (MEF) it stays silent until the next beacon.
+// A beacon without a schedule is treated like a lost one.
+//
+// At most one data frame per slot. An update handed over after a slot's start waits for the
+// node's next scheduled slot. A sent update leaves the buffer, so an empty buffer sends nothing.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+
+#include "ncsmac/mac/node_mac.hpp"
+#include "ncsmac/mac/slot_clock.hpp"
+#include "ncsmac/mac/update_buffer.hpp"
+
+namespace ncsmac::mac {
+
+struct BeaconScheduleNodeConfig {
+  std::size_t round_robin_loop_count = 0;  // N for RR's fallback through lost beacons; 0 = MEF
+  QueueDiscipline queue = QueueDiscipline::lcfs;
+  std::size_t fcfs_capacity = 64;  // only for QueueDiscipline::fcfs
+};
+
+class BeaconScheduleNode final : public NodeMac {
+ public:
+  // loop 1..max_loop_id; round_robin_loop_count 0 or ≥ loop (std::invalid_argument).
+  explicit BeaconScheduleNode(LoopId loop, BeaconScheduleNodeConfig config = {});
+
+  void handle_update(TimeNs now, const Data& update, MacActions& out) override;
+  // Beacons from the GW re-synchronise the clock; every other frame is ignored.
+  void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
+  void handle_timer(TimeNs now, MacActions& out) override;
+  // The start of the next slot scheduled for this loop (by the last beacon, or for RR by eq.
+  // roundrobin beyond that beacon's frame); nullopt before the first beacon, and for MEF when the
+  // last beacon's frame holds no further slot for this loop.
+  std::optional<TimeNs> next_wakeup() const override { return next_wakeup_; }
+  LoopId loop() const override { return loop_; }
+
+  const SlotClock& slot_clock() const { return clock_; }
+  const UpdateBuffer& buffer() const { return buffer_; }
+  std::uint64_t data_frames_sent() const { return data_frames_sent_; }
+
+ private:
+  // Whether `slot` is this loop's, by the last beacon's schedule or the RR fallback; nullopt
+  // when the node cannot know (MEF outside the last beacon's frame).
+  std::optional<bool> is_mine(std::uint64_t slot) const;
+  // Decides slot `slot` (which has started): sends if it is this loop's.
+  void decide(std::uint64_t slot, MacActions& out);
+  void update_wakeup(TimeNs now);
+
+  LoopId loop_;
+  BeaconScheduleNodeConfig config_;
+  SlotClock clock_;
+  UpdateBuffer buffer_;
+  std::optional<std::uint64_t> decided_through_;  // the last slot decided with knowledge
+  std::optional<TimeNs> next_wakeup_;
+  std::uint16_t next_sequence_ = 0;
+  std::uint64_t data_frames_sent_ = 0;
+};
+
+}  // namespace ncsmac::mac

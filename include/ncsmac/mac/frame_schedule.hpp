@@ -1,0 +1,34 @@
+// The schedule a beacon carries for one frame of slots (paper, "Round Robin" and "Maximum Error
+// First"): one loop id per slot, computed by the GW at the frame's start. Pure functions, so
+// that the GW, its tests and any analysis compute the same schedule.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "ncsmac/mac/frame.hpp"
+#include "ncsmac/mac/ranking_policy.hpp"
+
+namespace ncsmac::mac {
+
+// eq. roundrobin with absolute slot indices from 0: slot s belongs to loop (s mod N) + 1, so
+// the order continues across frames (slot 0 → loop 1, slot N → loop 1 again). The paper counts
+// slots from t = 1 with i*[1] = 1; this is the same rule on a grid that starts at 0.
+LoopId round_robin_loop(std::uint64_t slot, std::size_t loop_count);
+
+// The round-robin schedule of the frame whose first slot is `first_slot`.
+std::vector<LoopId> round_robin_schedule(std::uint64_t first_slot, std::uint16_t frame_length_slots,
+                                         std::size_t loop_count);
+
+// MEF's schedule (paper: the GW "allocates each of those 20 slots in advance as if all
+// transmissions were to be successful"), greedy slot by slot: slot k goes to
+// select(predicted views, policy); then every loop's predicted age grows by one slot and the
+// chosen loop's becomes 1. `frame_start` holds each loop's view at the frame's start (Δ̃ from
+// the GatewayAgeTracker, r from ChannelReliability); reliabilities are kept for the whole frame.
+// Assumes one slot = one sampling period (the paper: both 10 ms).
+std::vector<LoopId> greedy_schedule(std::span<const LoopView> frame_start,
+                                    std::uint16_t frame_length_slots, const RankingPolicy& policy);
+
+}  // namespace ncsmac::mac

@@ -1,0 +1,107 @@
+#include "ncsmac/mac/beacon_schedule_gateway.hpp"
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "ncsmac/mac/frame_schedule.hpp"
+
+namespace ncsmac::mac {
+
+namespace {
+
+bool needs_error_models(const ScheduleKind& kind) {
+  const auto* ranked = std::get_if<RankedSchedule>(&kind);
+  return ranked != nullptr && ranked->policy.metric != RankingMetric::age;
+}
+
+void check(bool ok, const std::string& problem) {
+  if (!ok) throw std::invalid_argument("BeaconScheduleGateway: " + problem);
+}
+
+}  // namespace
+
+BeaconScheduleGateway::BeaconScheduleGateway(BeaconScheduleGatewayConfig config,
+                                             std::size_t loop_count,
+                                             std::vector<const ErrorModel*> error_models)
+    : config_(std::move(config)),
+      loop_count_(loop_count),
+      error_models_(std::move(error_models)),
+      ages_(loop_count, config_.sample_period),
+      reliability_(loop_count, config_.reliability_window) {
+  check(loop_count >= 1 && loop_count <= max_loop_id,
+        "loop_count must be in 1..max_loop_id, got " + std::to_string(loop_count));
+  check(config_.frame_length_slots >= 1 && config_.frame_length_slots <= max_frame_length_slots,
+        "frame_length_slots must be in 1.." + std::to_string(max_frame_length_slots));
+  check(config_.slot_duration >= kMicrosecond && config_.slot_duration % kMicrosecond == 0,
+        "slot_duration must be a whole number of microseconds >= 1 us");
+  check(config_.slot_duration / kMicrosecond <= 0xFFFF'FFFF, "slot_duration must fit a u32 in us");
+  check(error_models_.empty() || error_models_.size() == loop_count,
+        "give one error model per loop or none");
+  if (needs_error_models(config_.schedule)) {
+    check(error_models_.size() == loop_count, "the mse and nmse metrics need error models");
+    for (const ErrorModel* model : error_models_) {
+      check(model != nullptr, "the mse and nmse metrics need an error model for every loop");
+    }
+  }
+}
+
+void BeaconScheduleGateway::start(TimeNs now, MacActions& out) {
+  started_ = true;
+  frame_start_ = now;
+  frame_index_ = 0;
+  send_beacon(now, out);
+}
+
+void BeaconScheduleGateway::handle_timer(TimeNs now, MacActions& out) {
+  if (!started_ || now < frame_start_ + frame_duration()) return;
+  const auto frames_ahead = static_cast<std::uint64_t>((now - frame_start_) / frame_duration());
+  frame_index_ += frames_ahead;
+  frame_start_ += static_cast<DurationNs>(frames_ahead) * frame_duration();
+  send_beacon(now, out);
+}
+
+std::optional<TimeNs> BeaconScheduleGateway::next_wakeup() const {
+  if (!started_) return std::nullopt;
+  return frame_start_ + frame_duration();
+}
+
+void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
+  const std::uint64_t first_slot = current_frame_first_slot();
+  if (std::holds_alternative<RoundRobinSchedule>(config_.schedule)) {
+    schedule_ = round_robin_schedule(first_slot, config_.frame_length_slots, loop_count_);
+  } else {
+    std::vector<LoopView> views;
+    views.reserve(loop_count_);
+    for (std::size_t i = 0; i < loop_count_; ++i) {
+      const auto loop = static_cast<LoopId>(i + 1);
+      views.push_back({loop, ages_.estimated_age(loop, now), reliability_.reliability(loop, now),
+                       error_models_.empty() ? nullptr : error_models_[i]});
+    }
+    schedule_ = greedy_schedule(views, config_.frame_length_slots,
+                                std::get<RankedSchedule>(config_.schedule).policy);
+  }
+  for (LoopId loop : schedule_) {
+    if (loop != no_loop) reliability_.on_poll_sent(now, loop);
+  }
+
+  Beacon beacon;
+  beacon.frame_length_slots = config_.frame_length_slots;
+  beacon.slot_duration_us = static_cast<std::uint32_t>(config_.slot_duration / kMicrosecond);
+  beacon.slot_index = first_slot;
+  beacon.schedule = schedule_;
+  Frame frame{MacHeader{next_sequence_++, gateway_address, broadcast_address}, std::move(beacon)};
+  out.transmit.push_back(std::move(frame));
+  ++beacons_sent_;
+}
+
+void BeaconScheduleGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
+  const auto* data = std::get_if<Data>(&frame.payload);
+  if (data == nullptr || frame.header.destination != gateway_address) return;
+  out.deliver.push_back(*data);
+  if (data->loop_id == no_loop || data->loop_id > loop_count_) return;
+  ages_.on_data(now, data->loop_id, data->generation_step);
+  reliability_.on_data_received(now, data->loop_id);
+}
+
+}  // namespace ncsmac::mac

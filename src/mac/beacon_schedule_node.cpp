@@ -1,0 +1,82 @@
+#include "ncsmac/mac/beacon_schedule_node.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "ncsmac/mac/frame_schedule.hpp"
+
+namespace ncsmac::mac {
+
+BeaconScheduleNode::BeaconScheduleNode(LoopId loop, BeaconScheduleNodeConfig config)
+    : loop_(loop), config_(config), buffer_(config.queue, config.fcfs_capacity) {
+  if (loop == no_loop || loop > max_loop_id) {
+    throw std::invalid_argument("BeaconScheduleNode: loop must be in 1..max_loop_id, got " +
+                                std::to_string(loop));
+  }
+  if (config_.round_robin_loop_count != 0 && config_.round_robin_loop_count < loop) {
+    throw std::invalid_argument("BeaconScheduleNode: round_robin_loop_count " +
+                                std::to_string(config_.round_robin_loop_count) +
+                                " leaves out loop " + std::to_string(loop));
+  }
+}
+
+void BeaconScheduleNode::handle_update(TimeNs now, const Data& update, MacActions&) {
+  buffer_.push(update);
+  update_wakeup(now);
+}
+
+void BeaconScheduleNode::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
+  const auto* beacon = std::get_if<Beacon>(&frame.payload);
+  if (beacon == nullptr || frame.header.source != gateway_address) return;
+  if (beacon->slot_duration_us == 0) return;  // not a valid beacon
+  // A beacon from before the slots already decided means the GW's grid restarted.
+  if (decided_through_ && beacon->slot_index < *decided_through_) decided_through_.reset();
+  clock_.on_beacon(now, *beacon);
+  decide(beacon->slot_index, out);
+  update_wakeup(now);
+}
+
+void BeaconScheduleNode::handle_timer(TimeNs now, MacActions& out) {
+  if (const auto slot = clock_.slot_at(now)) decide(*slot, out);
+  update_wakeup(now);
+}
+
+std::optional<bool> BeaconScheduleNode::is_mine(std::uint64_t slot) const {
+  if (const auto scheduled = clock_.scheduled_loop(slot)) return *scheduled == loop_;
+  if (config_.round_robin_loop_count > 0) {
+    return round_robin_loop(slot, config_.round_robin_loop_count) == loop_;
+  }
+  return std::nullopt;
+}
+
+void BeaconScheduleNode::decide(std::uint64_t slot, MacActions& out) {
+  if (decided_through_ && slot <= *decided_through_) return;
+  const std::optional<bool> mine = is_mine(slot);
+  if (!mine) return;  // MEF without this frame's beacon: silent, and the slot stays open
+  decided_through_ = slot;
+  if (!*mine || buffer_.empty()) return;
+  Frame frame{MacHeader{next_sequence_++, node_address(loop_), gateway_address}, buffer_.pop()};
+  out.transmit.push_back(std::move(frame));
+  ++data_frames_sent_;
+}
+
+void BeaconScheduleNode::update_wakeup(TimeNs now) {
+  next_wakeup_.reset();
+  const auto first = clock_.next_slot(now);
+  if (!first) return;
+  std::uint64_t slot = decided_through_ ? std::max(*first, *decided_through_ + 1) : *first;
+  // Walk the slots the node can judge: the rest of the last beacon's frame, then (RR) one
+  // round-robin cycle beyond it, which always holds a slot of this loop.
+  const std::uint64_t horizon = slot + max_frame_length_slots + config_.round_robin_loop_count;
+  for (; slot < horizon; ++slot) {
+    const std::optional<bool> mine = is_mine(slot);
+    if (!mine) return;
+    if (*mine) {
+      next_wakeup_ = clock_.slot_start(slot);
+      return;
+    }
+  }
+}
+
+}  // namespace ncsmac::mac

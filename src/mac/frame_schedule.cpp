@@ -1,0 +1,39 @@
+#include "ncsmac/mac/frame_schedule.hpp"
+
+#include <stdexcept>
+
+namespace ncsmac::mac {
+
+LoopId round_robin_loop(std::uint64_t slot, std::size_t loop_count) {
+  if (loop_count == 0 || loop_count > max_loop_id) {
+    throw std::invalid_argument("round_robin_loop: loop_count must be in 1..max_loop_id");
+  }
+  return static_cast<LoopId>(slot % loop_count + 1);
+}
+
+std::vector<LoopId> round_robin_schedule(std::uint64_t first_slot, std::uint16_t frame_length_slots,
+                                         std::size_t loop_count) {
+  std::vector<LoopId> schedule;
+  schedule.reserve(frame_length_slots);
+  for (std::uint64_t k = 0; k < frame_length_slots; ++k) {
+    schedule.push_back(round_robin_loop(first_slot + k, loop_count));
+  }
+  return schedule;
+}
+
+std::vector<LoopId> greedy_schedule(std::span<const LoopView> frame_start,
+                                    std::uint16_t frame_length_slots, const RankingPolicy& policy) {
+  std::vector<LoopView> predicted(frame_start.begin(), frame_start.end());
+  std::vector<LoopId> schedule;
+  schedule.reserve(frame_length_slots);
+  for (std::uint16_t k = 0; k < frame_length_slots; ++k) {
+    const LoopId chosen = select(predicted, policy);
+    schedule.push_back(chosen);
+    for (LoopView& view : predicted) {
+      view.estimated_age = view.loop == chosen ? 1 : view.estimated_age + 1;
+    }
+  }
+  return schedule;
+}
+
+}  // namespace ncsmac::mac

@@ -1,0 +1,312 @@
+// BeaconScheduleGateway (RR, MEF): beacons, schedules, deliveries; and, with
+// BeaconScheduleNodes on a hand-driven perfect channel, the paper's RR and MEF behaviour.
+#include "ncsmac/mac/beacon_schedule_gateway.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <optional>
+#include <memory>
+#include <vector>
+
+#include "ncsmac/mac/beacon_schedule_node.hpp"
+#include "ncsmac/mac/frame_schedule.hpp"
+
+namespace ncsmac::mac {
+namespace {
+
+constexpr DurationNs ms = kMillisecond;
+
+ErrorModel scalar_model(double a) {
+  return ErrorModel(Matrix::Constant(1, 1, a), Matrix::Constant(1, 1, 1.0));
+}
+
+Frame data_frame(LoopId loop, Step generation_step, std::uint16_t sequence = 0) {
+  return Frame{MacHeader{sequence, node_address(loop), gateway_address},
+               Data{loop, static_cast<std::uint32_t>(generation_step), generation_step, {0.5}}};
+}
+
+const Beacon& only_beacon(const MacActions& out) {
+  EXPECT_EQ(out.transmit.size(), 1u);
+  EXPECT_TRUE(out.deliver.empty());
+  return std::get<Beacon>(out.transmit.at(0).payload);
+}
+
+//   time (ms)  0                       199   200                  600  650           800
+//   GW         B(seq 0, slot 0)              B(seq 1, slot 20)         B(seq 2, slot 60)
+//                                 rx data 2 at 37 ms: delivered       (late timer: frames
+//                                                                      at 400, 600 skipped
+//                                                                      up to the one at 600)
+TEST(BeaconScheduleGateway, SendsARoundRobinBeaconEveryFrame) {
+  BeaconScheduleGateway gw(BeaconScheduleGatewayConfig{}, 3);
+  EXPECT_EQ(gw.next_wakeup(), std::nullopt);
+  MacActions out;
+  gw.start(0, out);
+  ASSERT_EQ(out.transmit.size(), 1u);
+  EXPECT_EQ(out.transmit[0].header, (MacHeader{0, gateway_address, broadcast_address}));
+  const Beacon& first = only_beacon(out);
+  EXPECT_EQ(first.frame_length_slots, 20);
+  EXPECT_EQ(first.slot_duration_us, 10'000u);
+  EXPECT_EQ(first.slot_index, 0u);
+  EXPECT_EQ(first.schedule, round_robin_schedule(0, 20, 3));
+  EXPECT_EQ(first.schedule[0], 1);
+  EXPECT_EQ(gw.next_wakeup(), 200 * ms);
+
+  out.clear();
+  gw.handle_frame(37 * ms, data_frame(2, 3), out);
+  ASSERT_EQ(out.deliver.size(), 1u);
+  EXPECT_EQ(out.deliver[0].loop_id, 2);
+  EXPECT_TRUE(out.transmit.empty());
+  EXPECT_EQ(gw.age_tracker().freshest_generation_step(2), 3);
+  EXPECT_EQ(gw.age_tracker().estimated_age(2, 47 * ms), 2);
+
+  out.clear();
+  gw.handle_timer(199 * ms, out);
+  EXPECT_TRUE(out.empty());
+  gw.handle_timer(200 * ms, out);
+  EXPECT_EQ(out.transmit.at(0).header.sequence, 1);
+  EXPECT_EQ(only_beacon(out).slot_index, 20u);
+  EXPECT_EQ(only_beacon(out).schedule[0], 3);  // slot 20 → (20 mod 3) + 1
+  EXPECT_EQ(gw.next_wakeup(), 400 * ms);
+
+  out.clear();
+  gw.handle_timer(650 * ms, out);
+  EXPECT_EQ(out.transmit.at(0).header.sequence, 2);
+  EXPECT_EQ(only_beacon(out).slot_index, 60u);
+  EXPECT_EQ(gw.current_frame_first_slot(), 60u);
+  EXPECT_EQ(gw.next_wakeup(), 800 * ms);
+  EXPECT_EQ(gw.beacons_sent(), 3u);
+}
+
+TEST(BeaconScheduleGateway, IgnoresFramesThatAreNotDataForIt) {
+  BeaconScheduleGateway gw(BeaconScheduleGatewayConfig{}, 2);
+  MacActions out;
+  gw.start(0, out);
+  out.clear();
+  Frame to_node = data_frame(1, 4);
+  to_node.header.destination = node_address(2);
+  gw.handle_frame(5 * ms, to_node, out);
+  gw.handle_frame(5 * ms, Frame{MacHeader{}, Poll{1}}, out);
+  EXPECT_TRUE(out.empty());
+  gw.handle_frame(6 * ms, data_frame(9, 4), out);  // not one of loops 1..2: delivered only
+  EXPECT_EQ(out.deliver.size(), 1u);
+}
+
+// MEF with loops easy (A = 1.0), mid (1.1), hard (1.2), frames of 6 slots of 10 ms, nothing
+// received:
+//   time (ms)  0                            60
+//   GW         B(slot 0): ages 1 1 1        B(slot 6): ages 7 7 7
+//              schedule 1 3 2 1 3 2         schedule 3 2 1 3 2 1
+// (ages and nMSEs as in frame_schedule_test; at 60 ms: hard nMSE(7) is largest, then mid
+// nMSE(8) > easy 8, then easy 9 > hard 2.44, and so on).
+TEST(BeaconScheduleGateway, MefSchedulesGreedilyFromTheEstimatedAges) {
+  const ErrorModel easy = scalar_model(1.0);
+  const ErrorModel mid = scalar_model(1.1);
+  const ErrorModel hard = scalar_model(1.2);
+  BeaconScheduleGatewayConfig config;
+  config.frame_length_slots = 6;
+  config.schedule = RankedSchedule{mef()};
+  BeaconScheduleGateway gw(config, 3, {&easy, &mid, &hard});
+  MacActions out;
+  gw.start(0, out);
+  EXPECT_EQ(only_beacon(out).schedule, (std::vector<LoopId>{1, 3, 2, 1, 3, 2}));
+  EXPECT_EQ(gw.next_wakeup(), 60 * ms);
+  out.clear();
+  gw.handle_timer(60 * ms, out);
+  EXPECT_EQ(only_beacon(out).slot_index, 6u);
+  EXPECT_EQ(only_beacon(out).schedule, (std::vector<LoopId>{3, 2, 1, 3, 2, 1}));
+}
+
+TEST(BeaconScheduleGateway, RejectsBadConfigs) {
+  const ErrorModel easy = scalar_model(1.0);
+  BeaconScheduleGatewayConfig mef_config;
+  mef_config.schedule = RankedSchedule{mef()};
+  EXPECT_THROW(BeaconScheduleGateway(mef_config, 2), std::invalid_argument);
+  EXPECT_THROW(BeaconScheduleGateway(mef_config, 2, {&easy, nullptr}), std::invalid_argument);
+  EXPECT_NO_THROW(BeaconScheduleGateway(mef_config, 2, {&easy, &easy}));
+  mef_config.schedule = RankedSchedule{mef(RankingMetric::age)};
+  EXPECT_NO_THROW(BeaconScheduleGateway(mef_config, 2));
+  EXPECT_THROW(BeaconScheduleGateway(BeaconScheduleGatewayConfig{}, 0), std::invalid_argument);
+  BeaconScheduleGatewayConfig bad_slot;
+  bad_slot.slot_duration = 1500;  // not whole microseconds
+  EXPECT_THROW(BeaconScheduleGateway(bad_slot, 2), std::invalid_argument);
+  BeaconScheduleGatewayConfig bad_frame;
+  bad_frame.frame_length_slots = 0;
+  EXPECT_THROW(BeaconScheduleGateway(bad_frame, 2), std::invalid_argument);
+}
+
+// A hand-driven network on a 1 ms grid: the GW, one BeaconScheduleNode per loop, a perfect
+// channel (a beacon arrives 1 ms after it is sent, a data frame 3 ms), and plants that sample
+// at 5 ms + ν·10 ms. Node grids therefore start at 1 ms: slot s covers [1 + 10 s, 11 + 10 s).
+//
+//   time (ms)  0    1        4    5          11       14   15        21 ...
+//   GW         B0                            
+//   nodes           B0 rx,                   slot 1:
+//                   slot 0                   tx ν=0
+//   GW                                                rx
+//   plants                        sample ν=0                 ν=1
+struct Network {
+  struct InFlight {
+    TimeNs arrival;
+    Frame frame;
+  };
+
+  Network(BeaconScheduleGatewayConfig config, std::size_t loop_count,
+          std::vector<const ErrorModel*> models, std::size_t round_robin_loop_count)
+      : gw(config, loop_count, std::move(models)),
+        delivered(loop_count),
+        controller_freshest(loop_count, 0),
+        aoi(loop_count) {
+    for (std::size_t i = 1; i <= loop_count; ++i) {
+      nodes.push_back(std::make_unique<BeaconScheduleNode>(
+          static_cast<LoopId>(i), BeaconScheduleNodeConfig{round_robin_loop_count}));
+    }
+  }
+
+  void send(TimeNs now, MacActions& out, DurationNs airtime, std::optional<LoopId> sender) {
+    for (Frame& frame : out.transmit) {
+      if (const auto* beacon = std::get_if<Beacon>(&frame.payload)) {
+        for (std::size_t k = 0; k < beacon->schedule.size(); ++k) {
+          scheduled[beacon->slot_index + k] = beacon->schedule[k];
+        }
+      } else if (sender) {
+        // The slot of this transmission on the node grid, which starts 1 ms after the GW's.
+        transmissions.emplace_back(static_cast<std::uint64_t>((now - ms) / (10 * ms)), *sender);
+      }
+      air.push_back({now + airtime, std::move(frame)});
+    }
+    for (const Data& d : out.deliver) {
+      delivered[d.loop_id - 1].push_back(now);
+      pending_controller.push_back(d);
+    }
+    out.clear();
+  }
+
+  void run(TimeNs end) {
+    MacActions out;
+    gw.start(0, out);
+    send(0, out, ms, std::nullopt);
+    for (TimeNs t = 0; t < end; t += ms) {
+      std::vector<InFlight> arriving;
+      for (const InFlight& f : air) {
+        if (f.arrival == t) arriving.push_back(f);
+      }
+      std::erase_if(air, [t](const InFlight& f) { return f.arrival == t; });
+      for (const InFlight& f : arriving) {
+        if (f.frame.type() == FrameType::beacon) {
+          for (auto& node : nodes) {
+            node->handle_frame(t, f.frame, out);
+            send(t, out, 3 * ms, node->loop());
+          }
+        } else {
+          gw.handle_frame(t, f.frame, out);
+          send(t, out, 0, std::nullopt);
+        }
+      }
+      if ((t - 5 * ms) % (10 * ms) == 0 && t >= 5 * ms) {
+        const Step nu = (t - 5 * ms) / (10 * ms);
+        // The controller's AoI at its sampling instant ν (paper: Δ[t] = t − ν(t), ν(t) < t).
+        for (const Data& d : pending_controller) {
+          Step& freshest = controller_freshest[d.loop_id - 1];
+          if (d.generation_step > freshest) freshest = d.generation_step;
+        }
+        pending_controller.clear();
+        for (std::size_t i = 0; i < nodes.size(); ++i) {
+          aoi[i].push_back(nu - controller_freshest[i]);
+          nodes[i]->handle_update(
+              t, Data{nodes[i]->loop(), static_cast<std::uint32_t>(nu), nu, {0.0}}, out);
+        }
+      }
+      if (gw.next_wakeup() && *gw.next_wakeup() <= t) {
+        gw.handle_timer(t, out);
+        send(t, out, ms, std::nullopt);
+      }
+      for (auto& node : nodes) {
+        if (node->next_wakeup() && *node->next_wakeup() <= t) {
+          node->handle_timer(t, out);
+          send(t, out, 3 * ms, node->loop());
+        }
+      }
+    }
+  }
+
+  BeaconScheduleGateway gw;
+  std::vector<std::unique_ptr<BeaconScheduleNode>> nodes;
+  std::vector<InFlight> air;
+  std::map<std::uint64_t, LoopId> scheduled;  // slot → loop, from every beacon sent
+  std::vector<std::pair<std::uint64_t, LoopId>> transmissions;  // (slot, loop) of data frames
+  std::vector<std::vector<TimeNs>> delivered;  // per loop: GW delivery times
+  std::vector<Data> pending_controller;        // delivered, not yet seen by the controller
+  std::vector<Step> controller_freshest;       // ν(t), 0 at the start (x[0] is known)
+  std::vector<std::vector<Step>> aoi;          // per loop: Δ[ν] at each sampling instant ν
+};
+
+// RR with a perfect channel (paper eq. roundrobin_aoi): every loop is served once every N
+// slots, its AoI runs 1, 2, ..., N, and its mean over any N consecutive steps is (N + 1)/2.
+// N = 3, 7, 15 do not divide the 20-slot frame, so the order must carry across frames.
+TEST(BeaconScheduleGateway, RoundRobinGivesPeriodNAndMeanAoiHalfNPlusOne) {
+  for (const std::size_t n : {3u, 7u, 15u}) {
+    Network net(BeaconScheduleGatewayConfig{}, n, {}, n);
+    net.run(3000 * ms);
+    for (const auto& [slot, loop] : net.transmissions) {
+      EXPECT_EQ(net.scheduled.at(slot), loop) << "N = " << n << ", slot " << slot;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& times = net.delivered[i];
+      ASSERT_GT(times.size(), 3000 / (10 * n) - 2) << "N = " << n << ", loop " << i + 1;
+      for (std::size_t k = 1; k < times.size(); ++k) {
+        EXPECT_EQ(times[k] - times[k - 1], static_cast<DurationNs>(n) * 10 * ms);
+      }
+      // Steps 100 .. 100 + 10N − 1: ten whole periods.
+      Step sum = 0;
+      for (std::size_t t = 100; t < 100 + 10 * n; ++t) sum += net.aoi[i].at(t);
+      EXPECT_DOUBLE_EQ(static_cast<double>(sum) / static_cast<double>(10 * n),
+                       static_cast<double>(n + 1) / 2.0)
+          << "N = " << n << ", loop " << i + 1;
+    }
+  }
+}
+
+// MEF with the paper's 15 scalar loops (classes easy, mid, hard in repeating order) and a
+// perfect channel for 10 s: the hard class gets the most slots, the easy one the fewest (paper,
+// Fig. "fractions"). The run is deterministic; the greedy rule alone gives about 1 : 4 : 6
+// (181 : 727 : 1092 over 2000 slots), so the strict order below has a wide margin.
+TEST(BeaconScheduleGateway, MefGivesTheHardClassMoreSlots) {
+  const ErrorModel easy = scalar_model(1.0);
+  const ErrorModel mid = scalar_model(1.1);
+  const ErrorModel hard = scalar_model(1.2);
+  std::vector<const ErrorModel*> models;
+  for (std::size_t i = 0; i < 15; ++i) {
+    models.push_back(i % 3 == 0 ? &easy : i % 3 == 1 ? &mid : &hard);
+  }
+  BeaconScheduleGatewayConfig config;
+  config.schedule = RankedSchedule{mef()};
+  Network net(config, 15, models, 0);
+  net.run(10'000 * ms);
+  for (const auto& [slot, loop] : net.transmissions) {
+    EXPECT_EQ(net.scheduled.at(slot), loop) << "slot " << slot;
+  }
+  std::size_t per_class[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < 15; ++i) per_class[i % 3] += net.delivered[i].size();
+  EXPECT_GT(per_class[2], 2 * per_class[0]);
+  EXPECT_GT(per_class[1], per_class[0]);
+  EXPECT_GT(per_class[2], per_class[1]);
+  EXPECT_GT(per_class[0] + per_class[1] + per_class[2], 990u);  // nearly every slot used
+}
+
+TEST(BeaconScheduleGateway, RunsAreDeterministic) {
+  const ErrorModel easy = scalar_model(1.0);
+  const ErrorModel hard = scalar_model(1.2);
+  BeaconScheduleGatewayConfig config;
+  config.schedule = RankedSchedule{mef()};
+  Network a(config, 4, {&easy, &hard, &easy, &hard}, 0);
+  Network b(config, 4, {&easy, &hard, &easy, &hard}, 0);
+  a.run(2000 * ms);
+  b.run(2000 * ms);
+  EXPECT_EQ(a.transmissions, b.transmissions);
+  EXPECT_EQ(a.scheduled, b.scheduled);
+  EXPECT_EQ(a.aoi, b.aoi);
+}
+
+}  // namespace
+}  // namespace ncsmac::mac

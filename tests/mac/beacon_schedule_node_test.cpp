@@ -1,0 +1,159 @@
+// BeaconScheduleNode: sends only in the slots scheduled for its loop; through a lost beacon it
+// follows eq. roundrobin (RR) or stays silent (MEF). Frames of 4 slots of 10 ms here.
+#include "ncsmac/mac/beacon_schedule_node.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace ncsmac::mac {
+namespace {
+
+constexpr DurationNs ms = kMillisecond;
+
+Frame beacon_frame(std::uint64_t slot_index, std::vector<LoopId> schedule,
+                   NodeAddress source = gateway_address) {
+  Beacon b;
+  b.frame_length_slots = 4;
+  b.slot_duration_us = 10'000;
+  b.slot_index = slot_index;
+  b.schedule = std::move(schedule);
+  return Frame{MacHeader{0, source, broadcast_address}, std::move(b)};
+}
+
+Data update(LoopId loop, Step nu) {
+  return Data{loop, static_cast<std::uint32_t>(nu), nu, {static_cast<double>(nu)}};
+}
+
+// The one data frame in `out`, checked against the fields every data frame must carry.
+Data sent_data(const MacActions& out, LoopId loop, std::uint16_t sequence) {
+  EXPECT_EQ(out.transmit.size(), 1u);
+  const Frame& frame = out.transmit.at(0);
+  EXPECT_EQ(frame.header, (MacHeader{sequence, node_address(loop), gateway_address}));
+  return std::get<Data>(frame.payload);
+}
+
+// RR, N = 3, node of loop 2 (slots 1, 4, 7, 10, ... by eq. roundrobin):
+//   time (ms)  0       5    10    35   40    65   70     81           101
+//   slot       0            1          4          7      8 (resync)   10
+//   GW         B(0)                   B(4) lost          B(8) [3 1 2 3]
+//   plant           ν=0        ν=3        ν=6
+//   node 2                  tx ν=0     tx ν=3     tx ν=6              next wakeup
+TEST(BeaconScheduleNode, RoundRobinKeepsItsSlotsThroughALostBeacon) {
+  BeaconScheduleNode node(2, BeaconScheduleNodeConfig{3});
+  MacActions out;
+  EXPECT_EQ(node.next_wakeup(), std::nullopt);  // no beacon yet
+  node.handle_frame(0, beacon_frame(0, {1, 2, 3, 1}), out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.next_wakeup(), 10 * ms);
+  node.handle_update(5 * ms, update(2, 0), out);
+  EXPECT_EQ(node.next_wakeup(), 10 * ms);
+  node.handle_timer(10 * ms, out);
+  EXPECT_EQ(sent_data(out, 2, 0), update(2, 0));
+  EXPECT_EQ(node.next_wakeup(), 40 * ms);  // slot 4: beyond the frame, by eq. roundrobin
+
+  out.clear();
+  node.handle_update(35 * ms, update(2, 3), out);
+  node.handle_timer(40 * ms, out);  // the beacon of slot 4 was lost
+  EXPECT_EQ(sent_data(out, 2, 1), update(2, 3));
+  EXPECT_EQ(node.next_wakeup(), 70 * ms);
+
+  out.clear();
+  node.handle_update(65 * ms, update(2, 6), out);
+  node.handle_timer(70 * ms, out);
+  EXPECT_EQ(sent_data(out, 2, 2), update(2, 6));
+  EXPECT_EQ(node.next_wakeup(), 100 * ms);  // slot 10 on the old grid
+
+  out.clear();
+  node.handle_frame(81 * ms, beacon_frame(8, {3, 1, 2, 3}), out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.next_wakeup(), 101 * ms);  // slot 10 on the new grid
+  EXPECT_EQ(node.data_frames_sent(), 3u);
+}
+
+// RR, the node's own count reaches its slot before the beacon of that slot arrives:
+//   time (ms)  40             41
+//   node 2     slot 4: tx     B(4) [2 3 1 2] says slot 4 is loop 2's: no second frame
+TEST(BeaconScheduleNode, SendsAtMostOncePerSlot) {
+  BeaconScheduleNode node(2, BeaconScheduleNodeConfig{3});
+  MacActions out;
+  node.handle_frame(0, beacon_frame(0, {1, 2, 3, 1}), out);
+  node.handle_update(35 * ms, update(2, 3), out);
+  node.handle_timer(40 * ms, out);
+  EXPECT_EQ(out.transmit.size(), 1u);
+  out.clear();
+  node.handle_update(40 * ms + 500'000, update(2, 4), out);
+  node.handle_frame(41 * ms, beacon_frame(4, {2, 3, 1, 2}), out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.next_wakeup(), 71 * ms);  // slot 7 on the new grid
+}
+
+// MEF (no round-robin fallback), node of loop 2:
+//   time (ms)  0      1                11        41  51   81                 111
+//   slot              0                1         4   5    8 (resync)         11
+//   GW                B(0) [2 2 0 1]             B(4) lost B(8) [1 1 1 2]
+//   plant      ν=0           ν=1 at 5
+//   node 2            tx ν=0           tx ν=1    silent   silent             wakeup
+TEST(BeaconScheduleNode, MefStaysSilentWithoutTheFramesBeacon) {
+  BeaconScheduleNode node(2);
+  MacActions out;
+  node.handle_update(0, update(2, 0), out);
+  node.handle_frame(1 * ms, beacon_frame(0, {2, 2, no_loop, 1}), out);
+  EXPECT_EQ(sent_data(out, 2, 0), update(2, 0));  // slot 0 is the beacon's own slot
+  EXPECT_EQ(node.next_wakeup(), 11 * ms);
+
+  out.clear();
+  node.handle_update(5 * ms, update(2, 1), out);
+  node.handle_timer(11 * ms, out);
+  EXPECT_EQ(sent_data(out, 2, 1), update(2, 1));
+  EXPECT_EQ(node.next_wakeup(), std::nullopt);  // nothing more for loop 2 in this frame
+
+  out.clear();
+  node.handle_update(35 * ms, update(2, 4), out);
+  node.handle_timer(41 * ms, out);  // a runtime waking it anyway in the lost frame
+  node.handle_timer(51 * ms, out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.next_wakeup(), std::nullopt);
+
+  node.handle_frame(81 * ms, beacon_frame(8, {1, 1, 1, 2}), out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.next_wakeup(), 111 * ms);
+  node.handle_timer(111 * ms, out);
+  EXPECT_EQ(sent_data(out, 2, 2), update(2, 4));
+  EXPECT_EQ(node.next_wakeup(), std::nullopt);
+}
+
+// A node scheduled in a slot with nothing to send stays silent and waits for its next slot.
+TEST(BeaconScheduleNode, EmptyBufferSendsNothing) {
+  BeaconScheduleNode node(1);
+  MacActions out;
+  node.handle_frame(0, beacon_frame(0, {1, no_loop, 1, no_loop}), out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.next_wakeup(), 20 * ms);
+  node.handle_update(15 * ms, update(1, 1), out);
+  node.handle_timer(20 * ms, out);
+  EXPECT_EQ(sent_data(out, 1, 0), update(1, 1));
+  out.clear();
+  node.handle_timer(20 * ms, out);  // a repeated wake-up in the same slot
+  EXPECT_TRUE(out.empty());
+}
+
+TEST(BeaconScheduleNode, IgnoresBeaconsNotFromTheGatewayAndOtherFrames) {
+  BeaconScheduleNode node(1, BeaconScheduleNodeConfig{2});
+  MacActions out;
+  node.handle_update(0, update(1, 0), out);
+  node.handle_frame(1 * ms, beacon_frame(0, {1, 2, 1, 2}, node_address(2)), out);
+  node.handle_frame(1 * ms, Frame{MacHeader{0, gateway_address, node_address(1)}, Poll{1}}, out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_FALSE(node.slot_clock().synchronised());
+  EXPECT_EQ(node.next_wakeup(), std::nullopt);
+}
+
+TEST(BeaconScheduleNode, RejectsBadConfigs) {
+  EXPECT_THROW(BeaconScheduleNode(0), std::invalid_argument);
+  EXPECT_THROW(BeaconScheduleNode(4, BeaconScheduleNodeConfig{3}), std::invalid_argument);
+  EXPECT_EQ(BeaconScheduleNode(3, BeaconScheduleNodeConfig{3}).loop(), 3);
+}
+
+}  // namespace
+}  // namespace ncsmac::mac
