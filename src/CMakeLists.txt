@@ -23,6 +23,8 @@ add_library(ncsmac_lib STATIC
   mac/frame.cpp
   mac/frame_schedule.cpp
   mac/gateway_age_tracker.cpp
+  mac/polling_gateway.cpp
+  mac/polling_node.cpp
   mac/ranking_policy.cpp
   mac/slot_clock.cpp
   mac/update_buffer.cpp

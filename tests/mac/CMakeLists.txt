@@ -7,6 +7,8 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
   frame_schedule_test.cpp
   frame_test.cpp
   gateway_age_tracker_test.cpp
+  polling_gateway_test.cpp
+  polling_node_test.cpp
   ranking_policy_test.cpp
   slot_clock_test.cpp
   update_buffer_test.cpp

@@ -1,0 +1,35 @@
+#include "ncsmac/mac/polling_node.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace ncsmac::mac {
+
+PollingNode::PollingNode(LoopId loop) : loop_(loop) {
+  if (loop == no_loop || loop > max_loop_id) {
+    throw std::invalid_argument("PollingNode: loop must be in 1..max_loop_id, got " +
+                                std::to_string(loop));
+  }
+}
+
+void PollingNode::handle_update(TimeNs, const Data& update, MacActions&) {
+  newest_ = update;
+}
+
+void PollingNode::handle_frame(TimeNs, const Frame& frame, MacActions& out) {
+  const auto* poll = std::get_if<Poll>(&frame.payload);
+  if (poll == nullptr || poll->loop_id != loop_) return;
+  if (frame.header.destination != node_address(loop_) &&
+      frame.header.destination != broadcast_address) {
+    return;
+  }
+  if (!newest_) return;
+  out.transmit.push_back(
+      Frame{MacHeader{next_sequence_++, node_address(loop_), gateway_address}, *newest_});
+  last_sent_ = newest_;
+  ++data_frames_sent_;
+}
+
+void PollingNode::handle_timer(TimeNs, MacActions&) {}
+
+}  // namespace ncsmac::mac

@@ -1,0 +1,292 @@
+// PollingGateway (WiFresh, pMEF): one outstanding poll, the next poll at once on the answer,
+// the next best loop after a timeout. T_s = 10 ms, poll timeout 8 ms.
+#include "ncsmac/mac/polling_gateway.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+#include <vector>
+
+#include "ncsmac/mac/polling_node.hpp"
+
+namespace ncsmac::mac {
+namespace {
+
+constexpr DurationNs ms = kMillisecond;
+
+ErrorModel scalar_model(double a) {
+  return ErrorModel(Matrix::Constant(1, 1, a), Matrix::Constant(1, 1, 1.0));
+}
+
+Frame data_frame(LoopId loop, Step nu) {
+  return Frame{MacHeader{0, node_address(loop), gateway_address},
+               Data{loop, static_cast<std::uint32_t>(nu), nu, {0.0}}};
+}
+
+// The one poll in `out`: its loop, after checking the header.
+LoopId polled(const MacActions& out, std::uint16_t sequence) {
+  EXPECT_EQ(out.transmit.size(), 1u);
+  const Frame& frame = out.transmit.at(0);
+  const LoopId loop = std::get<Poll>(frame.payload).loop_id;
+  EXPECT_EQ(frame.header, (MacHeader{sequence, gateway_address, node_address(loop)}));
+  return loop;
+}
+
+// WiFresh, N = 2:
+//   time (ms)  10                13                   16                 24
+//   GW         P(1): Δ̃ 2 2 tie   rx 1 → P(2):         rx 2 → P(1):       timeout → P(1):
+//                                Δ̃ 1 vs 2             Δ̃ 1 1, r 1 1 tie   r1·Δ̃1 = 2/3·2 = 4/3
+//                                                                        r2·Δ̃2 = 1·1
+//   wakeups    18                21                   24                 32
+TEST(PollingGateway, PollsTheNextLoopAsSoonAsTheAnswerArrives) {
+  PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
+  EXPECT_EQ(gw.next_wakeup(), std::nullopt);
+  MacActions out;
+  gw.start(10 * ms, out);
+  EXPECT_EQ(polled(out, 0), 1);
+  EXPECT_EQ(gw.next_wakeup(), 18 * ms);
+
+  out.clear();
+  gw.handle_frame(13 * ms, data_frame(1, 0), out);
+  ASSERT_EQ(out.deliver.size(), 1u);
+  EXPECT_EQ(out.deliver[0].loop_id, 1);
+  EXPECT_EQ(polled(out, 1), 2);
+  EXPECT_EQ(gw.next_wakeup(), 21 * ms);
+
+  out.clear();
+  gw.handle_frame(16 * ms, data_frame(2, 1), out);
+  EXPECT_EQ(out.deliver.size(), 1u);
+  EXPECT_EQ(polled(out, 2), 1);
+  EXPECT_EQ(gw.next_wakeup(), 24 * ms);
+
+  out.clear();
+  gw.handle_timer(24 * ms - 1, out);
+  EXPECT_TRUE(out.empty());
+  gw.handle_timer(24 * ms, out);
+  EXPECT_TRUE(out.deliver.empty());
+  EXPECT_EQ(polled(out, 3), 1);
+  EXPECT_EQ(gw.timeouts(), 1u);
+  EXPECT_EQ(gw.polls_sent(), 4u);
+  EXPECT_EQ(gw.channel_reliability().polls_in_window(1, 24 * ms), 3u);
+  EXPECT_EQ(gw.channel_reliability().data_in_window(1, 24 * ms), 1u);
+  EXPECT_EQ(gw.next_wakeup(), 32 * ms);
+}
+
+// Timeout, N = 2, WiFresh:
+//   time (ms)  10            18
+//   GW         P(1)          no answer: r1 = 1/2, Δ̃1 = 2 → 1;  r2 = 1, Δ̃2 = 2 → 2: P(2)
+//                                                 19: late answer of loop 1: delivered, no poll
+TEST(PollingGateway, TimeoutPollsTheNextBestLoop) {
+  PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
+  MacActions out;
+  gw.start(10 * ms, out);
+  out.clear();
+  gw.handle_timer(18 * ms, out);
+  EXPECT_EQ(polled(out, 1), 2);
+  EXPECT_EQ(gw.polled_loop(), 2);
+  EXPECT_DOUBLE_EQ(gw.channel_reliability().reliability(1, 18 * ms), 0.5);
+
+  out.clear();
+  gw.handle_frame(19 * ms, data_frame(1, 0), out);
+  EXPECT_EQ(out.deliver.size(), 1u);
+  EXPECT_TRUE(out.transmit.empty());
+  EXPECT_EQ(gw.age_tracker().freshest_generation_step(1), 0);
+  EXPECT_EQ(gw.channel_reliability().data_in_window(1, 19 * ms), 0u);  // not RX of a poll
+  EXPECT_EQ(gw.next_wakeup(), 26 * ms);
+}
+
+// WiFresh picks max r·Δ̃ (eq. wifresh) while no poll is answered:
+//   time (ms)  0              8                   16                  24
+//   GW         P(1)           timeout             timeout             timeout
+//   r1·Δ̃1      1·1            1/2·1               1/2·2 = 1           1/3·3 = 1
+//   r2·Δ̃2      1·1            1·1                 1/2·2 = 1           1/2·3 = 1.5
+//   next       (tie) 1        2                   (tie) 1             2
+TEST(PollingGateway, WiFreshPrefersTheHigherReliabilityTimesAge) {
+  PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
+  MacActions out;
+  gw.start(0, out);
+  EXPECT_EQ(polled(out, 0), 1);
+  out.clear();
+  gw.handle_timer(8 * ms, out);
+  EXPECT_EQ(polled(out, 1), 2);
+  out.clear();
+  gw.handle_timer(16 * ms, out);
+  EXPECT_EQ(polled(out, 2), 1);
+  const std::vector<LoopView> views = gw.loop_views(24 * ms);
+  EXPECT_EQ(views[0].estimated_age, 3);
+  EXPECT_DOUBLE_EQ(views[0].reliability, 1.0 / 3.0);
+  EXPECT_EQ(views[1].estimated_age, 3);
+  EXPECT_DOUBLE_EQ(views[1].reliability, 1.0 / 2.0);
+  out.clear();
+  gw.handle_timer(24 * ms, out);
+  EXPECT_EQ(polled(out, 3), 2);
+}
+
+// pMEF with nMSE at equal ages prefers the hard loop, even as loop 2; WiFresh takes loop 1.
+TEST(PollingGateway, PmefPrefersTheHardLoopAtEqualAges) {
+  const ErrorModel easy = scalar_model(1.0);
+  const ErrorModel hard = scalar_model(1.2);
+  PollingGateway pmef_gw(PollingGatewayConfig{pmef()}, 2, 10 * ms, {&easy, &hard});
+  PollingGateway wifresh_gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms, {&easy, &hard});
+  MacActions out;
+  pmef_gw.start(20 * ms, out);
+  EXPECT_EQ(polled(out, 0), 2);
+  out.clear();
+  wifresh_gw.start(20 * ms, out);
+  EXPECT_EQ(polled(out, 0), 1);
+}
+
+TEST(PollingGateway, RejectsBadConfigs) {
+  const ErrorModel easy = scalar_model(1.0);
+  EXPECT_THROW(PollingGateway(PollingGatewayConfig{pmef()}, 2, 10 * ms), std::invalid_argument);
+  EXPECT_THROW(PollingGateway(PollingGatewayConfig{pmef()}, 2, 10 * ms, {&easy, nullptr}),
+               std::invalid_argument);
+  EXPECT_THROW(PollingGateway(PollingGatewayConfig{wifresh(), 0}, 2, 10 * ms),
+               std::invalid_argument);
+  EXPECT_THROW(PollingGateway(PollingGatewayConfig{wifresh()}, 2, 0), std::invalid_argument);
+  EXPECT_THROW(PollingGateway(PollingGatewayConfig{wifresh()}, 0, 10 * ms), std::invalid_argument);
+}
+
+// GW and PollingNodes on a hand-driven channel on a 1 ms grid: a poll reaches its node 1 ms
+// after it is sent, the answer reaches the GW `answer_delay` later (the paper: a round trip
+// shorter than a slot); the node of `lossy_loop` never answers. Plants sample at
+// 5 ms + ν·10 ms.
+struct PollingNetwork {
+  PollingNetwork(PollingGatewayConfig config, std::vector<const ErrorModel*> models,
+                 LoopId lossy_loop, DurationNs answer_delay = 2 * ms)
+      : gw(config, models.size(), 10 * ms, models),
+        lossy(lossy_loop),
+        answer(answer_delay),
+        polls(models.size()),
+        fresh(models.size()),
+        freshest(models.size(), -1) {
+    for (std::size_t i = 1; i <= models.size(); ++i) {
+      nodes.push_back(std::make_unique<PollingNode>(static_cast<LoopId>(i)));
+    }
+  }
+
+  void run(TimeNs end) {
+    struct InFlight {
+      TimeNs arrival;
+      Frame frame;
+    };
+    std::vector<InFlight> air;
+    MacActions out;
+    auto send_gw = [&](TimeNs now) {
+      for (Frame& f : out.transmit) {
+        ++polls[std::get<Poll>(f.payload).loop_id - 1];
+        log.push_back(f);
+        air.push_back({now + ms, std::move(f)});
+      }
+      out.clear();
+    };
+    gw.start(0, out);
+    send_gw(0);
+    for (TimeNs t = 0; t < end; t += ms) {
+      std::vector<InFlight> arriving;
+      for (const InFlight& f : air) {
+        if (f.arrival == t) arriving.push_back(f);
+      }
+      std::erase_if(air, [t](const InFlight& f) { return f.arrival == t; });
+      for (const InFlight& f : arriving) {
+        if (f.frame.type() == FrameType::poll) {
+          for (auto& node : nodes) {
+            node->handle_frame(t, f.frame, out);
+            if (node->loop() == lossy) out.transmit.clear();
+            for (Frame& reply : out.transmit) air.push_back({t + answer, std::move(reply)});
+            out.clear();
+          }
+        } else {
+          gw.handle_frame(t, f.frame, out);
+          for (const Data& d : out.deliver) {
+            if (d.generation_step > freshest[d.loop_id - 1]) {
+              freshest[d.loop_id - 1] = d.generation_step;
+              ++fresh[d.loop_id - 1];
+            }
+          }
+          send_gw(t);
+        }
+      }
+      if (t >= 5 * ms && (t - 5 * ms) % (10 * ms) == 0) {
+        const Step nu = (t - 5 * ms) / (10 * ms);
+        for (auto& node : nodes) {
+          node->handle_update(t, Data{node->loop(), static_cast<std::uint32_t>(nu), nu, {0.0}},
+                              out);
+        }
+      }
+      if (gw.next_wakeup() && *gw.next_wakeup() <= t) {
+        gw.handle_timer(t, out);
+        send_gw(t);
+      }
+    }
+  }
+
+  PollingGateway gw;
+  LoopId lossy;
+  DurationNs answer;
+  std::vector<std::unique_ptr<PollingNode>> nodes;
+  std::vector<std::size_t> polls;  // per loop
+  std::vector<std::size_t> fresh;  // per loop: deliveries newer than all before
+  std::vector<Step> freshest;      // per loop: ν of the freshest delivery
+  std::vector<Frame> log;          // every poll, in order
+};
+
+// The paper's 15 scalar loops (easy, mid, hard in repeating order) over 2 s on a perfect
+// channel with a 3 ms round trip: about 3 polls per sampling period for 15 loops, so the GW
+// must choose. pMEF gives the hard class the most fresh updates and the easy one the fewest;
+// WiFresh shares them equally (paper, Fig. "fractions"). The runs are deterministic; measured
+// here 146 : 223 : 294 for pMEF and 220 : 222 : 221 for WiFresh, so the margins below are wide.
+// The only timeout is the first poll at 0 ms, before any plant has sampled.
+TEST(PollingGateway, PmefFavoursTheHardClassWiFreshSharesEqually) {
+  const ErrorModel easy = scalar_model(1.0);
+  const ErrorModel mid = scalar_model(1.1);
+  const ErrorModel hard = scalar_model(1.2);
+  std::vector<const ErrorModel*> models;
+  for (std::size_t i = 0; i < 15; ++i) {
+    models.push_back(i % 3 == 0 ? &easy : i % 3 == 1 ? &mid : &hard);
+  }
+  for (const RankingPolicy policy : {pmef(), wifresh()}) {
+    PollingNetwork net(PollingGatewayConfig{policy}, models, no_loop);
+    net.run(2000 * ms);
+    EXPECT_EQ(net.gw.timeouts(), 1u);
+    std::size_t per_class[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < 15; ++i) per_class[i % 3] += net.fresh[i];
+    EXPECT_GT(per_class[0] + per_class[1] + per_class[2], 600u);  // 3 ms per poll, 2 s
+    if (policy == pmef()) {
+      EXPECT_GT(per_class[1], per_class[0] * 5 / 4);
+      EXPECT_GT(per_class[2], per_class[1] * 5 / 4);
+    } else {
+      const auto [lo, hi] = std::minmax({per_class[0], per_class[1], per_class[2]});
+      EXPECT_LE(hi - lo, hi / 20);  // within 5 %
+    }
+  }
+}
+
+// WiFresh with loop 2's node silent: every poll to it times out and lowers r2, but its Δ̃
+// grows without bound, so r2·Δ̃2 keeps winning polls (about 1 in 2 here). The answering loops
+// still get a fresh update at most of their polls. Timeouts: all of loop 2's finished polls
+// plus the first poll at 0 ms (before any sample).
+TEST(PollingGateway, AnUnansweringLoopCostsATimeoutPerPoll) {
+  PollingNetwork w(PollingGatewayConfig{wifresh()}, {nullptr, nullptr, nullptr}, 2);
+  w.run(2000 * ms);
+  EXPECT_EQ(w.fresh[1], 0u);
+  EXPECT_EQ(w.gw.timeouts(), w.polls[1] + 1 - (w.gw.polled_loop() == 2 ? 1u : 0u));
+  EXPECT_LT(w.gw.channel_reliability().reliability(2, 2000 * ms), 0.1);
+  EXPECT_GT(w.fresh[0], 80u);
+  EXPECT_GT(w.fresh[2], 80u);
+}
+
+TEST(PollingGateway, RunsAreDeterministic) {
+  const ErrorModel easy = scalar_model(1.0);
+  const ErrorModel hard = scalar_model(1.2);
+  PollingNetwork a(PollingGatewayConfig{pmef()}, {&easy, &hard, &hard}, 3);
+  PollingNetwork b(PollingGatewayConfig{pmef()}, {&easy, &hard, &hard}, 3);
+  a.run(1000 * ms);
+  b.run(1000 * ms);
+  EXPECT_EQ(a.log, b.log);
+  EXPECT_FALSE(a.log.empty());
+}
+
+}  // namespace
+}  // namespace ncsmac::mac

@@ -1,0 +1,78 @@
+// PollingNode: answers polls for its loop with its newest update, and nothing else.
+//
+//   time (ms)  0        3            5        12        15            17
+//   GW         P(1)                  P(1)     P(2)                    P(1)
+//   plant 1             ν=0                            ν=1
+//   node 1     (none)                tx ν=0   -                       tx ν=1
+#include "ncsmac/mac/polling_node.hpp"
+
+#include <gtest/gtest.h>
+
+namespace ncsmac::mac {
+namespace {
+
+constexpr DurationNs ms = kMillisecond;
+
+Frame poll_frame(LoopId loop, NodeAddress destination) {
+  return Frame{MacHeader{7, gateway_address, destination}, Poll{loop}};
+}
+
+Data update(LoopId loop, Step nu) {
+  return Data{loop, static_cast<std::uint32_t>(nu), nu, {1.0, -2.0}};
+}
+
+TEST(PollingNode, AnswersEachPollWithTheNewestUpdate) {
+  PollingNode node(1);
+  MacActions out;
+  node.handle_frame(0, poll_frame(1, node_address(1)), out);
+  EXPECT_TRUE(out.empty());  // nothing to send yet
+  node.handle_update(3 * ms, update(1, 0), out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.next_wakeup(), std::nullopt);
+
+  node.handle_frame(5 * ms, poll_frame(1, node_address(1)), out);
+  ASSERT_EQ(out.transmit.size(), 1u);
+  EXPECT_EQ(out.transmit[0].header, (MacHeader{0, node_address(1), gateway_address}));
+  EXPECT_EQ(std::get<Data>(out.transmit[0].payload), update(1, 0));
+  EXPECT_EQ(node.last_sent_update(), update(1, 0));
+
+  out.clear();
+  node.handle_frame(12 * ms, poll_frame(2, node_address(2)), out);  // for loop 2
+  EXPECT_TRUE(out.empty());
+
+  node.handle_update(15 * ms, update(1, 1), out);
+  node.handle_frame(17 * ms, poll_frame(1, node_address(1)), out);
+  ASSERT_EQ(out.transmit.size(), 1u);
+  EXPECT_EQ(out.transmit[0].header.sequence, 1);
+  EXPECT_EQ(std::get<Data>(out.transmit[0].payload), update(1, 1));
+  EXPECT_EQ(node.data_frames_sent(), 2u);
+  node.handle_timer(20 * ms, out);
+  EXPECT_EQ(out.transmit.size(), 1u);
+}
+
+TEST(PollingNode, RepeatsTheSameUpdateWhenNothingNewerCame) {
+  PollingNode node(3);
+  MacActions out;
+  node.handle_update(0, update(3, 4), out);
+  node.handle_frame(1 * ms, poll_frame(3, node_address(3)), out);
+  node.handle_frame(2 * ms, poll_frame(3, broadcast_address), out);
+  ASSERT_EQ(out.transmit.size(), 2u);
+  EXPECT_EQ(out.transmit[0].payload, out.transmit[1].payload);
+  EXPECT_EQ(out.transmit[1].header.sequence, 1);
+}
+
+TEST(PollingNode, IgnoresPollsAddressedElsewhereAndOtherFrames) {
+  PollingNode node(3);
+  MacActions out;
+  node.handle_update(0, update(3, 4), out);
+  node.handle_frame(1 * ms, poll_frame(3, node_address(4)), out);  // loop 3's poll, sent to 4
+  Beacon beacon;
+  beacon.frame_length_slots = 1;
+  beacon.slot_duration_us = 10'000;
+  node.handle_frame(1 * ms, Frame{MacHeader{}, beacon}, out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_THROW(PollingNode(0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ncsmac::mac
