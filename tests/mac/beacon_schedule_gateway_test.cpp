@@ -51,6 +51,9 @@ TEST(BeaconScheduleGateway, SendsARoundRobinBeaconEveryFrame) {
   EXPECT_EQ(first.schedule, round_robin_schedule(0, 20, 3));
   EXPECT_EQ(first.schedule[0], 1);
   EXPECT_EQ(gw.next_wakeup(), 200 * ms);
+  // Each slot granted counts as a poll for eq. channelrel: loop 1 has slots 0, 3, ..., 18.
+  EXPECT_EQ(gw.channel_reliability().polls_in_window(1, 0), 7u);
+  EXPECT_EQ(gw.channel_reliability().polls_in_window(3, 0), 6u);
 
   out.clear();
   gw.handle_frame(37 * ms, data_frame(2, 3), out);
@@ -59,6 +62,7 @@ TEST(BeaconScheduleGateway, SendsARoundRobinBeaconEveryFrame) {
   EXPECT_TRUE(out.transmit.empty());
   EXPECT_EQ(gw.age_tracker().freshest_generation_step(2), 3);
   EXPECT_EQ(gw.age_tracker().estimated_age(2, 47 * ms), 2);
+  EXPECT_EQ(gw.channel_reliability().data_in_window(2, 37 * ms), 1u);
 
   out.clear();
   gw.handle_timer(199 * ms, out);
