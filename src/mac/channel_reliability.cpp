@@ -20,8 +20,8 @@ ChannelReliability::ChannelReliability(std::size_t loop_count, DurationNs window
 
 ChannelReliability::Events& ChannelReliability::advance(LoopId loop, TimeNs now) const {
   if (loop == no_loop || loop > loops_.size()) {
-    throw std::out_of_range("ChannelReliability: loop " + std::to_string(loop) +
-                            " is not in 1.." + std::to_string(loops_.size()));
+    throw std::out_of_range("ChannelReliability: loop " + std::to_string(loop) + " is not in 1.." +
+                            std::to_string(loops_.size()));
   }
   if (now < latest_now_) {
     throw std::logic_error("ChannelReliability: time went back from " +

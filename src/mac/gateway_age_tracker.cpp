@@ -18,8 +18,8 @@ GatewayAgeTracker::GatewayAgeTracker(std::size_t loop_count, DurationNs sample_p
 
 std::size_t GatewayAgeTracker::index(LoopId loop) const {
   if (loop == no_loop || loop > entries_.size()) {
-    throw std::out_of_range("GatewayAgeTracker: loop " + std::to_string(loop) +
-                            " is not in 1.." + std::to_string(entries_.size()));
+    throw std::out_of_range("GatewayAgeTracker: loop " + std::to_string(loop) + " is not in 1.." +
+                            std::to_string(entries_.size()));
   }
   return static_cast<std::size_t>(loop) - 1;
 }

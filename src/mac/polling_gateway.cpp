@@ -15,7 +15,8 @@ void check(bool ok, const std::string& problem) {
 }  // namespace
 
 PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_count,
-                               DurationNs sample_period, std::vector<const ErrorModel*> error_models)
+                               DurationNs sample_period,
+                               std::vector<const ErrorModel*> error_models)
     : config_(config),
       loop_count_(loop_count),
       error_models_(std::move(error_models)),
@@ -49,9 +50,9 @@ void PollingGateway::poll_next(TimeNs now, MacActions& out) {
   polled_loop_ = select(loop_views(now), config_.policy);
   poll_time_ = now;
   reliability_.on_poll_sent(now, polled_loop_);
-  out.transmit.push_back(Frame{MacHeader{next_sequence_++, gateway_address,
-                                         node_address(polled_loop_)},
-                               Poll{polled_loop_}});
+  out.transmit.push_back(
+      Frame{MacHeader{next_sequence_++, gateway_address, node_address(polled_loop_)},
+            Poll{polled_loop_}});
   ++polls_sent_;
 }
 

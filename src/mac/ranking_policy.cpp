@@ -30,8 +30,7 @@ double RankingPolicy::log_score(const LoopView& view) const {
     case RankingMetric::nmse:
       if (view.error_model == nullptr) {
         throw std::invalid_argument(std::string("RankingPolicy: metric ") + name(metric) +
-                                    " needs an error model for loop " +
-                                    std::to_string(view.loop));
+                                    " needs an error model for loop " + std::to_string(view.loop));
       }
       log_f = metric == RankingMetric::mse ? view.error_model->log_mse(view.estimated_age)
                                            : view.error_model->log_nmse(view.estimated_age);
@@ -46,8 +45,8 @@ LoopId select(std::span<const LoopView> loops, const RankingPolicy& policy) {
   for (const LoopView& view : loops) {
     double score = policy.log_score(view);
     if (std::isnan(score)) score = -std::numeric_limits<double>::infinity();  // never preferred
-    const bool better = best == no_loop || score > best_score ||
-                        (score == best_score && view.loop < best);
+    const bool better =
+        best == no_loop || score > best_score || (score == best_score && view.loop < best);
     if (better) {
       best = view.loop;
       best_score = score;

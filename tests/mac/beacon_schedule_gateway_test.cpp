@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <map>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "ncsmac/mac/beacon_schedule_node.hpp"
@@ -144,7 +144,7 @@ TEST(BeaconScheduleGateway, RejectsBadConfigs) {
 // at 5 ms + ν·10 ms. Node grids therefore start at 1 ms: slot s covers [1 + 10 s, 11 + 10 s).
 //
 //   time (ms)  0    1        4    5          11       14   15        21 ...
-//   GW         B0                            
+//   GW         B0
 //   nodes           B0 rx,                   slot 1:
 //                   slot 0                   tx ν=0
 //   GW                                                rx
@@ -239,10 +239,10 @@ struct Network {
   std::vector<InFlight> air;
   std::map<std::uint64_t, LoopId> scheduled;  // slot → loop, from every beacon sent
   std::vector<std::pair<std::uint64_t, LoopId>> transmissions;  // (slot, loop) of data frames
-  std::vector<std::vector<TimeNs>> delivered;  // per loop: GW delivery times
-  std::vector<Data> pending_controller;        // delivered, not yet seen by the controller
-  std::vector<Step> controller_freshest;       // ν(t), 0 at the start (x[0] is known)
-  std::vector<std::vector<Step>> aoi;          // per loop: Δ[ν] at each sampling instant ν
+  std::vector<std::vector<TimeNs>> delivered;                   // per loop: GW delivery times
+  std::vector<Data> pending_controller;   // delivered, not yet seen by the controller
+  std::vector<Step> controller_freshest;  // ν(t), 0 at the start (x[0] is known)
+  std::vector<std::vector<Step>> aoi;     // per loop: Δ[ν] at each sampling instant ν
 };
 
 // RR with a perfect channel (paper eq. roundrobin_aoi): every loop is served once every N

@@ -44,19 +44,19 @@ TEST(RankingPolicy, MseMetricsNeedAnErrorModel) {
 }
 
 TEST(RankingPolicy, SelectTakesTheArgmax) {
-  const std::vector<LoopView> loops{{1, 4, 1.0, nullptr}, {2, 7, 1.0, nullptr},
-                                    {3, 5, 1.0, nullptr}};
+  const std::vector<LoopView> loops{
+      {1, 4, 1.0, nullptr}, {2, 7, 1.0, nullptr}, {3, 5, 1.0, nullptr}};
   EXPECT_EQ(select(loops, wifresh()), 2);
   // r·Δ̃: 1·4, 0.5·7 = 3.5, 1·5: loop 3.
-  const std::vector<LoopView> unreliable{{1, 4, 1.0, nullptr}, {2, 7, 0.5, nullptr},
-                                         {3, 5, 1.0, nullptr}};
+  const std::vector<LoopView> unreliable{
+      {1, 4, 1.0, nullptr}, {2, 7, 0.5, nullptr}, {3, 5, 1.0, nullptr}};
   EXPECT_EQ(select(unreliable, wifresh()), 3);
   EXPECT_EQ(select(unreliable, mef(RankingMetric::age)), 2);  // channel-unaware
 }
 
 TEST(RankingPolicy, TiesGoToTheLowestLoopIdInAnyOrder) {
-  const std::vector<LoopView> loops{{5, 3, 1.0, nullptr}, {2, 3, 1.0, nullptr},
-                                    {7, 3, 1.0, nullptr}, {4, 1, 1.0, nullptr}};
+  const std::vector<LoopView> loops{
+      {5, 3, 1.0, nullptr}, {2, 3, 1.0, nullptr}, {7, 3, 1.0, nullptr}, {4, 1, 1.0, nullptr}};
   EXPECT_EQ(select(loops, wifresh()), 2);
   // r·Δ̃ = 0.5·4 = 2 = 1·2: equal scores, loop 3 before loop 6.
   const std::vector<LoopView> equal{{6, 2, 1.0, nullptr}, {3, 4, 0.5, nullptr}};

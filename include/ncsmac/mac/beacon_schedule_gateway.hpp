@@ -67,13 +67,13 @@ class BeaconScheduleGateway final : public GatewayMac {
   const ChannelReliability& channel_reliability() const { return reliability_; }
   // The schedule of the last beacon sent, and the absolute index of that frame's first slot.
   const std::vector<LoopId>& current_schedule() const { return schedule_; }
-  std::uint64_t current_frame_first_slot() const { return frame_index_ * config_.frame_length_slots; }
+  std::uint64_t current_frame_first_slot() const {
+    return frame_index_ * config_.frame_length_slots;
+  }
   std::uint64_t beacons_sent() const { return beacons_sent_; }
 
  private:
-  DurationNs frame_duration() const {
-    return config_.slot_duration * config_.frame_length_slots;
-  }
+  DurationNs frame_duration() const { return config_.slot_duration * config_.frame_length_slots; }
   void send_beacon(TimeNs now, MacActions& out);
 
   BeaconScheduleGatewayConfig config_;

@@ -25,8 +25,8 @@
 namespace ncsmac::mac {
 
 struct PollingGatewayConfig {
-  RankingPolicy policy = pmef();                 // wifresh() or pmef(metric), or any policy
-  DurationNs poll_timeout = 8 * kMillisecond;    // > 0; the paper's poll round trip was < 1 slot
+  RankingPolicy policy = pmef();               // wifresh() or pmef(metric), or any policy
+  DurationNs poll_timeout = 8 * kMillisecond;  // > 0; the paper's poll round trip was < 1 slot
   DurationNs reliability_window = default_reliability_window;  // eq. channelrel: 0.5 s
 };
 

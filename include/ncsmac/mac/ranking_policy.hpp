@@ -22,8 +22,8 @@ namespace ncsmac::mac {
 // What a policy sees of one loop.
 struct LoopView {
   LoopId loop = no_loop;
-  Step estimated_age = 1;                 // Δ̃, in sampling periods, ≥ 0
-  double reliability = 1.0;               // r^ch (eq. channelrel), > 0
+  Step estimated_age = 1;                   // Δ̃, in sampling periods, ≥ 0
+  double reliability = 1.0;                 // r^ch (eq. channelrel), > 0
   const ErrorModel* error_model = nullptr;  // required by the mse and nmse metrics
 };
 
