@@ -137,6 +137,25 @@ TEST(PollingGateway, PmefPrefersTheHardLoopAtEqualAges) {
   EXPECT_EQ(polled(out, 0), 1);
 }
 
+// Only data frames addressed to the GW count: one to a node, or a poll heard back, changes
+// nothing and sends no poll.
+TEST(PollingGateway, IgnoresFramesThatAreNotDataForIt) {
+  PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
+  MacActions out;
+  gw.start(0, out);
+  out.clear();
+  Frame elsewhere = data_frame(1, 0);
+  elsewhere.header.destination = node_address(2);
+  gw.handle_frame(2 * ms, elsewhere, out);
+  gw.handle_frame(2 * ms, Frame{MacHeader{0, gateway_address, node_address(1)}, Poll{1}}, out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(gw.age_tracker().freshest_generation_step(1), std::nullopt);
+  EXPECT_EQ(gw.polls_sent(), 1u);
+  gw.handle_frame(3 * ms, data_frame(7, 0), out);  // not one of loops 1..2: delivered only
+  EXPECT_EQ(out.deliver.size(), 1u);
+  EXPECT_TRUE(out.transmit.empty());
+}
+
 TEST(PollingGateway, RejectsBadConfigs) {
   const ErrorModel easy = scalar_model(1.0);
   EXPECT_THROW(PollingGateway(PollingGatewayConfig{pmef()}, 2, 10 * ms), std::invalid_argument);
