@@ -18,10 +18,18 @@ add_library(ncsmac_lib STATIC
   control/zero_order_hold.cpp
   mac/adra_node.cpp
   mac/aloha_node.cpp
+  mac/beacon_schedule_gateway.cpp
+  mac/beacon_schedule_node.cpp
+  mac/channel_reliability.cpp
   mac/crc16.cpp
   mac/data_frame_sequencer.cpp
   mac/frame.cpp
   mac/random_access_gateway.cpp
+  mac/frame_schedule.cpp
+  mac/gateway_age_tracker.cpp
+  mac/polling_gateway.cpp
+  mac/polling_node.cpp
+  mac/ranking_policy.cpp
   mac/slot_clock.cpp
   mac/slot_start_timer.cpp
   mac/slotted_aloha_node.cpp

@@ -2,10 +2,18 @@
 ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
   adra_node_test.cpp
   aloha_node_test.cpp
+  beacon_schedule_gateway_test.cpp
+  beacon_schedule_node_test.cpp
+  channel_reliability_test.cpp
   crc16_test.cpp
+  frame_schedule_test.cpp
   frame_test.cpp
   random_access_gateway_test.cpp
   random_access_network_test.cpp
+  gateway_age_tracker_test.cpp
+  polling_gateway_test.cpp
+  polling_node_test.cpp
+  ranking_policy_test.cpp
   slot_clock_test.cpp
   slot_start_timer_test.cpp
   slotted_aloha_node_test.cpp
