@@ -2,9 +2,6 @@ configure_file(${PROJECT_SOURCE_DIR}/include/ncsmac/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/ncsmac/version.hpp @ONLY)
 
 add_library(ncsmac_lib STATIC
-  core/config_error.cpp
-  core/linalg.cpp
-  core/random_stream.cpp
   control/control_loop.cpp
   control/error_model.cpp
   control/inverted_pendulum.cpp
@@ -16,6 +13,9 @@ add_library(ncsmac_lib STATIC
   control/remote_estimator.cpp
   control/riccati.cpp
   control/zero_order_hold.cpp
+  core/config_error.cpp
+  core/linalg.cpp
+  core/random_stream.cpp
   mac/adra_node.cpp
   mac/aloha_node.cpp
   mac/beacon_schedule_gateway.cpp
@@ -24,23 +24,27 @@ add_library(ncsmac_lib STATIC
   mac/crc16.cpp
   mac/data_frame_sequencer.cpp
   mac/frame.cpp
-  mac/random_access_gateway.cpp
   mac/frame_schedule.cpp
   mac/gateway_age_tracker.cpp
   mac/polling_gateway.cpp
   mac/polling_node.cpp
+  mac/random_access_gateway.cpp
   mac/ranking_policy.cpp
   mac/slot_clock.cpp
   mac/slot_start_timer.cpp
   mac/slotted_aloha_node.cpp
   mac/update_buffer.cpp
   mac/wire_format.cpp
-  scenario/run_scenario.cpp
   medium/medium.cpp
+  scenario/run_scenario.cpp
   scenario/scenario_file.cpp
   scenario/toml_reader.cpp
+  sim/confidence_interval.cpp
   sim/presets.cpp
+  sim/protocol_factory.cpp
   sim/protocol_spec.cpp
+  sim/repetitions.cpp
+  sim/simulator.cpp
   theory/aoi_formulas.cpp
 )
 set_target_properties(ncsmac_lib PROPERTIES OUTPUT_NAME ncsmac)

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "inspect_command.hpp"
+#include "run_command.hpp"
 #include "ncsmac/core/config_error.hpp"
 #include "ncsmac/version.hpp"
 
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(ncsmac::kVersion));
   app.require_subcommand(1);
   ncsmac::cli::add_inspect_command(app);
+  ncsmac::cli::add_run_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

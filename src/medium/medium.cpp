@@ -121,6 +121,10 @@ DurationNs Medium::airtime(std::size_t frame_bytes) const {
 }
 
 TransmissionId Medium::begin(TimeNs start, RadioId sender, std::size_t frame_bytes) {
+  return begin_with_airtime(start, sender, airtime(frame_bytes));
+}
+
+TransmissionId Medium::begin_with_airtime(TimeNs start, RadioId sender, DurationNs duration) {
   if (sender >= radio_count_) throw std::out_of_range("Medium::begin: sender ≥ radio_count");
   if (start < latest_start_) {
     throw std::logic_error("Medium::begin: starts must be non-decreasing (" +
@@ -141,7 +145,6 @@ TransmissionId Medium::begin(TimeNs start, RadioId sender, std::size_t frame_byt
                            " is still transmitting until " + std::to_string(last_end_[sender]) +
                            " ns");
   }
-  const DurationNs duration = airtime(frame_bytes);
   if (duration <= 0) throw std::invalid_argument("Medium::begin: a frame needs a positive airtime");
   const TimeNs end = start + duration;
   transmissions_.push_back(Transmission{start, end, sender});

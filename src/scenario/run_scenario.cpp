@@ -137,7 +137,7 @@ void read_protocol(TomlReader& top, sim::ProtocolSpec& protocol) {
   if (frame < 1 || frame > 1024) throw proto->error("frame_length_slots", "must be 1..1024");
   protocol.frame_length_slots = static_cast<std::uint16_t>(frame);
   protocol.slot_duration = from_ms(positive(*proto, "slot_ms", 10.0, "milliseconds"));
-  protocol.poll_timeout = from_ms(positive(*proto, "poll_timeout_ms", 8.0, "milliseconds"));
+  protocol.poll_timeout = from_ms(positive(*proto, "poll_timeout_ms", 12.0, "milliseconds"));
   protocol.reliability_window =
       from_ms(positive(*proto, "reliability_window_ms", 500.0, "milliseconds"));
   if (const auto queue = proto->string("queue")) {

@@ -21,7 +21,7 @@ bool apply_preset(std::string_view name, DurationNs slot_duration, SimulationCon
     m.capture_enabled = true;
     m.capture_threshold_db = 6.0;
     m.default_link.rx_power_dbm = -60.0;
-    m.default_link.loss_probability = 0.02;
+    m.default_link.loss_probability = 0.0;
     config.rx_power_spread_db = 12.0;
     config.data_airtime = 3 * kMillisecond;
     config.control_airtime.reset();

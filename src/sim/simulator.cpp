@@ -122,6 +122,14 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
                             RandomStream(config.seed, StreamPurpose::timing,
                                          kJitterStreamOffset + r, repetition)});
   }
+  if (config.rx_power_spread_db > 0.0) {
+    for (std::size_t i = 1; i <= n; ++i) {
+      RandomStream power(config.seed, StreamPurpose::medium, 2'000'000 + i, repetition);
+      medium::LinkModel link = config.medium.default_link;
+      link.rx_power_dbm += (power.uniform01() - 0.5) * config.rx_power_spread_db;
+      medium_.set_link(static_cast<RadioId>(i), 0, link);
+    }
+  }
   result_.repetition = repetition;
   result_.loops.resize(n);
 }
@@ -298,14 +306,10 @@ void Simulation::on_transmission_end(TransmissionId id, TimeNs now) {
     }
     if (reception == medium::Reception::received) hand_frame(destination, frame, now);
   }
-  if (++events_since_forget_ >= 4096) {
+  // Every frame still in flight ends after now, so nothing asked later ended before now.
+  if (++events_since_forget_ >= 1024) {
     events_since_forget_ = 0;
-    TimeNs oldest = now;
-    for (const auto& [other_id, other] : in_flight_) {
-      (void)other;
-      oldest = std::min(oldest, medium_.end_time(other_id) - medium_.config().preamble_ns);
-    }
-    medium_.forget_before(oldest - 1 * kSecond);
+    medium_.forget_before(now);
   }
 }
 

@@ -91,6 +91,9 @@ class Medium {
   // last forget_before(), and busy_until(sender) (a radio sends one frame at a time).
   // std::out_of_range if sender ≥ radio_count. Ids count up from 0 in begin() order.
   TransmissionId begin(TimeNs start, RadioId sender, std::size_t frame_bytes);
+  // The same with the airtime given by the caller (> 0), for a runtime that overrides
+  // airtimes (the ideal preset: "a data frame fills its slot").
+  TransmissionId begin_with_airtime(TimeNs start, RadioId sender, DurationNs airtime);
   TimeNs end_time(TransmissionId id) const;
   RadioId sender(TransmissionId id) const;
 

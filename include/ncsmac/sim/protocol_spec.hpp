@@ -38,7 +38,7 @@ struct ProtocolSpec {
   std::uint16_t frame_length_slots = 20;
   DurationNs slot_duration = 10 * kMillisecond;
   // Polling mechanisms (WiFresh, pMEF).
-  DurationNs poll_timeout = 8 * kMillisecond;
+  DurationNs poll_timeout = 12 * kMillisecond;
   DurationNs reliability_window = 500 * kMillisecond;
   Queueing queue = Queueing::lcfs;
 };
