@@ -103,7 +103,12 @@ void run_scenario(const RunOptions& options) {
                        {"mean_nmse", loop([](const sim::LoopResult& l) { return l.mean_nmse; })},
                        {"mean_lqg_cost", loop([](const sim::LoopResult& l) { return l.mean_lqg_cost; })},
                        {"delivery_share", loop([](const sim::LoopResult& l) { return l.delivery_share; })},
-                       {"max_aoi", loop([](const sim::LoopResult& l) { return static_cast<double>(l.max_age); })}});
+                       {"max_aoi", loop([](const sim::LoopResult& l) { return static_cast<double>(l.max_age); })},
+                       {"transmissions", loop([](const sim::LoopResult& l) { return static_cast<double>(l.transmissions); })},
+                       {"deliveries", loop([](const sim::LoopResult& l) { return static_cast<double>(l.deliveries); })},
+                       {"collisions", loop([](const sim::LoopResult& l) { return static_cast<double>(l.collisions); })},
+                       {"link_losses", loop([](const sim::LoopResult& l) { return static_cast<double>(l.link_losses); })},
+                       {"half_duplex_losses", loop([](const sim::LoopResult& l) { return static_cast<double>(l.half_duplex_losses); })}});
     }
     doc["per_loop"] = loops;
     nlohmann::json divergences = nlohmann::json::array();

@@ -26,7 +26,7 @@ bool apply_preset(std::string_view name, DurationNs slot_duration, SimulationCon
     config.data_airtime = 3 * kMillisecond;
     config.control_airtime.reset();
     config.processing_delay = 500 * kMicrosecond;
-    config.processing_jitter = 3 * kMillisecond;
+    config.processing_jitter = 1 * kMillisecond;
     config.phases = PhaseMode::random;
     return true;
   }
