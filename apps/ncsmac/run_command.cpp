@@ -1,6 +1,7 @@
 #include "run_command.hpp"
 
 #include <fmt/format.h>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -19,7 +20,28 @@ struct RunOptions {
   std::vector<std::string> overrides;
   bool json = false;
   std::optional<std::size_t> threads;
+  std::string trace_file;
 };
+
+std::string joined(const std::vector<double>& values) {
+  std::string text;
+  for (std::size_t i = 0; i < values.size(); ++i) text += fmt::format("{}{:.17g}", i ? ";" : "", values[i]);
+  return text;
+}
+
+// One CSV row per traced loop and step: repetition, loop, step, AoI, then x, x̂ and u with
+// their entries separated by ';' (loops may differ in dimension).
+void write_trace(const std::string& file, const std::vector<sim::RunResult>& runs) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot open the trace file for writing", file));
+  out << "repetition,loop,step,age,state,estimate,input\n";
+  for (const sim::RunResult& run : runs) {
+    for (const sim::TraceRow& row : run.trace) {
+      out << fmt::format("{},{},{},{},{},{},{}\n", run.repetition, row.loop, row.step, row.age,
+                         joined(row.state), joined(row.estimate), joined(row.input));
+    }
+  }
+}
 
 nlohmann::json number_json(double value) {
   if (std::isfinite(value)) return value;
@@ -48,6 +70,10 @@ std::string estimate_text(const sim::Estimate& e) {
 void run_scenario(const RunOptions& options) {
   RunScenario scenario = load_run_scenario(options.file, options.overrides);
   sim::attach_protocol(scenario.protocol, scenario.simulation);
+  if (!options.trace_file.empty() && scenario.simulation.traced_loops.empty()) {
+    throw ConfigError(options.file, "run.trace_loops",
+                      "--trace needs loops to trace, e.g. --set run.trace_loops=[1,2]");
+  }
   const std::size_t threads = options.threads.value_or(scenario.threads);
   const bool terminal = isatty(STDERR_FILENO) != 0;
   const auto progress = [&](std::size_t done, std::size_t total) {
@@ -58,6 +84,7 @@ void run_scenario(const RunOptions& options) {
   };
   const std::vector<sim::RunResult> runs =
       sim::run_repetitions(scenario.simulation, scenario.repetitions, threads, progress);
+  if (!options.trace_file.empty()) write_trace(options.trace_file, runs);
 
   struct Row {
     const char* name;
@@ -155,6 +182,8 @@ void add_run_command(CLI::App& app) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   run->add_flag("--json", options->json, "Print JSON instead of text");
   run->add_option("--threads", options->threads, "Worker threads (default: the scenario's run.threads; 0 = all cores)");
+  run->add_option("--trace", options->trace_file,
+                  "Write the per-step trace (t, AoI, x, x̂, u) of run.trace_loops to this CSV file");
   run->callback([options] { run_scenario(*options); });
 }
 

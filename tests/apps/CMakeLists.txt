@@ -26,3 +26,25 @@ set_tests_properties(cli.inspect_missing_file PROPERTIES WILL_FAIL TRUE)
 
 add_test(NAME cli.no_subcommand_is_an_error COMMAND ncsmac)
 set_tests_properties(cli.no_subcommand_is_an_error PROPERTIES WILL_FAIL TRUE)
+
+# ncsmac run on the paper's scenario, shortened: KPIs with confidence intervals, per loop.
+set(paper_n15 ${PROJECT_SOURCE_DIR}/experiments/paper/contention_free_n15.toml)
+add_test(NAME cli.run_prints_kpis_with_intervals
+  COMMAND ncsmac run ${paper_n15} --set protocol.name=pmef --set run.repetitions=3 --set run.duration_s=10
+          --set run.evaluation_last_step=900)
+set_tests_properties(cli.run_prints_kpis_with_intervals PROPERTIES PASS_REGULAR_EXPRESSION
+  "pmef with N = 15, 3 repetitions.*mean_aoi +[0-9.]+ ± .*mean_lqg_cost.*15 hard")
+
+add_test(NAME cli.run_unknown_protocol_names_the_key
+  COMMAND ncsmac run ${paper_n15} --set protocol.name=token_ring)
+set_tests_properties(cli.run_unknown_protocol_names_the_key PROPERTIES PASS_REGULAR_EXPRESSION
+  "contention_free_n15.toml: protocol.name: unknown protocol \"token_ring\"; allowed: aloha")
+
+add_test(NAME cli.run_trace_without_loops_is_an_error
+  COMMAND ncsmac run ${paper_n15} --trace ${CMAKE_CURRENT_BINARY_DIR}/unused.csv)
+set_tests_properties(cli.run_trace_without_loops_is_an_error PROPERTIES PASS_REGULAR_EXPRESSION
+  "run.trace_loops: --trace needs loops to trace")
+
+# The JSON result is the same at 1 and 2 threads, byte for byte.
+add_test(NAME cli.run_same_result_at_any_thread_count
+  COMMAND sh -c "a=$($<TARGET_FILE:ncsmac> run ${paper_n15} --set protocol.name=wifresh --set run.repetitions=4 --set run.duration_s=6 --set run.evaluation_first_step=101 --set run.evaluation_last_step=500 --json --threads 1) && b=$($<TARGET_FILE:ncsmac> run ${paper_n15} --set protocol.name=wifresh --set run.repetitions=4 --set run.duration_s=6 --set run.evaluation_first_step=101 --set run.evaluation_last_step=500 --json --threads 2) && [ \"$a\" = \"$b\" ] && [ -n \"$a\" ]")
