@@ -1,7 +1,7 @@
 // Named settings of the medium and the radios' timing (docs/calibration.md gives the reasons):
 //   lab    calibrated to the paper's SDR lab: 802.15.4-like PHY (250 kbit/s, 192 µs preamble
 //          and turnaround), data frames of about 3 ms, processing delay 0.5 ms + U[0, 3] ms
-//          jitter, capture at 6 dB with node powers spread over 12 dB, 2 % link loss,
+//          jitter, capture at 6 dB with node powers spread over 12 dB, no independent link loss,
 //          unsynchronised sampling phases
 //   ideal  for theory checks: no loss, no jitter, no capture, no processing delay, control
 //          frames of 1 µs, a data frame fills the rest of its slot, aligned sampling phases
