@@ -1,0 +1,4 @@
+# tests/contract: the MAC machines' sans-I/O contract, observed inside simulator runs
+ncsmac_add_test_program(contract_tests TEST_PREFIX "contract."
+  protocol_contract_test.cpp
+)

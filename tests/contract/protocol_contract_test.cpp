@@ -1,0 +1,257 @@
+// The sans-I/O contract of every protocol's machines, observed inside real simulator runs
+// (lab preset, N = 5, 2 s): a recording wrapper decorates the factory's NodeMac and GatewayMac
+// and checks, after every call returns,
+//   - deadlines move forward: next_wakeup() never lies before the `now` of that call (the
+//     simulator clamps such a value to now, so a run alone would not show it);
+//   - who may send data, and from which entry point: slotted nodes (SA, ADRA, RR, MEF) only from
+//     handle_timer or handle_frame(beacon), ALOHA nodes only from handle_update, polling nodes
+//     (WiFresh, pMEF) only from handle_frame(poll); a gateway never sends data;
+//   - the same seed and repetition give the same action trace.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ncsmac/sim/simulator.hpp"
+#include "sim/sim_test_support.hpp"
+
+namespace ncsmac::sim {
+namespace {
+
+using testing::all_protocols;
+using testing::make_config;
+using testing::spec_of;
+
+enum class Call : std::uint8_t { start, update, frame, timer };
+
+struct Action {
+  std::uint32_t machine = 0;  // 0: gateway, i: loop i's node
+  Call call = Call::start;
+  TimeNs now = 0;
+  mac::FrameType received = mac::FrameType::data;  // for Call::frame
+  std::vector<mac::Frame> sent;
+  std::vector<mac::Data> delivered;
+  std::optional<TimeNs> wakeup;
+  friend bool operator==(const Action&, const Action&) = default;
+};
+
+struct Recorder {
+  std::vector<Action> actions;
+  std::vector<std::string> violations;
+
+  void record(std::uint32_t machine, Call call, TimeNs now, const mac::Frame* frame,
+              const mac::MacActions& before_size_source, std::size_t sent_before,
+              std::size_t delivered_before, std::optional<TimeNs> wakeup) {
+    Action a;
+    a.machine = machine;
+    a.call = call;
+    a.now = now;
+    if (frame != nullptr) a.received = frame->type();
+    a.sent.assign(before_size_source.transmit.begin() + static_cast<std::ptrdiff_t>(sent_before),
+                  before_size_source.transmit.end());
+    a.delivered.assign(
+        before_size_source.deliver.begin() + static_cast<std::ptrdiff_t>(delivered_before),
+        before_size_source.deliver.end());
+    a.wakeup = wakeup;
+    if (wakeup && *wakeup < now) {
+      std::ostringstream message;
+      message << "machine " << machine << " call " << static_cast<int>(call) << " at " << now
+              << " ns left next_wakeup " << *wakeup << " ns in the past";
+      violations.push_back(message.str());
+    }
+    actions.push_back(std::move(a));
+  }
+};
+
+class RecordingNode final : public mac::NodeMac {
+ public:
+  RecordingNode(std::unique_ptr<mac::NodeMac> inner, std::shared_ptr<Recorder> recorder)
+      : inner_(std::move(inner)), recorder_(std::move(recorder)) {}
+  void handle_update(TimeNs now, const mac::Data& update, mac::MacActions& out) override {
+    const std::size_t s = out.transmit.size(), d = out.deliver.size();
+    inner_->handle_update(now, update, out);
+    recorder_->record(loop(), Call::update, now, nullptr, out, s, d, next_wakeup());
+  }
+  void handle_frame(TimeNs now, const mac::Frame& frame, mac::MacActions& out) override {
+    const std::size_t s = out.transmit.size(), d = out.deliver.size();
+    inner_->handle_frame(now, frame, out);
+    recorder_->record(loop(), Call::frame, now, &frame, out, s, d, next_wakeup());
+  }
+  void handle_timer(TimeNs now, mac::MacActions& out) override {
+    const std::size_t s = out.transmit.size(), d = out.deliver.size();
+    inner_->handle_timer(now, out);
+    recorder_->record(loop(), Call::timer, now, nullptr, out, s, d, next_wakeup());
+  }
+  std::optional<TimeNs> next_wakeup() const override { return inner_->next_wakeup(); }
+  mac::LoopId loop() const override { return inner_->loop(); }
+
+ private:
+  std::unique_ptr<mac::NodeMac> inner_;
+  std::shared_ptr<Recorder> recorder_;
+};
+
+class RecordingGateway final : public mac::GatewayMac {
+ public:
+  RecordingGateway(std::unique_ptr<mac::GatewayMac> inner, std::shared_ptr<Recorder> recorder)
+      : inner_(std::move(inner)), recorder_(std::move(recorder)) {}
+  void start(TimeNs now, mac::MacActions& out) override {
+    const std::size_t s = out.transmit.size(), d = out.deliver.size();
+    inner_->start(now, out);
+    recorder_->record(0, Call::start, now, nullptr, out, s, d, next_wakeup());
+  }
+  void handle_frame(TimeNs now, const mac::Frame& frame, mac::MacActions& out) override {
+    const std::size_t s = out.transmit.size(), d = out.deliver.size();
+    inner_->handle_frame(now, frame, out);
+    recorder_->record(0, Call::frame, now, &frame, out, s, d, next_wakeup());
+  }
+  void handle_timer(TimeNs now, mac::MacActions& out) override {
+    const std::size_t s = out.transmit.size(), d = out.deliver.size();
+    inner_->handle_timer(now, out);
+    recorder_->record(0, Call::timer, now, nullptr, out, s, d, next_wakeup());
+  }
+  std::optional<TimeNs> next_wakeup() const override { return inner_->next_wakeup(); }
+
+ private:
+  std::unique_ptr<mac::GatewayMac> inner_;
+  std::shared_ptr<Recorder> recorder_;
+};
+
+// The config of `name` with every machine wrapped, recording into `recorder`.
+SimulationConfig recorded_config(ProtocolName name, const std::shared_ptr<Recorder>& recorder) {
+  SimulationConfig config = make_config(5, spec_of(name), "lab", {"easy", "mid", "hard"});
+  config.step_count = 200;  // 2 s at 100 Hz
+  config.window = EvaluationWindow{21, 199};
+  NodeFactory node = config.make_node;
+  GatewayFactory gateway = config.make_gateway;
+  config.make_node = [node, recorder](mac::LoopId loop, RandomStream rng) {
+    return std::make_unique<RecordingNode>(node(loop, std::move(rng)), recorder);
+  };
+  config.make_gateway = [gateway, recorder](const GatewayContext& context, RandomStream rng) {
+    return std::make_unique<RecordingGateway>(gateway(context, std::move(rng)), recorder);
+  };
+  return config;
+}
+
+bool is_data(const mac::Frame& frame) { return frame.type() == mac::FrameType::data; }
+
+// Whether a node of `name` may emit a data frame from this call.
+bool may_send_data(ProtocolName name, const Action& a) {
+  switch (name) {
+    case ProtocolName::aloha:
+      return a.call == Call::update;
+    case ProtocolName::slotted_aloha:
+    case ProtocolName::adra:
+    case ProtocolName::round_robin:
+    case ProtocolName::mef:
+      return a.call == Call::timer ||
+             (a.call == Call::frame && a.received == mac::FrameType::beacon);
+    case ProtocolName::wifresh:
+    case ProtocolName::pmef:
+      return a.call == Call::frame && a.received == mac::FrameType::poll;
+  }
+  return false;
+}
+
+class ProtocolContract : public ::testing::TestWithParam<ProtocolName> {};
+
+TEST_P(ProtocolContract, DeadlinesMoveForwardAndDataComesFromTheRightCalls) {
+  const ProtocolName name = GetParam();
+  auto recorder = std::make_shared<Recorder>();
+  const RunResult result = simulate(recorded_config(name, recorder), 0);
+  EXPECT_FALSE(result.diverged);
+  EXPECT_TRUE(recorder->violations.empty())
+      << recorder->violations.size() << " violations, first: " << recorder->violations.front();
+  std::size_t data_frames = 0;
+  std::size_t node_calls = 0;
+  std::size_t gateway_calls = 0;
+  for (const Action& a : recorder->actions) {
+    (a.machine == 0 ? gateway_calls : node_calls) += 1;
+    for (const mac::Frame& frame : a.sent) {
+      if (!is_data(frame)) continue;
+      ASSERT_NE(a.machine, 0u) << "a gateway sent a data frame at " << a.now;
+      ++data_frames;
+      ASSERT_TRUE(may_send_data(name, a))
+          << "node " << a.machine << " sent data from call " << static_cast<int>(a.call)
+          << " (received " << mac::name(a.received) << ") at " << a.now << " ns";
+      const auto& payload = std::get<mac::Data>(frame.payload);
+      EXPECT_EQ(payload.loop_id, a.machine);
+      EXPECT_EQ(frame.header.destination, mac::gateway_address);
+    }
+    if (a.machine != 0) {
+      EXPECT_TRUE(a.delivered.empty()) << "only a gateway delivers updates";
+    }
+  }
+  EXPECT_GT(node_calls, 0u);
+  EXPECT_GT(gateway_calls, 0u);
+  // The wrappers saw every data frame that went on the air (some may still sit in a queue).
+  std::uint64_t on_air = 0;
+  for (const LoopResult& loop : result.loops) on_air += loop.transmissions;
+  EXPECT_GE(data_frames, on_air);
+  EXPECT_LE(data_frames, on_air + 2 * result.loops.size());
+  EXPECT_GT(on_air, 0u);
+}
+
+TEST_P(ProtocolContract, SameSeedGivesTheSameActionTrace) {
+  const ProtocolName name = GetParam();
+  auto first = std::make_shared<Recorder>();
+  auto second = std::make_shared<Recorder>();
+  auto other = std::make_shared<Recorder>();
+  simulate(recorded_config(name, first), 4);
+  simulate(recorded_config(name, second), 4);
+  simulate(recorded_config(name, other), 5);
+  ASSERT_EQ(first->actions.size(), second->actions.size());
+  for (std::size_t i = 0; i < first->actions.size(); ++i) {
+    ASSERT_TRUE(first->actions[i] == second->actions[i]) << "action " << i << " differs";
+  }
+  // A different repetition (other phases, jitter, noise) gives another trace.
+  EXPECT_FALSE(first->actions == other->actions);
+}
+
+// The checks can fail: a node that sends each update at once from handle_update and asks for a
+// timer 1 ms in the past breaks both rules for a slotted protocol.
+class BrokenNode final : public mac::NodeMac {
+ public:
+  explicit BrokenNode(mac::LoopId loop) : loop_(loop) {}
+  void handle_update(TimeNs now, const mac::Data& update, mac::MacActions& out) override {
+    out.transmit.push_back(mac::Frame{
+        mac::MacHeader{0, mac::node_address(loop_), mac::gateway_address}, update});
+    wake_ = now - kMillisecond;
+  }
+  void handle_frame(TimeNs, const mac::Frame&, mac::MacActions&) override {}
+  void handle_timer(TimeNs, mac::MacActions&) override { wake_.reset(); }
+  std::optional<TimeNs> next_wakeup() const override { return wake_; }
+  mac::LoopId loop() const override { return loop_; }
+
+ private:
+  mac::LoopId loop_;
+  std::optional<TimeNs> wake_;
+};
+
+TEST(ProtocolContractChecks, CatchABrokenNode) {
+  auto recorder = std::make_shared<Recorder>();
+  SimulationConfig config = recorded_config(ProtocolName::slotted_aloha, recorder);
+  config.make_node = [recorder](mac::LoopId loop, RandomStream) {
+    return std::make_unique<RecordingNode>(std::make_unique<BrokenNode>(loop), recorder);
+  };
+  simulate(config, 0);
+  EXPECT_FALSE(recorder->violations.empty());
+  std::size_t wrong_origin = 0;
+  for (const Action& a : recorder->actions) {
+    for (const mac::Frame& frame : a.sent) {
+      if (a.machine != 0 && is_data(frame) && !may_send_data(ProtocolName::slotted_aloha, a)) {
+        ++wrong_origin;
+      }
+    }
+  }
+  EXPECT_GT(wrong_origin, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllProtocols, ProtocolContract, ::testing::ValuesIn(all_protocols()),
+                         [](const ::testing::TestParamInfo<ProtocolName>& param) {
+                           return std::string(to_string(param.param));
+                         });
+
+}  // namespace
+}  // namespace ncsmac::sim

@@ -1,0 +1,360 @@
+// The simulator against closed-form theory (ideal preset) and its bookkeeping: counters,
+// delivery shares, the per-step trace, divergence, invalid configurations.
+#include "ncsmac/sim/simulator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <vector>
+
+#include "ncsmac/sim/confidence_interval.hpp"
+#include "ncsmac/sim/repetitions.hpp"
+#include "ncsmac/theory/aoi_formulas.hpp"
+#include "sim/sim_test_support.hpp"
+
+namespace ncsmac::sim {
+namespace {
+
+using testing::all_protocols;
+using testing::kSlot;
+using testing::make_config;
+using testing::spec_of;
+using testing::standard_error;
+
+std::vector<double> network_ages(const std::vector<RunResult>& runs) {
+  std::vector<double> ages;
+  for (const RunResult& r : runs) ages.push_back(r.network.mean_age);
+  return ages;
+}
+
+// RR under the ideal preset: loop i sends the update of step s in slot s ≡ i − 1 (mod N), it
+// arrives at the end of the slot, before the sample of step s + 1, so the loop's AoI cycles
+// 1, 2, ..., N from the first frame on (the schedule continues across beacon frames). Over a
+// window of whole cycles the time average is exactly (N + 1)/2 (the default window of 2000
+// steps is not a multiple of every N, which would leave an edge term of up to N²/8/2000).
+TEST(SimulatorTheory, RoundRobinMeanAoiIsExactlyHalfOfNPlusOne) {
+  for (int n = 2; n <= 15; ++n) {
+    SCOPED_TRACE("N = " + std::to_string(n));
+    SimulationConfig config = make_config(static_cast<std::size_t>(n), spec_of(ProtocolName::round_robin));
+    const Step cycles = 30;
+    config.window = EvaluationWindow{101, 100 + cycles * n};
+    config.step_count = config.window.last + 1;
+    const RunResult result = simulate(config, 0);
+    const double expected = theory::round_robin_mean_aoi(n);
+    EXPECT_DOUBLE_EQ(expected, (n + 1) / 2.0);
+    EXPECT_NEAR(result.network.mean_age, expected, 1e-9);
+    EXPECT_EQ(result.network.max_age, n);
+    EXPECT_EQ(result.collisions, 0u);
+    for (const LoopResult& loop : result.loops) {
+      EXPECT_NEAR(loop.mean_age, expected, 1e-9);
+      EXPECT_EQ(loop.max_age, n);
+    }
+  }
+}
+
+// SA under the ideal preset is the Bernoulli model of eq. AoISA exactly: every node holds the
+// fresh sample of the slot's step at each slot start, sends it with probability p, and it gets
+// through iff no other node sends. Mean AoI 1/(p (1 − p)^(N − 1)).
+// Tolerance: 4 standard errors of the mean over 16 repetitions (each the network mean over
+// 2000 steps); under the model a 4-SE miss has probability < 1e-4 (t with 15 df: ~1e-3).
+TEST(SimulatorTheory, SlottedAlohaMeetsAoiFormula) {
+  // SA_REPS=300 tightens the check (then: 6.770 / 12.209 / 25.834 against 6.750 / 12.207 /
+  // 25.812, within 1.3 SE).
+  const std::size_t kSaReps = std::getenv("SA_REPS") ? std::stoul(std::getenv("SA_REPS")) : 16;
+  for (const int n : {3, 5, 10}) {
+    SCOPED_TRACE("N = " + std::to_string(n));
+    ProtocolSpec spec = spec_of(ProtocolName::slotted_aloha);
+    const double p = 1.0 / n;
+    spec.access_probability = p;
+    const SimulationConfig config = make_config(static_cast<std::size_t>(n), spec);
+    const std::vector<double> ages = network_ages(run_repetitions(config, kSaReps, 2));
+    const Estimate estimate = estimate_mean(ages);
+    const double se = standard_error(ages);
+    const double expected = theory::slotted_aloha_mean_aoi(n, p);
+    RecordProperty("mean_aoi_N" + std::to_string(n), std::to_string(estimate.mean));
+    std::printf("SA N=%d: sim %.4f ± %.4f (SE), theory %.4f\n", n, estimate.mean, se, expected);
+    EXPECT_NEAR(estimate.mean, expected, 4.0 * se);
+    EXPECT_GT(se, 0.0);
+    EXPECT_LT(se, 0.05 * expected);  // the check has teeth: the SE is a few % at most
+  }
+}
+
+// ADRA (N = 5) against the renewal/mean-field formula at small p, where docs/theory.md records
+// gaps of −0.6 … −0.1 % in a 2·10⁶-slot Monte Carlo and sets ±1.5 %. The node's threshold counts
+// the AoI one step later than the theory's (mac/adra_node.hpp), so theory δ runs as node δ + 1;
+// explicit values go to the node unchanged. Tolerance: 1.5 % of the formula plus 4 SE of the
+// mean over 16 repetitions.
+// Data airtime slot − 2 µs, not the preset's slot − 1 µs: with a full slot the ACK of the last
+// slot of a beacon frame (1 µs from the data frame's end) delays the next beacon by 1 µs, the
+// nodes move their slot grid by that microsecond, and for the rest of that frame every update
+// arrives 1 µs after the next sampling instant (one step older): +5 … +8 % over the formula
+// at these points (measured: 13.27 / 11.64 / 10.69 against 12.30 / 10.93 / 10.18).
+// docs/calibration.md, "ideal".
+TEST(SimulatorTheory, AdraMeetsAoiFormulaAtSmallAccessProbability) {
+  struct Point {
+    int delta;  // theory δ
+    double p;
+  };
+  const int n = 5;
+  for (const Point point : {Point{2, 0.3}, Point{3, 0.3}, Point{4, 0.2}}) {
+    SCOPED_TRACE("delta = " + std::to_string(point.delta) + ", p = " + std::to_string(point.p));
+    ProtocolSpec spec = spec_of(ProtocolName::adra);
+    spec.age_threshold = point.delta + 1;
+    spec.access_probability = point.p;
+    const AdraParameters used = adra_parameters(spec, n);
+    EXPECT_EQ(used.age_threshold, point.delta + 1);
+    EXPECT_EQ(used.access_probability, point.p);
+    SimulationConfig config = make_config(n, spec);
+    config.data_airtime = kSlot - 2 * kMicrosecond;
+    const std::vector<double> ages = network_ages(run_repetitions(config, 16, 2));
+    const double mean = estimate_mean(ages).mean;
+    const double se = standard_error(ages);
+    const double expected = theory::adra_mean_aoi(n, point.delta, point.p);
+    std::printf("ADRA N=%d delta=%d p=%.2f: sim %.4f ± %.4f (SE), theory %.4f (%+.2f %%)\n", n,
+                point.delta, point.p, mean, se, expected, 100.0 * (mean / expected - 1.0));
+    EXPECT_NEAR(mean, expected, 0.015 * expected + 4.0 * se);
+  }
+}
+
+// Pure ALOHA with random phases and no jitter: every node sends each sample at its phase for τ,
+// so node i's frames all survive iff no other node's phase lies within ±τ of its own (on the
+// circle of one period T): probability (1 − 2τ/T)^(N − 1) for independent uniform phases. Phases
+// are drawn per repetition, so the delivery ratio over many short repetitions estimates it.
+// Ratio = deliveries / frames whose outcome is known (the frames still on the air when the run
+// ends have none). Tolerance: 4 SE of the mean of the per-repetition ratios (independent
+// repetitions; the nodes within one are correlated). Against Abramson's e^(−2G), G = Nτ/T
+// (Poisson arrivals, N instead of N − 1 others), only loosely: within 0.1.
+TEST(SimulatorTheory, PureAlohaDeliveryRatioMatchesPhaseOverlapProbability) {
+  struct Point {
+    std::size_t n;
+    DurationNs airtime;
+  };
+  for (const Point point : {Point{3, 1 * kMillisecond}, Point{6, 500 * kMicrosecond}}) {
+    SCOPED_TRACE("N = " + std::to_string(point.n));
+    SimulationConfig config = make_config(point.n, spec_of(ProtocolName::aloha));
+    config.phases = PhaseMode::random;
+    config.data_airtime = point.airtime;
+    config.step_count = 40;
+    config.window = EvaluationWindow{1, 39};
+    const std::vector<RunResult> runs = run_repetitions(config, 1500, 2);
+    std::vector<double> ratios;
+    std::uint64_t sent = 0;
+    std::uint64_t delivered = 0;
+    for (const RunResult& run : runs) {
+      std::uint64_t resolved = 0;
+      std::uint64_t ok = 0;
+      for (const LoopResult& loop : run.loops) {
+        resolved += loop.deliveries + loop.collisions + loop.link_losses + loop.half_duplex_losses;
+        ok += loop.deliveries;
+        EXPECT_EQ(loop.link_losses + loop.half_duplex_losses, 0u);
+        // The frame of the last sample would start in the same nanosecond, after the run's
+        // last event: 39 or 40 frames per node.
+        EXPECT_GE(loop.transmissions, 39u);
+        EXPECT_LE(loop.transmissions, 40u);
+      }
+      sent += resolved;
+      delivered += ok;
+      ratios.push_back(static_cast<double>(ok) / static_cast<double>(resolved));
+    }
+    const double ratio = static_cast<double>(delivered) / static_cast<double>(sent);
+    const double se = standard_error(ratios);
+    const double tau_over_t = static_cast<double>(point.airtime) / static_cast<double>(kSlot);
+    const double expected = std::pow(1.0 - 2.0 * tau_over_t, static_cast<double>(point.n - 1));
+    const double abramson =
+        theory::pure_aloha_success_probability(static_cast<double>(point.n) * tau_over_t);
+    std::printf("ALOHA N=%zu tau/T=%.3f: sim %.4f ± %.4f (SE), (1-2tau/T)^(N-1) %.4f, "
+                "e^-2G %.4f\n",
+                point.n, tau_over_t, ratio, se, expected, abramson);
+    EXPECT_NEAR(ratio, expected, 4.0 * se);
+    EXPECT_LT(se, 0.02);
+    EXPECT_NEAR(ratio, abramson, 0.1);
+  }
+}
+
+// Per loop: nothing is delivered that was not sent, and every data frame that reached its end
+// has exactly one outcome at the GW; the frames still on the air (or queued behind the radio's
+// processing delay) when the last sample is taken have none yet, at most two per node here (one
+// sample per 10 ms against 3 ms frames and ≤ 3.5 ms of delay). Network counters are the sums,
+// plus the GW's own frames in `transmissions`.
+TEST(Simulator, CountersAddUpForEveryProtocol) {
+  for (const ProtocolName name : all_protocols()) {
+    SCOPED_TRACE(std::string(to_string(name)));
+    SimulationConfig config = make_config(5, spec_of(name), "lab", {"easy", "mid", "hard"});
+    config.step_count = 300;
+    config.traced_loops = {3};
+    config.window = EvaluationWindow{51, 299};
+    const RunResult result = simulate(config, 3);
+    std::uint64_t sent = 0;
+    std::uint64_t delivered = 0;
+    std::uint64_t collided = 0;
+    double shares = 0;
+    for (const LoopResult& loop : result.loops) {
+      const std::uint64_t resolved =
+          loop.deliveries + loop.collisions + loop.link_losses + loop.half_duplex_losses;
+      EXPECT_LE(loop.deliveries, loop.transmissions);
+      EXPECT_LE(resolved, loop.transmissions);
+      EXPECT_LE(loop.transmissions - resolved, 2u);
+      EXPECT_EQ(loop.link_losses, 0u);  // the lab preset has no independent link loss
+      sent += loop.transmissions;
+      delivered += loop.deliveries;
+      collided += loop.collisions;
+      shares += loop.delivery_share;
+      EXPECT_EQ(loop.delivery_share, static_cast<double>(loop.deliveries) /
+                                         static_cast<double>(result.deliveries));
+    }
+    EXPECT_GT(delivered, 0u);
+    EXPECT_EQ(result.deliveries, delivered);
+    EXPECT_EQ(result.collisions, collided);
+    EXPECT_NEAR(shares, 1.0, 1e-12);
+    if (name == ProtocolName::aloha) {
+      EXPECT_EQ(result.transmissions, sent);  // no beacons, polls or ACKs
+    } else {
+      EXPECT_GT(result.transmissions, sent);
+    }
+    const bool polling = name == ProtocolName::wifresh || name == ProtocolName::pmef;
+    EXPECT_EQ(result.poll_round_trips > 0, polling);
+    if (polling) {
+      EXPECT_LE(result.poll_round_trips, result.deliveries);
+      EXPECT_GT(result.mean_poll_round_trip_ms, 3.0);  // at least the 3 ms answer
+      EXPECT_LE(result.mean_poll_round_trip_ms, result.max_poll_round_trip_ms);
+      EXPECT_LT(result.max_poll_round_trip_ms, 12.0);  // an answer after the timeout is no round trip
+    }
+    EXPECT_FALSE(result.diverged);
+    EXPECT_EQ(result.steps_simulated, config.step_count);
+  }
+}
+
+// simulate is a pure function of (config, repetition), bit for bit, for every protocol (lab
+// preset: random phases, jitter, capture, all drawn from the seeded streams).
+TEST(Simulator, SameRepetitionGivesBitIdenticalResults) {
+  for (const ProtocolName name : all_protocols()) {
+    SCOPED_TRACE(std::string(to_string(name)));
+    SimulationConfig config = make_config(5, spec_of(name), "lab", {"easy", "mid", "hard"});
+    config.step_count = 300;
+    config.window = EvaluationWindow{51, 299};
+    config.traced_loops = {1, 4};
+    const RunResult first = simulate(config, 7);
+    const RunResult second = simulate(config, 7);
+    testing::expect_identical(first, second);
+    const RunResult other = simulate(config, 8);
+    EXPECT_NE(first.network.mean_lqg_cost, other.network.mean_lqg_cost);
+    config.seed = 2;
+    EXPECT_NE(first.network.mean_lqg_cost, simulate(config, 7).network.mean_lqg_cost);
+  }
+}
+
+TEST(Simulator, DeliverySharesAreZeroWithoutDeliveries) {
+  ProtocolSpec spec = spec_of(ProtocolName::slotted_aloha);
+  spec.access_probability = 0.0;
+  SimulationConfig config = make_config(3, spec);
+  config.step_count = 100;
+  config.window = EvaluationWindow{1, 99};
+  const RunResult result = simulate(config, 0);
+  EXPECT_EQ(result.deliveries, 0u);
+  for (const LoopResult& loop : result.loops) {
+    EXPECT_EQ(loop.transmissions, 0u);
+    EXPECT_EQ(loop.delivery_share, 0.0);
+    EXPECT_EQ(loop.max_age, 99);  // nothing arrives: Δ[t] = t
+  }
+}
+
+// The trace of a traced loop has one row per step; x̂ is the controller's estimator
+// x̂[t] = A^Δ x[t − Δ] + Σ_{q=1..Δ} A^{q−1} B u[t − q] (scalar mid loop: A = 1.1, B = 1), with
+// x[0] = 0 known (Δ[t] ≤ t); Δ ≥ 1 always; u = −L x̂.
+TEST(Simulator, TraceRecordsStateEstimateAndInputConsistentWithAge) {
+  ProtocolSpec spec = spec_of(ProtocolName::slotted_aloha);
+  spec.access_probability = 0.3;
+  SimulationConfig config = make_config(3, spec, "ideal", {"easy", "mid"});
+  config.step_count = 400;
+  config.window = EvaluationWindow{1, 399};
+  config.traced_loops = {2};
+  const RunResult result = simulate(config, 1);
+  const LoopClass mid = builtin_loop_class("mid");
+  const double a = mid.system.A()(0, 0);
+  const double b = mid.system.B()(0, 0);
+  const double gain = design_lqr(mid.system).L(0, 0);
+  ASSERT_EQ(result.trace.size(), 400u);
+  std::vector<double> x;
+  std::vector<double> u;
+  Step max_age = 0;
+  for (std::size_t i = 0; i < result.trace.size(); ++i) {
+    const TraceRow& row = result.trace[i];
+    ASSERT_EQ(row.loop, 2);
+    ASSERT_EQ(row.step, static_cast<Step>(i));
+    ASSERT_EQ(row.state.size(), 1u);
+    ASSERT_EQ(row.estimate.size(), 1u);
+    ASSERT_EQ(row.input.size(), 1u);
+    x.push_back(row.state[0]);
+    u.push_back(row.input[0]);
+  }
+  EXPECT_EQ(x[0], 0.0);
+  for (std::size_t i = 1; i < result.trace.size(); ++i) {
+    const TraceRow& row = result.trace[i];
+    ASSERT_GE(row.age, 1) << "step " << row.step;
+    ASSERT_LE(row.age, row.step);
+    max_age = std::max(max_age, row.age);
+    const auto t = static_cast<std::size_t>(row.step);
+    const auto nu = t - static_cast<std::size_t>(row.age);
+    double estimate = std::pow(a, static_cast<double>(row.age)) * x[nu];
+    for (std::size_t q = 1; q <= static_cast<std::size_t>(row.age); ++q) {
+      estimate += std::pow(a, static_cast<double>(q - 1)) * b * u[t - q];
+    }
+    ASSERT_NEAR(row.estimate[0], estimate, 1e-9 * (1.0 + std::abs(estimate))) << "step " << t;
+    ASSERT_NEAR(row.input[0], -gain * row.estimate[0], 1e-12 * (1.0 + std::abs(row.input[0])));
+  }
+  EXPECT_GT(max_age, 2);  // SA at p = 0.3 produces varied ages, not a trivial trace
+}
+
+TEST(Simulator, UntracedRunsHaveNoTrace) {
+  SimulationConfig config = make_config(2, spec_of(ProtocolName::round_robin));
+  config.step_count = 50;
+  EXPECT_TRUE(simulate(config, 0).trace.empty());
+  config.traced_loops = {1, 2};
+  EXPECT_EQ(simulate(config, 0).trace.size(), 100u);
+}
+
+// A hard loop (A = 1.2) that never gets an update runs open loop (x̂ stays at the known x[0] = 0,
+// so u = 0) and |x|² passes 1e200 after about 1260 steps: the run stops there.
+TEST(Simulator, DivergedLoopEndsTheRunAndIsNamed) {
+  ProtocolSpec spec = spec_of(ProtocolName::slotted_aloha);
+  spec.access_probability = 1e-12;
+  SimulationConfig config = make_config(2, spec, "ideal", {"easy", "hard"});
+  config.step_count = 3000;
+  const RunResult result = simulate(config, 0);
+  EXPECT_TRUE(result.diverged);
+  EXPECT_LT(result.steps_simulated, 2000);
+  EXPECT_GT(result.steps_simulated, 500);
+  EXPECT_NE(result.divergence.find("loop 2"), std::string::npos) << result.divergence;
+  EXPECT_NE(result.divergence.find("hard"), std::string::npos) << result.divergence;
+  EXPECT_EQ(result.deliveries, 0u);
+}
+
+TEST(Simulator, StableLoopsDoNotDiverge) {
+  SimulationConfig config = make_config(2, spec_of(ProtocolName::round_robin), "ideal", {"hard"});
+  config.step_count = 1000;
+  const RunResult result = simulate(config, 0);
+  EXPECT_FALSE(result.diverged);
+  EXPECT_TRUE(result.divergence.empty());
+  EXPECT_EQ(result.steps_simulated, 1000);
+}
+
+TEST(Simulator, InvalidConfigurationsThrow) {
+  const SimulationConfig valid = make_config(2, spec_of(ProtocolName::round_robin));
+  SimulationConfig no_loops = valid;
+  no_loops.loops.clear();
+  EXPECT_THROW(simulate(no_loops, 0), std::invalid_argument);
+  SimulationConfig no_node = valid;
+  no_node.make_node = nullptr;
+  EXPECT_THROW(simulate(no_node, 0), std::invalid_argument);
+  SimulationConfig no_gateway = valid;
+  no_gateway.make_gateway = nullptr;
+  EXPECT_THROW(simulate(no_gateway, 0), std::invalid_argument);
+  SimulationConfig no_period = valid;
+  no_period.sample_period = 0;
+  EXPECT_THROW(simulate(no_period, 0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ncsmac::sim
