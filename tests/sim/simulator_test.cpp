@@ -358,3 +358,65 @@ TEST(Simulator, InvalidConfigurationsThrow) {
 
 }  // namespace
 }  // namespace ncsmac::sim
+
+namespace ncsmac::sim {
+namespace {
+
+// docs/calibration.md: under the lab preset the poll round trip (poll on the air, node
+// processing 0.5 + U[0, 3] ms, the 3 ms answer) is 4–10 ms, under one 10 ms slot.
+TEST(Simulator, LabPollRoundTripIsUnderOneSlot) {
+  for (const ProtocolName name : {ProtocolName::wifresh, ProtocolName::pmef}) {
+    SCOPED_TRACE(std::string(to_string(name)));
+    SimulationConfig config = make_config(5, spec_of(name), "lab", {"easy", "mid", "hard"});
+    config.step_count = 300;
+    config.window = EvaluationWindow{51, 299};
+    const RunResult result = simulate(config, 0);
+    std::printf("%s lab poll RTT: mean %.3f ms, max %.3f ms over %llu\n",
+                std::string(to_string(name)).c_str(), result.mean_poll_round_trip_ms,
+                result.max_poll_round_trip_ms,
+                static_cast<unsigned long long>(result.poll_round_trips));
+    EXPECT_GT(result.poll_round_trips, 100u);
+    EXPECT_GE(result.mean_poll_round_trip_ms, 4.0);
+    EXPECT_LE(result.max_poll_round_trip_ms, 10.0);
+  }
+}
+
+// MEF ranking by AoI with identical loops under the ideal preset: greedy max-age-first with
+// ties to the lowest id serves the loops in turn, so it meets RR's (N + 1)/2.
+TEST(SimulatorTheory, MefByAgeWithIdenticalLoopsIsRoundRobin) {
+  for (const int n : {3, 5}) {
+    ProtocolSpec spec = spec_of(ProtocolName::mef);
+    spec.metric = ErrorMetric::age;
+    SimulationConfig config = make_config(static_cast<std::size_t>(n), spec);
+    config.window = EvaluationWindow{101, 100 + 60 * n};
+    config.step_count = config.window.last + 1;
+    const RunResult result = simulate(config, 0);
+    std::printf("MEF(age) N=%d: %.6f\n", n, result.network.mean_age);
+    EXPECT_NEAR(result.network.mean_age, (n + 1) / 2.0, 1e-9);
+  }
+}
+
+// Polling under the ideal preset: a poll (1 µs) and its answer (slot − 1 µs) take exactly one
+// sampling period, the next poll starts as the answer ends (before that instant's sample is
+// taken, so the answer to it carries the fresh sample), and every answer arrives just before the
+// next sampling instant. With identical, always reliable loops argmax r·Δ̃ (WiFresh) and pMEF by
+// AoI serve the loops in turn: (N + 1)/2 as RR.
+TEST(SimulatorTheory, PollingByAgeWithIdenticalLoopsIsRoundRobin) {
+  for (const ProtocolName name : {ProtocolName::wifresh, ProtocolName::pmef}) {
+    for (const int n : {3, 5}) {
+      SCOPED_TRACE(std::string(to_string(name)) + " N = " + std::to_string(n));
+      ProtocolSpec spec = spec_of(name);
+      spec.metric = ErrorMetric::age;
+      SimulationConfig config = make_config(static_cast<std::size_t>(n), spec);
+      config.window = EvaluationWindow{101, 100 + 60 * n};
+      config.step_count = config.window.last + 1;
+      const RunResult result = simulate(config, 0);
+      std::printf("%s(age) ideal N=%d: %.6f\n", std::string(to_string(name)).c_str(), n,
+                  result.network.mean_age);
+      EXPECT_NEAR(result.network.mean_age, (n + 1) / 2.0, 1e-9);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ncsmac::sim
