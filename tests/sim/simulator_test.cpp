@@ -57,12 +57,13 @@ TEST(SimulatorTheory, RoundRobinMeanAoiIsExactlyHalfOfNPlusOne) {
 // SA under the ideal preset is the Bernoulli model of eq. AoISA exactly: every node holds the
 // fresh sample of the slot's step at each slot start, sends it with probability p, and it gets
 // through iff no other node sends. Mean AoI 1/(p (1 − p)^(N − 1)).
-// Tolerance: 4 standard errors of the mean over 16 repetitions (each the network mean over
-// 2000 steps); under the model a 4-SE miss has probability < 1e-4 (t with 15 df: ~1e-3).
+// Tolerance: 4 standard errors of the mean over 40 repetitions (seed 1; each the network mean
+// over 2000 steps, SE 0.7–1.2 % of the mean); under the model a 4-SE miss has probability
+// < 1e-3 (t with 39 df). An AoI one step off (+1) would fail at each N.
 TEST(SimulatorTheory, SlottedAlohaMeetsAoiFormula) {
-  // SA_REPS=300 tightens the check (then: 6.770 / 12.209 / 25.834 against 6.750 / 12.207 /
-  // 25.812, within 1.3 SE).
-  const std::size_t kSaReps = std::getenv("SA_REPS") ? std::stoul(std::getenv("SA_REPS")) : 16;
+  // SA_REPS=1000 tightens the check (measured: 6.756 / 12.216 / 25.803 against 6.750 / 12.207 /
+  // 25.812, within 1 SE of 0.1 %).
+  const std::size_t kSaReps = std::getenv("SA_REPS") ? std::stoul(std::getenv("SA_REPS")) : 40;
   for (const int n : {3, 5, 10}) {
     SCOPED_TRACE("N = " + std::to_string(n));
     ProtocolSpec spec = spec_of(ProtocolName::slotted_aloha);
@@ -85,7 +86,7 @@ TEST(SimulatorTheory, SlottedAlohaMeetsAoiFormula) {
 // gaps of −0.6 … −0.1 % in a 2·10⁶-slot Monte Carlo and sets ±1.5 %. The node's threshold counts
 // the AoI one step later than the theory's (mac/adra_node.hpp), so theory δ runs as node δ + 1;
 // explicit values go to the node unchanged. Tolerance: 1.5 % of the formula plus 4 SE of the
-// mean over 16 repetitions.
+// mean over 48 repetitions (seed 1; SE 0.6–0.8 %): 4–5 % in all.
 // Data airtime slot − 2 µs, not the preset's slot − 1 µs: with a full slot the ACK of the last
 // slot of a beacon frame (1 µs from the data frame's end) delays the next beacon by 1 µs, the
 // nodes move their slot grid by that microsecond, and for the rest of that frame every update
@@ -108,7 +109,7 @@ TEST(SimulatorTheory, AdraMeetsAoiFormulaAtSmallAccessProbability) {
     EXPECT_EQ(used.access_probability, point.p);
     SimulationConfig config = make_config(n, spec);
     config.data_airtime = kSlot - 2 * kMicrosecond;
-    const std::vector<double> ages = network_ages(run_repetitions(config, 16, 2));
+    const std::vector<double> ages = network_ages(run_repetitions(config, 48, 2));
     const double mean = estimate_mean(ages).mean;
     const double se = standard_error(ages);
     const double expected = theory::adra_mean_aoi(n, point.delta, point.p);
@@ -123,7 +124,8 @@ TEST(SimulatorTheory, AdraMeetsAoiFormulaAtSmallAccessProbability) {
 // circle of one period T): probability (1 − 2τ/T)^(N − 1) for independent uniform phases. Phases
 // are drawn per repetition, so the delivery ratio over many short repetitions estimates it.
 // Ratio = deliveries / frames whose outcome is known (the frames still on the air when the run
-// ends have none). Tolerance: 4 SE of the mean of the per-repetition ratios (independent
+// ends have none). Edge effect: a node's first frame has no earlier-period neighbour to collide
+// with, a bias of order 1/(2·40 steps)·P(collision) ≈ 0.5 %, well under the tolerance. Tolerance: 4 SE of the mean of the per-repetition ratios (independent
 // repetitions; the nodes within one are correlated). Against Abramson's e^(−2G), G = Nτ/T
 // (Poisson arrivals, N instead of N − 1 others), only loosely: within 0.1.
 TEST(SimulatorTheory, PureAlohaDeliveryRatioMatchesPhaseOverlapProbability) {
