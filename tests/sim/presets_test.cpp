@@ -5,6 +5,9 @@
 
 #include <algorithm>
 
+#include "ncsmac/mac/wire_format.hpp"
+#include "ncsmac/medium/medium.hpp"
+
 namespace ncsmac::sim {
 namespace {
 
@@ -40,6 +43,32 @@ TEST(Presets, LabIsTheCalibratedTestbed) {
   EXPECT_EQ(m.default_link.loss_probability, 0.0);
   EXPECT_FALSE(m.default_link.gilbert_elliott.has_value());
   EXPECT_EQ(config.phases, PhaseMode::random);
+}
+
+// docs/calibration.md: control frames take their size's airtime under lab: beacon with a
+// 20-slot schedule 68 B / 2.4 ms, poll 14 B / 0.64 ms, ACK 26 B / 1.0 ms (rounded in the docs:
+// ±0.05 ms).
+TEST(Presets, LabControlFrameAirtimesAreTheDocumentedOnes) {
+  SimulationConfig config;
+  ASSERT_TRUE(apply_preset("lab", kSlot, config));
+  const medium::Medium medium(config.medium, 2, 1);
+  mac::Beacon beacon;
+  beacon.frame_length_slots = 20;
+  beacon.slot_duration_us = 10'000;
+  beacon.schedule.assign(20, 1);
+  const mac::Frame beacon_frame{mac::MacHeader{0, mac::gateway_address, mac::broadcast_address},
+                                beacon};
+  const mac::Frame poll_frame{mac::MacHeader{0, mac::gateway_address, mac::node_address(1)},
+                              mac::Poll{1}};
+  const mac::Frame ack_frame{mac::MacHeader{0, mac::gateway_address, mac::node_address(1)},
+                             mac::Ack{1, 0, 0}};
+  EXPECT_EQ(mac::encoded_size(beacon_frame), 68u);
+  EXPECT_EQ(mac::encoded_size(poll_frame), 14u);
+  EXPECT_EQ(mac::encoded_size(ack_frame), 26u);
+  const auto ms = [&](const mac::Frame& f) { return to_milliseconds(medium.airtime(mac::encoded_size(f))); };
+  EXPECT_NEAR(ms(beacon_frame), 2.4, 0.05);
+  EXPECT_NEAR(ms(poll_frame), 0.64, 0.005);
+  EXPECT_NEAR(ms(ack_frame), 1.0, 0.05);
 }
 
 TEST(Presets, IdealIsForTheoryChecks) {
