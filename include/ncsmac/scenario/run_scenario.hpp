@@ -6,7 +6,7 @@
 //                      "wifresh" | "pmef"
 //               metric = "nmse" | "mse" | "age"     (mef, pmef; default nmse)
 //               access_probability, age_threshold, stagger_initial_ages (slotted_aloha, adra)
-//               frame_length_slots = 20, slot_ms = 10, poll_timeout_ms = 8,
+//               frame_length_slots = 20, slot_ms = 10, poll_timeout_ms = 12,
 //               reliability_window_ms = 500, queue = "lcfs" | "fcfs"
 //   [timing]    sample_period_ms = 10, phases = "random" | "aligned",
 //               processing_delay_ms, processing_jitter_ms
