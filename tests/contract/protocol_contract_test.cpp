@@ -2,7 +2,8 @@
 // (lab preset, N = 5, 2 s): a recording wrapper decorates the factory's NodeMac and GatewayMac
 // and checks, after every call returns,
 //   - deadlines move forward: next_wakeup() never lies before the `now` of that call (the
-//     simulator clamps such a value to now, so a run alone would not show it);
+//     simulator clamps such a value to now, so a run alone would not show it), and the runtime
+//     calls handle_timer only once it is due;
 //   - who may send data, and from which entry point: slotted nodes (SA, ADRA, RR, MEF) only from
 //     handle_timer or handle_frame(beacon), ALOHA nodes only from handle_update, polling nodes
 //     (WiFresh, pMEF) only from handle_frame(poll); a gateway never sends data;
@@ -40,6 +41,16 @@ struct Action {
 struct Recorder {
   std::vector<Action> actions;
   std::vector<std::string> violations;
+
+  // The runtime calls handle_timer only when now ≥ next_wakeup() (mac/node_mac.hpp).
+  void check_timer_due(std::uint32_t machine, TimeNs now, std::optional<TimeNs> wakeup) {
+    if (!wakeup || *wakeup > now) {
+      std::ostringstream message;
+      message << "machine " << machine << " got handle_timer at " << now
+              << " ns before its wakeup " << (wakeup ? std::to_string(*wakeup) : "none");
+      violations.push_back(message.str());
+    }
+  }
 
   void record(std::uint32_t machine, Call call, TimeNs now, const mac::Frame* frame,
               const mac::MacActions& before_size_source, std::size_t sent_before,
@@ -80,6 +91,7 @@ class RecordingNode final : public mac::NodeMac {
     recorder_->record(loop(), Call::frame, now, &frame, out, s, d, next_wakeup());
   }
   void handle_timer(TimeNs now, mac::MacActions& out) override {
+    recorder_->check_timer_due(loop(), now, next_wakeup());
     const std::size_t s = out.transmit.size(), d = out.deliver.size();
     inner_->handle_timer(now, out);
     recorder_->record(loop(), Call::timer, now, nullptr, out, s, d, next_wakeup());
@@ -107,6 +119,7 @@ class RecordingGateway final : public mac::GatewayMac {
     recorder_->record(0, Call::frame, now, &frame, out, s, d, next_wakeup());
   }
   void handle_timer(TimeNs now, mac::MacActions& out) override {
+    recorder_->check_timer_due(0, now, next_wakeup());
     const std::size_t s = out.transmit.size(), d = out.deliver.size();
     inner_->handle_timer(now, out);
     recorder_->record(0, Call::timer, now, nullptr, out, s, d, next_wakeup());
