@@ -333,6 +333,20 @@ TEST(Simulator, DivergedLoopEndsTheRunAndIsNamed) {
   EXPECT_EQ(result.deliveries, 0u);
 }
 
+// The threshold is the config's: with |x|² > 4 counting as diverged, even a served easy loop
+// (unit plant noise) stops within a few hundred steps, and the message names loop and step.
+TEST(Simulator, DivergenceThresholdIsConfigurable) {
+  SimulationConfig config = make_config(3, spec_of(ProtocolName::round_robin));
+  config.step_count = 3000;
+  config.divergence_threshold = 4.0;
+  const RunResult result = simulate(config, 0);
+  ASSERT_TRUE(result.diverged);
+  EXPECT_LT(result.steps_simulated, 3000);
+  EXPECT_NE(result.divergence.find("loop "), std::string::npos);
+  EXPECT_NE(result.divergence.find("easy"), std::string::npos);
+  EXPECT_NE(result.divergence.find("step "), std::string::npos);
+}
+
 TEST(Simulator, StableLoopsDoNotDiverge) {
   SimulationConfig config = make_config(2, spec_of(ProtocolName::round_robin), "ideal", {"hard"});
   config.step_count = 1000;
