@@ -372,12 +372,6 @@ TEST(Simulator, InvalidConfigurationsThrow) {
   EXPECT_THROW(simulate(no_period, 0), std::invalid_argument);
 }
 
-}  // namespace
-}  // namespace ncsmac::sim
-
-namespace ncsmac::sim {
-namespace {
-
 // docs/calibration.md: under the lab preset the poll round trip (poll on the air, node
 // processing 0.5 + U[0, 3] ms, the 3 ms answer) is 4–10 ms, under one 10 ms slot.
 TEST(Simulator, LabPollRoundTripIsUnderOneSlot) {
