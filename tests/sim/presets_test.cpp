@@ -1,0 +1,115 @@
+// apply_preset sets what docs/calibration.md lists for "lab" and "ideal".
+#include "ncsmac/sim/presets.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "ncsmac/mac/wire_format.hpp"
+#include "ncsmac/medium/medium.hpp"
+
+namespace ncsmac::sim {
+namespace {
+
+constexpr DurationNs kSlot = 10 * kMillisecond;
+
+TEST(Presets, NamesAreLabAndIdeal) {
+  const auto names = preset_names();
+  ASSERT_EQ(names.size(), 2u);
+  EXPECT_NE(std::find(names.begin(), names.end(), "lab"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "ideal"), names.end());
+  SimulationConfig config;
+  for (const std::string_view name : names) EXPECT_TRUE(apply_preset(name, kSlot, config));
+}
+
+TEST(Presets, LabIsTheCalibratedTestbed) {
+  SimulationConfig config;
+  config.phases = PhaseMode::aligned;
+  config.control_airtime = 5;
+  ASSERT_TRUE(apply_preset("lab", kSlot, config));
+  const medium::MediumConfig& m = config.medium;
+  EXPECT_EQ(m.bit_rate_bps, 250'000.0);
+  EXPECT_EQ(m.preamble_ns, 192 * kMicrosecond);
+  EXPECT_EQ(m.turnaround_ns, 192 * kMicrosecond);
+  EXPECT_EQ(config.data_airtime, 3 * kMillisecond);
+  EXPECT_FALSE(config.control_airtime.has_value());  // control frames: from their size
+  EXPECT_EQ(config.processing_delay, 500 * kMicrosecond);
+  EXPECT_EQ(config.processing_jitter, 3 * kMillisecond);
+  EXPECT_TRUE(m.capture_enabled);
+  EXPECT_EQ(m.capture_threshold_db, 6.0);
+  EXPECT_EQ(m.default_link.rx_power_dbm, -60.0);
+  EXPECT_EQ(config.rx_power_spread_db, 12.0);  // −60 dBm ± 6 dB
+  // No independent link loss since commit 887abcb (docs/calibration.md says why).
+  EXPECT_EQ(m.default_link.loss_probability, 0.0);
+  EXPECT_FALSE(m.default_link.gilbert_elliott.has_value());
+  EXPECT_EQ(config.phases, PhaseMode::random);
+}
+
+// docs/calibration.md: control frames take their size's airtime under lab: beacon with a
+// 20-slot schedule 68 B / 2.4 ms, poll 14 B / 0.64 ms, ACK 26 B / 1.0 ms (rounded in the docs:
+// ±0.05 ms).
+TEST(Presets, LabControlFrameAirtimesAreTheDocumentedOnes) {
+  SimulationConfig config;
+  ASSERT_TRUE(apply_preset("lab", kSlot, config));
+  const medium::Medium medium(config.medium, 2, 1);
+  mac::Beacon beacon;
+  beacon.frame_length_slots = 20;
+  beacon.slot_duration_us = 10'000;
+  beacon.schedule.assign(20, 1);
+  const mac::Frame beacon_frame{mac::MacHeader{0, mac::gateway_address, mac::broadcast_address},
+                                beacon};
+  const mac::Frame poll_frame{mac::MacHeader{0, mac::gateway_address, mac::node_address(1)},
+                              mac::Poll{1}};
+  const mac::Frame ack_frame{mac::MacHeader{0, mac::gateway_address, mac::node_address(1)},
+                             mac::Ack{1, 0, 0}};
+  EXPECT_EQ(mac::encoded_size(beacon_frame), 68u);
+  EXPECT_EQ(mac::encoded_size(poll_frame), 14u);
+  EXPECT_EQ(mac::encoded_size(ack_frame), 26u);
+  const auto ms = [&](const mac::Frame& f) { return to_milliseconds(medium.airtime(mac::encoded_size(f))); };
+  EXPECT_NEAR(ms(beacon_frame), 2.4, 0.05);
+  EXPECT_NEAR(ms(poll_frame), 0.64, 0.005);
+  EXPECT_NEAR(ms(ack_frame), 1.0, 0.05);
+}
+
+TEST(Presets, IdealIsForTheoryChecks) {
+  for (const DurationNs slot : {kSlot, 20 * kMillisecond}) {
+    SimulationConfig config;
+    config.processing_delay = 7;
+    config.processing_jitter = 9;
+    config.rx_power_spread_db = 3;
+    ASSERT_TRUE(apply_preset("ideal", slot, config));
+    const medium::MediumConfig& m = config.medium;
+    EXPECT_EQ(m.preamble_ns, 0);
+    EXPECT_EQ(m.turnaround_ns, 0);
+    EXPECT_FALSE(m.capture_enabled);
+    EXPECT_EQ(m.default_link.loss_probability, 0.0);
+    EXPECT_EQ(config.rx_power_spread_db, 0.0);
+    EXPECT_EQ(config.control_airtime, 1 * kMicrosecond);
+    EXPECT_EQ(config.data_airtime, slot - 1 * kMicrosecond);  // a beacon and data fill a slot
+    EXPECT_EQ(config.processing_delay, 0);
+    EXPECT_EQ(config.processing_jitter, 0);
+    EXPECT_EQ(config.phases, PhaseMode::aligned);
+  }
+}
+
+TEST(Presets, LabAfterIdealResetsEverything) {
+  SimulationConfig config;
+  ASSERT_TRUE(apply_preset("ideal", kSlot, config));
+  ASSERT_TRUE(apply_preset("lab", kSlot, config));
+  EXPECT_FALSE(config.control_airtime.has_value());
+  EXPECT_EQ(config.data_airtime, 3 * kMillisecond);
+  EXPECT_EQ(config.medium.preamble_ns, 192 * kMicrosecond);
+}
+
+TEST(Presets, UnknownNameChangesNothing) {
+  SimulationConfig config;
+  config.processing_delay = 42;
+  config.medium.preamble_ns = 17;
+  EXPECT_FALSE(apply_preset("fast", kSlot, config));
+  EXPECT_FALSE(apply_preset("", kSlot, config));
+  EXPECT_EQ(config.processing_delay, 42);
+  EXPECT_EQ(config.medium.preamble_ns, 17);
+}
+
+}  // namespace
+}  // namespace ncsmac::sim
