@@ -34,7 +34,7 @@ TEST(Presets, LabIsTheCalibratedTestbed) {
   EXPECT_EQ(config.data_airtime, 3 * kMillisecond);
   EXPECT_FALSE(config.control_airtime.has_value());  // control frames: from their size
   EXPECT_EQ(config.processing_delay, 500 * kMicrosecond);
-  EXPECT_EQ(config.processing_jitter, 3 * kMillisecond);
+  EXPECT_EQ(config.processing_jitter, 1 * kMillisecond);
   EXPECT_TRUE(m.capture_enabled);
   EXPECT_EQ(m.capture_threshold_db, 6.0);
   EXPECT_EQ(m.default_link.rx_power_dbm, -60.0);
