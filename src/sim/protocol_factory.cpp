@@ -56,6 +56,19 @@ AdraParameters adra_parameters(const ProtocolSpec& spec, std::size_t loop_count)
 void attach_protocol(const ProtocolSpec& spec, SimulationConfig& config) {
   const std::size_t n = config.loops.size();
   if (n == 0) throw std::invalid_argument("attach_protocol: no loops");
+  if (spec.access_probability && !(*spec.access_probability > 0.0 && *spec.access_probability <= 1.0)) {
+    throw std::invalid_argument(
+        fmt::format("attach_protocol: access probability {} is not in (0, 1]", *spec.access_probability));
+  }
+  if (spec.age_threshold && *spec.age_threshold < 1) {
+    throw std::invalid_argument("attach_protocol: the age threshold must be >= 1");
+  }
+  if (spec.frame_length_slots < 1 || spec.slot_duration <= 0 || spec.poll_timeout <= 0 ||
+      spec.reliability_window <= 0) {
+    throw std::invalid_argument(
+        "attach_protocol: frame length, slot duration, poll timeout and reliability window must "
+        "be positive");
+  }
   const auto loop_count = static_cast<mac::LoopId>(n);
   const mac::QueueDiscipline queue = discipline(spec.queue);
   switch (spec.name) {

@@ -93,6 +93,24 @@ TEST(ProtocolFactory, ImpossibleValuesThrow) {
       std::invalid_argument);
 }
 
+TEST(ProtocolFactory, ImpossibleValuesThrowBeforeAnyMachineIsBuilt) {
+  SimulationConfig config = make_config(3, spec_of(ProtocolName::round_robin));
+  ProtocolSpec sa = spec_of(ProtocolName::slotted_aloha);
+  sa.access_probability = 1.5;
+  EXPECT_THROW(attach_protocol(sa, config), std::invalid_argument);
+  sa.access_probability = 0.0;
+  EXPECT_THROW(attach_protocol(sa, config), std::invalid_argument);
+  ProtocolSpec adra = spec_of(ProtocolName::adra);
+  adra.age_threshold = 0;
+  EXPECT_THROW(attach_protocol(adra, config), std::invalid_argument);
+  ProtocolSpec rr = spec_of(ProtocolName::round_robin);
+  rr.frame_length_slots = 0;
+  EXPECT_THROW(attach_protocol(rr, config), std::invalid_argument);
+  ProtocolSpec polling = spec_of(ProtocolName::pmef);
+  polling.poll_timeout = 0;
+  EXPECT_THROW(attach_protocol(polling, config), std::invalid_argument);
+}
+
 TEST(AdraParameters, DefaultsAreTheCappedOptimumWithTheNodeOffset) {
   for (const int n : {3, 5, 10}) {
     const theory::AdraOptimum optimum = theory::adra_optimum(n);
