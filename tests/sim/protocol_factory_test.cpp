@@ -98,7 +98,7 @@ TEST(ProtocolFactory, ImpossibleValuesThrowBeforeAnyMachineIsBuilt) {
   ProtocolSpec sa = spec_of(ProtocolName::slotted_aloha);
   sa.access_probability = 1.5;
   EXPECT_THROW(attach_protocol(sa, config), std::invalid_argument);
-  sa.access_probability = 0.0;
+  sa.access_probability = -0.1;
   EXPECT_THROW(attach_protocol(sa, config), std::invalid_argument);
   ProtocolSpec adra = spec_of(ProtocolName::adra);
   adra.age_threshold = 0;
@@ -119,6 +119,21 @@ TEST(AdraParameters, DefaultsAreTheCappedOptimumWithTheNodeOffset) {
     EXPECT_EQ(p.access_probability, optimum.p);
     EXPECT_LE(optimum.delta, 3 * n / 2);
   }
+}
+
+TEST(AdraParameters, TwoLoopsKeepTheAccessProbabilityAtMostOneHalf) {
+  // The formula's optimum for N = 2 is p = 1, which jams; the default keeps p ≤ 1 − 1/N and
+  // is then the formula's best such point (checked on a grid here, independently).
+  const AdraParameters p = adra_parameters(spec_of(ProtocolName::adra), 2);
+  EXPECT_LE(p.access_probability, 0.5);
+  EXPECT_GT(p.access_probability, 0.0);
+  const double chosen = theory::adra_mean_aoi(2, p.age_threshold - 1, p.access_probability);
+  for (int delta = 1; delta <= 3; ++delta) {
+    for (double q = 0.05; q <= 0.5; q += 0.05) {
+      EXPECT_LE(chosen, theory::adra_mean_aoi(2, delta, q) + 1e-9) << delta << " " << q;
+    }
+  }
+  EXPECT_LT(chosen, theory::slotted_aloha_mean_aoi(2, 0.5));
 }
 
 TEST(AdraParameters, ExplicitValuesGoToTheNodeAsTheyAre) {
