@@ -1,0 +1,136 @@
+// Simulator throughput: whole runs of sim::simulate (plants, controllers, node and gateway
+// MACs, medium, event queue) for each of the seven protocols, lab preset with 10 ms slots.
+// One item is one simulated loop-step (one loop at one sampling instant), so items_per_second
+// is loop-steps per second. A run's construction (error models, loops, MAC machines) is part
+// of each iteration.
+//
+//   BM_Sim/<protocol>/<loops>/<N>   loops "scalar": classes easy, mid, hard repeating;
+//                                   "pendulum": the built-in pendulum. N = 15: 30 s simulated
+//                                   (3000 steps); N = 1000: 3 s (300 steps).
+//   BM_Scaling/<protocol>/<N>       3 s simulated, N = 15, 100, 1000, scalar loops, for one
+//                                   scheduled (round_robin) and one polling (pmef) protocol;
+//                                   the complexity fit reports the cost per run (= per 3
+//                                   simulated seconds) as a function of N.
+//
+// Divergence: the threshold is raised to infinity, so a run ends early only when a state
+// overflows to inf/NaN. Items are counted from RunResult::steps_simulated, and for a diverged
+// run the last (incomplete) step is not counted: loop-steps = (steps_simulated − 1) × N.
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "ncsmac/control/loop_catalogue.hpp"
+#include "ncsmac/sim/presets.hpp"
+#include "ncsmac/sim/protocol_factory.hpp"
+#include "ncsmac/sim/simulator.hpp"
+
+namespace ncsmac::sim {
+namespace {
+
+constexpr std::array<ProtocolName, 7> kProtocols = {
+    ProtocolName::aloha,       ProtocolName::slotted_aloha, ProtocolName::adra,
+    ProtocolName::round_robin, ProtocolName::mef,           ProtocolName::wifresh,
+    ProtocolName::pmef};
+
+LoopSetup loop_setup(const char* class_name) {
+  const LoopClass loop_class = builtin_loop_class(class_name);
+  return LoopSetup{loop_class.name, loop_class.system, design_lqr(loop_class.system)};
+}
+
+SimulationConfig make_config(ProtocolName protocol, bool pendulum, std::size_t n, Step steps) {
+  SimulationConfig config;
+  if (pendulum) {
+    const LoopSetup setup = loop_setup("pendulum");
+    config.loops.assign(n, setup);
+  } else {
+    const std::array<LoopSetup, 3> classes = {loop_setup("easy"), loop_setup("mid"),
+                                              loop_setup("hard")};
+    for (std::size_t i = 0; i < n; ++i) config.loops.push_back(classes[i % 3]);
+  }
+  config.sample_period = 10 * kMillisecond;
+  config.step_count = steps;
+  // The paper's window, 501..2500 of 3000, scaled to the run.
+  config.window = EvaluationWindow{steps / 6, steps * 5 / 6 - 1};
+  config.divergence_threshold = std::numeric_limits<double>::infinity();
+  config.seed = 1;
+  ProtocolSpec spec;
+  spec.name = protocol;
+  spec.slot_duration = 10 * kMillisecond;
+  if (!apply_preset("lab", spec.slot_duration, config)) throw std::logic_error("no lab preset");
+  attach_protocol(spec, config);
+  return config;
+}
+
+void run_simulations(benchmark::State& state, const SimulationConfig& config) {
+  const auto n = static_cast<std::int64_t>(config.loops.size());
+  std::int64_t loop_steps = 0;
+  std::int64_t runs = 0;
+  std::int64_t diverged = 0;
+  double mean_age = 0;
+  for (auto _ : state) {
+    RunResult result = simulate(config, 0);
+    const Step counted = result.diverged ? result.steps_simulated - 1 : result.steps_simulated;
+    loop_steps += counted * n;
+    diverged += result.diverged ? 1 : 0;
+    mean_age = result.network.mean_age;
+    ++runs;
+    benchmark::DoNotOptimize(result);
+  }
+  state.SetItemsProcessed(loop_steps);
+  state.counters["loops"] = static_cast<double>(n);
+  state.counters["steps_per_run"] =
+      runs > 0 ? static_cast<double>(loop_steps) / static_cast<double>(runs * n) : 0.0;
+  state.counters["diverged_runs"] = static_cast<double>(diverged);
+  state.counters["mean_aoi"] = mean_age;
+  // Wall-clock cost of one simulated second of the whole network.
+  state.counters["sim_s"] = benchmark::Counter(
+      static_cast<double>(loop_steps) / static_cast<double>(n) *
+          (static_cast<double>(config.sample_period) * 1e-9),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void register_all() {
+  for (const ProtocolName protocol : kProtocols) {
+    const std::string name(to_string(protocol));
+    struct Case {
+      const char* loops;
+      std::size_t n;
+      Step steps;
+    };
+    for (const Case c : {Case{"scalar", 15, 3000}, Case{"scalar", 1000, 300},
+                         Case{"pendulum", 15, 3000}}) {
+      const bool pendulum = std::string(c.loops) == "pendulum";
+      const SimulationConfig config = make_config(protocol, pendulum, c.n, c.steps);
+      benchmark::RegisterBenchmark(
+          ("BM_Sim/" + name + "/" + c.loops + "/" + std::to_string(c.n)).c_str(),
+          [config](benchmark::State& state) { run_simulations(state, config); })
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+  for (const ProtocolName protocol : {ProtocolName::round_robin, ProtocolName::pmef}) {
+    auto* bench = benchmark::RegisterBenchmark(
+        ("BM_Scaling/" + std::string(to_string(protocol))).c_str(),
+        [protocol](benchmark::State& state) {
+          const auto n = static_cast<std::size_t>(state.range(0));
+          const SimulationConfig config = make_config(protocol, false, n, 300);
+          run_simulations(state, config);
+          state.SetComplexityN(state.range(0));
+        });
+    bench->Arg(15)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oAuto);
+  }
+}
+
+}  // namespace
+}  // namespace ncsmac::sim
+
+int main(int argc, char** argv) {
+  ncsmac::sim::register_all();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
