@@ -70,6 +70,15 @@ void BeaconScheduleNode::update_wakeup(TimeNs now) {
   // round-robin cycle beyond it, which always holds a slot of this loop.
   const std::uint64_t horizon = slot + max_frame_length_slots + config_.round_robin_loop_count;
   for (; slot < horizon; ++slot) {
+    if (config_.round_robin_loop_count > 0 && !clock_.scheduled_loop(slot)) {
+      // Past the last beacon's schedule (slot ≥ the beacon's first slot, and so is every later
+      // one), eq. roundrobin decides every slot: jump to this loop's next one instead of
+      // walking up to N slots (what the walk would find, in O(1)).
+      const std::uint64_t count = config_.round_robin_loop_count;
+      slot += (static_cast<std::uint64_t>(loop_) - 1 + count - slot % count) % count;
+      if (slot < horizon) next_wakeup_ = clock_.slot_start(slot);
+      return;
+    }
     const std::optional<bool> mine = is_mine(slot);
     if (!mine) return;
     if (*mine) {

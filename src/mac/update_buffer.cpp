@@ -11,6 +11,13 @@ UpdateBuffer::UpdateBuffer(QueueDiscipline discipline, std::size_t fcfs_capacity
 
 std::size_t UpdateBuffer::push(const Data& update) {
   std::size_t pushed_out = 0;
+  if (capacity_ == 1 && updates_.size() == 1) {
+    // LCFS: the new update replaces the held one. Assigned in place, which reuses the state
+    // vector's storage (no allocation per sample).
+    updates_.front() = update;
+    ++discarded_;
+    return 1;
+  }
   if (updates_.size() == capacity_) {
     updates_.pop_front();
     ++discarded_;

@@ -77,6 +77,8 @@ class Simulation {
   std::unordered_map<TransmissionId, InFlight> in_flight_;
   std::unordered_map<mac::LoopId, TimeNs> outstanding_polls_;
   RunResult result_;
+  mac::Data update_;        // scratch of on_sampling_instant
+  Vector delivered_state_;  // scratch of deliver_to_controller
   double poll_round_trip_sum_ms_ = 0;
   std::uint64_t events_since_forget_ = 0;
 };
@@ -173,9 +175,11 @@ void Simulation::deliver_to_controller(const mac::Data& update) {
   LoopRuntime& loop = loops_[update.loop_id - 1];
   const Eigen::Index n = loop.control.sample().size();
   if (static_cast<Eigen::Index>(update.state.size()) != n) return;  // malformed: not this loop's
-  Vector state(n);
-  for (Eigen::Index k = 0; k < n; ++k) state(k) = update.state[static_cast<std::size_t>(k)];
-  loop.control.offer_update(update.generation_step, state);
+  delivered_state_.resize(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    delivered_state_(k) = update.state[static_cast<std::size_t>(k)];
+  }
+  loop.control.offer_update(update.generation_step, delivered_state_);
 }
 
 void Simulation::after_mac_call(RadioId radio, TimeNs now) {
@@ -198,7 +202,7 @@ void Simulation::hand_frame(RadioId receiver, const Frame& frame, TimeNs now) {
 void Simulation::on_sampling_instant(std::size_t loop_index, Step step, TimeNs now) {
   LoopRuntime& loop = loops_[loop_index];
   const auto loop_id = static_cast<mac::LoopId>(loop_index + 1);
-  mac::Data update;
+  mac::Data& update = update_;  // reused: its state vector keeps its storage
   update.loop_id = loop_id;
   update.update_sequence = loop.next_update_sequence++;
   update.generation_step = step;
