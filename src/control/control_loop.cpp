@@ -15,10 +15,38 @@ ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, Rando
       metrics_(window),
       estimate_(initial_state),
       input_(Vector::Zero(system.input_dim())),
-      error_(system.state_dim()) {}
+      error_(system.state_dim()) {
+  if (system.state_dim() == 1 && system.input_dim() == 1) {
+    scalar_ = true;
+    l_ = L_(0, 0);
+    q_ = Q_(0, 0);
+    r_ = R_(0, 0);
+  }
+}
 
 void ControlLoop::control() {
   const Step t = plant_.step();
+  if (scalar_) {
+    const double estimate = estimator_.estimate(t)(0);
+    estimate_(0) = estimate;
+    const double u = 0.0 + (-l_) * estimate;  // as Eigen's −L x̂, which starts from 0
+    input_(0) = u;
+    estimator_.apply_input(t, input_);
+    const double x = plant_.state()(0);
+    const double error = x - estimate;
+    error_(0) = error;
+    LoopStepSample sample;
+    sample.age = estimator_.age();
+    sample.mse = error_model_.mse(sample.age);
+    sample.nmse = error_model_.nmse(sample.age);
+    sample.estimation_error_sq = error * error;
+    // lqg_stage_cost for 1×1, in its order (each quadratic form's sums start from 0).
+    sample.lqg_cost = (0.0 + (0.0 + q_ * x) * x) + (0.0 + (0.0 + r_ * u) * u);
+    if (!std::isfinite(sample.lqg_cost)) diverged_ = true;
+    metrics_.record(t, sample);
+    plant_.advance(input_);
+    return;
+  }
   estimate_ = estimator_.estimate(t);
   input_.noalias() = -L_ * estimate_;
   estimator_.apply_input(t, input_);

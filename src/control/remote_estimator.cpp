@@ -24,6 +24,11 @@ RemoteEstimator::RemoteEstimator(const Matrix& A, const Matrix& B, Step initial_
     throw ModelError("initial_state",
                      fmt::format("must have {} entries, has {}", A.rows(), initial_state.size()));
   }
+  if (A_.rows() == 1 && B_.cols() == 1) {
+    scalar_ = true;
+    a_ = A_(0, 0);
+    b_ = B_(0, 0);
+  }
 }
 
 bool RemoteEstimator::offer(Step generated_step, const Vector& state) {
@@ -66,6 +71,13 @@ const Vector& RemoteEstimator::estimate(Step t) {
     from = freshest_step_;
     used_step_ = freshest_step_;
     needs_replay_ = false;
+  }
+  if (scalar_) {
+    double x = estimate_(0);
+    for (Step s = from; s < t; ++s) x = (0.0 + a_ * x) + b_ * input_at(s)(0);
+    estimate_(0) = x;
+    estimate_step_ = t;
+    return estimate_;
   }
   for (Step s = from; s < t; ++s) {
     scratch_.noalias() = A_ * estimate_;

@@ -38,6 +38,9 @@ class ControlLoop {
 
  private:
   Matrix L_, Q_, R_;
+  // n = m = 1: control() on plain doubles, the same formulas in the same order, bit for bit.
+  bool scalar_ = false;
+  double l_ = 0, q_ = 0, r_ = 0;
   Plant plant_;
   RemoteEstimator estimator_;
   ErrorModel error_model_;

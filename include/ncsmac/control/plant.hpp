@@ -27,6 +27,10 @@ class Plant {
 
  private:
   Matrix A_, B_, F_;
+  // n = m = 1: the same arithmetic on plain doubles (Eigen's dynamic-size kernels dominate
+  // the cost of a 1×1 step).
+  bool scalar_ = false;
+  double a_ = 0, b_ = 0, f_ = 0;
   RandomStream rng_;
   Vector state_, next_, noise_, standard_normal_;
   Step step_ = 0;

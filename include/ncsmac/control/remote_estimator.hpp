@@ -42,6 +42,9 @@ class RemoteEstimator {
   const Vector& input_at(Step t) const;  // u[t] or zero, for freshest_step_ ≤ t
 
   Matrix A_, B_;
+  // n = m = 1: the replay on plain doubles, bit for bit as Eigen ((0 + A x̂) + B u).
+  bool scalar_ = false;
+  double a_ = 0, b_ = 0;
   Step freshest_step_;   // ν of the held update
   Vector freshest_state_;  // x[ν]
   Step used_step_;       // ν behind the current estimate
