@@ -59,11 +59,22 @@ void ErrorModel::grow_to(Step age) const {
     mse_.push_back(mse_.back() + term);
     log_mse_.push_back(log_add_exp(log_mse_.back(), log_term));
 
-    if (!plain_overflowed_) {
-      covariance_ = A_ * covariance_ * A_.transpose();
-      plain_overflowed_ = !covariance_.allFinite();
+    if (A_.rows() == 1) {
+      // 1×1: the products below on plain doubles, (a·c)·a as Eigen's coefficient-based
+      // product forms them, without its temporaries (two allocations per product).
+      const double a = A_(0, 0);
+      if (!plain_overflowed_) {
+        covariance_(0, 0) = (a * covariance_(0, 0)) * a;
+        plain_overflowed_ = !std::isfinite(covariance_(0, 0));
+      }
+      scaled_covariance_(0, 0) = (a * scaled_covariance_(0, 0)) * a;
+    } else {
+      if (!plain_overflowed_) {
+        covariance_ = A_ * covariance_ * A_.transpose();
+        plain_overflowed_ = !covariance_.allFinite();
+      }
+      scaled_covariance_ = A_ * scaled_covariance_ * A_.transpose();
     }
-    scaled_covariance_ = A_ * scaled_covariance_ * A_.transpose();
     const double largest = scaled_covariance_.cwiseAbs().maxCoeff();
     if (largest > 0.0 && std::isfinite(largest)) {
       scaled_covariance_ /= largest;

@@ -1,5 +1,6 @@
 #include "ncsmac/control/remote_estimator.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <stdexcept>
 
@@ -18,7 +19,7 @@ RemoteEstimator::RemoteEstimator(const Matrix& A, const Matrix& B, Step initial_
       estimate_(initial_state),
       scratch_(A.rows()),
       zero_input_(Vector::Zero(B.cols())),
-      inputs_(8, Vector::Zero(B.cols())),
+      inputs_(8 * static_cast<std::size_t>(B.cols()), 0.0),
       first_input_step_(initial_step) {
   if (initial_state.size() != A.rows()) {
     throw ModelError("initial_state",
@@ -40,7 +41,7 @@ bool RemoteEstimator::offer(Step generated_step, const Vector& state) {
   // Inputs before the new ν are no longer needed for any replay.
   const Step drop = std::min<Step>(generated_step - first_input_step_,
                                    static_cast<Step>(inputs_count_));
-  inputs_head_ = (inputs_head_ + static_cast<std::size_t>(drop)) % inputs_.size();
+  inputs_head_ = (inputs_head_ + static_cast<std::size_t>(drop)) % input_slots_;
   inputs_count_ -= static_cast<std::size_t>(drop);
   first_input_step_ = generated_step;
   freshest_step_ = generated_step;
@@ -49,10 +50,14 @@ bool RemoteEstimator::offer(Step generated_step, const Vector& state) {
   return true;
 }
 
-const Vector& RemoteEstimator::input_at(Step t) const {
+Eigen::Map<const Vector> RemoteEstimator::input_at(Step t) const {
   const Step offset = t - first_input_step_;
-  if (offset < 0 || offset >= static_cast<Step>(inputs_count_)) return zero_input_;
-  return inputs_[(inputs_head_ + static_cast<std::size_t>(offset)) % inputs_.size()];
+  if (offset < 0 || offset >= static_cast<Step>(inputs_count_)) {
+    return Eigen::Map<const Vector>(zero_input_.data(), zero_input_.size());
+  }
+  const std::size_t slot = (inputs_head_ + static_cast<std::size_t>(offset)) % input_slots_;
+  return Eigen::Map<const Vector>(inputs_.data() + slot * static_cast<std::size_t>(B_.cols()),
+                                  B_.cols());
 }
 
 const Vector& RemoteEstimator::estimate(Step t) {
@@ -99,19 +104,27 @@ void RemoteEstimator::apply_input(Step t, const Vector& input) {
   }
   if (t < first_input_step_) return;  // before the held update: never replayed
   // Steps skipped since the last recorded input hold u = 0.
+  const auto m = static_cast<std::size_t>(B_.cols());
   while (first_input_step_ + static_cast<Step>(inputs_count_) <= t) {
-    if (inputs_count_ == inputs_.size()) {
-      std::vector<Vector> grown(2 * inputs_.size(), zero_input_);
+    if (inputs_count_ == input_slots_) {
+      std::vector<double> grown(2 * input_slots_ * m, 0.0);
       for (std::size_t i = 0; i < inputs_count_; ++i) {
-        grown[i] = std::move(inputs_[(inputs_head_ + i) % inputs_.size()]);
+        const std::size_t from = ((inputs_head_ + i) % input_slots_) * m;
+        std::copy(inputs_.begin() + static_cast<std::ptrdiff_t>(from),
+                  inputs_.begin() + static_cast<std::ptrdiff_t>(from + m),
+                  grown.begin() + static_cast<std::ptrdiff_t>(i * m));
       }
       inputs_ = std::move(grown);
+      input_slots_ *= 2;
       inputs_head_ = 0;
     }
-    inputs_[(inputs_head_ + inputs_count_) % inputs_.size()].setZero();
+    const std::size_t slot = (inputs_head_ + inputs_count_) % input_slots_;
+    std::fill_n(inputs_.begin() + static_cast<std::ptrdiff_t>(slot * m), m, 0.0);
     ++inputs_count_;
   }
-  inputs_[(inputs_head_ + static_cast<std::size_t>(t - first_input_step_)) % inputs_.size()] = input;
+  const std::size_t slot =
+      (inputs_head_ + static_cast<std::size_t>(t - first_input_step_)) % input_slots_;
+  std::copy(input.data(), input.data() + m, inputs_.begin() + static_cast<std::ptrdiff_t>(slot * m));
 }
 
 }  // namespace ncsmac

@@ -39,7 +39,7 @@ class RemoteEstimator {
   Step age() const { return estimate_step_ - used_step_; }
 
  private:
-  const Vector& input_at(Step t) const;  // u[t] or zero, for freshest_step_ ≤ t
+  Eigen::Map<const Vector> input_at(Step t) const;  // u[t] or zero, for freshest_step_ ≤ t
 
   Matrix A_, B_;
   // n = m = 1: the replay on plain doubles, bit for bit as Eigen ((0 + A x̂) + B u).
@@ -51,8 +51,10 @@ class RemoteEstimator {
   Step estimate_step_;
   Vector estimate_, scratch_, zero_input_;
   bool needs_replay_ = false;
-  // Ring buffer of u[first_input_step_ ..]: inputs since ν, kept for the replay.
-  std::vector<Vector> inputs_;
+  // Ring buffer of u[first_input_step_ ..]: inputs since ν, kept for the replay; slot k holds
+  // m = B.cols() doubles at inputs_[k·m ..] (one flat array: no allocation per slot).
+  std::vector<double> inputs_;
+  std::size_t input_slots_ = 8;
   std::size_t inputs_head_ = 0;
   std::size_t inputs_count_ = 0;
   Step first_input_step_;
