@@ -65,9 +65,17 @@ class Simulation {
   std::optional<TimeNs> next_wakeup(RadioId radio) const;
   void hand_frame(RadioId receiver, const Frame& frame, TimeNs now);
 
+  // The gateway's error model for `system`: one per distinct (A, Σ) among the recent ones, so
+  // that N loops of a few classes share a few tables (a lookup depends on A, Σ and Δ only).
+  const ErrorModel* shared_error_model(const LtiSystem& system);
+
   const SimulationConfig& config_;
   std::uint64_t repetition_;
-  std::vector<std::unique_ptr<ErrorModel>> error_models_;
+  struct SharedErrorModel {
+    Matrix A, sigma;
+    std::unique_ptr<ErrorModel> model;
+  };
+  std::vector<SharedErrorModel> error_models_;
   std::vector<LoopRuntime> loops_;
   std::unique_ptr<mac::GatewayMac> gateway_;
   std::vector<Radio> radios_;
@@ -101,9 +109,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   for (std::size_t i = 0; i < n; ++i) {
     const auto loop_id = static_cast<mac::LoopId>(i + 1);
     const LoopSetup& setup = config.loops[i];
-    error_models_.push_back(
-        std::make_unique<ErrorModel>(setup.system.A(), setup.system.sigma()));
-    context.error_models.push_back(error_models_.back().get());
+    context.error_models.push_back(shared_error_model(setup.system));
     RandomStream noise(config.seed, StreamPurpose::plant_noise, loop_id, repetition);
     LoopRuntime runtime{ControlLoop(setup.system, setup.design, noise,
                                     Vector::Zero(setup.system.state_dim()), config.window),
@@ -134,6 +140,23 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   }
   result_.repetition = repetition;
   result_.loops.resize(n);
+}
+
+const ErrorModel* Simulation::shared_error_model(const LtiSystem& system) {
+  const Matrix& A = system.A();
+  const Matrix& sigma = system.sigma();
+  constexpr std::size_t kRecent = 8;  // bounds the search: O(N) setup for N distinct loops
+  const std::size_t first = error_models_.size() > kRecent ? error_models_.size() - kRecent : 0;
+  for (std::size_t k = error_models_.size(); k-- > first;) {
+    const SharedErrorModel& shared = error_models_[k];
+    if (shared.A.rows() == A.rows() && shared.A.cols() == A.cols() && shared.A == A &&
+        shared.sigma.rows() == sigma.rows() && shared.sigma.cols() == sigma.cols() &&
+        shared.sigma == sigma) {
+      return shared.model.get();
+    }
+  }
+  error_models_.push_back(SharedErrorModel{A, sigma, std::make_unique<ErrorModel>(A, sigma)});
+  return error_models_.back().model.get();
 }
 
 DurationNs Simulation::airtime_of(const Frame& frame) const {
