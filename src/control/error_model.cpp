@@ -85,7 +85,7 @@ void ErrorModel::grow_to(Step age) const {
 
 double ErrorModel::mse(Step age) const {
   if (age < 0) throw std::out_of_range(fmt::format("ErrorModel: AoI {} < 0", age));
-  grow_to(age);
+  if (static_cast<std::size_t>(age) >= mse_.size()) grow_to(age);
   return mse_[static_cast<std::size_t>(age)];
 }
 
@@ -96,7 +96,7 @@ double ErrorModel::nmse(Step age) const {
 
 double ErrorModel::log_mse(Step age) const {
   if (age < 0) throw std::out_of_range(fmt::format("ErrorModel: AoI {} < 0", age));
-  grow_to(age);
+  if (static_cast<std::size_t>(age) >= log_mse_.size()) grow_to(age);
   return log_mse_[static_cast<std::size_t>(age)];
 }
 

@@ -21,18 +21,20 @@ enum class EventKind : std::uint8_t {
   transmission_start = 3,
 };
 
+// Fields ordered for size (32 bytes, not 40: the heap moves events on every push and pop).
 struct Event {
   TimeNs time = 0;
-  EventKind kind = EventKind::transmission_end;
   std::uint64_t sequence = 0;  // insertion order, the final tie-break
-  std::uint32_t target = 0;    // loop index, radio, or pending transmission, by kind
   std::uint64_t tag = 0;       // kind-specific (a timer's generation, a transmission id)
+  std::uint32_t target = 0;    // loop index, radio, or pending transmission, by kind
+  EventKind kind = EventKind::transmission_end;
 };
+static_assert(sizeof(Event) == 32);
 
 class EventQueue {
  public:
   void push(TimeNs time, EventKind kind, std::uint32_t target, std::uint64_t tag = 0) {
-    heap_.push(Event{time, kind, next_sequence_++, target, tag});
+    heap_.push(Event{time, next_sequence_++, tag, target, kind});
   }
   bool empty() const { return heap_.empty(); }
   const Event& top() const { return heap_.top(); }
