@@ -65,9 +65,17 @@ class Simulation {
   std::optional<TimeNs> next_wakeup(RadioId radio) const;
   void hand_frame(RadioId receiver, const Frame& frame, TimeNs now);
 
+  // The gateway's error model for `system`: one per distinct (A, Σ) among the recent ones, so
+  // that N loops of a few classes share a few tables (a lookup depends on A, Σ and Δ only).
+  const ErrorModel* shared_error_model(const LtiSystem& system);
+
   const SimulationConfig& config_;
   std::uint64_t repetition_;
-  std::vector<std::unique_ptr<ErrorModel>> error_models_;
+  struct SharedErrorModel {
+    Matrix A, sigma;
+    std::unique_ptr<ErrorModel> model;
+  };
+  std::vector<SharedErrorModel> error_models_;
   std::vector<LoopRuntime> loops_;
   std::unique_ptr<mac::GatewayMac> gateway_;
   std::vector<Radio> radios_;
@@ -77,6 +85,8 @@ class Simulation {
   std::unordered_map<TransmissionId, InFlight> in_flight_;
   std::unordered_map<mac::LoopId, TimeNs> outstanding_polls_;
   RunResult result_;
+  mac::Data update_;        // scratch of on_sampling_instant
+  Vector delivered_state_;  // scratch of deliver_to_controller
   double poll_round_trip_sum_ms_ = 0;
   std::uint64_t events_since_forget_ = 0;
 };
@@ -99,9 +109,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   for (std::size_t i = 0; i < n; ++i) {
     const auto loop_id = static_cast<mac::LoopId>(i + 1);
     const LoopSetup& setup = config.loops[i];
-    error_models_.push_back(
-        std::make_unique<ErrorModel>(setup.system.A(), setup.system.sigma()));
-    context.error_models.push_back(error_models_.back().get());
+    context.error_models.push_back(shared_error_model(setup.system));
     RandomStream noise(config.seed, StreamPurpose::plant_noise, loop_id, repetition);
     LoopRuntime runtime{ControlLoop(setup.system, setup.design, noise,
                                     Vector::Zero(setup.system.state_dim()), config.window),
@@ -132,6 +140,23 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   }
   result_.repetition = repetition;
   result_.loops.resize(n);
+}
+
+const ErrorModel* Simulation::shared_error_model(const LtiSystem& system) {
+  const Matrix& A = system.A();
+  const Matrix& sigma = system.sigma();
+  constexpr std::size_t kRecent = 8;  // bounds the search: O(N) setup for N distinct loops
+  const std::size_t first = error_models_.size() > kRecent ? error_models_.size() - kRecent : 0;
+  for (std::size_t k = error_models_.size(); k-- > first;) {
+    const SharedErrorModel& shared = error_models_[k];
+    if (shared.A.rows() == A.rows() && shared.A.cols() == A.cols() && shared.A == A &&
+        shared.sigma.rows() == sigma.rows() && shared.sigma.cols() == sigma.cols() &&
+        shared.sigma == sigma) {
+      return shared.model.get();
+    }
+  }
+  error_models_.push_back(SharedErrorModel{A, sigma, std::make_unique<ErrorModel>(A, sigma)});
+  return error_models_.back().model.get();
 }
 
 DurationNs Simulation::airtime_of(const Frame& frame) const {
@@ -173,9 +198,11 @@ void Simulation::deliver_to_controller(const mac::Data& update) {
   LoopRuntime& loop = loops_[update.loop_id - 1];
   const Eigen::Index n = loop.control.sample().size();
   if (static_cast<Eigen::Index>(update.state.size()) != n) return;  // malformed: not this loop's
-  Vector state(n);
-  for (Eigen::Index k = 0; k < n; ++k) state(k) = update.state[static_cast<std::size_t>(k)];
-  loop.control.offer_update(update.generation_step, state);
+  delivered_state_.resize(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    delivered_state_(k) = update.state[static_cast<std::size_t>(k)];
+  }
+  loop.control.offer_update(update.generation_step, delivered_state_);
 }
 
 void Simulation::after_mac_call(RadioId radio, TimeNs now) {
@@ -198,7 +225,7 @@ void Simulation::hand_frame(RadioId receiver, const Frame& frame, TimeNs now) {
 void Simulation::on_sampling_instant(std::size_t loop_index, Step step, TimeNs now) {
   LoopRuntime& loop = loops_[loop_index];
   const auto loop_id = static_cast<mac::LoopId>(loop_index + 1);
-  mac::Data update;
+  mac::Data& update = update_;  // reused: its state vector keeps its storage
   update.loop_id = loop_id;
   update.update_sequence = loop.next_update_sequence++;
   update.generation_step = step;
