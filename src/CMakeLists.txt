@@ -9,6 +9,7 @@ add_library(ncsmac_lib STATIC
   control/loop_metrics.cpp
   control/lqr.cpp
   control/lti_system.cpp
+  control/model_checks.cpp
   control/plant.cpp
   control/remote_estimator.cpp
   control/riccati.cpp

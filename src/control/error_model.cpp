@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "ncsmac/control/model_checks.hpp"
 #include "ncsmac/core/config_error.hpp"
 
 namespace ncsmac {
@@ -28,12 +29,8 @@ ErrorModel::ErrorModel(const Matrix& A, const Matrix& sigma)
   if (sigma.rows() != A.rows() || sigma.cols() != A.rows()) {
     throw ModelError("sigma", fmt::format("must be {}x{}", A.rows(), A.rows()));
   }
-  const double scale = sigma.cwiseAbs().maxCoeff();  // relative tolerances, as LtiSystem
-  if (!sigma.allFinite()) throw ModelError("sigma", "has a NaN or infinite entry");
-  if (asymmetry(sigma) > 1e-9 * scale) throw ModelError("sigma", "must be symmetric");
-  if (min_symmetric_eigenvalue(sigma) < -1e-9 * scale) {
-    throw ModelError("sigma", "must be positive semi-definite");
-  }
+  require_finite("sigma", sigma);
+  require_positive_semidefinite("sigma", sigma);
   noise_trace_ = sigma.trace();
   if (!(std::isfinite(noise_trace_) && noise_trace_ >= 0.0)) {
     throw ModelError("sigma", "must have a finite, non-negative trace");
