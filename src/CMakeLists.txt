@@ -27,6 +27,7 @@ add_library(ncsmac_lib STATIC
   mac/frame.cpp
   mac/frame_schedule.cpp
   mac/gateway_age_tracker.cpp
+  mac/gateway_loop_views.cpp
   mac/polling_gateway.cpp
   mac/polling_node.cpp
   mac/random_access_gateway.cpp

@@ -4,6 +4,8 @@
 #include <string>
 #include <utility>
 
+#include "ncsmac/mac/gateway_loop_views.hpp"
+
 #include "ncsmac/mac/frame_schedule.hpp"
 
 namespace ncsmac::mac {
@@ -71,14 +73,7 @@ void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
   if (std::holds_alternative<RoundRobinSchedule>(config_.schedule)) {
     schedule_ = round_robin_schedule(first_slot, config_.frame_length_slots, loop_count_);
   } else {
-    std::vector<LoopView> views;
-    views.reserve(loop_count_);
-    for (std::size_t i = 0; i < loop_count_; ++i) {
-      const auto loop = static_cast<LoopId>(i + 1);
-      views.push_back({loop, ages_.estimated_age(loop, now), reliability_.reliability(loop, now),
-                       error_models_.empty() ? nullptr : error_models_[i]});
-    }
-    schedule_ = greedy_schedule(views, config_.frame_length_slots,
+    schedule_ = greedy_schedule(gateway_loop_views(now, ages_, reliability_, error_models_), config_.frame_length_slots,
                                 std::get<RankedSchedule>(config_.schedule).policy);
   }
   for (LoopId loop : schedule_) {

@@ -4,6 +4,8 @@
 #include <string>
 #include <utility>
 
+#include "ncsmac/mac/gateway_loop_views.hpp"
+
 namespace ncsmac::mac {
 
 namespace {
@@ -36,14 +38,7 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
 }
 
 std::vector<LoopView> PollingGateway::loop_views(TimeNs now) const {
-  std::vector<LoopView> views;
-  views.reserve(loop_count_);
-  for (std::size_t i = 0; i < loop_count_; ++i) {
-    const auto loop = static_cast<LoopId>(i + 1);
-    views.push_back({loop, ages_.estimated_age(loop, now), reliability_.reliability(loop, now),
-                     error_models_.empty() ? nullptr : error_models_[i]});
-  }
-  return views;
+  return gateway_loop_views(now, ages_, reliability_, error_models_);
 }
 
 void PollingGateway::poll_next(TimeNs now, MacActions& out) {

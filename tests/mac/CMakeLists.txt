@@ -8,6 +8,7 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
   crc16_test.cpp
   frame_schedule_test.cpp
   frame_test.cpp
+  gateway_loop_views_test.cpp
   random_access_gateway_test.cpp
   random_access_network_test.cpp
   gateway_age_tracker_test.cpp
