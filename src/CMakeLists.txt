@@ -17,6 +17,9 @@ add_library(ncsmac_lib STATIC
   core/config_error.cpp
   core/linalg.cpp
   core/random_stream.cpp
+  experiment/point_record.cpp
+  experiment/progress_text.cpp
+  experiment/task_runner.cpp
   mac/adra_node.cpp
   mac/aloha_node.cpp
   mac/beacon_schedule_gateway.cpp
@@ -40,6 +43,8 @@ add_library(ncsmac_lib STATIC
   medium/medium.cpp
   scenario/run_scenario.cpp
   scenario/scenario_file.cpp
+  scenario/sweep.cpp
+  scenario/toml_override.cpp
   scenario/toml_reader.cpp
   sim/confidence_interval.cpp
   sim/presets.cpp
@@ -47,6 +52,8 @@ add_library(ncsmac_lib STATIC
   sim/protocol_spec.cpp
   sim/repetitions.cpp
   sim/simulator.cpp
+  store/result_store.cpp
+  store/sqlite_database.cpp
   theory/aoi_formulas.cpp
 )
 set_target_properties(ncsmac_lib PROPERTIES OUTPUT_NAME ncsmac)
@@ -54,5 +61,7 @@ target_include_directories(ncsmac_lib PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
 target_include_directories(ncsmac_lib SYSTEM PUBLIC ${PCG_INCLUDE_DIR} ${Boost_INCLUDE_DIRS})
 find_package(Threads REQUIRED)
-target_link_libraries(ncsmac_lib PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt spdlog::spdlog Threads::Threads)
+find_package(SQLite3 REQUIRED)
+target_link_libraries(ncsmac_lib PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt spdlog::spdlog
+                      Threads::Threads SQLite::SQLite3 nlohmann_json::nlohmann_json)
 ncsmac_warnings(ncsmac_lib)

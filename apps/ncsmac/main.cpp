@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <iostream>
 
+#include "command_exit.hpp"
 #include "inspect_command.hpp"
+#include "report_command.hpp"
 #include "run_command.hpp"
 #include "ncsmac/core/config_error.hpp"
 #include "ncsmac/version.hpp"
@@ -14,10 +16,14 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   ncsmac::cli::add_inspect_command(app);
   ncsmac::cli::add_run_command(app);
+  ncsmac::cli::add_report_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const ncsmac::cli::CommandExit& e) {
+    std::cerr << e.message << '\n';
+    return e.code;
   } catch (const ncsmac::ConfigError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 2;

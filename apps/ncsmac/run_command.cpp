@@ -1,13 +1,24 @@
 #include "run_command.hpp"
 
 #include <fmt/format.h>
+#include <atomic>
+#include <chrono>
+#include <csignal>
 #include <fstream>
+#include <sstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "command_exit.hpp"
+#include "ncsmac/experiment/point_record.hpp"
+#include "ncsmac/experiment/progress_text.hpp"
+#include "ncsmac/experiment/task_runner.hpp"
 #include "ncsmac/scenario/run_scenario.hpp"
+#include "ncsmac/scenario/sweep.hpp"
+#include "ncsmac/store/result_store.hpp"
+#include "report_command.hpp"
 #include "ncsmac/sim/confidence_interval.hpp"
 #include "ncsmac/sim/protocol_factory.hpp"
 #include "ncsmac/sim/repetitions.hpp"
@@ -21,7 +32,25 @@ struct RunOptions {
   bool json = false;
   std::optional<std::size_t> threads;
   std::string trace_file;
+  std::string database;
+  bool quiet = false;
 };
+
+// Raised by SIGINT/SIGTERM: no new repetition starts, the running ones finish and are stored.
+std::atomic<bool> g_stop_requested{false};
+
+extern "C" void request_stop(int signal_number) {
+  g_stop_requested = true;
+  std::signal(signal_number, SIG_DFL);  // a second Ctrl-C ends the process at once
+}
+
+std::string read_text(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ConfigError(file, "", "cannot read the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 std::string joined(const std::vector<double>& values) {
   std::string text;
@@ -67,25 +96,9 @@ std::string estimate_text(const sim::Estimate& e) {
   return fmt::format("{:>12.5g} ± {:<10.3g}", e.mean, e.half_width);
 }
 
-void run_scenario(const RunOptions& options) {
-  RunScenario scenario = load_run_scenario(options.file, options.overrides);
-  sim::attach_protocol(scenario.protocol, scenario.simulation);
-  if (!options.trace_file.empty() && scenario.simulation.traced_loops.empty()) {
-    throw ConfigError(options.file, "run.trace_loops",
-                      "--trace needs loops to trace, e.g. --set run.trace_loops=[1,2]");
-  }
-  const std::size_t threads = options.threads.value_or(scenario.threads);
-  const bool terminal = isatty(STDERR_FILENO) != 0;
-  const auto progress = [&](std::size_t done, std::size_t total) {
-    if (terminal) {
-      std::cerr << fmt::format("\rrepetition {}/{}", done, total) << (done == total ? "\n" : "")
-                << std::flush;
-    }
-  };
-  const std::vector<sim::RunResult> runs =
-      sim::run_repetitions(scenario.simulation, scenario.repetitions, threads, progress);
-  if (!options.trace_file.empty()) write_trace(options.trace_file, runs);
-
+// The detailed KPIs of a single point, from its repetitions in memory.
+void print_single_point(const RunOptions& options, const RunScenario& scenario,
+                        const std::vector<sim::RunResult>& runs) {
   struct Row {
     const char* name;
     sim::Estimate value;
@@ -171,11 +184,169 @@ void run_scenario(const RunOptions& options) {
   }
 }
 
+struct PreparedPoint {
+  SweepPoint point;
+  std::optional<RunScenario> scenario;  // nullopt: the point's scenario is invalid
+  std::string error;
+};
+
+// Prints progress to stderr: a bar redrawn in place on a terminal, otherwise a line at every
+// tenth of the work (and never more than every 10 s) so that logs stay short.
+class ProgressPrinter {
+ public:
+  ProgressPrinter(std::size_t total, bool quiet)
+      : total_(total), quiet_(quiet), terminal_(isatty(STDERR_FILENO) != 0),
+        start_(std::chrono::steady_clock::now()) {}
+  void update(std::size_t finished) {
+    if (quiet_ || total_ == 0) return;
+    const double elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (terminal_) {
+      std::cerr << '\r' << experiment::progress_text(finished, total_, elapsed_s, true)
+                << (finished == total_ ? "\n" : "") << std::flush;
+      return;
+    }
+    const std::size_t tenth = finished * 10 / total_;
+    if (tenth > last_tenth_ && (elapsed_s - last_print_s_ >= 10.0 || finished == total_)) {
+      last_tenth_ = tenth;
+      last_print_s_ = elapsed_s;
+      std::cerr << experiment::progress_text(finished, total_, elapsed_s, false) << '\n';
+    }
+  }
+  void end_line() {
+    if (terminal_ && !quiet_) std::cerr << '\n';
+  }
+
+ private:
+  std::size_t total_;
+  bool quiet_;
+  bool terminal_;
+  std::chrono::steady_clock::time_point start_;
+  std::size_t last_tenth_ = 0;
+  double last_print_s_ = -1e9;
+};
+
+void run_scenario(const RunOptions& options) {
+  const Sweep sweep = load_sweep(options.file, options.overrides);
+  std::vector<PreparedPoint> prepared;
+  for (const SweepPoint& point : sweep.points) {
+    PreparedPoint p{point, std::nullopt, {}};
+    std::vector<std::string> assignments = options.overrides;
+    for (const std::string& a : point.assignments()) assignments.push_back(a);
+    try {
+      RunScenario scenario = load_run_scenario(options.file, assignments);
+      sim::attach_protocol(scenario.protocol, scenario.simulation);
+      p.scenario = std::move(scenario);
+    } catch (const std::exception& e) {
+      // One point alone: its error is the command's error (with the file and key).
+      if (sweep.points.size() == 1) throw;
+      p.error = point.label + ": " + e.what();
+    }
+    prepared.push_back(std::move(p));
+  }
+  if (std::none_of(prepared.begin(), prepared.end(), [](const PreparedPoint& p) { return p.scenario.has_value(); })) {
+    throw std::runtime_error("every sweep point is invalid; the first: " + prepared.front().error);
+  }
+  const RunScenario& first = *std::find_if(prepared.begin(), prepared.end(), [](const PreparedPoint& p) {
+                                 return p.scenario.has_value();
+                               })->scenario;
+  const bool single = prepared.size() == 1;
+  if (!options.trace_file.empty()) {
+    if (!single) throw ConfigError(options.file, "sweep", "--trace writes one point's trace; for a sweep use --db (table traces)");
+    if (first.simulation.traced_loops.empty()) {
+      throw ConfigError(options.file, "run.trace_loops",
+                        "--trace needs loops to trace, e.g. --set run.trace_loops=[1,2]");
+    }
+  }
+
+  store::ExperimentRecord experiment{first.file.name, first.file.description, options.file,
+                                     read_text(options.file), options.overrides, first.simulation.seed};
+  store::ResultStore store(options.database.empty() ? ":memory:" : options.database, experiment);
+  std::vector<experiment::RunTask> tasks;
+  for (const PreparedPoint& p : prepared) {
+    if (!p.scenario) {
+      store::PointRecord failed;
+      failed.point_id = p.point.index;
+      failed.label = p.point.label;
+      store.add_point(failed);
+      store.mark_failed(p.point.index, p.error);
+      std::cerr << "point failed: " << p.error << '\n';
+      continue;
+    }
+    store.add_point(experiment::point_record(p.point, *p.scenario));
+    const std::vector<std::uint64_t> finished = store.finished_repetitions(p.point.index);
+    for (std::uint64_t r = 0; r < p.scenario->repetitions; ++r) {
+      if (!std::binary_search(finished.begin(), finished.end(), r)) {
+        tasks.push_back({p.point.index, &p.scenario->simulation, r});
+      }
+    }
+  }
+  const std::size_t already = [&] {
+    std::size_t total = 0;
+    for (const store::StoredPoint& p : store.points()) total += p.finished;
+    return total;
+  }();
+  if (already > 0 && !options.quiet) {
+    std::cerr << fmt::format("{}: resuming; {} repetitions are stored, {} to run\n", options.database,
+                             already, tasks.size());
+  }
+
+  std::vector<sim::RunResult> single_runs;
+  std::size_t failures = 0;
+  ProgressPrinter progress(tasks.size(), options.quiet);
+  experiment::TaskCallbacks callbacks;
+  callbacks.on_result = [&](std::size_t point, sim::RunResult result) {
+    const RunScenario& scenario = *prepared[point].scenario;
+    store.add_repetition(point, result, {scenario.trace_steps.first, scenario.trace_steps.last});
+    if (single) single_runs.push_back(std::move(result));
+  };
+  callbacks.on_failure = [&](std::size_t point, const std::string& error) {
+    ++failures;
+    store.mark_failed(point, error);
+    progress.end_line();
+    std::cerr << fmt::format("point failed: {}: {}\n", prepared[point].point.label, error);
+  };
+  callbacks.on_progress = [&](std::size_t finished, std::size_t) { progress.update(finished); };
+
+  g_stop_requested = false;
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  const std::size_t threads = options.threads.value_or(first.threads);
+  const experiment::RunSummary summary = experiment::run_tasks(tasks, threads, g_stop_requested, callbacks);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+
+  if (summary.stopped) {
+    progress.end_line();
+    throw CommandExit{130, options.database.empty()
+                               ? fmt::format("interrupted after {} of {} repetitions; nothing was stored "
+                                             "(run with --db FILE to keep results and resume)",
+                                             summary.finished, tasks.size())
+                               : fmt::format("interrupted after {} of {} repetitions; they are stored in {}. "
+                                             "Run the same command again to resume.",
+                                             summary.finished, tasks.size(), options.database)};
+  }
+  if (single && options.database.empty() && failures == 0) {
+    std::sort(single_runs.begin(), single_runs.end(),
+              [](const sim::RunResult& a, const sim::RunResult& b) { return a.repetition < b.repetition; });
+    if (!options.trace_file.empty()) write_trace(options.trace_file, single_runs);
+    print_single_point(options, first, single_runs);
+  } else {
+    print_store_report(store, options.json, std::cout);
+  }
+  const std::size_t failed_points = static_cast<std::size_t>(
+      std::count_if(prepared.begin(), prepared.end(), [](const PreparedPoint& p) { return !p.scenario; }));
+  if (failures + failed_points > 0) {
+    throw CommandExit{1, fmt::format("{} of {} points failed (see above; the others are complete)",
+                                     failures + failed_points, prepared.size())};
+  }
+}
+
 }  // namespace
 
 void add_run_command(CLI::App& app) {
   auto options = std::make_shared<RunOptions>();
-  CLI::App* run = app.add_subcommand("run", "Simulate a scenario and print its KPIs with 99 % CIs");
+  CLI::App* run = app.add_subcommand("run", "Simulate a scenario (and its sweep) and print its KPIs with 99 % CIs");
   run->add_option("file", options->file, "Scenario file (TOML)")->required();
   run->add_option("--set", options->overrides, "Override a scenario value: dotted.key=value")
       ->expected(1)
@@ -184,6 +355,10 @@ void add_run_command(CLI::App& app) {
   run->add_option("--threads", options->threads, "Worker threads (default: the scenario's run.threads; 0 = all cores)");
   run->add_option("--trace", options->trace_file,
                   "Write the per-step trace (t, AoI, x, x̂, u) of run.trace_loops to this CSV file");
+  run->add_option("--db", options->database,
+                  "Store every repetition in this SQLite file (docs/results-store.md); rerunning "
+                  "the same command resumes");
+  run->add_flag("--quiet", options->quiet, "No progress output");
   run->callback([options] { run_scenario(*options); });
 }
 

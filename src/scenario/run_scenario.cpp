@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 
 #include "ncsmac/control/lqr.hpp"
+#include "ncsmac/scenario/toml_override.hpp"
 #include "ncsmac/scenario/toml_reader.hpp"
 #include "ncsmac/sim/presets.hpp"
 
@@ -13,7 +14,7 @@ namespace ncsmac {
 namespace {
 
 const std::vector<std::string> kTopLevelKeys = {"scenario", "loop_class", "network", "protocol",
-                                                "timing",   "medium",     "run"};
+                                                "timing",   "medium",     "run",     "sweep"};
 const std::vector<std::string> kNetworkKeys = {"classes", "loops"};
 const std::vector<std::string> kProtocolKeys = {
     "name",          "metric",   "access_probability", "age_threshold", "stagger_initial_ages",
@@ -28,41 +29,11 @@ const std::vector<std::string> kGilbertElliottKeys = {"mean_good_s", "mean_bad_s
                                                       "loss_bad"};
 const std::vector<std::string> kRunKeys = {"duration_s", "evaluation_first_step",
                                            "evaluation_last_step", "repetitions", "seed",
-                                           "threads", "trace_loops"};
+                                           "threads", "trace_loops", "trace_first_step",
+                                           "trace_last_step"};
 
 DurationNs from_ms(double ms) { return static_cast<DurationNs>(std::llround(ms * 1e6)); }
 DurationNs from_us(double us) { return static_cast<DurationNs>(std::llround(us * 1e3)); }
-
-// --set dotted.key=value, applied to the parsed file.
-void apply_override(toml::table& root, const std::string& assignment) {
-  const auto equals = assignment.find('=');
-  if (equals == std::string::npos || equals == 0) {
-    throw ConfigError("--set", assignment, "expected key=value, e.g. protocol.name=wifresh");
-  }
-  const std::string key = assignment.substr(0, equals);
-  const std::string text = assignment.substr(equals + 1);
-  toml::table* table = &root;
-  std::size_t begin = 0;
-  for (auto dot = key.find('.'); dot != std::string::npos; dot = key.find('.', begin)) {
-    const std::string part = key.substr(begin, dot - begin);
-    auto* child = table->get(part);
-    if (child == nullptr) {
-      table->insert(part, toml::table{});
-      child = table->get(part);
-    }
-    table = child->as_table();
-    if (table == nullptr) throw ConfigError("--set", key, fmt::format("{} is not a table", part));
-    begin = dot + 1;
-  }
-  const std::string leaf = key.substr(begin);
-  toml::table parsed;
-  try {
-    parsed = toml::parse("value = " + text);
-  } catch (const toml::parse_error&) {
-    parsed = toml::table{{"value", text}};  // a bare word: a string
-  }
-  table->insert_or_assign(leaf, *parsed.get("value"));
-}
 
 double probability(TomlReader& reader, const std::string& key, double fallback) {
   const double p = reader.number(key).value_or(fallback);
@@ -152,8 +123,9 @@ void read_protocol(TomlReader& top, sim::ProtocolSpec& protocol) {
   proto->finish(kProtocolKeys);
 }
 
-void read_timing_and_medium(TomlReader& top, const sim::ProtocolSpec& protocol,
-                            sim::SimulationConfig& sim) {
+// Returns the medium preset's name.
+std::string read_timing_and_medium(TomlReader& top, const sim::ProtocolSpec& protocol,
+                                   sim::SimulationConfig& sim) {
   auto timing = top.table("timing");
   if (timing) sim.sample_period = from_ms(positive(*timing, "sample_period_ms", 10.0, "milliseconds"));
 
@@ -206,6 +178,7 @@ void read_timing_and_medium(TomlReader& top, const sim::ProtocolSpec& protocol,
     }
     timing->finish(kTimingKeys);
   }
+  return preset;
 }
 
 void read_run(TomlReader& top, RunScenario& scenario) {
@@ -213,6 +186,7 @@ void read_run(TomlReader& top, RunScenario& scenario) {
   auto run = top.table("run");
   const double duration_s = run ? positive(*run, "duration_s", 30.0, "seconds") : 30.0;
   sim.step_count = static_cast<Step>(std::llround(duration_s * 1e9 / static_cast<double>(sim.sample_period)));
+  scenario.trace_steps.last = sim.step_count - 1;
   if (!run) return;
   if (sim.step_count < 1) throw run->error("duration_s", "must cover at least one sampling period");
   sim.window.first = run->integer("evaluation_first_step").value_or(sim.window.first);
@@ -238,6 +212,11 @@ void read_run(TomlReader& top, RunScenario& scenario) {
     }
     sim.traced_loops.push_back(static_cast<mac::LoopId>(loop));
   }
+  scenario.trace_steps.first = run->integer("trace_first_step").value_or(0);
+  scenario.trace_steps.last = run->integer("trace_last_step").value_or(sim.step_count - 1);
+  if (scenario.trace_steps.first < 0 || scenario.trace_steps.last < scenario.trace_steps.first) {
+    throw run->error("trace_last_step", "the traced steps must satisfy 0 <= trace_first_step <= trace_last_step");
+  }
   run->finish(kRunKeys);
 }
 
@@ -247,11 +226,12 @@ RunScenario load_run_scenario(const std::string& file, const std::vector<std::st
   toml::table root = parse_toml_file(file);
   for (const std::string& assignment : overrides) apply_override(root, assignment);
   TomlReader top(root, file, "");
+  top.accept("sweep");  // scenario/sweep.hpp reads it
   RunScenario scenario;
   scenario.file = read_scenario_file(top, file);
   read_network(top, scenario);
   read_protocol(top, scenario.protocol);
-  read_timing_and_medium(top, scenario.protocol, scenario.simulation);
+  scenario.medium_preset = read_timing_and_medium(top, scenario.protocol, scenario.simulation);
   read_run(top, scenario);
   top.finish(kTopLevelKeys);
   // One LQR design per class, shared by its loops.

@@ -44,15 +44,32 @@ AdraParameters adra_parameters(const ProtocolSpec& spec, std::size_t loop_count)
     parameters.access_probability = *spec.access_probability;
     return parameters;
   }
+  // ADRA with p = 1 and N ≥ 2 jams (two active nodes collide forever; measured: mean AoI 485
+  // on the lab preset at N = 2), so the searches below keep p ≤ 1 − 1/N.
+  const double max_p = n >= 2 ? 1.0 - 1.0 / static_cast<double>(n) : 1.0;
+  if (spec.age_threshold) {
+    // δ given: the p that minimises the formula for that δ (fig. adra plots the mean AoI
+    // against δ this way), on a grid of 1000 values in (0, max_p].
+    const int theory_delta = std::max(1, *spec.age_threshold - 1);
+    parameters.age_threshold = *spec.age_threshold;
+    double best = std::numeric_limits<double>::infinity();
+    for (int k = 1; k <= 1000; ++k) {
+      const double p = max_p * k / 1000.0;
+      const double aoi = theory::adra_mean_aoi(std::max(n, 1), theory_delta, p);
+      if (aoi < best) {
+        best = aoi;
+        parameters.access_probability = p;
+      }
+    }
+    return parameters;
+  }
   // The optimum of the ADRA formula with δ ≤ 1.5·N (theory/aoi_formulas.hpp; an unconstrained
   // optimum picks p ≈ 1 and jams). The formula's threshold applies to the AoI at a slot's
   // start, s − ν_ack; AdraNode compares Δ̂ = (s + 1) − ν_ack, hence the + 1
   // (mac/adra_node.hpp).
   theory::AdraOptimum optimum = theory::adra_optimum(std::max(n, 1));
-  // For N = 2 that optimum is p = 1, and two active nodes then collide forever (measured: mean
-  // AoI 485 on the lab preset). Keep p ≤ 1 − 1/N, which leaves N ≥ 3 untouched (their optima
+  // For N = 2 that optimum is p = 1; the cap p ≤ 1 − 1/N leaves N ≥ 3 untouched (their optima
   // lie below it) and gives N = 2 a mean AoI of 3.6 against slotted ALOHA's 4.2.
-  const double max_p = 1.0 - 1.0 / static_cast<double>(n);
   if (n >= 2 && optimum.p > max_p) {
     optimum.mean_aoi = std::numeric_limits<double>::infinity();
     for (int delta = 1; delta <= (3 * n) / 2; ++delta) {
@@ -63,7 +80,7 @@ AdraParameters adra_parameters(const ProtocolSpec& spec, std::size_t loop_count)
       }
     }
   }
-  parameters.age_threshold = spec.age_threshold.value_or(optimum.delta + 1);
+  parameters.age_threshold = optimum.delta + 1;
   parameters.access_probability = spec.access_probability.value_or(optimum.p);
   return parameters;
 }

@@ -136,7 +136,7 @@ TEST(AdraParameters, TwoLoopsKeepTheAccessProbabilityAtMostOneHalf) {
   EXPECT_LT(chosen, theory::slotted_aloha_mean_aoi(2, 0.5));
 }
 
-TEST(AdraParameters, ExplicitValuesGoToTheNodeAsTheyAre) {
+TEST(AdraParameters, ExplicitValuesGoToTheNodeAndAThresholdAloneGetsItsBestP) {
   ProtocolSpec spec = spec_of(ProtocolName::adra);
   spec.age_threshold = 4;
   spec.access_probability = 0.25;
@@ -147,7 +147,14 @@ TEST(AdraParameters, ExplicitValuesGoToTheNodeAsTheyAre) {
   ProtocolSpec only_delta = spec_of(ProtocolName::adra);
   only_delta.age_threshold = 4;
   EXPECT_EQ(adra_parameters(only_delta, 5).age_threshold, 4);
-  EXPECT_EQ(adra_parameters(only_delta, 5).access_probability, optimum.p);
+  // p: the best for that δ (theory δ = 3) on a grid of step 0.8 / 1000 in (0, 1 − 1/N].
+  const double p_for_delta = adra_parameters(only_delta, 5).access_probability;
+  EXPECT_GT(p_for_delta, 0.0);
+  EXPECT_LE(p_for_delta, 0.8);
+  for (const double other : {p_for_delta - 0.0008, p_for_delta + 0.0008, 0.1, 0.5, 0.8}) {
+    if (other <= 0.0 || other > 0.8) continue;
+    EXPECT_LE(theory::adra_mean_aoi(5, 3, p_for_delta), theory::adra_mean_aoi(5, 3, other)) << other;
+  }
   ProtocolSpec only_p = spec_of(ProtocolName::adra);
   only_p.access_probability = 0.25;
   EXPECT_EQ(adra_parameters(only_p, 5).age_threshold, optimum.delta + 1);

@@ -15,7 +15,9 @@
 //               rx_power_dbm, rx_power_spread_db, data_airtime_ms, control_airtime_ms,
 //               gilbert_elliott = { mean_good_s, mean_bad_s, loss_good, loss_bad }
 //   [run]       duration_s = 30, evaluation_first_step = 501, evaluation_last_step = 2500,
-//               repetitions = 20, seed = 1, threads = 0 (all cores), trace_loops = []
+//               repetitions = 20, seed = 1, threads = 0 (all cores), trace_loops = [],
+//               trace_first_step, trace_last_step (the steps of the traces a store keeps)
+//   [sweep]     axes of values to run (scenario/sweep.hpp)
 //
 // `overrides` are "dotted.key=value" strings (the CLI's --set), applied to the file's TOML
 // before it is read, with the value parsed as TOML (a bare word counts as a string).
@@ -36,8 +38,14 @@ struct RunScenario {
   sim::ProtocolSpec protocol;
   // Everything but the MAC factories (sim/protocol_factory.hpp adds them).
   sim::SimulationConfig simulation;
+  std::string medium_preset;
   std::size_t repetitions = 20;
   std::size_t threads = 0;
+  // The steps of the traces worth storing (all by default).
+  struct {
+    Step first = 0;
+    Step last = 0;
+  } trace_steps;
 };
 
 // Throws ConfigError naming the file (or "--set") and the key.

@@ -1,0 +1,110 @@
+#include "report_command.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "ncsmac/sim/confidence_interval.hpp"
+
+namespace ncsmac::cli {
+namespace {
+
+struct ReportOptions {
+  std::string database;
+  bool json = false;
+  std::string csv_table;
+};
+
+// The network KPIs the summary shows, as columns of the repetitions table.
+const std::vector<std::pair<std::string, std::string>> kColumns = {
+    {"mean_aoi", "mean AoI"},      {"mean_mse", "MSE"},           {"mean_nmse", "nMSE"},
+    {"mean_lqg_cost", "LQG cost"}, {"max_aoi", "max AoI"},        {"deliveries", "deliveries"},
+    {"collisions", "collisions"},  {"mean_poll_round_trip_ms", "poll RTT ms"}};
+
+nlohmann::json number_json(double value) {
+  if (std::isfinite(value)) return value;
+  if (std::isnan(value)) return nullptr;
+  return value > 0 ? "inf" : "-inf";
+}
+
+std::string estimate_text(const sim::Estimate& e) {
+  if (e.count == 0) return fmt::format("{:>21}", "-");
+  if (!std::isfinite(e.mean)) return fmt::format("{:>21}", e.mean);
+  return fmt::format("{:>10.4g} ± {:<8.2g}", e.mean, e.half_width);
+}
+
+}  // namespace
+
+void print_store_report(store::ResultStore& store, bool json, std::ostream& out) {
+  const store::ExperimentRecord experiment = store.experiment();
+  const std::vector<store::StoredPoint> points = store.points();
+  if (json) {
+    nlohmann::json doc;
+    doc["experiment"] = experiment.name;
+    doc["file"] = experiment.file;
+    doc["scenario_hash"] = store.stored_hash();
+    doc["points"] = nlohmann::json::array();
+    for (const store::StoredPoint& p : points) {
+      nlohmann::json point = {{"point_id", p.point_id}, {"label", p.label},   {"protocol", p.protocol},
+                              {"loops", p.loops},       {"status", p.status}, {"repetitions", p.finished}};
+      if (!p.error.empty()) point["error"] = p.error;
+      for (const auto& [column, title] : kColumns) {
+        const auto values = store.repetition_column(p.point_id, column);
+        const sim::Estimate e = sim::estimate_mean(values);
+        point["network"][column] = {{"mean", number_json(e.mean)},
+                                    {"ci99_half_width", number_json(e.half_width)}};
+      }
+      double diverged = 0;
+      for (const double d : store.repetition_column(p.point_id, "diverged")) diverged += d;
+      point["diverged_repetitions"] = diverged;
+      doc["points"].push_back(point);
+    }
+    out << doc.dump(2) << '\n';
+    return;
+  }
+  std::size_t done = 0, failed = 0;
+  for (const store::StoredPoint& p : points) {
+    done += p.status == "done" ? 1 : 0;
+    failed += p.status == "failed" ? 1 : 0;
+  }
+  out << fmt::format("{} ({}): {} points, {} done, {} failed; 99 % confidence intervals over repetitions\n",
+                     experiment.name, experiment.file, points.size(), done, failed);
+  std::size_t label_width = 5;
+  for (const store::StoredPoint& p : points) label_width = std::max(label_width, p.label.size());
+  out << fmt::format("{:>4}  {:<{}}  {:<7} {:>5}  {:^21} {:^21} {:^21} {:>8}\n", "#", "point", label_width,
+                     "status", "reps", "mean AoI", "MSE", "LQG cost", "diverged");
+  for (const store::StoredPoint& p : points) {
+    const auto column = [&](const std::string& name) {
+      return sim::estimate_mean(store.repetition_column(p.point_id, name));
+    };
+    double diverged = 0;
+    for (const double d : store.repetition_column(p.point_id, "diverged")) diverged += d;
+    out << fmt::format("{:>4}  {:<{}}  {:<7} {:>5}  {} {} {} {:>8}\n", p.point_id,
+                       p.label.empty() ? p.protocol : p.label, label_width, p.status,
+                       fmt::format("{}/{}", p.finished, p.repetitions), estimate_text(column("mean_aoi")),
+                       estimate_text(column("mean_mse")), estimate_text(column("mean_lqg_cost")),
+                       static_cast<long>(diverged));
+    if (!p.error.empty()) out << fmt::format("      error: {}\n", p.error);
+  }
+}
+
+void add_report_command(CLI::App& app) {
+  auto options = std::make_shared<ReportOptions>();
+  CLI::App* report = app.add_subcommand("report", "Summarise a result store (ncsmac run --db) with 99 % CIs");
+  report->add_option("database", options->database, "Result store (SQLite)")->required()->check(CLI::ExistingFile);
+  report->add_flag("--json", options->json, "Print JSON instead of text");
+  report->add_option("--csv", options->csv_table, "Write a table as CSV to stdout instead")
+      ->check(CLI::IsMember({"points", "repetitions", "loops"}));
+  report->callback([options] {
+    store::ResultStore store(options->database);
+    if (!options->csv_table.empty()) {
+      store.write_csv(options->csv_table, std::cout);
+      return;
+    }
+    print_store_report(store, options->json, std::cout);
+  });
+}
+
+}  // namespace ncsmac::cli

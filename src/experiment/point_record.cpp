@@ -1,0 +1,75 @@
+#include "ncsmac/experiment/point_record.hpp"
+
+#include <algorithm>
+#include <toml++/toml.h>
+
+#include "ncsmac/control/error_model.hpp"
+#include "ncsmac/sim/protocol_factory.hpp"
+#include "ncsmac/theory/aoi_formulas.hpp"
+
+namespace ncsmac::experiment {
+namespace {
+
+// A parameter's value as the label shows it: strings without their quotes.
+std::string unquoted(const std::string& toml_text) {
+  if (toml_text.size() >= 2 && toml_text.front() == '"' && toml_text.back() == '"') {
+    return toml_text.substr(1, toml_text.size() - 2);
+  }
+  return toml_text;
+}
+
+}  // namespace
+
+store::PointRecord point_record(const SweepPoint& point, const RunScenario& scenario) {
+  store::PointRecord record;
+  record.point_id = point.index;
+  record.label = point.label;
+  for (const auto& [key, value] : point.parameters) record.parameters.emplace_back(key, unquoted(value));
+  const sim::ProtocolSpec& spec = scenario.protocol;
+  record.protocol = std::string(sim::to_string(spec.name));
+  record.metric = std::string(sim::to_string(spec.metric));
+  record.preset = scenario.medium_preset;
+  record.loops = scenario.simulation.loops.size();
+  record.repetitions = scenario.repetitions;
+
+  for (const sim::LoopSetup& loop : scenario.simulation.loops) {
+    if (std::any_of(record.classes.begin(), record.classes.end(),
+                    [&](const store::LoopClassRecord& c) { return c.name == loop.class_name; })) {
+      continue;
+    }
+    store::LoopClassRecord c;
+    c.name = loop.class_name;
+    c.state_dimension = static_cast<std::size_t>(loop.system.state_dim());
+    c.input_dimension = static_cast<std::size_t>(loop.system.input_dim());
+    c.spectral_radius = loop.design.open_loop_spectral_radius;
+    const ErrorModel model(loop.system.A(), loop.system.sigma());
+    c.noise_trace = model.noise_trace();
+    for (Step age = 1; age <= kErrorModelAges; ++age) {
+      c.mse.push_back(model.mse(age));
+      c.nmse.push_back(model.nmse(age));
+    }
+    record.classes.push_back(std::move(c));
+  }
+
+  const int n = static_cast<int>(record.loops);
+  record.theory.emplace_back("sa_optimal_mean_aoi",
+                             theory::slotted_aloha_mean_aoi(n, theory::slotted_aloha_optimal_p(n)));
+  if (spec.name == sim::ProtocolName::slotted_aloha) {
+    const double p = spec.access_probability.value_or(theory::slotted_aloha_optimal_p(n));
+    record.theory.emplace_back("mean_aoi", theory::slotted_aloha_mean_aoi(n, p));
+    record.theory.emplace_back("access_probability", p);
+  } else if (spec.name == sim::ProtocolName::adra) {
+    const sim::AdraParameters adra = sim::adra_parameters(spec, record.loops);
+    // The nodes compare Δ̂ = s + 1 − ν_ack with δ; the formula's δ applies to s − ν_ack.
+    const int theory_delta = std::max(1, adra.age_threshold - 1);
+    record.theory.emplace_back("mean_aoi", theory::adra_mean_aoi(n, theory_delta, adra.access_probability));
+    record.theory.emplace_back("access_probability", adra.access_probability);
+    record.theory.emplace_back("age_threshold", adra.age_threshold);
+    record.theory.emplace_back("age_threshold_theory", theory_delta);
+  } else if (spec.name == sim::ProtocolName::round_robin) {
+    record.theory.emplace_back("mean_aoi", theory::round_robin_mean_aoi(n));
+  }
+  return record;
+}
+
+}  // namespace ncsmac::experiment

@@ -1,0 +1,385 @@
+#include "ncsmac/store/result_store.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <fmt/chrono.h>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "ncsmac/version.hpp"
+
+namespace ncsmac::store {
+namespace {
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE experiment (
+  id INTEGER PRIMARY KEY CHECK (id = 1), name TEXT, description TEXT, file TEXT,
+  scenario_text TEXT, overrides TEXT, scenario_hash TEXT NOT NULL, seed INTEGER,
+  software_version TEXT, created_utc TEXT);
+CREATE TABLE points (
+  point_id INTEGER PRIMARY KEY, label TEXT NOT NULL, protocol TEXT, metric TEXT, loops INTEGER,
+  preset TEXT, repetitions INTEGER, status TEXT NOT NULL, error TEXT);
+CREATE TABLE point_parameters (
+  point_id INTEGER NOT NULL, key TEXT NOT NULL, value TEXT, PRIMARY KEY (point_id, key));
+CREATE TABLE repetitions (
+  point_id INTEGER NOT NULL, repetition INTEGER NOT NULL, mean_aoi REAL, mean_mse REAL,
+  mean_nmse REAL, mean_estimation_error_sq REAL, mean_lqg_cost REAL, max_aoi INTEGER,
+  transmissions INTEGER, deliveries INTEGER, collisions INTEGER, poll_round_trips INTEGER,
+  mean_poll_round_trip_ms REAL, max_poll_round_trip_ms REAL, diverged INTEGER, divergence TEXT,
+  steps_simulated INTEGER, PRIMARY KEY (point_id, repetition));
+CREATE TABLE loop_results (
+  point_id INTEGER NOT NULL, repetition INTEGER NOT NULL, loop INTEGER NOT NULL, class TEXT,
+  mean_aoi REAL, mean_mse REAL, mean_nmse REAL, mean_estimation_error_sq REAL,
+  mean_lqg_cost REAL, max_aoi INTEGER, transmissions INTEGER, deliveries INTEGER,
+  collisions INTEGER, link_losses INTEGER, half_duplex_losses INTEGER, delivery_share REAL,
+  PRIMARY KEY (point_id, repetition, loop));
+CREATE TABLE loop_classes (
+  point_id INTEGER NOT NULL, class TEXT NOT NULL, state_dimension INTEGER,
+  input_dimension INTEGER, spectral_radius REAL, noise_trace REAL, PRIMARY KEY (point_id, class));
+CREATE TABLE error_model (
+  point_id INTEGER NOT NULL, class TEXT NOT NULL, age INTEGER NOT NULL, mse REAL, nmse REAL,
+  PRIMARY KEY (point_id, class, age));
+CREATE TABLE theory (
+  point_id INTEGER NOT NULL, quantity TEXT NOT NULL, value REAL, PRIMARY KEY (point_id, quantity));
+CREATE TABLE traces (
+  point_id INTEGER NOT NULL, repetition INTEGER NOT NULL, loop INTEGER NOT NULL,
+  first_step INTEGER, steps INTEGER, state_dimension INTEGER, input_dimension INTEGER,
+  age BLOB, state BLOB, estimate BLOB, input BLOB, PRIMARY KEY (point_id, repetition, loop));
+)sql";
+
+std::string utc_now() {
+  const auto now = std::chrono::floor<std::chrono::seconds>(std::chrono::system_clock::now());
+  return fmt::format("{:%Y-%m-%dT%H:%M:%SZ}", now);
+}
+
+void configure(SqliteDatabase& database) {
+  // WAL keeps readers (a report) and the writer apart; NORMAL sync is durable across a
+  // killed process (only a power loss may drop the last transactions).
+  database.execute("PRAGMA journal_mode=WAL");
+  database.execute("PRAGMA synchronous=NORMAL");
+}
+
+bool has_table(SqliteDatabase& database, const std::string& name) {
+  auto statement = database.prepare("SELECT count(*) FROM sqlite_master WHERE type='table' AND name=?");
+  statement.bind(1, name);
+  statement.step();
+  return statement.column_int(0) > 0;
+}
+
+void check_schema(SqliteDatabase& database) {
+  if (!has_table(database, "meta") || !has_table(database, "experiment")) {
+    throw StoreError(fmt::format("{}: not an ncsmac result store (no meta/experiment tables)", database.path()));
+  }
+  auto statement = database.prepare("SELECT value FROM meta WHERE key='schema_version'");
+  const std::string version = statement.step() ? statement.column_text(0) : "";
+  if (version != std::to_string(kSchemaVersion)) {
+    throw StoreError(fmt::format("{}: result store schema version \"{}\"; this ncsmac reads version {}",
+                                 database.path(), version, kSchemaVersion));
+  }
+}
+
+}  // namespace
+
+std::string scenario_hash(const std::string& scenario_text, const std::vector<std::string>& overrides) {
+  std::uint64_t hash = 14695981039346656037ULL;
+  const auto feed = [&](const std::string& text) {
+    for (const unsigned char c : text) {
+      hash ^= c;
+      hash *= 1099511628211ULL;
+    }
+    hash ^= 0xff;  // a separator no UTF-8 text contains
+    hash *= 1099511628211ULL;
+  };
+  feed(scenario_text);
+  for (const std::string& o : overrides) feed(o);
+  return fmt::format("{:016x}", hash);
+}
+
+ResultStore::ResultStore(const std::string& path, const ExperimentRecord& experiment)
+    : database_(path) {
+  configure(database_);
+  if (!has_table(database_, "meta")) {
+    create_schema(experiment);
+    return;
+  }
+  check_schema(database_);
+  const std::string stored = stored_hash();
+  const std::string wanted = scenario_hash(experiment.scenario_text, experiment.overrides);
+  if (stored != wanted) {
+    throw StoreError(fmt::format(
+        "{}: holds results of a different scenario or --set list (stored hash {}, this run {}); "
+        "nothing was changed: pass another --db or remove the file to start over",
+        path, stored, wanted));
+  }
+}
+
+ResultStore::ResultStore(const std::string& path) : database_(path) { check_schema(database_); }
+
+void ResultStore::create_schema(const ExperimentRecord& experiment) {
+  SqliteTransaction transaction(database_);
+  database_.execute(kSchema);
+  auto meta = database_.prepare("INSERT INTO meta VALUES (?, ?)");
+  meta.bind(1, std::string("schema_version")).bind(2, std::to_string(kSchemaVersion)).run();
+  meta.bind(1, std::string("software_version")).bind(2, std::string(kVersion)).run();
+  auto row = database_.prepare("INSERT INTO experiment VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  row.bind(1, experiment.name)
+      .bind(2, experiment.description)
+      .bind(3, experiment.file)
+      .bind(4, experiment.scenario_text)
+      .bind(5, nlohmann::json(experiment.overrides).dump())
+      .bind(6, scenario_hash(experiment.scenario_text, experiment.overrides))
+      .bind(7, static_cast<std::int64_t>(experiment.seed))
+      .bind(8, std::string(kVersion))
+      .bind(9, utc_now())
+      .run();
+  transaction.commit();
+}
+
+std::string ResultStore::stored_hash() {
+  auto statement = database_.prepare("SELECT scenario_hash FROM experiment WHERE id = 1");
+  return statement.step() ? statement.column_text(0) : "";
+}
+
+ExperimentRecord ResultStore::experiment() {
+  auto statement = database_.prepare(
+      "SELECT name, description, file, scenario_text, overrides, seed FROM experiment WHERE id = 1");
+  ExperimentRecord record;
+  if (!statement.step()) return record;
+  record.name = statement.column_text(0);
+  record.description = statement.column_text(1);
+  record.file = statement.column_text(2);
+  record.scenario_text = statement.column_text(3);
+  record.overrides = nlohmann::json::parse(statement.column_text(4)).get<std::vector<std::string>>();
+  record.seed = static_cast<std::uint64_t>(statement.column_int(5));
+  return record;
+}
+
+void ResultStore::add_point(const PointRecord& point) {
+  SqliteTransaction transaction(database_);
+  const auto id = static_cast<std::int64_t>(point.point_id);
+  auto existing = database_.prepare("SELECT status FROM points WHERE point_id = ?");
+  existing.bind(1, id);
+  if (existing.step()) {
+    if (existing.column_text(0) == "failed") {
+      auto retry = database_.prepare("UPDATE points SET status = 'pending', error = NULL WHERE point_id = ?");
+      retry.bind(1, id).run();
+    }
+    transaction.commit();
+    return;
+  }
+  auto row = database_.prepare("INSERT INTO points VALUES (?, ?, ?, ?, ?, ?, ?, 'pending', NULL)");
+  row.bind(1, id)
+      .bind(2, point.label)
+      .bind(3, point.protocol)
+      .bind(4, point.metric)
+      .bind(5, static_cast<std::int64_t>(point.loops))
+      .bind(6, point.preset)
+      .bind(7, static_cast<std::int64_t>(point.repetitions))
+      .run();
+  auto parameter = database_.prepare("INSERT INTO point_parameters VALUES (?, ?, ?)");
+  for (const auto& [key, value] : point.parameters) parameter.bind(1, id).bind(2, key).bind(3, value).run();
+  auto loop_class = database_.prepare("INSERT INTO loop_classes VALUES (?, ?, ?, ?, ?, ?)");
+  auto error_model = database_.prepare("INSERT INTO error_model VALUES (?, ?, ?, ?, ?)");
+  for (const LoopClassRecord& c : point.classes) {
+    loop_class.bind(1, id)
+        .bind(2, c.name)
+        .bind(3, static_cast<std::int64_t>(c.state_dimension))
+        .bind(4, static_cast<std::int64_t>(c.input_dimension))
+        .bind(5, c.spectral_radius)
+        .bind(6, c.noise_trace)
+        .run();
+    for (std::size_t k = 0; k < c.mse.size(); ++k) {
+      error_model.bind(1, id)
+          .bind(2, c.name)
+          .bind(3, static_cast<std::int64_t>(k + 1))
+          .bind(4, c.mse[k])
+          .bind(5, c.nmse[k])
+          .run();
+    }
+  }
+  auto theory = database_.prepare("INSERT INTO theory VALUES (?, ?, ?)");
+  for (const auto& [quantity, value] : point.theory) theory.bind(1, id).bind(2, quantity).bind(3, value).run();
+  transaction.commit();
+}
+
+std::vector<std::uint64_t> ResultStore::finished_repetitions(std::size_t point_id) {
+  auto statement = database_.prepare("SELECT repetition FROM repetitions WHERE point_id = ? ORDER BY repetition");
+  statement.bind(1, static_cast<std::int64_t>(point_id));
+  std::vector<std::uint64_t> result;
+  while (statement.step()) result.push_back(static_cast<std::uint64_t>(statement.column_int(0)));
+  return result;
+}
+
+void ResultStore::add_repetition(std::size_t point_id, const sim::RunResult& result, StepRange trace_steps) {
+  const auto id = static_cast<std::int64_t>(point_id);
+  const auto repetition = static_cast<std::int64_t>(result.repetition);
+  SqliteTransaction transaction(database_);
+  auto row = database_.prepare(
+      "INSERT OR REPLACE INTO repetitions VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  row.bind(1, id)
+      .bind(2, repetition)
+      .bind(3, result.network.mean_age)
+      .bind(4, result.network.mean_mse)
+      .bind(5, result.network.mean_nmse)
+      .bind(6, result.network.mean_estimation_error_sq)
+      .bind(7, result.network.mean_lqg_cost)
+      .bind(8, static_cast<std::int64_t>(result.network.max_age))
+      .bind(9, static_cast<std::int64_t>(result.transmissions))
+      .bind(10, static_cast<std::int64_t>(result.deliveries))
+      .bind(11, static_cast<std::int64_t>(result.collisions))
+      .bind(12, static_cast<std::int64_t>(result.poll_round_trips));
+  if (result.poll_round_trips > 0) {
+    row.bind(13, result.mean_poll_round_trip_ms).bind(14, result.max_poll_round_trip_ms);
+  } else {
+    row.bind_null(13).bind_null(14);
+  }
+  row.bind(15, static_cast<std::int64_t>(result.diverged ? 1 : 0));
+  if (result.diverged) {
+    row.bind(16, result.divergence);
+  } else {
+    row.bind_null(16);
+  }
+  row.bind(17, static_cast<std::int64_t>(result.steps_simulated)).run();
+
+  auto loop = database_.prepare(
+      "INSERT OR REPLACE INTO loop_results VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  for (std::size_t i = 0; i < result.loops.size(); ++i) {
+    const sim::LoopResult& l = result.loops[i];
+    loop.bind(1, id)
+        .bind(2, repetition)
+        .bind(3, static_cast<std::int64_t>(i + 1))
+        .bind(4, l.class_name)
+        .bind(5, l.mean_age)
+        .bind(6, l.mean_mse)
+        .bind(7, l.mean_nmse)
+        .bind(8, l.mean_estimation_error_sq)
+        .bind(9, l.mean_lqg_cost)
+        .bind(10, static_cast<std::int64_t>(l.max_age))
+        .bind(11, static_cast<std::int64_t>(l.transmissions))
+        .bind(12, static_cast<std::int64_t>(l.deliveries))
+        .bind(13, static_cast<std::int64_t>(l.collisions))
+        .bind(14, static_cast<std::int64_t>(l.link_losses))
+        .bind(15, static_cast<std::int64_t>(l.half_duplex_losses))
+        .bind(16, l.delivery_share)
+        .run();
+  }
+
+  // Traces: one row per loop, its steps in the range as flat arrays.
+  struct Columns {
+    Step first = -1;
+    std::size_t steps = 0, state_dimension = 0, input_dimension = 0;
+    std::vector<double> age, state, estimate, input;
+  };
+  std::vector<std::pair<std::uint16_t, Columns>> traces;
+  for (const sim::TraceRow& r : result.trace) {
+    if (r.step < trace_steps.first || r.step > trace_steps.last) continue;
+    auto it = std::find_if(traces.begin(), traces.end(), [&](const auto& t) { return t.first == r.loop; });
+    if (it == traces.end()) {
+      traces.emplace_back(r.loop, Columns{r.step, 0, r.state.size(), r.input.size(), {}, {}, {}, {}});
+      it = traces.end() - 1;
+    }
+    Columns& c = it->second;
+    ++c.steps;
+    c.age.push_back(static_cast<double>(r.age));
+    c.state.insert(c.state.end(), r.state.begin(), r.state.end());
+    c.estimate.insert(c.estimate.end(), r.estimate.begin(), r.estimate.end());
+    c.input.insert(c.input.end(), r.input.begin(), r.input.end());
+  }
+  auto trace = database_.prepare("INSERT OR REPLACE INTO traces VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  for (const auto& [loop_id, c] : traces) {
+    trace.bind(1, id)
+        .bind(2, repetition)
+        .bind(3, static_cast<std::int64_t>(loop_id))
+        .bind(4, static_cast<std::int64_t>(c.first))
+        .bind(5, static_cast<std::int64_t>(c.steps))
+        .bind(6, static_cast<std::int64_t>(c.state_dimension))
+        .bind(7, static_cast<std::int64_t>(c.input_dimension))
+        .bind_blob(8, c.age)
+        .bind_blob(9, c.state)
+        .bind_blob(10, c.estimate)
+        .bind_blob(11, c.input)
+        .run();
+  }
+  auto done = database_.prepare(
+      "UPDATE points SET status = 'done' WHERE point_id = ?1 AND repetitions <= "
+      "(SELECT count(*) FROM repetitions WHERE point_id = ?1)");
+  done.bind(1, id).run();
+  transaction.commit();
+}
+
+void ResultStore::mark_failed(std::size_t point_id, const std::string& error) {
+  auto statement = database_.prepare("UPDATE points SET status = 'failed', error = ? WHERE point_id = ?");
+  statement.bind(1, error).bind(2, static_cast<std::int64_t>(point_id)).run();
+}
+
+std::vector<StoredPoint> ResultStore::points() {
+  auto statement = database_.prepare(
+      "SELECT p.point_id, p.label, p.protocol, p.loops, p.repetitions, p.status, p.error, "
+      "(SELECT count(*) FROM repetitions r WHERE r.point_id = p.point_id) "
+      "FROM points p ORDER BY p.point_id");
+  std::vector<StoredPoint> result;
+  while (statement.step()) {
+    StoredPoint p;
+    p.point_id = static_cast<std::size_t>(statement.column_int(0));
+    p.label = statement.column_text(1);
+    p.protocol = statement.column_text(2);
+    p.loops = static_cast<std::size_t>(statement.column_int(3));
+    p.repetitions = static_cast<std::size_t>(statement.column_int(4));
+    p.status = statement.column_text(5);
+    p.error = statement.column_text(6);
+    p.finished = static_cast<std::size_t>(statement.column_int(7));
+    result.push_back(std::move(p));
+  }
+  return result;
+}
+
+std::vector<double> ResultStore::repetition_column(std::size_t point_id, const std::string& column) {
+  static const std::vector<std::string> kColumns = {
+      "mean_aoi", "mean_mse", "mean_nmse", "mean_estimation_error_sq", "mean_lqg_cost", "max_aoi",
+      "transmissions", "deliveries", "collisions", "poll_round_trips", "mean_poll_round_trip_ms",
+      "max_poll_round_trip_ms", "diverged", "steps_simulated"};
+  if (std::find(kColumns.begin(), kColumns.end(), column) == kColumns.end()) {
+    throw StoreError(fmt::format("{}: repetitions has no KPI column \"{}\"", database_.path(), column));
+  }
+  auto statement = database_.prepare(
+      fmt::format("SELECT {} FROM repetitions WHERE point_id = ? ORDER BY repetition", column));
+  statement.bind(1, static_cast<std::int64_t>(point_id));
+  std::vector<double> values;
+  while (statement.step()) values.push_back(statement.column_double(0));
+  return values;
+}
+
+void ResultStore::write_csv(const std::string& table, std::ostream& out) {
+  std::string sql;
+  if (table == "points") {
+    sql = "SELECT * FROM points ORDER BY point_id";
+  } else if (table == "repetitions") {
+    sql = "SELECT p.label, p.protocol, p.loops, r.* FROM repetitions r JOIN points p USING (point_id) "
+          "ORDER BY r.point_id, r.repetition";
+  } else if (table == "loops") {
+    sql = "SELECT p.label, p.protocol, p.loops, l.* FROM loop_results l JOIN points p USING (point_id) "
+          "ORDER BY l.point_id, l.repetition, l.loop";
+  } else {
+    throw StoreError(fmt::format("CSV export of \"{}\": allowed: points, repetitions, loops", table));
+  }
+  auto statement = database_.prepare(sql);
+  const auto quoted = [](const std::string& text) {
+    if (text.find_first_of(",\"\n") == std::string::npos) return text;
+    std::string q = "\"";
+    for (const char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  };
+  for (int c = 0; c < statement.column_count(); ++c) out << (c ? "," : "") << statement.column_name(c);
+  out << '\n';
+  while (statement.step()) {
+    for (int c = 0; c < statement.column_count(); ++c) {
+      out << (c ? "," : "");
+      if (!statement.column_is_null(c)) out << quoted(statement.column_text(c));
+    }
+    out << '\n';
+  }
+}
+
+}  // namespace ncsmac::store
