@@ -113,7 +113,9 @@ TEST(Sweep, BadAxesNameTheFileAndKey) {
   EXPECT_THAT(sweep_error("[sweep]\nnetwork.loops = { first = 2, last = 5, stride = 2 }\n").what(),
               HasSubstr("sweep.network.loops.stride: unknown key in a range; allowed: first, last, step"));
   EXPECT_THAT(sweep_error("[sweep]\nnetwork.loops = { first = 2 }\n").what(), HasSubstr("needs both first and last"));
-  EXPECT_THAT(sweep_error("sweep = 3\n").what(), HasSubstr(".toml: sweep: must be a table"));
+  const std::string top_level = testing::write_temp_toml(std::string("sweep = 3\n") + kBase);
+  EXPECT_THAT([&] { (void)load_sweep(top_level); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr(".toml: sweep: must be a table")));
   EXPECT_THAT(sweep_error("[sweep]\nrun.seed = { first = 0, last = 200000 }\n").what(), HasSubstr("more than"));
 }
 

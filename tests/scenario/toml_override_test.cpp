@@ -31,9 +31,11 @@ d = { first = 2, last = 15 })");
   for (const char* key : {"a", "b", "c", "d"}) {
     toml::table copy;
     apply_override(copy, std::string("x=") + toml_value_text(*source.get(key)));
-    EXPECT_EQ(*copy.get("x"), *source.get(key)) << key << ": " << toml_value_text(*source.get(key));
+    EXPECT_EQ(copy.get("x")->type(), source.get(key)->type()) << key;
+    EXPECT_EQ(toml_value_text(*copy.get("x")), toml_value_text(*source.get(key))) << key;
   }
   EXPECT_EQ(toml_value_text(*source.get("a")), "\"pmef\"");
+  EXPECT_EQ(toml_value_text(*source.get("b")), "2.5");
 }
 
 TEST(TomlOverride, MalformedAssignmentsAreErrors) {

@@ -1,0 +1,6 @@
+# tests/experiment
+ncsmac_add_test_program(experiment_tests TEST_PREFIX "experiment."
+  point_record_test.cpp
+  progress_text_test.cpp
+  task_runner_test.cpp
+)

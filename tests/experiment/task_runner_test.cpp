@@ -1,0 +1,117 @@
+// The task pool of a sweep: results independent of threads, a failing point reported once
+// while the others finish, a stop request that keeps finished work, callback errors.
+#include "ncsmac/experiment/task_runner.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <map>
+#include <stdexcept>
+
+#include "ncsmac/sim/simulator.hpp"
+#include "sim/sim_test_support.hpp"
+
+namespace ncsmac::experiment {
+namespace {
+
+using sim::ProtocolName;
+
+sim::SimulationConfig short_config(ProtocolName name, std::size_t loops) {
+  sim::SimulationConfig config = sim::testing::make_config(loops, sim::testing::spec_of(name), "lab");
+  config.step_count = 150;
+  config.window = EvaluationWindow{11, 149};
+  return config;
+}
+
+std::vector<RunTask> tasks_of(const std::vector<const sim::SimulationConfig*>& configs, std::uint64_t reps) {
+  std::vector<RunTask> tasks;
+  for (std::size_t p = 0; p < configs.size(); ++p) {
+    for (std::uint64_t r = 0; r < reps; ++r) tasks.push_back({p, configs[p], r});
+  }
+  return tasks;
+}
+
+TEST(TaskRunner, EveryTaskIsSimulateOfItsPointAndRepetitionAtAnyThreadCount) {
+  const sim::SimulationConfig a = short_config(ProtocolName::pmef, 4);
+  const sim::SimulationConfig b = short_config(ProtocolName::slotted_aloha, 3);
+  const std::vector<RunTask> tasks = tasks_of({&a, &b}, 3);
+  const std::atomic<bool> stop{false};
+  for (const std::size_t threads : {1u, 2u, 3u}) {
+    SCOPED_TRACE("threads = " + std::to_string(threads));
+    std::map<std::pair<std::size_t, std::uint64_t>, sim::RunResult> results;
+    std::size_t last_progress = 0;
+    TaskCallbacks callbacks;
+    callbacks.on_result = [&](std::size_t point, sim::RunResult r) { results[{point, r.repetition}] = std::move(r); };
+    callbacks.on_progress = [&](std::size_t finished, std::size_t total) {
+      EXPECT_EQ(finished, last_progress + 1);
+      EXPECT_EQ(total, tasks.size());
+      last_progress = finished;
+    };
+    const RunSummary summary = run_tasks(tasks, threads, stop, callbacks);
+    EXPECT_FALSE(summary.stopped);
+    EXPECT_EQ(summary.finished, tasks.size());
+    ASSERT_EQ(results.size(), tasks.size());
+    for (const RunTask& t : tasks) {
+      sim::testing::expect_identical(results.at({t.point, t.repetition}), sim::simulate(*t.config, t.repetition));
+    }
+  }
+}
+
+TEST(TaskRunner, AFailingPointIsReportedOnceAndTheOthersFinish) {
+  const sim::SimulationConfig good = short_config(ProtocolName::round_robin, 3);
+  sim::SimulationConfig bad = good;
+  bad.make_node = [](mac::LoopId, RandomStream) -> std::unique_ptr<mac::NodeMac> {
+    throw std::runtime_error("no radio");
+  };
+  const std::vector<RunTask> tasks = tasks_of({&good, &bad, &good}, 4);
+  const std::atomic<bool> stop{false};
+  std::vector<std::size_t> result_points;
+  std::vector<std::string> failures;
+  TaskCallbacks callbacks;
+  callbacks.on_result = [&](std::size_t point, sim::RunResult) { result_points.push_back(point); };
+  callbacks.on_failure = [&](std::size_t point, const std::string& error) {
+    failures.push_back(std::to_string(point) + ": " + error);
+  };
+  const RunSummary summary = run_tasks(tasks, 2, stop, callbacks);
+  EXPECT_EQ(summary.finished, tasks.size());
+  EXPECT_THAT(failures, ::testing::ElementsAre("1: no radio"));
+  EXPECT_EQ(std::count(result_points.begin(), result_points.end(), 0u), 4);
+  EXPECT_EQ(std::count(result_points.begin(), result_points.end(), 2u), 4);
+  EXPECT_EQ(std::count(result_points.begin(), result_points.end(), 1u), 0);
+}
+
+TEST(TaskRunner, AStopRequestStartsNoNewTaskAndReportsTheFinishedOnes) {
+  const sim::SimulationConfig config = short_config(ProtocolName::wifresh, 3);
+  const std::vector<RunTask> tasks = tasks_of({&config}, 40);
+  std::atomic<bool> stop{false};
+  std::size_t results = 0;
+  TaskCallbacks callbacks;
+  callbacks.on_result = [&](std::size_t, sim::RunResult) {
+    if (++results == 5) stop = true;
+  };
+  const RunSummary summary = run_tasks(tasks, 2, stop, callbacks);
+  EXPECT_TRUE(summary.stopped);
+  // The running task of the other thread (and at most one queued result) may still land.
+  EXPECT_GE(results, 5u);
+  EXPECT_LE(results, 7u);
+  EXPECT_EQ(summary.finished, results);
+}
+
+TEST(TaskRunner, ACallbackErrorStopsThePoolAndIsRethrown) {
+  const sim::SimulationConfig config = short_config(ProtocolName::mef, 3);
+  const std::vector<RunTask> tasks = tasks_of({&config}, 20);
+  const std::atomic<bool> stop{false};
+  TaskCallbacks callbacks;
+  callbacks.on_result = [](std::size_t, sim::RunResult) { throw std::runtime_error("disk full"); };
+  EXPECT_THAT([&] { run_tasks(tasks, 2, stop, callbacks); },
+              ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("disk full")));
+}
+
+TEST(TaskRunner, NoTasksIsNothingToDo) {
+  const std::atomic<bool> stop{false};
+  const RunSummary summary = run_tasks({}, 0, stop, {});
+  EXPECT_EQ(summary.finished, 0u);
+  EXPECT_FALSE(summary.stopped);
+}
+
+}  // namespace
+}  // namespace ncsmac::experiment

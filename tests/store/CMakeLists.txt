@@ -1,0 +1,2 @@
+# tests/store
+ncsmac_add_test_program(store_tests TEST_PREFIX "store." result_store_test.cpp)

@@ -1,0 +1,182 @@
+// The result store: schema, points, repetitions with loops and traces, resuming, refusing a
+// different scenario, rollback, CSV.
+#include "ncsmac/store/result_store.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <limits>
+#include <sstream>
+
+namespace ncsmac::store {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+std::string temp_store() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto path = std::filesystem::temp_directory_path() /
+                    (std::string("ncsmac_store_") + info->name() + ".sqlite");
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
+  return path.string();
+}
+
+ExperimentRecord experiment(const std::string& text = "[network]\nloops = 3\n") {
+  return ExperimentRecord{"demo", "a test", "demo.toml", text, {"run.repetitions=2"}, 7};
+}
+
+PointRecord point(std::size_t id, std::size_t repetitions = 2) {
+  PointRecord p;
+  p.point_id = id;
+  p.label = "network.loops=" + std::to_string(id + 2);
+  p.parameters = {{"network.loops", std::to_string(id + 2)}};
+  p.protocol = "round_robin";
+  p.metric = "nmse";
+  p.preset = "lab";
+  p.loops = id + 2;
+  p.repetitions = repetitions;
+  p.classes = {LoopClassRecord{"easy", 1, 1, 1.0, 1.0, {1, 2, 3}, {1, 2, 3}}};
+  p.theory = {{"mean_aoi", 1.5 + 0.5 * static_cast<double>(id)}};
+  return p;
+}
+
+sim::RunResult result(std::uint64_t repetition, double aoi) {
+  sim::RunResult r;
+  r.repetition = repetition;
+  r.network.mean_age = aoi;
+  r.network.mean_lqg_cost = std::numeric_limits<double>::infinity();
+  r.loops.resize(2);
+  r.loops[0].class_name = "easy";
+  r.loops[0].delivery_share = 0.25;
+  r.loops[1].class_name = "easy, \"quoted\"";
+  r.loops[1].delivery_share = 0.75;
+  for (Step step = 0; step < 5; ++step) {
+    r.trace.push_back(sim::TraceRow{1, step, step + 1, {0.5 * static_cast<double>(step), 1.0}, {0.0, 2.0}, {-1.0}});
+  }
+  return r;
+}
+
+TEST(ResultStore, KeepsRepetitionsLoopsAndTracesAndMarksAPointDone) {
+  const std::string path = temp_store();
+  {
+    ResultStore store(path, experiment());
+    store.add_point(point(0));
+    store.add_repetition(0, result(1, 2.5), {1, 3});
+    EXPECT_EQ(store.points()[0].status, "pending");
+    store.add_repetition(0, result(0, 1.5), {1, 3});
+    EXPECT_EQ(store.points()[0].status, "done");
+    EXPECT_THAT(store.finished_repetitions(0), ElementsAre(0u, 1u));
+    EXPECT_THAT(store.repetition_column(0, "mean_aoi"), ElementsAre(1.5, 2.5));
+    EXPECT_TRUE(std::isinf(store.repetition_column(0, "mean_lqg_cost")[0]));  // inf survives
+    EXPECT_TRUE(std::isnan(store.repetition_column(0, "mean_poll_round_trip_ms")[0]));  // NULL
+  }
+  ResultStore reopened(path);
+  EXPECT_EQ(reopened.experiment().name, "demo");
+  EXPECT_THAT(reopened.experiment().overrides, ElementsAre("run.repetitions=2"));
+  auto trace = reopened.database().prepare(
+      "SELECT first_step, steps, state_dimension, state, input FROM traces WHERE repetition = 0");
+  ASSERT_TRUE(trace.step());
+  EXPECT_EQ(trace.column_int(0), 1);  // steps 1..3 of 0..4
+  EXPECT_EQ(trace.column_int(1), 3);
+  EXPECT_EQ(trace.column_int(2), 2);
+  auto blob = reopened.database().prepare(
+      "SELECT length(state), length(input) FROM traces WHERE repetition = 0");
+  ASSERT_TRUE(blob.step());
+  EXPECT_EQ(blob.column_int(0), 3 * 2 * 8);
+  EXPECT_EQ(blob.column_int(1), 3 * 1 * 8);
+  EXPECT_EQ(reopened.database().scalar_int("SELECT count(*) FROM loop_results"), 4);
+  EXPECT_EQ(reopened.database().scalar_int("SELECT count(*) FROM error_model"), 3);
+}
+
+TEST(ResultStore, TraceBlobsAreLittleEndianDoublesInRowMajorOrder) {
+  const std::string path = temp_store();
+  ResultStore store(path, experiment());
+  store.add_point(point(0));
+  store.add_repetition(0, result(0, 1.0), {0, 4});
+  auto statement = store.database().prepare("SELECT hex(state) FROM traces");
+  ASSERT_TRUE(statement.step());
+  const std::string hex = statement.column_text(0);
+  // Row 1 (step 1) is (0.5, 1.0): 0.5 = 0x3FE0000000000000, little-endian bytes reversed.
+  EXPECT_EQ(hex.substr(32, 16), "000000000000E03F");
+  EXPECT_EQ(hex.substr(48, 16), "000000000000F03F");
+}
+
+TEST(ResultStore, ADifferentScenarioIsRefusedAndLeftUntouched) {
+  const std::string path = temp_store();
+  {
+    ResultStore store(path, experiment());
+    store.add_point(point(0));
+    store.add_repetition(0, result(0, 1.0), {0, 4});
+  }
+  ExperimentRecord other = experiment();
+  other.overrides.push_back("network.loops=5");
+  EXPECT_THAT([&] { ResultStore refused(path, other); },
+              ::testing::ThrowsMessage<StoreError>(HasSubstr("holds results of a different scenario")));
+  ResultStore same(path, experiment());
+  EXPECT_EQ(same.finished_repetitions(0).size(), 1u);
+}
+
+TEST(ResultStore, AFailedPointIsTriedAgainOnResumeAndFinishedOnesStay) {
+  const std::string path = temp_store();
+  {
+    ResultStore store(path, experiment());
+    store.add_point(point(0));
+    store.add_point(point(1));
+    store.add_repetition(0, result(0, 1.0), {0, 4});
+    store.mark_failed(1, "boom");
+    EXPECT_EQ(store.points()[1].status, "failed");
+    EXPECT_EQ(store.points()[1].error, "boom");
+  }
+  ResultStore resumed(path, experiment());
+  resumed.add_point(point(0));
+  resumed.add_point(point(1));
+  EXPECT_EQ(resumed.points()[0].finished, 1u);
+  EXPECT_EQ(resumed.points()[1].status, "pending");
+  EXPECT_EQ(resumed.points()[1].error, "");
+}
+
+TEST(ResultStore, ATransactionLeftByAnExceptionRollsBack) {
+  const std::string path = temp_store();
+  ResultStore store(path, experiment());
+  store.add_point(point(0));
+  try {
+    SqliteTransaction transaction(store.database());
+    store.database().execute("DELETE FROM points");
+    throw std::runtime_error("interrupted");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_EQ(store.points().size(), 1u);
+}
+
+TEST(ResultStore, CsvQuotesTextAndJoinsThePointsLabel) {
+  const std::string path = temp_store();
+  ResultStore store(path, experiment());
+  store.add_point(point(0));
+  store.add_repetition(0, result(0, 1.0), {0, 4});
+  std::ostringstream csv;
+  store.write_csv("loops", csv);
+  EXPECT_THAT(csv.str(), HasSubstr("label,protocol,loops,point_id,repetition,loop,class"));
+  EXPECT_THAT(csv.str(), HasSubstr("network.loops=2,round_robin,2,0,0,2,\"easy, \"\"quoted\"\"\""));
+  EXPECT_THAT([&] { store.write_csv("secrets", csv); },
+              ::testing::ThrowsMessage<StoreError>(HasSubstr("allowed: points, repetitions, loops")));
+}
+
+TEST(ResultStore, NotAStoreIsAClearError) {
+  const std::string path = temp_store();
+  { SqliteDatabase plain(path); plain.execute("CREATE TABLE x (a)"); }
+  EXPECT_THAT([&] { ResultStore store(path); },
+              ::testing::ThrowsMessage<StoreError>(HasSubstr("not an ncsmac result store")));
+}
+
+TEST(ScenarioHash, DependsOnTextAndOverridesAndWhereTheyEnd) {
+  EXPECT_EQ(scenario_hash("a", {"b"}), scenario_hash("a", {"b"}));
+  EXPECT_NE(scenario_hash("a", {"b"}), scenario_hash("a", {"c"}));
+  EXPECT_NE(scenario_hash("ab", {}), scenario_hash("a", {"b"}));
+  EXPECT_EQ(scenario_hash("", {}).size(), 16u);
+}
+
+}  // namespace
+}  // namespace ncsmac::store
