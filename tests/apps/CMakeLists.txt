@@ -28,23 +28,50 @@ add_test(NAME cli.no_subcommand_is_an_error COMMAND ncsmac)
 set_tests_properties(cli.no_subcommand_is_an_error PROPERTIES WILL_FAIL TRUE)
 
 # ncsmac run on the paper's scenario, shortened: KPIs with confidence intervals, per loop.
-set(paper_n15 ${PROJECT_SOURCE_DIR}/experiments/paper/contention_free_n15.toml)
+# The contention-free sweep pinned to N = 15 (one point per protocol).
+set(paper_cf ${PROJECT_SOURCE_DIR}/experiments/paper/contention_free.toml)
 add_test(NAME cli.run_prints_kpis_with_intervals
-  COMMAND ncsmac run ${paper_n15} --set protocol.name=pmef --set run.repetitions=3 --set run.duration_s=10
+  COMMAND ncsmac run ${paper_cf} --set network.loops=15 --set protocol.name=pmef --set run.repetitions=3 --set run.duration_s=10
           --set run.evaluation_last_step=900)
 set_tests_properties(cli.run_prints_kpis_with_intervals PROPERTIES PASS_REGULAR_EXPRESSION
   "pmef with N = 15, 3 repetitions.*mean_aoi +[0-9.]+ ± .*mean_lqg_cost.*15 hard")
 
 add_test(NAME cli.run_unknown_protocol_names_the_key
-  COMMAND ncsmac run ${paper_n15} --set protocol.name=token_ring)
+  COMMAND ncsmac run ${paper_cf} --set network.loops=15 --set protocol.name=token_ring)
 set_tests_properties(cli.run_unknown_protocol_names_the_key PROPERTIES PASS_REGULAR_EXPRESSION
-  "contention_free_n15.toml: protocol.name: unknown protocol \"token_ring\"; allowed: aloha")
+  "contention_free.toml: protocol.name: unknown protocol \"token_ring\"; allowed: aloha")
 
 add_test(NAME cli.run_trace_without_loops_is_an_error
-  COMMAND ncsmac run ${paper_n15} --trace ${CMAKE_CURRENT_BINARY_DIR}/unused.csv)
+  COMMAND ncsmac run ${paper_cf} --set network.loops=15 --set protocol.name=mef --trace ${CMAKE_CURRENT_BINARY_DIR}/unused.csv)
 set_tests_properties(cli.run_trace_without_loops_is_an_error PROPERTIES PASS_REGULAR_EXPRESSION
   "run.trace_loops: --trace needs loops to trace")
 
 # The JSON result is the same at 1 and 2 threads, byte for byte.
 add_test(NAME cli.run_same_result_at_any_thread_count
-  COMMAND sh -c "a=$($<TARGET_FILE:ncsmac> run ${paper_n15} --set protocol.name=wifresh --set run.repetitions=4 --set run.duration_s=6 --set run.evaluation_first_step=101 --set run.evaluation_last_step=500 --json --threads 1) && b=$($<TARGET_FILE:ncsmac> run ${paper_n15} --set protocol.name=wifresh --set run.repetitions=4 --set run.duration_s=6 --set run.evaluation_first_step=101 --set run.evaluation_last_step=500 --json --threads 2) && [ \"$a\" = \"$b\" ] && [ -n \"$a\" ]")
+  COMMAND sh -c "a=$($<TARGET_FILE:ncsmac> run ${paper_cf} --set network.loops=15 --set protocol.name=wifresh --set run.repetitions=4 --set run.duration_s=6 --set run.evaluation_first_step=101 --set run.evaluation_last_step=500 --json --threads 1) && b=$($<TARGET_FILE:ncsmac> run ${paper_cf} --set network.loops=15 --set protocol.name=wifresh --set run.repetitions=4 --set run.duration_s=6 --set run.evaluation_first_step=101 --set run.evaluation_last_step=500 --json --threads 2) && [ \"$a\" = \"$b\" ] && [ -n \"$a\" ]")
+
+# Sweeps and the result store (docs/results-store.md).
+set(small_sweep ${data}/small_sweep.toml)
+add_test(NAME cli.store_resumes_fails_points_and_refuses_other_scenarios
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_store.sh $<TARGET_FILE:ncsmac> ${small_sweep}
+          ${CMAKE_CURRENT_BINARY_DIR}/check_store)
+set_tests_properties(cli.store_resumes_fails_points_and_refuses_other_scenarios PROPERTIES
+  PASS_REGULAR_EXPRESSION "all store checks passed" TIMEOUT 600)
+
+add_test(NAME cli.sweep_without_db_prints_every_point
+  COMMAND ncsmac run ${small_sweep} --set run.repetitions=2 --quiet)
+set_tests_properties(cli.sweep_without_db_prints_every_point PROPERTIES PASS_REGULAR_EXPRESSION
+  "small_sweep .*6 points, 6 done.*protocol.name=pmef network.loops=5 +done +2/2")
+
+add_test(NAME cli.report_json_has_intervals
+  COMMAND sh -c "$<TARGET_FILE:ncsmac> run ${small_sweep} --set run.repetitions=3 --db ${CMAKE_CURRENT_BINARY_DIR}/report_json.sqlite --quiet >/dev/null; $<TARGET_FILE:ncsmac> report ${CMAKE_CURRENT_BINARY_DIR}/report_json.sqlite --json")
+set_tests_properties(cli.report_json_has_intervals PROPERTIES PASS_REGULAR_EXPRESSION
+  "\"label\": \"protocol.name=slotted_aloha network.loops=5\".*\"ci99_half_width\"")
+
+add_test(NAME cli.report_of_a_missing_store_is_an_error COMMAND ncsmac report ${data}/does_not_exist.sqlite)
+set_tests_properties(cli.report_of_a_missing_store_is_an_error PROPERTIES WILL_FAIL TRUE)
+
+add_test(NAME cli.sweep_bad_axis_names_the_key
+  COMMAND ncsmac run ${small_sweep} --set "sweep.network.loops=3")
+set_tests_properties(cli.sweep_bad_axis_names_the_key PROPERTIES PASS_REGULAR_EXPRESSION
+  "small_sweep.toml: sweep.network.loops: a sweep axis is an array")

@@ -49,7 +49,7 @@ class ContentionFreeAtN15 : public ::testing::Test {
   static void SetUpTestSuite() {
     for (const char* protocol : {"round_robin", "mef", "wifresh", "pmef"}) {
       (*results_)[protocol] =
-          run("contention_free_n15.toml", {std::string("protocol.name=") + protocol});
+          run("contention_free.toml", {std::string("protocol.name=") + protocol, "network.loops=15"});
     }
   }
   static const Kpis& of(const std::string& protocol) { return results_->at(protocol); }
@@ -87,16 +87,16 @@ TEST_F(ContentionFreeAtN15, MefsMeanAoiIsAboveRoundRobins) {
 TEST(ContentionBased, SlottedAlohaLqgCostDivergesByN8) {
   // The paper: "already for N = 8, SA reaches an LQG cost up to 1e16". Contention-free
   // protocols at N = 15 stay near 1e3–1e4 (above); diverging here means at least 1e10.
-  const Kpis n3 = run("contention_based.toml", {"protocol.name=slotted_aloha", "network.loops=3"});
-  const Kpis n8 = run("contention_based.toml", {"protocol.name=slotted_aloha", "network.loops=8"});
+  const Kpis n3 = run("random_access.toml", {"protocol.name=slotted_aloha", "network.loops=3"});
+  const Kpis n8 = run("random_access.toml", {"protocol.name=slotted_aloha", "network.loops=8"});
   EXPECT_GT(n8.lqg.mean, 1e10) << show(n8.lqg);
   EXPECT_GT(n8.lqg.mean, 1e3 * n3.lqg.mean) << show(n8.lqg) << " vs N = 3 " << show(n3.lqg);
 }
 
 TEST(ContentionBased, AdraBeatsSlottedAlohaInMeanAoi) {
   for (const char* n : {"network.loops=5", "network.loops=8"}) {
-    const Kpis sa = run("contention_based.toml", {"protocol.name=slotted_aloha", n});
-    const Kpis adra = run("contention_based.toml", {"protocol.name=adra", n});
+    const Kpis sa = run("random_access.toml", {"protocol.name=slotted_aloha", n});
+    const Kpis adra = run("random_access.toml", {"protocol.name=adra", n});
     EXPECT_TRUE(clearly_below(adra.aoi, sa.aoi)) << n << ": " << show(adra.aoi) << " vs " << show(sa.aoi);
   }
 }
