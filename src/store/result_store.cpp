@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <fmt/chrono.h>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -97,8 +98,20 @@ std::string scenario_hash(const std::string& scenario_text, const std::vector<st
   return fmt::format("{:016x}", hash);
 }
 
+namespace {
+
+// A new store's folder is made as needed (results/paper/x.sqlite on a fresh clone).
+const std::string& with_parent_folder(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code ignored;  // opening reports a folder that cannot be made
+  if (path != ":memory:" && !parent.empty()) std::filesystem::create_directories(parent, ignored);
+  return path;
+}
+
+}  // namespace
+
 ResultStore::ResultStore(const std::string& path, const ExperimentRecord& experiment)
-    : database_(path) {
+    : database_(with_parent_folder(path)) {
   configure(database_);
   if (!has_table(database_, "meta")) {
     create_schema(experiment);
