@@ -1,0 +1,306 @@
+"""Read-only access to one ncsmac result store (SQLite, docs/results-store.md, schema 1).
+
+The figures (figures.py) and the report (report.py) read the simulator's output only through
+these helpers, so the store contract is interpreted in one place:
+
+* `Store.open(path)` opens a store read-only; `Store.find(results_dir, experiment)` returns
+  None (with no exception) when `<results_dir>/<experiment>.sqlite` does not exist.
+* `Store.points()` lists the sweep points with their swept parameters.
+* `Store.repetition_column(point_id, column)` and `summarise(values)` give per-point means
+  with 99 % Student-t confidence half-widths (the paper's "vertical bars illustrate 99 %
+  confidence intervals").
+* `Store.traces(point_id)` returns the stored traces as numpy arrays.
+
+SQLite keeps +-inf as REAL and NaN as NULL (schema doc); both are mapped to float here
+(NULL -> nan) so callers can filter with numpy.isfinite.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sqlite3
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from confidence import student_t_quantile
+
+CONFIDENCE_LEVEL = 0.99  # the paper draws 99 % confidence intervals everywhere
+SUPPORTED_SCHEMA_VERSION = "1"
+
+
+def as_float(value) -> float:
+    """A REAL/NULL column value as float; NULL (the store's NaN) becomes nan."""
+    return float("nan") if value is None else float(value)
+
+
+@dataclass
+class Point:
+    """One sweep point (table `points` plus its `point_parameters`)."""
+
+    point_id: int
+    label: str
+    protocol: str
+    metric: str
+    loops: int
+    preset: str
+    repetitions: int
+    status: str
+    error: str | None
+    parameters: dict[str, str] = field(default_factory=dict)
+
+    def parameter(self, key: str, default=None):
+        """A swept parameter as text (e.g. "protocol.age_threshold"), or `default`."""
+        return self.parameters.get(key, default)
+
+    @property
+    def done(self) -> bool:
+        return self.status == "done"
+
+
+@dataclass
+class Summary:
+    """Mean and 99 % Student-t half-width of one KPI over the repetitions of a point.
+
+    `mean` and `half_width` are over the finite values only; `n_nonfinite` counts the
+    repetitions whose value was inf or NULL (a diverged loop drives the LQG cost to inf),
+    so a figure can mark the point as diverged instead of plotting a misleading mean.
+    """
+
+    mean: float
+    half_width: float
+    n_finite: int
+    n_nonfinite: int
+    maximum: float  # largest value, inf included (nan when there are no values)
+
+    @property
+    def n_total(self) -> int:
+        return self.n_finite + self.n_nonfinite
+
+
+def summarise(values, level: float = CONFIDENCE_LEVEL) -> Summary:
+    """Mean and two-sided Student-t confidence half-width t_{(1+level)/2, n-1} * s / sqrt(n)."""
+    array = np.asarray([as_float(v) for v in values], dtype=float)
+    finite = array[np.isfinite(array)]
+    n_nonfinite = int(array.size - finite.size)
+    non_nan = array[~np.isnan(array)]
+    maximum = float(non_nan.max()) if non_nan.size else float("nan")
+    if finite.size == 0:
+        return Summary(float("nan"), float("nan"), 0, n_nonfinite, maximum)
+    mean = float(finite.mean())
+    if finite.size < 2:
+        return Summary(mean, float("nan"), int(finite.size), n_nonfinite, maximum)
+    # sample standard deviation (ddof=1); np.std overflows to inf for values near 1e308,
+    # which then correctly yields an infinite half-width.
+    with np.errstate(over="ignore", invalid="ignore"):
+        std = float(finite.std(ddof=1))
+    t = student_t_quantile((1.0 + level) / 2.0, finite.size - 1)
+    return Summary(mean, t * std / math.sqrt(finite.size), int(finite.size), n_nonfinite, maximum)
+
+
+@dataclass
+class Trace:
+    """One traced loop of one repetition (table `traces`), as numpy arrays.
+
+    Row k of every array is simulation step `first_step + k`.
+    """
+
+    point_id: int
+    repetition: int
+    loop: int
+    loop_class: str | None  # from loop_results; None if that row is missing
+    first_step: int
+    age: np.ndarray       # (steps,)             AoI in steps
+    state: np.ndarray     # (steps, state_dim)   x
+    estimate: np.ndarray  # (steps, state_dim)   x-hat at the controller
+    input: np.ndarray     # (steps, input_dim)   u
+
+    @property
+    def steps(self) -> np.ndarray:
+        return self.first_step + np.arange(self.age.size)
+
+
+def _blob_matrix(blob, rows: int, columns: int) -> np.ndarray:
+    """A row-major little-endian float64 BLOB as a (rows, columns) array."""
+    if blob is None:
+        return np.full((rows, columns), np.nan)
+    return np.frombuffer(blob, "<f8").reshape(rows, columns)
+
+
+class Store:
+    """One experiment's result store, opened read-only."""
+
+    def __init__(self, path: str, connection: sqlite3.Connection):
+        self.path = path
+        self.db = connection
+
+    # ----------------------------------------------------------------- opening
+    @classmethod
+    def open(cls, path: str) -> "Store":
+        # mode=ro: the plots must never alter (or create) a store the simulator owns.
+        connection = sqlite3.connect(f"file:{os.path.abspath(path)}?mode=ro", uri=True)
+        connection.row_factory = sqlite3.Row
+        return cls(path, connection)
+
+    @classmethod
+    def find(cls, results_dir: str, experiment: str) -> "Store | None":
+        """`<results_dir>/<experiment>.sqlite` opened, or None if it is absent or unreadable."""
+        path = os.path.join(results_dir, f"{experiment}.sqlite")
+        if not os.path.isfile(path):
+            return None
+        try:
+            store = cls.open(path)
+            store.db.execute("select 1 from points limit 1").fetchall()
+            return store
+        except sqlite3.Error:
+            return None
+
+    def close(self) -> None:
+        self.db.close()
+
+    def has_table(self, table: str) -> bool:
+        row = self.db.execute(
+            "select 1 from sqlite_master where type='table' and name=?", (table,)).fetchone()
+        return row is not None
+
+    # ---------------------------------------------------------- metadata
+    def meta(self) -> dict[str, str]:
+        if not self.has_table("meta"):
+            return {}
+        return {r["key"]: r["value"] for r in self.db.execute("select key, value from meta")}
+
+    def experiment(self) -> dict:
+        """The single `experiment` row as a dict (empty if missing)."""
+        if not self.has_table("experiment"):
+            return {}
+        row = self.db.execute("select * from experiment limit 1").fetchone()
+        return dict(row) if row else {}
+
+    # ---------------------------------------------------------- points
+    def points(self, *, done_only: bool = False, **where) -> list[Point]:
+        """Sweep points in point_id order, optionally filtered by column, e.g. protocol="mef"."""
+        parameters: dict[int, dict[str, str]] = {}
+        if self.has_table("point_parameters"):
+            for r in self.db.execute("select point_id, key, value from point_parameters"):
+                parameters.setdefault(r["point_id"], {})[r["key"]] = r["value"]
+        result = []
+        for r in self.db.execute("select * from points order by point_id"):
+            point = Point(point_id=r["point_id"], label=r["label"] or "", protocol=r["protocol"],
+                          metric=r["metric"], loops=int(r["loops"]), preset=r["preset"],
+                          repetitions=int(r["repetitions"]), status=r["status"],
+                          error=r["error"], parameters=parameters.get(r["point_id"], {}))
+            if done_only and not point.done:
+                continue
+            if all(getattr(point, k) == v for k, v in where.items()):
+                result.append(point)
+        return result
+
+    def status_counts(self) -> dict[str, int]:
+        return {r[0]: r[1] for r in
+                self.db.execute("select status, count(*) from points group by status")}
+
+    # ---------------------------------------------------------- KPIs
+    _REPETITION_COLUMNS = {
+        "mean_aoi", "mean_mse", "mean_nmse", "mean_estimation_error_sq", "mean_lqg_cost",
+        "max_aoi", "transmissions", "deliveries", "collisions", "poll_round_trips",
+        "mean_poll_round_trip_ms", "max_poll_round_trip_ms", "diverged", "steps_simulated"}
+    _LOOP_COLUMNS = {
+        "mean_aoi", "mean_mse", "mean_nmse", "mean_estimation_error_sq", "mean_lqg_cost",
+        "max_aoi", "transmissions", "deliveries", "collisions", "link_losses",
+        "half_duplex_losses", "delivery_share"}
+
+    def repetition_column(self, point_id: int, column: str) -> np.ndarray:
+        """One network-wide KPI of every finished repetition of a point (NULL -> nan)."""
+        if column not in self._REPETITION_COLUMNS:  # columns cannot be bound as parameters
+            raise ValueError(f"unknown repetitions column {column!r}")
+        rows = self.db.execute(
+            f"select {column} from repetitions where point_id=? order by repetition",
+            (point_id,)).fetchall()
+        return np.array([as_float(r[0]) for r in rows], dtype=float)
+
+    def summary(self, point_id: int, column: str) -> Summary:
+        return summarise(self.repetition_column(point_id, column))
+
+    def loop_column(self, point_id: int, column: str) -> list[tuple[int, int, str, float]]:
+        """(repetition, loop, class, value) of one per-loop KPI for every loop and repetition."""
+        if column not in self._LOOP_COLUMNS:
+            raise ValueError(f"unknown loop_results column {column!r}")
+        rows = self.db.execute(
+            f"select repetition, loop, class, {column} from loop_results where point_id=? "
+            "order by repetition, loop", (point_id,)).fetchall()
+        return [(r[0], r[1], r[2], as_float(r[3])) for r in rows]
+
+    def class_share(self, point_id: int) -> dict[str, float]:
+        """Share of all deliveries per loop class: per repetition the sum of the class's
+        `delivery_share` (which sum to 1 over loops), then the mean over repetitions."""
+        per_repetition: dict[int, dict[str, float]] = {}
+        for repetition, _loop, loop_class, share in self.loop_column(point_id, "delivery_share"):
+            if math.isfinite(share):
+                shares = per_repetition.setdefault(repetition, {})
+                shares[loop_class] = shares.get(loop_class, 0.0) + share
+        classes = sorted({c for shares in per_repetition.values() for c in shares})
+        if not per_repetition:
+            return {}
+        return {c: float(np.mean([s.get(c, 0.0) for s in per_repetition.values()]))
+                for c in classes}
+
+    # ---------------------------------------------------------- references and models
+    def theory(self, point_id: int) -> dict[str, float]:
+        if not self.has_table("theory"):
+            return {}
+        return {r[0]: as_float(r[1]) for r in self.db.execute(
+            "select quantity, value from theory where point_id=?", (point_id,))}
+
+    def error_model(self, point_id: int | None = None) -> dict[str, dict[str, np.ndarray]]:
+        """{class: {"age", "mse", "nmse"}} (arrays over Δ) of one point, or of the first point
+        that has each class when point_id is None (the models do not depend on the point)."""
+        if not self.has_table("error_model"):
+            return {}
+        query = "select point_id, class, age, mse, nmse from error_model"
+        arguments: tuple = ()
+        if point_id is not None:
+            query += " where point_id=?"
+            arguments = (point_id,)
+        rows: dict[str, dict[int, list]] = {}
+        for r in self.db.execute(query + " order by point_id, class, age", arguments):
+            per_point = rows.setdefault(r["class"], {})
+            per_point.setdefault(r["point_id"], []).append(
+                (r["age"], as_float(r["mse"]), as_float(r["nmse"])))
+        result = {}
+        for loop_class, per_point in rows.items():
+            first = per_point[min(per_point)]
+            result[loop_class] = {
+                "age": np.array([a for a, _, _ in first], dtype=float),
+                "mse": np.array([m for _, m, _ in first], dtype=float),
+                "nmse": np.array([n for _, _, n in first], dtype=float)}
+        return result
+
+    def loop_classes(self, point_id: int) -> dict[str, dict]:
+        if not self.has_table("loop_classes"):
+            return {}
+        return {r["class"]: dict(r) for r in self.db.execute(
+            "select * from loop_classes where point_id=?", (point_id,))}
+
+    # ---------------------------------------------------------- traces
+    def traces(self, point_id: int, loops=None) -> list[Trace]:
+        """Every stored trace of a point (optionally only the given loop numbers)."""
+        if not self.has_table("traces"):
+            return []
+        classes = {(r[0], r[1]): r[2] for r in self.db.execute(
+            "select repetition, loop, class from loop_results where point_id=?", (point_id,))}
+        result = []
+        for r in self.db.execute("select * from traces where point_id=? order by repetition, loop",
+                                 (point_id,)):
+            if loops is not None and r["loop"] not in loops:
+                continue
+            steps, n_x, n_u = int(r["steps"]), int(r["state_dimension"]), int(r["input_dimension"])
+            age = np.frombuffer(r["age"], "<f8") if r["age"] is not None else np.full(steps, np.nan)
+            result.append(Trace(
+                point_id=point_id, repetition=r["repetition"], loop=r["loop"],
+                loop_class=classes.get((r["repetition"], r["loop"])),
+                first_step=int(r["first_step"]), age=age,
+                state=_blob_matrix(r["state"], steps, n_x),
+                estimate=_blob_matrix(r["estimate"], steps, n_x),
+                input=_blob_matrix(r["input"], steps, n_u)))
+        return result
