@@ -231,19 +231,26 @@ class Store:
             "order by repetition, loop", (point_id,)).fetchall()
         return [(r[0], r[1], r[2], as_float(r[3])) for r in rows]
 
-    def class_share(self, point_id: int) -> dict[str, float]:
-        """Share of all deliveries per loop class: per repetition the sum of the class's
-        `delivery_share` (which sum to 1 over loops), then the mean over repetitions."""
+    def series(self, column: str, **where) -> list[tuple[int, Summary, Point]]:
+        """(N, summary of `column`, point) for the done points matching `where`, by N.
+
+        The usual "KPI against the number of loops" curve of one protocol (figs. ra_*, sch_*).
+        """
+        result = [(p.loops, self.summary(p.point_id, column), p)
+                  for p in self.points(done_only=True, **where)]
+        return sorted(result, key=lambda item: item[0])
+
+    def class_share(self, point_id: int) -> dict[str, Summary]:
+        """Share of all deliveries per loop class (paper fig. fractions): per repetition the
+        sum of the class's `delivery_share` (those sum to 1 over loops), summarised over
+        repetitions."""
         per_repetition: dict[int, dict[str, float]] = {}
         for repetition, _loop, loop_class, share in self.loop_column(point_id, "delivery_share"):
+            shares = per_repetition.setdefault(repetition, {})
             if math.isfinite(share):
-                shares = per_repetition.setdefault(repetition, {})
                 shares[loop_class] = shares.get(loop_class, 0.0) + share
         classes = sorted({c for shares in per_repetition.values() for c in shares})
-        if not per_repetition:
-            return {}
-        return {c: float(np.mean([s.get(c, 0.0) for s in per_repetition.values()]))
-                for c in classes}
+        return {c: summarise([s.get(c, 0.0) for s in per_repetition.values()]) for c in classes}
 
     # ---------------------------------------------------------- references and models
     def theory(self, point_id: int) -> dict[str, float]:
