@@ -277,6 +277,10 @@ def contention_free_loops(protocol, n, classes, metric, rng):
     if protocol == "round_robin":
         aoi = [(n + 1) / 2.0 * (1 + 0.01 * rng.standard_normal()) for _ in classes]
     mse, nmse = per_loop_from_age(classes, aoi, rng)
+    # Shape like the paper (figs. sch_mse, sch_lqg_cost): control awareness lowers the error.
+    awareness = {"round_robin": 1.0, "mef": 0.55, "wifresh": 0.8, "pmef": 0.62}[protocol]
+    mse = [m * awareness for m in mse]
+    nmse = [m * awareness for m in nmse]
     lqg = [100.0 * m + 20.0 for m in mse]
     return aoi, shares.tolist(), mse, nmse, lqg
 
@@ -298,7 +302,8 @@ def write_contention_free(path, repetitions, rng):
                 theory["mean_aoi"] = (n + 1) / 2.0
             store.add_theory(point, theory)
             for repetition in range(repetitions):
-                aoi, shares, mse, nmse, lqg = contention_free_loops(protocol, n, classes, "nmse", rng)
+                aoi, shares, mse, nmse, lqg = contention_free_loops(protocol, n, classes,
+                                                                    "nmse", rng)
                 store.add_repetition(point, repetition, classes, rng, aoi_per_loop=aoi,
                                      mse_per_loop=mse, nmse_per_loop=nmse, lqg_per_loop=lqg,
                                      share_per_loop=shares, max_aoi=float(int(3 * max(aoi))),
@@ -333,7 +338,8 @@ def write_adra_threshold(path, repetitions, rng):
 
 def simulate_scalar_loop(spectral_radius, steps, success_probability, rng):
     """A scalar loop x+ = A x + u + w (Σ = 1) with an estimator that propagates its estimate
-    between deliveries, so e = x − x̂ has variance Σ_{d<=Δ} A^{2(d-1)} (paper fig. error_distr).
+    between deliveries, so e = x − x̂ has variance Σ_{d<=Δ} A^{2(d-1)}
+    (paper fig. error_distr).
     Returns age, state, estimate, input, each of length `steps`."""
     a = spectral_radius
     gain = a - 0.3  # u = −K x̂ with closed-loop pole 0.3
@@ -404,7 +410,8 @@ def write_pendulum(path, repetitions, rng, *, name="pendulum", protocols=None, m
 
 
 def pendulum_trace(steps, band_rad, rng):
-    """A plausible IP trace: AR(1) angle φ (rad) and cart position ξ (m); x = [ξ, ξ̇, φ, φ̇]."""
+    """A plausible IP trace: AR(1) angle φ (rad) and cart position ξ (m);
+    x = [ξ, ξ̇, φ, φ̇]."""
     phi = np.zeros(steps)
     xi = np.zeros(steps)
     for t in range(1, steps):
@@ -422,7 +429,7 @@ def write_pendulum_trajectories(path, repetitions, rng):
     store = write_pendulum(path, repetitions, rng, name="pendulum_trajectories",
                            protocols=("mef", "pmef"))
     for point in (0, 1):
-        band_rad = math.radians(2.0 if point == 1 else 3.5)  # pMEF tighter than MEF
+        band_rad = math.radians(0.8 if point == 1 else 2.0)  # pMEF tighter than MEF
         for repetition in range(repetitions):
             for loop in PENDULUM_LOOPS:
                 trace = pendulum_trace(2001, band_rad, rng)

@@ -1,0 +1,193 @@
+#!/usr/bin/python3
+"""Write the Markdown reproduction report from the result stores and the drawn figures.
+
+    report.py [--results DIR] [--figures DIR] [--out FILE.md]
+
+Sections: a short introduction; the stores (scenario name, hash, software version, points
+done / failed / pending, diverged repetitions, failed points with their errors); the
+headline-claims table (claims.py: claim, paper's number, our number, holds?, experiment,
+why); the rules behind each verdict; the figures (relative links to figures.py's PNGs).
+Missing stores or figures are reported as missing, never fatal.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from claims import CLAIMS, rule_text  # noqa: E402
+from figures import DEFAULT_RESULTS_DIR, FIGURES, Stores  # noqa: E402
+from store import Store  # noqa: E402
+
+EXPERIMENTS = ("random_access", "contention_free", "adra_threshold", "estimation_error",
+               "pendulum", "pendulum_trajectories", "pendulum_raw_mse")
+
+# Why a claim does not (fully) hold — edit the explanations here, in one place. The text is
+# shown in the "why" column only for verdicts other than "yes"; a claim without an entry
+# gets DEFAULT_WHY.
+WHY = {
+    "cf_pmef_wifresh_lqg": "TODO(lead): why pMEF's LQG gain over WiFresh differs from 21 %.",
+    "cf_pmef_wifresh_mse": "TODO(lead): why pMEF's MSE gain over WiFresh differs from 18 %.",
+    "cf_mef_rr_lqg": "TODO(lead): why MEF's LQG gain over RR differs from 47 %.",
+    "cf_mef_rr_mse_vs_aoi": "TODO(lead): why MEF does not trade AoI for MSE against RR.",
+    "cf_wifresh_lowest_aoi": "TODO(lead): why WiFresh is not ≥ 10 % below the others in AoI.",
+    "cf_rr_aoi_theory": "TODO(lead): why RR deviates from (N+1)/2 (beacon slot? losses?).",
+    "cf_mef_aoi_above_rr": "TODO(lead): why MEF/RR mean AoI at N = 15 miss 20 / 10.",
+    "cf_class_shares": "TODO(lead): why the class shares differ from fig. fractions.",
+    "ra_adra_beats_sa": "TODO(lead): why ADRA does not beat SA at every N.",
+    "ra_below_theory": "TODO(lead): why measurements are not below theory (medium preset's "
+                       "overlap/capture model?).",
+    "ra_sa_diverges_n8": "TODO(lead): why SA's LQG cost does not diverge by N = 8.",
+    "ra_adra_diverges_n15": "TODO(lead): why ADRA does not diverge at N = 15.",
+    "ra_aloha_max_aoi": "TODO(lead): why pure ALOHA's largest AoI at N = 3 is far from 1900.",
+    "cf_beats_cb_lqg": "TODO(lead): why a contention-based protocol matches a contention-free "
+                       "one at some N.",
+    "cs_ip_angle_5deg": "TODO(lead): why some pMEF pendulum angles leave ±5°.",
+    "cs_pmef_tighter_than_mef": "TODO(lead): why pMEF's φ/ξ extremes are not below MEF's.",
+    "cs_ip_nmse_between": "TODO(lead): why the IP's nMSE leaves the easy–hard band.",
+    "cs_hard_nmse_control_aware": "TODO(lead): why MEF/pMEF do not lower I_hard's nMSE.",
+    "cs_raw_mse_starves": "TODO(lead): why raw MSE does not starve the pendulums.",
+}
+DEFAULT_WHY = "TODO(lead): explain."
+NO_DATA_WHY = "not measured: the store or its points are missing"
+
+FIGURE_CAPTIONS = {
+    "error_distr": "pdf of the estimation error for A = 1.0 and 1.2 at AoI 1..8 (model "
+                   "lines, traced histograms).",
+    "state_evol": "snapshot of x, x̂, u and AoI of one traced loop around its longest AoI "
+                  "excursion.",
+    "adra": "ADRA mean AoI against δ for N = 3, 5, 7; dotted: SA's optimum at p = 1/N.",
+    "ra_mean_aoi": "mean AoI of SA and ADRA against N, 99 % CIs, with theory.",
+    "ra_lqg_cost": "LQG cost of SA and ADRA against N; y-axis limited, triangles: diverged.",
+    "sch_mean_aoi": "mean AoI of RR, MEF, WiFresh, pMEF against N (log y, 99 % CIs).",
+    "fractions": "share of deliveries per loop class at N = 15.",
+    "sch_mse": "network-wide MSE of the contention-free protocols (log y, 99 % CIs).",
+    "sch_lqg_cost": "LQG cost of the contention-free protocols (log y, 99 % CIs).",
+    "norm_mse": "nMSE against AoI for IP, I_easy, I_mid, I_hard and the IP's raw MSE.",
+    "angle_traj": "pendulum angle φ (deg): pMEF example and MEF/pMEF min/max bands.",
+    "pos_traj": "cart position ξ (m): pMEF example and MEF/pMEF min/max bands.",
+    "mses_pend": "per-loop mean nMSE per class × protocol in the pendulum network (log y).",
+}
+
+
+def markdown_cell(text) -> str:
+    """Text safe inside a Markdown table cell."""
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def store_section(results_dir: str) -> list[str]:
+    lines = ["## Result stores", "",
+             "| experiment | scenario | hash | software | schema | points done / failed / "
+             "pending | diverged repetitions |", "|---|---|---|---|---|---|---|"]
+    failures = []
+    for experiment in EXPERIMENTS:
+        store = Store.find(results_dir, experiment)
+        if store is None:
+            lines.append(f"| {experiment} | *missing* | | | | | |")
+            continue
+        try:
+            info, meta, counts = store.experiment(), store.meta(), store.status_counts()
+            diverged = store.db.execute(
+                "select coalesce(sum(diverged), 0), count(*) from repetitions").fetchone()
+            lines.append("| " + " | ".join(markdown_cell(v) for v in (
+                experiment, info.get("name", "?"), f"`{info.get('scenario_hash', '?')}`",
+                info.get("software_version") or meta.get("software_version", "?"),
+                meta.get("schema_version", "?"),
+                f"{counts.get('done', 0)} / {counts.get('failed', 0)} / "
+                f"{counts.get('pending', 0)}", f"{diverged[0]} of {diverged[1]}")) + " |")
+            for point in store.points():
+                if point.status == "failed":
+                    failures.append(f"- {experiment} point {point.point_id} "
+                                    f"(`{point.label or 'no sweep'}`): "
+                                    f"{point.error or 'no message'}")
+        finally:
+            store.close()
+    lines.append("")
+    if failures:
+        lines += ["Failed points (skipped in every figure and claim):", ""] + failures + [""]
+    return lines
+
+
+def claims_section(stores: Stores) -> list[str]:
+    lines = ["## Headline claims", "",
+             "| id | claim | paper | measured (ours) | holds? | experiment | why |",
+             "|---|---|---|---|---|---|---|"]
+    for claim in CLAIMS:
+        verdict = claim.evaluate(stores)
+        why = "" if verdict.holds == "yes" else \
+            NO_DATA_WHY if verdict.holds == "n/a" else WHY.get(claim.claim_id, DEFAULT_WHY)
+        lines.append("| " + " | ".join(markdown_cell(v) for v in (
+            f"`{claim.claim_id}`", claim.text, claim.paper, verdict.measured,
+            f"**{verdict.holds}**", ", ".join(claim.experiments), why)) + " |")
+    lines += ["", "### How each verdict is decided", "",
+              "Percentages are relative reductions (worse − better) / worse of the per-point "
+              "means over repetitions. A repetition counts as diverged when the simulator "
+              "flagged it or its mean LQG cost is inf or ≥ 1e10.", ""]
+    lines += [f"- `{claim.claim_id}`: {rule_text(claim)}" for claim in CLAIMS]
+    return lines + [""]
+
+
+def figures_section(figures_dir: str, out_file: str) -> list[str]:
+    lines = ["## Figures", ""]
+    base = os.path.dirname(os.path.abspath(out_file))
+    for name in FIGURES:
+        png = os.path.join(figures_dir, f"{name}.png")
+        lines.append(f"### fig. {name}")
+        lines.append("")
+        if os.path.isfile(png):
+            relative = os.path.relpath(os.path.abspath(png), base)
+            lines.append(f"![{name}]({relative})")
+            lines.append("")
+            lines.append(f"*{FIGURE_CAPTIONS.get(name, '')}* "
+                         f"([SVG]({os.path.splitext(relative)[0]}.svg))")
+        else:
+            lines.append("*not drawn: its input is missing (see figures.py's warnings).*")
+        lines.append("")
+    return lines
+
+
+def write_report(results_dir: str, figures_dir: str, out_file: str) -> None:
+    stores = Stores(results_dir)
+    try:
+        lines = [
+            "# Reproduction report: task-oriented scheduling for networked control systems",
+            "",
+            "Reproduces Ayan et al., \"Task-Oriented Scheduling for Networked Control "
+            "Systems: An Age of Information-Aware Implementation on Software-Defined Radios\" "
+            "with the ncsmac simulator. Every number below is computed from the result "
+            f"stores in `{results_dir}` (docs/results-store.md); the figures are drawn by "
+            "tools/paper/figures.py. Means are over repetitions with 99 % Student-t "
+            "confidence intervals, as in the paper.",
+            "",
+            f"Generated {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M UTC}.",
+            "",
+        ]
+        lines += store_section(results_dir)
+        lines += claims_section(stores)
+        lines += figures_section(figures_dir, out_file)
+    finally:
+        stores.close()
+    os.makedirs(os.path.dirname(os.path.abspath(out_file)), exist_ok=True)
+    with open(out_file, "w", encoding="utf-8") as handle:
+        handle.write("\n".join(lines))
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description="Write the Markdown reproduction report.")
+    parser.add_argument("--results", default=DEFAULT_RESULTS_DIR,
+                        help="directory with <experiment>.sqlite (default results/paper)")
+    parser.add_argument("--figures", default=os.path.join(DEFAULT_RESULTS_DIR, "figures"),
+                        help="directory with figures.py's output (default results/paper/figures)")
+    parser.add_argument("--out", default=os.path.join(DEFAULT_RESULTS_DIR, "report.md"),
+                        help="Markdown file to write (default results/paper/report.md)")
+    args = parser.parse_args(argv)
+    write_report(args.results, args.figures, args.out)
+    print(f"report: wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
