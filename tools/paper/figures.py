@@ -109,6 +109,12 @@ def plot_series(ax, store: Store, protocol: str, column: str, *, log: bool,
     yerr = log_safe_yerr(means, half_widths) if log else np.nan_to_num(half_widths)
     ax.errorbar(loops, means, yerr=yerr, color=colour, marker=marker, capsize=3,
                 label=label or PROTOCOL_LABEL[protocol])
+    # A point with an inf/NULL repetition shows the mean of its finite ones: ring it.
+    partial = [(n, s.mean) for n, s, _ in series if s.n_nonfinite and math.isfinite(s.mean)]
+    if partial:
+        ax.plot(*zip(*partial), linestyle="none", marker="o", markersize=12,
+                markerfacecolor="none", color=colour,
+                label=f"{PROTOCOL_LABEL[protocol]}: diverged repetitions left out")
     return [(n, s) for n, s, _ in series]
 
 
