@@ -158,7 +158,7 @@ def fig_ra_mean_aoi(stores: Stores):
 def fig_adra(stores: Stores):
     """Fig. adra: ADRA's mean AoI (theory line, measured markers) against the age threshold δ
     for N = 3, 5, 7; horizontal lines: SA's minimum at p* = 1/N. δ is the formula's
-    convention (`age_threshold_theory`, node δ − 1)."""
+    convention (`age_threshold_theory`, node δ − 1). Log y (see below)."""
     store = stores.get("adra_threshold")
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     colours = {3: "tab:blue", 5: "tab:orange", 7: "tab:green"}
@@ -186,8 +186,11 @@ def fig_adra(stores: Stores):
         p_text = (f"p = {probabilities[0]:.2f}" if np.allclose(probabilities, probabilities[0])
                   else "p optimised per δ")
         ax.plot(deltas, [r[1] for r in rows], color=colour, label=f"ADRA N={n} (theory, {p_text})")
-        ax.errorbar(deltas, [r[2].mean for r in rows],
-                    yerr=np.nan_to_num([r[2].half_width for r in rows]), color=colour,
+        means = np.array([r[2].mean for r in rows])
+        half_widths = np.nan_to_num([r[2].half_width for r in rows])
+        # Log y: the lower bar stops short of zero.
+        lower = np.minimum(half_widths, 0.9 * means)
+        ax.errorbar(deltas, means, yerr=[lower, half_widths], color=colour,
                     marker="o", linestyle="none", markersize=4, capsize=2,
                     label=f"ADRA N={n} (measured)")
         sa_optimum = np.nanmean([r[4] for r in rows])
@@ -195,6 +198,10 @@ def fig_adra(stores: Stores):
             ax.axhline(sa_optimum, color=colour, linestyle=":",
                        label=f"SA N={n}, p* = 1/{n}")
     require(drawn, "adra_threshold has no done ADRA points for N = 3, 5, 7")
+    # Log y: beyond δ ≈ 2N the simulated network jams (several nodes above the threshold
+    # collide for good; docs/theory.md) and the measured AoI leaves the formula by orders of
+    # magnitude, while the theory lines stay near SA's optimum.
+    ax.set_yscale("log")
     ax.set_xlabel(r"age threshold $\delta$ (steps)")
     ax.set_ylabel(r"mean AoI $\bar{\Delta}$ (steps)")
     ax.grid(True, alpha=0.3)

@@ -25,31 +25,52 @@ from store import Store  # noqa: E402
 EXPERIMENTS = ("random_access", "contention_free", "adra_threshold", "estimation_error",
                "pendulum", "pendulum_trajectories", "pendulum_raw_mse")
 
-# Why a claim does not (fully) hold — edit the explanations here, in one place. The text is
-# shown in the "why" column only for verdicts other than "yes"; a claim without an entry
-# gets DEFAULT_WHY.
+# Why a claim does not (fully) hold, as we understand it from our runs at the paper's scale
+# (./run); edit the explanations here, in one place. Shown in the "why" column for verdicts
+# other than "yes"; a claim without an entry gets DEFAULT_WHY. Numbers belong in the
+# measured column, so these texts name mechanisms.
 WHY = {
-    "cf_pmef_wifresh_lqg": "TODO(lead): why pMEF's LQG gain over WiFresh differs from 21 %.",
-    "cf_pmef_wifresh_mse": "TODO(lead): why pMEF's MSE gain over WiFresh differs from 18 %.",
-    "cf_mef_rr_lqg": "TODO(lead): why MEF's LQG gain over RR differs from 47 %.",
-    "cf_mef_rr_mse_vs_aoi": "TODO(lead): why MEF does not trade AoI for MSE against RR.",
-    "cf_wifresh_lowest_aoi": "TODO(lead): why WiFresh is not ≥ 10 % below the others in AoI.",
-    "cf_rr_aoi_theory": "TODO(lead): why RR deviates from (N+1)/2 (beacon slot? losses?).",
-    "cf_mef_aoi_above_rr": "TODO(lead): why MEF/RR mean AoI at N = 15 miss 20 / 10.",
-    "cf_class_shares": "TODO(lead): why the class shares differ from fig. fractions.",
-    "ra_adra_beats_sa": "TODO(lead): why ADRA does not beat SA at every N.",
-    "ra_below_theory": "TODO(lead): why measurements are not below theory (medium preset's "
-                       "overlap/capture model?).",
-    "ra_sa_diverges_n8": "TODO(lead): why SA's LQG cost does not diverge by N = 8.",
-    "ra_adra_diverges_n15": "TODO(lead): why ADRA does not diverge at N = 15.",
-    "ra_aloha_max_aoi": "TODO(lead): why pure ALOHA's largest AoI at N = 3 is far from 1900.",
-    "cf_beats_cb_lqg": "TODO(lead): why a contention-based protocol matches a contention-free "
-                       "one at some N.",
-    "cs_ip_angle_5deg": "TODO(lead): why some pMEF pendulum angles leave ±5°.",
-    "cs_pmef_tighter_than_mef": "TODO(lead): why pMEF's φ/ξ extremes are not below MEF's.",
-    "cs_ip_nmse_between": "TODO(lead): why the IP's nMSE leaves the easy–hard band.",
-    "cs_hard_nmse_control_aware": "TODO(lead): why MEF/pMEF do not lower I_hard's nMSE.",
-    "cs_raw_mse_starves": "TODO(lead): why raw MSE does not starve the pendulums.",
+    "cf_wifresh_lowest_aoi":
+        "WiFresh is lowest at large N, by the paper's margin at N = 15. For N <= 5 a poll round "
+        "trip is so short that WiFresh and pMEF both poll every loop within each sampling "
+        "period: their rankings never matter and they tie, which fails 'lowest at every N'.",
+    "cf_rr_aoi_theory":
+        "(N+1)/2 assumes updates generated at slot starts. On the lab medium each loop samples "
+        "with its own random phase and a sample waits for its loop's slot, adding about half "
+        "a sampling period to every age; that offset is large against (N+1)/2 at small N and "
+        "small at N = 15. On the ideal medium the simulator gives (N+1)/2 exactly "
+        "(tests/sim/simulator_test.cpp).",
+    "cf_mef_aoi_above_rr":
+        "MEF's mean AoI is above RR's, as in the paper, but not above 20: the paper puts MEF's "
+        "high AoI down to the beacon protocols' lower throughput on its radios; our lab medium "
+        "delivers nearly every scheduled slot, so MEF starves the easy loops less. (Its LQG "
+        "advantage over RR is correspondingly larger than the paper's.)",
+    "ra_below_theory":
+        "At large N both are below theory, as in the paper (3 ms frames in 10 ms slots overlap "
+        "only partly; capture). At small N (SA at 2, ADRA at 2..5) they are a few percent "
+        "above: each loop's random sampling phase adds about half a step of age that the "
+        "slotted formulas do not model (RR's offset), and with few nodes the overlap and "
+        "capture gains are too small to make up for it.",
+    "cs_ip_angle_5deg":
+        "The paper shows one example trajectory inside ±5°; we check every pMEF pendulum trace "
+        "(5 pendulums x 20 runs x 2000 steps). With the paper's plant noise Σ̃ (σ of about "
+        "0.3° per step in φ) an excursion past 5° somewhere in 2000 steps is likely under any "
+        "schedule; the typical angle stays within a few degrees (fig. angle_traj).",
+}
+# Where a claim holds in direction but our number differs from the paper's; shown in the
+# "why" column for "yes" verdicts.
+NOTES = {
+    "cf_pmef_wifresh_lqg":
+        "Somewhat larger than the paper's gain: the simulated channel has fewer impairments "
+        "than the SDRs, so the scheduler's choice decides more of the cost.",
+    "cf_mef_rr_lqg":
+        "Larger than the paper's 47 %: RR leaves each hard loop (A = 1.2) up to N steps without "
+        "an update and its MSE grows like 1.44^Δ, so that tail dominates RR's cost; how heavy "
+        "the tail is depends on the losses, which the paper's radios added and our lab medium "
+        "mostly does not (docs/calibration.md).",
+    "ra_sa_diverges_n8":
+        "SA already diverges in some runs below N = 8: a hard loop (A = 1.2) blows up whenever "
+        "its AoI runs long, and SA's geometric AoI tail makes that likely.",
 }
 DEFAULT_WHY = "TODO(lead): explain."
 NO_DATA_WHY = "not measured: the store or its points are missing"
@@ -117,8 +138,12 @@ def claims_section(stores: Stores) -> list[str]:
              "|---|---|---|---|---|---|---|"]
     for claim in CLAIMS:
         verdict = claim.evaluate(stores)
-        why = "" if verdict.holds == "yes" else \
-            NO_DATA_WHY if verdict.holds == "n/a" else WHY.get(claim.claim_id, DEFAULT_WHY)
+        if verdict.holds == "yes":
+            why = NOTES.get(claim.claim_id, "")
+        elif verdict.holds == "n/a":
+            why = NO_DATA_WHY
+        else:
+            why = WHY.get(claim.claim_id, DEFAULT_WHY)
         lines.append("| " + " | ".join(markdown_cell(v) for v in (
             f"`{claim.claim_id}`", claim.text, claim.paper, verdict.measured,
             f"**{verdict.holds}**", ", ".join(claim.experiments), why)) + " |")
