@@ -37,7 +37,7 @@ constexpr std::array<ProtocolName, 7> kProtocols = {
 
 LoopSetup loop_setup(const char* class_name) {
   const LoopClass loop_class = builtin_loop_class(class_name);
-  return LoopSetup{loop_class.name, loop_class.system, design_lqr(loop_class.system)};
+  return LoopSetup{loop_class.name, loop_class.system, design_lqr(loop_class.system), std::nullopt};
 }
 
 SimulationConfig make_config(ProtocolName protocol, bool pendulum, std::size_t n, Step steps) {

@@ -1,6 +1,7 @@
 #include "ncsmac/scenario/run_scenario.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -15,7 +16,8 @@ namespace {
 
 const std::vector<std::string> kTopLevelKeys = {"scenario", "loop_class", "network", "protocol",
                                                 "timing",   "medium",     "run",     "sweep"};
-const std::vector<std::string> kNetworkKeys = {"classes", "loops"};
+const std::vector<std::string> kNetworkKeys = {"classes", "loops", "loop"};
+const std::vector<std::string> kLoopOverrideKeys = {"class", "rx_power_dbm", "loss_probability"};
 const std::vector<std::string> kProtocolKeys = {
     "name",          "metric",   "access_probability", "age_threshold", "stagger_initial_ages",
     "frame_length_slots", "slot_ms", "poll_timeout_ms", "reliability_window_ms", "queue"};
@@ -73,6 +75,30 @@ void read_network(TomlReader& top, RunScenario& scenario) {
   if (loops < 1 || loops > 65534) throw network->error("loops", "must be a whole number 1..65534");
   for (std::int64_t i = 0; i < loops; ++i) {
     scenario.loop_classes.push_back(pattern[static_cast<std::size_t>(i) % pattern.size()]);
+  }
+  // [network.loop.K]: loop K's own class or uplink (node K → gateway).
+  if (auto per_loop = network->table("loop")) {
+    for (const std::string& key : per_loop->keys_in_file_order()) {
+      std::int64_t k = 0;
+      const auto [end, ec] = std::from_chars(key.data(), key.data() + key.size(), k);
+      if (ec != std::errc() || end != key.data() + key.size() || k < 1 || k > loops) {
+        throw per_loop->error(key, fmt::format("must be a loop number 1..{}, e.g. [network.loop.3]", loops));
+      }
+      auto one = per_loop->table(key);
+      if (!one) continue;
+      if (const auto name = one->string("class")) {
+        if (std::find(defined.begin(), defined.end(), *name) == defined.end()) {
+          throw one->error("class", fmt::format("\"{}\" is not a loop class of this file; defined: {}", *name,
+                                                fmt::join(defined, ", ")));
+        }
+        scenario.loop_classes[static_cast<std::size_t>(k - 1)] = *name;
+      }
+      RunScenario::LoopOverride link{static_cast<std::size_t>(k), one->number("rx_power_dbm"), std::nullopt};
+      if (one->has("loss_probability")) link.loss_probability = probability(*one, "loss_probability", 0.0);
+      if (link.rx_power_dbm && !std::isfinite(*link.rx_power_dbm)) throw one->error("rx_power_dbm", "must be finite (dBm)");
+      if (link.rx_power_dbm || link.loss_probability) scenario.link_overrides.push_back(link);
+      one->finish(kLoopOverrideKeys);
+    }
   }
   network->finish(kNetworkKeys);
 }
@@ -242,7 +268,7 @@ RunScenario load_run_scenario(const std::string& file, const std::vector<std::st
       continue;
     }
     try {
-      designs.push_back(sim::LoopSetup{c.name, c.system, design_lqr(c.system)});
+      designs.push_back(sim::LoopSetup{c.name, c.system, design_lqr(c.system), std::nullopt});
     } catch (const ModelError& e) {
       throw ConfigError(file, "loop_class." + c.name, e.what());
     }
@@ -250,6 +276,12 @@ RunScenario load_run_scenario(const std::string& file, const std::vector<std::st
   for (const std::string& name : scenario.loop_classes) {
     scenario.simulation.loops.push_back(*std::find_if(
         designs.begin(), designs.end(), [&](const sim::LoopSetup& d) { return d.class_name == name; }));
+  }
+  for (const RunScenario::LoopOverride& o : scenario.link_overrides) {
+    medium::LinkModel link = scenario.simulation.medium.default_link;
+    if (o.rx_power_dbm) link.rx_power_dbm = *o.rx_power_dbm;
+    if (o.loss_probability) link.loss_probability = *o.loss_probability;
+    scenario.simulation.loops[o.loop - 1].uplink = link;
   }
   return scenario;
 }

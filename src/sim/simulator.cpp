@@ -138,6 +138,9 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
       medium_.set_link(static_cast<RadioId>(i), 0, link);
     }
   }
+  for (std::size_t i = 1; i <= n; ++i) {
+    if (config.loops[i - 1].uplink) medium_.set_link(static_cast<RadioId>(i), 0, *config.loops[i - 1].uplink);
+  }
   result_.repetition = repetition;
   result_.loops.resize(n);
 }

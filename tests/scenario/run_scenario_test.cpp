@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "ncsmac/sim/protocol_factory.hpp"
+#include "ncsmac/sim/simulator.hpp"
 #include "scenario/scenario_test_support.hpp"
 
 namespace ncsmac {
@@ -98,6 +100,80 @@ TEST(RunScenario, NetworkAndProtocolAreRequired) {
 
 TEST(RunScenario, InspectAcceptsARunScenario) {
   EXPECT_EQ(load_scenario_file(testing::write_temp_toml(kMinimal)).loop_classes.size(), 2u);
+}
+
+}  // namespace
+}  // namespace ncsmac
+
+namespace ncsmac {
+namespace {
+
+constexpr const char* kWithLoopOverrides = R"(
+[loop_class.easy]
+builtin = "easy"
+[loop_class.hard]
+builtin = "hard"
+[network]
+classes = ["easy"]
+loops = 4
+[network.loop.2]
+class = "hard"
+[network.loop.3]
+loss_probability = 1.0
+[network.loop.4]
+rx_power_dbm = -80
+[protocol]
+name = "round_robin"
+[medium]
+preset = "lab"
+[run]
+duration_s = 3
+evaluation_first_step = 51
+evaluation_last_step = 250
+)";
+
+TEST(RunScenarioLoopOverrides, ClassAndUplinkOfSingleLoops) {
+  const RunScenario s = load_run_scenario(testing::write_temp_toml(kWithLoopOverrides));
+  EXPECT_EQ(s.loop_classes, (std::vector<std::string>{"easy", "hard", "easy", "easy"}));
+  EXPECT_EQ(s.simulation.loops[1].class_name, "hard");
+  EXPECT_FALSE(s.simulation.loops[0].uplink.has_value());
+  ASSERT_TRUE(s.simulation.loops[2].uplink.has_value());
+  EXPECT_EQ(s.simulation.loops[2].uplink->loss_probability, 1.0);
+  EXPECT_EQ(s.simulation.loops[2].uplink->rx_power_dbm, s.simulation.medium.default_link.rx_power_dbm);
+  ASSERT_TRUE(s.simulation.loops[3].uplink.has_value());
+  EXPECT_EQ(s.simulation.loops[3].uplink->rx_power_dbm, -80.0);
+}
+
+TEST(RunScenarioLoopOverrides, ALoopWhoseUplinkLosesEverythingIsNeverHeard) {
+  RunScenario s = load_run_scenario(testing::write_temp_toml(kWithLoopOverrides));
+  sim::attach_protocol(s.protocol, s.simulation);
+  const sim::RunResult r = sim::simulate(s.simulation, 0);
+  EXPECT_GT(r.loops[2].transmissions, 60u);  // RR: one slot in 4 of 300
+  EXPECT_EQ(r.loops[2].deliveries, 0u);
+  EXPECT_EQ(r.loops[2].link_losses, r.loops[2].transmissions);
+  EXPECT_GT(r.loops[0].deliveries, 60u);
+}
+
+TEST(RunScenarioLoopOverrides, ErrorsNameTheLoopAndKey) {
+  const std::string base = R"(
+[loop_class.easy]
+builtin = "easy"
+[network]
+classes = ["easy"]
+loops = 4
+[protocol]
+name = "round_robin"
+)";
+  EXPECT_THAT(run_error(base + "[network.loop.5]\nclass = \"easy\"\n").what(),
+              HasSubstr("network.loop.5: must be a loop number 1..4"));
+  EXPECT_THAT(run_error(base + "[network.loop.x]\nclass = \"easy\"\n").what(),
+              HasSubstr("network.loop.x: must be a loop number 1..4"));
+  EXPECT_THAT(run_error(base + "[network.loop.2]\nclass = \"mid\"\n").what(),
+              HasSubstr("network.loop.2.class: \"mid\" is not a loop class of this file; defined: easy"));
+  EXPECT_THAT(run_error(base + "[network.loop.2]\nphase = 3\n").what(),
+              HasSubstr("network.loop.2.phase: unknown key; allowed here: class, rx_power_dbm, loss_probability"));
+  EXPECT_THAT(run_error(base + "[network.loop.2]\nloss_probability = 2\n").what(),
+              HasSubstr("network.loop.2.loss_probability: must be a probability in [0, 1]"));
 }
 
 }  // namespace

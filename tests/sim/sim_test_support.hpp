@@ -22,7 +22,7 @@ inline constexpr DurationNs kSlot = 10 * kMillisecond;
 inline LoopSetup loop_of(const std::string& class_name) {
   LoopClass c = builtin_loop_class(class_name);
   LqrDesign design = design_lqr(c.system);
-  return LoopSetup{class_name, c.system, design};
+  return LoopSetup{class_name, c.system, design, std::nullopt};
 }
 
 // `n` loops cycling through `classes`, the named preset for 10 ms slots, the protocol attached.

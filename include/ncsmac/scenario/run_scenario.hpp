@@ -2,6 +2,7 @@
 //
 //   [network]   classes = ["easy", "mid", "hard"]  the repeating order of classes over loops
 //               loops = 15                          N (default: one loop per listed class)
+//   [network.loop.K]  class, rx_power_dbm, loss_probability: loop K's own class or uplink
 //   [protocol]  name = "aloha" | "slotted_aloha" | "adra" | "round_robin" | "mef" |
 //                      "wifresh" | "pmef"
 //               metric = "nmse" | "mse" | "age"     (mef, pmef; default nmse)
@@ -23,6 +24,7 @@
 // before it is read, with the value parsed as TOML (a bare word counts as a string).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +41,13 @@ struct RunScenario {
   // Everything but the MAC factories (sim/protocol_factory.hpp adds them).
   sim::SimulationConfig simulation;
   std::string medium_preset;
+  // [network.loop.K] uplink settings, applied to the medium's default link of loop K.
+  struct LoopOverride {
+    std::size_t loop = 0;  // 1-based
+    std::optional<double> rx_power_dbm;
+    std::optional<double> loss_probability;
+  };
+  std::vector<LoopOverride> link_overrides;
   std::size_t repetitions = 20;
   std::size_t threads = 0;
   // The steps of the traces worth storing (all by default).

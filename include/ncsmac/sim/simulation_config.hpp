@@ -23,6 +23,9 @@ struct LoopSetup {
   std::string class_name;
   LtiSystem system;
   LqrDesign design;
+  // This node's link to the gateway, replacing the medium's default link and the random
+  // rx_power_spread_db draw; nullopt: the default.
+  std::optional<medium::LinkModel> uplink;
 };
 
 // How loops' sampling instants sit relative to each other (each plant was its own process in
