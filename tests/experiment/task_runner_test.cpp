@@ -80,8 +80,11 @@ TEST(TaskRunner, AFailingPointIsReportedOnceAndTheOthersFinish) {
 }
 
 TEST(TaskRunner, AStopRequestStartsNoNewTaskAndReportsTheFinishedOnes) {
-  const sim::SimulationConfig config = short_config(ProtocolName::wifresh, 3);
-  const std::vector<RunTask> tasks = tasks_of({&config}, 40);
+  // Whole 30 s runs: all 400 would take the pool far longer than reporting five takes.
+  sim::SimulationConfig config = short_config(ProtocolName::wifresh, 3);
+  config.step_count = 3000;
+  config.window = EvaluationWindow{501, 2500};
+  const std::vector<RunTask> tasks = tasks_of({&config}, 400);
   std::atomic<bool> stop{false};
   std::size_t results = 0;
   TaskCallbacks callbacks;
@@ -90,10 +93,22 @@ TEST(TaskRunner, AStopRequestStartsNoNewTaskAndReportsTheFinishedOnes) {
   };
   const RunSummary summary = run_tasks(tasks, 2, stop, callbacks);
   EXPECT_TRUE(summary.stopped);
-  // The running task of the other thread (and at most one queued result) may still land.
+  // Tasks that had finished before the request (waiting in the queue) are still reported;
+  // how many depends on thread timing, but not all 400 can have run.
   EXPECT_GE(results, 5u);
-  EXPECT_LE(results, 7u);
+  EXPECT_LT(results, tasks.size());
   EXPECT_EQ(summary.finished, results);
+}
+
+TEST(TaskRunner, AStopRequestBeforeTheStartRunsNothing) {
+  const sim::SimulationConfig config = short_config(ProtocolName::wifresh, 3);
+  const std::atomic<bool> stop{true};
+  std::size_t results = 0;
+  TaskCallbacks callbacks;
+  callbacks.on_result = [&](std::size_t, sim::RunResult) { ++results; };
+  const RunSummary summary = run_tasks(tasks_of({&config}, 10), 2, stop, callbacks);
+  EXPECT_TRUE(summary.stopped);
+  EXPECT_EQ(results, 0u);
 }
 
 TEST(TaskRunner, ACallbackErrorStopsThePoolAndIsRethrown) {
