@@ -6,4 +6,5 @@ ncsmac_add_test_program(sim_tests TEST_PREFIX "sim."
   protocol_factory_test.cpp
   repetitions_test.cpp
   simulator_test.cpp
+  simulator_digest_test.cpp
 )
