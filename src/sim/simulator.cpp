@@ -1,5 +1,6 @@
 #include "ncsmac/sim/simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <fmt/format.h>
@@ -89,6 +90,14 @@ class Simulation {
   Vector delivered_state_;  // scratch of deliver_to_controller
   double poll_round_trip_sum_ms_ = 0;
   std::uint64_t events_since_forget_ = 0;
+  // The sampling instants, outside the event queue: loop i samples at phase_i + t·T_s, and
+  // within one instant loops of equal phase sample in index order (what the queue's insertion
+  // order gave them: step 0 is pushed in index order, step t + 1 when step t is handled). So
+  // the instants of one round are the loops sorted by (phase, index), and the next instant
+  // is a cursor into that order instead of N queue entries.
+  std::vector<std::uint32_t> sampling_order_;
+  std::size_t sampling_cursor_ = 0;
+  Step sampling_round_ = 0;
 };
 
 Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
@@ -249,10 +258,6 @@ void Simulation::on_sampling_instant(std::size_t loop_index, Step step, TimeNs n
   }
   loop.mac->handle_update(now, update, actions_);
   after_mac_call(loop_id, now);
-  if (step + 1 < config_.step_count) {
-    events_.push(loop.phase + (step + 1) * config_.sample_period, EventKind::sampling_instant,
-                 static_cast<std::uint32_t>(loop_index), static_cast<std::uint64_t>(step + 1));
-  }
 }
 
 void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {
@@ -343,27 +348,45 @@ void Simulation::on_transmission_end(TransmissionId id, TimeNs now) {
 RunResult Simulation::run() {
   gateway_->start(0, actions_);
   after_mac_call(0, 0);
-  for (std::size_t i = 0; i < loops_.size(); ++i) {
-    events_.push(loops_[i].phase, EventKind::sampling_instant, static_cast<std::uint32_t>(i), 0);
-  }
+  sampling_order_.resize(loops_.size());
+  for (std::size_t i = 0; i < loops_.size(); ++i) sampling_order_[i] = static_cast<std::uint32_t>(i);
+  std::stable_sort(sampling_order_.begin(), sampling_order_.end(),
+                   [this](std::uint32_t a, std::uint32_t b) { return loops_[a].phase < loops_[b].phase; });
   Step sampling_events_left = config_.step_count * static_cast<Step>(loops_.size());
-  while (!events_.empty() && sampling_events_left > 0 && !result_.diverged) {
-    const Event event = events_.pop();
-    switch (event.kind) {
-      case EventKind::sampling_instant:
-        --sampling_events_left;
-        on_sampling_instant(event.target, static_cast<Step>(event.tag), event.time);
-        break;
-      case EventKind::mac_timer:
-        on_timer(static_cast<RadioId>(event.target), event.tag, event.time);
-        break;
-      case EventKind::transmission_start:
-        on_transmission_start(static_cast<RadioId>(event.target), event.time);
-        break;
-      case EventKind::transmission_end:
-        on_transmission_end(event.tag, event.time);
-        break;
+  const DurationNs period = config_.sample_period;
+  while (sampling_events_left > 0 && !result_.diverged) {
+    const std::uint32_t sampled = sampling_order_[sampling_cursor_];
+    const TimeNs sample_time = loops_[sampled].phase + sampling_round_ * period;
+    // Queued events go first when earlier, or at the same instant when of an earlier kind
+    // (only frames that end: EventKind orders them before sampling instants).
+    if (!events_.empty()) {
+      const Event& next = events_.top();
+      if (next.time < sample_time ||
+          (next.time == sample_time && next.kind < EventKind::sampling_instant)) {
+        const Event event = events_.pop();
+        switch (event.kind) {
+          case EventKind::mac_timer:
+            on_timer(static_cast<RadioId>(event.target), event.tag, event.time);
+            break;
+          case EventKind::transmission_start:
+            on_transmission_start(static_cast<RadioId>(event.target), event.time);
+            break;
+          case EventKind::transmission_end:
+            on_transmission_end(event.tag, event.time);
+            break;
+          case EventKind::sampling_instant:
+            break;  // never queued
+        }
+        continue;
+      }
     }
+    --sampling_events_left;
+    const Step step = sampling_round_;
+    if (++sampling_cursor_ == sampling_order_.size()) {
+      sampling_cursor_ = 0;
+      ++sampling_round_;
+    }
+    on_sampling_instant(sampled, step, sample_time);
   }
   std::vector<LoopMetrics> metrics;
   for (std::size_t i = 0; i < loops_.size(); ++i) {
