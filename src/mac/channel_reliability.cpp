@@ -1,5 +1,8 @@
 #include "ncsmac/mac/channel_reliability.hpp"
 
+#include <algorithm>
+#include <limits>
+
 #include <stdexcept>
 #include <string>
 
@@ -40,6 +43,18 @@ void ChannelReliability::on_poll_sent(TimeNs now, LoopId loop) {
 
 void ChannelReliability::on_data_received(TimeNs now, LoopId loop) {
   advance(loop, now).data.push_back(now);
+}
+
+TimeNs ChannelReliability::next_expiry(LoopId loop) const {
+  if (loop == no_loop || loop > loops_.size()) {
+    throw std::out_of_range("ChannelReliability: loop " + std::to_string(loop) + " is not in 1.." +
+                            std::to_string(loops_.size()));
+  }
+  const Events& events = loops_[static_cast<std::size_t>(loop) - 1];
+  TimeNs first = std::numeric_limits<TimeNs>::max();
+  if (!events.polls.empty()) first = std::min(first, events.polls.front());
+  if (!events.data.empty()) first = std::min(first, events.data.front());
+  return first == std::numeric_limits<TimeNs>::max() ? first : first + window_;
 }
 
 double ChannelReliability::reliability(LoopId loop, TimeNs now) const {

@@ -16,11 +16,13 @@ GatewayAgeTracker::GatewayAgeTracker(std::size_t loop_count, DurationNs sample_p
   }
 }
 
+void GatewayAgeTracker::throw_out_of_range(LoopId loop) const {
+  throw std::out_of_range("GatewayAgeTracker: loop " + std::to_string(loop) + " is not in 1.." +
+                          std::to_string(entries_.size()));
+}
+
 std::size_t GatewayAgeTracker::index(LoopId loop) const {
-  if (loop == no_loop || loop > entries_.size()) {
-    throw std::out_of_range("GatewayAgeTracker: loop " + std::to_string(loop) + " is not in 1.." +
-                            std::to_string(entries_.size()));
-  }
+  if (loop == no_loop || loop > entries_.size()) throw_out_of_range(loop);
   return static_cast<std::size_t>(loop) - 1;
 }
 
@@ -30,12 +32,6 @@ bool GatewayAgeTracker::on_data(TimeNs now, LoopId loop, Step generation_step) {
   e.freshest_step = generation_step;
   e.freshest_arrival = now;
   return true;
-}
-
-Step GatewayAgeTracker::estimated_age(LoopId loop, TimeNs now) const {
-  const Entry& e = entries_[index(loop)];
-  if (now < e.freshest_arrival) return 1;
-  return 1 + (now - e.freshest_arrival) / sample_period_;
 }
 
 std::optional<Step> GatewayAgeTracker::freshest_generation_step(LoopId loop) const {

@@ -32,6 +32,18 @@ class ChannelReliability {
 
   // r_i at `now`, in (0, ∞); 1 when the window holds no event.
   double reliability(LoopId loop, TimeNs now) const;
+  // RX^D and TX^P in the window ending at `now` (reliability() is (data + 1) / (polls + 1)).
+  struct Counts {
+    std::size_t data = 0;
+    std::size_t polls = 0;
+  };
+  Counts counts(LoopId loop, TimeNs now) const {
+    const Events& events = advance(loop, now);
+    return {events.data.size(), events.polls.size()};
+  }
+  // When the next event of `loop` leaves the window (counts() decrease then, and not before,
+  // unless an event is added); the largest TimeNs when none is held.
+  TimeNs next_expiry(LoopId loop) const;
   // TX^P and RX^D in the window ending at `now`.
   std::size_t polls_in_window(LoopId loop, TimeNs now) const;
   std::size_t data_in_window(LoopId loop, TimeNs now) const;

@@ -32,7 +32,12 @@ class GatewayAgeTracker {
 
   // Δ̃ at `now`, in sampling periods, ≥ 1 for now ≥ t_i (clamped to 1 before t_i).
   // Throws std::out_of_range for a loop outside 1..loop_count.
-  Step estimated_age(LoopId loop, TimeNs now) const;
+  Step estimated_age(LoopId loop, TimeNs now) const {
+    if (loop == no_loop || loop > entries_.size()) throw_out_of_range(loop);
+    const Entry& e = entries_[static_cast<std::size_t>(loop) - 1];
+    if (now < e.freshest_arrival) return 1;
+    return 1 + (now - e.freshest_arrival) / sample_period_;
+  }
 
   // ν of the freshest update received, nullopt before the first one.
   std::optional<Step> freshest_generation_step(LoopId loop) const;
@@ -48,6 +53,7 @@ class GatewayAgeTracker {
     TimeNs freshest_arrival = 0;
   };
   std::size_t index(LoopId loop) const;  // loop − 1, or std::out_of_range
+  [[noreturn]] void throw_out_of_range(LoopId loop) const;
 
   DurationNs sample_period_;
   std::vector<Entry> entries_;  // index loop − 1

@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -60,6 +61,14 @@ class PollingGateway final : public GatewayMac {
 
  private:
   void poll_next(TimeNs now, MacActions& out);
+  // select(loop_views(now), config_.policy), without the views: the same scores from the same
+  // arithmetic. Each loop's score is cached with the times its inputs change next (Δ̃ ticks
+  // every T_s after t_i; r changes when an event leaves the window or is added), so a poll
+  // recomputes only the loops whose inputs changed and compares cached scores for the rest.
+  // The logarithms of r = (d + 1)/(p + 1) and of Δ̃ are memoised (functions of integers).
+  LoopId select_next(TimeNs now);
+  double log_reliability(std::size_t data, std::size_t polls);
+  double log_age(Step age);
 
   PollingGatewayConfig config_;
   std::size_t loop_count_;
@@ -72,6 +81,17 @@ class PollingGateway final : public GatewayMac {
   std::uint16_t next_sequence_ = 0;
   std::uint64_t polls_sent_ = 0;
   std::uint64_t timeouts_ = 0;
+  struct RankCache {
+    TimeNs age_until = std::numeric_limits<TimeNs>::min();  // log_f valid for now < age_until
+    TimeNs reliability_until = std::numeric_limits<TimeNs>::min();  // log_r likewise
+    double log_f = 0.0;
+    double log_r = 0.0;
+    double score = 0.0;
+  };
+  std::vector<RankCache> rank_cache_;  // index loop − 1
+  TimeNs last_select_ = std::numeric_limits<TimeNs>::min();
+  std::vector<std::vector<double>> log_reliability_;  // [polls][data], NaN: not yet computed
+  std::vector<double> log_age_;                       // [Δ̃], NaN: not yet computed
 };
 
 }  // namespace ncsmac::mac
