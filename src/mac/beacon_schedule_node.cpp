@@ -33,6 +33,7 @@ void BeaconScheduleNode::handle_frame(TimeNs now, const Frame& frame, MacActions
   // A beacon from before the slots already decided means the GW's grid restarted.
   if (decided_through_ && beacon->slot_index < *decided_through_) decided_through_.reset();
   clock_.on_beacon(now, *beacon);
+  walk_valid_ = false;
   decide(beacon->slot_index, out);
   update_wakeup(now);
 }
@@ -55,6 +56,7 @@ void BeaconScheduleNode::decide(std::uint64_t slot, MacActions& out) {
   const std::optional<bool> mine = is_mine(slot);
   if (!mine) return;  // MEF without this frame's beacon: silent, and the slot stays open
   decided_through_ = slot;
+  walk_valid_ = false;
   if (!*mine || buffer_.empty()) return;
   Frame frame{MacHeader{next_sequence_++, node_address(loop_), gateway_address}, buffer_.pop()};
   out.transmit.push_back(std::move(frame));
@@ -62,10 +64,22 @@ void BeaconScheduleNode::decide(std::uint64_t slot, MacActions& out) {
 }
 
 void BeaconScheduleNode::update_wakeup(TimeNs now) {
-  next_wakeup_.reset();
   const auto first = clock_.next_slot(now);
-  if (!first) return;
+  if (!first) {
+    next_wakeup_.reset();
+    walk_valid_ = false;
+    return;
+  }
   std::uint64_t slot = decided_through_ ? std::max(*first, *decided_through_ + 1) : *first;
+  if (walk_valid_ && walk_start_ <= slot && slot <= walk_end_) return;  // the same walk's end
+  next_wakeup_.reset();
+  walk_valid_ = false;
+  const std::uint64_t start = slot;
+  const auto remember = [&](std::uint64_t end) {
+    walk_valid_ = true;
+    walk_start_ = start;
+    walk_end_ = end;
+  };
   // Walk the slots the node can judge: the rest of the last beacon's frame, then (RR) one
   // round-robin cycle beyond it, which always holds a slot of this loop.
   const std::uint64_t horizon = slot + max_frame_length_slots + config_.round_robin_loop_count;
@@ -76,13 +90,20 @@ void BeaconScheduleNode::update_wakeup(TimeNs now) {
       // walking up to N slots (what the walk would find, in O(1)).
       const std::uint64_t count = config_.round_robin_loop_count;
       slot += (static_cast<std::uint64_t>(loop_) - 1 + count - slot % count) % count;
-      if (slot < horizon) next_wakeup_ = clock_.slot_start(slot);
+      if (slot < horizon) {
+        next_wakeup_ = clock_.slot_start(slot);
+        remember(slot);
+      }
       return;
     }
     const std::optional<bool> mine = is_mine(slot);
-    if (!mine) return;
+    if (!mine) {
+      remember(slot);
+      return;
+    }
     if (*mine) {
       next_wakeup_ = clock_.slot_start(slot);
+      remember(slot);
       return;
     }
   }

@@ -66,6 +66,13 @@ class BeaconScheduleNode final : public NodeMac {
   UpdateBuffer buffer_;
   std::optional<std::uint64_t> decided_through_;  // the last slot decided with knowledge
   std::optional<TimeNs> next_wakeup_;
+  // The last walk of update_wakeup: it started at slot walk_start_ and ended at walk_end_ (the
+  // slot it found, or where it learnt that it cannot know), judging every slot between as not
+  // this loop's. While the clock and decided_through_ stay unchanged, a walk starting in
+  // [walk_start_, walk_end_] ends the same way, so next_wakeup_ stands.
+  bool walk_valid_ = false;
+  std::uint64_t walk_start_ = 0;
+  std::uint64_t walk_end_ = 0;
   std::uint16_t next_sequence_ = 0;
   std::uint64_t data_frames_sent_ = 0;
 };
