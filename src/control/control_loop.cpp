@@ -1,21 +1,30 @@
 #include "ncsmac/control/control_loop.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 
 namespace ncsmac {
 
 ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
                          const Vector& initial_state, EvaluationWindow window)
+    : ControlLoop(system, design, noise, initial_state, window,
+                  std::make_shared<const ErrorModel>(system.A(), system.sigma())) {}
+
+ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
+                         const Vector& initial_state, EvaluationWindow window,
+                         std::shared_ptr<const ErrorModel> error_model)
     : L_(design.L),
       Q_(system.Q()),
       R_(system.R()),
       plant_(system, noise, initial_state),
       estimator_(system.A(), system.B(), 0, initial_state),
-      error_model_(system.A(), system.sigma()),
+      error_model_(std::move(error_model)),
       metrics_(window),
       estimate_(initial_state),
       input_(Vector::Zero(system.input_dim())),
       error_(system.state_dim()) {
+  if (!error_model_) throw std::invalid_argument("ControlLoop: the error model must not be null");
   if (system.state_dim() == 1 && system.input_dim() == 1) {
     scalar_ = true;
     l_ = L_(0, 0);
@@ -37,8 +46,8 @@ void ControlLoop::control() {
     error_(0) = error;
     LoopStepSample sample;
     sample.age = estimator_.age();
-    sample.mse = error_model_.mse(sample.age);
-    sample.nmse = error_model_.nmse(sample.age);
+    sample.mse = error_model_->mse(sample.age);
+    sample.nmse = error_model_->nmse(sample.age);
     sample.estimation_error_sq = error * error;
     // lqg_stage_cost for 1×1, in its order (each quadratic form's sums start from 0).
     sample.lqg_cost = (0.0 + (0.0 + q_ * x) * x) + (0.0 + (0.0 + r_ * u) * u);
@@ -53,8 +62,8 @@ void ControlLoop::control() {
   error_ = plant_.state() - estimate_;
   LoopStepSample sample;
   sample.age = estimator_.age();
-  sample.mse = error_model_.mse(sample.age);
-  sample.nmse = error_model_.nmse(sample.age);
+  sample.mse = error_model_->mse(sample.age);
+  sample.nmse = error_model_->nmse(sample.age);
   sample.estimation_error_sq = error_.squaredNorm();
   sample.lqg_cost = lqg_stage_cost(Q_, R_, plant_.state(), input_);
   if (!std::isfinite(sample.lqg_cost)) diverged_ = true;

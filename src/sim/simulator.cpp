@@ -68,13 +68,13 @@ class Simulation {
 
   // The gateway's error model for `system`: one per distinct (A, Σ) among the recent ones, so
   // that N loops of a few classes share a few tables (a lookup depends on A, Σ and Δ only).
-  const ErrorModel* shared_error_model(const LtiSystem& system);
+  std::shared_ptr<ErrorModel> shared_error_model(const LtiSystem& system);
 
   const SimulationConfig& config_;
   std::uint64_t repetition_;
   struct SharedErrorModel {
     Matrix A, sigma;
-    std::unique_ptr<ErrorModel> model;
+    std::shared_ptr<ErrorModel> model;
   };
   std::vector<SharedErrorModel> error_models_;
   std::vector<LoopRuntime> loops_;
@@ -118,10 +118,13 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   for (std::size_t i = 0; i < n; ++i) {
     const auto loop_id = static_cast<mac::LoopId>(i + 1);
     const LoopSetup& setup = config.loops[i];
-    context.error_models.push_back(shared_error_model(setup.system));
+    // One error model per distinct (A, Σ) for the gateway and the controllers alike.
+    std::shared_ptr<ErrorModel> error_model = shared_error_model(setup.system);
+    context.error_models.push_back(error_model.get());
     RandomStream noise(config.seed, StreamPurpose::plant_noise, loop_id, repetition);
     LoopRuntime runtime{ControlLoop(setup.system, setup.design, noise,
-                                    Vector::Zero(setup.system.state_dim()), config.window),
+                                    Vector::Zero(setup.system.state_dim()), config.window,
+                                    std::move(error_model)),
                         config.make_node(loop_id, RandomStream(config.seed, StreamPurpose::mac_node,
                                                                loop_id, repetition)),
                         0, 0, LoopResult{}};
@@ -151,7 +154,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   result_.loops.resize(n);
 }
 
-const ErrorModel* Simulation::shared_error_model(const LtiSystem& system) {
+std::shared_ptr<ErrorModel> Simulation::shared_error_model(const LtiSystem& system) {
   const Matrix& A = system.A();
   const Matrix& sigma = system.sigma();
   constexpr std::size_t kRecent = 8;  // bounds the search: O(N) setup for N distinct loops
@@ -161,11 +164,11 @@ const ErrorModel* Simulation::shared_error_model(const LtiSystem& system) {
     if (shared.A.rows() == A.rows() && shared.A.cols() == A.cols() && shared.A == A &&
         shared.sigma.rows() == sigma.rows() && shared.sigma.cols() == sigma.cols() &&
         shared.sigma == sigma) {
-      return shared.model.get();
+      return shared.model;
     }
   }
-  error_models_.push_back(SharedErrorModel{A, sigma, std::make_unique<ErrorModel>(A, sigma)});
-  return error_models_.back().model.get();
+  error_models_.push_back(SharedErrorModel{A, sigma, std::make_shared<ErrorModel>(A, sigma)});
+  return error_models_.back().model;
 }
 
 DurationNs Simulation::airtime_of(const Frame& frame) const {

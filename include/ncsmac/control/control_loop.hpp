@@ -7,6 +7,8 @@
 // and offer_update(ν, x[ν]) whenever the gateway forwards an update to the controller.
 #pragma once
 
+#include <memory>
+
 #include "ncsmac/control/error_model.hpp"
 #include "ncsmac/control/loop_metrics.hpp"
 #include "ncsmac/control/lqr.hpp"
@@ -20,6 +22,12 @@ class ControlLoop {
   // The plant starts at x[0] = initial_state, which the controller knows (ν(1) = 0).
   ControlLoop(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
               const Vector& initial_state, EvaluationWindow window = {});
+  // The same, with the error model of (system.A(), system.sigma()) given: loops of one class
+  // can share one table (a lookup depends on A, Σ and Δ only, so the values are the same).
+  // Copies of a loop share its model, which is not thread-safe (lookups grow the table).
+  ControlLoop(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
+              const Vector& initial_state, EvaluationWindow window,
+              std::shared_ptr<const ErrorModel> error_model);
 
   Step step() const { return plant_.step(); }
   const Vector& sample() const { return plant_.state(); }
@@ -32,7 +40,7 @@ class ControlLoop {
   const Vector& input() const { return input_; }         // u[t] of the last control()
   Step age() const { return estimator_.age(); }           // Δ[t] of the last control()
   const LoopMetrics& metrics() const { return metrics_; }
-  const ErrorModel& error_model() const { return error_model_; }
+  const ErrorModel& error_model() const { return *error_model_; }
   // True once the state left the range where its cost is finite (a diverged loop).
   bool diverged() const { return diverged_; }
 
@@ -43,7 +51,7 @@ class ControlLoop {
   double l_ = 0, q_ = 0, r_ = 0;
   Plant plant_;
   RemoteEstimator estimator_;
-  ErrorModel error_model_;
+  std::shared_ptr<const ErrorModel> error_model_;
   LoopMetrics metrics_;
   Vector estimate_, input_, error_;
   bool diverged_ = false;
