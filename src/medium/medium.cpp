@@ -223,6 +223,11 @@ Reception Medium::outcome(TransmissionId id, RadioId receiver) {
     }
   };
 
+  // Without a transmission of the receiver that reaches into the frame (its last one ends,
+  // plus turnaround, by the frame's start, and so do its earlier ones), the outcome is decided
+  // as soon as an interferer defeats capture: a collision.
+  const bool receiver_quiet = last_end_[receiver] == kNever ||
+                              last_end_[receiver] + config_.turnaround_ns <= frame.start;
   const auto index = static_cast<std::size_t>(id - first_id_);
   // Earlier frames (in start order) matter while they can still reach into the frame: a frame
   // starting at s ends by s + max_airtime_, and the receiver's own one matters until its end
@@ -235,6 +240,7 @@ Reception Medium::outcome(TransmissionId id, RadioId receiver) {
       if (other.end + config_.turnaround_ns > frame.start) return Reception::half_duplex;
     } else if (other.end > frame.start) {
       interfere(other);
+      if (receiver_quiet && !captures) return Reception::collision;
     }
   }
   // Later frames matter while they start before the frame ends; all of them overlap it.
@@ -243,6 +249,7 @@ Reception Medium::outcome(TransmissionId id, RadioId receiver) {
     if (other.start >= frame.end) break;
     if (other.sender == receiver) return Reception::half_duplex;
     interfere(other);
+    if (receiver_quiet && !captures) return Reception::collision;
   }
   if (overlapped && !captures) return Reception::collision;
 
@@ -286,19 +293,40 @@ void Medium::forget_before(TimeNs time) {
   // Drop the longest prefix of frames that all ended before `time` and whose latest end plus
   // turnaround is no later than the start of the first frame kept: then no kept or future
   // frame overlaps a dropped one, nor starts within a dropped sender's turnaround.
-  TimeNs prefix_reach = kNever;
+  //
+  // Incrementally: frames examined by earlier calls (all but the last kept one, whose next
+  // start was still open) are not examined again, and only the reach of those after the last
+  // drop point is carried (a later drop point of the whole prefix is one of that suffix, since
+  // the prefix before a drop point reaches no further than the starts after it). A call with
+  // an earlier `time` than the last one examines everything again.
+  if (time < scan_time_) {
+    scanned_ = 0;
+    scanned_reach_ = kNever;
+  }
+  scan_time_ = time;
+  std::size_t committed = scanned_;
+  TimeNs committed_reach = scanned_reach_;
   std::size_t drop = 0;
-  for (std::size_t i = 0; i < transmissions_.size(); ++i) {
+  for (std::size_t i = scanned_; i < transmissions_.size(); ++i) {
     const Transmission& tx = transmissions_[i];
     if (tx.end >= time) break;
-    prefix_reach = std::max(prefix_reach, tx.end + config_.turnaround_ns);
-    const TimeNs next_start =
-        i + 1 < transmissions_.size() ? transmissions_[i + 1].start : future_start;
-    if (prefix_reach <= next_start) drop = i + 1;
+    const TimeNs reach = std::max(committed_reach, tx.end + config_.turnaround_ns);
+    const bool last = i + 1 == transmissions_.size();
+    const TimeNs next_start = last ? future_start : transmissions_[i + 1].start;
+    if (reach <= next_start) {
+      drop = i + 1;
+      committed = i + 1;
+      committed_reach = kNever;
+    } else if (!last) {
+      committed = i + 1;
+      committed_reach = reach;
+    }
   }
   transmissions_.erase(transmissions_.begin(),
                        transmissions_.begin() + static_cast<std::ptrdiff_t>(drop));
   first_id_ += drop;
+  scanned_ = committed - drop;
+  scanned_reach_ = committed_reach;
 }
 
 }  // namespace ncsmac::medium

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <ostream>
 #include <stdexcept>
@@ -683,6 +684,54 @@ TEST(Memory, ForgetBeforeKeepsTheTransmissionCountBounded) {
   EXPECT_THROW((void)m.outcome(0, kGw), std::out_of_range);
   m.forget_before(now + ms(10));
   EXPECT_THROW(m.begin(now + ms(5), 1, 20), std::logic_error);
+}
+
+// forget_before keeps exactly the frames the rule keeps, also when called often under a load
+// whose frames overlap in long chains (no gap to drop at for many calls) and with a `time`
+// that sometimes goes back: the kept count equals a from-scratch evaluation of the rule.
+TEST(Memory, ForgetBeforeDropsTheLongestDroppablePrefix) {
+  MediumConfig config = one_ms_frames();
+  Medium m(config, 51, 5);
+  RandomStream rng(5, StreamPurpose::test, 5);
+  struct Tx {
+    TimeNs start, end;
+  };
+  std::vector<Tx> kept;  // mirror of the medium's kept frames
+  std::vector<TimeNs> radio_free(51, 0);
+  TimeNs now = 0;
+  TimeNs forgotten = std::numeric_limits<TimeNs>::min();
+  TimeNs latest_start = std::numeric_limits<TimeNs>::min();
+  std::size_t drops = 0;
+  for (int k = 0; k < 20'000; ++k) {
+    // Bursts of heavy load (chains of overlaps) and quiet spells (gaps).
+    const double mean_gap_ns = (k / 500) % 2 == 0 ? 3e5 : 3e6;
+    now += static_cast<TimeNs>(-mean_gap_ns * std::log1p(-rng.uniform01()));
+    const auto sender = static_cast<RadioId>(1 + rng.below(50));
+    if (radio_free[sender] <= now) {
+      const TransmissionId id = m.begin(now, sender, 20);
+      kept.push_back({now, m.end_time(id)});
+      radio_free[sender] = m.end_time(id);
+      latest_start = now;
+    }
+    if (rng.below(3) == 0) {
+      const TimeNs time = rng.below(8) == 0 ? now - static_cast<TimeNs>(rng.below(2'000'000)) : now;
+      m.forget_before(time);
+      forgotten = std::max(forgotten, time);
+      const TimeNs future_start = std::max(latest_start, forgotten);
+      TimeNs reach = std::numeric_limits<TimeNs>::min();
+      std::size_t drop = 0;
+      for (std::size_t i = 0; i < kept.size(); ++i) {
+        if (kept[i].end >= time) break;
+        reach = std::max(reach, kept[i].end + config.turnaround_ns);
+        const TimeNs next_start = i + 1 < kept.size() ? kept[i + 1].start : future_start;
+        if (reach <= next_start) drop = i + 1;
+      }
+      kept.erase(kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(drop));
+      drops += drop;
+      ASSERT_EQ(m.kept_transmissions(), kept.size()) << "call " << k;
+    }
+  }
+  EXPECT_GT(drops, 1000u);
 }
 
 //   time (µs)   0         1000   1100   1200       2100   2292

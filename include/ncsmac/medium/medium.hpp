@@ -161,6 +161,11 @@ class Medium {
   TimeNs latest_start_ = kNever;    // start of the last begin()
   TimeNs asked_until_ = kNever;     // latest end of a frame whose outcome was asked
   TimeNs forgotten_until_ = kNever; // latest forget_before() time
+  // forget_before's progress: the first scanned_ kept frames were examined at time scan_time_
+  // (no drop point among them), reaching up to scanned_reach_ (end + turnaround).
+  std::size_t scanned_ = 0;
+  TimeNs scanned_reach_ = kNever;
+  TimeNs scan_time_ = kNever;
 };
 
 }  // namespace ncsmac::medium
