@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace ncsmac::sim {
@@ -58,6 +59,47 @@ TEST(EventQueue, KindNeverBeatsTime) {
   q.push(1, EventKind::transmission_start, 2);
   EXPECT_EQ(q.pop().target, 2u);
   EXPECT_EQ(q.pop().target, 1u);
+}
+
+// Random pushes and pops, with many repeats of a few (time, kind) keys pushed in runs and
+// interleaved, against a reference that sorts by (time, kind, sequence).
+TEST(EventQueue, MatchesTheTotalOrderUnderInterleavedPushesAndPops) {
+  EventQueue q;
+  std::vector<Event> reference;
+  std::uint64_t state = 12345;
+  const auto next = [&state] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return state >> 33;
+  };
+  std::uint64_t sequence = 0;
+  TimeNs floor = 0;
+  for (int k = 0; k < 20000; ++k) {
+    if (next() % 3 != 0 || reference.empty()) {
+      const TimeNs time = floor + static_cast<TimeNs>(next() % 4);
+      const auto kind = static_cast<EventKind>(next() % 4);
+      const auto target = static_cast<std::uint32_t>(next() % 1000);
+      const int run = next() % 4 == 0 ? static_cast<int>(next() % 20) : 1;
+      for (int r = 0; r < run; ++r) {
+        q.push(time, kind, target + static_cast<std::uint32_t>(r), sequence);
+        reference.push_back(Event{time, sequence, sequence, target + static_cast<std::uint32_t>(r), kind});
+        ++sequence;
+      }
+    } else {
+      const auto first = std::min_element(reference.begin(), reference.end(), [](const Event& a, const Event& b) {
+        if (a.time != b.time) return a.time < b.time;
+        if (a.kind != b.kind) return a.kind < b.kind;
+        return a.sequence < b.sequence;
+      });
+      ASSERT_EQ(q.top().tag, first->tag);
+      const Event e = q.pop();
+      ASSERT_EQ(e.tag, first->tag);
+      ASSERT_EQ(e.target, first->target);
+      ASSERT_EQ(e.sequence, first->sequence);
+      floor = e.time;
+      reference.erase(first);
+    }
+    ASSERT_EQ(q.size(), reference.size());
+  }
 }
 
 }  // namespace

@@ -31,29 +31,87 @@ struct Event {
 };
 static_assert(sizeof(Event) == 32);
 
+// A binary heap of buckets: each bucket holds, in insertion order, a run of consecutively
+// pushed events of one (time, kind). A push of the same (time, kind) as the last one appends
+// to its bucket in O(1) (the common case of N timers for one slot start); any other push
+// opens a bucket. Buckets of one (time, kind) hold disjoint, increasing ranges of sequence
+// numbers, so ordering buckets by (time, kind, first sequence) and popping each front to back
+// gives exactly the order by (time, kind, sequence).
 class EventQueue {
  public:
   void push(TimeNs time, EventKind kind, std::uint32_t target, std::uint64_t tag = 0) {
-    heap_.push(Event{time, next_sequence_++, tag, target, kind});
+    const Event event{time, next_sequence_++, tag, target, kind};
+    if (open_ != kNone) {
+      Bucket& bucket = buckets_[open_];
+      if (bucket.time == time && bucket.kind == kind) {
+        bucket.events.push_back(event);
+        ++size_;
+        return;
+      }
+    }
+    std::uint32_t index;
+    if (!free_.empty()) {
+      index = free_.back();
+      free_.pop_back();
+    } else {
+      index = static_cast<std::uint32_t>(buckets_.size());
+      buckets_.emplace_back();
+    }
+    Bucket& bucket = buckets_[index];
+    bucket.time = time;
+    bucket.kind = kind;
+    bucket.head = 0;
+    bucket.events.clear();
+    bucket.events.push_back(event);
+    heap_.push(Key{time, event.sequence, index, kind});
+    open_ = index;
+    ++size_;
   }
-  bool empty() const { return heap_.empty(); }
-  const Event& top() const { return heap_.top(); }
+  bool empty() const { return size_ == 0; }
+  const Event& top() const {
+    const Bucket& bucket = buckets_[heap_.top().bucket];
+    return bucket.events[bucket.head];
+  }
   Event pop() {
-    Event e = heap_.top();
-    heap_.pop();
+    const std::uint32_t index = heap_.top().bucket;
+    Bucket& bucket = buckets_[index];
+    const Event e = bucket.events[bucket.head++];
+    --size_;
+    if (bucket.head == bucket.events.size()) {
+      heap_.pop();
+      free_.push_back(index);
+      if (open_ == index) open_ = kNone;
+    }
     return e;
   }
-  std::size_t size() const { return heap_.size(); }
+  std::size_t size() const { return size_; }
 
  private:
+  static constexpr std::uint32_t kNone = 0xFFFF'FFFF;
+  struct Bucket {
+    TimeNs time = 0;
+    EventKind kind = EventKind::transmission_end;
+    std::size_t head = 0;  // events before it were popped
+    std::vector<Event> events;
+  };
+  struct Key {
+    TimeNs time;
+    std::uint64_t sequence;  // of the bucket's first event
+    std::uint32_t bucket;
+    EventKind kind;
+  };
   struct Later {
-    bool operator()(const Event& a, const Event& b) const {
+    bool operator()(const Key& a, const Key& b) const {
       if (a.time != b.time) return a.time > b.time;
       if (a.kind != b.kind) return a.kind > b.kind;
       return a.sequence > b.sequence;
     }
   };
-  std::priority_queue<Event, std::vector<Event>, Later> heap_;
+  std::priority_queue<Key, std::vector<Key>, Later> heap_;
+  std::vector<Bucket> buckets_;
+  std::vector<std::uint32_t> free_;
+  std::uint32_t open_ = kNone;  // the bucket of the last push, while it holds events
+  std::size_t size_ = 0;
   std::uint64_t next_sequence_ = 0;
 };
 
