@@ -41,7 +41,7 @@ bool RemoteEstimator::offer(Step generated_step, const Vector& state) {
   // Inputs before the new ν are no longer needed for any replay.
   const Step drop = std::min<Step>(generated_step - first_input_step_,
                                    static_cast<Step>(inputs_count_));
-  inputs_head_ = (inputs_head_ + static_cast<std::size_t>(drop)) % input_slots_;
+  inputs_head_ = (inputs_head_ + static_cast<std::size_t>(drop)) & (input_slots_ - 1);
   inputs_count_ -= static_cast<std::size_t>(drop);
   first_input_step_ = generated_step;
   freshest_step_ = generated_step;
@@ -55,7 +55,7 @@ Eigen::Map<const Vector> RemoteEstimator::input_at(Step t) const {
   if (offset < 0 || offset >= static_cast<Step>(inputs_count_)) {
     return Eigen::Map<const Vector>(zero_input_.data(), zero_input_.size());
   }
-  const std::size_t slot = (inputs_head_ + static_cast<std::size_t>(offset)) % input_slots_;
+  const std::size_t slot = (inputs_head_ + static_cast<std::size_t>(offset)) & (input_slots_ - 1);
   return Eigen::Map<const Vector>(inputs_.data() + slot * static_cast<std::size_t>(B_.cols()),
                                   B_.cols());
 }
@@ -109,7 +109,7 @@ void RemoteEstimator::apply_input(Step t, const Vector& input) {
     if (inputs_count_ == input_slots_) {
       std::vector<double> grown(2 * input_slots_ * m, 0.0);
       for (std::size_t i = 0; i < inputs_count_; ++i) {
-        const std::size_t from = ((inputs_head_ + i) % input_slots_) * m;
+        const std::size_t from = ((inputs_head_ + i) & (input_slots_ - 1)) * m;
         std::copy(inputs_.begin() + static_cast<std::ptrdiff_t>(from),
                   inputs_.begin() + static_cast<std::ptrdiff_t>(from + m),
                   grown.begin() + static_cast<std::ptrdiff_t>(i * m));
@@ -118,12 +118,12 @@ void RemoteEstimator::apply_input(Step t, const Vector& input) {
       input_slots_ *= 2;
       inputs_head_ = 0;
     }
-    const std::size_t slot = (inputs_head_ + inputs_count_) % input_slots_;
+    const std::size_t slot = (inputs_head_ + inputs_count_) & (input_slots_ - 1);
     std::fill_n(inputs_.begin() + static_cast<std::ptrdiff_t>(slot * m), m, 0.0);
     ++inputs_count_;
   }
   const std::size_t slot =
-      (inputs_head_ + static_cast<std::size_t>(t - first_input_step_)) % input_slots_;
+      (inputs_head_ + static_cast<std::size_t>(t - first_input_step_)) & (input_slots_ - 1);
   std::copy(input.data(), input.data() + m, inputs_.begin() + static_cast<std::ptrdiff_t>(slot * m));
 }
 

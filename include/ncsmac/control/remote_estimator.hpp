@@ -54,7 +54,7 @@ class RemoteEstimator {
   // Ring buffer of u[first_input_step_ ..]: inputs since ν, kept for the replay; slot k holds
   // m = B.cols() doubles at inputs_[k·m ..] (one flat array: no allocation per slot).
   std::vector<double> inputs_;
-  std::size_t input_slots_ = 8;
+  std::size_t input_slots_ = 8;  // a power of two (doubled when full): slot k is k & (slots − 1)
   std::size_t inputs_head_ = 0;
   std::size_t inputs_count_ = 0;
   Step first_input_step_;
