@@ -126,7 +126,8 @@ void PollingGateway::poll_next(TimeNs now, MacActions& out) {
   polled_loop_ = select_next(now);
   poll_time_ = now;
   reliability_.on_poll_sent(now, polled_loop_);
-  if (!rank_cache_.empty()) rank_cache_[polled_loop_ - 1U].reliability_until = std::numeric_limits<TimeNs>::min();
+  if (!rank_cache_.empty())
+    rank_cache_[polled_loop_ - 1U].reliability_until = std::numeric_limits<TimeNs>::min();
   out.transmit.push_back(
       Frame{MacHeader{next_sequence_++, gateway_address, node_address(polled_loop_)},
             Poll{polled_loop_}});
@@ -144,7 +145,8 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
   out.deliver.push_back(*data);
   if (data->loop_id == no_loop || data->loop_id > loop_count_) return;
   ages_.on_data(now, data->loop_id, data->generation_step);
-  if (!rank_cache_.empty()) rank_cache_[data->loop_id - 1U].age_until = std::numeric_limits<TimeNs>::min();
+  if (!rank_cache_.empty())
+    rank_cache_[data->loop_id - 1U].age_until = std::numeric_limits<TimeNs>::min();
   if (!started_ || data->loop_id != polled_loop_) return;
   reliability_.on_data_received(now, data->loop_id);
   if (!rank_cache_.empty()) {

@@ -226,8 +226,8 @@ Reception Medium::outcome(TransmissionId id, RadioId receiver) {
   // Without a transmission of the receiver that reaches into the frame (its last one ends,
   // plus turnaround, by the frame's start, and so do its earlier ones), the outcome is decided
   // as soon as an interferer defeats capture: a collision.
-  const bool receiver_quiet = last_end_[receiver] == kNever ||
-                              last_end_[receiver] + config_.turnaround_ns <= frame.start;
+  const bool receiver_quiet =
+      last_end_[receiver] == kNever || last_end_[receiver] + config_.turnaround_ns <= frame.start;
   const auto index = static_cast<std::size_t>(id - first_id_);
   // Earlier frames (in start order) matter while they can still reach into the frame: a frame
   // starting at s ends by s + max_airtime_, and the receiver's own one matters until its end

@@ -122,12 +122,12 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
     std::shared_ptr<ErrorModel> error_model = shared_error_model(setup.system);
     context.error_models.push_back(error_model.get());
     RandomStream noise(config.seed, StreamPurpose::plant_noise, loop_id, repetition);
-    LoopRuntime runtime{ControlLoop(setup.system, setup.design, noise,
-                                    Vector::Zero(setup.system.state_dim()), config.window,
-                                    std::move(error_model)),
-                        config.make_node(loop_id, RandomStream(config.seed, StreamPurpose::mac_node,
-                                                               loop_id, repetition)),
-                        0, 0, LoopResult{}};
+    LoopRuntime runtime{
+        ControlLoop(setup.system, setup.design, noise, Vector::Zero(setup.system.state_dim()),
+                    config.window, std::move(error_model)),
+        config.make_node(loop_id,
+                         RandomStream(config.seed, StreamPurpose::mac_node, loop_id, repetition)),
+        0, 0, LoopResult{}};
     runtime.counters.class_name = setup.class_name;
     if (config.phases == PhaseMode::random) {
       RandomStream timing(config.seed, StreamPurpose::timing, loop_id, repetition);
@@ -352,9 +352,11 @@ RunResult Simulation::run() {
   gateway_->start(0, actions_);
   after_mac_call(0, 0);
   sampling_order_.resize(loops_.size());
-  for (std::size_t i = 0; i < loops_.size(); ++i) sampling_order_[i] = static_cast<std::uint32_t>(i);
-  std::stable_sort(sampling_order_.begin(), sampling_order_.end(),
-                   [this](std::uint32_t a, std::uint32_t b) { return loops_[a].phase < loops_[b].phase; });
+  for (std::size_t i = 0; i < loops_.size(); ++i)
+    sampling_order_[i] = static_cast<std::uint32_t>(i);
+  std::stable_sort(
+      sampling_order_.begin(), sampling_order_.end(),
+      [this](std::uint32_t a, std::uint32_t b) { return loops_[a].phase < loops_[b].phase; });
   Step sampling_events_left = config_.step_count * static_cast<Step>(loops_.size());
   const DurationNs period = config_.sample_period;
   while (sampling_events_left > 0 && !result_.diverged) {

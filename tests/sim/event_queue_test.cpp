@@ -81,15 +81,17 @@ TEST(EventQueue, MatchesTheTotalOrderUnderInterleavedPushesAndPops) {
       const int run = next() % 4 == 0 ? static_cast<int>(next() % 20) : 1;
       for (int r = 0; r < run; ++r) {
         q.push(time, kind, target + static_cast<std::uint32_t>(r), sequence);
-        reference.push_back(Event{time, sequence, sequence, target + static_cast<std::uint32_t>(r), kind});
+        reference.push_back(
+            Event{time, sequence, sequence, target + static_cast<std::uint32_t>(r), kind});
         ++sequence;
       }
     } else {
-      const auto first = std::min_element(reference.begin(), reference.end(), [](const Event& a, const Event& b) {
-        if (a.time != b.time) return a.time < b.time;
-        if (a.kind != b.kind) return a.kind < b.kind;
-        return a.sequence < b.sequence;
-      });
+      const auto first =
+          std::min_element(reference.begin(), reference.end(), [](const Event& a, const Event& b) {
+            if (a.time != b.time) return a.time < b.time;
+            if (a.kind != b.kind) return a.kind < b.kind;
+            return a.sequence < b.sequence;
+          });
       ASSERT_EQ(q.top().tag, first->tag);
       const Event e = q.pop();
       ASSERT_EQ(e.tag, first->tag);

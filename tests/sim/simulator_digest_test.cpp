@@ -149,7 +149,9 @@ const std::map<std::string, std::uint64_t>& expected_digests() {
   return digests;
 }
 
-bool printing() { return std::getenv("NCSMAC_PRINT_DIGESTS") != nullptr; }
+bool printing() {
+  return std::getenv("NCSMAC_PRINT_DIGESTS") != nullptr;
+}
 
 TEST(SimulatorDigest, EveryProtocolSizePresetAndLoopMixIsBitIdentical) {
   const auto& expected = expected_digests();
@@ -172,8 +174,8 @@ TEST(SimulatorDigest, EveryProtocolSizePresetAndLoopMixIsBitIdentical) {
 
 // The same repetitions at 1, 2 and 3 threads, each equal to its single run.
 TEST(SimulatorDigest, RepetitionsAreBitIdenticalAtAnyThreadCount) {
-  for (const ProtocolName protocol : {ProtocolName::aloha, ProtocolName::round_robin,
-                                      ProtocolName::pmef}) {
+  for (const ProtocolName protocol :
+       {ProtocolName::aloha, ProtocolName::round_robin, ProtocolName::pmef}) {
     SCOPED_TRACE(std::string(to_string(protocol)));
     const SimulationConfig config = config_of(Case{protocol, 15, "lab", "mixed"});
     std::vector<std::uint64_t> single;
