@@ -80,15 +80,10 @@ void ErrorModel::grow_to(Step age) const {
   }
 }
 
-double ErrorModel::mse(Step age) const {
+double ErrorModel::mse_slow(Step age) const {
   if (age < 0) throw std::out_of_range(fmt::format("ErrorModel: AoI {} < 0", age));
   if (static_cast<std::size_t>(age) >= mse_.size()) grow_to(age);
   return mse_[static_cast<std::size_t>(age)];
-}
-
-double ErrorModel::nmse(Step age) const {
-  if (noise_trace_ == 0.0) return 0.0;
-  return mse(age) / noise_trace_;
 }
 
 double ErrorModel::log_mse(Step age) const {

@@ -23,17 +23,6 @@ double lqg_stage_cost(const Matrix& Q, const Matrix& R, const Vector& x, const V
   return quadratic_form(Q, x) + quadratic_form(R, u);
 }
 
-void LoopMetrics::record(Step t, const LoopStepSample& sample) {
-  if (!window_.contains(t)) return;
-  ++samples_;
-  age_sum_ += static_cast<double>(sample.age);
-  mse_sum_ += sample.mse;
-  nmse_sum_ += sample.nmse;
-  error_sum_ += sample.estimation_error_sq;
-  lqg_sum_ += sample.lqg_cost;
-  max_age_ = std::max(max_age_, sample.age);
-}
-
 double LoopMetrics::mean(double sum) const {
   if (samples_ == 0) return std::numeric_limits<double>::quiet_NaN();
   return sum / static_cast<double>(samples_);

@@ -40,14 +40,7 @@ Plant::Plant(const LtiSystem& system, RandomStream noise, const Vector& initial_
 
 void Plant::advance(const Vector& input) {
   if (scalar_) {
-    // As below, bit for bit: Eigen's products start from 0 (0.0 + y turns −0 into +0), so
-    // w = 0 + F z and x' = ((0 + A x) + B u) + w.
-    const double z = rng_.normal();
-    standard_normal_(0) = z;
-    const double w = 0.0 + f_ * z;
-    noise_(0) = w;
-    state_(0) = ((0.0 + a_ * state_(0)) + b_ * input(0)) + w;
-    ++step_;
+    advance_scalar(input(0));
     return;
   }
   for (Eigen::Index i = 0; i < standard_normal_.size(); ++i) standard_normal_(i) = rng_.normal();

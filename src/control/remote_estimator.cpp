@@ -94,13 +94,17 @@ const Vector& RemoteEstimator::estimate(Step t) {
 }
 
 void RemoteEstimator::apply_input(Step t, const Vector& input) {
+  record_input(t, input.data(), input.size());
+}
+
+void RemoteEstimator::record_input(Step t, const double* input, Eigen::Index size) {
   if (t != estimate_step_) {
     throw std::logic_error(fmt::format(
         "RemoteEstimator::apply_input({}): inputs are recorded for the last estimate's step {}",
         t, estimate_step_));
   }
-  if (input.size() != B_.cols()) {
-    throw ModelError("input", fmt::format("must have {} entries, has {}", B_.cols(), input.size()));
+  if (size != B_.cols()) {
+    throw ModelError("input", fmt::format("must have {} entries, has {}", B_.cols(), size));
   }
   if (t < first_input_step_) return;  // before the held update: never replayed
   // Steps skipped since the last recorded input hold u = 0.
@@ -124,7 +128,7 @@ void RemoteEstimator::apply_input(Step t, const Vector& input) {
   }
   const std::size_t slot =
       (inputs_head_ + static_cast<std::size_t>(t - first_input_step_)) & (input_slots_ - 1);
-  std::copy(input.data(), input.data() + m, inputs_.begin() + static_cast<std::ptrdiff_t>(slot * m));
+  std::copy(input, input + m, inputs_.begin() + static_cast<std::ptrdiff_t>(slot * m));
 }
 
 }  // namespace ncsmac

@@ -22,10 +22,19 @@ class ErrorModel {
   // A square, Σ symmetric positive semi-definite of the same size (ModelError otherwise).
   ErrorModel(const Matrix& A, const Matrix& sigma);
 
-  // Δ ≥ 0 (std::out_of_range otherwise).
-  double mse(Step age) const;
+  // Δ ≥ 0 (std::out_of_range otherwise). Inline for a Δ already in the table (the per-step
+  // lookup of every loop).
+  double mse(Step age) const {
+    if (age >= 0 && static_cast<std::size_t>(age) < mse_.size()) {
+      return mse_[static_cast<std::size_t>(age)];
+    }
+    return mse_slow(age);
+  }
   // 0 for every Δ when tr(Σ) = 0: a noiseless loop never loses track of its state.
-  double nmse(Step age) const;
+  double nmse(Step age) const {
+    if (noise_trace_ == 0.0) return 0.0;
+    return mse(age) / noise_trace_;
+  }
   // ln MSE(Δ): −infinity at Δ = 0 (and for a noiseless loop), finite otherwise.
   double log_mse(Step age) const;
   double log_nmse(Step age) const;
@@ -33,6 +42,7 @@ class ErrorModel {
   double noise_trace() const { return noise_trace_; }  // tr(Σ) = MSE(1)
 
  private:
+  double mse_slow(Step age) const;  // checks Δ, grows the table
   void grow_to(Step age) const;
 
   Matrix A_;

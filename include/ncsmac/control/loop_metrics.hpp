@@ -4,6 +4,7 @@
 // network-wide value is the mean over loops, 1/(N·T) Σ_i Σ_t, as in the paper.
 #pragma once
 
+#include <algorithm>
 #include <span>
 
 #include "ncsmac/core/linalg.hpp"
@@ -36,7 +37,16 @@ class LoopMetrics {
   explicit LoopMetrics(EvaluationWindow window = {}) : window_(window) {}
 
   // Adds the sample when t lies in the window; ignores it otherwise.
-  void record(Step t, const LoopStepSample& sample);
+  void record(Step t, const LoopStepSample& sample) {
+    if (!window_.contains(t)) return;
+    ++samples_;
+    age_sum_ += static_cast<double>(sample.age);
+    mse_sum_ += sample.mse;
+    nmse_sum_ += sample.nmse;
+    error_sum_ += sample.estimation_error_sq;
+    lqg_sum_ += sample.lqg_cost;
+    max_age_ = std::max(max_age_, sample.age);
+  }
 
   Step samples() const { return samples_; }
   // Means over the recorded samples; NaN when none was recorded.

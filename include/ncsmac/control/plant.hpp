@@ -24,6 +24,18 @@ class Plant {
 
   // Applies u[t] (m entries), draws w[t] and moves to x[t+1]. No allocation.
   void advance(const Vector& input);
+  // n = m = 1 only (scalar()): advance with u[t] = u, inline, the same arithmetic bit for bit.
+  bool scalar() const { return scalar_; }
+  void advance_scalar(double u) {
+    // As advance(), bit for bit: Eigen's products start from 0 (0.0 + y turns −0 into +0), so
+    // w = 0 + F z and x' = ((0 + A x) + B u) + w.
+    const double z = rng_.normal();
+    standard_normal_(0) = z;
+    const double w = 0.0 + f_ * z;
+    noise_(0) = w;
+    state_(0) = ((0.0 + a_ * state_(0)) + b_ * u) + w;
+    ++step_;
+  }
 
  private:
   Matrix A_, B_, F_;

@@ -33,6 +33,35 @@ class RemoteEstimator {
   // u = 0. Requires t to be the last estimate's step.
   void apply_input(Step t, const Vector& input);
 
+  // n = m = 1 only (scalar()): estimate(t)(0) and apply_input(t, [u]), inline on plain doubles
+  // for the common case (no error, the ring buffer not full), bit for bit the same.
+  bool scalar() const { return scalar_; }
+  double estimate_scalar(Step t) {
+    if (t < estimate_step_ || t <= freshest_step_) return estimate(t)(0);  // throws
+    Step from = estimate_step_;
+    if (needs_replay_) {
+      estimate_(0) = freshest_state_(0);
+      from = freshest_step_;
+      used_step_ = freshest_step_;
+      needs_replay_ = false;
+    }
+    double x = estimate_(0);
+    for (Step s = from; s < t; ++s) x = (0.0 + a_ * x) + b_ * scalar_input_at(s);
+    estimate_(0) = x;
+    estimate_step_ = t;
+    return x;
+  }
+  void apply_input_scalar(Step t, double u) {
+    if (t == estimate_step_ && t >= first_input_step_ &&
+        first_input_step_ + static_cast<Step>(inputs_count_) == t && inputs_count_ < input_slots_) {
+      // The next slot of the ring buffer: what the general path's loop appends, then fills.
+      inputs_[(inputs_head_ + inputs_count_) & (input_slots_ - 1)] = u;
+      ++inputs_count_;
+      return;
+    }
+    record_input(t, &u, 1);
+  }
+
   Step freshest_step() const { return freshest_step_; }  // ν
   Step estimate_step() const { return estimate_step_; }
   // Δ at the last estimate: estimate_step() − ν used by it.
@@ -40,6 +69,13 @@ class RemoteEstimator {
 
  private:
   Eigen::Map<const Vector> input_at(Step t) const;  // u[t] or zero, for freshest_step_ ≤ t
+  double scalar_input_at(Step t) const {  // input_at(t)(0) for m = 1
+    const Step offset = t - first_input_step_;
+    if (offset < 0 || offset >= static_cast<Step>(inputs_count_)) return 0.0;
+    return inputs_[(inputs_head_ + static_cast<std::size_t>(offset)) & (input_slots_ - 1)];
+  }
+  // apply_input for `size` entries at `input`.
+  void record_input(Step t, const double* input, Eigen::Index size);
 
   Matrix A_, B_;
   // n = m = 1: the replay on plain doubles, bit for bit as Eigen ((0 + A x̂) + B u).
