@@ -13,7 +13,11 @@ PollingNode::PollingNode(LoopId loop) : loop_(loop) {
 }
 
 void PollingNode::handle_update(TimeNs, const Data& update, MacActions&) {
-  newest_ = update;
+  if (newest_) {
+    assign_data(*newest_, update);  // reuses the held state's storage
+  } else {
+    newest_ = update;
+  }
 }
 
 void PollingNode::handle_frame(TimeNs, const Frame& frame, MacActions& out) {

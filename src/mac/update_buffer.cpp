@@ -14,7 +14,7 @@ std::size_t UpdateBuffer::push(const Data& update) {
   if (capacity_ == 1 && updates_.size() == 1) {
     // LCFS: the new update replaces the held one. Assigned in place, which reuses the state
     // vector's storage (no allocation per sample).
-    updates_.front() = update;
+    assign_data(updates_.front(), update);
     ++discarded_;
     return 1;
   }

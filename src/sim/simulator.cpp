@@ -53,6 +53,8 @@ class Simulation {
 
  private:
   void on_sampling_instant(std::size_t loop_index, Step step, TimeNs now);
+  void record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
+                    const mac::Data& update);
   void on_timer(RadioId radio, std::uint64_t generation, TimeNs now);
   void on_transmission_start(RadioId radio, TimeNs now);
   void on_transmission_end(TransmissionId id, TimeNs now);
@@ -221,10 +223,14 @@ void Simulation::deliver_to_controller(const mac::Data& update) {
 }
 
 void Simulation::after_mac_call(RadioId radio, TimeNs now) {
-  for (Frame& frame : actions_.transmit) radios_[radio].queue.push_back(std::move(frame));
-  for (const mac::Data& update : actions_.deliver) deliver_to_controller(update);
-  actions_.clear();
-  schedule_start(radio, now);
+  // Without actions schedule_start would change nothing: a radio with queued frames always
+  // has its start pending (set when frames are queued, renewed when one of several starts).
+  if (!actions_.empty()) {
+    for (Frame& frame : actions_.transmit) radios_[radio].queue.push_back(std::move(frame));
+    for (const mac::Data& update : actions_.deliver) deliver_to_controller(update);
+    actions_.clear();
+    schedule_start(radio, now);
+  }
   rearm_timer(radio, now);
 }
 
@@ -245,17 +251,16 @@ void Simulation::on_sampling_instant(std::size_t loop_index, Step step, TimeNs n
   update.update_sequence = loop.next_update_sequence++;
   update.generation_step = step;
   const Vector& x = loop.control.sample();
-  update.state.assign(x.data(), x.data() + x.size());
-  loop.control.control();
-  for (const mac::LoopId traced : config_.traced_loops) {
-    if (traced != loop_id) continue;
-    const Vector& xh = loop.control.estimate();
-    const Vector& u = loop.control.input();
-    result_.trace.push_back(TraceRow{loop_id, step, loop.control.age(), update.state,
-                                     std::vector<double>(xh.data(), xh.data() + xh.size()),
-                                     std::vector<double>(u.data(), u.data() + u.size())});
+  if (x.size() == 1 && update.state.size() == 1) {
+    update.state[0] = x(0);  // a scalar loop: no memmove call
+  } else {
+    update.state.assign(x.data(), x.data() + x.size());
   }
-  const double norm_sq = loop.control.sample().squaredNorm();
+  loop.control.control();
+  if (!config_.traced_loops.empty()) record_trace(loop, loop_id, step, update);
+  const Vector& x_next = loop.control.sample();
+  // squaredNorm of one entry is x·x (Eigen's reduction starts from the first term).
+  const double norm_sq = x_next.size() == 1 ? x_next(0) * x_next(0) : x_next.squaredNorm();
   if (!std::isfinite(norm_sq) || norm_sq > config_.divergence_threshold) {
     result_.diverged = true;
     result_.divergence = fmt::format("loop {} ({}) diverged at step {}: |x|^2 = {:g}", loop_id,
@@ -264,6 +269,18 @@ void Simulation::on_sampling_instant(std::size_t loop_index, Step step, TimeNs n
   }
   loop.mac->handle_update(now, update, actions_);
   after_mac_call(loop_id, now);
+}
+
+void Simulation::record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
+                              const mac::Data& update) {
+  for (const mac::LoopId traced : config_.traced_loops) {
+    if (traced != loop_id) continue;
+    const Vector& xh = loop.control.estimate();
+    const Vector& u = loop.control.input();
+    result_.trace.push_back(TraceRow{loop_id, step, loop.control.age(), update.state,
+                                     std::vector<double>(xh.data(), xh.data() + xh.size()),
+                                     std::vector<double>(u.data(), u.data() + u.size())});
+  }
 }
 
 void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {

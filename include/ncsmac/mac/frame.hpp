@@ -93,6 +93,19 @@ struct Data {
   friend bool operator==(const Data&, const Data&) = default;
 };
 
+// to = from, reusing to.state's storage; a state of one entry is copied without a call to
+// memmove (the per-sample copy of a scalar loop's update). The same result as operator=.
+inline void assign_data(Data& to, const Data& from) {
+  to.loop_id = from.loop_id;
+  to.update_sequence = from.update_sequence;
+  to.generation_step = from.generation_step;
+  if (from.state.size() == 1 && to.state.size() == 1) {
+    to.state[0] = from.state[0];
+  } else {
+    to.state = from.state;
+  }
+}
+
 // The GW confirms that it received update `acked_update_sequence` of loop `loop_id`, generated
 // at step `generation_step`; ADRA's nodes count their AoI from the last acknowledged ν.
 struct Ack {
