@@ -5,8 +5,9 @@
 #include <deque>
 #include <fmt/format.h>
 #include <limits>
+#include <optional>
 #include <stdexcept>
-#include <unordered_map>
+#include <vector>
 
 #include "ncsmac/control/control_loop.hpp"
 #include "ncsmac/mac/wire_format.hpp"
@@ -85,8 +86,13 @@ class Simulation {
   medium::Medium medium_;
   EventQueue events_;
   MacActions actions_;
-  std::unordered_map<TransmissionId, InFlight> in_flight_;
-  std::unordered_map<mac::LoopId, TimeNs> outstanding_polls_;
+  // Frames on the air by transmission id: the medium numbers transmissions 0, 1, 2, ... in
+  // the order they begin, so slot k holds id in_flight_base_ + k (empty once it ended); the
+  // ended front is trimmed. Replaces a hash map: no node allocation per frame.
+  std::deque<std::optional<InFlight>> in_flight_;
+  TransmissionId in_flight_base_ = 0;
+  // Per loop id (index 0 unused): the start of its outstanding poll.
+  std::vector<std::optional<TimeNs>> outstanding_polls_;
   RunResult result_;
   mac::Data update_;        // scratch of on_sampling_instant
   Vector delivered_state_;  // scratch of deliver_to_controller
@@ -155,6 +161,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   for (std::size_t i = 1; i <= n; ++i) {
     if (config.loops[i - 1].uplink) medium_.set_link(static_cast<RadioId>(i), 0, *config.loops[i - 1].uplink);
   }
+  outstanding_polls_.resize(n + 1);
   result_.repetition = repetition;
   result_.loops.resize(n);
 }
@@ -308,17 +315,29 @@ void Simulation::on_transmission_start(RadioId radio, TimeNs now) {
   if (radio != 0 && std::holds_alternative<mac::Data>(frame.payload)) {
     ++loops_[radio - 1].counters.transmissions;
   }
-  if (const auto* poll = std::get_if<mac::Poll>(&frame.payload)) outstanding_polls_[poll->loop_id] = now;
-  in_flight_.emplace(id, InFlight{std::move(frame), radio});
+  if (const auto* poll = std::get_if<mac::Poll>(&frame.payload)) {
+    if (poll->loop_id >= outstanding_polls_.size()) outstanding_polls_.resize(poll->loop_id + 1u);
+    outstanding_polls_[poll->loop_id] = now;
+  }
+  if (in_flight_.empty()) in_flight_base_ = id;
+  if (id != in_flight_base_ + in_flight_.size()) {
+    throw std::logic_error("simulation: transmission ids are not consecutive");
+  }
+  in_flight_.emplace_back(InFlight{std::move(frame), radio});
   events_.push(end, EventKind::transmission_end, radio, id);
   if (!r.queue.empty()) schedule_start(radio, end);
 }
 
 void Simulation::on_transmission_end(TransmissionId id, TimeNs now) {
-  auto it = in_flight_.find(id);
-  if (it == in_flight_.end()) return;
-  const InFlight flight = std::move(it->second);
-  in_flight_.erase(it);
+  if (id < in_flight_base_ || id - in_flight_base_ >= in_flight_.size()) return;
+  std::optional<InFlight>& slot = in_flight_[static_cast<std::size_t>(id - in_flight_base_)];
+  if (!slot) return;
+  const InFlight flight = std::move(*slot);
+  slot.reset();
+  while (!in_flight_.empty() && !in_flight_.front()) {
+    in_flight_.pop_front();
+    ++in_flight_base_;
+  }
   const Frame& frame = flight.frame;
   const mac::NodeAddress destination = frame.header.destination;
   const auto* data = std::get_if<mac::Data>(&frame.payload);
@@ -349,13 +368,13 @@ void Simulation::on_transmission_end(TransmissionId id, TimeNs now) {
           break;
       }
       if (reception == medium::Reception::received) {
-        const auto poll = outstanding_polls_.find(data->loop_id);
-        if (poll != outstanding_polls_.end()) {
-          const double rtt_ms = to_milliseconds(now - poll->second);
+        if (data->loop_id < outstanding_polls_.size() && outstanding_polls_[data->loop_id]) {
+          std::optional<TimeNs>& poll = outstanding_polls_[data->loop_id];
+          const double rtt_ms = to_milliseconds(now - *poll);
           ++result_.poll_round_trips;
           poll_round_trip_sum_ms_ += rtt_ms;
           result_.max_poll_round_trip_ms = std::max(result_.max_poll_round_trip_ms, rtt_ms);
-          outstanding_polls_.erase(poll);
+          poll.reset();
         }
       }
     }
