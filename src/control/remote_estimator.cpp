@@ -111,13 +111,12 @@ void RemoteEstimator::record_input(Step t, const double* input, Eigen::Index siz
   const auto m = static_cast<std::size_t>(B_.cols());
   while (first_input_step_ + static_cast<Step>(inputs_count_) <= t) {
     if (inputs_count_ == input_slots_) {
+      // The full ring is [head, slots) followed by [0, head): two block copies.
       std::vector<double> grown(2 * input_slots_ * m, 0.0);
-      for (std::size_t i = 0; i < inputs_count_; ++i) {
-        const std::size_t from = ((inputs_head_ + i) & (input_slots_ - 1)) * m;
-        std::copy(inputs_.begin() + static_cast<std::ptrdiff_t>(from),
-                  inputs_.begin() + static_cast<std::ptrdiff_t>(from + m),
-                  grown.begin() + static_cast<std::ptrdiff_t>(i * m));
-      }
+      const auto head = static_cast<std::ptrdiff_t>(inputs_head_ * m);
+      const auto whole = static_cast<std::ptrdiff_t>(input_slots_ * m);
+      std::copy(inputs_.begin() + head, inputs_.begin() + whole, grown.begin());
+      std::copy(inputs_.begin(), inputs_.begin() + head, grown.begin() + (whole - head));
       inputs_ = std::move(grown);
       input_slots_ *= 2;
       inputs_head_ = 0;
