@@ -6,6 +6,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "json_number.hpp"
 #include "ncsmac/sim/confidence_interval.hpp"
 
 namespace ncsmac::cli {
@@ -22,12 +23,6 @@ const std::vector<std::pair<std::string, std::string>> kColumns = {
     {"mean_aoi", "mean AoI"},      {"mean_mse", "MSE"},           {"mean_nmse", "nMSE"},
     {"mean_lqg_cost", "LQG cost"}, {"max_aoi", "max AoI"},        {"deliveries", "deliveries"},
     {"collisions", "collisions"},  {"mean_poll_round_trip_ms", "poll RTT ms"}};
-
-nlohmann::json number_json(double value) {
-  if (std::isfinite(value)) return value;
-  if (std::isnan(value)) return nullptr;
-  return value > 0 ? "inf" : "-inf";
-}
 
 std::string estimate_text(const sim::Estimate& e) {
   if (e.count == 0) return fmt::format("{:>21}", "-");

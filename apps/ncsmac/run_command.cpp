@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "command_exit.hpp"
+#include "json_number.hpp"
 #include "ncsmac/experiment/point_record.hpp"
 #include "ncsmac/experiment/progress_text.hpp"
 #include "ncsmac/experiment/task_runner.hpp"
@@ -70,12 +71,6 @@ void write_trace(const std::string& file, const std::vector<sim::RunResult>& run
                          joined(row.state), joined(row.estimate), joined(row.input));
     }
   }
-}
-
-nlohmann::json number_json(double value) {
-  if (std::isfinite(value)) return value;
-  if (std::isnan(value)) return nullptr;
-  return value > 0 ? "inf" : "-inf";
 }
 
 nlohmann::json estimate_json(const sim::Estimate& e) {

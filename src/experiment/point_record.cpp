@@ -1,30 +1,17 @@
 #include "ncsmac/experiment/point_record.hpp"
 
 #include <algorithm>
-#include <toml++/toml.h>
 
 #include "ncsmac/control/error_model.hpp"
 #include "ncsmac/sim/protocol_factory.hpp"
 #include "ncsmac/theory/aoi_formulas.hpp"
 
 namespace ncsmac::experiment {
-namespace {
-
-// A parameter's value as the label shows it: strings without their quotes.
-std::string unquoted(const std::string& toml_text) {
-  if (toml_text.size() >= 2 && toml_text.front() == '"' && toml_text.back() == '"') {
-    return toml_text.substr(1, toml_text.size() - 2);
-  }
-  return toml_text;
-}
-
-}  // namespace
-
 store::PointRecord point_record(const SweepPoint& point, const RunScenario& scenario) {
   store::PointRecord record;
   record.point_id = point.index;
   record.label = point.label;
-  for (const auto& [key, value] : point.parameters) record.parameters.emplace_back(key, unquoted(value));
+  for (const SweepParameter& p : point.parameters) record.parameters.emplace_back(p.key, p.value_label);
   const sim::ProtocolSpec& spec = scenario.protocol;
   record.protocol = std::string(sim::to_string(spec.name));
   record.metric = std::string(sim::to_string(spec.metric));

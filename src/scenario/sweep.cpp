@@ -40,11 +40,12 @@ bool read_range(const toml::table& range, const std::string& file, const std::st
     throw ConfigError(file, key, fmt::format("a range of more than {} values", kMaxPoints));
   }
   for (std::int64_t v = *first; v <= *last; v += step) axis.value_texts.push_back(std::to_string(v));
+  axis.value_labels = axis.value_texts;
   return true;
 }
 
 void collect_axes(const toml::table& table, const std::string& file, const std::string& prefix,
-                  std::vector<SweepAxis>& axes, std::vector<std::string>& labels_unquoted) {
+                  std::vector<SweepAxis>& axes) {
   // toml++ iterates a table by key; axes go in the order they were written (a --set axis,
   // which has no place in the file, after the file's).
   std::vector<std::pair<std::string, const toml::node*>> entries;
@@ -60,19 +61,18 @@ void collect_axes(const toml::table& table, const std::string& file, const std::
     const toml::node& node = *node_pointer;
     const std::string key = prefix.empty() ? name : prefix + "." + name;
     const std::string dotted = "sweep." + key;
-    SweepAxis axis{key, {}};
+    SweepAxis axis{key, {}, {}};
     if (const auto* array = node.as_array()) {
       if (array->empty()) throw ConfigError(file, dotted, "an empty sweep axis; give at least one value");
       for (const toml::node& value : *array) {
         axis.value_texts.push_back(toml_value_text(value));
-        labels_unquoted.push_back(unquoted(value));
+        axis.value_labels.push_back(unquoted(value));
       }
     } else if (const auto* sub = node.as_table()) {
       if (!read_range(*sub, file, dotted, axis)) {
-        collect_axes(*sub, file, key, axes, labels_unquoted);
+        collect_axes(*sub, file, key, axes);
         continue;
       }
-      labels_unquoted.insert(labels_unquoted.end(), axis.value_texts.begin(), axis.value_texts.end());
     } else {
       throw ConfigError(file, dotted,
                         "a sweep axis is an array of values, e.g. [2, 3, 4], or a range "
@@ -86,7 +86,7 @@ void collect_axes(const toml::table& table, const std::string& file, const std::
 
 std::vector<std::string> SweepPoint::assignments() const {
   std::vector<std::string> result;
-  for (const auto& [key, value] : parameters) result.push_back(key + "=" + value);
+  for (const SweepParameter& p : parameters) result.push_back(p.key + "=" + p.value_text);
   return result;
 }
 
@@ -99,26 +99,14 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
     if (key.rfind("sweep.", 0) != 0) pinned.push_back(key);
   }
   Sweep sweep;
-  std::vector<std::string> labels;  // every value's label text, axis by axis
   if (const toml::node* node = root.get("sweep")) {
     const auto* table = node->as_table();
     if (table == nullptr) throw ConfigError(file, "sweep", "must be a table of axes, e.g. [sweep] network.loops = [2, 3]");
-    collect_axes(*table, file, "", sweep.axes, labels);
+    collect_axes(*table, file, "", sweep.axes);
   }
-  // Label texts in axis order, then drop the axes a --set pins.
-  std::vector<std::vector<std::string>> axis_labels;
-  std::size_t next = 0;
-  for (const SweepAxis& axis : sweep.axes) {
-    axis_labels.emplace_back(labels.begin() + static_cast<std::ptrdiff_t>(next),
-                             labels.begin() + static_cast<std::ptrdiff_t>(next + axis.value_texts.size()));
-    next += axis.value_texts.size();
-  }
-  for (std::size_t a = sweep.axes.size(); a-- > 0;) {
-    if (std::find(pinned.begin(), pinned.end(), sweep.axes[a].key) != pinned.end()) {
-      sweep.axes.erase(sweep.axes.begin() + static_cast<std::ptrdiff_t>(a));
-      axis_labels.erase(axis_labels.begin() + static_cast<std::ptrdiff_t>(a));
-    }
-  }
+  std::erase_if(sweep.axes, [&](const SweepAxis& axis) {
+    return std::find(pinned.begin(), pinned.end(), axis.key) != pinned.end();
+  });
   std::size_t count = 1;
   for (const SweepAxis& axis : sweep.axes) {
     count *= axis.value_texts.size();
@@ -134,8 +122,9 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
       rest /= sweep.axes[a].value_texts.size();
     }
     for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
-      point.parameters.emplace_back(sweep.axes[a].key, sweep.axes[a].value_texts[choice[a]]);
-      point.label += fmt::format("{}{}={}", a ? " " : "", sweep.axes[a].key, axis_labels[a][choice[a]]);
+      const SweepAxis& axis = sweep.axes[a];
+      point.parameters.push_back({axis.key, axis.value_texts[choice[a]], axis.value_labels[choice[a]]});
+      point.label += fmt::format("{}{}={}", a ? " " : "", axis.key, axis.value_labels[choice[a]]);
     }
     sweep.points.push_back(std::move(point));
   }

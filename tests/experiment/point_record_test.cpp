@@ -30,7 +30,7 @@ store::PointRecord record_for(const std::vector<std::string>& overrides) {
   SweepPoint point;
   point.index = 3;
   point.label = "protocol.name=x";
-  point.parameters = {{"protocol.name", "\"x\""}};
+  point.parameters = {{"protocol.name", "\"x\"", "x"}};
   return point_record(point, load_run_scenario(file, overrides));
 }
 
@@ -45,7 +45,7 @@ double theory_value(const store::PointRecord& r, const std::string& quantity) {
 TEST(PointRecord, ClassesCarryTheirMseTables) {
   const store::PointRecord r = record_for({});
   EXPECT_EQ(r.point_id, 3u);
-  EXPECT_EQ(r.parameters[0].second, "x");  // unquoted
+  EXPECT_EQ(r.parameters[0].second, "x");  // the label, not the TOML text
   EXPECT_EQ(r.loops, 6u);
   EXPECT_EQ(r.preset, "lab");
   ASSERT_EQ(r.classes.size(), 3u);

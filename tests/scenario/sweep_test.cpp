@@ -60,6 +60,7 @@ network.loops = { first = 2, last = 4 }
                           "protocol.name=round_robin network.loops=4", "protocol.name=pmef network.loops=2",
                           "protocol.name=pmef network.loops=3", "protocol.name=pmef network.loops=4"));
   EXPECT_THAT(sweep.points[4].assignments(), ElementsAre("protocol.name=\"pmef\"", "network.loops=3"));
+  EXPECT_EQ(sweep.points[4].parameters[0].value_label, "pmef");  // unquoted
   for (std::size_t i = 0; i < sweep.points.size(); ++i) EXPECT_EQ(sweep.points[i].index, i);
 }
 
@@ -70,8 +71,9 @@ network.loops = { first = 2, last = 9, step = 3 }
 network.classes = [["easy"], ["easy", "easy"]]
 )"));
   ASSERT_EQ(sweep.points.size(), 6u);
-  EXPECT_EQ(sweep.points[0].parameters[0].second, "2");
-  EXPECT_EQ(sweep.points[5].parameters[0].second, "8");
+  EXPECT_EQ(sweep.points[0].parameters[0].value_text, "2");
+  EXPECT_EQ(sweep.points[5].parameters[0].value_text, "8");
+  EXPECT_EQ(sweep.points[5].parameters[0].value_label, "8");
   // The array value goes back as TOML text that --set parses to the same array.
   const std::string file = testing::write_temp_toml(std::string(kBase) + "[sweep]\nnetwork.classes = [[\"easy\", \"easy\"]]\n");
   const Sweep one = load_sweep(file);

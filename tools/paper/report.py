@@ -72,7 +72,8 @@ NOTES = {
         "SA already diverges in some runs below N = 8: a hard loop (A = 1.2) blows up whenever "
         "its AoI runs long, and SA's geometric AoI tail makes that likely.",
 }
-DEFAULT_WHY = "TODO(lead): explain."
+DEFAULT_WHY = ("no explanation recorded: the claim held at the paper's scale when the WHY "
+               "texts of tools/paper/report.py were written")
 NO_DATA_WHY = "not measured: the store or its points are missing"
 
 FIGURE_CAPTIONS = {

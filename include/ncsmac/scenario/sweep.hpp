@@ -16,10 +16,16 @@
 
 namespace ncsmac {
 
+struct SweepParameter {
+  std::string key;         // dotted
+  std::string value_text;  // TOML text, as --set takes it ("\"mef\"", "15", "[1, 2]")
+  std::string value_label; // as labels show it: strings without their quotes ("mef")
+};
+
 struct SweepPoint {
   std::size_t index = 0;
-  // (dotted key, TOML text of the value) for each axis, in axis order.
-  std::vector<std::pair<std::string, std::string>> parameters;
+  // One per axis, in axis order.
+  std::vector<SweepParameter> parameters;
   // "key=value key=value" with strings unquoted; "" for the single point of a file without
   // a sweep.
   std::string label;
@@ -29,7 +35,8 @@ struct SweepPoint {
 
 struct SweepAxis {
   std::string key;
-  std::vector<std::string> value_texts;  // TOML text of each value
+  std::vector<std::string> value_texts;   // TOML text of each value
+  std::vector<std::string> value_labels;  // the same values as labels show them
 };
 
 struct Sweep {
