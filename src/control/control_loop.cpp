@@ -33,31 +33,8 @@ ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, Rando
   }
 }
 
-void ControlLoop::control() {
+void ControlLoop::control_general() {
   const Step t = plant_.step();
-  if (scalar_) {
-    // Inline kernels on plain doubles (RemoteEstimator, Plant, ErrorModel and LoopMetrics
-    // fast paths), the same operations in the same order as the general path below.
-    const double estimate = estimator_.estimate_scalar(t);
-    estimate_(0) = estimate;
-    const double u = 0.0 + (-l_) * estimate;  // as Eigen's −L x̂, which starts from 0
-    input_(0) = u;
-    estimator_.apply_input_scalar(t, u);
-    const double x = plant_.state()(0);
-    const double error = x - estimate;
-    error_(0) = error;
-    LoopStepSample sample;
-    sample.age = estimator_.age();
-    sample.mse = error_model_->mse(sample.age);
-    sample.nmse = error_model_->nmse(sample.age);
-    sample.estimation_error_sq = error * error;
-    // lqg_stage_cost for 1×1, in its order (each quadratic form's sums start from 0).
-    sample.lqg_cost = (0.0 + (0.0 + q_ * x) * x) + (0.0 + (0.0 + r_ * u) * u);
-    if (!std::isfinite(sample.lqg_cost)) diverged_ = true;
-    metrics_.record(t, sample);
-    plant_.advance_scalar(u);
-    return;
-  }
   estimate_ = estimator_.estimate(t);
   input_.noalias() = -L_ * estimate_;
   estimator_.apply_input(t, input_);

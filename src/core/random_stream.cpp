@@ -1,7 +1,5 @@
 #include "ncsmac/core/random_stream.hpp"
 
-#include <boost/random/normal_distribution.hpp>
-
 namespace ncsmac {
 
 std::uint64_t mix64(std::uint64_t x) {
@@ -44,12 +42,6 @@ std::uint64_t RandomStream::below(std::uint64_t n) {
     }
   }
   return static_cast<std::uint64_t>(product >> 64);
-}
-
-double RandomStream::normal() {
-  // Boost's normal_distribution is stateless (ziggurat), so the stream's whole state is the
-  // engine's: copying a RandomStream copies its future exactly.
-  return boost::random::normal_distribution<double>(0.0, 1.0)(engine_);
 }
 
 }  // namespace ncsmac

@@ -23,6 +23,10 @@ BeaconScheduleNode::BeaconScheduleNode(LoopId loop, BeaconScheduleNodeConfig con
 
 void BeaconScheduleNode::handle_update(TimeNs now, const Data& update, MacActions&) {
   buffer_.push(update);
+  // A sample changes neither the clock nor the slots decided, only `now`; while now has not
+  // passed the slot the last walk found, that walk (made at walk_made_at_ ≤ now) is what a new
+  // one would find: next_slot(now) lies between the walk's start and its end.
+  if (walk_valid_ && next_wakeup_ && walk_made_at_ <= now && now <= *next_wakeup_) return;
   update_wakeup(now);
 }
 
@@ -77,35 +81,35 @@ void BeaconScheduleNode::update_wakeup(TimeNs now) {
   const std::uint64_t start = slot;
   const auto remember = [&](std::uint64_t end) {
     walk_valid_ = true;
+    walk_made_at_ = now;
     walk_start_ = start;
     walk_end_ = end;
   };
-  // Walk the slots the node can judge: the rest of the last beacon's frame, then (RR) one
-  // round-robin cycle beyond it, which always holds a slot of this loop.
+  // The slots the node can judge: the rest of the last beacon's frame, whose schedule names
+  // each slot's loop, then (RR) one round-robin cycle beyond it, which always holds a slot of
+  // this loop. Every slot before the one found is not this loop's.
   const std::uint64_t horizon = slot + max_frame_length_slots + config_.round_robin_loop_count;
-  for (; slot < horizon; ++slot) {
-    if (config_.round_robin_loop_count > 0 && !clock_.scheduled_loop(slot)) {
-      // Past the last beacon's schedule (slot ≥ the beacon's first slot, and so is every later
-      // one), eq. roundrobin decides every slot: jump to this loop's next one instead of
-      // walking up to N slots (what the walk would find, in O(1)).
-      const std::uint64_t count = config_.round_robin_loop_count;
-      slot += (static_cast<std::uint64_t>(loop_) - 1 + count - slot % count) % count;
-      if (slot < horizon) {
-        next_wakeup_ = clock_.slot_start(slot);
-        remember(slot);
+  if (slot < clock_.schedule_end()) {
+    if (const auto mine = clock_.first_scheduled_slot(loop_, slot)) {
+      if (*mine < horizon) {
+        next_wakeup_ = clock_.slot_start(*mine);
+        remember(*mine);
       }
       return;
     }
-    const std::optional<bool> mine = is_mine(slot);
-    if (!mine) {
-      remember(slot);
-      return;
-    }
-    if (*mine) {
-      next_wakeup_ = clock_.slot_start(slot);
-      remember(slot);
-      return;
-    }
+    slot = clock_.schedule_end();
+  }
+  if (slot >= horizon) return;
+  if (config_.round_robin_loop_count == 0) {
+    remember(slot);  // MEF past the beacon's frame: cannot know, silent until the next beacon
+    return;
+  }
+  // Past the last beacon's schedule eq. roundrobin decides every slot: this loop's next one.
+  const std::uint64_t count = config_.round_robin_loop_count;
+  slot += (static_cast<std::uint64_t>(loop_) - 1 + count - slot % count) % count;
+  if (slot < horizon) {
+    next_wakeup_ = clock_.slot_start(slot);
+    remember(slot);
   }
 }
 

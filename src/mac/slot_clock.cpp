@@ -1,5 +1,7 @@
 #include "ncsmac/mac/slot_clock.hpp"
 
+#include <algorithm>
+#include <cstddef>
 #include <stdexcept>
 
 namespace ncsmac::mac {
@@ -38,6 +40,16 @@ std::optional<LoopId> SlotClock::scheduled_loop(std::uint64_t slot) const {
     return std::nullopt;
   }
   return schedule_[static_cast<std::size_t>(slot - sync_slot_)];
+}
+
+std::optional<std::uint64_t> SlotClock::first_scheduled_slot(LoopId loop,
+                                                           std::uint64_t from) const {
+  if (from < sync_slot_) from = sync_slot_;
+  if (from >= schedule_end()) return std::nullopt;
+  const auto begin = schedule_.begin() + static_cast<std::ptrdiff_t>(from - sync_slot_);
+  const auto found = std::find(begin, schedule_.end(), loop);
+  if (found == schedule_.end()) return std::nullopt;
+  return sync_slot_ + static_cast<std::uint64_t>(found - schedule_.begin());
 }
 
 }  // namespace ncsmac::mac

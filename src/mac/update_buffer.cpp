@@ -9,15 +9,8 @@ UpdateBuffer::UpdateBuffer(QueueDiscipline discipline, std::size_t fcfs_capacity
   if (capacity_ == 0) throw std::invalid_argument("UpdateBuffer: FCFS capacity must be >= 1");
 }
 
-std::size_t UpdateBuffer::push(const Data& update) {
+std::size_t UpdateBuffer::push_fcfs(const Data& update) {
   std::size_t pushed_out = 0;
-  if (capacity_ == 1 && updates_.size() == 1) {
-    // LCFS: the new update replaces the held one. Assigned in place, which reuses the state
-    // vector's storage (no allocation per sample).
-    assign_data(updates_.front(), update);
-    ++discarded_;
-    return 1;
-  }
   if (updates_.size() == capacity_) {
     updates_.pop_front();
     ++discarded_;
@@ -28,7 +21,11 @@ std::size_t UpdateBuffer::push(const Data& update) {
 }
 
 Data UpdateBuffer::pop() {
-  if (updates_.empty()) throw std::logic_error("UpdateBuffer::pop on an empty buffer");
+  if (empty()) throw std::logic_error("UpdateBuffer::pop on an empty buffer");
+  if (discipline_ == QueueDiscipline::lcfs) {
+    lcfs_held_ = false;
+    return std::move(lcfs_update_);
+  }
   Data update = std::move(updates_.front());
   updates_.pop_front();
   return update;

@@ -7,6 +7,7 @@
 // and offer_update(ν, x[ν]) whenever the gateway forwards an update to the controller.
 #pragma once
 
+#include <cmath>
 #include <memory>
 
 #include "ncsmac/control/error_model.hpp"
@@ -34,7 +35,13 @@ class ControlLoop {
   bool offer_update(Step generated_step, const Vector& state) {
     return estimator_.offer(generated_step, state);
   }
-  void control();
+  void control() {
+    if (scalar_) {
+      control_scalar();
+    } else {
+      control_general();
+    }
+  }
 
   const Vector& estimate() const { return estimate_; }  // x̂[t] of the last control()
   const Vector& input() const { return input_; }         // u[t] of the last control()
@@ -45,6 +52,31 @@ class ControlLoop {
   bool diverged() const { return diverged_; }
 
  private:
+  // n = m = 1: inline kernels on plain doubles (RemoteEstimator, Plant, ErrorModel and
+  // LoopMetrics fast paths), the same operations in the same order as control_general().
+  void control_scalar() {
+    const Step t = plant_.step();
+    const double estimate = estimator_.estimate_scalar(t);
+    estimate_(0) = estimate;
+    const double u = 0.0 + (-l_) * estimate;  // as Eigen's −L x̂, which starts from 0
+    input_(0) = u;
+    estimator_.apply_input_scalar(t, u);
+    const double x = plant_.state()(0);
+    const double error = x - estimate;
+    error_(0) = error;
+    LoopStepSample sample;
+    sample.age = estimator_.age();
+    sample.mse = error_model_->mse(sample.age);
+    sample.nmse = error_model_->nmse(sample.age);
+    sample.estimation_error_sq = error * error;
+    // lqg_stage_cost for 1×1, in its order (each quadratic form's sums start from 0).
+    sample.lqg_cost = (0.0 + (0.0 + q_ * x) * x) + (0.0 + (0.0 + r_ * u) * u);
+    if (!std::isfinite(sample.lqg_cost)) diverged_ = true;
+    metrics_.record(t, sample);
+    plant_.advance_scalar(u);
+  }
+  void control_general();
+
   Matrix L_, Q_, R_;
   // n = m = 1: control() on plain doubles, the same formulas in the same order, bit for bit.
   bool scalar_ = false;

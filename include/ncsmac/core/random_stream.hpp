@@ -8,6 +8,7 @@
 // values from Boost.Random's ziggurat (header code, the same wherever Boost 1.74 is).
 #pragma once
 
+#include <boost/random/normal_distribution.hpp>
 #include <cstdint>
 #include <pcg_random.hpp>
 
@@ -43,8 +44,10 @@ class RandomStream {
   // Uniform integer in [0, n) for n ≥ 1, without modulo bias (Lemire's method).
   std::uint64_t below(std::uint64_t n);
 
-  // Standard normal N(0, 1).
-  double normal();
+  // Standard normal N(0, 1). Inline: every plant step draws one (Boost's normal_distribution
+  // is stateless, so the stream's whole state is the engine's and copying a RandomStream copies
+  // its future exactly).
+  double normal() { return boost::random::normal_distribution<double>(0.0, 1.0)(engine_); }
 
  private:
   pcg64 engine_;

@@ -71,6 +71,7 @@ class BeaconScheduleNode final : public NodeMac {
   // this loop's. While the clock and decided_through_ stay unchanged, a walk starting in
   // [walk_start_, walk_end_] ends the same way, so next_wakeup_ stands.
   bool walk_valid_ = false;
+  TimeNs walk_made_at_ = 0;
   std::uint64_t walk_start_ = 0;
   std::uint64_t walk_end_ = 0;
   std::uint16_t next_sequence_ = 0;

@@ -33,6 +33,10 @@ class SlotClock {
   // The loop the last received beacon scheduled in `slot`, if `slot` lies in that beacon's
   // frame and the beacon carried a schedule; no_loop for an unassigned slot.
   std::optional<LoopId> scheduled_loop(std::uint64_t slot) const;
+  // The first slot after the last beacon's schedule (its first slot when it had none).
+  std::uint64_t schedule_end() const { return sync_slot_ + schedule_.size(); }
+  // The first slot in [from, schedule_end()) that the schedule gives to `loop`, if any.
+  std::optional<std::uint64_t> first_scheduled_slot(LoopId loop, std::uint64_t from) const;
 
  private:
   TimeNs sync_time_ = 0;

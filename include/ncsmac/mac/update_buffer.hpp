@@ -21,12 +21,30 @@ class UpdateBuffer {
   explicit UpdateBuffer(QueueDiscipline discipline = QueueDiscipline::lcfs,
                         std::size_t fcfs_capacity = 64);
 
-  // Stores `update`; returns how many stored updates it pushed out (0 or 1).
-  std::size_t push(const Data& update);
-  bool empty() const { return updates_.empty(); }
-  std::size_t size() const { return updates_.size(); }
+  // Stores `update`; returns how many stored updates it pushed out (0 or 1). Inline: a
+  // node calls it for every sample, and LCFS replaces the held update in place, reusing the
+  // state vector's storage (no allocation per sample).
+  std::size_t push(const Data& update) {
+    if (discipline_ == QueueDiscipline::lcfs) {
+      if (!lcfs_held_) {
+        lcfs_update_ = update;
+        lcfs_held_ = true;
+        return 0;
+      }
+      assign_data(lcfs_update_, update);
+      ++discarded_;
+      return 1;
+    }
+    return push_fcfs(update);
+  }
+  bool empty() const { return size() == 0; }
+  std::size_t size() const {
+    return discipline_ == QueueDiscipline::lcfs ? (lcfs_held_ ? 1 : 0) : updates_.size();
+  }
   // The update to send next (LCFS: the only one; FCFS: the oldest). Requires !empty().
-  const Data& front() const { return updates_.front(); }
+  const Data& front() const {
+    return discipline_ == QueueDiscipline::lcfs ? lcfs_update_ : updates_.front();
+  }
   // Removes and returns front(). Requires !empty().
   Data pop();
   // Updates replaced (LCFS) or dropped (FCFS) without being sent, since construction.
@@ -34,9 +52,15 @@ class UpdateBuffer {
   QueueDiscipline discipline() const { return discipline_; }
 
  private:
+  std::size_t push_fcfs(const Data& update);
+
   QueueDiscipline discipline_;
   std::size_t capacity_;
-  std::deque<Data> updates_;
+  // LCFS: the one held update, kept in place (not in the deque: size() and front() of a
+  // deque cost more than the copy itself on the per-sample path).
+  Data lcfs_update_;
+  bool lcfs_held_ = false;
+  std::deque<Data> updates_;  // FCFS
   std::uint64_t discarded_ = 0;
 };
 
