@@ -15,15 +15,8 @@ void SlotClock::on_beacon(TimeNs now, const Beacon& beacon) {
   schedule_ = beacon.schedule;
 }
 
-std::optional<std::uint64_t> SlotClock::slot_at(TimeNs now) const {
-  if (!synchronised() || now < sync_time_) return std::nullopt;
-  return sync_slot_ + static_cast<std::uint64_t>((now - sync_time_) / slot_duration_ns_);
-}
-
-TimeNs SlotClock::slot_start(std::uint64_t slot) const {
-  if (!synchronised()) throw std::logic_error("SlotClock::slot_start before the first beacon");
-  const auto offset = static_cast<TimeNs>(slot) - static_cast<TimeNs>(sync_slot_);
-  return sync_time_ + offset * slot_duration_ns_;
+void SlotClock::throw_unsynchronised() {
+  throw std::logic_error("SlotClock::slot_start before the first beacon");
 }
 
 std::optional<std::uint64_t> SlotClock::next_slot(TimeNs now) const {

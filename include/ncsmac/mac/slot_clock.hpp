@@ -24,9 +24,16 @@ class SlotClock {
 
   // The absolute index of the slot that contains `now` (nullopt before the first beacon or
   // before the synchronising slot started).
-  std::optional<std::uint64_t> slot_at(TimeNs now) const;
-  // When slot `slot` starts on this node's grid. Requires synchronised().
-  TimeNs slot_start(std::uint64_t slot) const;
+  std::optional<std::uint64_t> slot_at(TimeNs now) const {
+    if (!synchronised() || now < sync_time_) return std::nullopt;
+    return sync_slot_ + static_cast<std::uint64_t>((now - sync_time_) / slot_duration_ns_);
+  }
+  // When slot `slot` starts on this node's grid. Requires synchronised() (std::logic_error).
+  TimeNs slot_start(std::uint64_t slot) const {
+    if (!synchronised()) throw_unsynchronised();
+    const auto offset = static_cast<TimeNs>(slot) - static_cast<TimeNs>(sync_slot_);
+    return sync_time_ + offset * slot_duration_ns_;
+  }
   // The first slot starting at or after `now` (nullopt before the first beacon).
   std::optional<std::uint64_t> next_slot(TimeNs now) const;
 
@@ -39,6 +46,8 @@ class SlotClock {
   std::optional<std::uint64_t> first_scheduled_slot(LoopId loop, std::uint64_t from) const;
 
  private:
+  [[noreturn]] static void throw_unsynchronised();
+
   TimeNs sync_time_ = 0;
   std::uint64_t sync_slot_ = 0;
   DurationNs slot_duration_ns_ = 0;

@@ -31,14 +31,24 @@ class SlotStartTimer {
   // whether it did. Any other frame leaves the timer unchanged.
   bool on_frame(TimeNs now, const Frame& frame);
 
-  // Start of the first slot not handed out yet; nullopt before the first beacon.
-  std::optional<TimeNs> next_wakeup() const;
+  // Start of the first slot not handed out yet; nullopt before the first beacon. Inline and
+  // cached: a runtime asks after every call into the node, i.e. at every slot.
+  std::optional<TimeNs> next_wakeup() const {
+    if (!clock_.synchronised()) return std::nullopt;
+    return next_slot_start_;
+  }
 
   // The slot to act on at `now`, if now ≥ next_wakeup(): the latest slot started at or before
   // `now` (a runtime that wakes the node late skips the slots in between, counted by
   // slots_skipped()); it is then handed out and next_wakeup() moves to the following slot's
   // start. nullopt, changing nothing, for an early or unsynchronised call.
-  std::optional<std::uint64_t> take_slot(TimeNs now);
+  std::optional<std::uint64_t> take_slot(TimeNs now) {
+    if (!clock_.synchronised() || now < next_slot_start_) return std::nullopt;
+    // Woken within next_slot_ itself (the common case): that slot, without slot_at's division.
+    if (now - next_slot_start_ < clock_.slot_duration()) return hand_out(next_slot_);
+    // now ≥ the start of next_slot_ ≥ the synchronising slot's start, so slot_at has a value.
+    return hand_out(clock_.slot_at(now).value());
+  }
 
   const SlotClock& clock() const { return clock_; }
   bool synchronised() const { return clock_.synchronised(); }
@@ -46,8 +56,21 @@ class SlotStartTimer {
   std::uint64_t slots_skipped() const { return slots_skipped_; }
 
  private:
+  // Hands out `slot` (≥ next_slot_), counting the slots passed over.
+  std::uint64_t hand_out(std::uint64_t slot) {
+    slots_skipped_ += slot - next_slot_;
+    set_next_slot(slot + 1);
+    any_slot_taken_ = true;
+    return slot;
+  }
+  void set_next_slot(std::uint64_t slot) {
+    next_slot_ = slot;
+    next_slot_start_ = clock_.slot_start(slot);
+  }
+
   SlotClock clock_;
   std::uint64_t next_slot_ = 0;  // first slot not handed out yet; meaningful once synchronised
+  TimeNs next_slot_start_ = 0;   // clock_.slot_start(next_slot_), kept with it
   bool any_slot_taken_ = false;
   std::uint64_t slots_skipped_ = 0;
 };
