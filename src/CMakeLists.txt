@@ -47,6 +47,7 @@ add_library(ncsmac_lib STATIC
   scenario/toml_override.cpp
   scenario/toml_reader.cpp
   sim/confidence_interval.cpp
+  sim/event_queue.cpp
   sim/presets.cpp
   sim/protocol_factory.cpp
   sim/protocol_spec.cpp

@@ -22,6 +22,7 @@ using medium::RadioId;
 using medium::TransmissionId;
 
 constexpr std::uint64_t kJitterStreamOffset = 1'000'000;
+constexpr TimeNs kNoTimer = std::numeric_limits<TimeNs>::max();
 
 // One radio: the gateway (index 0) or a loop's node (index i). Frames wait in `queue` until
 // the radio is free; `timer_generation` invalidates superseded timer events.
@@ -29,7 +30,7 @@ struct Radio {
   std::deque<Frame> queue;
   bool start_pending = false;
   TimeNs free_at = 0;  // end of its last transmission
-  std::optional<TimeNs> timer;
+  TimeNs timer_at = kNoTimer;  // when its pending timer event fires; kNoTimer for none
   std::uint64_t timer_generation = 0;
   RandomStream jitter;
 };
@@ -61,12 +62,26 @@ class Simulation {
   void on_transmission_end(TransmissionId id, TimeNs now);
 
   // Applies a MAC's actions and re-arms its timer.
-  void after_mac_call(RadioId radio, TimeNs now);
-  void rearm_timer(RadioId radio, TimeNs now);
+  // After every call into a MAC: queues its frames, forwards its updates, re-reads its wakeup.
+  // Inline, for the common call that asked for nothing.
+  void after_mac_call(RadioId radio, TimeNs now) {
+    if (!actions_.transmit.empty() || !actions_.deliver.empty()) take_actions(radio, now);
+    rearm_timer(radio, now);
+  }
+  void take_actions(RadioId radio, TimeNs now);
+  void rearm_timer(RadioId radio, TimeNs now) {
+    const std::optional<TimeNs> wake = next_wakeup(radio);
+    const TimeNs at = wake ? std::max(*wake, now) : kNoTimer;
+    if (at == radios_[radio].timer_at) return;
+    arm_timer(radio, at);
+  }
+  void arm_timer(RadioId radio, TimeNs at);
   void schedule_start(RadioId radio, TimeNs now);
   void deliver_to_controller(const mac::Data& update);
   DurationNs airtime_of(const Frame& frame) const;
-  std::optional<TimeNs> next_wakeup(RadioId radio) const;
+  std::optional<TimeNs> next_wakeup(RadioId radio) const {
+    return radio == 0 ? gateway_->next_wakeup() : loops_[radio - 1].mac->next_wakeup();
+  }
   void hand_frame(RadioId receiver, const Frame& frame, TimeNs now);
 
   // The gateway's error model for `system`: one per distinct (A, Σ) among the recent ones, so
@@ -146,7 +161,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   gateway_ = config.make_gateway(
       context, RandomStream(config.seed, StreamPurpose::mac_gateway, 0, repetition));
   for (std::size_t r = 0; r <= n; ++r) {
-    radios_.push_back(Radio{{}, false, 0, std::nullopt, 0,
+    radios_.push_back(Radio{{}, false, 0, kNoTimer, 0,
                             RandomStream(config.seed, StreamPurpose::timing,
                                          kJitterStreamOffset + r, repetition)});
   }
@@ -190,18 +205,11 @@ DurationNs Simulation::airtime_of(const Frame& frame) const {
   return medium_.airtime(mac::encoded_size(frame));
 }
 
-std::optional<TimeNs> Simulation::next_wakeup(RadioId radio) const {
-  return radio == 0 ? gateway_->next_wakeup() : loops_[radio - 1].mac->next_wakeup();
-}
-
-void Simulation::rearm_timer(RadioId radio, TimeNs now) {
+void Simulation::arm_timer(RadioId radio, TimeNs at) {
   Radio& r = radios_[radio];
-  std::optional<TimeNs> wake = next_wakeup(radio);
-  if (wake && *wake < now) wake = now;
-  if (wake == r.timer) return;
-  r.timer = wake;
+  r.timer_at = at;
   ++r.timer_generation;
-  if (wake) events_.push(*wake, EventKind::mac_timer, radio, r.timer_generation);
+  if (at != kNoTimer) events_.push(at, EventKind::mac_timer, radio, r.timer_generation);
 }
 
 void Simulation::schedule_start(RadioId radio, TimeNs now) {
@@ -229,16 +237,14 @@ void Simulation::deliver_to_controller(const mac::Data& update) {
   loop.control.offer_update(update.generation_step, delivered_state_);
 }
 
-void Simulation::after_mac_call(RadioId radio, TimeNs now) {
-  // Without actions schedule_start would change nothing: a radio with queued frames always
-  // has its start pending (set when frames are queued, renewed when one of several starts).
-  if (!actions_.empty()) {
-    for (Frame& frame : actions_.transmit) radios_[radio].queue.push_back(std::move(frame));
-    for (const mac::Data& update : actions_.deliver) deliver_to_controller(update);
-    actions_.clear();
-    schedule_start(radio, now);
-  }
-  rearm_timer(radio, now);
+// Without actions schedule_start would change nothing (after_mac_call skips this): a radio
+// with queued frames always has its start pending (set when frames are queued, renewed when
+// one of several starts).
+void Simulation::take_actions(RadioId radio, TimeNs now) {
+  for (Frame& frame : actions_.transmit) radios_[radio].queue.push_back(std::move(frame));
+  for (const mac::Data& update : actions_.deliver) deliver_to_controller(update);
+  actions_.clear();
+  schedule_start(radio, now);
 }
 
 void Simulation::hand_frame(RadioId receiver, const Frame& frame, TimeNs now) {
@@ -293,7 +299,7 @@ void Simulation::record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step
 void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {
   Radio& r = radios_[radio];
   if (generation != r.timer_generation) return;  // superseded
-  r.timer.reset();
+  r.timer_at = kNoTimer;
   if (radio == 0) {
     gateway_->handle_timer(now, actions_);
   } else {

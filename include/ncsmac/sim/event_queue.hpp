@@ -41,31 +41,15 @@ class EventQueue {
  public:
   void push(TimeNs time, EventKind kind, std::uint32_t target, std::uint64_t tag = 0) {
     const Event event{time, next_sequence_++, tag, target, kind};
+    ++size_;
     if (open_ != kNone) {
       Bucket& bucket = buckets_[open_];
       if (bucket.time == time && bucket.kind == kind) {
         bucket.events.push_back(event);
-        ++size_;
         return;
       }
     }
-    std::uint32_t index;
-    if (!free_.empty()) {
-      index = free_.back();
-      free_.pop_back();
-    } else {
-      index = static_cast<std::uint32_t>(buckets_.size());
-      buckets_.emplace_back();
-    }
-    Bucket& bucket = buckets_[index];
-    bucket.time = time;
-    bucket.kind = kind;
-    bucket.head = 0;
-    bucket.events.clear();
-    bucket.events.push_back(event);
-    heap_.push(Key{time, event.sequence, index, kind});
-    open_ = index;
-    ++size_;
+    open_bucket(event);
   }
   bool empty() const { return size_ == 0; }
   const Event& top() const {
@@ -88,6 +72,8 @@ class EventQueue {
 
  private:
   static constexpr std::uint32_t kNone = 0xFFFF'FFFF;
+  // Out of line: a push that cannot append to the open bucket starts a new one.
+  void open_bucket(const Event& event);
   struct Bucket {
     TimeNs time = 0;
     EventKind kind = EventKind::transmission_end;
