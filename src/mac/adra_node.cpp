@@ -40,11 +40,12 @@ std::optional<Step> AdraNode::estimated_age() const {
   return (*newest_step_ + 1) - acknowledged_step_;
 }
 
-void AdraNode::handle_update(TimeNs /*now*/, const Data& update, MacActions& /*out*/) {
+bool AdraNode::handle_update(TimeNs /*now*/, const Data& update, MacActions& /*out*/) {
   frames_.check_loop(update);
   buffer_.push(update);
   newest_step_ =
       newest_step_ ? std::max(*newest_step_, update.generation_step) : update.generation_step;
+  return false;  // the wakeup is the next slot start; Δ̂ is judged there
 }
 
 void AdraNode::handle_frame(TimeNs now, const Frame& frame, MacActions& /*out*/) {

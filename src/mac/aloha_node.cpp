@@ -5,10 +5,11 @@ namespace ncsmac::mac {
 AlohaNode::AlohaNode(LoopId loop, AlohaNodeConfig config)
     : frames_(loop), buffer_(config.queue_discipline) {}
 
-void AlohaNode::handle_update(TimeNs /*now*/, const Data& update, MacActions& out) {
+bool AlohaNode::handle_update(TimeNs /*now*/, const Data& update, MacActions& out) {
   frames_.check_loop(update);
   buffer_.push(update);
   while (!buffer_.empty()) out.transmit.push_back(frames_.next_frame(buffer_.pop()));
+  return true;  // it transmitted
 }
 
 void AlohaNode::handle_frame(TimeNs /*now*/, const Frame& /*frame*/, MacActions& /*out*/) {}

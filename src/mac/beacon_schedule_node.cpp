@@ -21,13 +21,14 @@ BeaconScheduleNode::BeaconScheduleNode(LoopId loop, BeaconScheduleNodeConfig con
   }
 }
 
-void BeaconScheduleNode::handle_update(TimeNs now, const Data& update, MacActions&) {
+bool BeaconScheduleNode::handle_update(TimeNs now, const Data& update, MacActions&) {
   buffer_.push(update);
   // A sample changes neither the clock nor the slots decided, only `now`; while now has not
   // passed the slot the last walk found, that walk (made at walk_made_at_ ≤ now) is what a new
   // one would find: next_slot(now) lies between the walk's start and its end.
-  if (walk_valid_ && next_wakeup_ && walk_made_at_ <= now && now <= *next_wakeup_) return;
+  if (walk_valid_ && next_wakeup_ && walk_made_at_ <= now && now <= *next_wakeup_) return false;
   update_wakeup(now);
+  return true;
 }
 
 void BeaconScheduleNode::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {

@@ -4,6 +4,8 @@
 
 namespace ncsmac::mac {
 
+void assign_data_general(Data& to, const Data& from) { to = from; }
+
 namespace {
 
 bool is_loop_id(LoopId id) {

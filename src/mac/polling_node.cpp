@@ -12,12 +12,13 @@ PollingNode::PollingNode(LoopId loop) : loop_(loop) {
   }
 }
 
-void PollingNode::handle_update(TimeNs, const Data& update, MacActions&) {
+bool PollingNode::handle_update(TimeNs, const Data& update, MacActions&) {
   if (newest_) {
     assign_data(*newest_, update);  // reuses the held state's storage
   } else {
     newest_ = update;
   }
+  return false;  // never a wakeup; it answers polls only
 }
 
 void PollingNode::handle_frame(TimeNs, const Frame& frame, MacActions& out) {

@@ -32,9 +32,10 @@ SlottedAlohaNode::SlottedAlohaNode(LoopId loop, SlottedAlohaNodeConfig config, R
       random_(std::move(random)),
       buffer_(config.queue_discipline) {}
 
-void SlottedAlohaNode::handle_update(TimeNs /*now*/, const Data& update, MacActions& /*out*/) {
+bool SlottedAlohaNode::handle_update(TimeNs /*now*/, const Data& update, MacActions& /*out*/) {
   frames_.check_loop(update);
   buffer_.push(update);
+  return false;  // the wakeup is the next slot start whatever the buffer holds
 }
 
 void SlottedAlohaNode::handle_frame(TimeNs now, const Frame& frame, MacActions& /*out*/) {

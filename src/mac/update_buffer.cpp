@@ -9,7 +9,12 @@ UpdateBuffer::UpdateBuffer(QueueDiscipline discipline, std::size_t fcfs_capacity
   if (capacity_ == 0) throw std::invalid_argument("UpdateBuffer: FCFS capacity must be >= 1");
 }
 
-std::size_t UpdateBuffer::push_fcfs(const Data& update) {
+std::size_t UpdateBuffer::push_into_empty_or_fcfs(const Data& update) {
+  if (discipline_ == QueueDiscipline::lcfs) {
+    lcfs_update_ = update;
+    lcfs_held_ = true;
+    return 0;
+  }
   std::size_t pushed_out = 0;
   if (updates_.size() == capacity_) {
     updates_.pop_front();

@@ -57,6 +57,9 @@ class Simulation {
   void on_sampling_instant(std::size_t loop_index, Step step, TimeNs now);
   void record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
                     const mac::Data& update);
+  // Ends the run: loop `loop_id`'s state left the finite range or passed the threshold.
+  [[gnu::cold]] void stop_diverged(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
+                                   double norm_sq);
   void on_timer(RadioId radio, std::uint64_t generation, TimeNs now);
   void on_transmission_start(RadioId radio, TimeNs now);
   void on_transmission_end(TransmissionId id, TimeNs now);
@@ -275,13 +278,18 @@ void Simulation::on_sampling_instant(std::size_t loop_index, Step step, TimeNs n
   // squaredNorm of one entry is x·x (Eigen's reduction starts from the first term).
   const double norm_sq = x_next.size() == 1 ? x_next(0) * x_next(0) : x_next.squaredNorm();
   if (!std::isfinite(norm_sq) || norm_sq > config_.divergence_threshold) {
-    result_.diverged = true;
-    result_.divergence = fmt::format("loop {} ({}) diverged at step {}: |x|^2 = {:g}", loop_id,
-                                     loop.counters.class_name, step + 1, norm_sq);
+    stop_diverged(loop, loop_id, step, norm_sq);
     return;
   }
-  loop.mac->handle_update(now, update, actions_);
-  after_mac_call(loop_id, now);
+  // false: the node's wakeup is unchanged and it asked for nothing (node_mac.hpp).
+  if (loop.mac->handle_update(now, update, actions_)) after_mac_call(loop_id, now);
+}
+
+void Simulation::stop_diverged(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
+                               double norm_sq) {
+  result_.diverged = true;
+  result_.divergence = fmt::format("loop {} ({}) diverged at step {}: |x|^2 = {:g}", loop_id,
+                                   loop.counters.class_name, step + 1, norm_sq);
 }
 
 void Simulation::record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step step,

@@ -7,6 +7,8 @@
 //   - who may send data, and from which entry point: slotted nodes (SA, ADRA, RR, MEF) only from
 //     handle_timer or handle_frame(beacon), ALOHA nodes only from handle_update, polling nodes
 //     (WiFresh, pMEF) only from handle_frame(poll); a gateway never sends data;
+//   - a handle_update that returns false changed neither next_wakeup() nor the actions (the
+//     simulator then skips re-reading them);
 //   - the same seed and repetition give the same action trace.
 #include <gtest/gtest.h>
 
@@ -52,6 +54,20 @@ struct Recorder {
     }
   }
 
+  // A handle_update that returned false promised: next_wakeup() unchanged, no actions added.
+  void check_unchanged(std::uint32_t machine, TimeNs now, std::optional<TimeNs> wakeup_before,
+                       std::optional<TimeNs> wakeup_after, const mac::MacActions& out,
+                       std::size_t sent_before, std::size_t delivered_before) {
+    if (wakeup_before == wakeup_after && out.transmit.size() == sent_before &&
+        out.deliver.size() == delivered_before) {
+      return;
+    }
+    std::ostringstream message;
+    message << "machine " << machine << " handle_update at " << now
+            << " ns returned false (nothing changed) but changed its wakeup or its actions";
+    violations.push_back(message.str());
+  }
+
   void record(std::uint32_t machine, Call call, TimeNs now, const mac::Frame* frame,
               const mac::MacActions& before_size_source, std::size_t sent_before,
               std::size_t delivered_before, std::optional<TimeNs> wakeup) {
@@ -80,10 +96,13 @@ class RecordingNode final : public mac::NodeMac {
  public:
   RecordingNode(std::unique_ptr<mac::NodeMac> inner, std::shared_ptr<Recorder> recorder)
       : inner_(std::move(inner)), recorder_(std::move(recorder)) {}
-  void handle_update(TimeNs now, const mac::Data& update, mac::MacActions& out) override {
+  bool handle_update(TimeNs now, const mac::Data& update, mac::MacActions& out) override {
     const std::size_t s = out.transmit.size(), d = out.deliver.size();
-    inner_->handle_update(now, update, out);
+    const std::optional<TimeNs> wakeup_before = next_wakeup();
+    const bool changed = inner_->handle_update(now, update, out);
+    if (!changed) recorder_->check_unchanged(loop(), now, wakeup_before, next_wakeup(), out, s, d);
     recorder_->record(loop(), Call::update, now, nullptr, out, s, d, next_wakeup());
+    return changed;
   }
   void handle_frame(TimeNs now, const mac::Frame& frame, mac::MacActions& out) override {
     const std::size_t s = out.transmit.size(), d = out.deliver.size();
@@ -222,15 +241,17 @@ TEST_P(ProtocolContract, SameSeedGivesTheSameActionTrace) {
   EXPECT_FALSE(first->actions == other->actions);
 }
 
-// The checks can fail: a node that sends each update at once from handle_update and asks for a
-// timer 1 ms in the past breaks both rules for a slotted protocol.
+// The checks can fail: a node that sends each update at once from handle_update, asks for a
+// timer 1 ms in the past and claims that the call changed nothing breaks all three rules for a
+// slotted protocol.
 class BrokenNode final : public mac::NodeMac {
  public:
   explicit BrokenNode(mac::LoopId loop) : loop_(loop) {}
-  void handle_update(TimeNs now, const mac::Data& update, mac::MacActions& out) override {
+  bool handle_update(TimeNs now, const mac::Data& update, mac::MacActions& out) override {
     out.transmit.push_back(mac::Frame{
         mac::MacHeader{0, mac::node_address(loop_), mac::gateway_address}, update});
     wake_ = now - kMillisecond;
+    return false;
   }
   void handle_frame(TimeNs, const mac::Frame&, mac::MacActions&) override {}
   void handle_timer(TimeNs, mac::MacActions&) override { wake_.reset(); }
@@ -250,6 +271,11 @@ TEST(ProtocolContractChecks, CatchABrokenNode) {
   };
   simulate(config, 0);
   EXPECT_FALSE(recorder->violations.empty());
+  std::size_t false_claims = 0;
+  for (const std::string& violation : recorder->violations) {
+    if (violation.find("returned false") != std::string::npos) ++false_claims;
+  }
+  EXPECT_GT(false_claims, 0u);
   std::size_t wrong_origin = 0;
   for (const Action& a : recorder->actions) {
     for (const mac::Frame& frame : a.sent) {

@@ -60,7 +60,7 @@ class AdraNode final : public NodeMac {
 
   // Stores `update` (of this node's loop, std::invalid_argument otherwise) and makes its
   // generation step s if it is the newest so far.
-  void handle_update(TimeNs now, const Data& update, MacActions& out) override;
+  bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
   // A beacon from the GW to broadcast_address re-synchronises the slot grid (SlotStartTimer).
   // An ACK from the GW to node_address(loop) for this loop moves ν_ack forward if its
   // generation step is newer than ν_ack and not newer than s (anything else cannot be right

@@ -28,7 +28,7 @@ class AlohaNode final : public NodeMac {
   // Stores `update` and transmits it in the same call: one data frame numbered and addressed
   // as DataFrameSequencer says. `update.loop_id` must be this node's loop
   // (std::invalid_argument otherwise).
-  void handle_update(TimeNs now, const Data& update, MacActions& out) override;
+  bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
   // Ignores every frame: pure ALOHA listens to nothing.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
   void handle_timer(TimeNs now, MacActions& out) override;

@@ -38,7 +38,7 @@ class BeaconScheduleNode final : public NodeMac {
   // loop 1..max_loop_id; round_robin_loop_count 0 or ≥ loop (std::invalid_argument).
   explicit BeaconScheduleNode(LoopId loop, BeaconScheduleNodeConfig config = {});
 
-  void handle_update(TimeNs now, const Data& update, MacActions& out) override;
+  bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
   // Beacons from the GW re-synchronise the clock; every other frame is ignored.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
   void handle_timer(TimeNs now, MacActions& out) override;
@@ -58,7 +58,9 @@ class BeaconScheduleNode final : public NodeMac {
   std::optional<bool> is_mine(std::uint64_t slot) const;
   // Decides slot `slot` (which has started): sends if it is this loop's.
   void decide(std::uint64_t slot, MacActions& out);
-  void update_wakeup(TimeNs now);
+  // Not inlined: handle_update calls it only when a sample passed the walk's slot, and inlined
+  // it would make every sample save and restore the registers the walk needs.
+  [[gnu::noinline]] void update_wakeup(TimeNs now);
 
   LoopId loop_;
   BeaconScheduleNodeConfig config_;

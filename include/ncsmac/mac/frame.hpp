@@ -95,15 +95,16 @@ struct Data {
 
 // to = from, reusing to.state's storage; a state of one entry is copied without a call to
 // memmove (the per-sample copy of a scalar loop's update). The same result as operator=.
+void assign_data_general(Data& to, const Data& from);  // any sizes: to = from
 inline void assign_data(Data& to, const Data& from) {
+  if (from.state.size() != 1 || to.state.size() != 1) {
+    assign_data_general(to, from);
+    return;
+  }
   to.loop_id = from.loop_id;
   to.update_sequence = from.update_sequence;
   to.generation_step = from.generation_step;
-  if (from.state.size() == 1 && to.state.size() == 1) {
-    to.state[0] = from.state[0];
-  } else {
-    to.state = from.state;
-  }
+  to.state[0] = from.state[0];
 }
 
 // The GW confirms that it received update `acked_update_sequence` of loop `loop_id`, generated

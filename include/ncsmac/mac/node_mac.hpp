@@ -4,7 +4,10 @@
 //   handle_update  when the plant hands it a new status update (paper: every T_s),
 //   handle_frame   for every frame its radio decoded (any destination: the machine filters),
 //   handle_timer   when now ≥ next_wakeup(),
-// and after each call re-reads next_wakeup().
+// and after each call re-reads next_wakeup() — except after a handle_update that returned
+// false, which promises that the call left next_wakeup() unchanged and asked for nothing (the
+// common case of a sample that only replaces the buffered update: a runtime may skip the
+// re-read, the per-sample cost that matters when N loops sample every T_s).
 #pragma once
 
 #include <optional>
@@ -18,7 +21,9 @@ class NodeMac {
  public:
   virtual ~NodeMac() = default;
 
-  virtual void handle_update(TimeNs now, const Data& update, MacActions& out) = 0;
+  // Returns false only if next_wakeup() is the same as before the call and nothing was added
+  // to `out`; true when either may have changed.
+  virtual bool handle_update(TimeNs now, const Data& update, MacActions& out) = 0;
   virtual void handle_frame(TimeNs now, const Frame& frame, MacActions& out) = 0;
   virtual void handle_timer(TimeNs now, MacActions& out) = 0;
   // The earliest time the machine wants handle_timer, or nullopt for none. Non-decreasing

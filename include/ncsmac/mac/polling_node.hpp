@@ -16,7 +16,7 @@ class PollingNode final : public NodeMac {
   // loop 1..max_loop_id (std::invalid_argument).
   explicit PollingNode(LoopId loop);
 
-  void handle_update(TimeNs now, const Data& update, MacActions& out) override;
+  bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
   // A Poll for this loop (destination its address or broadcast, loop_id its loop) is answered
   // at once with the newest update; without any update yet it is not answered.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;

@@ -42,7 +42,7 @@ class SlottedAlohaNode final : public NodeMac {
 
   // Stores `update` (of this node's loop, std::invalid_argument otherwise); it waits for a
   // slot start.
-  void handle_update(TimeNs now, const Data& update, MacActions& out) override;
+  bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
   // A beacon from the GW to broadcast_address re-synchronises the slot grid (order of events:
   // see SlotStartTimer; a beacon for a slot not acted on yet makes next_wakeup() == now).
   // Every other frame is ignored.

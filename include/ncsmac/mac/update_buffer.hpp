@@ -25,17 +25,12 @@ class UpdateBuffer {
   // node calls it for every sample, and LCFS replaces the held update in place, reusing the
   // state vector's storage (no allocation per sample).
   std::size_t push(const Data& update) {
-    if (discipline_ == QueueDiscipline::lcfs) {
-      if (!lcfs_held_) {
-        lcfs_update_ = update;
-        lcfs_held_ = true;
-        return 0;
-      }
+    if (discipline_ == QueueDiscipline::lcfs && lcfs_held_) {
       assign_data(lcfs_update_, update);
       ++discarded_;
       return 1;
     }
-    return push_fcfs(update);
+    return push_into_empty_or_fcfs(update);
   }
   bool empty() const { return size() == 0; }
   std::size_t size() const {
@@ -52,7 +47,7 @@ class UpdateBuffer {
   QueueDiscipline discipline() const { return discipline_; }
 
  private:
-  std::size_t push_fcfs(const Data& update);
+  std::size_t push_into_empty_or_fcfs(const Data& update);
 
   QueueDiscipline discipline_;
   std::size_t capacity_;
