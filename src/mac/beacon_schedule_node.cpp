@@ -24,9 +24,9 @@ BeaconScheduleNode::BeaconScheduleNode(LoopId loop, BeaconScheduleNodeConfig con
 bool BeaconScheduleNode::handle_update(TimeNs now, const Data& update, MacActions&) {
   buffer_.push(update);
   // A sample changes neither the clock nor the slots decided, only `now`; while now has not
-  // passed the slot the last walk found, that walk (made at walk_made_at_ ≤ now) is what a new
-  // one would find: next_slot(now) lies between the walk's start and its end.
-  if (walk_valid_ && next_wakeup_ && walk_made_at_ <= now && now <= *next_wakeup_) return false;
+  // passed the start of the slot where the last walk ended (made at walk_made_at_ ≤ now),
+  // that walk is what a new one would find: next_slot(now) lies between its start and its end.
+  if (walk_valid_ && walk_made_at_ <= now && now <= walk_end_start_) return false;
   update_wakeup(now);
   return true;
 }
@@ -83,6 +83,7 @@ void BeaconScheduleNode::update_wakeup(TimeNs now) {
   const auto remember = [&](std::uint64_t end) {
     walk_valid_ = true;
     walk_made_at_ = now;
+    walk_end_start_ = clock_.slot_start(end);
     walk_start_ = start;
     walk_end_ = end;
   };

@@ -19,40 +19,36 @@ const char* name(RankingMetric metric) {
   return "unknown";
 }
 
-double RankingPolicy::log_score(const LoopView& view) const {
-  double log_f = 0.0;
+double RankingPolicy::log_metric(const LoopView& view) const {
   switch (metric) {
     case RankingMetric::age:
-      log_f = view.estimated_age > 0 ? std::log(static_cast<double>(view.estimated_age))
-                                     : -std::numeric_limits<double>::infinity();
-      break;
+      return view.estimated_age > 0 ? std::log(static_cast<double>(view.estimated_age))
+                                    : -std::numeric_limits<double>::infinity();
     case RankingMetric::mse:
     case RankingMetric::nmse:
       if (view.error_model == nullptr) {
         throw std::invalid_argument(std::string("RankingPolicy: metric ") + name(metric) +
                                     " needs an error model for loop " + std::to_string(view.loop));
       }
-      log_f = metric == RankingMetric::mse ? view.error_model->log_mse(view.estimated_age)
-                                           : view.error_model->log_nmse(view.estimated_age);
-      break;
+      return metric == RankingMetric::mse ? view.error_model->log_mse(view.estimated_age)
+                                          : view.error_model->log_nmse(view.estimated_age);
   }
-  return channel_aware ? std::log(view.reliability) + log_f : log_f;
+  return 0.0;
+}
+
+double RankingPolicy::log_reliability_term(const LoopView& view) const {
+  return channel_aware ? std::log(view.reliability) : 0.0;
+}
+
+double RankingPolicy::log_score(const LoopView& view) const {
+  const double log_f = log_metric(view);
+  return channel_aware ? log_reliability_term(view) + log_f : log_f;
 }
 
 LoopId select(std::span<const LoopView> loops, const RankingPolicy& policy) {
-  LoopId best = no_loop;
-  double best_score = 0.0;
-  for (const LoopView& view : loops) {
-    double score = policy.log_score(view);
-    if (std::isnan(score)) score = -std::numeric_limits<double>::infinity();  // never preferred
-    const bool better =
-        best == no_loop || score > best_score || (score == best_score && view.loop < best);
-    if (better) {
-      best = view.loop;
-      best_score = score;
-    }
-  }
-  return best;
+  LoopArgmax argmax;
+  for (const LoopView& view : loops) argmax.offer(view.loop, policy.log_score(view));
+  return argmax.best;
 }
 
 }  // namespace ncsmac::mac

@@ -36,6 +36,39 @@ TEST(RankingPolicy, LogScoreIsLogOfReliabilityTimesPenalty) {
             -std::numeric_limits<double>::infinity());
 }
 
+TEST(RankingPolicy, LogScoreIsTheSumOfItsTerms) {
+  const ErrorModel model = scalar_model(1.2, 0.5);
+  for (const RankingPolicy policy : {wifresh(), mef(), pmef(), mef(RankingMetric::mse),
+                                     pmef(RankingMetric::mse)}) {
+    for (const Step age : {0, 1, 7, 40}) {
+      for (const double reliability : {0.25, 1.0, 1.5}) {
+        const LoopView view{3, age, reliability, &model};
+        const double log_f = policy.log_metric(view);
+        const double log_r = policy.log_reliability_term(view);
+        EXPECT_EQ(log_r, policy.channel_aware ? std::log(reliability) : 0.0);
+        EXPECT_EQ(policy.log_score(view), policy.channel_aware ? log_r + log_f : log_f);
+      }
+    }
+  }
+}
+
+TEST(RankingPolicy, ArgmaxNeverPrefersNanAndBreaksTiesByLowestLoop) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double minus_infinity = -std::numeric_limits<double>::infinity();
+  LoopArgmax argmax;
+  argmax.offer(4, nan);  // the first candidate is taken, as −infinity
+  EXPECT_EQ(argmax.best, 4);
+  EXPECT_EQ(argmax.best_score, minus_infinity);
+  argmax.offer(2, minus_infinity);  // a tie: the lower id wins
+  EXPECT_EQ(argmax.best, 2);
+  argmax.offer(5, 1.0);
+  argmax.offer(3, nan);
+  argmax.offer(6, 1.0);
+  argmax.offer(1, 1.0);
+  EXPECT_EQ(argmax.best, 1);
+  EXPECT_EQ(argmax.best_score, 1.0);
+}
+
 TEST(RankingPolicy, MseMetricsNeedAnErrorModel) {
   const LoopView view{1, 3, 1.0, nullptr};
   EXPECT_THROW((void)mef().log_score(view), std::invalid_argument);

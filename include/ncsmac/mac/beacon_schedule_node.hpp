@@ -74,6 +74,7 @@ class BeaconScheduleNode final : public NodeMac {
   // [walk_start_, walk_end_] ends the same way, so next_wakeup_ stands.
   bool walk_valid_ = false;
   TimeNs walk_made_at_ = 0;
+  TimeNs walk_end_start_ = 0;  // clock_.slot_start(walk_end_)
   std::uint64_t walk_start_ = 0;
   std::uint64_t walk_end_ = 0;
   std::uint16_t next_sequence_ = 0;

@@ -11,6 +11,8 @@
 // (ncsmac/control/error_model.hpp).
 #pragma once
 
+#include <cmath>
+#include <limits>
 #include <span>
 
 #include "ncsmac/control/error_model.hpp"
@@ -43,6 +45,11 @@ struct RankingPolicy {
   // log score_i = [channel_aware] log r + log f(Δ̃); −infinity for f = 0 (Δ̃ = 0, a noiseless
   // loop). std::invalid_argument when the metric needs an error model and the view has none.
   double log_score(const LoopView& view) const;
+  // The terms of log_score: log f(Δ̃) (same errors) and [channel_aware] log r (0 otherwise);
+  // log_score(view) == log_reliability_term(view) + log_metric(view) when channel_aware, and
+  // log_metric(view) otherwise, bit for bit.
+  double log_metric(const LoopView& view) const;
+  double log_reliability_term(const LoopView& view) const;
 
   friend bool operator==(const RankingPolicy&, const RankingPolicy&) = default;
 };
@@ -63,5 +70,20 @@ constexpr RankingPolicy pmef(RankingMetric metric = RankingMetric::nmse) {
 // The loop of largest score (argmax); ties, including all scores −infinity, go to the lowest
 // loop id, so the choice is deterministic. no_loop for an empty span.
 LoopId select(std::span<const LoopView> loops, const RankingPolicy& policy);
+
+// select's rule, one candidate at a time: a NaN score is never preferred (it counts as
+// −infinity), and of equal scores the lowest loop id wins.
+struct LoopArgmax {
+  LoopId best = no_loop;
+  double best_score = 0.0;
+
+  void offer(LoopId loop, double score) {
+    if (std::isnan(score)) score = -std::numeric_limits<double>::infinity();
+    if (best == no_loop || score > best_score || (score == best_score && loop < best)) {
+      best = loop;
+      best_score = score;
+    }
+  }
+};
 
 }  // namespace ncsmac::mac
