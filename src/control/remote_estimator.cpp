@@ -50,6 +50,22 @@ bool RemoteEstimator::offer(Step generated_step, const Vector& state) {
   return true;
 }
 
+double RemoteEstimator::estimate_scalar_replay(Step t) {
+  if (t < estimate_step_ || t <= freshest_step_) return estimate(t)(0);  // throws
+  Step from = estimate_step_;
+  if (needs_replay_) {
+    estimate_(0) = freshest_state_(0);
+    from = freshest_step_;
+    used_step_ = freshest_step_;
+    needs_replay_ = false;
+  }
+  double x = estimate_(0);
+  for (Step s = from; s < t; ++s) x = (0.0 + a_ * x) + b_ * scalar_input_at(s);
+  estimate_(0) = x;
+  estimate_step_ = t;
+  return x;
+}
+
 Eigen::Map<const Vector> RemoteEstimator::input_at(Step t) const {
   const Step offset = t - first_input_step_;
   if (offset < 0 || offset >= static_cast<Step>(inputs_count_)) {

@@ -83,6 +83,10 @@ Medium::Medium(MediumConfig config, std::size_t radio_count, std::uint64_t seed,
   }
   last_start_.assign(radio_count_, kNever);
   last_end_.assign(radio_count_, kNever);
+  links_to_zero_.assign(radio_count_, config_.default_link);
+  links_from_zero_.assign(radio_count_, config_.default_link);
+  keys_to_zero_.resize(radio_count_);
+  keys_from_zero_.resize(radio_count_);
 }
 
 std::uint64_t Medium::link_index(RadioId sender, RadioId receiver) const {
@@ -101,13 +105,37 @@ void Medium::set_link(RadioId sender, RadioId receiver, const LinkModel& model) 
     throw std::logic_error("Medium::set_link: links are fixed once a frame has begun");
   }
   check_link(model, "Medium::set_link");
-  links_.insert_or_assign(link_index(sender, receiver), model);
+  if (receiver == 0) {
+    links_to_zero_[sender] = model;
+  } else if (sender == 0) {
+    links_from_zero_[receiver] = model;
+  } else {
+    other_links_.insert_or_assign(link_index(sender, receiver), model);
+  }
 }
 
 const LinkModel& Medium::link(RadioId sender, RadioId receiver) const {
-  if (links_.empty()) return config_.default_link;
-  const auto it = links_.find(link_index(sender, receiver));
-  return it == links_.end() ? config_.default_link : it->second;
+  if (sender >= radio_count_ || receiver >= radio_count_) {
+    throw std::out_of_range("Medium::link: radio id ≥ radio_count");
+  }
+  if (receiver == 0) return links_to_zero_[sender];
+  if (sender == 0) return links_from_zero_[receiver];
+  if (other_links_.empty()) return config_.default_link;
+  const auto it = other_links_.find(link_index(sender, receiver));
+  return it == other_links_.end() ? config_.default_link : it->second;
+}
+
+std::uint64_t Medium::cached_link_key(RadioId sender, RadioId receiver) {
+  std::optional<std::uint64_t>* key = nullptr;
+  if (receiver == 0) {
+    key = &keys_to_zero_[sender];
+  } else if (sender == 0) {
+    key = &keys_from_zero_[receiver];
+  } else {
+    return link_key(link_index(sender, receiver));
+  }
+  if (!*key) *key = link_key(link_index(sender, receiver));
+  return **key;
 }
 
 DurationNs Medium::airtime(std::size_t frame_bytes) const {
@@ -260,7 +288,8 @@ Reception Medium::outcome(TransmissionId id, RadioId receiver) {
     loss = gilbert_elliott_bad(link, ge, frame.start) ? ge.loss_bad : ge.loss_good;
   }
   if (loss <= 0.0) return Reception::received;
-  const double u = unit(counter_bits(link_key(link), kFrameLossDomain, id));
+  const double u =
+      unit(counter_bits(cached_link_key(frame.sender, receiver), kFrameLossDomain, id));
   return u < loss ? Reception::link_loss : Reception::received;
 }
 

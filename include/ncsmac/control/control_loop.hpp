@@ -67,7 +67,7 @@ class ControlLoop {
     LoopStepSample sample;
     sample.age = estimator_.age();
     sample.mse = error_model_->mse(sample.age);
-    sample.nmse = error_model_->nmse(sample.age);
+    sample.nmse = error_model_->nmse_of(sample.mse);
     sample.estimation_error_sq = error * error;
     // lqg_stage_cost for 1×1, in its order (each quadratic form's sums start from 0).
     sample.lqg_cost = (0.0 + (0.0 + q_ * x) * x) + (0.0 + (0.0 + r_ * u) * u);

@@ -31,10 +31,9 @@ class ErrorModel {
     return mse_slow(age);
   }
   // 0 for every Δ when tr(Σ) = 0: a noiseless loop never loses track of its state.
-  double nmse(Step age) const {
-    if (noise_trace_ == 0.0) return 0.0;
-    return mse(age) / noise_trace_;
-  }
+  double nmse(Step age) const { return nmse_of(mse(age)); }
+  // nmse for the value mse(Δ) already looked up.
+  double nmse_of(double mse) const { return noise_trace_ == 0.0 ? 0.0 : mse / noise_trace_; }
   // ln MSE(Δ): −infinity at Δ = 0 (and for a noiseless loop), finite otherwise.
   double log_mse(Step age) const;
   double log_nmse(Step age) const;

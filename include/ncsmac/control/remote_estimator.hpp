@@ -37,19 +37,15 @@ class RemoteEstimator {
   // for the common case (no error, the ring buffer not full), bit for bit the same.
   bool scalar() const { return scalar_; }
   double estimate_scalar(Step t) {
-    if (t < estimate_step_ || t <= freshest_step_) return estimate(t)(0);  // throws
-    Step from = estimate_step_;
-    if (needs_replay_) {
-      estimate_(0) = freshest_state_(0);
-      from = freshest_step_;
-      used_step_ = freshest_step_;
-      needs_replay_ = false;
+    if (t == estimate_step_ + 1 && t > freshest_step_ && !needs_replay_) {
+      // The usual step: one on from the last estimate with the input recorded at it (0 if
+      // none), the general replay's only iteration.
+      const double x = (0.0 + a_ * estimate_(0)) + b_ * scalar_input_at(estimate_step_);
+      estimate_(0) = x;
+      estimate_step_ = t;
+      return x;
     }
-    double x = estimate_(0);
-    for (Step s = from; s < t; ++s) x = (0.0 + a_ * x) + b_ * scalar_input_at(s);
-    estimate_(0) = x;
-    estimate_step_ = t;
-    return x;
+    return estimate_scalar_replay(t);
   }
   void apply_input_scalar(Step t, double u) {
     if (t == estimate_step_ && t >= first_input_step_ &&
@@ -68,6 +64,9 @@ class RemoteEstimator {
   Step age() const { return estimate_step_ - used_step_; }
 
  private:
+  // estimate_scalar after an update arrived, a skipped step, or for a wrong t (out of line:
+  // once per delivery, not per step).
+  double estimate_scalar_replay(Step t);
   Eigen::Map<const Vector> input_at(Step t) const;  // u[t] or zero, for freshest_step_ ≤ t
   double scalar_input_at(Step t) const {  // input_at(t)(0) for m = 1
     const Step offset = t - first_input_step_;

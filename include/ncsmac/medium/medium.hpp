@@ -79,7 +79,8 @@ class Medium {
   // Overrides the link from `sender` to `receiver` (directional). Links are fixed for a run:
   // call before the first begin() (std::logic_error afterwards).
   void set_link(RadioId sender, RadioId receiver, const LinkModel& link);
-  // The model of the link from `sender` to `receiver` (the override or the default link).
+  // The model of the link from `sender` to `receiver` (the override or the default link);
+  // std::out_of_range for a radio id ≥ radio_count.
   const LinkModel& link(RadioId sender, RadioId receiver) const;
 
   DurationNs airtime(std::size_t frame_bytes) const;
@@ -143,6 +144,9 @@ class Medium {
   const Transmission& at(TransmissionId id) const;
   std::uint64_t link_index(RadioId sender, RadioId receiver) const;
   std::uint64_t link_key(std::uint64_t link_index) const;
+  // link_key of sender → receiver, kept for links to and from radio 0 (every link a star
+  // around the gateway uses; one per outcome with a loss probability).
+  std::uint64_t cached_link_key(RadioId sender, RadioId receiver);
   bool gilbert_elliott_bad(std::uint64_t link_index, const GilbertElliott& model, TimeNs time);
 
   static constexpr TimeNs kNever = std::numeric_limits<TimeNs>::min();
@@ -153,7 +157,13 @@ class Medium {
   std::uint64_t repetition_;
   std::deque<Transmission> transmissions_;  // by start time; front is the oldest kept
   TransmissionId first_id_ = 0;             // id of transmissions_.front()
-  std::unordered_map<std::uint64_t, LinkModel> links_;  // overrides, by link index
+  // Link models: the links to and from radio 0 in vectors indexed by the other radio (an
+  // outcome looks one or more of them up: no hashing), overrides of any other link by link
+  // index.
+  std::vector<LinkModel> links_to_zero_;
+  std::vector<LinkModel> links_from_zero_;
+  std::unordered_map<std::uint64_t, LinkModel> other_links_;
+  std::vector<std::optional<std::uint64_t>> keys_to_zero_, keys_from_zero_;
   std::unordered_map<std::uint64_t, GilbertElliottPath> paths_;  // GE links asked about
   std::vector<TimeNs> last_start_;  // per radio: its last transmission, or kNever
   std::vector<TimeNs> last_end_;
