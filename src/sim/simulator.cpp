@@ -83,7 +83,7 @@ class Simulation {
   void deliver_to_controller(const mac::Data& update);
   DurationNs airtime_of(const Frame& frame) const;
   std::optional<TimeNs> next_wakeup(RadioId radio) const {
-    return radio == 0 ? gateway_->next_wakeup() : loops_[radio - 1].mac->next_wakeup();
+    return radio == 0 ? gateway_->next_wakeup() : nodes_[radio - 1]->next_wakeup();
   }
   void hand_frame(RadioId receiver, const Frame& frame, TimeNs now);
 
@@ -99,6 +99,7 @@ class Simulation {
   };
   std::vector<SharedErrorModel> error_models_;
   std::vector<LoopRuntime> loops_;
+  std::vector<mac::NodeMac*> nodes_;  // loops_[i].mac, packed: the event loop's lookups
   std::unique_ptr<mac::GatewayMac> gateway_;
   std::vector<Radio> radios_;
   medium::Medium medium_;
@@ -160,6 +161,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
       runtime.phase = static_cast<TimeNs>(timing.below(static_cast<std::uint64_t>(config.sample_period)));
     }
     loops_.push_back(std::move(runtime));
+    nodes_.push_back(loops_.back().mac.get());
   }
   gateway_ = config.make_gateway(
       context, RandomStream(config.seed, StreamPurpose::mac_gateway, 0, repetition));
@@ -254,7 +256,7 @@ void Simulation::hand_frame(RadioId receiver, const Frame& frame, TimeNs now) {
   if (receiver == 0) {
     gateway_->handle_frame(now, frame, actions_);
   } else {
-    loops_[receiver - 1].mac->handle_frame(now, frame, actions_);
+    nodes_[receiver - 1]->handle_frame(now, frame, actions_);
   }
   after_mac_call(receiver, now);
 }
@@ -311,7 +313,7 @@ void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {
   if (radio == 0) {
     gateway_->handle_timer(now, actions_);
   } else {
-    loops_[radio - 1].mac->handle_timer(now, actions_);
+    nodes_[radio - 1]->handle_timer(now, actions_);
   }
   after_mac_call(radio, now);
 }
@@ -412,15 +414,15 @@ RunResult Simulation::run() {
       [this](std::uint32_t a, std::uint32_t b) { return loops_[a].phase < loops_[b].phase; });
   Step sampling_events_left = config_.step_count * static_cast<Step>(loops_.size());
   const DurationNs period = config_.sample_period;
+  // The next sampling instant: loop `sampled` at `sample_time`.
+  std::uint32_t sampled = sampling_order_[0];
+  TimeNs sample_time = loops_[sampled].phase;
   while (sampling_events_left > 0 && !result_.diverged) {
-    const std::uint32_t sampled = sampling_order_[sampling_cursor_];
-    const TimeNs sample_time = loops_[sampled].phase + sampling_round_ * period;
     // Queued events go first when earlier, or at the same instant when of an earlier kind
     // (only frames that end: EventKind orders them before sampling instants).
     if (!events_.empty()) {
-      const Event& next = events_.top();
-      if (next.time < sample_time ||
-          (next.time == sample_time && next.kind < EventKind::sampling_instant)) {
+      if (events_.top_time() < sample_time ||
+          (events_.top_time() == sample_time && events_.top_kind() < EventKind::sampling_instant)) {
         const Event event = events_.pop();
         switch (event.kind) {
           case EventKind::mac_timer:
@@ -440,11 +442,15 @@ RunResult Simulation::run() {
     }
     --sampling_events_left;
     const Step step = sampling_round_;
+    const std::uint32_t sampling = sampled;
+    const TimeNs now = sample_time;
     if (++sampling_cursor_ == sampling_order_.size()) {
       sampling_cursor_ = 0;
       ++sampling_round_;
     }
-    on_sampling_instant(sampled, step, sample_time);
+    sampled = sampling_order_[sampling_cursor_];
+    sample_time = loops_[sampled].phase + sampling_round_ * period;
+    on_sampling_instant(sampling, step, now);
   }
   std::vector<LoopMetrics> metrics;
   for (std::size_t i = 0; i < loops_.size(); ++i) {

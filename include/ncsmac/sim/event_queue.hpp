@@ -52,6 +52,9 @@ class EventQueue {
     open_bucket(event);
   }
   bool empty() const { return size_ == 0; }
+  // top().time and top().kind, from the heap's key (no bucket lookup).
+  TimeNs top_time() const { return heap_.top().time; }
+  EventKind top_kind() const { return heap_.top().kind; }
   const Event& top() const {
     const Bucket& bucket = buckets_[heap_.top().bucket];
     return bucket.events[bucket.head];
