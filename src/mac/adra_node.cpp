@@ -77,9 +77,11 @@ void AdraNode::handle_timer(TimeNs now, MacActions& out) {
     return;
   }
   ++slots_eligible_;
-  if (random_.bernoulli(access_probability_)) {
-    out.transmit.push_back(frames_.next_frame(buffer_.front()));
-  }
+  if (random_.bernoulli(access_probability_)) send(out);
+}
+
+void AdraNode::send(MacActions& out) {
+  out.transmit.push_back(frames_.next_frame(buffer_.front()));
 }
 
 }  // namespace ncsmac::mac

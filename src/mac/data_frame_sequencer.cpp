@@ -12,11 +12,9 @@ DataFrameSequencer::DataFrameSequencer(LoopId loop) : loop_(loop) {
   }
 }
 
-void DataFrameSequencer::check_loop(const Data& update) const {
-  if (update.loop_id != loop_) {
-    throw std::invalid_argument("node MAC of loop " + std::to_string(loop_) +
-                                " was handed an update of loop " + std::to_string(update.loop_id));
-  }
+void DataFrameSequencer::throw_wrong_loop(LoopId got) const {
+  throw std::invalid_argument("node MAC of loop " + std::to_string(loop_) +
+                              " was handed an update of loop " + std::to_string(got));
 }
 
 Frame DataFrameSequencer::next_frame(const Data& update) {

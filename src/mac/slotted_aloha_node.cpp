@@ -49,8 +49,11 @@ void SlottedAlohaNode::handle_timer(TimeNs now, MacActions& out) {
     return;
   }
   ++slots_with_update_;
-  if (random_.bernoulli(access_probability_))
-    out.transmit.push_back(frames_.next_frame(buffer_.pop()));
+  if (random_.bernoulli(access_probability_)) send(out);
+}
+
+void SlottedAlohaNode::send(MacActions& out) {
+  out.transmit.push_back(frames_.next_frame(buffer_.pop()));
 }
 
 }  // namespace ncsmac::mac

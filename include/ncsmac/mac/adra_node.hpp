@@ -99,6 +99,9 @@ class AdraNode final : public NodeMac {
   double access_probability_;
   RandomStream random_;
   UpdateBuffer buffer_;
+  // Out of line: handle_timer runs at every slot and sends in few of them.
+  [[gnu::noinline]] void send(MacActions& out);
+
   SlotStartTimer slots_;
   std::optional<Step> newest_step_;  // s
   Step acknowledged_step_;           // ν_ack

@@ -23,13 +23,17 @@ class DataFrameSequencer {
   Frame next_frame(const Data& update);
   // Throws std::invalid_argument unless `update.loop_id` is this node's loop; for checks at
   // handle_update, before the update is stored.
-  void check_loop(const Data& update) const;
+  void check_loop(const Data& update) const {
+    if (update.loop_id != loop_) throw_wrong_loop(update.loop_id);
+  }
 
   LoopId loop() const { return loop_; }
   // Frames made by next_frame since construction.
   std::uint64_t frames_sent() const { return frames_sent_; }
 
  private:
+  [[noreturn]] void throw_wrong_loop(LoopId got) const;
+
   LoopId loop_;
   std::uint16_t next_sequence_ = 0;
   std::uint64_t frames_sent_ = 0;

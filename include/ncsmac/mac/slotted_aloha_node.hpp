@@ -69,6 +69,9 @@ class SlottedAlohaNode final : public NodeMac {
   double access_probability_;
   RandomStream random_;
   UpdateBuffer buffer_;
+  // Out of line: handle_timer runs at every slot and sends in few of them.
+  [[gnu::noinline]] void send(MacActions& out);
+
   SlotStartTimer slots_;
   std::uint64_t slots_with_update_ = 0;
   std::uint64_t slots_without_update_ = 0;
