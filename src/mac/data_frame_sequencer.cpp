@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace ncsmac::mac {
 
@@ -17,13 +18,15 @@ void DataFrameSequencer::throw_wrong_loop(LoopId got) const {
                               " was handed an update of loop " + std::to_string(got));
 }
 
-Frame DataFrameSequencer::next_frame(const Data& update) {
+Frame DataFrameSequencer::next_frame(const Data& update) { return next_frame(Data(update)); }
+
+Frame DataFrameSequencer::next_frame(Data&& update) {
   check_loop(update);
   Frame frame;
   frame.header.sequence = next_sequence_;
   frame.header.source = node_address(loop_);
   frame.header.destination = gateway_address;
-  frame.payload = update;
+  frame.payload = std::move(update);
   ++next_sequence_;  // unsigned: wraps at 2^16 as the header field does
   ++frames_sent_;
   return frame;

@@ -21,6 +21,8 @@ class DataFrameSequencer {
   // The next frame carrying `update`, which must belong to this node's loop
   // (std::invalid_argument otherwise: the runtime connected the wrong plant).
   Frame next_frame(const Data& update);
+  // The same, taking over `update`'s storage (a popped update: no copy of its state).
+  Frame next_frame(Data&& update);
   // Throws std::invalid_argument unless `update.loop_id` is this node's loop; for checks at
   // handle_update, before the update is stored.
   void check_loop(const Data& update) const {
