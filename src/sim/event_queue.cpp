@@ -17,7 +17,7 @@ void EventQueue::open_bucket(const Event& event) {
   bucket.head = 0;
   bucket.events.clear();
   bucket.events.push_back(event);
-  heap_.push(Key{event.time, event.sequence, index, event.kind});
+  heap_.push(Key{event.time, pack(event.kind, event.sequence), index});
   open_ = index;
 }
 

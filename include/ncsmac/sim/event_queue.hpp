@@ -54,7 +54,7 @@ class EventQueue {
   bool empty() const { return size_ == 0; }
   // top().time and top().kind, from the heap's key (no bucket lookup).
   TimeNs top_time() const { return heap_.top().time; }
-  EventKind top_kind() const { return heap_.top().kind; }
+  EventKind top_kind() const { return heap_.top().kind(); }
   const Event& top() const {
     const Bucket& bucket = buckets_[heap_.top().bucket];
     return bucket.events[bucket.head];
@@ -83,17 +83,21 @@ class EventQueue {
     std::size_t head = 0;  // events before it were popped
     std::vector<Event> events;
   };
+  // A bucket's place in the order: its time, then kind and first sequence packed into one
+  // word (kind in the top 8 bits; sequences stay below 2^56, billions of years of events), so
+  // that the heap compares two integers instead of three fields.
   struct Key {
     TimeNs time;
-    std::uint64_t sequence;  // of the bucket's first event
+    std::uint64_t kind_and_sequence;
     std::uint32_t bucket;
-    EventKind kind;
+    EventKind kind() const { return static_cast<EventKind>(kind_and_sequence >> 56); }
   };
+  static std::uint64_t pack(EventKind kind, std::uint64_t sequence) {
+    return (static_cast<std::uint64_t>(kind) << 56) | sequence;
+  }
   struct Later {
     bool operator()(const Key& a, const Key& b) const {
-      if (a.time != b.time) return a.time > b.time;
-      if (a.kind != b.kind) return a.kind > b.kind;
-      return a.sequence > b.sequence;
+      return a.time != b.time ? a.time > b.time : a.kind_and_sequence > b.kind_and_sequence;
     }
   };
   std::priority_queue<Key, std::vector<Key>, Later> heap_;
