@@ -60,9 +60,11 @@ class Simulation {
   // Ends the run: loop `loop_id`'s state left the finite range or passed the threshold.
   [[gnu::cold]] void stop_diverged(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
                                    double norm_sq);
-  void on_timer(RadioId radio, std::uint64_t generation, TimeNs now);
-  void on_transmission_start(RadioId radio, TimeNs now);
-  void on_transmission_end(TransmissionId id, TimeNs now);
+  // The event handlers stay out of line: inlined into run()'s loop they made every sampling
+  // instant pay for their registers (about 3 % more instructions per loop-step).
+  [[gnu::noinline]] void on_timer(RadioId radio, std::uint64_t generation, TimeNs now);
+  [[gnu::noinline]] void on_transmission_start(RadioId radio, TimeNs now);
+  [[gnu::noinline]] void on_transmission_end(TransmissionId id, TimeNs now);
 
   // Applies a MAC's actions and re-arms its timer.
   // After every call into a MAC: queues its frames, forwards its updates, re-reads its wakeup.
