@@ -62,8 +62,7 @@ class ControlLoop {
     input_(0) = u;
     estimator_.apply_input_scalar(t, u);
     const double x = plant_.state()(0);
-    const double error = x - estimate;
-    error_(0) = error;
+    const double error = x - estimate;  // not kept in error_: only control_general() reads that
     LoopStepSample sample;
     sample.age = estimator_.age();
     sample.mse = error_model_->mse(sample.age);

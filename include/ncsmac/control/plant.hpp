@@ -29,8 +29,8 @@ class Plant {
   void advance_scalar(double u) {
     // As advance(), bit for bit: Eigen's products start from 0 (0.0 + y turns −0 into +0), so
     // w = 0 + F z and x' = ((0 + A x) + B u) + w.
+    // z is not kept in standard_normal_: only advance() reads that, after filling it.
     const double z = rng_.normal();
-    standard_normal_(0) = z;
     const double w = 0.0 + f_ * z;
     noise_(0) = w;
     state_(0) = ((0.0 + a_ * state_(0)) + b_ * u) + w;
