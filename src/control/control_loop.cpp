@@ -14,15 +14,15 @@ ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, Rando
 ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
                          const Vector& initial_state, EvaluationWindow window,
                          std::shared_ptr<const ErrorModel> error_model)
-    : L_(design.L),
-      Q_(system.Q()),
-      R_(system.R()),
-      plant_(system, noise, initial_state),
-      estimator_(system.A(), system.B(), 0, initial_state),
-      error_model_(std::move(error_model)),
+    : error_model_(std::move(error_model)),
       metrics_(window),
       estimate_(initial_state),
       input_(Vector::Zero(system.input_dim())),
+      plant_(system, noise, initial_state),
+      estimator_(system.A(), system.B(), 0, initial_state),
+      L_(design.L),
+      Q_(system.Q()),
+      R_(system.R()),
       error_(system.state_dim()) {
   if (!error_model_) throw std::invalid_argument("ControlLoop: the error model must not be null");
   if (system.state_dim() == 1 && system.input_dim() == 1) {

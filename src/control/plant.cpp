@@ -18,13 +18,13 @@ Matrix noise_factor(const Matrix& sigma) {
 }
 
 Plant::Plant(const LtiSystem& system, RandomStream noise, const Vector& initial_state)
-    : A_(system.A()),
+    : rng_(noise),
+      state_(initial_state),
+      noise_(Vector::Zero(system.state_dim())),
+      A_(system.A()),
       B_(system.B()),
       F_(noise_factor(system.sigma())),
-      rng_(noise),
-      state_(initial_state),
       next_(system.state_dim()),
-      noise_(Vector::Zero(system.state_dim())),
       standard_normal_(system.state_dim()) {
   if (initial_state.size() != system.state_dim()) {
     throw ModelError("initial_state", fmt::format("must have {} entries, has {}",

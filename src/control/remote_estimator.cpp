@@ -10,17 +10,17 @@ namespace ncsmac {
 
 RemoteEstimator::RemoteEstimator(const Matrix& A, const Matrix& B, Step initial_step,
                                  const Vector& initial_state)
-    : A_(A),
-      B_(B),
-      freshest_step_(initial_step),
-      freshest_state_(initial_state),
+    : freshest_step_(initial_step),
       used_step_(initial_step),
       estimate_step_(initial_step),
-      estimate_(initial_state),
-      scratch_(A.rows()),
-      zero_input_(Vector::Zero(B.cols())),
+      first_input_step_(initial_step),
       inputs_(8 * static_cast<std::size_t>(B.cols()), 0.0),
-      first_input_step_(initial_step) {
+      estimate_(initial_state),
+      A_(A),
+      B_(B),
+      freshest_state_(initial_state),
+      scratch_(A.rows()),
+      zero_input_(Vector::Zero(B.cols())) {
   if (initial_state.size() != A.rows()) {
     throw ModelError("initial_state",
                      fmt::format("must have {} entries, has {}", A.rows(), initial_state.size()));

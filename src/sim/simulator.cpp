@@ -35,11 +35,12 @@ struct Radio {
   RandomStream jitter;
 };
 
+// A sample touches the first members and the control loop's hot head (kept together).
 struct LoopRuntime {
-  ControlLoop control;
   std::unique_ptr<mac::NodeMac> mac;
   TimeNs phase = 0;
   std::uint32_t next_update_sequence = 0;
+  ControlLoop control;
   LoopResult counters;
 };
 
@@ -152,11 +153,12 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
     context.error_models.push_back(error_model.get());
     RandomStream noise(config.seed, StreamPurpose::plant_noise, loop_id, repetition);
     LoopRuntime runtime{
-        ControlLoop(setup.system, setup.design, noise, Vector::Zero(setup.system.state_dim()),
-                    config.window, std::move(error_model)),
         config.make_node(loop_id,
                          RandomStream(config.seed, StreamPurpose::mac_node, loop_id, repetition)),
-        0, 0, LoopResult{}};
+        0, 0,
+        ControlLoop(setup.system, setup.design, noise, Vector::Zero(setup.system.state_dim()),
+                    config.window, std::move(error_model)),
+        LoopResult{}};
     runtime.counters.class_name = setup.class_name;
     if (config.phases == PhaseMode::random) {
       RandomStream timing(config.seed, StreamPurpose::timing, loop_id, repetition);

@@ -76,16 +76,19 @@ class ControlLoop {
   }
   void control_general();
 
-  Matrix L_, Q_, R_;
+  // What every step touches first, together (a simulator of many loops misses the cache on
+  // every line a step touches); the plant and the estimator keep their hot members first too.
   // n = m = 1: control() on plain doubles, the same formulas in the same order, bit for bit.
   bool scalar_ = false;
+  bool diverged_ = false;
   double l_ = 0, q_ = 0, r_ = 0;
-  Plant plant_;
-  RemoteEstimator estimator_;
   std::shared_ptr<const ErrorModel> error_model_;
   LoopMetrics metrics_;
-  Vector estimate_, input_, error_;
-  bool diverged_ = false;
+  Vector estimate_, input_;
+  Plant plant_;
+  RemoteEstimator estimator_;
+  Matrix L_, Q_, R_;
+  Vector error_;
 };
 
 }  // namespace ncsmac

@@ -38,14 +38,17 @@ class Plant {
   }
 
  private:
-  Matrix A_, B_, F_;
+  // What every step reads or writes first, together (a simulator of many loops misses the
+  // cache on every line a step touches), then what only the general path needs.
   // n = m = 1: the same arithmetic on plain doubles (Eigen's dynamic-size kernels dominate
   // the cost of a 1×1 step).
   bool scalar_ = false;
   double a_ = 0, b_ = 0, f_ = 0;
-  RandomStream rng_;
-  Vector state_, next_, noise_, standard_normal_;
   Step step_ = 0;
+  RandomStream rng_;
+  Vector state_, noise_;
+  Matrix A_, B_, F_;
+  Vector next_, standard_normal_;
 };
 
 }  // namespace ncsmac

@@ -76,23 +76,26 @@ class RemoteEstimator {
   // apply_input for `size` entries at `input`.
   void record_input(Step t, const double* input, Eigen::Index size);
 
-  Matrix A_, B_;
+  // What every step reads or writes first, together (a simulator of many loops misses the
+  // cache on every line a step touches), then what only replays and the general path need.
   // n = m = 1: the replay on plain doubles, bit for bit as Eigen ((0 + A x̂) + B u).
   bool scalar_ = false;
+  bool needs_replay_ = false;
   double a_ = 0, b_ = 0;
   Step freshest_step_;   // ν of the held update
-  Vector freshest_state_;  // x[ν]
   Step used_step_;       // ν behind the current estimate
   Step estimate_step_;
-  Vector estimate_, scratch_, zero_input_;
-  bool needs_replay_ = false;
+  Step first_input_step_;
   // Ring buffer of u[first_input_step_ ..]: inputs since ν, kept for the replay; slot k holds
   // m = B.cols() doubles at inputs_[k·m ..] (one flat array: no allocation per slot).
-  std::vector<double> inputs_;
   std::size_t input_slots_ = 8;  // a power of two (doubled when full): slot k is k & (slots − 1)
   std::size_t inputs_head_ = 0;
   std::size_t inputs_count_ = 0;
-  Step first_input_step_;
+  std::vector<double> inputs_;
+  Vector estimate_;
+  Matrix A_, B_;
+  Vector freshest_state_;  // x[ν]
+  Vector scratch_, zero_input_;
 };
 
 }  // namespace ncsmac
