@@ -19,5 +19,6 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
   slot_start_timer_test.cpp
   slotted_aloha_node_test.cpp
   update_buffer_test.cpp
+  update_list_test.cpp
   wire_format_test.cpp
 )

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ncsmac/mac/frame.hpp"
+#include "ncsmac/mac/update_list.hpp"
 
 namespace ncsmac::mac {
 
@@ -13,7 +14,7 @@ struct MacActions {
   // processing delay and the airtime; a half-duplex radio sends them back to back).
   std::vector<Frame> transmit;
   // Gateway only: status updates to forward to their loops' controllers.
-  std::vector<Data> deliver;
+  UpdateList deliver;
 
   void clear() {
     transmit.clear();
