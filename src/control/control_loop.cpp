@@ -16,7 +16,6 @@ ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, Rando
                          std::shared_ptr<const ErrorModel> error_model)
     : error_model_(std::move(error_model)),
       metrics_(window),
-      estimate_(initial_state),
       input_(Vector::Zero(system.input_dim())),
       plant_(system, noise, initial_state),
       estimator_(system.A(), system.B(), 0, initial_state),
@@ -35,10 +34,10 @@ ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, Rando
 
 void ControlLoop::control_general() {
   const Step t = plant_.step();
-  estimate_ = estimator_.estimate(t);
-  input_.noalias() = -L_ * estimate_;
+  const Vector& estimate = estimator_.estimate(t);
+  input_.noalias() = -L_ * estimate;
   estimator_.apply_input(t, input_);
-  error_ = plant_.state() - estimate_;
+  error_ = plant_.state() - estimate;
   LoopStepSample sample;
   sample.age = estimator_.age();
   sample.mse = error_model_->mse(sample.age);

@@ -43,7 +43,7 @@ class ControlLoop {
     }
   }
 
-  const Vector& estimate() const { return estimate_; }  // x̂[t] of the last control()
+  const Vector& estimate() const { return estimator_.last_estimate(); }  // x̂[t], last control()
   const Vector& input() const { return input_; }         // u[t] of the last control()
   Step age() const { return estimator_.age(); }           // Δ[t] of the last control()
   const LoopMetrics& metrics() const { return metrics_; }
@@ -57,7 +57,6 @@ class ControlLoop {
   void control_scalar() {
     const Step t = plant_.step();
     const double estimate = estimator_.estimate_scalar(t);
-    estimate_(0) = estimate;
     const double u = 0.0 + (-l_) * estimate;  // as Eigen's −L x̂, which starts from 0
     input_(0) = u;
     estimator_.apply_input_scalar(t, u);
@@ -84,7 +83,7 @@ class ControlLoop {
   double l_ = 0, q_ = 0, r_ = 0;
   std::shared_ptr<const ErrorModel> error_model_;
   LoopMetrics metrics_;
-  Vector estimate_, input_;
+  Vector input_;
   Plant plant_;
   RemoteEstimator estimator_;
   Matrix L_, Q_, R_;

@@ -58,6 +58,8 @@ class RemoteEstimator {
     record_input(t, &u, 1);
   }
 
+  // x̂ of the last estimate (the initial state before the first).
+  const Vector& last_estimate() const { return estimate_; }
   Step freshest_step() const { return freshest_step_; }  // ν
   Step estimate_step() const { return estimate_step_; }
   // Δ at the last estimate: estimate_step() − ν used by it.
