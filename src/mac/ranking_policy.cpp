@@ -19,21 +19,9 @@ const char* name(RankingMetric metric) {
   return "unknown";
 }
 
-double RankingPolicy::log_metric(const LoopView& view) const {
-  switch (metric) {
-    case RankingMetric::age:
-      return view.estimated_age > 0 ? std::log(static_cast<double>(view.estimated_age))
-                                    : -std::numeric_limits<double>::infinity();
-    case RankingMetric::mse:
-    case RankingMetric::nmse:
-      if (view.error_model == nullptr) {
-        throw std::invalid_argument(std::string("RankingPolicy: metric ") + name(metric) +
-                                    " needs an error model for loop " + std::to_string(view.loop));
-      }
-      return metric == RankingMetric::mse ? view.error_model->log_mse(view.estimated_age)
-                                          : view.error_model->log_nmse(view.estimated_age);
-  }
-  return 0.0;
+void RankingPolicy::throw_no_error_model(const LoopView& view) const {
+  throw std::invalid_argument(std::string("RankingPolicy: metric ") + name(metric) +
+                              " needs an error model for loop " + std::to_string(view.loop));
 }
 
 double RankingPolicy::log_reliability_term(const LoopView& view) const {

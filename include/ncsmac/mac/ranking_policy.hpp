@@ -48,10 +48,26 @@ struct RankingPolicy {
   // The terms of log_score: log f(Δ̃) (same errors) and [channel_aware] log r (0 otherwise);
   // log_score(view) == log_reliability_term(view) + log_metric(view) when channel_aware, and
   // log_metric(view) otherwise, bit for bit.
-  double log_metric(const LoopView& view) const;
+  // Inline: MEF's schedule evaluates it for every loop in every slot of a frame.
+  double log_metric(const LoopView& view) const {
+    switch (metric) {
+      case RankingMetric::age:
+        return view.estimated_age > 0 ? std::log(static_cast<double>(view.estimated_age))
+                                      : -std::numeric_limits<double>::infinity();
+      case RankingMetric::mse:
+      case RankingMetric::nmse:
+        if (view.error_model == nullptr) throw_no_error_model(view);
+        return metric == RankingMetric::mse ? view.error_model->log_mse(view.estimated_age)
+                                            : view.error_model->log_nmse(view.estimated_age);
+    }
+    return 0.0;
+  }
   double log_reliability_term(const LoopView& view) const;
 
   friend bool operator==(const RankingPolicy&, const RankingPolicy&) = default;
+
+ private:
+  [[noreturn]] void throw_no_error_model(const LoopView& view) const;
 };
 
 // eq. wifresh: {age, channel-aware}.
