@@ -11,6 +11,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
 namespace ncsmac::mac {
 namespace {
 
@@ -63,10 +69,89 @@ TEST(ChannelReliability, ManyEventsStayExact) {
   EXPECT_DOUBLE_EQ(r.reliability(1, 10'000 * ms), 126.0 / 250.0);
 }
 
+TEST(ChannelReliability, CountsAndNextExpiryFollowTheOldestEventHeld) {
+  ChannelReliability r(2, 10 * ms);
+  constexpr TimeNs none = std::numeric_limits<TimeNs>::max();
+  EXPECT_EQ(r.next_expiry(1), none);
+  r.on_poll_sent(1 * ms, 1);
+  EXPECT_EQ(r.next_expiry(1), 11 * ms);
+  r.on_poll_sent(3 * ms, 1);
+  r.on_data_received(3 * ms, 1);
+  ChannelReliability::Counts c = r.counts(1, 3 * ms);
+  EXPECT_EQ(c.data, 1u);
+  EXPECT_EQ(c.polls, 2u);
+  EXPECT_EQ(r.next_expiry(1), 11 * ms);
+  EXPECT_EQ(r.next_expiry(2), none);
+  c = r.counts(1, 11 * ms - 1);
+  EXPECT_EQ(c.polls, 2u);
+  c = r.counts(1, 11 * ms);  // the poll at 1 ms left
+  EXPECT_EQ(c.data, 1u);
+  EXPECT_EQ(c.polls, 1u);
+  EXPECT_EQ(r.next_expiry(1), 13 * ms);
+  c = r.counts(1, 13 * ms);
+  EXPECT_EQ(c.data, 0u);
+  EXPECT_EQ(c.polls, 0u);
+  EXPECT_EQ(r.next_expiry(1), none);
+  EXPECT_THROW((void)r.next_expiry(0), std::out_of_range);
+  EXPECT_THROW((void)r.next_expiry(3), std::out_of_range);
+  EXPECT_THROW((void)r.counts(3, 13 * ms), std::out_of_range);
+}
+
+// Against a brute-force count over every event ever added: three loops, events at random
+// (often equal) times, queries in between, so each loop's window fills, empties and refills
+// many times over.
+TEST(ChannelReliability, MatchesABruteForceCountOverLongRandomRuns) {
+  constexpr std::size_t loops = 3;
+  constexpr DurationNs window = 5 * ms;
+  ChannelReliability r(loops, window);
+  std::vector<std::vector<TimeNs>> polls(loops);
+  std::vector<std::vector<TimeNs>> data(loops);
+  std::mt19937_64 rng(7);
+  TimeNs now = 0;
+  for (int k = 0; k < 20'000; ++k) {
+    now += static_cast<TimeNs>(rng() % 4) * (ms / 4);
+    const auto loop = static_cast<LoopId>(1 + rng() % loops);
+    const std::uint64_t action = rng() % 8;
+    // Bursts: some steps add several events to one loop at once.
+    const int repeat = action == 0 ? 1 + static_cast<int>(rng() % 40) : 1;
+    for (int j = 0; j < repeat; ++j) {
+      if (action < 3) {
+        r.on_poll_sent(now, loop);
+        polls[loop - 1].push_back(now);
+      } else if (action < 5) {
+        r.on_data_received(now, loop);
+        data[loop - 1].push_back(now);
+      }
+    }
+    const auto in_window = [&](const std::vector<TimeNs>& events) {
+      std::size_t n = 0;
+      for (const TimeNs e : events) n += now - e < window ? 1 : 0;
+      return n;
+    };
+    const ChannelReliability::Counts c = r.counts(loop, now);
+    ASSERT_EQ(c.polls, in_window(polls[loop - 1])) << "step " << k;
+    ASSERT_EQ(c.data, in_window(data[loop - 1])) << "step " << k;
+    TimeNs oldest = std::numeric_limits<TimeNs>::max();
+    for (const auto* events : {&polls[loop - 1], &data[loop - 1]}) {
+      for (const TimeNs e : *events) {
+        if (now - e < window) oldest = std::min(oldest, e);
+      }
+    }
+    const TimeNs expected = oldest == std::numeric_limits<TimeNs>::max() ? oldest : oldest + window;
+    ASSERT_EQ(r.next_expiry(loop), expected) << "step " << k;
+    ASSERT_DOUBLE_EQ(r.reliability(loop, now),
+                     static_cast<double>(c.data + 1) / static_cast<double>(c.polls + 1));
+  }
+}
+
 TEST(ChannelReliability, RejectsTimeGoingBackAndUnknownLoops) {
   ChannelReliability r(2);
   r.on_poll_sent(10 * ms, 1);
   EXPECT_THROW(r.on_poll_sent(5 * ms, 2), std::logic_error);
+  EXPECT_THROW(r.on_data_received(5 * ms, 1), std::logic_error);
+  EXPECT_THROW((void)r.counts(1, 5 * ms), std::logic_error);
+  EXPECT_THROW(r.on_poll_sent(10 * ms, 3), std::out_of_range);
+  EXPECT_THROW(r.on_data_received(10 * ms, 0), std::out_of_range);
   EXPECT_THROW((void)r.reliability(3, 10 * ms), std::out_of_range);
   EXPECT_THROW((void)r.reliability(0, 10 * ms), std::out_of_range);
   EXPECT_THROW(ChannelReliability(2, 0), std::invalid_argument);

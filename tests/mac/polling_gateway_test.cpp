@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <memory>
+#include <random>
 #include <vector>
 
+#include "ncsmac/mac/gateway_loop_views.hpp"
 #include "ncsmac/mac/polling_node.hpp"
 
 namespace ncsmac::mac {
@@ -294,6 +297,141 @@ TEST(PollingGateway, AnUnansweringLoopCostsATimeoutPerPoll) {
   EXPECT_LT(w.gw.channel_reliability().reliability(2, 2000 * ms), 0.1);
   EXPECT_GT(w.fresh[0], 80u);
   EXPECT_GT(w.fresh[2], 80u);
+}
+
+// The GW's ranking against the reference, select(gateway_loop_views(...)) on a tracker and a
+// ChannelReliability fed the same events, over long pseudo-random runs: every poll goes to the
+// loop the reference picks and loop_views() equals the reference views, for every policy.
+// The loops share models (equal scores, so ties to the lowest id), one is noiseless (score
+// −infinity whatever its age) and one is 2×2; data comes from polled and unpolled loops, as
+// repeats, older updates and late answers, polls time out, and windows and periods are short
+// enough that Δ̃ ticks and events leave the window between polls, also exactly at a poll.
+TEST(PollingGateway, EveryPollGoesToTheReferenceArgmax) {
+  const ErrorModel easy = scalar_model(1.0);
+  const ErrorModel hard = scalar_model(1.2);
+  const ErrorModel stable = scalar_model(0.5);
+  const ErrorModel noiseless(Matrix::Constant(1, 1, 1.1), Matrix::Zero(1, 1));
+  Matrix a2(2, 2);
+  a2 << 1.1, 0.2, 0.0, 0.9;
+  const ErrorModel planar(a2, Matrix::Identity(2, 2));
+  const std::vector<const ErrorModel*> kinds = {&easy, &hard, &stable, &noiseless, &planar};
+  constexpr std::size_t loops = 9;
+  std::vector<const ErrorModel*> models;
+  for (std::size_t i = 0; i < loops; ++i) models.push_back(kinds[i % kinds.size()]);
+
+  const RankingPolicy policies[] = {wifresh(),
+                                    pmef(),
+                                    pmef(RankingMetric::mse),
+                                    mef(),
+                                    mef(RankingMetric::mse),
+                                    RankingPolicy{RankingMetric::age, false}};
+  struct Timing {
+    DurationNs window;
+    DurationNs period;
+    DurationNs timeout;
+  };
+  const Timing timings[] = {
+      {500 * ms, 10 * ms, 8 * ms}, {20 * ms, 7 * ms, 3 * ms}, {3 * ms, 1 * ms, 1 * ms}};
+  std::uint64_t seed = 1;
+  for (const RankingPolicy& policy : policies) {
+    for (const Timing& timing : timings) {
+      SCOPED_TRACE(testing::Message()
+                   << name(policy.metric) << (policy.channel_aware ? " r" : "") << " window "
+                   << timing.window << " period " << timing.period);
+      PollingGatewayConfig config{policy, timing.timeout, timing.window};
+      PollingGateway gw(config, loops, timing.period, models);
+      GatewayAgeTracker ages(loops, timing.period);
+      ChannelReliability reliability(loops, timing.window);
+      std::mt19937_64 rng(seed++);
+      std::vector<Step> newest(loops, 0);
+      LoopId polled_loop = no_loop;
+      TimeNs deadline = 0;
+      std::uint64_t polls = 0;
+      MacActions out;
+      // The reference's choice at `now`, sent as the GW sends its poll.
+      const auto expect_poll = [&](TimeNs now) {
+        const LoopId expected = select(gateway_loop_views(now, ages, reliability, models), policy);
+        reliability.on_poll_sent(now, expected);
+        polled_loop = expected;
+        deadline = now + timing.timeout;
+        ASSERT_EQ(out.transmit.size(), 1u);
+        ASSERT_EQ(std::get<Poll>(out.transmit[0].payload).loop_id, expected) << "poll " << polls;
+        ASSERT_EQ(gw.polled_loop(), expected);
+        ++polls;
+      };
+      TimeNs now = static_cast<TimeNs>(rng() % 8) * (ms / 4);
+      gw.start(now, out);
+      expect_poll(now);
+      for (int k = 0; k < 4000 && !testing::Test::HasFatalFailure(); ++k) {
+        out.clear();
+        now += static_cast<TimeNs>(rng() % 9) * (ms / 4);
+        const std::uint64_t action = rng() % 8;
+        if (action < 4) {
+          // Data: from the polled loop (an answer), or from any loop, loop N + 1 included.
+          const LoopId loop =
+              action < 3 ? polled_loop : static_cast<LoopId>(1 + rng() % (loops + 1));
+          Step nu = rng() % 4 == 0 ? 0 : 1;
+          if (loop <= loops) {
+            nu = action == 3 && rng() % 2 == 0 ? newest[loop - 1] - 1 : newest[loop - 1] + nu;
+            newest[loop - 1] = std::max(newest[loop - 1], nu);
+          }
+          gw.handle_frame(now, data_frame(loop, nu), out);
+          ASSERT_EQ(out.deliver.size(), 1u);
+          if (loop <= loops) ages.on_data(now, loop, nu);
+          if (loop == polled_loop) {
+            reliability.on_data_received(now, loop);
+            expect_poll(now);
+          } else {
+            ASSERT_TRUE(out.transmit.empty());
+          }
+        } else if (action < 6) {
+          gw.handle_timer(now, out);
+          if (now >= deadline) {
+            expect_poll(now);
+          } else {
+            ASSERT_TRUE(out.empty());
+          }
+        }
+        // The views the GW would rank now, as the reference has them.
+        const std::vector<LoopView> views = gw.loop_views(now);
+        const std::vector<LoopView> reference = gateway_loop_views(now, ages, reliability, models);
+        ASSERT_EQ(views.size(), reference.size());
+        for (std::size_t i = 0; i < views.size(); ++i) {
+          ASSERT_EQ(views[i].estimated_age, reference[i].estimated_age) << "loop " << i + 1;
+          ASSERT_EQ(views[i].reliability, reference[i].reliability) << "loop " << i + 1;
+        }
+      }
+      EXPECT_GT(polls, 1000u);
+      EXPECT_EQ(gw.polls_sent(), polls);
+    }
+  }
+}
+
+// Without error models (WiFresh needs none) the ranking is the same.
+TEST(PollingGateway, WiFreshWithoutModelsMatchesTheReference) {
+  PollingGateway gw(PollingGatewayConfig{wifresh(), 2 * ms, 15 * ms}, 4, 3 * ms);
+  GatewayAgeTracker ages(4, 3 * ms);
+  ChannelReliability reliability(4, 15 * ms);
+  MacActions out;
+  std::mt19937_64 rng(99);
+  TimeNs now = 0;
+  gw.start(now, out);
+  for (int k = 0; k < 2000; ++k) {
+    const LoopId expected = select(gateway_loop_views(now, ages, reliability, {}), wifresh());
+    ASSERT_EQ(out.transmit.size(), 1u);
+    ASSERT_EQ(std::get<Poll>(out.transmit[0].payload).loop_id, expected) << "poll " << k;
+    reliability.on_poll_sent(now, expected);
+    out.clear();
+    now += static_cast<TimeNs>(1 + rng() % 8) * (ms / 4);
+    if (rng() % 3 != 0) {
+      gw.handle_frame(now, data_frame(expected, k), out);
+      ages.on_data(now, expected, k);
+      reliability.on_data_received(now, expected);
+    } else {
+      now = std::max(now, gw.next_wakeup().value());
+      gw.handle_timer(now, out);
+    }
+  }
 }
 
 TEST(PollingGateway, RunsAreDeterministic) {
