@@ -1,72 +1,36 @@
 #include "ncsmac/mac/channel_reliability.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace ncsmac::mac {
 
-namespace {
-
-void drop_expired(std::deque<TimeNs>& events, TimeNs now, DurationNs window) {
-  while (!events.empty() && now - events.front() >= window) events.pop_front();
-}
-
-}  // namespace
-
 ChannelReliability::ChannelReliability(std::size_t loop_count, DurationNs window)
-    : window_(window), loops_(loop_count) {
+    : window_(window), loop_count_(loop_count), loops_(loop_count) {
   if (window <= 0) throw std::invalid_argument("ChannelReliability: the window must be > 0 ns");
 }
 
-ChannelReliability::Events& ChannelReliability::advance(LoopId loop, TimeNs now) const {
-  if (loop == no_loop || loop > loops_.size()) {
-    throw std::out_of_range("ChannelReliability: loop " + std::to_string(loop) + " is not in 1.." +
-                            std::to_string(loops_.size()));
+void ChannelReliability::grow(Events& events) {
+  const std::size_t capacity = std::max<std::size_t>(8, 2 * events.ring.size());
+  std::vector<Event> ring(capacity);
+  for (std::size_t k = 0; k < events.size; ++k) {
+    ring[k] = events.ring[(events.head + k) & events.mask];
   }
-  if (now < latest_now_) {
-    throw std::logic_error("ChannelReliability: time went back from " +
-                           std::to_string(latest_now_) + " ns to " + std::to_string(now) + " ns");
-  }
-  latest_now_ = now;
-  Events& events = loops_[static_cast<std::size_t>(loop) - 1];
-  drop_expired(events.polls, now, window_);
-  drop_expired(events.data, now, window_);
-  return events;
+  events.ring = std::move(ring);
+  events.mask = capacity - 1;
+  events.head = 0;
 }
 
-void ChannelReliability::on_poll_sent(TimeNs now, LoopId loop) {
-  advance(loop, now).polls.push_back(now);
+void ChannelReliability::throw_unknown_loop(LoopId loop) const {
+  throw std::out_of_range("ChannelReliability: loop " + std::to_string(loop) + " is not in 1.." +
+                          std::to_string(loop_count_));
 }
 
-void ChannelReliability::on_data_received(TimeNs now, LoopId loop) {
-  advance(loop, now).data.push_back(now);
-}
-
-TimeNs ChannelReliability::next_expiry(LoopId loop) const {
-  if (loop == no_loop || loop > loops_.size()) {
-    throw std::out_of_range("ChannelReliability: loop " + std::to_string(loop) + " is not in 1.." +
-                            std::to_string(loops_.size()));
-  }
-  const Events& events = loops_[static_cast<std::size_t>(loop) - 1];
-  TimeNs first = std::numeric_limits<TimeNs>::max();
-  if (!events.polls.empty()) first = std::min(first, events.polls.front());
-  if (!events.data.empty()) first = std::min(first, events.data.front());
-  return first == std::numeric_limits<TimeNs>::max() ? first : first + window_;
-}
-
-double ChannelReliability::reliability(LoopId loop, TimeNs now) const {
-  const Events& events = advance(loop, now);
-  return static_cast<double>(events.data.size() + 1) / static_cast<double>(events.polls.size() + 1);
-}
-
-std::size_t ChannelReliability::polls_in_window(LoopId loop, TimeNs now) const {
-  return advance(loop, now).polls.size();
-}
-
-std::size_t ChannelReliability::data_in_window(LoopId loop, TimeNs now) const {
-  return advance(loop, now).data.size();
+void ChannelReliability::throw_time_went_back(TimeNs now) const {
+  throw std::logic_error("ChannelReliability: time went back from " + std::to_string(latest_now_) +
+                         " ns to " + std::to_string(now) + " ns");
 }
 
 }  // namespace ncsmac::mac

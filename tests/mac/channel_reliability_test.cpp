@@ -69,6 +69,7 @@ TEST(ChannelReliability, ManyEventsStayExact) {
   EXPECT_DOUBLE_EQ(r.reliability(1, 10'000 * ms), 126.0 / 250.0);
 }
 
+// counts(), next_expiry() and window(), which gives both at once.
 TEST(ChannelReliability, CountsAndNextExpiryFollowTheOldestEventHeld) {
   ChannelReliability r(2, 10 * ms);
   constexpr TimeNs none = std::numeric_limits<TimeNs>::max();
@@ -95,6 +96,13 @@ TEST(ChannelReliability, CountsAndNextExpiryFollowTheOldestEventHeld) {
   EXPECT_THROW((void)r.next_expiry(0), std::out_of_range);
   EXPECT_THROW((void)r.next_expiry(3), std::out_of_range);
   EXPECT_THROW((void)r.counts(3, 13 * ms), std::out_of_range);
+  EXPECT_THROW((void)r.window(0, 13 * ms), std::out_of_range);
+  r.on_poll_sent(20 * ms, 2);
+  const ChannelReliability::Window w = r.window(2, 25 * ms);
+  EXPECT_EQ(w.counts.polls, 1u);
+  EXPECT_EQ(w.counts.data, 0u);
+  EXPECT_EQ(w.next_expiry, 30 * ms);
+  EXPECT_THROW((void)r.window(2, 24 * ms), std::logic_error);  // time went back
 }
 
 // Against a brute-force count over every event ever added: three loops, events at random
@@ -139,6 +147,10 @@ TEST(ChannelReliability, MatchesABruteForceCountOverLongRandomRuns) {
     }
     const TimeNs expected = oldest == std::numeric_limits<TimeNs>::max() ? oldest : oldest + window;
     ASSERT_EQ(r.next_expiry(loop), expected) << "step " << k;
+    const ChannelReliability::Window w = r.window(loop, now);
+    ASSERT_EQ(w.counts.polls, c.polls) << "step " << k;
+    ASSERT_EQ(w.counts.data, c.data) << "step " << k;
+    ASSERT_EQ(w.next_expiry, expected) << "step " << k;
     ASSERT_DOUBLE_EQ(r.reliability(loop, now),
                      static_cast<double>(c.data + 1) / static_cast<double>(c.polls + 1));
   }
