@@ -1,7 +1,8 @@
 #include "ncsmac/control/error_model.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -86,15 +87,10 @@ double ErrorModel::mse_slow(Step age) const {
   return mse_[static_cast<std::size_t>(age)];
 }
 
-double ErrorModel::log_mse(Step age) const {
+double ErrorModel::log_mse_slow(Step age) const {
   if (age < 0) throw std::out_of_range(fmt::format("ErrorModel: AoI {} < 0", age));
   if (static_cast<std::size_t>(age) >= log_mse_.size()) grow_to(age);
   return log_mse_[static_cast<std::size_t>(age)];
-}
-
-double ErrorModel::log_nmse(Step age) const {
-  if (noise_trace_ == 0.0) return kNegativeInfinity;
-  return log_mse(age) - log_noise_trace_;
 }
 
 }  // namespace ncsmac

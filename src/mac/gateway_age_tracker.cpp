@@ -21,25 +21,4 @@ void GatewayAgeTracker::throw_out_of_range(LoopId loop) const {
                           std::to_string(entries_.size()));
 }
 
-std::size_t GatewayAgeTracker::index(LoopId loop) const {
-  if (loop == no_loop || loop > entries_.size()) throw_out_of_range(loop);
-  return static_cast<std::size_t>(loop) - 1;
-}
-
-bool GatewayAgeTracker::on_data(TimeNs now, LoopId loop, Step generation_step) {
-  Entry& e = entries_[index(loop)];
-  if (e.freshest_step && generation_step <= *e.freshest_step) return false;
-  e.freshest_step = generation_step;
-  e.freshest_arrival = now;
-  return true;
-}
-
-std::optional<Step> GatewayAgeTracker::freshest_generation_step(LoopId loop) const {
-  return entries_[index(loop)].freshest_step;
-}
-
-TimeNs GatewayAgeTracker::freshest_arrival(LoopId loop) const {
-  return entries_[index(loop)].freshest_arrival;
-}
-
 }  // namespace ncsmac::mac

@@ -10,6 +10,8 @@
 // Not thread-safe: a lookup may grow the table. Each simulation run owns its models.
 #pragma once
 
+#include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "ncsmac/core/linalg.hpp"
@@ -35,14 +37,25 @@ class ErrorModel {
     if (noise_trace_ == 0.0) return 0.0;
     return mse(age) / noise_trace_;
   }
-  // ln MSE(Δ): −infinity at Δ = 0 (and for a noiseless loop), finite otherwise.
-  double log_mse(Step age) const;
-  double log_nmse(Step age) const;
+  // ln MSE(Δ): −infinity at Δ = 0 (and for a noiseless loop), finite otherwise. Inline for a
+  // Δ already in the table (the gateways' ranking looks them up on every poll or frame).
+  double log_mse(Step age) const {
+    if (age >= 0 && static_cast<std::size_t>(age) < log_mse_.size()) {
+      return log_mse_[static_cast<std::size_t>(age)];
+    }
+    return log_mse_slow(age);
+  }
+  // ln nMSE(Δ) = ln MSE(Δ) − ln tr(Σ); −infinity for every Δ when tr(Σ) = 0.
+  double log_nmse(Step age) const {
+    if (noise_trace_ == 0.0) return -std::numeric_limits<double>::infinity();
+    return log_mse(age) - log_noise_trace_;
+  }
 
   double noise_trace() const { return noise_trace_; }  // tr(Σ) = MSE(1)
 
  private:
-  double mse_slow(Step age) const;  // checks Δ, grows the table
+  double mse_slow(Step age) const;      // checks Δ, grows the table
+  double log_mse_slow(Step age) const;  // likewise
   void grow_to(Step age) const;
 
   Matrix A_;

@@ -28,31 +28,45 @@ class GatewayAgeTracker {
   // An update of `loop` generated at step ν = generation_step arrived at `now`. Returns true
   // when it is fresher than every earlier one (and so restarts the count). Throws
   // std::out_of_range for a loop outside 1..loop_count.
-  bool on_data(TimeNs now, LoopId loop, Step generation_step);
+  bool on_data(TimeNs now, LoopId loop, Step generation_step) {
+    Entry& e = entries_[index(loop)];
+    if (e.has_step && generation_step <= e.freshest_step) return false;
+    e.has_step = true;
+    e.freshest_step = generation_step;
+    e.freshest_arrival = now;
+    return true;
+  }
 
   // Δ̃ at `now`, in sampling periods, ≥ 1 for now ≥ t_i (clamped to 1 before t_i).
   // Throws std::out_of_range for a loop outside 1..loop_count.
   Step estimated_age(LoopId loop, TimeNs now) const {
-    if (loop == no_loop || loop > entries_.size()) throw_out_of_range(loop);
-    const Entry& e = entries_[static_cast<std::size_t>(loop) - 1];
+    const Entry& e = entries_[index(loop)];
     if (now < e.freshest_arrival) return 1;
     return 1 + (now - e.freshest_arrival) / sample_period_;
   }
 
   // ν of the freshest update received, nullopt before the first one.
-  std::optional<Step> freshest_generation_step(LoopId loop) const;
+  std::optional<Step> freshest_generation_step(LoopId loop) const {
+    const Entry& e = entries_[index(loop)];
+    return e.has_step ? std::optional<Step>(e.freshest_step) : std::nullopt;
+  }
   // t_i: when the freshest update arrived (0 before the first one).
-  TimeNs freshest_arrival(LoopId loop) const;
+  TimeNs freshest_arrival(LoopId loop) const { return entries_[index(loop)].freshest_arrival; }
 
   std::size_t loop_count() const { return entries_.size(); }
   DurationNs sample_period() const { return sample_period_; }
 
  private:
   struct Entry {
-    std::optional<Step> freshest_step;
+    Step freshest_step = 0;  // ν of the freshest update, when has_step
     TimeNs freshest_arrival = 0;
+    bool has_step = false;
   };
-  std::size_t index(LoopId loop) const;  // loop − 1, or std::out_of_range
+  // loop − 1, or std::out_of_range.
+  std::size_t index(LoopId loop) const {
+    if (loop == no_loop || loop > entries_.size()) throw_out_of_range(loop);
+    return static_cast<std::size_t>(loop) - 1;
+  }
   [[noreturn]] void throw_out_of_range(LoopId loop) const;
 
   DurationNs sample_period_;
