@@ -6,6 +6,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <utility>
 
 #include "ncsmac/mac/gateway_loop_views.hpp"
@@ -18,6 +19,11 @@ void check(bool ok, const std::string& problem) {
   if (!ok) throw std::invalid_argument("PollingGateway: " + problem);
 }
 
+// Tables stop growing here; larger arguments are computed on each use (the same values).
+constexpr std::size_t max_log_f_entries = std::size_t{1} << 16;  // per table
+constexpr std::size_t max_log_f_total = std::size_t{1} << 22;    // all tables: 32 MiB
+constexpr std::size_t max_log_r_dim = 256;
+
 }  // namespace
 
 PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_count,
@@ -25,6 +31,7 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
                                std::vector<const ErrorModel*> error_models)
     : config_(config),
       loop_count_(loop_count),
+      sample_period_(sample_period),
       error_models_(std::move(error_models)),
       ages_(loop_count, sample_period),
       reliability_(loop_count, config.reliability_window) {
@@ -39,98 +46,161 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
       check(model != nullptr, "the mse and nmse metrics need an error model for every loop");
     }
   }
+  static_assert(sizeof(LoopRank) == 64);
+  ranks_.assign(loop_count_, LoopRank{});
+  log_f_table_.assign(loop_count_, 0);
+  if (config_.policy.metric == RankingMetric::age) {
+    log_f_models_.push_back(nullptr);
+  } else {
+    std::unordered_map<const ErrorModel*, std::size_t> table_of;
+    for (std::size_t i = 0; i < loop_count_; ++i) {
+      const auto [it, added] = table_of.try_emplace(error_models_[i], log_f_models_.size());
+      if (added) log_f_models_.push_back(error_models_[i]);
+      log_f_table_[i] = it->second;
+    }
+  }
+  for (std::size_t i = 0; i < loop_count_; ++i) {
+    LoopRank& rank = ranks_[i];
+    // Before any update t_i = 0: Δ̃ = 1 until T_s.
+    rank.age_until = sample_period_;
+    rank.log_f = log_f(rank, i);
+    if (!config_.policy.channel_aware) {
+      rank.reliability_until = std::numeric_limits<TimeNs>::max();
+    }
+  }
 }
 
 std::vector<LoopView> PollingGateway::loop_views(TimeNs now) const {
   return gateway_loop_views(now, ages_, reliability_, error_models_);
 }
 
-double PollingGateway::log_reliability(std::size_t data, std::size_t polls) {
-  if (polls >= log_reliability_.size()) log_reliability_.resize(polls + 1);
-  std::vector<double>& row = log_reliability_[polls];
-  if (data >= row.size()) row.resize(data + 1, std::numeric_limits<double>::quiet_NaN());
-  double& value = row[data];
-  if (std::isnan(value)) {
-    // As ChannelReliability::reliability and RankingPolicy::log_score compute it.
-    value = std::log(static_cast<double>(data + 1) / static_cast<double>(polls + 1));
+double PollingGateway::log_f_slow(std::size_t index) {
+  // As RankingPolicy::log_score computes f's logarithm. A NaN is kept as −infinity: log r is
+  // finite (r = (d + 1)/(p + 1)), so log r + log f is NaN exactly when log f is, and a NaN
+  // score ranks as −infinity.
+  const auto value_at = [&](std::size_t table, Step a) {
+    const ErrorModel* model = log_f_models_[table];
+    double value = 0.0;
+    if (model == nullptr) {
+      value = a > 0 ? std::log(static_cast<double>(a)) : -std::numeric_limits<double>::infinity();
+    } else {
+      value = config_.policy.metric == RankingMetric::mse ? model->log_mse(a) : model->log_nmse(a);
+    }
+    return std::isnan(value) ? -std::numeric_limits<double>::infinity() : value;
+  };
+  const Step age = ranks_[index].age;
+  const auto needed = static_cast<std::size_t>(age) + 1;
+  const std::size_t tables = log_f_models_.size();
+  const std::size_t limit =
+      std::max(std::size_t{64}, std::min(max_log_f_entries, max_log_f_total / tables));
+  if (age < 0 || needed > limit) return value_at(log_f_table_[index], age);  // (throws for Δ < 0)
+  const std::size_t entries =
+      std::min(limit, std::max({needed, 2 * log_f_entries_, std::size_t{64}}));
+  std::vector<double> grown(tables * entries);
+  for (std::size_t t = 0; t < tables; ++t) {
+    for (std::size_t a = 0; a < entries; ++a) {
+      grown[t * entries + a] =
+          a < log_f_entries_ ? log_f_[t * log_f_entries_ + a] : value_at(t, static_cast<Step>(a));
+    }
   }
-  return value;
+  log_f_ = std::move(grown);
+  log_f_entries_ = entries;
+  for (std::size_t i = 0; i < loop_count_; ++i) ranks_[i].log_f_base = log_f_table_[i] * entries;
+  return log_f_[ranks_[index].log_f_base + static_cast<std::size_t>(age)];
 }
 
-double PollingGateway::log_age(Step age) {
-  if (age <= 0) return -std::numeric_limits<double>::infinity();
-  const auto index = static_cast<std::size_t>(age);
-  if (index >= log_age_.size()) {
-    log_age_.resize(std::max(index + 1, 2 * log_age_.size()),
-                    std::numeric_limits<double>::quiet_NaN());
-  }
-  double& value = log_age_[index];
-  if (std::isnan(value)) value = std::log(static_cast<double>(age));
-  return value;
-}
-
-LoopId PollingGateway::select_next(TimeNs now) {
-  const RankingPolicy& policy = config_.policy;
-  if (now < last_select_) {
-    // Time went back: let the trackers report it as the views would.
-    return select(loop_views(now), policy);
-  }
-  last_select_ = now;
-  if (rank_cache_.size() != loop_count_) rank_cache_.assign(loop_count_, RankCache{});
-  const DurationNs period = ages_.sample_period();
-  LoopId best = no_loop;
-  double best_score = 0.0;
-  for (std::size_t i = 0; i < loop_count_; ++i) {
-    const auto loop = static_cast<LoopId>(i + 1);
-    RankCache& cache = rank_cache_[i];
-    bool changed = false;
-    if (now >= cache.age_until) {
-      // RankingPolicy::log_score of gateway_loop_views' view, term by term.
-      const Step age = ages_.estimated_age(loop, now);
-      const TimeNs arrival = ages_.freshest_arrival(loop);
-      cache.age_until = now < arrival ? arrival + period : arrival + age * period;
-      if (policy.metric == RankingMetric::age) {
-        cache.log_f = log_age(age);
-      } else {
-        const ErrorModel* model = error_models_.empty() ? nullptr : error_models_[i];
-        if (model == nullptr) {
-          const LoopView view{loop, age, 1.0, nullptr};
-          return select(std::span<const LoopView>(&view, 1), policy);  // throws as log_score does
-        }
-        cache.log_f =
-            policy.metric == RankingMetric::mse ? model->log_mse(age) : model->log_nmse(age);
+double PollingGateway::log_reliability_slow(std::size_t data, std::size_t polls) {
+  // As ChannelReliability::reliability and RankingPolicy::log_score compute it.
+  const double value = std::log(static_cast<double>(data + 1) / static_cast<double>(polls + 1));
+  const std::size_t needed = std::max(data, polls) + 1;
+  if (needed > max_log_r_dim) return value;
+  if (needed > log_r_dim_) {
+    std::size_t shift = std::max<std::size_t>(log_r_shift_, 4);
+    while ((std::size_t{1} << shift) < needed) ++shift;
+    std::vector<double> grown(std::size_t{1} << (2 * shift),
+                              std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t p = 0; p < log_r_dim_; ++p) {
+      for (std::size_t d = 0; d < log_r_dim_; ++d) {
+        grown[(p << shift) | d] = log_r_[(p << log_r_shift_) | d];
       }
-      changed = true;
     }
-    if (policy.channel_aware && now >= cache.reliability_until) {
-      const ChannelReliability::Counts counts = reliability_.counts(loop, now);
-      cache.log_r = log_reliability(counts.data, counts.polls);
-      cache.reliability_until = reliability_.next_expiry(loop);
-      changed = true;
+    log_r_ = std::move(grown);
+    log_r_shift_ = shift;
+    log_r_dim_ = std::size_t{1} << shift;
+  }
+  log_r_[(polls << log_r_shift_) | data] = value;
+  return value;
+}
+
+inline void PollingGateway::refresh_reliability(LoopRank& rank, LoopId loop, TimeNs now) {
+  const ChannelReliability::Window window = reliability_.window(loop, now);
+  rank.log_r = log_reliability(window.counts.data, window.counts.polls);
+  rank.reliability_until = window.next_expiry;
+}
+
+template <bool channel_aware>
+LoopId PollingGateway::select_cached(TimeNs now) {
+  // The first loop of largest score: a later loop must score strictly more, and one at
+  // −infinity never replaces loop 1, as in select(). (Nothing below moves ranks_.)
+  LoopRank* const first = ranks_.data();
+  LoopRank* const end = first + loop_count_;
+  const DurationNs period = sample_period_;
+  const LoopRank* best = first;
+  double best_score = -std::numeric_limits<double>::infinity();
+  for (LoopRank* rank = first; rank != end; ++rank) {
+    if (now >= rank->until) {
+      if (now >= rank->age_until) {
+        // Δ̃ ticked (GatewayAgeTracker::estimated_age); now ≥ t_i + age · T_s > t_i.
+        if (now - rank->age_until < period) {
+          // Once since the last refresh: the same as the division below.
+          ++rank->age;
+          rank->age_until += period;
+        } else {
+          const TimeNs arrival = rank->age_until - rank->age * period;  // t_i
+          rank->age = 1 + (now - arrival) / period;
+          rank->age_until = arrival + rank->age * period;
+        }
+        rank->log_f = log_f(*rank, static_cast<std::size_t>(rank - first));
+      }
+      if constexpr (channel_aware) {
+        if (now >= rank->reliability_until) {
+          refresh_reliability(*rank, static_cast<LoopId>(rank - first + 1), now);
+        }
+        // RankingPolicy::log_score: eq. polmef / eq. wifresh as log r + log f(Δ̃); never NaN
+        // (log_f_slow).
+        rank->score = rank->log_r + rank->log_f;
+        rank->until = std::min(rank->age_until, rank->reliability_until);
+      } else {
+        rank->score = rank->log_f;  // eq. mef
+        rank->until = rank->age_until;
+      }
     }
-    if (changed) {
-      double score = policy.channel_aware ? cache.log_r + cache.log_f : cache.log_f;
-      if (std::isnan(score)) score = -std::numeric_limits<double>::infinity();  // never preferred
-      cache.score = score;
-    }
-    const double score = cache.score;
-    if (best == no_loop || score > best_score || (score == best_score && loop < best)) {
-      best = loop;
+    const double score = rank->score;
+    if (score > best_score) {
+      best = rank;
       best_score = score;
     }
   }
-  return best;
+  return static_cast<LoopId>(best - first + 1);
+}
+
+LoopId PollingGateway::select_next(TimeNs now) {
+  if (now < last_select_) {
+    // Time went back: let the trackers report it as the views would.
+    return select(loop_views(now), config_.policy);
+  }
+  last_select_ = now;
+  return config_.policy.channel_aware ? select_cached<true>(now) : select_cached<false>(now);
 }
 
 void PollingGateway::poll_next(TimeNs now, MacActions& out) {
-  polled_loop_ = select_next(now);
+  const LoopId loop = select_next(now);
+  polled_loop_ = loop;
   poll_time_ = now;
-  reliability_.on_poll_sent(now, polled_loop_);
-  if (!rank_cache_.empty())
-    rank_cache_[polled_loop_ - 1U].reliability_until = std::numeric_limits<TimeNs>::min();
+  reliability_.on_poll_sent(now, loop);
+  reliability_changed(loop);  // TX^P + 1
   out.transmit.push_back(
-      Frame{MacHeader{next_sequence_++, gateway_address, node_address(polled_loop_)},
-            Poll{polled_loop_}});
+      Frame{MacHeader{next_sequence_++, gateway_address, node_address(loop)}, Poll{loop}});
   ++polls_sent_;
 }
 
@@ -143,15 +213,20 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
   const auto* data = std::get_if<Data>(&frame.payload);
   if (data == nullptr || frame.header.destination != gateway_address) return;
   out.deliver.push_back(*data);
-  if (data->loop_id == no_loop || data->loop_id > loop_count_) return;
-  ages_.on_data(now, data->loop_id, data->generation_step);
-  if (!rank_cache_.empty())
-    rank_cache_[data->loop_id - 1U].age_until = std::numeric_limits<TimeNs>::min();
-  if (!started_ || data->loop_id != polled_loop_) return;
-  reliability_.on_data_received(now, data->loop_id);
-  if (!rank_cache_.empty()) {
-    rank_cache_[data->loop_id - 1U].reliability_until = std::numeric_limits<TimeNs>::min();
+  const LoopId loop = data->loop_id;
+  if (loop == no_loop || loop > loop_count_) return;
+  if (ages_.on_data(now, loop, data->generation_step)) {
+    // A fresher update: t_i = now, Δ̃ = 1 until now + T_s (an older or repeated one changes
+    // nothing).
+    LoopRank& rank = ranks_[loop - 1U];
+    rank.age = 1;
+    rank.age_until = now + sample_period_;
+    rank.log_f = log_f(rank, loop - 1U);
+    rank.until = stale;
   }
+  if (!started_ || loop != polled_loop_) return;
+  reliability_.on_data_received(now, loop);
+  reliability_changed(loop);  // RX^D + 1
   poll_next(now, out);
 }
 

@@ -434,6 +434,31 @@ TEST(PollingGateway, WiFreshWithoutModelsMatchesTheReference) {
   }
 }
 
+// Ages beyond the GW's memo tables (65536 periods) rank as the views do: T_s = 1 ns, so Δ̃
+// reaches 10^5 and more.
+TEST(PollingGateway, HugeAgesMatchTheReference) {
+  const ErrorModel easy = scalar_model(1.0);
+  const ErrorModel hard = scalar_model(1.2);
+  const std::vector<const ErrorModel*> models = {&easy, &hard, &easy};
+  for (const RankingPolicy policy : {wifresh(), pmef()}) {
+    PollingGateway gw(PollingGatewayConfig{policy, 30'000, 50'000}, 3, 1, models);
+    MacActions out;
+    TimeNs now = 100'000;
+    for (int k = 0; k < 12; ++k) {
+      const LoopId expected = select(gw.loop_views(now), policy);
+      out.clear();
+      if (k == 0) {
+        gw.start(now, out);
+      } else {
+        gw.handle_timer(now, out);
+      }
+      ASSERT_EQ(out.transmit.size(), 1u);
+      EXPECT_EQ(std::get<Poll>(out.transmit[0].payload).loop_id, expected) << "poll " << k;
+      now += 30'000 + 7'919 * k;  // past the deadline, by a little more each time
+    }
+  }
+}
+
 TEST(PollingGateway, RunsAreDeterministic) {
   const ErrorModel easy = scalar_model(1.0);
   const ErrorModel hard = scalar_model(1.2);

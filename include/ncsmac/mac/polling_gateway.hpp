@@ -60,18 +60,61 @@ class PollingGateway final : public GatewayMac {
   std::vector<LoopView> loop_views(TimeNs now) const;
 
  private:
+  // Δ̃ (kept as age with the time it next ticks, age_until = t_i + age · T_s, so t_i need not
+  // be kept: Δ̃ = age for now < age_until, also before t_i where Δ̃ is clamped to 1), its
+  // log f, log r and the score of one loop, with when they go stale. One cache line, so that
+  // a poll reads one dense array.
+  struct LoopRank {
+    TimeNs until = stale;  // score is valid for now < until = min(age_until, reliability_until)
+    double score = 0.0;    // [channel_aware] log r + log f(Δ̃); −infinity where NaN
+    TimeNs age_until = 0;
+    TimeNs reliability_until = stale;  // log_r is valid for now < reliability_until
+    Step age = 1;
+    double log_f = 0.0;          // log f(age); −infinity where f's logarithm is NaN
+    double log_r = 0.0;          // log r; 0 and never stale for channel-unaware policies
+    std::size_t log_f_base = 0;  // where its table starts in log_f_
+  };
+  static constexpr TimeNs stale = std::numeric_limits<TimeNs>::min();
+
   void poll_next(TimeNs now, MacActions& out);
   // select(loop_views(now), config_.policy), without the views: the same scores from the same
-  // arithmetic. Each loop's score is cached with the times its inputs change next (Δ̃ ticks
-  // every T_s after t_i; r changes when an event leaves the window or is added), so a poll
-  // recomputes only the loops whose inputs changed and compares cached scores for the rest.
-  // The logarithms of r = (d + 1)/(p + 1) and of Δ̃ are memoised (functions of integers).
+  // arithmetic, the same tie-break (the lowest loop id; a NaN score counts as −infinity).
+  // Each loop's score is cached with the time its inputs change next (Δ̃ ticks every T_s
+  // after t_i; r changes when an event leaves the window), and is marked stale when an event
+  // is added or a fresher update arrives; a poll recomputes only the stale loops and compares
+  // cached scores for the rest.
   LoopId select_next(TimeNs now);
-  double log_reliability(std::size_t data, std::size_t polls);
-  double log_age(Step age);
+  template <bool channel_aware>
+  LoopId select_cached(TimeNs now);
+  // log r from the window at `now` (eq. channelrel), and when it goes stale.
+  void refresh_reliability(LoopRank& rank, LoopId loop, TimeNs now);
+  // log f(Δ) for rank = ranks_[index] at Δ = rank.age, from its table (grown on demand).
+  double log_f(const LoopRank& rank, std::size_t index) {
+    const auto age = static_cast<std::size_t>(rank.age);
+    if (age < log_f_entries_) return log_f_[rank.log_f_base + age];
+    return log_f_slow(index);
+  }
+  double log_f_slow(std::size_t index);
+  // log r = log((d + 1)/(p + 1)) (eq. channelrel), memoised: a function of two integers.
+  double log_reliability(std::size_t data, std::size_t polls) {
+    if ((data | polls) < log_r_dim_) {
+      const double value = log_r_[(polls << log_r_shift_) | data];
+      if (value == value) return value;  // NaN: not computed yet
+    }
+    return log_reliability_slow(data, polls);
+  }
+  double log_reliability_slow(std::size_t data, std::size_t polls);
+  // After an event that changes TX^P or RX^D of `loop`.
+  void reliability_changed(LoopId loop) {
+    if (!config_.policy.channel_aware) return;
+    LoopRank& rank = ranks_[loop - 1U];
+    rank.reliability_until = stale;
+    rank.until = stale;
+  }
 
   PollingGatewayConfig config_;
   std::size_t loop_count_;
+  DurationNs sample_period_;
   std::vector<const ErrorModel*> error_models_;
   GatewayAgeTracker ages_;
   ChannelReliability reliability_;
@@ -81,17 +124,19 @@ class PollingGateway final : public GatewayMac {
   std::uint16_t next_sequence_ = 0;
   std::uint64_t polls_sent_ = 0;
   std::uint64_t timeouts_ = 0;
-  struct RankCache {
-    TimeNs age_until = std::numeric_limits<TimeNs>::min();  // log_f valid for now < age_until
-    TimeNs reliability_until = std::numeric_limits<TimeNs>::min();  // log_r likewise
-    double log_f = 0.0;
-    double log_r = 0.0;
-    double score = 0.0;
-  };
-  std::vector<RankCache> rank_cache_;  // index loop − 1
+  std::vector<LoopRank> ranks_;  // index loop − 1
   TimeNs last_select_ = std::numeric_limits<TimeNs>::min();
-  std::vector<std::vector<double>> log_reliability_;  // [polls][data], NaN: not yet computed
-  std::vector<double> log_age_;                       // [Δ̃], NaN: not yet computed
+  // log f(Δ) by Δ = 0..log_f_entries_ − 1: one table for the age metric (log Δ), else one per
+  // distinct error model (its log_mse or log_nmse), shared by the loops of that model. Table t
+  // is log_f_[t · log_f_entries_ + Δ]; all grow together, and the bases in ranks_ with them.
+  std::vector<double> log_f_;
+  std::size_t log_f_entries_ = 0;
+  std::vector<const ErrorModel*> log_f_models_;  // per table; nullptr for the age metric
+  std::vector<std::size_t> log_f_table_;         // per loop (index loop − 1): its table
+  // log r by (polls, data), row-major with 2^log_r_shift_ columns; NaN: not computed yet.
+  std::vector<double> log_r_;
+  std::size_t log_r_shift_ = 0;
+  std::size_t log_r_dim_ = 0;  // 2^log_r_shift_, or 0 before the first use
 };
 
 }  // namespace ncsmac::mac
