@@ -13,11 +13,26 @@ PollingNode::PollingNode(LoopId loop) : loop_(loop) {
 }
 
 void PollingNode::handle_update(TimeNs, const Data& update, MacActions&) {
+  // The per-sample case, a scalar loop's update over the one held before: assign_data's copy,
+  // inline and without the frame the first update's copy needs.
+  if (scalar_held_ && update.state.size() == 1) {
+    Data& held = *newest_;
+    held.loop_id = update.loop_id;
+    held.update_sequence = update.update_sequence;
+    held.generation_step = update.generation_step;
+    held.state[0] = update.state[0];
+    return;
+  }
+  hold(update);
+}
+
+void PollingNode::hold(const Data& update) {
   if (newest_) {
     assign_data(*newest_, update);  // reuses the held state's storage
   } else {
     newest_ = update;
   }
+  scalar_held_ = newest_->state.size() == 1;
 }
 
 void PollingNode::handle_frame(TimeNs, const Frame& frame, MacActions& out) {
@@ -30,7 +45,11 @@ void PollingNode::handle_frame(TimeNs, const Frame& frame, MacActions& out) {
   if (!newest_) return;
   out.transmit.push_back(
       Frame{MacHeader{next_sequence_++, node_address(loop_), gateway_address}, *newest_});
-  last_sent_ = newest_;
+  if (last_sent_) {
+    assign_data(*last_sent_, *newest_);  // reuses the last sent state's storage
+  } else {
+    last_sent_ = newest_;
+  }
   ++data_frames_sent_;
 }
 

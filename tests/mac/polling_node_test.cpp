@@ -8,6 +8,11 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
 namespace ncsmac::mac {
 namespace {
 
@@ -59,6 +64,41 @@ TEST(PollingNode, RepeatsTheSameUpdateWhenNothingNewerCame) {
   ASSERT_EQ(out.transmit.size(), 2u);
   EXPECT_EQ(out.transmit[0].payload, out.transmit[1].payload);
   EXPECT_EQ(out.transmit[1].header.sequence, 1);
+}
+
+// A scalar loop's updates (held in place) and a state that changes size in between: the node
+// always holds and sends exactly the newest update.
+TEST(PollingNode, HoldsTheNewestUpdateWhateverItsSize) {
+  PollingNode node(2);
+  MacActions out;
+  const std::vector<Data> updates = {Data{2, 0, 0, {0.5}},           Data{2, 1, 1, {-0.25}},
+                                     Data{2, 2, 2, {1.0, 2.0, 3.0}}, Data{2, 3, 3, {4.0}},
+                                     Data{2, 4, 5, {std::nan("")}},  Data{2, 5, 6, {7.0}}};
+  for (std::size_t k = 0; k < updates.size(); ++k) {
+    node.handle_update(static_cast<TimeNs>(k) * ms, updates[k], out);
+    ASSERT_TRUE(node.newest_update().has_value());
+    const Data& held = *node.newest_update();
+    EXPECT_EQ(held.loop_id, updates[k].loop_id);
+    EXPECT_EQ(held.update_sequence, updates[k].update_sequence);
+    EXPECT_EQ(held.generation_step, updates[k].generation_step);
+    ASSERT_EQ(held.state.size(), updates[k].state.size());
+    for (std::size_t j = 0; j < held.state.size(); ++j) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(held.state[j]),
+                std::bit_cast<std::uint64_t>(updates[k].state[j]));
+    }
+    if (k % 2 == 1) {
+      out.clear();
+      node.handle_frame(static_cast<TimeNs>(k) * ms, poll_frame(2, node_address(2)), out);
+      ASSERT_EQ(out.transmit.size(), 1u);
+      const Data& sent = std::get<Data>(out.transmit[0].payload);
+      EXPECT_EQ(sent.generation_step, updates[k].generation_step);
+      EXPECT_EQ(sent.state.size(), updates[k].state.size());
+      EXPECT_EQ(node.last_sent_update()->generation_step, updates[k].generation_step);
+      EXPECT_EQ(node.last_sent_update()->state.size(), updates[k].state.size());
+    }
+  }
+  EXPECT_EQ(node.newest_update()->state[0], 7.0);
+  EXPECT_EQ(node.data_frames_sent(), 3u);
 }
 
 TEST(PollingNode, IgnoresPollsAddressedElsewhereAndOtherFrames) {
