@@ -212,7 +212,18 @@ void PollingGateway::start(TimeNs now, MacActions& out) {
 void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
   const auto* data = std::get_if<Data>(&frame.payload);
   if (data == nullptr || frame.header.destination != gateway_address) return;
-  out.deliver.push_back(*data);
+  {
+    // *data copied in place; a one-entry state without a call to memmove.
+    Data& delivered = out.deliver.emplace_back();
+    delivered.loop_id = data->loop_id;
+    delivered.update_sequence = data->update_sequence;
+    delivered.generation_step = data->generation_step;
+    if (data->state.size() == 1) {
+      delivered.state.assign(1, data->state[0]);
+    } else {
+      delivered.state = data->state;
+    }
+  }
   const LoopId loop = data->loop_id;
   if (loop == no_loop || loop > loop_count_) return;
   if (ages_.on_data(now, loop, data->generation_step)) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -157,6 +158,31 @@ TEST(PollingGateway, IgnoresFramesThatAreNotDataForIt) {
   gw.handle_frame(3 * ms, data_frame(7, 0), out);  // not one of loops 1..2: delivered only
   EXPECT_EQ(out.deliver.size(), 1u);
   EXPECT_TRUE(out.transmit.empty());
+}
+
+// Every data frame for the GW is delivered as it came, whatever the size of its state and
+// whatever the bits of its entries.
+TEST(PollingGateway, DeliversDataUnchanged) {
+  PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
+  MacActions out;
+  gw.start(0, out);
+  const double payload_nan = std::bit_cast<double>(std::uint64_t{0x7FF4'0000'0000'0ABCu});
+  const std::vector<Data> sent = {Data{1, 3, 2, {payload_nan}}, Data{2, 4, 5, {1.5, -0.0, 2.5}},
+                                  Data{7, 1, 1, {-0.0}}};
+  for (const Data& d : sent) {
+    out.clear();
+    gw.handle_frame(2 * ms, Frame{MacHeader{9, node_address(d.loop_id), gateway_address}, d}, out);
+    ASSERT_EQ(out.deliver.size(), 1u);
+    const Data& got = out.deliver[0];
+    EXPECT_EQ(got.loop_id, d.loop_id);
+    EXPECT_EQ(got.update_sequence, d.update_sequence);
+    EXPECT_EQ(got.generation_step, d.generation_step);
+    ASSERT_EQ(got.state.size(), d.state.size());
+    for (std::size_t k = 0; k < d.state.size(); ++k) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(got.state[k]),
+                std::bit_cast<std::uint64_t>(d.state[k]));
+    }
+  }
 }
 
 TEST(PollingGateway, RejectsBadConfigs) {

@@ -71,9 +71,13 @@ TEST(PollingNode, RepeatsTheSameUpdateWhenNothingNewerCame) {
 TEST(PollingNode, HoldsTheNewestUpdateWhateverItsSize) {
   PollingNode node(2);
   MacActions out;
-  const std::vector<Data> updates = {Data{2, 0, 0, {0.5}},           Data{2, 1, 1, {-0.25}},
-                                     Data{2, 2, 2, {1.0, 2.0, 3.0}}, Data{2, 3, 3, {4.0}},
-                                     Data{2, 4, 5, {std::nan("")}},  Data{2, 5, 6, {7.0}}};
+  const std::vector<Data> updates = {
+      Data{2, 0, 0, {0.5}},
+      Data{2, 1, 1, {-0.25}},
+      Data{2, 2, 2, {1.0, 2.0, 3.0}},
+      Data{2, 3, 3, {4.0}},
+      Data{2, 4, 5, {std::bit_cast<double>(std::uint64_t{0x7FF8'0000'0000'1234u})}},
+      Data{2, 5, 6, {7.0}}};
   for (std::size_t k = 0; k < updates.size(); ++k) {
     node.handle_update(static_cast<TimeNs>(k) * ms, updates[k], out);
     ASSERT_TRUE(node.newest_update().has_value());
@@ -86,19 +90,25 @@ TEST(PollingNode, HoldsTheNewestUpdateWhateverItsSize) {
       EXPECT_EQ(std::bit_cast<std::uint64_t>(held.state[j]),
                 std::bit_cast<std::uint64_t>(updates[k].state[j]));
     }
-    if (k % 2 == 1) {
+    if (k != 4) {  // a poll after each update but one
       out.clear();
       node.handle_frame(static_cast<TimeNs>(k) * ms, poll_frame(2, node_address(2)), out);
       ASSERT_EQ(out.transmit.size(), 1u);
       const Data& sent = std::get<Data>(out.transmit[0].payload);
+      EXPECT_EQ(sent.loop_id, updates[k].loop_id);
+      EXPECT_EQ(sent.update_sequence, updates[k].update_sequence);
       EXPECT_EQ(sent.generation_step, updates[k].generation_step);
-      EXPECT_EQ(sent.state.size(), updates[k].state.size());
+      ASSERT_EQ(sent.state.size(), updates[k].state.size());
+      for (std::size_t j = 0; j < sent.state.size(); ++j) {
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(sent.state[j]),
+                  std::bit_cast<std::uint64_t>(updates[k].state[j]));
+      }
       EXPECT_EQ(node.last_sent_update()->generation_step, updates[k].generation_step);
       EXPECT_EQ(node.last_sent_update()->state.size(), updates[k].state.size());
     }
   }
   EXPECT_EQ(node.newest_update()->state[0], 7.0);
-  EXPECT_EQ(node.data_frames_sent(), 3u);
+  EXPECT_EQ(node.data_frames_sent(), 5u);
 }
 
 TEST(PollingNode, IgnoresPollsAddressedElsewhereAndOtherFrames) {
