@@ -13,8 +13,8 @@ PollingNode::PollingNode(LoopId loop) : loop_(loop) {
 }
 
 void PollingNode::handle_update(TimeNs, const Data& update, MacActions&) {
-  // The per-sample case, a scalar loop's update over the one held before: assign_data's copy,
-  // inline and without the frame the first update's copy needs.
+  // The per-sample case, a scalar loop's update over the scalar one held: assign_data's copy
+  // without a stack frame (the first update, or a state of another size, goes to hold()).
   if (scalar_held_ && update.state.size() == 1) {
     Data& held = *newest_;
     held.loop_id = update.loop_id;
