@@ -152,7 +152,7 @@ TransmissionId Medium::begin(TimeNs start, RadioId sender, std::size_t frame_byt
   return begin_with_airtime(start, sender, airtime(frame_bytes));
 }
 
-TransmissionId Medium::begin_with_airtime(TimeNs start, RadioId sender, DurationNs duration) {
+void Medium::throw_bad_begin(TimeNs start, RadioId sender, DurationNs duration) const {
   if (sender >= radio_count_) throw std::out_of_range("Medium::begin: sender ≥ radio_count");
   if (start < latest_start_) {
     throw std::logic_error("Medium::begin: starts must be non-decreasing (" +
@@ -174,6 +174,16 @@ TransmissionId Medium::begin_with_airtime(TimeNs start, RadioId sender, Duration
                            " ns");
   }
   if (duration <= 0) throw std::invalid_argument("Medium::begin: a frame needs a positive airtime");
+  throw std::logic_error("Medium::begin: invalid call");
+}
+
+TransmissionId Medium::begin_with_airtime(TimeNs start, RadioId sender, DurationNs duration) {
+  // One test for every rule (the messages are built out of line, in the same order).
+  if (sender >= radio_count_ || start < latest_start_ || start < asked_until_ ||
+      start < forgotten_until_ || (last_end_[sender] != kNever && start < last_end_[sender]) ||
+      duration <= 0) {
+    throw_bad_begin(start, sender, duration);
+  }
   const TimeNs end = start + duration;
   transmissions_.push_back(Transmission{start, end, sender});
   last_start_[sender] = start;
@@ -183,16 +193,11 @@ TransmissionId Medium::begin_with_airtime(TimeNs start, RadioId sender, Duration
   return first_id_ + transmissions_.size() - 1;
 }
 
-const Medium::Transmission& Medium::at(TransmissionId id) const {
-  if (id < first_id_ || id - first_id_ >= transmissions_.size()) {
-    throw std::out_of_range("Medium: transmission " + std::to_string(id) +
-                            " is unknown or was forgotten");
-  }
-  return transmissions_[static_cast<std::size_t>(id - first_id_)];
+void Medium::throw_unknown(TransmissionId id) const {
+  throw std::out_of_range("Medium: transmission " + std::to_string(id) +
+                          " is unknown or was forgotten");
 }
 
-TimeNs Medium::end_time(TransmissionId id) const { return at(id).end; }
-RadioId Medium::sender(TransmissionId id) const { return at(id).sender; }
 
 bool Medium::gilbert_elliott_bad(std::uint64_t index, const GilbertElliott& model, TimeNs time) {
   const double pi_bad = model.mean_bad_s / (model.mean_good_s + model.mean_bad_s);

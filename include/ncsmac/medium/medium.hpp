@@ -95,8 +95,8 @@ class Medium {
   // The same with the airtime given by the caller (> 0), for a runtime that overrides
   // airtimes (the ideal preset: "a data frame fills its slot").
   TransmissionId begin_with_airtime(TimeNs start, RadioId sender, DurationNs airtime);
-  TimeNs end_time(TransmissionId id) const;
-  RadioId sender(TransmissionId id) const;
+  TimeNs end_time(TransmissionId id) const { return at(id).end; }
+  RadioId sender(TransmissionId id) const { return at(id).sender; }
 
   // Whether `receiver` decodes transmission `id`. Ask at or after end_time(id), before
   // forget_before() drops it; the answer is the same whenever and however often it is asked.
@@ -141,7 +141,12 @@ class Medium {
     bool first_bad = false;
   };
 
-  const Transmission& at(TransmissionId id) const;
+  const Transmission& at(TransmissionId id) const {
+    if (id < first_id_ || id - first_id_ >= transmissions_.size()) throw_unknown(id);
+    return transmissions_[static_cast<std::size_t>(id - first_id_)];
+  }
+  [[noreturn]] void throw_unknown(TransmissionId id) const;
+  [[noreturn]] void throw_bad_begin(TimeNs start, RadioId sender, DurationNs duration) const;
   std::uint64_t link_index(RadioId sender, RadioId receiver) const;
   std::uint64_t link_key(std::uint64_t link_index) const;
   // link_key of sender → receiver, kept for links to and from radio 0 (every link a star
