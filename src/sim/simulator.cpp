@@ -67,7 +67,6 @@ class Simulation {
   [[gnu::noinline]] void on_transmission_start(RadioId radio, TimeNs now);
   [[gnu::noinline]] void on_transmission_end(TransmissionId id, TimeNs now);
 
-  // Applies a MAC's actions and re-arms its timer.
   // After every call into a MAC: queues its frames, forwards its updates, re-reads its wakeup.
   // Inline, for the common call that asked for nothing.
   void after_mac_call(RadioId radio, TimeNs now) {
