@@ -70,7 +70,7 @@ class Simulation {
   // After every call into a MAC: queues its frames, forwards its updates, re-reads its wakeup.
   // Inline, for the common call that asked for nothing.
   void after_mac_call(RadioId radio, TimeNs now) {
-    if (!actions_.transmit.empty() || !actions_.deliver.empty()) take_actions(radio, now);
+    if (!actions_.empty()) take_actions(radio, now);
     rearm_timer(radio, now);
   }
   void take_actions(RadioId radio, TimeNs now);
