@@ -25,9 +25,12 @@ constexpr std::uint64_t kJitterStreamOffset = 1'000'000;
 constexpr TimeNs kNoTimer = std::numeric_limits<TimeNs>::max();
 
 // One radio: the gateway (index 0) or a loop's node (index i). Frames wait in `queue` until
-// the radio is free; `timer_generation` invalidates superseded timer events.
+// the radio is free, and the one it sends stays in `on_air` until its transmission_end event
+// (a half-duplex radio has one frame on the air at most: the medium refuses a second);
+// `timer_generation` invalidates superseded timer events.
 struct Radio {
   std::deque<Frame> queue;
+  Frame on_air;
   bool start_pending = false;
   TimeNs free_at = 0;  // end of its last transmission
   TimeNs timer_at = kNoTimer;  // when its pending timer event fires; kNoTimer for none
@@ -42,11 +45,6 @@ struct LoopRuntime {
   std::uint32_t next_update_sequence = 0;
   ControlLoop control;
   LoopResult counters;
-};
-
-struct InFlight {
-  Frame frame;
-  RadioId sender = 0;
 };
 
 class Simulation {
@@ -65,7 +63,7 @@ class Simulation {
   // instant pay for their registers (about 3 % more instructions per loop-step).
   [[gnu::noinline]] void on_timer(RadioId radio, std::uint64_t generation, TimeNs now);
   [[gnu::noinline]] void on_transmission_start(RadioId radio, TimeNs now);
-  [[gnu::noinline]] void on_transmission_end(TransmissionId id, TimeNs now);
+  [[gnu::noinline]] void on_transmission_end(RadioId sender, TransmissionId id, TimeNs now);
 
   // After every call into a MAC: queues its frames, forwards its updates, re-reads its wakeup.
   // Inline, for the common call that asked for nothing.
@@ -107,11 +105,6 @@ class Simulation {
   medium::Medium medium_;
   EventQueue events_;
   MacActions actions_;
-  // Frames on the air by transmission id: the medium numbers transmissions 0, 1, 2, ... in
-  // the order they begin, so slot k holds id in_flight_base_ + k (empty once it ended); the
-  // ended front is trimmed. Replaces a hash map: no node allocation per frame.
-  std::deque<std::optional<InFlight>> in_flight_;
-  TransmissionId in_flight_base_ = 0;
   // Per loop id (index 0 unused): the start of its outstanding poll.
   std::vector<std::optional<TimeNs>> outstanding_polls_;
   RunResult result_;
@@ -169,7 +162,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   gateway_ = config.make_gateway(
       context, RandomStream(config.seed, StreamPurpose::mac_gateway, 0, repetition));
   for (std::size_t r = 0; r <= n; ++r) {
-    radios_.push_back(Radio{{}, false, 0, kNoTimer, 0,
+    radios_.push_back(Radio{{}, {}, false, 0, kNoTimer, 0,
                             RandomStream(config.seed, StreamPurpose::timing,
                                          kJitterStreamOffset + r, repetition)});
   }
@@ -325,8 +318,9 @@ void Simulation::on_transmission_start(RadioId radio, TimeNs now) {
   Radio& r = radios_[radio];
   r.start_pending = false;
   if (r.queue.empty()) return;
-  Frame frame = std::move(r.queue.front());
+  r.on_air = std::move(r.queue.front());
   r.queue.pop_front();
+  const Frame& frame = r.on_air;
   const TransmissionId id = medium_.begin_with_airtime(now, radio, airtime_of(frame));
   const TimeNs end = medium_.end_time(id);
   r.free_at = end;
@@ -338,38 +332,26 @@ void Simulation::on_transmission_start(RadioId radio, TimeNs now) {
     if (poll->loop_id >= outstanding_polls_.size()) outstanding_polls_.resize(poll->loop_id + 1u);
     outstanding_polls_[poll->loop_id] = now;
   }
-  if (in_flight_.empty()) in_flight_base_ = id;
-  if (id != in_flight_base_ + in_flight_.size()) {
-    throw std::logic_error("simulation: transmission ids are not consecutive");
-  }
-  in_flight_.emplace_back(InFlight{std::move(frame), radio});
   events_.push(end, EventKind::transmission_end, radio, id);
   if (!r.queue.empty()) schedule_start(radio, end);
 }
 
-void Simulation::on_transmission_end(TransmissionId id, TimeNs now) {
-  if (id < in_flight_base_ || id - in_flight_base_ >= in_flight_.size()) return;
-  std::optional<InFlight>& slot = in_flight_[static_cast<std::size_t>(id - in_flight_base_)];
-  if (!slot) return;
-  const InFlight flight = std::move(*slot);
-  slot.reset();
-  while (!in_flight_.empty() && !in_flight_.front()) {
-    in_flight_.pop_front();
-    ++in_flight_base_;
-  }
-  const Frame& frame = flight.frame;
+// The sender's frame stays in its on_air while the receivers handle it: only
+// on_transmission_start, called from run() alone, replaces it.
+void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs now) {
+  const Frame& frame = radios_[sender].on_air;
   const mac::NodeAddress destination = frame.header.destination;
   const auto* data = std::get_if<mac::Data>(&frame.payload);
   if (destination == mac::broadcast_address) {
     for (std::size_t r = 0; r < radios_.size(); ++r) {
       const auto receiver = static_cast<RadioId>(r);
-      if (receiver == flight.sender) continue;
+      if (receiver == sender) continue;
       if (medium_.outcome(id, receiver) == medium::Reception::received) hand_frame(receiver, frame, now);
     }
-  } else if (destination < radios_.size() && destination != flight.sender) {
+  } else if (destination < radios_.size() && destination != sender) {
     const medium::Reception reception = medium_.outcome(id, destination);
-    if (data != nullptr && destination == 0 && flight.sender != 0) {
-      LoopResult& counters = loops_[flight.sender - 1].counters;
+    if (data != nullptr && destination == 0 && sender != 0) {
+      LoopResult& counters = loops_[sender - 1].counters;
       switch (reception) {
         case medium::Reception::received:
           ++counters.deliveries;
@@ -435,7 +417,7 @@ RunResult Simulation::run() {
             on_transmission_start(static_cast<RadioId>(event.target), event.time);
             break;
           case EventKind::transmission_end:
-            on_transmission_end(event.tag, event.time);
+            on_transmission_end(static_cast<RadioId>(event.target), event.tag, event.time);
             break;
           case EventKind::sampling_instant:
             break;  // never queued

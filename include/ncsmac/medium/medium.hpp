@@ -20,7 +20,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <deque>
 #include <limits>
 #include <optional>
 #include <unordered_map>
@@ -160,7 +159,9 @@ class Medium {
   std::size_t radio_count_;
   std::uint64_t seed_;
   std::uint64_t repetition_;
-  std::deque<Transmission> transmissions_;  // by start time; front is the oldest kept
+  // By start time; front is the oldest kept. A vector, not a deque: outcome() indexes it in its
+  // scans, and forget_before() erases a prefix rarely (the frames kept after it are few).
+  std::vector<Transmission> transmissions_;
   TransmissionId first_id_ = 0;             // id of transmissions_.front()
   // Link models: the links to and from radio 0 in vectors indexed by the other radio (an
   // outcome looks one or more of them up: no hashing), overrides of any other link by link
