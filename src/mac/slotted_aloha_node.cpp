@@ -32,14 +32,22 @@ SlottedAlohaNode::SlottedAlohaNode(LoopId loop, SlottedAlohaNodeConfig config, R
       random_(std::move(random)),
       buffer_(config.queue_discipline) {}
 
-bool SlottedAlohaNode::handle_update(TimeNs /*now*/, const Data& update, MacActions& /*out*/) {
+bool SlottedAlohaNode::handle_update(TimeNs now, const Data& update, MacActions& /*out*/) {
   frames_.check_loop(update);
+  const bool was_empty = buffer_.empty();
   buffer_.push(update);
-  return false;  // the wakeup is the next slot start whatever the buffer holds
+  if (!was_empty || !slots_.synchronised()) return false;  // the coins ahead stand
+  pass_empty_slots(now);
+  draw_coins_ahead();
+  return true;
 }
 
 void SlottedAlohaNode::handle_frame(TimeNs now, const Frame& frame, MacActions& /*out*/) {
-  slots_.on_frame(now, frame);
+  if (buffer_.empty()) pass_empty_slots(now);  // on the grid they started on
+  const bool was_synchronised = slots_.synchronised();
+  if (!slots_.on_frame(now, frame)) return;
+  // The first beacon of a node that already holds an update: its coins, from that slot on.
+  if (!was_synchronised && !buffer_.empty()) draw_coins_ahead();
 }
 
 void SlottedAlohaNode::handle_timer(TimeNs now, MacActions& out) {
@@ -48,8 +56,36 @@ void SlottedAlohaNode::handle_timer(TimeNs now, MacActions& out) {
     ++slots_without_update_;
     return;
   }
-  ++slots_with_update_;
-  if (random_.bernoulli(access_probability_)) send(out);
+  if (!coin_ready_) {  // kMaxCoinsAhead failed before this slot, or a runtime woke every slot
+    ++slots_with_update_;
+    coin_ready_ = random_.bernoulli(access_probability_);
+  }
+  if (coin_ready_) {
+    coin_ready_ = false;
+    send(out);
+  }
+  if (!buffer_.empty()) draw_coins_ahead();  // FCFS: more updates wait
+}
+
+// A slot that starts at `now` itself is not passed: the runtime calls the node at a slot start
+// after the plant's sample and the frames that end then.
+void SlottedAlohaNode::pass_empty_slots(TimeNs now) {
+  if (const auto next = slots_.clock().next_slot(now)) {
+    slots_without_update_ += slots_.pass_slots_before(*next);
+  }
+}
+
+void SlottedAlohaNode::draw_coins_ahead() {
+  std::uint64_t slot = slots_.next_slot();
+  for (std::uint64_t drawn = 0; drawn < kMaxCoinsAhead; ++drawn) {
+    ++slots_with_update_;
+    if (random_.bernoulli(access_probability_)) {
+      coin_ready_ = true;
+      break;
+    }
+    ++slot;
+  }
+  slots_.pass_slots_before(slot);
 }
 
 void SlottedAlohaNode::send(MacActions& out) {

@@ -6,12 +6,16 @@
 //   plant             u0              u1                    (every 10 ms, phase 3 ms)
 //   node        |0 empty      |1 send u0       |2 send u1  |20 counted   |21       |40 resync
 //   (p = 1 in the timeline; other tests vary p)
+//
+// The node draws the coins of the coming slots as soon as it holds an update and sleeps until
+// the slot whose coin succeeds; with an empty buffer it asks for no wakeup at all.
 #include "ncsmac/mac/slotted_aloha_node.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "random_access_test_support.hpp"
@@ -35,12 +39,16 @@ TimeNs slot_start(std::uint64_t slot) {
   return static_cast<TimeNs>(slot) * slot_ns;
 }
 
-// Drives one slot: the slot start (timer), then the plant's update of step `slot` 3 ms later.
-// Returns what the node sent at the slot start.
+// Drives one slot as a runtime would: the slot start (the timer, if the node's wakeup is due;
+// it is never one that passed), then the plant's update of step `slot` 3 ms later. Returns
+// what the node sent at the slot start.
 MacActions run_slot(SlottedAlohaNode& node, std::uint64_t slot) {
   MacActions at_start;
-  EXPECT_EQ(node.next_wakeup(), slot_start(slot));
-  node.handle_timer(slot_start(slot), at_start);
+  const std::optional<TimeNs> wake = node.next_wakeup();
+  if (wake && *wake <= slot_start(slot)) {
+    EXPECT_EQ(*wake, slot_start(slot));
+    node.handle_timer(slot_start(slot), at_start);
+  }
   MacActions at_update;
   const auto step = static_cast<Step>(slot);
   node.handle_update(slot_start(slot) + phase_ns,
@@ -65,7 +73,7 @@ TEST(SlottedAlohaNode, TransmitsOnlyAtSlotStarts) {
   SlottedAlohaNode node = make_node(1.0);
   MacActions out;
   node.handle_frame(0, beacon_frame(0), out);
-  EXPECT_EQ(node.next_wakeup(), 0);
+  EXPECT_EQ(node.next_wakeup(), std::nullopt);  // nothing to send: no wakeup
   node.handle_timer(0, out);  // slot 0: nothing to send yet
   EXPECT_TRUE(out.empty());
   node.handle_update(phase_ns, update(2, 0, 7), out);
@@ -81,6 +89,8 @@ TEST(SlottedAlohaNode, TransmitsOnlyAtSlotStarts) {
   EXPECT_EQ(frame.header.destination, gateway_address);
   EXPECT_EQ(std::get<Data>(frame.payload), update(2, 0, 7));
   EXPECT_TRUE(node.buffer().empty());  // no ACK: the sent update is gone
+  EXPECT_EQ(node.next_wakeup(), std::nullopt);
+  node.handle_update(13 * kMillisecond, update(2, 1, 8), out);
   EXPECT_EQ(node.next_wakeup(), 20 * kMillisecond);
 }
 
@@ -112,12 +122,20 @@ TEST(SlottedAlohaNode, WithPZeroNeverTransmits) {
   node.handle_frame(0, beacon_frame(0), out);
   for (std::uint64_t slot = 0; slot < 1000; ++slot) EXPECT_TRUE(run_slot(node, slot).empty());
   EXPECT_EQ(node.frames_sent(), 0u);
-  EXPECT_EQ(node.slots_with_update(), 999u);
+  // The update of slot 0 drew the coins of slots 1..kMaxCoinsAhead at once, all failed; the
+  // node wakes after them to draw on.
+  EXPECT_EQ(node.slots_with_update(), SlottedAlohaNode::kMaxCoinsAhead);
+  EXPECT_EQ(node.next_wakeup(), slot_start(1 + SlottedAlohaNode::kMaxCoinsAhead));
+  MacActions later;
+  node.handle_timer(slot_start(1 + SlottedAlohaNode::kMaxCoinsAhead), later);
+  EXPECT_TRUE(later.empty());
+  EXPECT_EQ(node.slots_with_update(), 2 * SlottedAlohaNode::kMaxCoinsAhead + 1);
 }
 
-// Every slot but the first finds an update, so each of the n = 99 999 flips is a Bernoulli(p)
-// trial; the transmit fraction has standard error sqrt(p (1 − p) / n) (≈ 0.0014 at p = 0.3),
-// and a deviation beyond 5 of them has probability below 1e-6 for a correct coin.
+// Every slot but the first finds an update, so each of the n = 99 999 flips of slots
+// 1..99 999 is a Bernoulli(p) trial (the node has drawn a few more, ahead, by the end); the
+// transmit fraction has standard error sqrt(p (1 − p) / n) (≈ 0.0014 at p = 0.3), and a
+// deviation beyond 5 of them has probability below 1e-6 for a correct coin.
 TEST(SlottedAlohaNode, TransmitFractionMatchesPOverManySlots) {
   constexpr std::uint64_t slots = 100'000;
   for (const double p : {0.3, 1.0 / 15.0}) {
@@ -128,8 +146,8 @@ TEST(SlottedAlohaNode, TransmitFractionMatchesPOverManySlots) {
     for (std::uint64_t slot = 0; slot < slots; ++slot) {
       sent += run_slot(node, slot).transmit.size();
     }
-    const auto trials = static_cast<double>(node.slots_with_update());
-    EXPECT_EQ(node.slots_with_update(), slots - 1);
+    const auto trials = static_cast<double>(slots - 1);
+    EXPECT_GE(node.slots_with_update(), slots - 1);
     const double fraction = static_cast<double>(sent) / trials;
     const double standard_error = std::sqrt(p * (1.0 - p) / trials);
     EXPECT_NEAR(fraction, p, 5.0 * standard_error) << "p = " << p;
@@ -151,14 +169,16 @@ TEST(SlottedAlohaNode, CountsThroughALostBeaconAndResynchronisesOnTheNext) {
   out.clear();
   node.handle_frame(401 * kMillisecond, beacon_frame(40), out);
   EXPECT_TRUE(out.empty());
-  EXPECT_EQ(node.next_wakeup(), 411 * kMillisecond);  // slot 41 on the new grid
+  EXPECT_EQ(node.next_wakeup(), std::nullopt);  // an empty buffer
   node.handle_update(403 * kMillisecond, update(2, 40, 40), out);
+  EXPECT_EQ(node.next_wakeup(), 411 * kMillisecond);  // slot 41 on the new grid
   node.handle_timer(410 * kMillisecond, out);  // the old grid's slot 41: too early now
   EXPECT_TRUE(out.empty());
   node.handle_timer(411 * kMillisecond, out);
   ASSERT_EQ(sent_data(out).size(), 1u);
   EXPECT_EQ(sent_data(out)[0].generation_step, 40);
   EXPECT_EQ(node.slot_clock().slot_at(411 * kMillisecond), 41u);
+  node.handle_update(413 * kMillisecond, update(2, 41, 41), out);
   EXPECT_EQ(node.next_wakeup(), 421 * kMillisecond);
 }
 
@@ -180,9 +200,10 @@ TEST(SlottedAlohaNode, ABeaconAtASlotStartActsOnThatSlotOnce) {
     node.handle_timer(200 * kMillisecond, out);
     if (!beacon_first) node.handle_frame(200 * kMillisecond, beacon_frame(20), out);
     EXPECT_EQ(out.transmit.size(), 1u) << "beacon first: " << beacon_first;
-    EXPECT_EQ(node.next_wakeup(), 210 * kMillisecond);
     node.handle_timer(200 * kMillisecond, out);
     EXPECT_EQ(out.transmit.size(), 1u);
+    node.handle_update(203 * kMillisecond, update(2, 20, 20), out);
+    EXPECT_EQ(node.next_wakeup(), 210 * kMillisecond);
   }
 }
 
@@ -194,6 +215,43 @@ TEST(SlottedAlohaNode, IgnoresBeaconsNotFromTheGatewayToEveryoneAndAcks) {
   node.handle_frame(0, testing::ack_frame(2, 0, 0, node_address(2)), out);
   EXPECT_EQ(node.next_wakeup(), std::nullopt);
   EXPECT_TRUE(out.empty());
+}
+
+// Drawing ahead changes when the coins are drawn, not which: against a reference that draws
+// one bernoulli(p) from the same stream at every slot start that finds an update. The plant
+// skips every 7th update (so the buffer is sometimes empty at a slot start) and a beacon comes
+// at every 20th slot start, before its timer.
+TEST(SlottedAlohaNode, CoinsDrawnAheadAreTheCoinsOfEachSlot) {
+  for (const double p : {0.3, 0.05, 1.0}) {
+    SlottedAlohaNode node = make_node(p, 7);
+    RandomStream reference(7, StreamPurpose::test, 2);
+    bool reference_holds = false;
+    std::uint64_t reference_coins = 0;
+    for (std::uint64_t slot = 0; slot < 3000; ++slot) {
+      MacActions out;
+      if (slot % 20 == 0) node.handle_frame(slot_start(slot), beacon_frame(slot), out);
+      bool reference_sends = false;
+      if (reference_holds) {
+        ++reference_coins;
+        reference_sends = reference.bernoulli(p);
+        reference_holds = !reference_sends;
+      }
+      const std::optional<TimeNs> wake = node.next_wakeup();
+      if (wake && *wake <= slot_start(slot)) {
+        ASSERT_EQ(*wake, slot_start(slot)) << "p = " << p << ", slot " << slot;
+        node.handle_timer(slot_start(slot), out);
+      }
+      ASSERT_EQ(out.transmit.size(), reference_sends ? 1u : 0u) << "p = " << p << ", slot " << slot;
+      if (slot % 7 != 3) {
+        node.handle_update(slot_start(slot) + phase_ns,
+                           update(2, static_cast<Step>(slot), static_cast<std::uint32_t>(slot)),
+                           out);
+        reference_holds = true;
+      }
+      ASSERT_LE(out.transmit.size(), reference_sends ? 1u : 0u);
+    }
+    EXPECT_GE(node.slots_with_update(), reference_coins) << "p = " << p;
+  }
 }
 
 std::vector<Frame> run_seeded(std::uint64_t seed) {

@@ -50,6 +50,20 @@ class SlotStartTimer {
     return hand_out(clock_.slot_at(now).value());
   }
 
+  // The first slot not handed out yet (meaningful once synchronised).
+  std::uint64_t next_slot() const { return next_slot_; }
+  // Hands out every slot before `slot` at once, without a take_slot call inside each (a node
+  // that decided them in advance, or one that was not woken while it had nothing to do); they
+  // are not counted as skipped. Returns how many; none when `slot` ≤ next_slot(). Requires
+  // synchronised() (std::logic_error).
+  std::uint64_t pass_slots_before(std::uint64_t slot) {
+    if (slot <= next_slot_) return 0;
+    const std::uint64_t passed = slot - next_slot_;
+    set_next_slot(slot);
+    any_slot_taken_ = true;
+    return passed;
+  }
+
   const SlotClock& clock() const { return clock_; }
   bool synchronised() const { return clock_.synchronised(); }
   // Slots whose start passed without a take_slot call inside them, since construction.

@@ -8,6 +8,15 @@
 // ACK: a transmitted update leaves the buffer, the node cannot know whether it arrived. Under
 // LCFS the plant hands over a new update every T_s (= one slot), so the buffer is nearly
 // always full (paper: LCFS makes eq. AoISA hold, the node always sends the newest state).
+//
+// Coins drawn ahead: every slot that starts while the buffer holds an update draws one coin,
+// and the buffer stays non-empty until the node sends. So once it holds an update, the node
+// draws the coins of the coming slots, in slot order, until one succeeds, and sleeps until
+// that slot (next_wakeup()) instead of waking at every slot start; while its buffer is empty
+// it does not wake at all, and counts the slots that passed when it next hears from the plant
+// or the GW. Same coins in the same slots as drawing one per slot start, from the node's own
+// stream: the runtime only makes fewer calls (a simulator N fewer timer events per slot). At
+// most kMaxCoinsAhead coins are drawn at once (p = 0, or a tiny p, never loops for long).
 #pragma once
 
 #include <cstdint>
@@ -41,24 +50,36 @@ class SlottedAlohaNode final : public NodeMac {
   SlottedAlohaNode(LoopId loop, SlottedAlohaNodeConfig config, RandomStream random);
 
   // Stores `update` (of this node's loop, std::invalid_argument otherwise); it waits for a
-  // slot start.
+  // slot start. Into an empty buffer of a synchronised node it draws the coins ahead (and
+  // returns true: the wakeup moved); otherwise it returns false.
   bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
   // A beacon from the GW to broadcast_address re-synchronises the slot grid (order of events:
   // see SlotStartTimer; a beacon for a slot not acted on yet makes next_wakeup() == now).
   // Every other frame is ignored.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
-  // At a slot start (now ≥ next_wakeup()): with an update in the buffer, draws one
-  // bernoulli(p) from the stream and on success transmits buffer.pop() as one data frame
-  // (DataFrameSequencer); with an empty buffer it draws nothing. An early call does nothing.
+  // At a slot start (now ≥ next_wakeup()): with an update in the buffer, uses the slot's coin,
+  // bernoulli(p) from the stream (drawn ahead, or now), and on success transmits buffer.pop()
+  // as one data frame (DataFrameSequencer); with an empty buffer it draws nothing. An early
+  // call does nothing.
   void handle_timer(TimeNs now, MacActions& out) override;
-  // The start of the next slot on the beacon-learnt grid; nullopt before the first beacon.
-  std::optional<TimeNs> next_wakeup() const override { return slots_.next_wakeup(); }
+  // With an update in the buffer: the start, on the beacon-learnt grid, of the slot whose coin
+  // succeeded (or of the first slot whose coin is not drawn yet); nullopt before the first
+  // beacon and while the buffer is empty.
+  std::optional<TimeNs> next_wakeup() const override {
+    if (buffer_.empty()) return std::nullopt;
+    return slots_.next_wakeup();
+  }
 
   LoopId loop() const override { return frames_.loop(); }
 
+  // The coins drawn at once at most: the node wakes at the slot after them to draw on.
+  static constexpr std::uint64_t kMaxCoinsAhead = 1024;
+
   // Counters since construction, for KPIs and tests.
   std::uint64_t frames_sent() const { return frames_.frames_sent(); }
-  std::uint64_t slots_with_update() const { return slots_with_update_; }  // coin flips drawn
+  // Coin flips drawn, those drawn ahead for slots still to come included.
+  std::uint64_t slots_with_update() const { return slots_with_update_; }
+  // Slots that started with an empty buffer, counted up to the node's last call.
   std::uint64_t slots_without_update() const { return slots_without_update_; }
   std::uint64_t slots_skipped() const { return slots_.slots_skipped(); }
   const UpdateBuffer& buffer() const { return buffer_; }
@@ -69,10 +90,19 @@ class SlottedAlohaNode final : public NodeMac {
   double access_probability_;
   RandomStream random_;
   UpdateBuffer buffer_;
-  // Out of line: handle_timer runs at every slot and sends in few of them.
-  [[gnu::noinline]] void send(MacActions& out);
+  // Counts the slots that started before `now` with the buffer empty (the node was not woken
+  // for them) as passed.
+  void pass_empty_slots(TimeNs now);
+  // With an update in the buffer and no coin in hand: draws the coins of the slots from
+  // slots_.next_slot() on until one succeeds (coin_ready_), or kMaxCoinsAhead failed, and
+  // passes the failed slots.
+  void draw_coins_ahead();
+  void send(MacActions& out);
 
   SlotStartTimer slots_;
+  // The coin of slots_.next_slot() was drawn and succeeded; only while the buffer holds an
+  // update (a send clears it).
+  bool coin_ready_ = false;
   std::uint64_t slots_with_update_ = 0;
   std::uint64_t slots_without_update_ = 0;
 };
