@@ -40,22 +40,30 @@ std::optional<Step> AdraNode::estimated_age() const {
   return (*newest_step_ + 1) - acknowledged_step_;
 }
 
-bool AdraNode::handle_update(TimeNs /*now*/, const Data& update, MacActions& /*out*/) {
+bool AdraNode::handle_update(TimeNs now, const Data& update, MacActions& /*out*/) {
   frames_.check_loop(update);
+  pass_slots(now);
+  const bool could_send = may_send();
   buffer_.push(update);
   newest_step_ =
       newest_step_ ? std::max(*newest_step_, update.generation_step) : update.generation_step;
-  return false;  // the wakeup is the next slot start; Δ̂ is judged there
+  // A newer update only raises Δ̂: a node that could send still can, and its wakeup stands.
+  if (could_send || !may_send()) return false;
+  plan_wakeup();
+  return true;
 }
 
 void AdraNode::handle_frame(TimeNs now, const Frame& frame, MacActions& /*out*/) {
-  if (slots_.on_frame(now, frame)) return;
-  const auto* ack = std::get_if<Ack>(&frame.payload);
-  if (ack == nullptr || frame.header.source != gateway_address ||
-      frame.header.destination != node_address(loop()) || ack->loop_id != loop()) {
-    return;
+  pass_slots(now);
+  if (!slots_.on_frame(now, frame)) {
+    const auto* ack = std::get_if<Ack>(&frame.payload);
+    if (ack == nullptr || frame.header.source != gateway_address ||
+        frame.header.destination != node_address(loop()) || ack->loop_id != loop()) {
+      return;
+    }
+    handle_ack(*ack);
   }
-  handle_ack(*ack);
+  plan_wakeup();  // a new grid, or a new ν_ack
 }
 
 void AdraNode::handle_ack(const Ack& ack) {
@@ -70,14 +78,51 @@ void AdraNode::handle_ack(const Ack& ack) {
   while (!buffer_.empty() && buffer_.front().generation_step <= acknowledged_step_) buffer_.pop();
 }
 
-void AdraNode::handle_timer(TimeNs now, MacActions& out) {
-  if (!slots_.take_slot(now) || buffer_.empty()) return;
+bool AdraNode::may_send() const {
+  return !buffer_.empty() && estimated_age().value() >= age_threshold_delta_;
+}
+
+// A slot that starts at `now` itself is left to the call: the runtime calls the node at a slot
+// start after the frames that end and the plant's sample then, and the timer last.
+void AdraNode::pass_slots(TimeNs now) {
+  if (!slots_.synchronised()) return;
+  const std::optional<TimeNs> next_start = slots_.next_wakeup();
+  if (!next_start || *next_start >= now) return;
+  const std::uint64_t passed = slots_.pass_slots_before(slots_.clock().next_slot(now).value());
+  if (buffer_.empty()) return;
   if (estimated_age().value() < age_threshold_delta_) {
-    ++slots_below_threshold_;
+    slots_below_threshold_ += passed;
     return;
   }
-  ++slots_eligible_;
-  if (random_.bernoulli(access_probability_)) send(out);
+  slots_eligible_ += passed;
+  // Failures, as the look ahead found (a runtime that woke the node late may have let a
+  // success pass: the slot is gone, the coin is drawn all the same).
+  for (std::uint64_t k = 0; k < passed; ++k) random_.bernoulli(access_probability_);
+}
+
+void AdraNode::plan_wakeup() {
+  wakeup_.reset();
+  if (!slots_.synchronised() || !may_send()) return;
+  RandomStream ahead = random_;
+  std::uint64_t slot = slots_.next_slot();
+  for (std::uint64_t looked = 0; looked < kMaxCoinsAhead; ++looked, ++slot) {
+    if (ahead.bernoulli(access_probability_)) break;
+  }
+  wakeup_ = slots_.clock().slot_start(slot);
+}
+
+void AdraNode::handle_timer(TimeNs now, MacActions& out) {
+  pass_slots(now);
+  if (!slots_.take_slot(now)) return;
+  if (!buffer_.empty()) {
+    if (estimated_age().value() < age_threshold_delta_) {
+      ++slots_below_threshold_;
+    } else {
+      ++slots_eligible_;
+      if (random_.bernoulli(access_probability_)) send(out);
+    }
+  }
+  plan_wakeup();
 }
 
 void AdraNode::send(MacActions& out) {

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -40,10 +41,13 @@ TimeNs slot_start(std::uint64_t slot) {
 }
 
 // The slot start of `slot` (what the node sends there is returned), then the update of step
-// `slot` 3 ms later.
+// `slot` 3 ms later. A runtime that calls the node at every slot start, asked or not (the
+// node acts on each slot as it starts); its wakeup never lies in the past.
 std::vector<Data> run_slot(AdraNode& node, std::uint64_t slot) {
   MacActions out;
-  EXPECT_EQ(node.next_wakeup(), slot_start(slot));
+  if (const std::optional<TimeNs> wake = node.next_wakeup()) {
+    EXPECT_GE(*wake, slot_start(slot));
+  }
   node.handle_timer(slot_start(slot), out);
   const auto step = static_cast<Step>(slot);
   MacActions at_update;
@@ -256,6 +260,50 @@ TEST(AdraNode, SameSeedSameActions) {
   EXPECT_GT(first.size(), 50u);
   EXPECT_EQ(first, run_seeded(7));
   EXPECT_NE(first, run_seeded(8));
+}
+
+// Waking only when asked changes nothing: a node called at every slot start and one called
+// only at its next_wakeup(), with the same seed, updates, beacons (every 20th slot start) and
+// ACKs (of every other frame sent, 4 ms after it), send the same frames in the same slots.
+TEST(AdraNode, WakingOnlyWhenAskedSendsWhatWakingEverySlotSends) {
+  for (const double p : {0.3, 0.05, 1.0}) {
+    AdraNode every_slot = make_node(3, p, 0, 11);
+    AdraNode when_asked = make_node(3, p, 0, 11);
+    std::optional<Frame> ack_due;
+    std::uint64_t acks = 0;
+    std::uint64_t sent = 0;
+    for (std::uint64_t slot = 0; slot < 3000; ++slot) {
+      MacActions a;
+      MacActions b;
+      if (slot % 20 == 0) {
+        every_slot.handle_frame(slot_start(slot), beacon_frame(slot), a);
+        when_asked.handle_frame(slot_start(slot), beacon_frame(slot), b);
+      }
+      every_slot.handle_timer(slot_start(slot), a);
+      const std::optional<TimeNs> wake = when_asked.next_wakeup();
+      if (wake && *wake <= slot_start(slot)) {
+        ASSERT_EQ(*wake, slot_start(slot)) << "p = " << p << ", slot " << slot;
+        when_asked.handle_timer(slot_start(slot), b);
+      }
+      ASSERT_EQ(a.transmit, b.transmit) << "p = " << p << ", slot " << slot;
+      for (const Data& d : sent_data(a)) {
+        if (sent++ % 2 == 0) ack_due = ack_frame(loop_id, d.generation_step, d.update_sequence,
+                                                 node_address(loop_id));
+      }
+      if (ack_due) {
+        every_slot.handle_frame(slot_start(slot) + kMillisecond, *ack_due, a);
+        when_asked.handle_frame(slot_start(slot) + kMillisecond, *ack_due, b);
+        ack_due.reset();
+        ++acks;
+      }
+      const Data u = update(loop_id, static_cast<Step>(slot), static_cast<std::uint32_t>(slot));
+      every_slot.handle_update(slot_start(slot) + phase_ns, u, a);
+      when_asked.handle_update(slot_start(slot) + phase_ns, u, b);
+    }
+    EXPECT_GT(sent, 100u) << "p = " << p;
+    EXPECT_GT(acks, 50u) << "p = " << p;
+    EXPECT_EQ(every_slot.acks_accepted(), when_asked.acks_accepted());
+  }
 }
 
 AdraNodeConfig config(int delta, double p) {

@@ -21,6 +21,15 @@
 // Slot timing as in SlottedAlohaNode (SlotStartTimer: from beacons only; never transmits
 // before the first beacon; counts on through lost beacons). An ACK must reach the node before
 // the next slot start to keep it from sending a redundant copy there.
+//
+// Wakeups: whether a slot draws a coin (an update held, Δ̂ ≥ δ) changes only when the node
+// is called (an update, an ACK), and the stream is the node's own. So while it may send, the
+// node looks at the coming slots' coins in a copy of its stream and asks to be woken only at
+// the slot whose coin succeeds; at every call it first acts on the slots that started since
+// its last call with the state they started in (counts them, and draws their coins, all
+// failures, from the real stream). The same coins in the same slots as a node woken at every
+// slot start, bit for bit (a runtime that does wake it at every slot start gets exactly that);
+// a simulator just sends N fewer timer events per slot.
 #pragma once
 
 #include <cstdint>
@@ -71,8 +80,13 @@ class AdraNode final : public NodeMac {
   // (DataFrameSequencer), keeping it stored; otherwise draws nothing. An early call does
   // nothing.
   void handle_timer(TimeNs now, MacActions& out) override;
-  // The start of the next slot on the beacon-learnt grid; nullopt before the first beacon.
-  std::optional<TimeNs> next_wakeup() const override { return slots_.next_wakeup(); }
+  // Only the slots that need a call (see "Wakeups" above): while the node may send, the start
+  // of the slot whose coin will succeed (or of the first after kMaxCoinsAhead failures);
+  // nullopt before the first beacon and while it may not send.
+  std::optional<TimeNs> next_wakeup() const override { return wakeup_; }
+
+  // The coins looked at ahead at most: the node wakes at the slot after them to look on.
+  static constexpr std::uint64_t kMaxCoinsAhead = 1024;
 
   LoopId loop() const override { return frames_.loop(); }
 
@@ -83,6 +97,7 @@ class AdraNode final : public NodeMac {
 
   // Counters since construction, for KPIs and tests.
   std::uint64_t frames_sent() const { return frames_.frames_sent(); }
+  // Slot counts up to the node's last call (slots it was not woken for are counted then).
   std::uint64_t slots_eligible() const { return slots_eligible_; }  // coin flips drawn
   std::uint64_t slots_below_threshold() const { return slots_below_threshold_; }
   std::uint64_t acks_accepted() const { return acks_accepted_; }
@@ -93,6 +108,15 @@ class AdraNode final : public NodeMac {
 
  private:
   void handle_ack(const Ack& ack);
+  // Whether a slot starting now would draw a coin: an update held, Δ̂ ≥ δ.
+  bool may_send() const;
+  // Acts on the slots that started before `now` without a call (the node was not woken for
+  // them), with the state before this call: counts them and draws their coins, which all
+  // fail (the wakeup was at the first that succeeds).
+  void pass_slots(TimeNs now);
+  // The wakeup for the current state: with may_send(), looks at the coins of the slots from
+  // slots_.next_slot() on in a copy of the stream (drawn for real as each slot passes).
+  void plan_wakeup();
 
   DataFrameSequencer frames_;
   Step age_threshold_delta_;
@@ -105,6 +129,7 @@ class AdraNode final : public NodeMac {
   SlotStartTimer slots_;
   std::optional<Step> newest_step_;  // s
   Step acknowledged_step_;           // ν_ack
+  std::optional<TimeNs> wakeup_;
   std::uint64_t slots_eligible_ = 0;
   std::uint64_t slots_below_threshold_ = 0;
   std::uint64_t acks_accepted_ = 0;
