@@ -85,11 +85,8 @@ bool AdraNode::may_send() const {
 // A slot that starts at `now` itself is left to the call: the runtime calls the node at a slot
 // start after the frames that end and the plant's sample then, and the timer last.
 void AdraNode::pass_slots(TimeNs now) {
-  if (!slots_.synchronised()) return;
-  const std::optional<TimeNs> next_start = slots_.next_wakeup();
-  if (!next_start || *next_start >= now) return;
-  const std::uint64_t passed = slots_.pass_slots_before(slots_.clock().next_slot(now).value());
-  if (buffer_.empty()) return;
+  const std::uint64_t passed = slots_.pass_slots_started_before(now);
+  if (passed == 0 || buffer_.empty()) return;
   if (estimated_age().value() < age_threshold_delta_) {
     slots_below_threshold_ += passed;
     return;

@@ -70,9 +70,7 @@ void SlottedAlohaNode::handle_timer(TimeNs now, MacActions& out) {
 // A slot that starts at `now` itself is not passed: the runtime calls the node at a slot start
 // after the plant's sample and the frames that end then.
 void SlottedAlohaNode::pass_empty_slots(TimeNs now) {
-  if (const auto next = slots_.clock().next_slot(now)) {
-    slots_without_update_ += slots_.pass_slots_before(*next);
-  }
+  slots_without_update_ += slots_.pass_slots_started_before(now);
 }
 
 void SlottedAlohaNode::draw_coins_ahead() {

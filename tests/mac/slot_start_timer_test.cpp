@@ -51,6 +51,28 @@ TEST(SlotStartTimer, HandsOutEverySlotStartOnce) {
   EXPECT_EQ(timer.slots_skipped(), 0u);
 }
 
+// A node that is not woken at every slot start passes the slots that started before its call:
+// a slot starting at the call's own instant is left to it; none of them counts as skipped.
+TEST(SlotStartTimer, PassesTheSlotsThatStartedBeforeACall) {
+  SlotStartTimer timer;
+  EXPECT_EQ(timer.pass_slots_started_before(50 * kMillisecond), 0u);  // not synchronised
+  timer.on_frame(0, beacon_frame(0));
+  EXPECT_EQ(timer.pass_slots_started_before(0), 0u);  // slot 0 starts now
+  EXPECT_EQ(timer.pass_slots_started_before(1), 1u);
+  EXPECT_EQ(timer.next_slot(), 1u);
+  EXPECT_EQ(timer.pass_slots_started_before(20 * kMillisecond), 1u);  // slot 1; slot 2 starts now
+  EXPECT_EQ(timer.pass_slots_started_before(20 * kMillisecond + 1), 1u);
+  EXPECT_EQ(timer.pass_slots_started_before(50 * kMillisecond + 1), 3u);  // slots 3, 4, 5
+  EXPECT_EQ(timer.pass_slots_started_before(1000 * kMillisecond), 94u);  // 6..99
+  EXPECT_EQ(timer.next_slot(), 100u);
+  EXPECT_EQ(timer.next_wakeup(), 1000 * kMillisecond);
+  EXPECT_EQ(timer.take_slot(1000 * kMillisecond), 100u);
+  EXPECT_EQ(timer.pass_slots_before(105), 4u);
+  EXPECT_EQ(timer.pass_slots_before(104), 0u);  // not backwards
+  EXPECT_EQ(timer.next_wakeup(), 1050 * kMillisecond);
+  EXPECT_EQ(timer.slots_skipped(), 0u);
+}
+
 TEST(SlotStartTimer, ALateWakeupActsOnTheCurrentSlotAndCountsTheSkippedOnes) {
   SlotStartTimer timer;
   timer.on_frame(0, beacon_frame(0));

@@ -64,6 +64,21 @@ class SlotStartTimer {
     return passed;
   }
 
+  // Hands out, as pass_slots_before does, every slot that started before `now`; returns how
+  // many (none before the first beacon). Inline: a node that is not woken at every slot
+  // calls it at every call, and one or two slots have passed in the common case, stepped
+  // without a division.
+  std::uint64_t pass_slots_started_before(TimeNs now) {
+    if (!clock_.synchronised() || next_slot_start_ >= now) return 0;
+    std::uint64_t passed = 0;
+    do {
+      if (++passed > 2) return passed - 1 + pass_slots_before(clock_.next_slot(now).value());
+      set_next_slot(next_slot_ + 1);
+    } while (next_slot_start_ < now);
+    any_slot_taken_ = true;
+    return passed;
+  }
+
   const SlotClock& clock() const { return clock_; }
   bool synchronised() const { return clock_.synchronised(); }
   // Slots whose start passed without a take_slot call inside them, since construction.
