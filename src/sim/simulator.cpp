@@ -27,14 +27,15 @@ constexpr TimeNs kNoTimer = std::numeric_limits<TimeNs>::max();
 // One radio: the gateway (index 0) or a loop's node (index i). Frames wait in `queue` until
 // the radio is free, and the one it sends stays in `on_air` until its transmission_end event
 // (a half-duplex radio has one frame on the air at most: the medium refuses a second);
-// `timer_generation` invalidates superseded timer events.
+// `timer_generation` invalidates superseded timer events. The timer's fields first: every call
+// into a MAC reads them (one cache line per radio, not three, for a beacon heard by N nodes).
 struct Radio {
-  std::deque<Frame> queue;
-  Frame on_air;
-  bool start_pending = false;
-  TimeNs free_at = 0;  // end of its last transmission
   TimeNs timer_at = kNoTimer;  // when its pending timer event fires; kNoTimer for none
   std::uint64_t timer_generation = 0;
+  bool start_pending = false;
+  TimeNs free_at = 0;  // end of its last transmission
+  std::deque<Frame> queue;
+  Frame on_air;
   RandomStream jitter;
 };
 
@@ -162,7 +163,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   gateway_ = config.make_gateway(
       context, RandomStream(config.seed, StreamPurpose::mac_gateway, 0, repetition));
   for (std::size_t r = 0; r <= n; ++r) {
-    radios_.push_back(Radio{{}, {}, false, 0, kNoTimer, 0,
+    radios_.push_back(Radio{kNoTimer, 0, false, 0, {}, {},
                             RandomStream(config.seed, StreamPurpose::timing,
                                          kJitterStreamOffset + r, repetition)});
   }
