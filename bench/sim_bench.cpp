@@ -17,52 +17,13 @@
 // run the last (incomplete) step is not counted: loop-steps = (steps_simulated − 1) × N.
 #include <benchmark/benchmark.h>
 
-#include <array>
-#include <limits>
 #include <string>
 #include <vector>
 
-#include "ncsmac/control/loop_catalogue.hpp"
-#include "ncsmac/sim/presets.hpp"
-#include "ncsmac/sim/protocol_factory.hpp"
-#include "ncsmac/sim/simulator.hpp"
+#include "sim_bench_config.hpp"
 
 namespace ncsmac::sim {
 namespace {
-
-constexpr std::array<ProtocolName, 7> kProtocols = {
-    ProtocolName::aloha,       ProtocolName::slotted_aloha, ProtocolName::adra,
-    ProtocolName::round_robin, ProtocolName::mef,           ProtocolName::wifresh,
-    ProtocolName::pmef};
-
-LoopSetup loop_setup(const char* class_name) {
-  const LoopClass loop_class = builtin_loop_class(class_name);
-  return LoopSetup{loop_class.name, loop_class.system, design_lqr(loop_class.system), std::nullopt};
-}
-
-SimulationConfig make_config(ProtocolName protocol, bool pendulum, std::size_t n, Step steps) {
-  SimulationConfig config;
-  if (pendulum) {
-    const LoopSetup setup = loop_setup("pendulum");
-    config.loops.assign(n, setup);
-  } else {
-    const std::array<LoopSetup, 3> classes = {loop_setup("easy"), loop_setup("mid"),
-                                              loop_setup("hard")};
-    for (std::size_t i = 0; i < n; ++i) config.loops.push_back(classes[i % 3]);
-  }
-  config.sample_period = 10 * kMillisecond;
-  config.step_count = steps;
-  // The paper's window, 501..2500 of 3000, scaled to the run.
-  config.window = EvaluationWindow{steps / 6, steps * 5 / 6 - 1};
-  config.divergence_threshold = std::numeric_limits<double>::infinity();
-  config.seed = 1;
-  ProtocolSpec spec;
-  spec.name = protocol;
-  spec.slot_duration = 10 * kMillisecond;
-  if (!apply_preset("lab", spec.slot_duration, config)) throw std::logic_error("no lab preset");
-  attach_protocol(spec, config);
-  return config;
-}
 
 void run_simulations(benchmark::State& state, const SimulationConfig& config) {
   const auto n = static_cast<std::int64_t>(config.loops.size());
@@ -98,12 +59,10 @@ void register_all() {
     struct Case {
       const char* loops;
       std::size_t n;
-      Step steps;
     };
-    for (const Case c : {Case{"scalar", 15, 3000}, Case{"scalar", 1000, 300},
-                         Case{"pendulum", 15, 3000}}) {
+    for (const Case c : {Case{"scalar", 15}, Case{"scalar", 1000}, Case{"pendulum", 15}}) {
       const bool pendulum = std::string(c.loops) == "pendulum";
-      const SimulationConfig config = make_config(protocol, pendulum, c.n, c.steps);
+      const SimulationConfig config = make_config(protocol, pendulum, c.n, bench_steps(c.n));
       benchmark::RegisterBenchmark(
           ("BM_Sim/" + name + "/" + c.loops + "/" + std::to_string(c.n)).c_str(),
           [config](benchmark::State& state) { run_simulations(state, config); })

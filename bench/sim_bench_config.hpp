@@ -1,0 +1,58 @@
+// The simulator benchmark's scenarios, shared by sim_bench (wall-clock throughput) and
+// sim_run (one run, for instruction counts under callgrind: bench/count_instructions).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include "ncsmac/control/loop_catalogue.hpp"
+#include "ncsmac/sim/presets.hpp"
+#include "ncsmac/sim/protocol_factory.hpp"
+#include "ncsmac/sim/simulator.hpp"
+
+namespace ncsmac::sim {
+
+inline constexpr std::array<ProtocolName, 7> kProtocols = {
+    ProtocolName::aloha,       ProtocolName::slotted_aloha, ProtocolName::adra,
+    ProtocolName::round_robin, ProtocolName::mef,           ProtocolName::wifresh,
+    ProtocolName::pmef};
+
+inline LoopSetup loop_setup(const char* class_name) {
+  const LoopClass loop_class = builtin_loop_class(class_name);
+  return LoopSetup{loop_class.name, loop_class.system, design_lqr(loop_class.system), std::nullopt};
+}
+
+// N loops (scalar: the classes easy, mid, hard repeating; or N pendulums), 10 ms sampling and
+// slots, the lab preset, `steps` steps, the paper's evaluation window scaled to the run.
+inline SimulationConfig make_config(ProtocolName protocol, bool pendulum, std::size_t n,
+                                    Step steps) {
+  SimulationConfig config;
+  if (pendulum) {
+    const LoopSetup setup = loop_setup("pendulum");
+    config.loops.assign(n, setup);
+  } else {
+    const std::array<LoopSetup, 3> classes = {loop_setup("easy"), loop_setup("mid"),
+                                              loop_setup("hard")};
+    for (std::size_t i = 0; i < n; ++i) config.loops.push_back(classes[i % 3]);
+  }
+  config.sample_period = 10 * kMillisecond;
+  config.step_count = steps;
+  // The paper's window, 501..2500 of 3000, scaled to the run.
+  config.window = EvaluationWindow{steps / 6, steps * 5 / 6 - 1};
+  config.divergence_threshold = std::numeric_limits<double>::infinity();
+  config.seed = 1;
+  ProtocolSpec spec;
+  spec.name = protocol;
+  spec.slot_duration = 10 * kMillisecond;
+  if (!apply_preset("lab", spec.slot_duration, config)) throw std::logic_error("no lab preset");
+  attach_protocol(spec, config);
+  return config;
+}
+
+// The steps of a BM_Sim run: 30 s simulated at N = 15, 3 s at N = 1000.
+inline Step bench_steps(std::size_t n) { return n <= 15 ? 3000 : 300; }
+
+}  // namespace ncsmac::sim

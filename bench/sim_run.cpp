@@ -1,0 +1,41 @@
+// One simulator run of a BM_Sim scenario (bench/sim_bench_config.hpp), for counting its
+// instructions under callgrind (bench/count_instructions): prints the loop-steps simulated.
+//
+//   sim_run PROTOCOL N [scalar|pendulum]
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <optional>
+#include <string>
+
+#include "sim_bench_config.hpp"
+
+int main(int argc, char** argv) {
+  using namespace ncsmac::sim;
+  if (argc < 3 || argc > 4) {
+    std::fprintf(stderr, "usage: sim_run PROTOCOL N [scalar|pendulum]\n");
+    return 2;
+  }
+  try {
+    const std::optional<ProtocolName> protocol = parse_protocol_name(argv[1]);
+    if (!protocol) {
+      std::fprintf(stderr, "sim_run: unknown protocol %s (aloha, slotted_aloha, adra, round_robin, mef, wifresh, pmef)\n", argv[1]);
+      return 2;
+    }
+    const auto n = static_cast<std::size_t>(std::stoul(argv[2]));
+    const std::string loops = argc == 4 ? argv[3] : "scalar";
+    if (loops != "scalar" && loops != "pendulum") {
+      std::fprintf(stderr, "sim_run: loops must be scalar or pendulum, got %s\n", loops.c_str());
+      return 2;
+    }
+    const SimulationConfig config = make_config(*protocol, loops == "pendulum", n, bench_steps(n));
+    const RunResult result = simulate(config, 0);
+    // As sim_bench counts: a diverged run's last, incomplete step is not counted.
+    const auto steps = result.diverged ? result.steps_simulated - 1 : result.steps_simulated;
+    std::printf("%lld loop-steps\n", static_cast<long long>(steps) * static_cast<long long>(n));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sim_run: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
