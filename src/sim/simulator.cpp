@@ -25,8 +25,11 @@ constexpr std::uint64_t kJitterStreamOffset = 1'000'000;
 constexpr TimeNs kNoTimer = std::numeric_limits<TimeNs>::max();
 
 // One radio: the gateway (index 0) or a loop's node (index i). Frames wait in `queue` until
-// the radio is free, and the one it sends stays in `on_air` until its transmission_end event
-// (a half-duplex radio has one frame on the air at most: the medium refuses a second);
+// the radio is free, and the one it sends is in `on_air` from its transmission_start until
+// its receivers handled it at its transmission_end (a half-duplex radio has one frame on the
+// air at most: the medium refuses a second). Released then, not at the radio's next frame:
+// a thousand ALOHA nodes' frames later its storage is out of cache, and freeing it there cost
+// 15 % of the run;
 // `timer_generation` invalidates superseded timer events. The timer's fields first: every call
 // into a MAC reads them (one cache line per radio, not three, for a beacon heard by N nodes).
 struct Radio {
@@ -35,7 +38,7 @@ struct Radio {
   bool start_pending = false;
   TimeNs free_at = 0;  // end of its last transmission
   std::deque<Frame> queue;
-  Frame on_air;
+  std::optional<Frame> on_air;
   RandomStream jitter;
 };
 
@@ -319,9 +322,9 @@ void Simulation::on_transmission_start(RadioId radio, TimeNs now) {
   Radio& r = radios_[radio];
   r.start_pending = false;
   if (r.queue.empty()) return;
-  r.on_air = std::move(r.queue.front());
+  r.on_air.emplace(std::move(r.queue.front()));
   r.queue.pop_front();
-  const Frame& frame = r.on_air;
+  const Frame& frame = *r.on_air;
   const TransmissionId id = medium_.begin_with_airtime(now, radio, airtime_of(frame));
   const TimeNs end = medium_.end_time(id);
   r.free_at = end;
@@ -338,9 +341,9 @@ void Simulation::on_transmission_start(RadioId radio, TimeNs now) {
 }
 
 // The sender's frame stays in its on_air while the receivers handle it: only
-// on_transmission_start, called from run() alone, replaces it.
+// on_transmission_start, called from run() alone, sets it.
 void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs now) {
-  const Frame& frame = radios_[sender].on_air;
+  const Frame& frame = *radios_[sender].on_air;
   const mac::NodeAddress destination = frame.header.destination;
   const auto* data = std::get_if<mac::Data>(&frame.payload);
   if (destination == mac::broadcast_address) {
@@ -382,6 +385,7 @@ void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs n
     }
     if (reception == medium::Reception::received) hand_frame(destination, frame, now);
   }
+  radios_[sender].on_air.reset();
   // Every frame still in flight ends after now, so nothing asked later ended before now.
   if (++events_since_forget_ >= 1024) {
     events_since_forget_ = 0;
