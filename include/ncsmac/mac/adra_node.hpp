@@ -123,7 +123,7 @@ class AdraNode final : public NodeMac {
   double access_probability_;
   RandomStream random_;
   UpdateBuffer buffer_;
-  // Out of line: handle_timer runs at every slot and sends in few of them.
+  // Out of line: a runtime that wakes the node at every slot start sends in few of them.
   [[gnu::noinline]] void send(MacActions& out);
 
   SlotStartTimer slots_;

@@ -32,7 +32,7 @@ class SlotStartTimer {
   bool on_frame(TimeNs now, const Frame& frame);
 
   // Start of the first slot not handed out yet; nullopt before the first beacon. Inline and
-  // cached: a runtime asks after every call into the node, i.e. at every slot.
+  // cached: a node reads it after every call into it.
   std::optional<TimeNs> next_wakeup() const {
     if (!clock_.synchronised()) return std::nullopt;
     return next_slot_start_;
