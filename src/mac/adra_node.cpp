@@ -101,11 +101,8 @@ void AdraNode::plan_wakeup() {
   wakeup_.reset();
   if (!slots_.synchronised() || !may_send()) return;
   RandomStream ahead = random_;
-  std::uint64_t slot = slots_.next_slot();
-  for (std::uint64_t looked = 0; looked < kMaxCoinsAhead; ++looked, ++slot) {
-    if (ahead.bernoulli(access_probability_)) break;
-  }
-  wakeup_ = slots_.clock().slot_start(slot);
+  const std::uint64_t failed = ahead.failures_before_success(access_probability_, kMaxCoinsAhead);
+  wakeup_ = slots_.clock().slot_start(slots_.next_slot() + failed);
 }
 
 void AdraNode::handle_timer(TimeNs now, MacActions& out) {

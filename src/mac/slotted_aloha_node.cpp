@@ -74,16 +74,11 @@ void SlottedAlohaNode::pass_empty_slots(TimeNs now) {
 }
 
 void SlottedAlohaNode::draw_coins_ahead() {
-  std::uint64_t slot = slots_.next_slot();
-  for (std::uint64_t drawn = 0; drawn < kMaxCoinsAhead; ++drawn) {
-    ++slots_with_update_;
-    if (random_.bernoulli(access_probability_)) {
-      coin_ready_ = true;
-      break;
-    }
-    ++slot;
-  }
-  slots_.pass_slots_before(slot);
+  const std::uint64_t failed =
+      random_.failures_before_success(access_probability_, kMaxCoinsAhead);
+  coin_ready_ = failed < kMaxCoinsAhead;
+  slots_with_update_ += coin_ready_ ? failed + 1 : failed;
+  slots_.pass_slots_before(slots_.next_slot() + failed);
 }
 
 void SlottedAlohaNode::send(MacActions& out) {

@@ -197,6 +197,28 @@ TEST(RandomStream, BernoulliExtremesAndFrequency) {
   EXPECT_NEAR(hits, kN * p, 5.0 * std::sqrt(kN * p * (1.0 - p)));
 }
 
+// The same trials, one at a time: bernoulli(p) from a copy of the stream, counted until the
+// first success; a p = 0 stream stops at the limit after exactly `limit` draws.
+TEST(RandomStream, FailuresBeforeSuccessAreTheSingleTrials) {
+  RandomStream stream(7, StreamPurpose::test, 3);
+  for (const double p : {0.3, 0.05, 1.0}) {
+    for (int k = 0; k < 200; ++k) {
+      RandomStream one_by_one = stream;
+      std::uint64_t expected = 0;
+      while (expected < 64 && !one_by_one.bernoulli(p)) ++expected;
+      ASSERT_EQ(stream.failures_before_success(p, 64), expected) << "p = " << p;
+      ASSERT_EQ(stream.bits(), one_by_one.bits()) << "p = " << p;  // the same draws used
+    }
+  }
+  RandomStream never = stream;
+  RandomStream reference = stream;
+  EXPECT_EQ(never.failures_before_success(0.0, 10), 10u);
+  for (int k = 0; k < 10; ++k) reference.uniform01();
+  EXPECT_EQ(never.bits(), reference.bits());
+  EXPECT_EQ(never.failures_before_success(0.5, 0), 0u);  // no trial at all
+  EXPECT_EQ(never.bits(), reference.bits());
+}
+
 TEST(RandomStream, BelowStaysInRange) {
   RandomStream stream(kSeed, StreamPurpose::test, 4);
   for (int i = 0; i < 1000; ++i) ASSERT_EQ(stream.below(1), 0U);

@@ -41,6 +41,15 @@ class RandomStream {
   // True with probability p (p ≤ 0: never, p ≥ 1: always).
   bool bernoulli(double p) { return uniform01() < p; }
 
+  // bernoulli(p) drawn again and again until one succeeds or `limit` failed: the failures
+  // before the success, or `limit` when none succeeded (it then drew `limit` trials; else one
+  // more than it returns). A node that decides coming slots' coins in advance.
+  std::uint64_t failures_before_success(double p, std::uint64_t limit) {
+    std::uint64_t failures = 0;
+    while (failures < limit && !bernoulli(p)) ++failures;
+    return failures;
+  }
+
   // Uniform integer in [0, n) for n ≥ 1, without modulo bias (Lemire's method).
   std::uint64_t below(std::uint64_t n);
 
