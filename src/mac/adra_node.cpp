@@ -87,7 +87,7 @@ bool AdraNode::may_send() const {
 void AdraNode::pass_slots(TimeNs now) {
   const std::uint64_t passed = slots_.pass_slots_started_before(now);
   if (passed == 0 || buffer_.empty()) return;
-  if (estimated_age().value() < age_threshold_delta_) {
+  if (!may_send()) {
     slots_below_threshold_ += passed;
     return;
   }
@@ -108,13 +108,11 @@ void AdraNode::plan_wakeup() {
 void AdraNode::handle_timer(TimeNs now, MacActions& out) {
   pass_slots(now);
   if (!slots_.take_slot(now)) return;
-  if (!buffer_.empty()) {
-    if (estimated_age().value() < age_threshold_delta_) {
-      ++slots_below_threshold_;
-    } else {
-      ++slots_eligible_;
-      if (random_.bernoulli(access_probability_)) send(out);
-    }
+  if (may_send()) {
+    ++slots_eligible_;
+    if (random_.bernoulli(access_probability_)) send(out);
+  } else if (!buffer_.empty()) {
+    ++slots_below_threshold_;
   }
   plan_wakeup();
 }
