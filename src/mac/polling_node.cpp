@@ -45,18 +45,8 @@ void PollingNode::handle_frame(TimeNs, const Frame& frame, MacActions& out) {
     return;
   }
   if (!newest_) return;
-  // The answer is built in place, a one-entry state copied without a call to memmove.
-  Frame& answer = out.transmit.emplace_back();
-  answer.header = MacHeader{next_sequence_++, node_address(loop_), gateway_address};
-  Data& sent = answer.payload.emplace<Data>();
-  sent.loop_id = newest_->loop_id;
-  sent.update_sequence = newest_->update_sequence;
-  sent.generation_step = newest_->generation_step;
-  if (scalar_held_) {
-    sent.state.assign(1, newest_->state[0]);
-  } else {
-    sent.state = newest_->state;
-  }
+  out.transmit.push_back(
+      Frame{MacHeader{next_sequence_++, node_address(loop_), gateway_address}, *newest_});
   if (last_sent_) {
     assign_data(*last_sent_, *newest_);  // reuses the last sent state's storage
   } else {
