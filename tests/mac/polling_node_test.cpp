@@ -66,6 +66,18 @@ TEST(PollingNode, RepeatsTheSameUpdateWhenNothingNewerCame) {
   EXPECT_EQ(out.transmit[1].header.sequence, 1);
 }
 
+// `got` is `want`, the state bit for bit (NaN payloads included).
+void expect_same_update(const Data& got, const Data& want) {
+  EXPECT_EQ(got.loop_id, want.loop_id);
+  EXPECT_EQ(got.update_sequence, want.update_sequence);
+  EXPECT_EQ(got.generation_step, want.generation_step);
+  ASSERT_EQ(got.state.size(), want.state.size());
+  for (std::size_t j = 0; j < got.state.size(); ++j) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(got.state[j]),
+              std::bit_cast<std::uint64_t>(want.state[j]));
+  }
+}
+
 // A scalar loop's updates (held in place) and a state that changes size in between: the node
 // always holds and sends exactly the newest update.
 TEST(PollingNode, HoldsTheNewestUpdateWhateverItsSize) {
@@ -81,28 +93,13 @@ TEST(PollingNode, HoldsTheNewestUpdateWhateverItsSize) {
   for (std::size_t k = 0; k < updates.size(); ++k) {
     node.handle_update(static_cast<TimeNs>(k) * ms, updates[k], out);
     ASSERT_TRUE(node.newest_update().has_value());
-    const Data& held = *node.newest_update();
-    EXPECT_EQ(held.loop_id, updates[k].loop_id);
-    EXPECT_EQ(held.update_sequence, updates[k].update_sequence);
-    EXPECT_EQ(held.generation_step, updates[k].generation_step);
-    ASSERT_EQ(held.state.size(), updates[k].state.size());
-    for (std::size_t j = 0; j < held.state.size(); ++j) {
-      EXPECT_EQ(std::bit_cast<std::uint64_t>(held.state[j]),
-                std::bit_cast<std::uint64_t>(updates[k].state[j]));
-    }
+    ASSERT_NO_FATAL_FAILURE(expect_same_update(*node.newest_update(), updates[k]));
     if (k != 4) {  // a poll after each update but one
       out.clear();
       node.handle_frame(static_cast<TimeNs>(k) * ms, poll_frame(2, node_address(2)), out);
       ASSERT_EQ(out.transmit.size(), 1u);
-      const Data& sent = std::get<Data>(out.transmit[0].payload);
-      EXPECT_EQ(sent.loop_id, updates[k].loop_id);
-      EXPECT_EQ(sent.update_sequence, updates[k].update_sequence);
-      EXPECT_EQ(sent.generation_step, updates[k].generation_step);
-      ASSERT_EQ(sent.state.size(), updates[k].state.size());
-      for (std::size_t j = 0; j < sent.state.size(); ++j) {
-        EXPECT_EQ(std::bit_cast<std::uint64_t>(sent.state[j]),
-                  std::bit_cast<std::uint64_t>(updates[k].state[j]));
-      }
+      ASSERT_NO_FATAL_FAILURE(
+          expect_same_update(std::get<Data>(out.transmit[0].payload), updates[k]));
       EXPECT_EQ(node.last_sent_update()->generation_step, updates[k].generation_step);
       EXPECT_EQ(node.last_sent_update()->state.size(), updates[k].state.size());
     }
