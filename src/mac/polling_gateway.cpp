@@ -31,7 +31,6 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
                                std::vector<const ErrorModel*> error_models)
     : config_(config),
       loop_count_(loop_count),
-      sample_period_(sample_period),
       error_models_(std::move(error_models)),
       ages_(loop_count, sample_period),
       reliability_(loop_count, config.reliability_window) {
@@ -62,7 +61,7 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
   for (std::size_t i = 0; i < loop_count_; ++i) {
     LoopRank& rank = ranks_[i];
     // Before any update t_i = 0: Δ̃ = 1 until T_s.
-    rank.age_until = sample_period_;
+    rank.age_until = ages_.sample_period();
     rank.log_f = log_f(rank, i);
     if (!config_.policy.channel_aware) {
       rank.reliability_until = std::numeric_limits<TimeNs>::max();
@@ -144,7 +143,7 @@ LoopId PollingGateway::select_cached(TimeNs now) {
   // −infinity never replaces loop 1, as in select(). (Nothing below moves ranks_.)
   LoopRank* const first = ranks_.data();
   LoopRank* const end = first + loop_count_;
-  const DurationNs period = sample_period_;
+  const DurationNs period = ages_.sample_period();
   const LoopRank* best = first;
   double best_score = -std::numeric_limits<double>::infinity();
   for (LoopRank* rank = first; rank != end; ++rank) {
@@ -220,7 +219,7 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
     // nothing).
     LoopRank& rank = ranks_[loop - 1U];
     rank.age = 1;
-    rank.age_until = now + sample_period_;
+    rank.age_until = now + ages_.sample_period();
     rank.log_f = log_f(rank, loop - 1U);
     rank.until = stale;
   }

@@ -114,7 +114,6 @@ class PollingGateway final : public GatewayMac {
 
   PollingGatewayConfig config_;
   std::size_t loop_count_;
-  DurationNs sample_period_;
   std::vector<const ErrorModel*> error_models_;
   GatewayAgeTracker ages_;
   ChannelReliability reliability_;
