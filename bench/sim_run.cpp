@@ -19,7 +19,10 @@ int main(int argc, char** argv) {
   try {
     const std::optional<ProtocolName> protocol = parse_protocol_name(argv[1]);
     if (!protocol) {
-      std::fprintf(stderr, "sim_run: unknown protocol %s (aloha, slotted_aloha, adra, round_robin, mef, wifresh, pmef)\n", argv[1]);
+      std::string known;
+      for (const ProtocolName name : kProtocols)
+        known += (known.empty() ? "" : ", ") + std::string(to_string(name));
+      std::fprintf(stderr, "sim_run: unknown protocol %s (%s)\n", argv[1], known.c_str());
       return 2;
     }
     const auto n = static_cast<std::size_t>(std::stoul(argv[2]));

@@ -198,7 +198,6 @@ void Medium::throw_unknown(TransmissionId id) const {
                           " is unknown or was forgotten");
 }
 
-
 bool Medium::gilbert_elliott_bad(std::uint64_t index, const GilbertElliott& model, TimeNs time) {
   const double pi_bad = model.mean_bad_s / (model.mean_good_s + model.mean_bad_s);
   auto [it, inserted] = paths_.try_emplace(index);

@@ -27,11 +27,11 @@ constexpr TimeNs kNoTimer = std::numeric_limits<TimeNs>::max();
 // One radio: the gateway (index 0) or a loop's node (index i). Frames wait in `queue` until
 // the radio is free, and the one it sends is in `on_air` from its transmission_start until
 // its receivers handled it at its transmission_end (a half-duplex radio has one frame on the
-// air at most: the medium refuses a second). Released then, not at the radio's next frame:
-// a thousand ALOHA nodes' frames later its storage is out of cache, and freeing it there cost
-// 15 % of the run;
-// `timer_generation` invalidates superseded timer events. The timer's fields first: every call
-// into a MAC reads them (one cache line per radio, not three, for a beacon heard by N nodes).
+// air at most: the medium refuses a second). It is released then, not at the radio's next
+// frame: a thousand ALOHA nodes' frames later its storage is out of cache, and freeing it there
+// cost 15 % of the run. `timer_generation` invalidates superseded timer events. The timer's
+// fields come first: every call into a MAC reads them (one cache line per radio, not three,
+// for a beacon heard by N nodes).
 struct Radio {
   TimeNs timer_at = kNoTimer;  // when its pending timer event fires; kNoTimer for none
   std::uint64_t timer_generation = 0;
