@@ -118,7 +118,7 @@ class ChannelReliability {
   [[noreturn]] void throw_time_went_back(TimeNs now) const;
 
   DurationNs window_;
-  std::size_t loop_count_;
+  std::size_t loop_count_;  // loops_.size(), kept: size() per query costs pMEF 3 instr./loop-step
   // Mutable: a query prunes expired events, which does not change any answer.
   mutable std::vector<Events> loops_;  // index loop − 1
   mutable TimeNs latest_now_ = 0;
