@@ -35,10 +35,6 @@ AdraNode::AdraNode(LoopId loop, AdraNodeConfig config, RandomStream random)
       buffer_(config.queue_discipline),
       acknowledged_step_(0 - config.initial_age_offset_steps) {}
 
-std::optional<Step> AdraNode::estimated_age() const {
-  if (!newest_step_) return std::nullopt;
-  return (*newest_step_ + 1) - acknowledged_step_;
-}
 
 bool AdraNode::handle_update(TimeNs now, const Data& update, MacActions& /*out*/) {
   frames_.check_loop(update);
@@ -76,10 +72,6 @@ void AdraNode::handle_ack(const Ack& ack) {
   acknowledged_step_ = ack.generation_step;
   // The buffer holds updates in generation order (LCFS: one; FCFS: oldest first).
   while (!buffer_.empty() && buffer_.front().generation_step <= acknowledged_step_) buffer_.pop();
-}
-
-bool AdraNode::may_send() const {
-  return !buffer_.empty() && estimated_age().value() >= age_threshold_delta_;
 }
 
 // A slot that starts at `now` itself is left to the call: the runtime calls the node at a slot

@@ -91,7 +91,10 @@ class AdraNode final : public NodeMac {
   LoopId loop() const override { return frames_.loop(); }
 
   // Δ̂ = (s + 1) − ν_ack in sampling periods; nullopt before the first update.
-  std::optional<Step> estimated_age() const;
+  std::optional<Step> estimated_age() const {
+    if (!newest_step_) return std::nullopt;
+    return (*newest_step_ + 1) - acknowledged_step_;
+  }
   // ν_ack, the generation step of the newest acknowledged update (or its initial value).
   Step acknowledged_step() const { return acknowledged_step_; }
 
@@ -109,7 +112,9 @@ class AdraNode final : public NodeMac {
  private:
   void handle_ack(const Ack& ack);
   // Whether a slot starting now would draw a coin: an update held, Δ̂ ≥ δ.
-  bool may_send() const;
+  bool may_send() const {
+    return !buffer_.empty() && estimated_age().value() >= age_threshold_delta_;
+  }
   // Acts on the slots that started before `now` without a call (the node was not woken for
   // them), with the state before this call: counts them and draws their coins, which all
   // fail (the wakeup was at the first that succeeds).
