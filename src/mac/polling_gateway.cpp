@@ -45,7 +45,7 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
       check(model != nullptr, "the mse and nmse metrics need an error model for every loop");
     }
   }
-  static_assert(sizeof(LoopRank) == 64);
+  static_assert(sizeof(LoopRank) == 48);
   ranks_.assign(loop_count_, LoopRank{});
   log_f_table_.assign(loop_count_, 0);
   if (config_.policy.metric == RankingMetric::age) {
@@ -140,47 +140,48 @@ inline void PollingGateway::refresh_reliability(LoopRank& rank, LoopId loop, Tim
 template <bool channel_aware>
 LoopId PollingGateway::select_cached(TimeNs now) {
   // The first loop of largest score: a later loop must score strictly more, and one at
-  // −infinity never replaces loop 1, as in select(). (Nothing below moves ranks_.)
-  LoopRank* const first = ranks_.data();
-  LoopRank* const end = first + loop_count_;
+  // −infinity never replaces loop 1, as in select(). About half the loops tick between two
+  // polls, at random, so the tick and the comparison are selects, not branches (a branch
+  // here mispredicted 11 times per poll).
   const DurationNs period = ages_.sample_period();
-  const LoopRank* best = first;
+  std::size_t best = 0;
   double best_score = -std::numeric_limits<double>::infinity();
-  for (LoopRank* rank = first; rank != end; ++rank) {
-    if (now >= rank->until) {
-      if (now >= rank->age_until) {
-        // Δ̃ ticked (GatewayAgeTracker::estimated_age); now ≥ t_i + age · T_s > t_i.
-        if (now - rank->age_until < period) {
-          // Once since the last refresh: the same as the division below.
-          ++rank->age;
-          rank->age_until += period;
-        } else {
-          const TimeNs arrival = rank->age_until - rank->age * period;  // t_i
-          rank->age = 1 + (now - arrival) / period;
-          rank->age_until = arrival + rank->age * period;
-        }
-        rank->log_f = log_f(*rank, static_cast<std::size_t>(rank - first));
-      }
-      if constexpr (channel_aware) {
-        if (now >= rank->reliability_until) {
-          refresh_reliability(*rank, static_cast<LoopId>(rank - first + 1), now);
-        }
-        // RankingPolicy::log_score: eq. polmef / eq. wifresh as log r + log f(Δ̃); never NaN
-        // (log_f_slow).
-        rank->score = rank->log_r + rank->log_f;
-        rank->until = std::min(rank->age_until, rank->reliability_until);
-      } else {
-        rank->score = rank->log_f;  // eq. mef
-        rank->until = rank->age_until;
+  for (std::size_t i = 0; i < loop_count_; ++i) {
+    LoopRank& rank = ranks_[i];
+    // Δ̃ ticks T_s after t_i + age · T_s (GatewayAgeTracker::estimated_age).
+    const TimeNs overdue = now - rank.age_until;
+    if (overdue >= period) [[unlikely]] {
+      // Two ticks or more since the last poll: estimated_age's division; now > t_i.
+      const TimeNs arrival = rank.age_until - rank.age * period;  // t_i
+      rank.age = 1 + (now - arrival) / period;
+      rank.age_until = arrival + rank.age * period;
+      rank.log_f = log_f(rank, i);
+    } else {
+      // 0 or 1, as arithmetic (as a bool the compiler branches on it again).
+      const Step ticks = static_cast<Step>(static_cast<std::uint64_t>(~overdue) >> 63);
+      rank.age += ticks;
+      rank.age_until += period & -ticks;
+      const auto age = static_cast<std::size_t>(rank.age);
+      if (age < log_f_entries_) {
+        rank.log_f = log_f_[rank.log_f_base + age];
+      } else if (ticks != 0) {
+        rank.log_f = log_f_slow(i);
       }
     }
-    const double score = rank->score;
-    if (score > best_score) {
-      best = rank;
-      best_score = score;
+    double score = rank.log_f;  // eq. mef
+    if constexpr (channel_aware) {
+      if (now >= rank.reliability_until) {
+        refresh_reliability(rank, static_cast<LoopId>(i + 1), now);
+      }
+      // RankingPolicy::log_score: eq. polmef / eq. wifresh as log r + log f(Δ̃); never NaN
+      // (log_f_slow).
+      score = rank.log_r + rank.log_f;
     }
+    const bool better = score > best_score;
+    best = better ? i : best;
+    best_score = better ? score : best_score;
   }
-  return static_cast<LoopId>(best - first + 1);
+  return static_cast<LoopId>(best + 1);
 }
 
 LoopId PollingGateway::select_next(TimeNs now) {
@@ -221,7 +222,6 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
     rank.age = 1;
     rank.age_until = now + ages_.sample_period();
     rank.log_f = log_f(rank, loop - 1U);
-    rank.until = stale;
   }
   if (!started_ || loop != polled_loop_) return;
   reliability_.on_data_received(now, loop);

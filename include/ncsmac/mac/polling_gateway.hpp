@@ -62,11 +62,9 @@ class PollingGateway final : public GatewayMac {
  private:
   // Δ̃ (kept as age with the time it next ticks, age_until = t_i + age · T_s, so t_i need not
   // be kept: Δ̃ = age for now < age_until, also before t_i where Δ̃ is clamped to 1), its
-  // log f, log r and the score of one loop, with when they go stale. One cache line, so that
-  // a poll reads one dense array.
+  // log f and log r, with when log r goes stale: the inputs of one loop's score, in one dense
+  // array that a poll reads front to back.
   struct LoopRank {
-    TimeNs until = stale;  // score is valid for now < until = min(age_until, reliability_until)
-    double score = 0.0;    // [channel_aware] log r + log f(Δ̃); −infinity where NaN
     TimeNs age_until = 0;
     TimeNs reliability_until = stale;  // log_r is valid for now < reliability_until
     Step age = 1;
@@ -79,10 +77,9 @@ class PollingGateway final : public GatewayMac {
   void poll_next(TimeNs now, MacActions& out);
   // select(loop_views(now), config_.policy), without the views: the same scores from the same
   // arithmetic, the same tie-break (the lowest loop id; a NaN score counts as −infinity).
-  // Each loop's score is cached with the time its inputs change next (Δ̃ ticks every T_s
-  // after t_i; r changes when an event leaves the window), and is marked stale when an event
-  // is added or a fresher update arrives; a poll recomputes only the stale loops and compares
-  // cached scores for the rest.
+  // Each loop's log f(Δ̃) is kept for its Δ̃, and its log r until an event leaves the window
+  // or one is added; a poll moves Δ̃ on by its ticks since the last poll, refreshes the stale
+  // log r and adds the two.
   LoopId select_next(TimeNs now);
   template <bool channel_aware>
   LoopId select_cached(TimeNs now);
@@ -109,7 +106,6 @@ class PollingGateway final : public GatewayMac {
     if (!config_.policy.channel_aware) return;
     LoopRank& rank = ranks_[loop - 1U];
     rank.reliability_until = stale;
-    rank.until = stale;
   }
 
   PollingGatewayConfig config_;
