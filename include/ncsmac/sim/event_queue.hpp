@@ -4,7 +4,6 @@
 #pragma once
 
 #include <cstdint>
-#include <queue>
 #include <vector>
 
 #include "ncsmac/core/time.hpp"
@@ -37,73 +36,89 @@ static_assert(sizeof(Event) == 32);
 // opens a bucket. Buckets of one (time, kind) hold disjoint, increasing ranges of sequence
 // numbers, so ordering buckets by (time, kind, first sequence) and popping each front to back
 // gives exactly the order by (time, kind, sequence).
+//
+// A bucket is a linked list of nodes in one pool (reused through a free list), and the heap
+// holds one key per bucket, naming its front node. Popping a front that has a successor only
+// moves the key on to it: the bucket keeps its place, as its remaining events still come
+// before every other bucket's. So an event costs no allocation, and most pushes and pops of a
+// run touch the heap once.
 class EventQueue {
  public:
   void push(TimeNs time, EventKind kind, std::uint32_t target, std::uint64_t tag = 0) {
-    const Event event{time, next_sequence_++, tag, target, kind};
+    const std::uint64_t sequence = next_sequence_++;
+    const std::uint32_t node = allocate();
+    nodes_[node] = Node{Event{time, sequence, tag, target, kind}, kNone};
     ++size_;
-    if (open_ != kNone) {
-      Bucket& bucket = buckets_[open_];
-      if (bucket.time == time && bucket.kind == kind) {
-        bucket.events.push_back(event);
+    if (open_tail_ != kNone) {
+      Node& tail = nodes_[open_tail_];
+      if (tail.event.time == time && tail.event.kind == kind) {
+        tail.next = node;
+        open_tail_ = node;
         return;
       }
     }
-    open_bucket(event);
+    push_key(Key{time, pack(kind, sequence), node});
+    open_tail_ = node;
   }
   bool empty() const { return size_ == 0; }
-  // top().time and top().kind, from the heap's key (no bucket lookup).
-  TimeNs top_time() const { return heap_.top().time; }
-  EventKind top_kind() const { return heap_.top().kind(); }
-  const Event& top() const {
-    const Bucket& bucket = buckets_[heap_.top().bucket];
-    return bucket.events[bucket.head];
-  }
+  // top().time and top().kind, from the heap's key (no node lookup).
+  TimeNs top_time() const { return heap_.front().time; }
+  EventKind top_kind() const { return heap_.front().kind(); }
+  const Event& top() const { return nodes_[heap_.front().node].event; }
   Event pop() {
-    const std::uint32_t index = heap_.top().bucket;
-    Bucket& bucket = buckets_[index];
-    const Event e = bucket.events[bucket.head++];
+    const std::uint32_t node = heap_.front().node;
+    Node& front = nodes_[node];
+    const Event e = front.event;
     --size_;
-    if (bucket.head == bucket.events.size()) {
-      heap_.pop();
-      free_.push_back(index);
-      if (open_ == index) open_ = kNone;
+    if (front.next != kNone) {
+      heap_.front().node = front.next;
+    } else {
+      if (open_tail_ == node) open_tail_ = kNone;
+      pop_key();
     }
+    front.next = free_;
+    free_ = node;
     return e;
   }
   std::size_t size() const { return size_; }
 
  private:
   static constexpr std::uint32_t kNone = 0xFFFF'FFFF;
-  // Out of line: a push that cannot append to the open bucket starts a new one.
-  void open_bucket(const Event& event);
-  struct Bucket {
-    TimeNs time = 0;
-    EventKind kind = EventKind::transmission_end;
-    std::size_t head = 0;  // events before it were popped
-    std::vector<Event> events;
+  struct Node {
+    Event event;
+    std::uint32_t next = kNone;  // the bucket's next event, or in the free list the next free node
   };
   // A bucket's place in the order: its time, then kind and first sequence packed into one
   // word (kind in the top 8 bits; sequences stay below 2^56, billions of years of events), so
-  // that the heap compares two integers instead of three fields.
+  // that the heap compares two integers instead of three fields. Keys are unique (sequences
+  // are), so the order, and with it every run, does not depend on how the heap moves them.
   struct Key {
     TimeNs time;
     std::uint64_t kind_and_sequence;
-    std::uint32_t bucket;
+    std::uint32_t node;  // the bucket's front
     EventKind kind() const { return static_cast<EventKind>(kind_and_sequence >> 56); }
   };
   static std::uint64_t pack(EventKind kind, std::uint64_t sequence) {
     return (static_cast<std::uint64_t>(kind) << 56) | sequence;
   }
-  struct Later {
-    bool operator()(const Key& a, const Key& b) const {
-      return a.time != b.time ? a.time > b.time : a.kind_and_sequence > b.kind_and_sequence;
-    }
-  };
-  std::priority_queue<Key, std::vector<Key>, Later> heap_;
-  std::vector<Bucket> buckets_;
-  std::vector<std::uint32_t> free_;
-  std::uint32_t open_ = kNone;  // the bucket of the last push, while it holds events
+  static bool later(const Key& a, const Key& b) {
+    return a.time != b.time ? a.time > b.time : a.kind_and_sequence > b.kind_and_sequence;
+  }
+  std::uint32_t allocate() {
+    if (free_ == kNone) return grow();
+    const std::uint32_t node = free_;
+    free_ = nodes_[node].next;
+    return node;
+  }
+  // Out of line: the pool grows only until it holds the most events ever queued at once.
+  std::uint32_t grow();
+  void push_key(const Key& key);
+  void pop_key();
+
+  std::vector<Key> heap_;  // a binary min-heap by (time, kind_and_sequence)
+  std::vector<Node> nodes_;
+  std::uint32_t free_ = kNone;       // the first free node
+  std::uint32_t open_tail_ = kNone;  // the node of the last push, while its bucket is queued
   std::size_t size_ = 0;
   std::uint64_t next_sequence_ = 0;
 };
