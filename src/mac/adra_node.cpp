@@ -71,7 +71,9 @@ void AdraNode::handle_ack(const Ack& ack) {
   ++acks_accepted_;
   acknowledged_step_ = ack.generation_step;
   // The buffer holds updates in generation order (LCFS: one; FCFS: oldest first).
-  while (!buffer_.empty() && buffer_.front().generation_step <= acknowledged_step_) buffer_.pop();
+  while (!buffer_.empty() && buffer_.front().generation_step <= acknowledged_step_) {
+    buffer_.drop_front();
+  }
 }
 
 // A slot that starts at `now` itself is left to the call: the runtime calls the node at a slot
@@ -110,7 +112,7 @@ void AdraNode::handle_timer(TimeNs now, MacActions& out) {
 }
 
 void AdraNode::send(MacActions& out) {
-  out.transmit.push_back(frames_.next_frame(buffer_.front()));
+  frames_.fill(out.transmit.add(), buffer_.front());
 }
 
 }  // namespace ncsmac::mac

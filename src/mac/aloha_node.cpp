@@ -8,7 +8,10 @@ AlohaNode::AlohaNode(LoopId loop, AlohaNodeConfig config)
 bool AlohaNode::handle_update(TimeNs /*now*/, const Data& update, MacActions& out) {
   frames_.check_loop(update);
   buffer_.push(update);
-  while (!buffer_.empty()) out.transmit.push_back(frames_.next_frame(buffer_.pop()));
+  while (!buffer_.empty()) {
+    frames_.fill(out.transmit.add(), buffer_.front());
+    buffer_.drop_front();
+  }
   return true;  // it transmitted
 }
 

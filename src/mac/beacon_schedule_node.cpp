@@ -63,8 +63,10 @@ void BeaconScheduleNode::decide(std::uint64_t slot, MacActions& out) {
   decided_through_ = slot;
   walk_valid_ = false;
   if (!*mine || buffer_.empty()) return;
-  Frame frame{MacHeader{next_sequence_++, node_address(loop_), gateway_address}, buffer_.pop()};
-  out.transmit.push_back(std::move(frame));
+  Frame& frame = out.transmit.add();
+  frame.header = MacHeader{next_sequence_++, node_address(loop_), gateway_address};
+  assign_payload(frame, buffer_.front());
+  buffer_.drop_front();
   ++data_frames_sent_;
 }
 

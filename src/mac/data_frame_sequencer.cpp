@@ -2,7 +2,6 @@
 
 #include <stdexcept>
 #include <string>
-#include <utility>
 
 namespace ncsmac::mac {
 
@@ -18,18 +17,14 @@ void DataFrameSequencer::throw_wrong_loop(LoopId got) const {
                               " was handed an update of loop " + std::to_string(got));
 }
 
-Frame DataFrameSequencer::next_frame(const Data& update) { return next_frame(Data(update)); }
-
-Frame DataFrameSequencer::next_frame(Data&& update) {
+void DataFrameSequencer::fill(Frame& frame, const Data& update) {
   check_loop(update);
-  Frame frame;
   frame.header.sequence = next_sequence_;
   frame.header.source = node_address(loop_);
   frame.header.destination = gateway_address;
-  frame.payload = std::move(update);
+  assign_payload(frame, update);
   ++next_sequence_;  // unsigned: wraps at 2^16 as the header field does
   ++frames_sent_;
-  return frame;
 }
 
 }  // namespace ncsmac::mac

@@ -45,8 +45,9 @@ void PollingNode::handle_frame(TimeNs, const Frame& frame, MacActions& out) {
     return;
   }
   if (!newest_) return;
-  out.transmit.push_back(
-      Frame{MacHeader{next_sequence_++, node_address(loop_), gateway_address}, *newest_});
+  Frame& answer = out.transmit.add();
+  answer.header = MacHeader{next_sequence_++, node_address(loop_), gateway_address};
+  assign_payload(answer, *newest_);
   if (last_sent_) {
     assign_data(*last_sent_, *newest_);  // reuses the last sent state's storage
   } else {

@@ -82,7 +82,8 @@ void SlottedAlohaNode::draw_coins_ahead() {
 }
 
 void SlottedAlohaNode::send(MacActions& out) {
-  out.transmit.push_back(frames_.next_frame(buffer_.pop()));
+  frames_.fill(out.transmit.add(), buffer_.front());
+  buffer_.drop_front();
 }
 
 }  // namespace ncsmac::mac

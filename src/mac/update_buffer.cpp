@@ -11,7 +11,7 @@ UpdateBuffer::UpdateBuffer(QueueDiscipline discipline, std::size_t fcfs_capacity
 
 std::size_t UpdateBuffer::push_into_empty_or_fcfs(const Data& update) {
   if (discipline_ == QueueDiscipline::lcfs) {
-    lcfs_update_ = update;
+    assign_data(lcfs_update_, update);  // reuses the storage drop_front() kept
     lcfs_held_ = true;
     return 0;
   }
@@ -25,15 +25,13 @@ std::size_t UpdateBuffer::push_into_empty_or_fcfs(const Data& update) {
   return pushed_out;
 }
 
-Data UpdateBuffer::pop() {
-  if (empty()) throw std::logic_error("UpdateBuffer::pop on an empty buffer");
+void UpdateBuffer::drop_front() {
+  if (empty()) throw std::logic_error("UpdateBuffer::drop_front on an empty buffer");
   if (discipline_ == QueueDiscipline::lcfs) {
     lcfs_held_ = false;
-    return std::move(lcfs_update_);
+  } else {
+    updates_.pop_front();
   }
-  Data update = std::move(updates_.front());
-  updates_.pop_front();
-  return update;
 }
 
 }  // namespace ncsmac::mac

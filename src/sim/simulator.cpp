@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <fmt/format.h>
 #include <limits>
 #include <optional>
@@ -24,22 +23,46 @@ using medium::TransmissionId;
 constexpr std::uint64_t kJitterStreamOffset = 1'000'000;
 constexpr TimeNs kNoTimer = std::numeric_limits<TimeNs>::max();
 
-// One radio: the gateway (index 0) or a loop's node (index i). Frames wait in `queue` until
-// the radio is free, and the one it sends is in `on_air` from its transmission_start until
-// its receivers handled it at its transmission_end (a half-duplex radio has one frame on the
-// air at most: the medium refuses a second). It is released then, not at the radio's next
-// frame: a thousand ALOHA nodes' frames later its storage is out of cache, and freeing it there
-// cost 15 % of the run. `timer_generation` invalidates superseded timer events. The timer's
+// One radio: the gateway (index 0) or a loop's node (index i). Its frames are in `ring`, in
+// order: the one on the air first while `sending` (from its transmission_start until its
+// receivers handled it at its transmission_end; a half-duplex radio has one frame on the air
+// at most, the medium refuses a second), then the ones waiting until the radio is free. The
+// ring's elements keep their storage: a frame is copied into the element of a frame sent
+// before (a node's data frame into a data frame: no allocation), and one that ends stays
+// there for the next. `timer_generation` invalidates superseded timer events. The timer's
 // fields come first: every call into a MAC reads them (one cache line per radio, not three,
 // for a beacon heard by N nodes).
 struct Radio {
   TimeNs timer_at = kNoTimer;  // when its pending timer event fires; kNoTimer for none
   std::uint64_t timer_generation = 0;
   bool start_pending = false;
-  TimeNs free_at = 0;  // end of its last transmission
-  std::deque<Frame> queue;
-  std::optional<Frame> on_air;
+  bool sending = false;  // ring's front is on the air
+  TimeNs free_at = 0;    // end of its last transmission
+  std::vector<Frame> ring;  // a power of two of elements, or none
+  std::size_t head = 0;     // the front's element
+  std::size_t count = 0;    // frames in the ring, the one on the air included
   RandomStream jitter;
+
+  std::size_t waiting() const { return count - (sending ? 1 : 0); }
+  Frame& front() { return ring[head]; }
+  void enqueue(const Frame& frame) {
+    if (count == ring.size()) grow();
+    ring[(head + count) & (ring.size() - 1)] = frame;
+    ++count;
+  }
+  // After the front's transmission_end: its element becomes the ring's free end.
+  void release_front() {
+    head = (head + 1) & (ring.size() - 1);
+    --count;
+    sending = false;
+  }
+  // Doubles the ring, its frames in order from element 0.
+  void grow() {
+    std::vector<Frame> grown(std::max<std::size_t>(2, 2 * ring.size()));
+    for (std::size_t k = 0; k < count; ++k) grown[k] = std::move(ring[(head + k) & (ring.size() - 1)]);
+    ring = std::move(grown);
+    head = 0;
+  }
 };
 
 // A sample touches the first members and the control loop's hot head (kept together).
@@ -166,7 +189,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   gateway_ = config.make_gateway(
       context, RandomStream(config.seed, StreamPurpose::mac_gateway, 0, repetition));
   for (std::size_t r = 0; r <= n; ++r) {
-    radios_.push_back(Radio{kNoTimer, 0, false, 0, {}, {},
+    radios_.push_back(Radio{kNoTimer, 0, false, false, 0, {}, 0, 0,
                             RandomStream(config.seed, StreamPurpose::timing,
                                          kJitterStreamOffset + r, repetition)});
   }
@@ -219,7 +242,7 @@ void Simulation::arm_timer(RadioId radio, TimeNs at) {
 
 void Simulation::schedule_start(RadioId radio, TimeNs now) {
   Radio& r = radios_[radio];
-  if (r.start_pending || r.queue.empty()) return;
+  if (r.start_pending || r.waiting() == 0) return;
   DurationNs delay = config_.processing_delay;
   if (config_.processing_jitter > 0) {
     delay += static_cast<DurationNs>(
@@ -246,7 +269,7 @@ void Simulation::deliver_to_controller(const mac::Data& update) {
 // with queued frames always has its start pending (set when frames are queued, renewed when
 // one of several starts).
 void Simulation::take_actions(RadioId radio, TimeNs now) {
-  for (Frame& frame : actions_.transmit) radios_[radio].queue.push_back(std::move(frame));
+  for (const Frame& frame : actions_.transmit) radios_[radio].enqueue(frame);
   for (const mac::Data& update : actions_.deliver) deliver_to_controller(update);
   actions_.clear();
   schedule_start(radio, now);
@@ -321,10 +344,9 @@ void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {
 void Simulation::on_transmission_start(RadioId radio, TimeNs now) {
   Radio& r = radios_[radio];
   r.start_pending = false;
-  if (r.queue.empty()) return;
-  r.on_air.emplace(std::move(r.queue.front()));
-  r.queue.pop_front();
-  const Frame& frame = *r.on_air;
+  if (r.waiting() == 0) return;
+  r.sending = true;
+  const Frame& frame = r.front();
   const TransmissionId id = medium_.begin_with_airtime(now, radio, airtime_of(frame));
   const TimeNs end = medium_.end_time(id);
   r.free_at = end;
@@ -337,13 +359,13 @@ void Simulation::on_transmission_start(RadioId radio, TimeNs now) {
     outstanding_polls_[poll->loop_id] = now;
   }
   events_.push(end, EventKind::transmission_end, radio, id);
-  if (!r.queue.empty()) schedule_start(radio, end);
+  if (r.waiting() > 0) schedule_start(radio, end);
 }
 
-// The sender's frame stays in its on_air while the receivers handle it: only
-// on_transmission_start, called from run() alone, sets it.
+// The sender's frame stays in place while the receivers handle it: their calls add frames to
+// their own rings only (a receiver is never the sender).
 void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs now) {
-  const Frame& frame = *radios_[sender].on_air;
+  const Frame& frame = radios_[sender].front();
   const mac::NodeAddress destination = frame.header.destination;
   const auto* data = std::get_if<mac::Data>(&frame.payload);
   if (destination == mac::broadcast_address) {
@@ -385,7 +407,7 @@ void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs n
     }
     if (reception == medium::Reception::received) hand_frame(destination, frame, now);
   }
-  radios_[sender].on_air.reset();
+  radios_[sender].release_front();
   // Every frame still in flight ends after now, so nothing asked later ended before now.
   if (++events_since_forget_ >= 1024) {
     events_since_forget_ = 0;

@@ -6,6 +6,8 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
   beacon_schedule_node_test.cpp
   channel_reliability_test.cpp
   crc16_test.cpp
+  data_frame_sequencer_test.cpp
+  frame_list_test.cpp
   frame_schedule_test.cpp
   frame_test.cpp
   gateway_loop_views_test.cpp

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 namespace ncsmac::mac {
 namespace {
 
@@ -23,8 +25,23 @@ TEST(UpdateBuffer, LcfsReplacesTheUnsentUpdate) {
   EXPECT_EQ(buffer.push(update(3)), 1u);
   EXPECT_EQ(buffer.size(), 1u);
   EXPECT_EQ(buffer.discarded(), 2u);
-  EXPECT_EQ(buffer.pop().update_sequence, 3u);
+  EXPECT_EQ(buffer.front().update_sequence, 3u);
+  buffer.drop_front();
   EXPECT_TRUE(buffer.empty());
+}
+
+// An LCFS buffer keeps its state's storage across drop_front and push: the per-sample path of
+// a node that sends every update allocates nothing.
+TEST(UpdateBuffer, LcfsKeepsItsStorageAcrossDropAndPush) {
+  UpdateBuffer buffer;
+  buffer.push(update(1));
+  const double* storage = buffer.front().state.data();
+  buffer.drop_front();
+  // Had drop_front() freed the state, this block of its size would likely take its place.
+  const std::vector<double> occupant(1, 0.0);
+  buffer.push(update(2));
+  EXPECT_EQ(buffer.front().state.data(), storage);
+  EXPECT_EQ(buffer.front().update_sequence, 2u);
 }
 
 TEST(UpdateBuffer, FcfsServesOldestFirstAndDropsTheOldestWhenFull) {
@@ -33,13 +50,16 @@ TEST(UpdateBuffer, FcfsServesOldestFirstAndDropsTheOldestWhenFull) {
   buffer.push(update(2));
   EXPECT_EQ(buffer.push(update(3)), 1u);  // 1 is dropped
   EXPECT_EQ(buffer.discarded(), 1u);
-  EXPECT_EQ(buffer.pop().update_sequence, 2u);
-  EXPECT_EQ(buffer.pop().update_sequence, 3u);
+  EXPECT_EQ(buffer.front().update_sequence, 2u);
+  buffer.drop_front();
+  EXPECT_EQ(buffer.front().update_sequence, 3u);
+  buffer.drop_front();
+  EXPECT_TRUE(buffer.empty());
 }
 
-TEST(UpdateBuffer, PopOnEmptyIsALogicError) {
+TEST(UpdateBuffer, DropOnEmptyIsALogicError) {
   UpdateBuffer buffer;
-  EXPECT_THROW((void)buffer.pop(), std::logic_error);
+  EXPECT_THROW(buffer.drop_front(), std::logic_error);
   EXPECT_THROW(UpdateBuffer(QueueDiscipline::fcfs, 0), std::invalid_argument);
 }
 

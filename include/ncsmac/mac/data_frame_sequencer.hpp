@@ -18,11 +18,10 @@ class DataFrameSequencer {
   // `loop` 1..max_loop_id; std::invalid_argument otherwise.
   explicit DataFrameSequencer(LoopId loop);
 
-  // The next frame carrying `update`, which must belong to this node's loop
-  // (std::invalid_argument otherwise: the runtime connected the wrong plant).
-  Frame next_frame(const Data& update);
-  // The same, taking over `update`'s storage (a popped update: no copy of its state).
-  Frame next_frame(Data&& update);
+  // Makes `frame` the next frame carrying `update`, which must belong to this node's loop
+  // (std::invalid_argument otherwise: the runtime connected the wrong plant). Overwrites all
+  // of `frame`, reusing the storage of a data payload it holds (FrameList::add()).
+  void fill(Frame& frame, const Data& update);
   // Throws std::invalid_argument unless `update.loop_id` is this node's loop; for checks at
   // handle_update, before the update is stored.
   void check_loop(const Data& update) const {
@@ -30,7 +29,7 @@ class DataFrameSequencer {
   }
 
   LoopId loop() const { return loop_; }
-  // Frames made by next_frame since construction.
+  // Frames made by fill since construction.
   std::uint64_t frames_sent() const { return frames_sent_; }
 
  private:

@@ -132,6 +132,16 @@ struct Frame {
   friend bool operator==(const Frame&, const Frame&) = default;
 };
 
+// frame.payload = update, reusing the state's storage when the payload already is a data
+// frame's (a kept element of a FrameList): no allocation per data frame.
+inline void assign_payload(Frame& frame, const Data& update) {
+  if (auto* data = std::get_if<Data>(&frame.payload)) {
+    assign_data(*data, update);
+  } else {
+    frame.payload = update;
+  }
+}
+
 // "beacon", "poll", "data", "ack", or "unknown" for a value outside the enum.
 const char* name(FrameType type);
 

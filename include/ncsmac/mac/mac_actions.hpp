@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ncsmac/mac/frame.hpp"
+#include "ncsmac/mac/frame_list.hpp"
 #include "ncsmac/mac/update_list.hpp"
 
 namespace ncsmac::mac {
@@ -12,7 +13,7 @@ namespace ncsmac::mac {
 struct MacActions {
   // Frames to put on the air, in this order, as soon as the radio can (the runtime adds its
   // processing delay and the airtime; a half-duplex radio sends them back to back).
-  std::vector<Frame> transmit;
+  FrameList transmit;
   // Gateway only: status updates to forward to their loops' controllers.
   UpdateList deliver;
 

@@ -40,8 +40,9 @@ class UpdateBuffer {
   const Data& front() const {
     return discipline_ == QueueDiscipline::lcfs ? lcfs_update_ : updates_.front();
   }
-  // Removes and returns front(). Requires !empty().
-  Data pop();
+  // Removes front(), keeping an LCFS buffer's state storage for the next push (a node sends
+  // a copy of front(), then drops it). Requires !empty().
+  void drop_front();
   // Updates replaced (LCFS) or dropped (FCFS) without being sent, since construction.
   std::uint64_t discarded() const { return discarded_; }
   QueueDiscipline discipline() const { return discipline_; }

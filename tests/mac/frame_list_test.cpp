@@ -1,0 +1,81 @@
+// FrameList: a list of frames that keeps its elements' storage across clear().
+#include "ncsmac/mac/frame_list.hpp"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <vector>
+
+namespace ncsmac::mac {
+namespace {
+
+Frame data_frame(LoopId loop, Step step, std::vector<double> state) {
+  Data d;
+  d.loop_id = loop;
+  d.generation_step = step;
+  d.state = std::move(state);
+  return Frame{MacHeader{static_cast<std::uint16_t>(step), node_address(loop), gateway_address}, d};
+}
+
+Frame poll_frame(LoopId loop) {
+  return Frame{MacHeader{7, gateway_address, node_address(loop)}, Poll{loop}};
+}
+
+TEST(FrameList, HoldsWhatWasPushedInOrder) {
+  FrameList list;
+  EXPECT_TRUE(list.empty());
+  const Frame first = data_frame(1, 5, {1.5});
+  list.push_back(first);
+  list.push_back(poll_frame(2));
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list.front(), first);
+  EXPECT_EQ(list.at(1), poll_frame(2));
+  EXPECT_EQ(list.back(), poll_frame(2));
+  const std::vector<Frame> copied(list.begin(), list.end());
+  EXPECT_EQ(copied, (std::vector<Frame>{first, poll_frame(2)}));
+  EXPECT_THROW((void)list.at(2), std::out_of_range);
+}
+
+TEST(FrameList, ComparesOnlyTheFramesInTheList) {
+  FrameList a;
+  FrameList b;
+  a.push_back(poll_frame(1));
+  a.push_back(poll_frame(2));
+  a.clear();
+  a.push_back(poll_frame(3));  // a keeps poll_frame(2) past its end
+  b.push_back(poll_frame(3));
+  EXPECT_EQ(a, b);
+  b.push_back(poll_frame(2));
+  EXPECT_FALSE(a == b);
+}
+
+// The point of the list: a data frame added after clear() lands in the element of an earlier
+// data frame, and assign_payload writes its state into that element's storage.
+TEST(FrameList, ClearKeepsTheStorageThatAddHandsOutAgain) {
+  FrameList list;
+  list.push_back(data_frame(1, 5, {1.5}));
+  const double* storage = std::get<Data>(list.front().payload).state.data();
+  list.clear();
+  EXPECT_TRUE(list.empty());
+  EXPECT_EQ(list.begin(), list.end());
+  // Had clear() freed the state, this block of its size would likely take its place (malloc
+  // hands back the chunk freed last), and the frame below would get other storage.
+  const std::vector<double> occupant(1, 0.0);
+  const Frame next = data_frame(1, 6, {-2.5});
+  Frame& element = list.add();
+  element.header = next.header;
+  assign_payload(element, std::get<Data>(next.payload));
+  EXPECT_EQ(list.size(), 1u);
+  EXPECT_EQ(list.front(), next);
+  EXPECT_EQ(std::get<Data>(list.front().payload).state.data(), storage);
+  // Another type into a kept data element, and data into a kept poll element.
+  list.clear();
+  list.push_back(poll_frame(4));
+  EXPECT_EQ(list.front(), poll_frame(4));
+  Frame& again = list.add();
+  assign_payload(again, std::get<Data>(next.payload));
+  EXPECT_EQ(std::get<Data>(again.payload), std::get<Data>(next.payload));
+}
+
+}  // namespace
+}  // namespace ncsmac::mac
