@@ -17,14 +17,4 @@ void DataFrameSequencer::throw_wrong_loop(LoopId got) const {
                               " was handed an update of loop " + std::to_string(got));
 }
 
-void DataFrameSequencer::fill(Frame& frame, const Data& update) {
-  check_loop(update);
-  frame.header.sequence = next_sequence_;
-  frame.header.source = node_address(loop_);
-  frame.header.destination = gateway_address;
-  assign_payload(frame, update);
-  ++next_sequence_;  // unsigned: wraps at 2^16 as the header field does
-  ++frames_sent_;
-}
-
 }  // namespace ncsmac::mac

@@ -9,12 +9,7 @@ UpdateBuffer::UpdateBuffer(QueueDiscipline discipline, std::size_t fcfs_capacity
   if (capacity_ == 0) throw std::invalid_argument("UpdateBuffer: FCFS capacity must be >= 1");
 }
 
-std::size_t UpdateBuffer::push_into_empty_or_fcfs(const Data& update) {
-  if (discipline_ == QueueDiscipline::lcfs) {
-    assign_data(lcfs_update_, update);  // reuses the storage drop_front() kept
-    lcfs_held_ = true;
-    return 0;
-  }
+std::size_t UpdateBuffer::push_fcfs(const Data& update) {
   std::size_t pushed_out = 0;
   if (updates_.size() == capacity_) {
     updates_.pop_front();
@@ -25,13 +20,9 @@ std::size_t UpdateBuffer::push_into_empty_or_fcfs(const Data& update) {
   return pushed_out;
 }
 
-void UpdateBuffer::drop_front() {
+void UpdateBuffer::drop_fcfs_front() {
   if (empty()) throw std::logic_error("UpdateBuffer::drop_front on an empty buffer");
-  if (discipline_ == QueueDiscipline::lcfs) {
-    lcfs_held_ = false;
-  } else {
-    updates_.pop_front();
-  }
+  updates_.pop_front();
 }
 
 }  // namespace ncsmac::mac

@@ -47,7 +47,7 @@ struct Radio {
   Frame& front() { return ring[head]; }
   void enqueue(const Frame& frame) {
     if (count == ring.size()) grow();
-    ring[(head + count) & (ring.size() - 1)] = frame;
+    mac::assign_frame(ring[(head + count) & (ring.size() - 1)], frame);
     ++count;
   }
   // After the front's transmission_end: its element becomes the ring's free end.

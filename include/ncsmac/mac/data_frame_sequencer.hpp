@@ -21,7 +21,15 @@ class DataFrameSequencer {
   // Makes `frame` the next frame carrying `update`, which must belong to this node's loop
   // (std::invalid_argument otherwise: the runtime connected the wrong plant). Overwrites all
   // of `frame`, reusing the storage of a data payload it holds (FrameList::add()).
-  void fill(Frame& frame, const Data& update);
+  void fill(Frame& frame, const Data& update) {
+    check_loop(update);
+    frame.header.sequence = next_sequence_;
+    frame.header.source = node_address(loop_);
+    frame.header.destination = gateway_address;
+    assign_payload(frame, update);
+    ++next_sequence_;  // unsigned: wraps at 2^16 as the header field does
+    ++frames_sent_;
+  }
   // Throws std::invalid_argument unless `update.loop_id` is this node's loop; for checks at
   // handle_update, before the update is stored.
   void check_loop(const Data& update) const {

@@ -142,6 +142,16 @@ inline void assign_payload(Frame& frame, const Data& update) {
   }
 }
 
+// to = from, a data payload as assign_payload writes it.
+inline void assign_frame(Frame& to, const Frame& from) {
+  to.header = from.header;
+  if (const auto* data = std::get_if<Data>(&from.payload)) {
+    assign_payload(to, *data);
+  } else {
+    to.payload = from.payload;
+  }
+}
+
 // "beacon", "poll", "data", "ack", or "unknown" for a value outside the enum.
 const char* name(FrameType type);
 

@@ -22,15 +22,15 @@ class UpdateBuffer {
                         std::size_t fcfs_capacity = 64);
 
   // Stores `update`; returns how many stored updates it pushed out (0 or 1). Inline: a
-  // node calls it for every sample, and LCFS replaces the held update in place, reusing the
-  // state vector's storage (no allocation per sample).
+  // node calls it for every sample, and LCFS writes the one update in place, reusing the
+  // state vector's storage (no allocation per sample, also after drop_front()).
   std::size_t push(const Data& update) {
-    if (discipline_ == QueueDiscipline::lcfs && lcfs_held_) {
-      assign_data(lcfs_update_, update);
-      ++discarded_;
-      return 1;
-    }
-    return push_into_empty_or_fcfs(update);
+    if (discipline_ != QueueDiscipline::lcfs) return push_fcfs(update);
+    assign_data(lcfs_update_, update);
+    const std::size_t replaced = lcfs_held_ ? 1 : 0;
+    discarded_ += replaced;
+    lcfs_held_ = true;
+    return replaced;
   }
   bool empty() const { return size() == 0; }
   std::size_t size() const {
@@ -41,14 +41,21 @@ class UpdateBuffer {
     return discipline_ == QueueDiscipline::lcfs ? lcfs_update_ : updates_.front();
   }
   // Removes front(), keeping an LCFS buffer's state storage for the next push (a node sends
-  // a copy of front(), then drops it). Requires !empty().
-  void drop_front();
+  // a copy of front(), then drops it). Requires !empty() (std::logic_error).
+  void drop_front() {
+    if (discipline_ == QueueDiscipline::lcfs && lcfs_held_) {
+      lcfs_held_ = false;
+      return;
+    }
+    drop_fcfs_front();
+  }
   // Updates replaced (LCFS) or dropped (FCFS) without being sent, since construction.
   std::uint64_t discarded() const { return discarded_; }
   QueueDiscipline discipline() const { return discipline_; }
 
  private:
-  std::size_t push_into_empty_or_fcfs(const Data& update);
+  std::size_t push_fcfs(const Data& update);
+  void drop_fcfs_front();  // or throws for an empty buffer
 
   QueueDiscipline discipline_;
   std::size_t capacity_;
