@@ -76,21 +76,6 @@ void AdraNode::handle_ack(const Ack& ack) {
   }
 }
 
-// A slot that starts at `now` itself is left to the call: the runtime calls the node at a slot
-// start after the frames that end and the plant's sample then, and the timer last.
-void AdraNode::pass_slots(TimeNs now) {
-  const std::uint64_t passed = slots_.pass_slots_started_before(now);
-  if (passed == 0 || buffer_.empty()) return;
-  if (!may_send()) {
-    slots_below_threshold_ += passed;
-    return;
-  }
-  slots_eligible_ += passed;
-  // Failures, as the look ahead found (a runtime that woke the node late may have let a
-  // success pass: the slot is gone, the coin is drawn all the same).
-  for (std::uint64_t k = 0; k < passed; ++k) random_.bernoulli(access_probability_);
-}
-
 void AdraNode::plan_wakeup() {
   wakeup_.reset();
   if (!slots_.synchronised() || !may_send()) return;

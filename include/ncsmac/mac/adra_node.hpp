@@ -117,8 +117,21 @@ class AdraNode final : public NodeMac {
   }
   // Acts on the slots that started before `now` without a call (the node was not woken for
   // them), with the state before this call: counts them and draws their coins, which all
-  // fail (the wakeup was at the first that succeeds).
-  void pass_slots(TimeNs now);
+  // fail (the wakeup was at the first that succeeds). Inline: every call starts with it. A
+  // slot that starts at `now` itself is left to the call: the runtime calls the node at a
+  // slot start after the frames that end and the plant's sample then, and the timer last.
+  void pass_slots(TimeNs now) {
+    const std::uint64_t passed = slots_.pass_slots_started_before(now);
+    if (passed == 0 || buffer_.empty()) return;
+    if (!may_send()) {
+      slots_below_threshold_ += passed;
+      return;
+    }
+    slots_eligible_ += passed;
+    // Failures, as the look ahead found (a runtime that woke the node late may have let a
+    // success pass: the slot is gone, the coin is drawn all the same).
+    for (std::uint64_t k = 0; k < passed; ++k) random_.bernoulli(access_probability_);
+  }
   // The wakeup for the current state: with may_send(), looks at the coins of the slots from
   // slots_.next_slot() on in a copy of the stream (drawn for real as each slot passes).
   void plan_wakeup();
