@@ -32,6 +32,7 @@ AdraNode::AdraNode(LoopId loop, AdraNodeConfig config, RandomStream random)
       age_threshold_delta_(checked_threshold(config.age_threshold_delta)),
       access_probability_(checked_probability(config.access_probability)),
       random_(std::move(random)),
+      after_plan_(random_),
       buffer_(config.queue_discipline),
       acknowledged_step_(0 - config.initial_age_offset_steps) {}
 
@@ -76,12 +77,31 @@ void AdraNode::handle_ack(const Ack& ack) {
   }
 }
 
+void AdraNode::look_ahead() {
+  after_plan_ = random_;
+  failures_ahead_ = after_plan_.failures_before_success(access_probability_, kMaxCoinsAhead);
+  success_ahead_ = failures_ahead_ < kMaxCoinsAhead;
+  planned_ = true;
+}
+
+bool AdraNode::next_coin() {
+  if (!planned_) look_ahead();
+  if (failures_ahead_ > 0) {
+    --failures_ahead_;
+    return false;
+  }
+  // The coin after the failures: the success drawn already, or (after kMaxCoinsAhead
+  // failures) the next coin of the stream after them.
+  random_ = after_plan_;
+  planned_ = false;
+  return success_ahead_ || random_.bernoulli(access_probability_);
+}
+
 void AdraNode::plan_wakeup() {
   wakeup_.reset();
   if (!slots_.synchronised() || !may_send()) return;
-  RandomStream ahead = random_;
-  const std::uint64_t failed = ahead.failures_before_success(access_probability_, kMaxCoinsAhead);
-  wakeup_ = slots_.clock().slot_start(slots_.next_slot() + failed);
+  if (!planned_) look_ahead();
+  wakeup_ = slots_.clock().slot_start(slots_.next_slot() + failures_ahead_);
 }
 
 void AdraNode::handle_timer(TimeNs now, MacActions& out) {
@@ -89,7 +109,7 @@ void AdraNode::handle_timer(TimeNs now, MacActions& out) {
   if (!slots_.take_slot(now)) return;
   if (may_send()) {
     ++slots_eligible_;
-    if (random_.bernoulli(access_probability_)) send(out);
+    if (next_coin()) send(out);
   } else if (!buffer_.empty()) {
     ++slots_below_threshold_;
   }

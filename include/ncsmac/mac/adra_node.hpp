@@ -24,12 +24,15 @@
 //
 // Wakeups: whether a slot draws a coin (an update held, Δ̂ ≥ δ) changes only when the node
 // is called (an update, an ACK), and the stream is the node's own. So while it may send, the
-// node looks at the coming slots' coins in a copy of its stream and asks to be woken only at
-// the slot whose coin succeeds; at every call it first acts on the slots that started since
-// its last call with the state they started in (counts them, and draws their coins, all
-// failures, from the real stream). The same coins in the same slots as a node woken at every
-// slot start, bit for bit (a runtime that does wake it at every slot start gets exactly that);
-// a simulator just sends N fewer timer events per slot.
+// node asks to be woken only at the slot whose coin succeeds; at every call it first acts on
+// the slots that started since its last call with the state they started in (counts them,
+// and takes their coins, all failures). The coins come from a look ahead: the node draws the
+// coins from its stream's position up to the next success once, keeps how many fail before
+// it and the stream after it, and takes them from there one eligible slot at a time, however
+// often its eligibility changes in between. The same coins in the same slots as a node woken
+// at every slot start that draws one coin per eligible slot, bit for bit (a runtime that does
+// wake it at every slot start gets exactly that); a simulator just sends N fewer timer
+// events per slot, and draws each coin once.
 #pragma once
 
 #include <cstdint>
@@ -129,17 +132,30 @@ class AdraNode final : public NodeMac {
     }
     slots_eligible_ += passed;
     // Failures, as the look ahead found (a runtime that woke the node late may have let a
-    // success pass: the slot is gone, the coin is drawn all the same).
-    for (std::uint64_t k = 0; k < passed; ++k) random_.bernoulli(access_probability_);
+    // success pass: the slot is gone, its coin is taken all the same).
+    if (planned_ && passed <= failures_ahead_) {
+      failures_ahead_ -= passed;
+      return;
+    }
+    for (std::uint64_t k = 0; k < passed; ++k) next_coin();
   }
-  // The wakeup for the current state: with may_send(), looks at the coins of the slots from
-  // slots_.next_slot() on in a copy of the stream (drawn for real as each slot passes).
+  // The next coin, from the look ahead (made when there is none).
+  bool next_coin();
+  void look_ahead();
+  // The wakeup for the current state: with may_send(), the slot of the next successful coin.
   void plan_wakeup();
 
   DataFrameSequencer frames_;
   Step age_threshold_delta_;
   double access_probability_;
-  RandomStream random_;
+  RandomStream random_;  // the stream before the look ahead's coins, while planned_
+  // The look ahead: from random_'s position, failures_ahead_ more failures, then a success
+  // (success_ahead_) or, after kMaxCoinsAhead failures, a coin not drawn yet; after_plan_ is
+  // the stream after them.
+  bool planned_ = false;
+  bool success_ahead_ = false;
+  std::uint64_t failures_ahead_ = 0;
+  RandomStream after_plan_;
   UpdateBuffer buffer_;
   // Out of line: a runtime that wakes the node at every slot start sends in few of them.
   [[gnu::noinline]] void send(MacActions& out);
