@@ -59,7 +59,9 @@ struct Radio {
   // Doubles the ring, its frames in order from element 0.
   void grow() {
     std::vector<Frame> grown(std::max<std::size_t>(2, 2 * ring.size()));
-    for (std::size_t k = 0; k < count; ++k) grown[k] = std::move(ring[(head + k) & (ring.size() - 1)]);
+    for (std::size_t k = 0; k < count; ++k) {
+      grown[k] = std::move(ring[(head + k) & (ring.size() - 1)]);
+    }
     ring = std::move(grown);
     head = 0;
   }

@@ -119,7 +119,7 @@ class AdraNode final : public NodeMac {
     return !buffer_.empty() && estimated_age().value() >= age_threshold_delta_;
   }
   // Acts on the slots that started before `now` without a call (the node was not woken for
-  // them), with the state before this call: counts them and draws their coins, which all
+  // them), with the state before this call: counts them and takes their coins, which all
   // fail (the wakeup was at the first that succeeds). Inline: every call starts with it. A
   // slot that starts at `now` itself is left to the call: the runtime calls the node at a
   // slot start after the frames that end and the plant's sample then, and the timer last.
