@@ -13,6 +13,7 @@
 
 #include "ncsmac/mac/gateway_loop_views.hpp"
 #include "ncsmac/mac/polling_node.hpp"
+#include "same_update.hpp"
 
 namespace ncsmac::mac {
 namespace {
@@ -173,15 +174,7 @@ TEST(PollingGateway, DeliversDataUnchanged) {
     out.clear();
     gw.handle_frame(2 * ms, Frame{MacHeader{9, node_address(d.loop_id), gateway_address}, d}, out);
     ASSERT_EQ(out.deliver.size(), 1u);
-    const Data& got = out.deliver[0];
-    EXPECT_EQ(got.loop_id, d.loop_id);
-    EXPECT_EQ(got.update_sequence, d.update_sequence);
-    EXPECT_EQ(got.generation_step, d.generation_step);
-    ASSERT_EQ(got.state.size(), d.state.size());
-    for (std::size_t k = 0; k < d.state.size(); ++k) {
-      EXPECT_EQ(std::bit_cast<std::uint64_t>(got.state[k]),
-                std::bit_cast<std::uint64_t>(d.state[k]));
-    }
+    ASSERT_NO_FATAL_FAILURE(expect_same_update(out.deliver[0], d));
   }
 }
 

@@ -13,6 +13,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "same_update.hpp"
+
 namespace ncsmac::mac {
 namespace {
 
@@ -64,18 +66,6 @@ TEST(PollingNode, RepeatsTheSameUpdateWhenNothingNewerCame) {
   ASSERT_EQ(out.transmit.size(), 2u);
   EXPECT_EQ(out.transmit[0].payload, out.transmit[1].payload);
   EXPECT_EQ(out.transmit[1].header.sequence, 1);
-}
-
-// `got` is `want`, the state bit for bit (NaN payloads included).
-void expect_same_update(const Data& got, const Data& want) {
-  EXPECT_EQ(got.loop_id, want.loop_id);
-  EXPECT_EQ(got.update_sequence, want.update_sequence);
-  EXPECT_EQ(got.generation_step, want.generation_step);
-  ASSERT_EQ(got.state.size(), want.state.size());
-  for (std::size_t j = 0; j < got.state.size(); ++j) {
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(got.state[j]),
-              std::bit_cast<std::uint64_t>(want.state[j]));
-  }
 }
 
 // A scalar loop's updates (held in place) and a state that changes size in between: the node
