@@ -97,10 +97,16 @@ class Simulation {
   // After every call into a MAC: queues its frames, forwards its updates, re-reads its wakeup.
   // Inline, for the common call that asked for nothing.
   void after_mac_call(RadioId radio, TimeNs now) {
-    if (!actions_.empty()) take_actions(radio, now);
+    MacActions& actions = actions_of(radio);
+    if (!actions.empty()) take_actions(radio, actions, now);
     rearm_timer(radio, now);
   }
-  void take_actions(RadioId radio, TimeNs now);
+  // The gateway and the nodes answer into lists of their own: each list's kept frames stay of
+  // one kind (data frames from nodes; polls, beacons and ACKs from the gateway), so filling
+  // one reuses its storage. One shared list would turn a node's data frame into a poll and
+  // back on every exchange, freeing and allocating its state each time.
+  MacActions& actions_of(RadioId radio) { return radio == 0 ? gateway_actions_ : node_actions_; }
+  void take_actions(RadioId radio, MacActions& actions, TimeNs now);
   void rearm_timer(RadioId radio, TimeNs now) {
     const std::optional<TimeNs> wake = next_wakeup(radio);
     const TimeNs at = wake ? std::max(*wake, now) : kNoTimer;
@@ -133,7 +139,8 @@ class Simulation {
   std::vector<Radio> radios_;
   medium::Medium medium_;
   EventQueue events_;
-  MacActions actions_;
+  MacActions gateway_actions_;
+  MacActions node_actions_;
   // Per loop id (index 0 unused): the start of its outstanding poll.
   std::vector<std::optional<TimeNs>> outstanding_polls_;
   RunResult result_;
@@ -270,18 +277,18 @@ void Simulation::deliver_to_controller(const mac::Data& update) {
 // Without actions schedule_start would change nothing (after_mac_call skips this): a radio
 // with queued frames always has its start pending (set when frames are queued, renewed when
 // one of several starts).
-void Simulation::take_actions(RadioId radio, TimeNs now) {
-  for (const Frame& frame : actions_.transmit) radios_[radio].enqueue(frame);
-  for (const mac::Data& update : actions_.deliver) deliver_to_controller(update);
-  actions_.clear();
+void Simulation::take_actions(RadioId radio, MacActions& actions, TimeNs now) {
+  for (const Frame& frame : actions.transmit) radios_[radio].enqueue(frame);
+  for (const mac::Data& update : actions.deliver) deliver_to_controller(update);
+  actions.clear();
   schedule_start(radio, now);
 }
 
 void Simulation::hand_frame(RadioId receiver, const Frame& frame, TimeNs now) {
   if (receiver == 0) {
-    gateway_->handle_frame(now, frame, actions_);
+    gateway_->handle_frame(now, frame, gateway_actions_);
   } else {
-    nodes_[receiver - 1]->handle_frame(now, frame, actions_);
+    nodes_[receiver - 1]->handle_frame(now, frame, node_actions_);
   }
   after_mac_call(receiver, now);
 }
@@ -309,7 +316,7 @@ void Simulation::on_sampling_instant(std::size_t loop_index, Step step, TimeNs n
     return;
   }
   // false: the node's wakeup is unchanged and it asked for nothing (node_mac.hpp).
-  if (loop.mac->handle_update(now, update, actions_)) after_mac_call(loop_id, now);
+  if (loop.mac->handle_update(now, update, node_actions_)) after_mac_call(loop_id, now);
 }
 
 void Simulation::stop_diverged(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
@@ -336,9 +343,9 @@ void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {
   if (generation != r.timer_generation) return;  // superseded
   r.timer_at = kNoTimer;
   if (radio == 0) {
-    gateway_->handle_timer(now, actions_);
+    gateway_->handle_timer(now, gateway_actions_);
   } else {
-    nodes_[radio - 1]->handle_timer(now, actions_);
+    nodes_[radio - 1]->handle_timer(now, node_actions_);
   }
   after_mac_call(radio, now);
 }
@@ -418,7 +425,7 @@ void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs n
 }
 
 RunResult Simulation::run() {
-  gateway_->start(0, actions_);
+  gateway_->start(0, gateway_actions_);
   after_mac_call(0, 0);
   sampling_order_.resize(loops_.size());
   for (std::size_t i = 0; i < loops_.size(); ++i)
