@@ -57,12 +57,12 @@ class EventQueue {
         return;
       }
     }
-    push_key(Key{time, pack(kind, sequence), node});
+    push_key(Key{bias(time), pack(kind, sequence), node});
     open_tail_ = node;
   }
   bool empty() const { return size_ == 0; }
   // top().time and top().kind, from the heap's key (no node lookup).
-  TimeNs top_time() const { return heap_.front().time; }
+  TimeNs top_time() const { return heap_.front().time(); }
   EventKind top_kind() const { return heap_.front().kind(); }
   const Event& top() const { return nodes_[heap_.front().node].event; }
   Event pop() {
@@ -89,21 +89,28 @@ class EventQueue {
     std::uint32_t next = kNone;  // the bucket's next event, or in the free list the next free node
   };
   // A bucket's place in the order: its time, then kind and first sequence packed into one
-  // word (kind in the top 8 bits; sequences stay below 2^56, billions of years of events), so
-  // that the heap compares two integers instead of three fields. Keys are unique (sequences
-  // are), so the order, and with it every run, does not depend on how the heap moves them.
+  // word (kind in the top 8 bits; sequences stay below 2^56, billions of years of events).
+  // The time is kept with its sign bit flipped, so that (time, kind_and_sequence) compares as
+  // one unsigned 128-bit number: a compare and a subtract with borrow, no branch, where two
+  // fields compared in turn cost a branch per heap level. Keys are unique (sequences are), so
+  // the order, and with it every run, does not depend on how the heap moves them.
   struct Key {
-    TimeNs time;
+    std::uint64_t biased_time;  // time ^ 2^63: the signed order as an unsigned one
     std::uint64_t kind_and_sequence;
     std::uint32_t node;  // the bucket's front
+    TimeNs time() const { return static_cast<TimeNs>(biased_time ^ kTimeBias); }
     EventKind kind() const { return static_cast<EventKind>(kind_and_sequence >> 56); }
   };
+  __extension__ using Order = unsigned __int128;
+  static constexpr std::uint64_t kTimeBias = std::uint64_t{1} << 63;
+  static std::uint64_t bias(TimeNs time) { return static_cast<std::uint64_t>(time) ^ kTimeBias; }
   static std::uint64_t pack(EventKind kind, std::uint64_t sequence) {
     return (static_cast<std::uint64_t>(kind) << 56) | sequence;
   }
-  static bool later(const Key& a, const Key& b) {
-    return a.time != b.time ? a.time > b.time : a.kind_and_sequence > b.kind_and_sequence;
+  static Order order(const Key& key) {
+    return (static_cast<Order>(key.biased_time) << 64) | key.kind_and_sequence;
   }
+  static bool later(const Key& a, const Key& b) { return order(a) > order(b); }
   std::uint32_t allocate() {
     if (free_ == kNone) return grow();
     const std::uint32_t node = free_;
