@@ -29,12 +29,20 @@ constexpr TimeNs kNoTimer = std::numeric_limits<TimeNs>::max();
 // at most, the medium refuses a second), then the ones waiting until the radio is free. The
 // ring's elements keep their storage: a frame is copied into the element of a frame sent
 // before (a node's data frame into a data frame: no allocation), and one that ends stays
-// there for the next. `timer_generation` invalidates superseded timer events. The timer's
-// fields come first: every call into a MAC reads them (one cache line per radio, not three,
-// for a beacon heard by N nodes).
+// there for the next. The timer's fields come first: every call into a MAC reads them (one
+// cache line per radio, not three, for a beacon heard by N nodes).
+//
+// Timers are re-armed lazily. A MAC that moves its wakeup later while its timer event is
+// queued (a polling gateway moves its timeout at every poll) leaves that event in the queue:
+// when it fires, the timer is re-queued for the wakeup then wanted, with the sequence number
+// reserved when the wakeup was set (EventQueue::reserve_sequence), so the event order is the
+// one an event queued at every re-arm gives. An earlier wakeup queues an event at once and
+// makes the one queued before stale (`timer_generation`).
 struct Radio {
-  TimeNs timer_at = kNoTimer;  // when its pending timer event fires; kNoTimer for none
-  std::uint64_t timer_generation = 0;
+  TimeNs timer_at = kNoTimer;  // the wakeup the MAC wants; kNoTimer for none
+  TimeNs queued_at = kNoTimer;  // when its queued timer event fires; kNoTimer for none
+  std::uint64_t timer_generation = 0;  // of the queued event
+  std::uint64_t timer_sequence = 0;    // reserved for timer_at, when later than queued_at
   bool start_pending = false;
   bool sending = false;  // ring's front is on the air
   TimeNs free_at = 0;    // end of its last transmission
@@ -198,7 +206,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   gateway_ = config.make_gateway(
       context, RandomStream(config.seed, StreamPurpose::mac_gateway, 0, repetition));
   for (std::size_t r = 0; r <= n; ++r) {
-    radios_.push_back(Radio{kNoTimer, 0, false, false, 0, {}, 0, 0,
+    radios_.push_back(Radio{kNoTimer, kNoTimer, 0, 0, false, false, 0, {}, 0, 0,
                             RandomStream(config.seed, StreamPurpose::timing,
                                          kJitterStreamOffset + r, repetition)});
   }
@@ -245,8 +253,14 @@ DurationNs Simulation::airtime_of(const Frame& frame) const {
 void Simulation::arm_timer(RadioId radio, TimeNs at) {
   Radio& r = radios_[radio];
   r.timer_at = at;
+  if (at == kNoTimer) return;  // a queued event fires and finds no wakeup
+  if (r.queued_at < at) {
+    r.timer_sequence = events_.reserve_sequence();  // re-queued when the queued event fires
+    return;
+  }
+  r.queued_at = at;
   ++r.timer_generation;
-  if (at != kNoTimer) events_.push(at, EventKind::mac_timer, radio, r.timer_generation);
+  events_.push(at, EventKind::mac_timer, radio, r.timer_generation);
 }
 
 void Simulation::schedule_start(RadioId radio, TimeNs now) {
@@ -340,7 +354,16 @@ void Simulation::record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step
 
 void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {
   Radio& r = radios_[radio];
-  if (generation != r.timer_generation) return;  // superseded
+  if (generation != r.timer_generation) return;  // superseded by an earlier wakeup
+  r.queued_at = kNoTimer;
+  if (r.timer_at == kNoTimer) return;
+  if (now < r.timer_at) {  // the wakeup moved later: its event, where it would have been
+    r.queued_at = r.timer_at;
+    ++r.timer_generation;
+    events_.push_reserved(r.timer_at, EventKind::mac_timer, radio, r.timer_generation,
+                          r.timer_sequence);
+    return;
+  }
   r.timer_at = kNoTimer;
   if (radio == 0) {
     gateway_->handle_timer(now, gateway_actions_);

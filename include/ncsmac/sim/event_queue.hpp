@@ -60,6 +60,22 @@ class EventQueue {
     push_key(Key{bias(time), pack(kind, sequence), node});
     open_tail_ = node;
   }
+  // Takes the sequence number the next push would get, for an event pushed later with
+  // push_reserved(): it then sits in the order exactly where a push now would have put it.
+  // (A runtime that defers an event, such as a timer re-armed later while an earlier one is
+  // queued, keeps the order of the eager push without queueing it now.)
+  std::uint64_t reserve_sequence() {
+    open_tail_ = kNone;  // a later push must not join a bucket across the reserved number
+    return next_sequence_++;
+  }
+  // Pushes an event with a sequence number from reserve_sequence(), in a bucket of its own.
+  void push_reserved(TimeNs time, EventKind kind, std::uint32_t target, std::uint64_t tag,
+                     std::uint64_t sequence) {
+    const std::uint32_t node = allocate();
+    nodes_[node] = Node{Event{time, sequence, tag, target, kind}, kNone};
+    ++size_;
+    push_key(Key{bias(time), pack(kind, sequence), node});
+  }
   bool empty() const { return size_ == 0; }
   // top().time and top().kind, from the heap's key (no node lookup).
   TimeNs top_time() const { return heap_.front().time(); }
