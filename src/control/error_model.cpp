@@ -46,31 +46,40 @@ ErrorModel::ErrorModel(const Matrix& A, const Matrix& sigma)
   log_mse_.push_back(kNegativeInfinity);
 }
 
-void ErrorModel::grow_to(Step age) const {
+// The plain table and the logarithmic one grow separately, each when it is asked past its
+// end: every run's controllers read MSE(Δ), only the ranking gateways read ln MSE(Δ), and a
+// logarithm entry costs three transcendental calls. Each table's recurrence reads only its own
+// state, so the entries do not depend on which grew first.
+void ErrorModel::grow_plain_to(Step age) const {
   while (static_cast<Step>(mse_.size()) <= age) {
     // The term for d = size: tr(A^{d−1} Σ (A^{d−1})ᵀ), which equals tr((Aᵀ)^{d−1} A^{d−1} Σ).
     const double term =
         plain_overflowed_ ? std::numeric_limits<double>::infinity() : covariance_.trace();
+    mse_.push_back(mse_.back() + term);
+    if (plain_overflowed_) continue;
+    if (A_.rows() == 1) {
+      // 1×1: the product below on plain doubles, (a·c)·a as Eigen's coefficient-based
+      // product forms it, without its temporaries (two allocations per product).
+      const double a = A_(0, 0);
+      covariance_(0, 0) = (a * covariance_(0, 0)) * a;
+      plain_overflowed_ = !std::isfinite(covariance_(0, 0));
+    } else {
+      covariance_ = A_ * covariance_ * A_.transpose();
+      plain_overflowed_ = !covariance_.allFinite();
+    }
+  }
+}
+
+void ErrorModel::grow_log_to(Step age) const {
+  while (static_cast<Step>(log_mse_.size()) <= age) {
     const double scaled_trace = scaled_covariance_.trace();
     const double log_term =
         scaled_trace > 0.0 ? log_scale_ + std::log(scaled_trace) : kNegativeInfinity;
-    mse_.push_back(mse_.back() + term);
     log_mse_.push_back(log_add_exp(log_mse_.back(), log_term));
-
     if (A_.rows() == 1) {
-      // 1×1: the products below on plain doubles, (a·c)·a as Eigen's coefficient-based
-      // product forms them, without its temporaries (two allocations per product).
       const double a = A_(0, 0);
-      if (!plain_overflowed_) {
-        covariance_(0, 0) = (a * covariance_(0, 0)) * a;
-        plain_overflowed_ = !std::isfinite(covariance_(0, 0));
-      }
       scaled_covariance_(0, 0) = (a * scaled_covariance_(0, 0)) * a;
     } else {
-      if (!plain_overflowed_) {
-        covariance_ = A_ * covariance_ * A_.transpose();
-        plain_overflowed_ = !covariance_.allFinite();
-      }
       scaled_covariance_ = A_ * scaled_covariance_ * A_.transpose();
     }
     const double largest = scaled_covariance_.cwiseAbs().maxCoeff();
@@ -83,13 +92,13 @@ void ErrorModel::grow_to(Step age) const {
 
 double ErrorModel::mse_slow(Step age) const {
   if (age < 0) throw std::out_of_range(fmt::format("ErrorModel: AoI {} < 0", age));
-  if (static_cast<std::size_t>(age) >= mse_.size()) grow_to(age);
+  if (static_cast<std::size_t>(age) >= mse_.size()) grow_plain_to(age);
   return mse_[static_cast<std::size_t>(age)];
 }
 
 double ErrorModel::log_mse_slow(Step age) const {
   if (age < 0) throw std::out_of_range(fmt::format("ErrorModel: AoI {} < 0", age));
-  if (static_cast<std::size_t>(age) >= log_mse_.size()) grow_to(age);
+  if (static_cast<std::size_t>(age) >= log_mse_.size()) grow_log_to(age);
   return log_mse_[static_cast<std::size_t>(age)];
 }
 

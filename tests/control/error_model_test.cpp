@@ -107,9 +107,22 @@ TEST(ErrorModel, LookupOrderDoesNotMatter) {
   const ErrorModel forward(A, sigma);
   const ErrorModel backward(A, sigma);
   backward.mse(60);
+  // The two tables grow separately: one grown far ahead of the other changes neither.
+  const ErrorModel logs_first(A, sigma);
+  logs_first.log_mse(90);
+  const ErrorModel scalar_plain_first(scalar(1.2), scalar(1.0));
+  const ErrorModel scalar_logs_first(scalar(1.2), scalar(1.0));
+  scalar_plain_first.mse(2500);  // past the plain sum's overflow
+  scalar_logs_first.log_mse(2500);
   for (Step age = 0; age <= 60; ++age) {
     EXPECT_EQ(forward.mse(age), backward.mse(age)) << age;
     EXPECT_EQ(forward.log_mse(age), backward.log_mse(age)) << age;
+    EXPECT_EQ(forward.mse(age), logs_first.mse(age)) << age;
+    EXPECT_EQ(forward.log_mse(age), logs_first.log_mse(age)) << age;
+  }
+  for (Step age = 0; age <= 2500; ++age) {
+    ASSERT_EQ(scalar_plain_first.mse(age), scalar_logs_first.mse(age)) << age;
+    ASSERT_EQ(scalar_plain_first.log_mse(age), scalar_logs_first.log_mse(age)) << age;
   }
 }
 

@@ -54,8 +54,9 @@ class ErrorModel {
 
  private:
   double mse_slow(Step age) const;      // checks Δ, grows the table
-  double log_mse_slow(Step age) const;  // likewise
-  void grow_to(Step age) const;
+  double log_mse_slow(Step age) const;  // likewise, the table of logarithms
+  void grow_plain_to(Step age) const;
+  void grow_log_to(Step age) const;
 
   Matrix A_;
   double noise_trace_;
