@@ -321,45 +321,27 @@ std::optional<TimeNs> Medium::busy_until(RadioId radio) const {
 
 void Medium::forget_before(TimeNs time) {
   forgotten_until_ = std::max(forgotten_until_, time);
-  // Frames still to begin start no earlier than this.
-  const TimeNs future_start = std::max({latest_start_, asked_until_, forgotten_until_});
-  // Drop the longest prefix of frames that all ended before `time` and whose latest end plus
-  // turnaround is no later than the start of the first frame kept: then no kept or future
-  // frame overlaps a dropped one, nor starts within a dropped sender's turnaround.
-  //
-  // Incrementally: frames examined by earlier calls (all but the last kept one, whose next
-  // start was still open) are not examined again, and only the reach of those after the last
-  // drop point is carried (a later drop point of the whole prefix is one of that suffix, since
-  // the prefix before a drop point reaches no further than the starts after it). A call with
-  // an earlier `time` than the last one examines everything again.
-  if (time < scan_time_) {
-    scanned_ = 0;
-    scanned_reach_ = kNever;
-  }
-  scan_time_ = time;
-  std::size_t committed = scanned_;
-  TimeNs committed_reach = scanned_reach_;
-  std::size_t drop = 0;
-  for (std::size_t i = scanned_; i < transmissions_.size(); ++i) {
-    const Transmission& tx = transmissions_[i];
-    if (tx.end >= time) break;
-    const TimeNs reach = std::max(committed_reach, tx.end + config_.turnaround_ns);
-    const bool last = i + 1 == transmissions_.size();
-    const TimeNs next_start = last ? future_start : transmissions_[i + 1].start;
-    if (reach <= next_start) {
-      drop = i + 1;
-      committed = i + 1;
-      committed_reach = kNever;
-    } else if (!last) {
-      committed = i + 1;
-      committed_reach = reach;
+  // The earliest start of a frame that may still be asked about: a kept frame that ends at or
+  // after `time` (the first such in start order starts first), or a frame still to begin.
+  TimeNs earliest = std::max({latest_start_, asked_until_, forgotten_until_});
+  for (const Transmission& tx : transmissions_) {
+    if (tx.end >= time) {
+      earliest = std::min(earliest, tx.start);
+      break;
     }
+  }
+  // A frame matters to a frame f only if it ends, plus turnaround_ns, after f starts (it
+  // overlaps f, or its sender is still turning around when f starts). Drop the longest prefix
+  // of frames that matter to none of those: under a load whose frames overlap in endless
+  // chains, what is kept stays the frames near `time`.
+  std::size_t drop = 0;
+  while (drop < transmissions_.size() &&
+         transmissions_[drop].end + config_.turnaround_ns <= earliest) {
+    ++drop;
   }
   transmissions_.erase(transmissions_.begin(),
                        transmissions_.begin() + static_cast<std::ptrdiff_t>(drop));
   first_id_ += drop;
-  scanned_ = committed - drop;
-  scanned_reach_ = committed_reach;
 }
 
 }  // namespace ncsmac::medium

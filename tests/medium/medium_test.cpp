@@ -686,52 +686,95 @@ TEST(Memory, ForgetBeforeKeepsTheTransmissionCountBounded) {
   EXPECT_THROW(m.begin(now + ms(5), 1, 20), std::logic_error);
 }
 
-// forget_before keeps exactly the frames the rule keeps, also when called often under a load
-// whose frames overlap in long chains (no gap to drop at for many calls) and with a `time`
-// that sometimes goes back: the kept count equals a from-scratch evaluation of the rule.
-TEST(Memory, ForgetBeforeDropsTheLongestDroppablePrefix) {
-  MediumConfig config = one_ms_frames();
-  Medium m(config, 51, 5);
-  RandomStream rng(5, StreamPurpose::test, 5);
-  struct Tx {
-    TimeNs start, end;
+// Forgetting changes no answer that may still be asked. One stream of frames (50 radios, frame
+// lengths from 0.8 to 3.4 ms, bursts of heavy load whose frames overlap in long chains and
+// quiet spells; capture with unequal powers, link loss) goes to two media; one calls
+// forget_before(now) after most frames, sometimes with an earlier time, the other never
+// forgets. Every frame's outcome at the GW and at two nodes is asked of both once it has ended:
+// the answers agree, and the forgetting medium kept few frames while the other kept them all.
+TEST(Memory, ForgettingChangesNoAnswerThatMayStillBeAsked) {
+  MediumConfig config;  // airtime from the frame's length
+  config.default_link.loss_probability = 0.1;
+  constexpr RadioId kRadios = 51;
+  const auto make = [&config] {
+    Medium m(config, kRadios, 5);
+    for (RadioId r = 1; r < kRadios; ++r) m.set_link(r, kGw, at_power(-70.0 + r % 13));
+    return m;
   };
-  std::vector<Tx> kept;  // mirror of the medium's kept frames
-  std::vector<TimeNs> radio_free(51, 0);
+  Medium forgetting = make();
+  Medium keeping = make();
+  RandomStream rng(5, StreamPurpose::test, 5);
+  std::vector<TimeNs> radio_free(kRadios, 0);
+  std::vector<TransmissionId> on_air;
   TimeNs now = 0;
-  TimeNs forgotten = std::numeric_limits<TimeNs>::min();
-  TimeNs latest_start = std::numeric_limits<TimeNs>::min();
-  std::size_t drops = 0;
-  for (int k = 0; k < 20'000; ++k) {
-    // Bursts of heavy load (chains of overlaps) and quiet spells (gaps).
-    const double mean_gap_ns = (k / 500) % 2 == 0 ? 3e5 : 3e6;
-    now += static_cast<TimeNs>(-mean_gap_ns * std::log1p(-rng.uniform01()));
-    const auto sender = static_cast<RadioId>(1 + rng.below(50));
-    if (radio_free[sender] <= now) {
-      const TransmissionId id = m.begin(now, sender, 20);
-      kept.push_back({now, m.end_time(id)});
-      radio_free[sender] = m.end_time(id);
-      latest_start = now;
-    }
-    if (rng.below(3) == 0) {
-      const TimeNs time = rng.below(8) == 0 ? now - static_cast<TimeNs>(rng.below(2'000'000)) : now;
-      m.forget_before(time);
-      forgotten = std::max(forgotten, time);
-      const TimeNs future_start = std::max(latest_start, forgotten);
-      TimeNs reach = std::numeric_limits<TimeNs>::min();
-      std::size_t drop = 0;
-      for (std::size_t i = 0; i < kept.size(); ++i) {
-        if (kept[i].end >= time) break;
-        reach = std::max(reach, kept[i].end + config.turnaround_ns);
-        const TimeNs next_start = i + 1 < kept.size() ? kept[i + 1].start : future_start;
-        if (reach <= next_start) drop = i + 1;
+  std::size_t most_kept = 0;
+  std::size_t asked = 0;
+  std::map<Reception, int> kinds;
+  const auto ask_ended = [&](TimeNs until) {
+    std::erase_if(on_air, [&](TransmissionId id) {
+      if (forgetting.end_time(id) > until) return false;
+      for (const RadioId receiver : {kGw, RadioId{7}, RadioId{23}}) {
+        const Reception r = forgetting.outcome(id, receiver);
+        EXPECT_EQ(r, keeping.outcome(id, receiver)) << "frame " << id << " at " << receiver;
+        ++kinds[r];
+        ++asked;
       }
-      kept.erase(kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(drop));
-      drops += drop;
-      ASSERT_EQ(m.kept_transmissions(), kept.size()) << "call " << k;
+      return true;
+    });
+  };
+  for (int k = 0; k < 20'000; ++k) {
+    const double mean_gap_ns = (k / 500) % 2 == 0 ? 2e5 : 3e6;
+    now += static_cast<TimeNs>(-mean_gap_ns * std::log1p(-rng.uniform01()));
+    ask_ended(now);
+    if (rng.below(4) != 0) {
+      const TimeNs time = rng.below(8) == 0 ? now - static_cast<TimeNs>(rng.below(2'000'000)) : now;
+      forgetting.forget_before(time);
     }
+    const auto sender = static_cast<RadioId>(1 + rng.below(kRadios - 1));
+    if (radio_free[sender] > now) continue;
+    const std::size_t bytes = 20 + rng.below(81);
+    const TransmissionId id = forgetting.begin(now, sender, bytes);
+    ASSERT_EQ(keeping.begin(now, sender, bytes), id);
+    radio_free[sender] = forgetting.end_time(id);
+    on_air.push_back(id);
+    most_kept = std::max(most_kept, forgetting.kept_transmissions());
   }
-  EXPECT_GT(drops, 1000u);
+  ask_ended(std::numeric_limits<TimeNs>::max());
+  EXPECT_GT(asked, 30'000u);
+  EXPECT_GT(kinds[Reception::received], 3000);
+  EXPECT_GT(kinds[Reception::collision], 3000);
+  EXPECT_GT(kinds[Reception::half_duplex], 50);
+  EXPECT_GT(kinds[Reception::link_loss], 300);
+  EXPECT_LE(most_kept, 200u);
+  EXPECT_GT(keeping.kept_transmissions(), 10'000u);
+}
+
+// Pure ALOHA far past saturation (G = 5 frames per airtime: every frame overlaps others, and
+// the overlaps chain without a gap for the whole run). The caller asks each frame's GW outcome
+// when it ends and forgets; the medium keeps only the frames near `now`: those within about an
+// airtime and a turnaround (1.2 ms at 5 frames per ms, about 6), a few dozen at most.
+TEST(Memory, ForgetBeforeKeepsFewFramesWhenOverlapsNeverStop) {
+  Medium m(one_ms_frames(), 1001, 9);
+  RandomStream rng(9, StreamPurpose::test, 9);
+  std::vector<TransmissionId> pending;
+  std::size_t most_kept = 0;
+  int collisions = 0;
+  TimeNs now = 0;
+  RadioId next = 1;
+  for (int k = 0; k < 200'000; ++k) {
+    now += static_cast<TimeNs>(-2e5 * std::log1p(-rng.uniform01()));
+    std::erase_if(pending, [&](TransmissionId id) {
+      if (m.end_time(id) > now) return false;
+      collisions += m.outcome(id, kGw) == Reception::collision ? 1 : 0;
+      return true;
+    });
+    m.forget_before(now);
+    pending.push_back(m.begin(now, next, 20));
+    next = static_cast<RadioId>(next % 1000 + 1);
+    most_kept = std::max(most_kept, m.kept_transmissions());
+  }
+  EXPECT_GT(collisions, 199'000);  // e^{−2G} = 4.5e-5 of the frames get through
+  EXPECT_LE(most_kept, 40u);
 }
 
 //   time (µs)   0         1000   1100   1200       2100   2292
@@ -739,8 +782,9 @@ TEST(Memory, ForgetBeforeDropsTheLongestDroppablePrefix) {
 //   node 2                       [====== B ======)               B starts 100 µs after A ends
 //   forget_before(1200): A ended before 1200, but node 1 is still turning around when B
 //   starts, so A is kept while B may be asked about: B's outcome at node 1 stays exact.
-//   B ends at 2100; node 2 turns around until 2292, so B is kept until then (a later frame
-//   starting before 2292 would be missed by node 2).
+//   After B ends (2100) only later frames may be asked about, and they start at 2200 or
+//   later: A matters to none of them, B does until 2292 (node 2 turns around until then: a
+//   frame starting before 2292 would be missed by node 2).
 TEST(Memory, ForgetBeforeKeepsFramesThatStillMatter) {
   Medium m(one_ms_frames(), 3, 3);
   const TransmissionId a = m.begin(us(0), 1, 20);
@@ -751,8 +795,9 @@ TEST(Memory, ForgetBeforeKeepsFramesThatStillMatter) {
   EXPECT_EQ(m.outcome(a, kGw), Reception::received);
   m.forget_before(us(2100));  // B still on the air: both stay
   EXPECT_EQ(m.kept_transmissions(), 2u);
-  m.forget_before(us(2200));  // B ended, node 2 still turning around: both stay
-  EXPECT_EQ(m.kept_transmissions(), 2u);
+  m.forget_before(us(2200));  // B ended, node 2 still turning around: B stays, A goes
+  EXPECT_EQ(m.kept_transmissions(), 1u);
+  EXPECT_THROW((void)m.outcome(a, kGw), std::out_of_range);
   m.forget_before(us(2292));  // nothing can reach back to A or B any more
   EXPECT_EQ(m.kept_transmissions(), 0u);
   EXPECT_THROW((void)m.outcome(b, 1), std::out_of_range);

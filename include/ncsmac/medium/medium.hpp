@@ -109,12 +109,14 @@ class Medium {
   // When `radio`'s last transmission ends (its radio is busy until then), or nullopt.
   std::optional<TimeNs> busy_until(RadioId radio) const;
 
-  // Drops every transmission that ended before `time` and can no longer overlap a frame that
-  // is still to be asked about. Keeps memory bounded in long runs. Call it with the current
-  // time (or earlier): later frames must not start before `time`. The outcomes of frames that
-  // ended before `time` may no longer be asked (they may be dropped); every kept frame's
-  // outcome stays exact, because a frame is dropped only together with all earlier ones and
-  // only if it ends (plus turnaround_ns) no later than the first kept frame starts.
+  // Drops transmissions that ended before `time` and can no longer matter to a frame that may
+  // still be asked about. Keeps memory bounded in long runs, also under a load whose frames
+  // overlap without a gap. Call it with the current time (or earlier): later frames must not
+  // start before `time`. The outcomes of frames that ended before `time` may no longer be asked
+  // (they may be dropped, or kept for a later frame's sake with their own earlier ones gone);
+  // the outcome of every frame that ends at or after `time`, and of every future frame, stays
+  // exact: a frame is dropped only together with all earlier ones and only if it ends (plus
+  // turnaround_ns) no later than the earliest start among those frames.
   void forget_before(TimeNs time);
 
   // How many transmissions are kept (for tests and memory accounting).
@@ -177,11 +179,6 @@ class Medium {
   TimeNs latest_start_ = kNever;    // start of the last begin()
   TimeNs asked_until_ = kNever;     // latest end of a frame whose outcome was asked
   TimeNs forgotten_until_ = kNever; // latest forget_before() time
-  // forget_before's progress: the first scanned_ kept frames were examined at time scan_time_
-  // (no drop point among them), reaching up to scanned_reach_ (end + turnaround).
-  std::size_t scanned_ = 0;
-  TimeNs scanned_reach_ = kNever;
-  TimeNs scan_time_ = kNever;
 };
 
 }  // namespace ncsmac::medium
