@@ -2,16 +2,11 @@
 
 namespace ncsmac::mac {
 
-AlohaNode::AlohaNode(LoopId loop, AlohaNodeConfig config)
-    : frames_(loop), buffer_(config.queue_discipline) {}
+AlohaNode::AlohaNode(LoopId loop) : frames_(loop) {}
 
 bool AlohaNode::handle_update(TimeNs /*now*/, const Data& update, MacActions& out) {
-  frames_.check_loop(update);
-  buffer_.push(update);
-  while (!buffer_.empty()) {
-    frames_.fill(out.transmit.add(), buffer_.front());
-    buffer_.drop_front();
-  }
+  frames_.check_loop(update);  // before add(): a wrong update leaves no frame behind
+  frames_.fill(out.transmit.add(), update);
   return true;  // it transmitted
 }
 

@@ -105,8 +105,8 @@ void attach_protocol(const ProtocolSpec& spec, SimulationConfig& config) {
   const mac::QueueDiscipline queue = discipline(spec.queue);
   switch (spec.name) {
     case ProtocolName::aloha:
-      config.make_node = [queue](mac::LoopId loop, RandomStream) {
-        return std::make_unique<mac::AlohaNode>(loop, mac::AlohaNodeConfig{queue});
+      config.make_node = [](mac::LoopId loop, RandomStream) {
+        return std::make_unique<mac::AlohaNode>(loop);  // no buffer: the queue does not apply
       };
       config.make_gateway = [loop_count](const GatewayContext&, RandomStream) {
         return std::make_unique<mac::RandomAccessGateway>(mac::aloha_gateway_config(loop_count));

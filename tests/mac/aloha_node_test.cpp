@@ -40,17 +40,6 @@ TEST(AlohaNode, SendsEveryUpdateAtOnceWithIncreasingSequence) {
   EXPECT_EQ(node.frames_sent(), 3u);
 }
 
-TEST(AlohaNode, FcfsAlsoSendsAtOnce) {
-  AlohaNode node(2, AlohaNodeConfig{QueueDiscipline::fcfs});
-  MacActions out;
-  node.handle_update(0, update(2, 0, 0), out);
-  node.handle_update(0, update(2, 1, 1), out);
-  const auto data = sent_data(out);
-  ASSERT_EQ(data.size(), 2u);
-  EXPECT_EQ(data[0].generation_step, 0);
-  EXPECT_EQ(data[1].generation_step, 1);
-}
-
 TEST(AlohaNode, IgnoresEveryFrameAndTimer) {
   AlohaNode node(1);
   MacActions out;

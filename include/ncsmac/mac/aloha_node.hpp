@@ -9,24 +9,18 @@
 
 #include "ncsmac/mac/data_frame_sequencer.hpp"
 #include "ncsmac/mac/node_mac.hpp"
-#include "ncsmac/mac/update_buffer.hpp"
 
 namespace ncsmac::mac {
-
-struct AlohaNodeConfig {
-  // The transmit buffer's discipline. An update leaves the buffer in the call that stored it,
-  // so the choice changes nothing here; it is kept for symmetry with the slotted protocols.
-  QueueDiscipline queue_discipline = QueueDiscipline::lcfs;
-};
 
 class AlohaNode final : public NodeMac {
  public:
   // `loop` 1..max_loop_id (std::invalid_argument otherwise); the node's address is
   // node_address(loop).
-  explicit AlohaNode(LoopId loop, AlohaNodeConfig config = {});
+  explicit AlohaNode(LoopId loop);
 
-  // Stores `update` and transmits it in the same call: one data frame numbered and addressed
-  // as DataFrameSequencer says. `update.loop_id` must be this node's loop
+  // Transmits `update` in the same call: one data frame numbered and addressed as
+  // DataFrameSequencer says. No transmit buffer: an update never waits, so a queue discipline
+  // (LCFS or FCFS) would change nothing. `update.loop_id` must be this node's loop
   // (std::invalid_argument otherwise).
   bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
   // Ignores every frame: pure ALOHA listens to nothing.
@@ -41,7 +35,6 @@ class AlohaNode final : public NodeMac {
 
  private:
   DataFrameSequencer frames_;
-  UpdateBuffer buffer_;
 };
 
 }  // namespace ncsmac::mac
