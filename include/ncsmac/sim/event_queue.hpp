@@ -46,9 +46,7 @@ class EventQueue {
  public:
   void push(TimeNs time, EventKind kind, std::uint32_t target, std::uint64_t tag = 0) {
     const std::uint64_t sequence = next_sequence_++;
-    const std::uint32_t node = allocate();
-    nodes_[node] = Node{Event{time, sequence, tag, target, kind}, kNone};
-    ++size_;
+    const std::uint32_t node = store(Event{time, sequence, tag, target, kind});
     if (open_tail_ != kNone) {
       Node& tail = nodes_[open_tail_];
       if (tail.event.time == time && tail.event.kind == kind) {
@@ -71,9 +69,7 @@ class EventQueue {
   // Pushes an event with a sequence number from reserve_sequence(), in a bucket of its own.
   void push_reserved(TimeNs time, EventKind kind, std::uint32_t target, std::uint64_t tag,
                      std::uint64_t sequence) {
-    const std::uint32_t node = allocate();
-    nodes_[node] = Node{Event{time, sequence, tag, target, kind}, kNone};
-    ++size_;
+    const std::uint32_t node = store(Event{time, sequence, tag, target, kind});
     push_key(Key{bias(time), pack(kind, sequence), node});
   }
   bool empty() const { return size_ == 0; }
@@ -127,6 +123,13 @@ class EventQueue {
     return (static_cast<Order>(key.biased_time) << 64) | key.kind_and_sequence;
   }
   static bool later(const Key& a, const Key& b) { return order(a) > order(b); }
+  // Puts `event` in a free node, not yet in a bucket, and counts it.
+  std::uint32_t store(const Event& event) {
+    const std::uint32_t node = allocate();
+    nodes_[node] = Node{event, kNone};
+    ++size_;
+    return node;
+  }
   std::uint32_t allocate() {
     if (free_ == kNone) return grow();
     const std::uint32_t node = free_;
