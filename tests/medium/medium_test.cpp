@@ -655,35 +655,45 @@ TEST(OrderIndependence, OutcomesDoNotDependOnTheOrderOrNumberOfQueries) {
 // ---------------------------------------------------------------------------------------------
 // Memory
 
-// 1000 nodes send 1 ms frames as a Poisson stream of 0.5 frames per ms for a million frames;
-// the caller asks each frame's GW outcome once it has ended and calls forget_before(now).
-// The medium keeps only the frames near `now`: never more than a few dozen.
-TEST(Memory, ForgetBeforeKeepsTheTransmissionCountBounded) {
-  constexpr int kFrames = 1'000'000;
-  Medium m(one_ms_frames(), 1001, 3);
-  RandomStream rng(3, StreamPurpose::test, 3);
-  std::vector<TransmissionId> pending;
+// Pure ALOHA on `m` (1000 nodes, 1 ms frames): frame starts a Poisson stream with a mean gap
+// of `mean_gap_ns`, each from the next node; the caller asks each frame's GW outcome once it
+// has ended and calls forget_before(now) before every frame.
+struct AlohaLoad {
   std::size_t most_kept = 0;
-  TimeNs now = 0;
+  int collisions = 0;
+  TimeNs now = 0;  // the last frame's start
+};
+AlohaLoad drive_pure_aloha(Medium& m, double mean_gap_ns, int frames, std::uint64_t seed) {
+  RandomStream rng(seed, StreamPurpose::test, seed);
+  std::vector<TransmissionId> pending;
+  AlohaLoad load;
   RadioId next = 1;
-  for (int k = 0; k < kFrames; ++k) {
-    now += static_cast<TimeNs>(-2e6 * std::log1p(-rng.uniform01()));
+  for (int k = 0; k < frames; ++k) {
+    load.now += static_cast<TimeNs>(-mean_gap_ns * std::log1p(-rng.uniform01()));
     std::erase_if(pending, [&](TransmissionId id) {
-      if (m.end_time(id) > now) return false;
-      (void)m.outcome(id, kGw);
+      if (m.end_time(id) > load.now) return false;
+      load.collisions += m.outcome(id, kGw) == Reception::collision ? 1 : 0;
       return true;
     });
-    m.forget_before(now);
-    pending.push_back(m.begin(now, next, 20));
+    m.forget_before(load.now);
+    pending.push_back(m.begin(load.now, next, 20));
     next = static_cast<RadioId>(next % 1000 + 1);
-    most_kept = std::max(most_kept, m.kept_transmissions());
+    load.most_kept = std::max(load.most_kept, m.kept_transmissions());
   }
-  EXPECT_LE(most_kept, 30u);
-  EXPECT_GE(most_kept, 2u);
+  return load;
+}
+
+// 0.5 frames per ms for a million frames: the medium keeps only the frames near `now`, never
+// more than a few dozen.
+TEST(Memory, ForgetBeforeKeepsTheTransmissionCountBounded) {
+  Medium m(one_ms_frames(), 1001, 3);
+  const AlohaLoad load = drive_pure_aloha(m, 2e6, 1'000'000, 3);
+  EXPECT_LE(load.most_kept, 30u);
+  EXPECT_GE(load.most_kept, 2u);
   // Frames that were dropped can no longer be asked about, nor can frames begin before `now`.
   EXPECT_THROW((void)m.outcome(0, kGw), std::out_of_range);
-  m.forget_before(now + ms(10));
-  EXPECT_THROW(m.begin(now + ms(5), 1, 20), std::logic_error);
+  m.forget_before(load.now + ms(10));
+  EXPECT_THROW(m.begin(load.now + ms(5), 1, 20), std::logic_error);
 }
 
 // Forgetting changes no answer that may still be asked. One stream of frames (50 radios, frame
@@ -755,26 +765,9 @@ TEST(Memory, ForgettingChangesNoAnswerThatMayStillBeAsked) {
 // airtime and a turnaround (1.2 ms at 5 frames per ms, about 6), a few dozen at most.
 TEST(Memory, ForgetBeforeKeepsFewFramesWhenOverlapsNeverStop) {
   Medium m(one_ms_frames(), 1001, 9);
-  RandomStream rng(9, StreamPurpose::test, 9);
-  std::vector<TransmissionId> pending;
-  std::size_t most_kept = 0;
-  int collisions = 0;
-  TimeNs now = 0;
-  RadioId next = 1;
-  for (int k = 0; k < 200'000; ++k) {
-    now += static_cast<TimeNs>(-2e5 * std::log1p(-rng.uniform01()));
-    std::erase_if(pending, [&](TransmissionId id) {
-      if (m.end_time(id) > now) return false;
-      collisions += m.outcome(id, kGw) == Reception::collision ? 1 : 0;
-      return true;
-    });
-    m.forget_before(now);
-    pending.push_back(m.begin(now, next, 20));
-    next = static_cast<RadioId>(next % 1000 + 1);
-    most_kept = std::max(most_kept, m.kept_transmissions());
-  }
-  EXPECT_GT(collisions, 199'000);  // e^{−2G} = 4.5e-5 of the frames get through
-  EXPECT_LE(most_kept, 40u);
+  const AlohaLoad load = drive_pure_aloha(m, 2e5, 200'000, 9);
+  EXPECT_GT(load.collisions, 199'000);  // e^{−2G} = 4.5e-5 of the frames get through
+  EXPECT_LE(load.most_kept, 40u);
 }
 
 //   time (µs)   0         1000   1100   1200       2100   2292

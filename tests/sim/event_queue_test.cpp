@@ -61,6 +61,15 @@ TEST(EventQueue, KindNeverBeatsTime) {
   EXPECT_EQ(q.pop().target, 1u);
 }
 
+// The reference's next event by (time, kind, sequence).
+std::vector<Event>::iterator earliest(std::vector<Event>& reference) {
+  return std::min_element(reference.begin(), reference.end(), [](const Event& a, const Event& b) {
+    if (a.time != b.time) return a.time < b.time;
+    if (a.kind != b.kind) return a.kind < b.kind;
+    return a.sequence < b.sequence;
+  });
+}
+
 // Random pushes and pops, with many repeats of a few (time, kind) keys pushed in runs and
 // interleaved, against a reference that sorts by (time, kind, sequence).
 TEST(EventQueue, MatchesTheTotalOrderUnderInterleavedPushesAndPops) {
@@ -86,12 +95,7 @@ TEST(EventQueue, MatchesTheTotalOrderUnderInterleavedPushesAndPops) {
         ++sequence;
       }
     } else {
-      const auto first =
-          std::min_element(reference.begin(), reference.end(), [](const Event& a, const Event& b) {
-            if (a.time != b.time) return a.time < b.time;
-            if (a.kind != b.kind) return a.kind < b.kind;
-            return a.sequence < b.sequence;
-          });
+      const auto first = earliest(reference);
       ASSERT_EQ(q.top().tag, first->tag);
       const Event e = q.pop();
       ASSERT_EQ(e.tag, first->tag);
@@ -183,12 +187,7 @@ TEST(EventQueue, MatchesTheTotalOrderWithReservedSequences) {
         ++sequence;
       }
     } else {
-      const auto first =
-          std::min_element(reference.begin(), reference.end(), [](const Event& a, const Event& b) {
-            if (a.time != b.time) return a.time < b.time;
-            if (a.kind != b.kind) return a.kind < b.kind;
-            return a.sequence < b.sequence;
-          });
+      const auto first = earliest(reference);
       const Event e = q.pop();
       ASSERT_EQ(e.sequence, first->sequence);
       ASSERT_EQ(e.tag, first->tag);
