@@ -19,6 +19,7 @@ add_library(ncsmac_lib STATIC
   core/random_stream.cpp
   experiment/point_record.cpp
   experiment/progress_text.cpp
+  experiment/repetitions.cpp
   experiment/task_runner.cpp
   mac/adra_node.cpp
   mac/aloha_node.cpp
@@ -51,7 +52,6 @@ add_library(ncsmac_lib STATIC
   sim/presets.cpp
   sim/protocol_factory.cpp
   sim/protocol_spec.cpp
-  sim/repetitions.cpp
   sim/simulator.cpp
   store/result_store.cpp
   store/sqlite_database.cpp

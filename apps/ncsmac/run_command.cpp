@@ -22,7 +22,6 @@
 #include "report_command.hpp"
 #include "ncsmac/sim/confidence_interval.hpp"
 #include "ncsmac/sim/protocol_factory.hpp"
-#include "ncsmac/sim/repetitions.hpp"
 
 namespace ncsmac::cli {
 namespace {

@@ -2,5 +2,6 @@
 ncsmac_add_test_program(experiment_tests TEST_PREFIX "experiment."
   point_record_test.cpp
   progress_text_test.cpp
+  repetitions_test.cpp
   task_runner_test.cpp
 )

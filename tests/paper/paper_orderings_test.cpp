@@ -13,7 +13,7 @@
 #include "ncsmac/scenario/run_scenario.hpp"
 #include "ncsmac/sim/confidence_interval.hpp"
 #include "ncsmac/sim/protocol_factory.hpp"
-#include "ncsmac/sim/repetitions.hpp"
+#include "ncsmac/experiment/repetitions.hpp"
 
 namespace ncsmac {
 namespace {
@@ -26,7 +26,7 @@ Kpis run(const std::string& scenario, const std::vector<std::string>& overrides)
   RunScenario s = load_run_scenario(std::string(NCSMAC_SOURCE_DIR) + "/experiments/paper/" + scenario,
                                     overrides);
   sim::attach_protocol(s.protocol, s.simulation);
-  const auto runs = sim::run_repetitions(s.simulation, s.repetitions);
+  const auto runs = experiment::run_repetitions(s.simulation, s.repetitions);
   std::vector<double> aoi, mse, lqg;
   for (const sim::RunResult& r : runs) {
     aoi.push_back(r.network.mean_age);

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "ncsmac/sim/repetitions.hpp"
+#include "ncsmac/experiment/repetitions.hpp"
 #include "ncsmac/sim/simulator.hpp"
 #include "sim/sim_test_support.hpp"
 
@@ -181,7 +181,7 @@ TEST(SimulatorDigest, RepetitionsAreBitIdenticalAtAnyThreadCount) {
     std::vector<std::uint64_t> single;
     for (std::uint64_t r = 0; r < 4; ++r) single.push_back(digest_of(simulate(config, r)));
     for (const std::size_t threads : {std::size_t{1}, std::size_t{2}, std::size_t{3}}) {
-      const std::vector<RunResult> runs = run_repetitions(config, 4, threads);
+      const std::vector<RunResult> runs = experiment::run_repetitions(config, 4, threads);
       ASSERT_EQ(runs.size(), single.size());
       for (std::size_t r = 0; r < runs.size(); ++r) {
         EXPECT_EQ(digest_of(runs[r]), single[r]) << "threads " << threads << ", repetition " << r;

@@ -10,13 +10,14 @@
 #include <vector>
 
 #include "ncsmac/sim/confidence_interval.hpp"
-#include "ncsmac/sim/repetitions.hpp"
+#include "ncsmac/experiment/repetitions.hpp"
 #include "ncsmac/theory/aoi_formulas.hpp"
 #include "sim/sim_test_support.hpp"
 
 namespace ncsmac::sim {
 namespace {
 
+using experiment::run_repetitions;
 using testing::all_protocols;
 using testing::kSlot;
 using testing::make_config;

@@ -1,21 +1,26 @@
 // run_repetitions: results in repetition order, independent of the thread count.
-#include "ncsmac/sim/repetitions.hpp"
+#include "ncsmac/experiment/repetitions.hpp"
 
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "ncsmac/sim/simulator.hpp"
 #include "sim/sim_test_support.hpp"
 
-namespace ncsmac::sim {
+namespace ncsmac::experiment {
 namespace {
 
-using testing::all_protocols;
-using testing::expect_identical;
-using testing::make_config;
-using testing::spec_of;
+using sim::ProtocolName;
+using sim::RunResult;
+using sim::SimulationConfig;
+using sim::simulate;
+using sim::testing::all_protocols;
+using sim::testing::expect_identical;
+using sim::testing::make_config;
+using sim::testing::spec_of;
 
 SimulationConfig short_lab_config(ProtocolName name) {
   SimulationConfig config = make_config(5, spec_of(name), "lab", {"easy", "mid", "hard"});
@@ -71,18 +76,23 @@ TEST(Repetitions, ProgressCountsEveryRepetition) {
                     seen.push_back(finished);
                     total_seen = total;
                   });
-  EXPECT_EQ(seen, (std::vector<std::size_t>{1, 2, 3, 4, 5}));  // serialised by the lock
+  EXPECT_EQ(seen, (std::vector<std::size_t>{1, 2, 3, 4, 5}));  // on the calling thread
   EXPECT_EQ(total_seen, 5u);
 }
 
-TEST(Repetitions, AFailingRepetitionRethrowsAfterTheOthers) {
+TEST(Repetitions, FailingRepetitionsThrowAfterTheOthersNamingTheFirst) {
   SimulationConfig config = short_lab_config(ProtocolName::aloha);
   std::size_t finished = 0;
   config.loops.clear();  // every repetition throws std::invalid_argument
-  EXPECT_THROW(run_repetitions(config, 4, 2, [&](std::size_t f, std::size_t) { finished = f; }),
-               std::invalid_argument);
+  try {
+    run_repetitions(config, 4, 2, [&](std::size_t f, std::size_t) { finished = f; });
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("repetition 0: ", 0), 0u) << e.what();
+    EXPECT_GT(std::string(e.what()).size(), std::string("repetition 0: ").size());
+  }
   EXPECT_EQ(finished, 4u);
 }
 
 }  // namespace
-}  // namespace ncsmac::sim
+}  // namespace ncsmac::experiment
