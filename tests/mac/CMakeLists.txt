@@ -7,10 +7,10 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
   channel_reliability_test.cpp
   crc16_test.cpp
   data_frame_sequencer_test.cpp
-  frame_list_test.cpp
   frame_schedule_test.cpp
   frame_test.cpp
   gateway_loop_views_test.cpp
+  kept_list_test.cpp
   random_access_gateway_test.cpp
   random_access_network_test.cpp
   gateway_age_tracker_test.cpp
@@ -21,6 +21,5 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
   slot_start_timer_test.cpp
   slotted_aloha_node_test.cpp
   update_buffer_test.cpp
-  update_list_test.cpp
   wire_format_test.cpp
 )

@@ -2,11 +2,8 @@
 // (architecture: "sans-I/O" machines answer with actions; a runtime only moves bytes and time).
 #pragma once
 
-#include <vector>
-
 #include "ncsmac/mac/frame.hpp"
-#include "ncsmac/mac/frame_list.hpp"
-#include "ncsmac/mac/update_list.hpp"
+#include "ncsmac/mac/kept_list.hpp"
 
 namespace ncsmac::mac {
 

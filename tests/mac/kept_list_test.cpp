@@ -1,5 +1,6 @@
-// FrameList: a list of frames that keeps its elements' storage across clear().
-#include "ncsmac/mac/frame_list.hpp"
+// KeptList: a list that keeps its elements' storage across clear(), of frames (FrameList) and
+// of updates (UpdateList, whose push_back assigns by assign_data).
+#include "ncsmac/mac/kept_list.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +22,7 @@ Frame poll_frame(LoopId loop) {
   return Frame{MacHeader{7, gateway_address, node_address(loop)}, Poll{loop}};
 }
 
-TEST(FrameList, HoldsWhatWasPushedInOrder) {
+TEST(KeptListOfFrames, HoldsWhatWasPushedInOrder) {
   FrameList list;
   EXPECT_TRUE(list.empty());
   const Frame first = data_frame(1, 5, {1.5});
@@ -36,7 +37,7 @@ TEST(FrameList, HoldsWhatWasPushedInOrder) {
   EXPECT_THROW((void)list.at(2), std::out_of_range);
 }
 
-TEST(FrameList, ComparesOnlyTheFramesInTheList) {
+TEST(KeptListOfFrames, ComparesOnlyTheFramesInTheList) {
   FrameList a;
   FrameList b;
   a.push_back(poll_frame(1));
@@ -51,7 +52,7 @@ TEST(FrameList, ComparesOnlyTheFramesInTheList) {
 
 // The point of the list: a data frame added after clear() lands in the element of an earlier
 // data frame, and assign_payload writes its state into that element's storage.
-TEST(FrameList, ClearKeepsTheStorageThatAddHandsOutAgain) {
+TEST(KeptListOfFrames, ClearKeepsTheStorageThatAddHandsOutAgain) {
   FrameList list;
   list.push_back(data_frame(1, 5, {1.5}));
   const double* storage = std::get<Data>(list.front().payload).state.data();
@@ -75,6 +76,57 @@ TEST(FrameList, ClearKeepsTheStorageThatAddHandsOutAgain) {
   Frame& again = list.add();
   assign_payload(again, std::get<Data>(next.payload));
   EXPECT_EQ(std::get<Data>(again.payload), std::get<Data>(next.payload));
+}
+
+Data update(LoopId loop, Step step, std::vector<double> state) {
+  Data d;
+  d.loop_id = loop;
+  d.update_sequence = static_cast<std::uint32_t>(step);
+  d.generation_step = step;
+  d.state = std::move(state);
+  return d;
+}
+
+TEST(KeptListOfUpdates, HoldsWhatWasPushedInOrder) {
+  UpdateList list;
+  EXPECT_TRUE(list.empty());
+  list.push_back(update(1, 5, {1.5}));
+  list.push_back(update(2, 6, {2.5, -3.0}));
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list.front(), update(1, 5, {1.5}));
+  EXPECT_EQ(list[1], update(2, 6, {2.5, -3.0}));
+  const std::vector<Data> copied(list.begin(), list.end());
+  EXPECT_EQ(copied, (std::vector<Data>{update(1, 5, {1.5}), update(2, 6, {2.5, -3.0})}));
+}
+
+TEST(KeptListOfUpdates, ClearEmptiesItAndReusedElementsTakeTheNewValues) {
+  UpdateList list;
+  list.push_back(update(1, 5, {1.5}));
+  list.push_back(update(2, 6, {2.5, -3.0}));
+  list.clear();
+  EXPECT_TRUE(list.empty());
+  EXPECT_EQ(list.begin(), list.end());
+  // Reused elements with other state sizes (one entry into a two-entry element and back).
+  list.push_back(update(3, 7, {4.0, 5.0, 6.0}));
+  list.push_back(update(4, 8, {7.0}));
+  list.push_back(update(5, 9, {8.0}));
+  ASSERT_EQ(list.size(), 3u);
+  EXPECT_EQ(list[0], update(3, 7, {4.0, 5.0, 6.0}));
+  EXPECT_EQ(list[1], update(4, 8, {7.0}));
+  EXPECT_EQ(list[2], update(5, 9, {8.0}));
+  EXPECT_EQ(list.end() - list.begin(), 3);
+}
+
+TEST(KeptListOfUpdates, ClearKeepsTheStateStorageThatPushBackFillsAgain) {
+  UpdateList list;
+  list.push_back(update(1, 5, {1.5}));
+  const double* storage = list.front().state.data();
+  list.clear();
+  const std::vector<double> occupant(1, 0.0);  // as in the frame test above
+  const Data next = update(1, 6, {-2.5});
+  list.push_back(next);  // a copy into the kept element (an rvalue would bring its own storage)
+  EXPECT_EQ(list.front(), next);
+  EXPECT_EQ(list.front().state.data(), storage);
 }
 
 }  // namespace
