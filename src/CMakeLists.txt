@@ -1,5 +1,11 @@
-configure_file(${PROJECT_SOURCE_DIR}/include/ncsmac/version.hpp.in
-               ${PROJECT_BINARY_DIR}/include/ncsmac/version.hpp @ONLY)
+# version.hpp: the version and the git commit, rewritten at every build when they change.
+set(version_header ${PROJECT_BINARY_DIR}/include/ncsmac/version.hpp)
+add_custom_target(ncsmac_version_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${version_header}
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/write_version_header.cmake
+  BYPRODUCTS ${version_header}
+  COMMENT "version.hpp: ${PROJECT_VERSION} and the git commit"
+  VERBATIM)
 
 add_library(ncsmac_lib STATIC
   control/control_loop.cpp
@@ -58,6 +64,7 @@ add_library(ncsmac_lib STATIC
   theory/aoi_formulas.cpp
 )
 set_target_properties(ncsmac_lib PROPERTIES OUTPUT_NAME ncsmac)
+add_dependencies(ncsmac_lib ncsmac_version_header)
 target_include_directories(ncsmac_lib PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
 target_include_directories(ncsmac_lib SYSTEM PUBLIC ${PCG_INCLUDE_DIR} ${Boost_INCLUDE_DIRS})

@@ -12,7 +12,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"ncsmac: task-oriented MAC scheduling for networked control systems"};
-  app.set_version_flag("--version", std::string(ncsmac::kVersion));
+  app.set_version_flag("--version", std::string(ncsmac::kVersionAndRevision));
   app.require_subcommand(1);
   ncsmac::cli::add_inspect_command(app);
   ncsmac::cli::add_run_command(app);

@@ -135,7 +135,7 @@ void ResultStore::create_schema(const ExperimentRecord& experiment) {
   database_.execute(kSchema);
   auto meta = database_.prepare("INSERT INTO meta VALUES (?, ?)");
   meta.bind(1, std::string("schema_version")).bind(2, std::to_string(kSchemaVersion)).run();
-  meta.bind(1, std::string("software_version")).bind(2, std::string(kVersion)).run();
+  meta.bind(1, std::string("software_version")).bind(2, std::string(kVersionAndRevision)).run();
   auto row = database_.prepare("INSERT INTO experiment VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   row.bind(1, experiment.name)
       .bind(2, experiment.description)
@@ -144,7 +144,7 @@ void ResultStore::create_schema(const ExperimentRecord& experiment) {
       .bind(5, nlohmann::json(experiment.overrides).dump())
       .bind(6, scenario_hash(experiment.scenario_text, experiment.overrides))
       .bind(7, static_cast<std::int64_t>(experiment.seed))
-      .bind(8, std::string(kVersion))
+      .bind(8, std::string(kVersionAndRevision))
       .bind(9, utc_now())
       .run();
   transaction.commit();

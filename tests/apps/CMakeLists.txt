@@ -3,7 +3,8 @@ set(paper_loops ${PROJECT_SOURCE_DIR}/experiments/paper/loops.toml)
 set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 add_test(NAME cli.version COMMAND ncsmac --version)
-set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "${PROJECT_VERSION}")
+set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION
+  "^${PROJECT_VERSION} \\(git (unknown|[0-9a-f]+(-dirty)?)\\)")
 
 add_test(NAME cli.inspect_paper_text COMMAND ncsmac inspect ${paper_loops})
 set_tests_properties(cli.inspect_paper_text PROPERTIES PASS_REGULAR_EXPRESSION

@@ -10,6 +10,8 @@
 #include <limits>
 #include <sstream>
 
+#include "ncsmac/version.hpp"
+
 namespace ncsmac::store {
 namespace {
 
@@ -89,6 +91,21 @@ TEST(ResultStore, KeepsRepetitionsLoopsAndTracesAndMarksAPointDone) {
   EXPECT_EQ(blob.column_int(1), 3 * 1 * 8);
   EXPECT_EQ(reopened.database().scalar_int("SELECT count(*) FROM loop_results"), 4);
   EXPECT_EQ(reopened.database().scalar_int("SELECT count(*) FROM error_model"), 3);
+}
+
+// A store says which build wrote it: the version and the git commit (or "unknown").
+TEST(ResultStore, RecordsTheVersionAndTheGitCommitOfTheBuild) {
+  const std::string path = temp_store();
+  ResultStore store(path, experiment());
+  const std::string expected = std::string(kVersion) + " (git " + kSourceRevision + ")";
+  EXPECT_EQ(std::string(kVersionAndRevision), expected);
+  EXPECT_THAT(kSourceRevision, ::testing::MatchesRegex("unknown|[0-9a-f]{12}(-dirty)?"));
+  auto meta = store.database().prepare("SELECT value FROM meta WHERE key = 'software_version'");
+  ASSERT_TRUE(meta.step());
+  EXPECT_EQ(meta.column_text(0), expected);
+  auto row = store.database().prepare("SELECT software_version FROM experiment");
+  ASSERT_TRUE(row.step());
+  EXPECT_EQ(row.column_text(0), expected);
 }
 
 TEST(ResultStore, TraceBlobsAreLittleEndianDoublesInRowMajorOrder) {
