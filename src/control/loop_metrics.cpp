@@ -28,8 +28,8 @@ double LoopMetrics::mean(double sum) const {
   return sum / static_cast<double>(samples_);
 }
 
-NetworkMetrics network_metrics(std::span<const LoopMetrics> loops) {
-  NetworkMetrics network;
+KpiMeans network_metrics(std::span<const LoopMetrics> loops) {
+  KpiMeans network;
   if (loops.empty()) return network;
   for (const LoopMetrics& loop : loops) {
     network.mean_age += loop.mean_age();

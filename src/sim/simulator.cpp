@@ -502,12 +502,7 @@ RunResult Simulation::run() {
     metrics.push_back(m);
     LoopResult& out = result_.loops[i];
     out = loops_[i].counters;
-    out.mean_age = m.mean_age();
-    out.mean_mse = m.mean_mse();
-    out.mean_nmse = m.mean_nmse();
-    out.mean_estimation_error_sq = m.mean_estimation_error_sq();
-    out.mean_lqg_cost = m.mean_lqg_cost();
-    out.max_age = m.max_age();
+    static_cast<KpiMeans&>(out) = m.means();
     result_.steps_simulated = std::max(result_.steps_simulated, loops_[i].control.step());
   }
   for (LoopResult& out : result_.loops) {

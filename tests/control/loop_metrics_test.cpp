@@ -93,6 +93,21 @@ TEST(LoopMetrics, MaxAgeOnlyCountsTheWindow) {
   EXPECT_EQ(m.window().last, 20);
 }
 
+TEST(LoopMetrics, MeansGatherTheAccessorsAndAreNanWithoutSamples) {
+  LoopMetrics m(EvaluationWindow{1, 3});
+  EXPECT_TRUE(std::isnan(m.means().mean_age));
+  EXPECT_TRUE(std::isnan(m.means().mean_lqg_cost));
+  for (Step t = 1; t <= 3; ++t) m.record(t, sample_at(t, 2.0 * static_cast<double>(t)));
+  const KpiMeans means = m.means();
+  EXPECT_EQ(means.mean_age, m.mean_age());
+  EXPECT_EQ(means.mean_mse, m.mean_mse());
+  EXPECT_EQ(means.mean_nmse, m.mean_nmse());
+  EXPECT_EQ(means.mean_estimation_error_sq, m.mean_estimation_error_sq());
+  EXPECT_EQ(means.mean_lqg_cost, m.mean_lqg_cost());
+  EXPECT_EQ(means.max_age, m.max_age());
+  EXPECT_NE(means.mean_mse, means.mean_lqg_cost);  // the fields are not one value repeated
+}
+
 TEST(NetworkMetrics, MeanOverLoopsEqualsDoubleSumOfThePaper) {
   // Eq. meanAoI: 1/(T·N) Σ_t Σ_i Δ_i[t]. With a shared window the per-loop means average
   // with equal weight; check against the double sum directly.
@@ -113,7 +128,7 @@ TEST(NetworkMetrics, MeanOverLoopsEqualsDoubleSumOfThePaper) {
       max_age = std::max(max_age, s.age);
     }
   }
-  const NetworkMetrics net = network_metrics(loops);
+  const KpiMeans net = network_metrics(loops);
   const double n = 3.0 * 100.0;
   EXPECT_DOUBLE_EQ(net.mean_age, age_sum / n);
   EXPECT_DOUBLE_EQ(net.mean_mse, mse_sum / n);

@@ -32,6 +32,17 @@ struct LoopStepSample {
 // xᵀ Q x + uᵀ R u, the stage cost of eq. lqg_cost.
 double lqg_stage_cost(const Matrix& Q, const Matrix& R, const Vector& x, const Vector& u);
 
+// The KPIs' means over the evaluation window and the largest AoI in it, of one loop
+// (LoopMetrics::means) or of the network (network_metrics).
+struct KpiMeans {
+  double mean_age = 0;
+  double mean_mse = 0;
+  double mean_nmse = 0;
+  double mean_estimation_error_sq = 0;
+  double mean_lqg_cost = 0;
+  Step max_age = 0;
+};
+
 class LoopMetrics {
  public:
   explicit LoopMetrics(EvaluationWindow window = {}) : window_(window) {}
@@ -56,6 +67,10 @@ class LoopMetrics {
   double mean_estimation_error_sq() const { return mean(error_sum_); }
   double mean_lqg_cost() const { return mean(lqg_sum_); }
   Step max_age() const { return max_age_; }
+  KpiMeans means() const {
+    return {mean_age(), mean_mse(), mean_nmse(), mean_estimation_error_sq(), mean_lqg_cost(),
+            max_age_};
+  }
   const EvaluationWindow& window() const { return window_; }
 
  private:
@@ -67,15 +82,8 @@ class LoopMetrics {
   Step max_age_ = 0;
 };
 
-// Network-wide means: each loop weighs equally (the loops share one window).
-struct NetworkMetrics {
-  double mean_age = 0;
-  double mean_mse = 0;
-  double mean_nmse = 0;
-  double mean_estimation_error_sq = 0;
-  double mean_lqg_cost = 0;
-  Step max_age = 0;
-};
-NetworkMetrics network_metrics(std::span<const LoopMetrics> loops);
+// The network-wide means: each loop weighs equally (the loops share one window); max_age is
+// the largest of any loop.
+KpiMeans network_metrics(std::span<const LoopMetrics> loops);
 
 }  // namespace ncsmac

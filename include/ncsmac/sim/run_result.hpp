@@ -11,14 +11,9 @@
 
 namespace ncsmac::sim {
 
-struct LoopResult {
+// One loop: its KPIs' means (KpiMeans: mean_age, ..., max_age) and its frames.
+struct LoopResult : KpiMeans {
   std::string class_name;
-  double mean_age = 0;
-  double mean_mse = 0;
-  double mean_nmse = 0;
-  double mean_estimation_error_sq = 0;
-  double mean_lqg_cost = 0;
-  Step max_age = 0;
   // Over the whole run: data frames the node sent, updates the GW received from it, and why
   // the others were lost at the GW.
   std::uint64_t transmissions = 0;
@@ -39,7 +34,7 @@ struct TraceRow {
 struct RunResult {
   std::uint64_t repetition = 0;
   std::vector<LoopResult> loops;
-  NetworkMetrics network;
+  KpiMeans network;
   std::uint64_t transmissions = 0;  // every frame on the air, GW's included
   std::uint64_t deliveries = 0;
   std::uint64_t collisions = 0;
