@@ -10,3 +10,11 @@ ncsmac_warnings(sim_bench)
 add_executable(sim_run sim_run.cpp)
 target_link_libraries(sim_run PRIVATE ncsmac_lib)
 ncsmac_warnings(sim_run)
+
+# The driver counts what sim_bench counts: 3000 steps of 15 loops, and every protocol listed.
+add_test(NAME bench.sim_run_counts_the_loop_steps COMMAND sim_run round_robin 15)
+set_tests_properties(bench.sim_run_counts_the_loop_steps PROPERTIES
+  PASS_REGULAR_EXPRESSION "^45000 loop-steps")
+add_test(NAME bench.sim_run_lists_the_protocols COMMAND sim_run --list)
+set_tests_properties(bench.sim_run_lists_the_protocols PROPERTIES PASS_REGULAR_EXPRESSION
+  "^aloha\nslotted_aloha\nadra\nround_robin\nmef\nwifresh\npmef\n$")

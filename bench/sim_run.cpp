@@ -2,6 +2,7 @@
 // instructions under callgrind (bench/count_instructions): prints the loop-steps simulated.
 //
 //   sim_run PROTOCOL N [scalar|pendulum]
+//   sim_run --list       the protocols, one per line
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -12,8 +13,14 @@
 
 int main(int argc, char** argv) {
   using namespace ncsmac::sim;
+  if (argc == 2 && std::string(argv[1]) == "--list") {
+    for (const ProtocolName name : kProtocols) {
+      std::printf("%s\n", std::string(to_string(name)).c_str());
+    }
+    return 0;
+  }
   if (argc < 3 || argc > 4) {
-    std::fprintf(stderr, "usage: sim_run PROTOCOL N [scalar|pendulum]\n");
+    std::fprintf(stderr, "usage: sim_run PROTOCOL N [scalar|pendulum] | sim_run --list\n");
     return 2;
   }
   try {
