@@ -10,12 +10,19 @@
 namespace ncsmac::mac {
 namespace {
 
-Frame data_frame(LoopId loop, Step step, std::vector<double> state) {
+Data update(LoopId loop, Step step, std::vector<double> state) {
   Data d;
   d.loop_id = loop;
+  d.update_sequence = static_cast<std::uint32_t>(step);
   d.generation_step = step;
   d.state = std::move(state);
-  return Frame{MacHeader{static_cast<std::uint16_t>(step), node_address(loop), gateway_address}, d};
+  return d;
+}
+
+// A data frame carrying update(loop, step, state).
+Frame data_frame(LoopId loop, Step step, std::vector<double> state) {
+  return Frame{MacHeader{static_cast<std::uint16_t>(step), node_address(loop), gateway_address},
+               update(loop, step, std::move(state))};
 }
 
 Frame poll_frame(LoopId loop) {
@@ -76,15 +83,6 @@ TEST(KeptListOfFrames, ClearKeepsTheStorageThatAddHandsOutAgain) {
   Frame& again = list.add();
   assign_payload(again, std::get<Data>(next.payload));
   EXPECT_EQ(std::get<Data>(again.payload), std::get<Data>(next.payload));
-}
-
-Data update(LoopId loop, Step step, std::vector<double> state) {
-  Data d;
-  d.loop_id = loop;
-  d.update_sequence = static_cast<std::uint32_t>(step);
-  d.generation_step = step;
-  d.state = std::move(state);
-  return d;
 }
 
 TEST(KeptListOfUpdates, HoldsWhatWasPushedInOrder) {
