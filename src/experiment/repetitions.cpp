@@ -27,7 +27,7 @@ std::vector<sim::RunResult> run_repetitions(const sim::SimulationConfig& config,
     first_failed = r;
     first_error = error;
   };
-  if (progress) callbacks.on_progress = progress;
+  callbacks.on_progress = progress;  // an empty callback stays empty: run_tasks skips it
   const std::atomic<bool> never_stop{false};
   run_tasks(tasks, threads, never_stop, callbacks);
   if (first_failed) {
