@@ -20,6 +20,7 @@ import json
 import math
 import os
 import sqlite3
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -169,6 +170,16 @@ class StoreWriter:
             sum(transmissions) + (round_trips if polling else 150), sum(deliveries), collisions,
             round_trips, 4.2 if polling else None, 7.9 if polling else None,
             0 if diverged_loop is None else 1, divergence, STEPS_SIMULATED))
+
+    def replace_error_model(self, point_id: int, loop_class: str, nmse_by_age) -> None:
+        """Set a class's nMSE at Δ = 1, 2, ... to `nmse_by_age` (mse = nMSE · tr Σ) in place of
+        the model add_point wrote."""
+        noise = CLASSES[loop_class][3]
+        self.db.execute("delete from error_model where point_id=? and class=?",
+                        (point_id, loop_class))
+        self.db.executemany("insert into error_model values (?,?,?,?,?)",
+                            [(point_id, loop_class, age, nmse * noise, nmse)
+                             for age, nmse in enumerate(nmse_by_age, start=1)])
 
     def add_trace(self, point_id: int, repetition: int, loop: int, first_step: int,
                   age, state, estimate, control_input) -> None:
@@ -435,6 +446,99 @@ def write_pendulum_trajectories(path, repetitions, rng):
                 trace = pendulum_trace(2001, band_rad, rng)
                 store.add_trace(point, repetition, loop, 500, *trace)
     store.close()
+
+
+# ------------------------------------------------------------------- controlled stores
+# Stores whose KPI values are set by hand rather than shaped like the paper, so that a test
+# knows by construction what a claim rule (tools/paper/claims.py) must decide from them
+# (tests/tools/test_claims.py).
+
+@dataclass
+class KpiPoint:
+    """One done point whose repetitions all carry the same KPI values, in every loop alike, so
+    the point's network means are exactly these values."""
+
+    protocol: str
+    loops: int
+    mean_aoi: float = 5.0
+    mean_mse: float = 2.0
+    mean_lqg_cost: float = 100.0
+    max_aoi: float = 20.0
+    classes: tuple[str, ...] = ("easy", "mid", "hard")  # loop i takes classes[(i-1) mod len]
+    # Share of all deliveries per class, split evenly over the class's loops; None: every loop
+    # the same share. A class left out gets no deliveries.
+    class_shares: dict[str, float] | None = None
+    class_nmse: dict[str, float] = field(default_factory=dict)  # per-loop nMSE; else mean_mse
+    # The first `diverged` repetitions diverge: flagged, and the first loop of
+    # `diverging_class` (None: loop 1) has an infinite LQG cost, so the network's is inf too.
+    diverged: int = 0
+    diverging_class: str | None = None
+    theory: dict[str, float] = field(default_factory=dict)
+    metric: str = "nmse"
+
+
+def loop_shares(classes: list[str], class_shares: dict[str, float] | None) -> list[float]:
+    """Per-loop delivery shares that add up to `class_shares` per class (see KpiPoint)."""
+    if class_shares is None:
+        return [1.0 / len(classes)] * len(classes)
+    return [class_shares.get(c, 0.0) / classes.count(c) for c in classes]
+
+
+def open_kpi_store(path: str, experiment: str, points: list[KpiPoint],
+                   repetitions: int = 3) -> tuple[StoreWriter, list[int]]:
+    """A store of `experiment` holding exactly `points`, still open (for traces or error
+    models), and their point ids."""
+    store = StoreWriter(path, experiment, "controlled KPI values", repetitions)
+    rng = np.random.default_rng(0)  # only for columns no claim reads (transmissions, ‖e‖²)
+    point_ids = []
+    for spec in points:
+        classes = repeating(list(spec.classes), spec.loops)
+        n = len(classes)
+        point_id = store.add_point(spec.protocol, spec.loops, classes, metric=spec.metric,
+                                   swept={"protocol.name": spec.protocol,
+                                          "network.loops": str(spec.loops)})
+        if spec.theory:
+            store.add_theory(point_id, spec.theory)
+        nmse = [spec.class_nmse.get(c, spec.mean_mse) for c in classes]
+        for repetition in range(repetitions):
+            lqg = [spec.mean_lqg_cost] * n
+            diverged_loop = None
+            if repetition < spec.diverged:
+                diverged_loop = classes.index(spec.diverging_class or classes[0]) + 1
+                lqg[diverged_loop - 1] = math.inf
+            store.add_repetition(point_id, repetition, classes, rng,
+                                 aoi_per_loop=[spec.mean_aoi] * n,
+                                 mse_per_loop=[spec.mean_mse] * n, nmse_per_loop=nmse,
+                                 lqg_per_loop=lqg,
+                                 share_per_loop=loop_shares(classes, spec.class_shares),
+                                 max_aoi=spec.max_aoi,
+                                 polling=spec.protocol in ("wifresh", "pmef"),
+                                 diverged_loop=diverged_loop)
+        point_ids.append(point_id)
+    return store, point_ids
+
+
+def write_kpi_store(path: str, experiment: str, points: list[KpiPoint],
+                    repetitions: int = 3) -> None:
+    """open_kpi_store, closed at once."""
+    open_kpi_store(path, experiment, points, repetitions)[0].close()
+
+
+def add_pendulum_trace(store: StoreWriter, point_id: int, repetition: int, loop: int, *,
+                       angle_deg: float, position_m: float, first_step: int = 500,
+                       steps: int = 2001, outside_angle_deg: float = 0.0) -> None:
+    """A pendulum trace (x = [ξ, ξ̇, φ, φ̇]) whose |φ| peaks at exactly angle_deg and |ξ| at
+    position_m within steps 500..2500 (figs. angle_traj, pos_traj); at steps outside that
+    window |φ| is outside_angle_deg."""
+    k = np.arange(steps)
+    wave = np.sin(2 * np.pi * k / 400)  # |wave| = 1 at k = 100, 300, ...
+    phi = math.radians(angle_deg) * wave
+    window = (first_step + k >= 500) & (first_step + k <= 2500)
+    phi[~window] = math.radians(outside_angle_deg)
+    xi = position_m * wave
+    state = np.column_stack([xi, np.zeros(steps), phi, np.zeros(steps)])
+    store.add_trace(point_id, repetition, loop, first_step, np.ones(steps), state, state,
+                    np.zeros((steps, 1)))
 
 
 WRITERS = {
