@@ -76,6 +76,15 @@ def percentage_cases(better, worse, column, paper_fraction) -> list[Case]:
         Case("no", "higher at N = 15 despite a large reduction at N = 5",
              kpis(contention_free=pair(better, worse, column, {5: (50, 100), 15: (101, 100)}))),
     ]
+    if column == "mean_lqg_cost":
+        cases += [
+            Case("no", f"{better} diverged in one repetition at N = 15 (mean cost inf), "
+                 "though its finite repetitions are half the cost",
+                 kpis(contention_free=pair(better, worse, column, {15: (50, 100)}, diverged=1))),
+            Case("yes", f"{worse} diverged in one repetition at N = 15",
+                 kpis(contention_free=[P(better, 15, mean_lqg_cost=100),
+                                       P(worse, 15, mean_lqg_cost=50, diverged=1)])),
+        ]
     return cases
 
 

@@ -79,10 +79,20 @@ def at_loops(series: dict[int, Summary], n: int, what: str) -> Summary:
     return series[n]
 
 
+def mean_or_inf(summary: Summary) -> float:
+    """A point's mean, or inf when a repetition's value was not finite (a diverged LQG cost):
+    such a point is worse than any finite one."""
+    return math.inf if summary.n_nonfinite else summary.mean
+
+
 def reduction(better: float, worse: float) -> float:
-    """Relative reduction (worse − better) / worse; positive when `better` is lower."""
-    if not (math.isfinite(better) and math.isfinite(worse)) or worse == 0:
-        return math.nan if not math.isinf(worse) else 1.0
+    """Relative reduction (worse − better) / worse; positive when `better` is lower, 1 when
+    only `worse` is infinite, nan when both are or either is nan."""
+    if math.isnan(better) or math.isnan(worse) or worse == 0 or \
+            (math.isinf(better) and math.isinf(worse)):
+        return math.nan
+    if math.isinf(worse):
+        return 1.0
     return (worse - better) / worse
 
 
@@ -114,13 +124,15 @@ def diverged_repetitions(store: Store, point_id: int) -> tuple[int, int, float]:
 def percentage_claim(better: str, worse: str, column: str, paper_fraction: float):
     """Rule for "`better` beats `worse` in `column` by up to paper_fraction": measured is the
     reduction at N = 15 and the largest over N; yes if better is lower at N = 15 and the
-    largest reduction is ≥ half the paper's, partly if only lower at N = 15."""
+    largest reduction is ≥ half the paper's, partly if only lower at N = 15. A point with a
+    non-finite repetition (diverged) counts as infinite, worse than any finite one."""
     def evaluate(stores) -> Verdict:
         store = get_store(stores, "contention_free")
         good, bad = kpi_by_loops(store, better, column), kpi_by_loops(store, worse, column)
-        at_reference = reduction(at_loops(good, REFERENCE_LOOPS, better).mean,
-                                 at_loops(bad, REFERENCE_LOOPS, worse).mean)
-        per_n = {n: reduction(good[n].mean, bad[n].mean) for n in good if n in bad}
+        at_reference = reduction(mean_or_inf(at_loops(good, REFERENCE_LOOPS, better)),
+                                 mean_or_inf(at_loops(bad, REFERENCE_LOOPS, worse)))
+        per_n = {n: reduction(mean_or_inf(good[n]), mean_or_inf(bad[n]))
+                 for n in good if n in bad}
         best_n = max(per_n, key=lambda n: per_n[n] if math.isfinite(per_n[n]) else -math.inf)
         measured = (f"{percent(at_reference)} at N={REFERENCE_LOOPS}; largest "
                     f"{percent(per_n[best_n])} at N={best_n}")
@@ -132,7 +144,7 @@ def percentage_claim(better: str, worse: str, column: str, paper_fraction: float
         f"largest over N: yes if {better} is lower at N = {REFERENCE_LOOPS} and the largest "
         f"reduction is at least {100 * paper_fraction / 2:.1f} % (half the paper's "
         f"{100 * paper_fraction:.0f} %); partly if only lower at N = {REFERENCE_LOOPS}; "
-        "no otherwise.")
+        "no otherwise. A point with a diverged (non-finite) repetition counts as infinite.")
     return evaluate
 
 
@@ -312,8 +324,6 @@ def contention_free_beats_based(stores) -> Verdict:
     any): yes if at every common N, partly if at more than half, no otherwise."""
     free = get_store(stores, "contention_free")
     based = get_store(stores, "random_access")
-    def mean_or_inf(summary):
-        return math.inf if summary.n_nonfinite else summary.mean
     worst_free, best_based = {}, {}
     for protocol in ("round_robin", "mef", "wifresh", "pmef"):
         for n, s in kpi_by_loops(free, protocol, "mean_lqg_cost").items():
