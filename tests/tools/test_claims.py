@@ -68,11 +68,14 @@ def percentage_cases(better, worse, column, paper_fraction) -> list[Case]:
     big, small = 1 - 0.6 * paper_fraction, 1 - 0.4 * paper_fraction  # 60 % / 40 % of paper's
     cases = [
         Case("yes", "60 % of the paper's reduction at N = 15, none at N = 5",
-             kpis(contention_free=pair(better, worse, column, {5: (100, 100), 15: (100 * big, 100)}))),
+             kpis(contention_free=pair(better, worse, column,
+                                       {5: (100, 100), 15: (100 * big, 100)}))),
         Case("yes", "largest reduction (at N = 5) counts though N = 15's is small",
-             kpis(contention_free=pair(better, worse, column, {5: (100 * big, 100), 15: (99, 100)}))),
+             kpis(contention_free=pair(better, worse, column,
+                                       {5: (100 * big, 100), 15: (99, 100)}))),
         Case("partly", "lower at N = 15, but 40 % of the paper's reduction at most",
-             kpis(contention_free=pair(better, worse, column, {5: (100 * small, 100), 15: (99, 100)}))),
+             kpis(contention_free=pair(better, worse, column,
+                                       {5: (100 * small, 100), 15: (99, 100)}))),
         Case("no", "higher at N = 15 despite a large reduction at N = 5",
              kpis(contention_free=pair(better, worse, column, {5: (50, 100), 15: (101, 100)}))),
     ]
@@ -252,7 +255,8 @@ CASES: dict[str, list[Case]] = {
     # Rule limits: MEF > 20 and RR < 10 at N = 15.
     "cf_mef_aoi_above_rr": [
         Case("yes", "MEF 25, RR 8", aoi_at({15: {"mef": 25, "round_robin": 8}})),
-        Case("partly", "MEF 15 > RR 8 but not above 20", aoi_at({15: {"mef": 15, "round_robin": 8}})),
+        Case("partly", "MEF 15 > RR 8 but not above 20",
+             aoi_at({15: {"mef": 15, "round_robin": 8}})),
         Case("partly", "MEF 25 > RR 12 but RR not below 10",
              aoi_at({15: {"mef": 25, "round_robin": 12}})),
         Case("no", "MEF 8 below RR 8.5", aoi_at({15: {"mef": 8, "round_robin": 8.5}})),
@@ -284,7 +288,8 @@ CASES: dict[str, list[Case]] = {
              diverging("slotted_aloha", {3: {"mean_lqg_cost": 1e12}})),
         Case("partly", "diverged at N = 12 and 15 only",
              diverging("slotted_aloha", {12: {"diverged": 1}, 15: {"diverged": 3}})),
-        Case("no", "never: costs up to 1e9", diverging("slotted_aloha", {15: {"mean_lqg_cost": 1e9}})),
+        Case("no", "never: costs up to 1e9",
+             diverging("slotted_aloha", {15: {"mean_lqg_cost": 1e9}})),
     ],
     "ra_adra_diverges_n15": [
         Case("yes", "one diverged repetition at N = 15", diverging("adra", {15: {"diverged": 1}})),
@@ -354,6 +359,8 @@ CASES: dict[str, list[Case]] = {
         Case("partly", "MEF's IP share halves, pMEF's stays", raw_mse({"mef": 0.1, "pmef": 0.3})),
         Case("partly", "both drop, to 0.25 (not half)", raw_mse({"mef": 0.25, "pmef": 0.25})),
         Case("no", "IP share unchanged, nothing diverges", raw_mse({"mef": 0.3, "pmef": 0.3})),
+        Case("no", "IP share unchanged; an I_hard loop, not an IP, diverges under mse",
+             raw_mse({"mef": 0.3, "pmef": 0.3}, diverged=1, diverging_class="hard")),
     ],
 }
 

@@ -402,10 +402,20 @@ def ip_between_easy_and_hard(stores) -> Verdict:
                    fraction_verdict(hits, len(ages)))
 
 
+def class_diverged_repetitions(store: Store, point_id: int, loop_class: str) -> tuple[int, int]:
+    """(repetitions in which a loop of `loop_class` has an LQG cost that is inf or ≥ 1e10,
+    all repetitions) of a point. The network-wide flag cannot tell which loop diverged."""
+    costs = store.loop_column(point_id, "mean_lqg_cost")
+    diverged = {repetition for repetition, _, c, cost in costs
+                if c == loop_class and (math.isinf(cost) or cost >= DIVERGED_LQG_COST)}
+    return len(diverged), len(store.repetition_column(point_id, "mean_lqg_cost"))
+
+
 def raw_mse_starves(stores) -> Verdict:
     """IP share of deliveries with metric mse (pendulum_raw_mse) against metric nmse
     (pendulum) for MEF and pMEF: yes if it is at most half for both or the IP loops diverge
-    under mse; partly if it drops for one; no otherwise."""
+    under mse (an IP loop's LQG cost inf or ≥ 1e10; another class diverging does not count);
+    partly if it drops for one; no otherwise."""
     raw = get_store(stores, "pendulum_raw_mse")
     normalised = stores.optional("pendulum")
     texts, verdicts = [], []
@@ -414,7 +424,7 @@ def raw_mse_starves(stores) -> Verdict:
         if not raw_points:
             continue
         raw_share = raw.class_share(raw_points[0].point_id).get("pendulum")
-        diverged, total, _ = diverged_repetitions(raw, raw_points[0].point_id)
+        diverged, total = class_diverged_repetitions(raw, raw_points[0].point_id, "pendulum")
         reference = None
         if normalised is not None:
             points = normalised.points(done_only=True, protocol=protocol)
@@ -423,7 +433,7 @@ def raw_mse_starves(stores) -> Verdict:
         raw_text = f"{raw_share.mean:.3f}" if raw_share else "n/a"
         ref_text = f"{reference.mean:.3f}" if reference else "n/a"
         texts.append(f"{protocol}: IP share {raw_text} (mse) vs {ref_text} (nmse), "
-                     f"{diverged}/{total} diverged")
+                     f"IP diverged in {diverged}/{total}")
         if diverged or (raw_share and reference and raw_share.mean <= 0.5 * reference.mean):
             verdicts.append(2)
         elif raw_share and reference and raw_share.mean < reference.mean:
