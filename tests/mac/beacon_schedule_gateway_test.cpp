@@ -312,5 +312,24 @@ TEST(BeaconScheduleGateway, RunsAreDeterministic) {
   EXPECT_EQ(a.aoi, b.aoi);
 }
 
+// The counterpart of RunsAreDeterministic: the schedule follows the GW's inputs, so a GW that
+// scheduled in a fixed order whatever the loops' error models (MEF ranks by them) or policy
+// (here round robin, the default) fails here.
+TEST(BeaconScheduleGateway, RunsDifferWhenAnInputDiffers) {
+  const ErrorModel easy = scalar_model(1.0);
+  const ErrorModel hard = scalar_model(1.2);
+  BeaconScheduleGatewayConfig config;
+  config.schedule = RankedSchedule{mef()};
+  Network reference(config, 4, {&easy, &hard, &easy, &hard}, 0);
+  Network swapped_models(config, 4, {&hard, &easy, &easy, &hard}, 0);
+  Network other_policy(BeaconScheduleGatewayConfig{}, 4, {&easy, &hard, &easy, &hard}, 0);
+  for (Network* net : {&reference, &swapped_models, &other_policy}) {
+    net->run(2000 * ms);
+    EXPECT_GT(net->scheduled.size(), 100u);
+  }
+  EXPECT_NE(reference.scheduled, swapped_models.scheduled);
+  EXPECT_NE(reference.scheduled, other_policy.scheduled);
+}
+
 }  // namespace
 }  // namespace ncsmac::mac

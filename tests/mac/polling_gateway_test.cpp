@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -487,6 +488,32 @@ TEST(PollingGateway, RunsAreDeterministic) {
   b.run(1000 * ms);
   EXPECT_EQ(a.log, b.log);
   EXPECT_FALSE(a.log.empty());
+}
+
+// The first polls of two logs, as many as the shorter has: a silent node changes how many
+// polls fit in a run (timeouts are longer than answers) even for a GW polling in fixed order.
+bool same_first_polls(const std::vector<Frame>& a, const std::vector<Frame>& b) {
+  const std::size_t n = std::min(a.size(), b.size());
+  return std::equal(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(n), b.begin());
+}
+
+// The counterpart of RunsAreDeterministic: each input the GW ranks by changes the order of its
+// polls, so a GW that polled in a fixed order, whatever its channel history (which node stays
+// silent), error models (eq. pmef ranks by nMSE(Δ̃)) or policy, fails here.
+TEST(PollingGateway, RunsDifferWhenAnInputDiffers) {
+  const ErrorModel easy = scalar_model(1.0);
+  const ErrorModel hard = scalar_model(1.2);
+  PollingNetwork reference(PollingGatewayConfig{pmef()}, {&easy, &hard, &hard}, 3);
+  PollingNetwork all_answer(PollingGatewayConfig{pmef()}, {&easy, &hard, &hard}, no_loop);
+  PollingNetwork swapped_models(PollingGatewayConfig{pmef()}, {&hard, &easy, &hard}, 3);
+  PollingNetwork other_policy(PollingGatewayConfig{wifresh()}, {&easy, &hard, &hard}, 3);
+  for (PollingNetwork* net : {&reference, &all_answer, &swapped_models, &other_policy}) {
+    net->run(1000 * ms);
+    EXPECT_GT(net->log.size(), 100u);
+  }
+  EXPECT_FALSE(same_first_polls(reference.log, all_answer.log));
+  EXPECT_FALSE(same_first_polls(reference.log, swapped_models.log));
+  EXPECT_FALSE(same_first_polls(reference.log, other_policy.log));
 }
 
 }  // namespace
