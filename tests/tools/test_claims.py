@@ -13,7 +13,6 @@ claims.py, so a changed rule fails this test instead of moving it along.
 
 from __future__ import annotations
 
-import math
 import os
 import shutil
 import sys
