@@ -54,24 +54,24 @@ void run_simulations(benchmark::State& state, const SimulationConfig& config) {
 }
 
 void register_all() {
-  for (const ProtocolName protocol : kProtocols) {
-    const std::string name(to_string(protocol));
+  for (const mac::ProtocolInfo& protocol : mac::registered_protocols()) {
+    const std::string name(protocol.name);
     struct Case {
       const char* loops;
       std::size_t n;
     };
     for (const Case c : {Case{"scalar", 15}, Case{"scalar", 1000}, Case{"pendulum", 15}}) {
       const bool pendulum = std::string(c.loops) == "pendulum";
-      const SimulationConfig config = make_config(protocol, pendulum, c.n, bench_steps(c.n));
+      const SimulationConfig config = make_config(name, pendulum, c.n, bench_steps(c.n));
       benchmark::RegisterBenchmark(
           ("BM_Sim/" + name + "/" + c.loops + "/" + std::to_string(c.n)).c_str(),
           [config](benchmark::State& state) { run_simulations(state, config); })
           ->Unit(benchmark::kMillisecond);
     }
   }
-  for (const ProtocolName protocol : {ProtocolName::round_robin, ProtocolName::pmef}) {
+  for (const char* protocol : {"round_robin", "pmef"}) {
     auto* bench = benchmark::RegisterBenchmark(
-        ("BM_Scaling/" + std::string(to_string(protocol))).c_str(),
+        ("BM_Scaling/" + std::string(protocol)).c_str(),
         [protocol](benchmark::State& state) {
           const auto n = static_cast<std::size_t>(state.range(0));
           const SimulationConfig config = make_config(protocol, false, n, 300);

@@ -1,5 +1,6 @@
 // The simulator benchmark's scenarios, shared by sim_bench (wall-clock throughput) and
-// sim_run (one run, for instruction counts under callgrind: bench/count_instructions).
+// sim_run (one run, for instruction counts under callgrind: bench/count_instructions), for
+// every registered protocol (mac/protocol_registry.hpp).
 #pragma once
 
 #include <array>
@@ -7,18 +8,16 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 
 #include "ncsmac/control/loop_catalogue.hpp"
 #include "ncsmac/sim/presets.hpp"
-#include "ncsmac/sim/protocol_factory.hpp"
+#include "ncsmac/mac/protocol_spec.hpp"
+#include "ncsmac/sim/attach_protocol.hpp"
 #include "ncsmac/sim/simulator.hpp"
 
 namespace ncsmac::sim {
-
-inline constexpr std::array<ProtocolName, 7> kProtocols = {
-    ProtocolName::aloha,       ProtocolName::slotted_aloha, ProtocolName::adra,
-    ProtocolName::round_robin, ProtocolName::mef,           ProtocolName::wifresh,
-    ProtocolName::pmef};
 
 inline LoopSetup loop_setup(const char* class_name) {
   const LoopClass loop_class = builtin_loop_class(class_name);
@@ -27,7 +26,7 @@ inline LoopSetup loop_setup(const char* class_name) {
 
 // N loops (scalar: the classes easy, mid, hard repeating; or N pendulums), 10 ms sampling and
 // slots, the lab preset, `steps` steps, the paper's evaluation window scaled to the run.
-inline SimulationConfig make_config(ProtocolName protocol, bool pendulum, std::size_t n,
+inline SimulationConfig make_config(std::string_view protocol, bool pendulum, std::size_t n,
                                     Step steps) {
   SimulationConfig config;
   if (pendulum) {
@@ -44,8 +43,8 @@ inline SimulationConfig make_config(ProtocolName protocol, bool pendulum, std::s
   config.window = EvaluationWindow{steps / 6, steps * 5 / 6 - 1};
   config.divergence_threshold = std::numeric_limits<double>::infinity();
   config.seed = 1;
-  ProtocolSpec spec;
-  spec.name = protocol;
+  mac::ProtocolSpec spec;
+  spec.name = std::string(protocol);
   spec.slot_duration = 10 * kMillisecond;
   if (!apply_preset("lab", spec.slot_duration, config)) throw std::logic_error("no lab preset");
   attach_protocol(spec, config);

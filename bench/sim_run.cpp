@@ -6,16 +6,16 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <optional>
 #include <string>
 
+#include "ncsmac/mac/protocol_registry.hpp"
 #include "sim_bench_config.hpp"
 
 int main(int argc, char** argv) {
   using namespace ncsmac::sim;
   if (argc == 2 && std::string(argv[1]) == "--list") {
-    for (const ProtocolName name : kProtocols) {
-      std::printf("%s\n", std::string(to_string(name)).c_str());
+    for (const ncsmac::mac::ProtocolInfo& protocol : ncsmac::mac::registered_protocols()) {
+      std::printf("%.*s\n", static_cast<int>(protocol.name.size()), protocol.name.data());
     }
     return 0;
   }
@@ -24,12 +24,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const std::optional<ProtocolName> protocol = parse_protocol_name(argv[1]);
-    if (!protocol) {
-      std::string known;
-      for (const ProtocolName name : kProtocols)
-        known += (known.empty() ? "" : ", ") + std::string(to_string(name));
-      std::fprintf(stderr, "sim_run: unknown protocol %s (%s)\n", argv[1], known.c_str());
+    if (ncsmac::mac::find_protocol(argv[1]) == nullptr) {
+      std::fprintf(stderr, "sim_run: unknown protocol %s (%s)\n", argv[1],
+                   ncsmac::mac::registered_protocol_names().c_str());
       return 2;
     }
     const auto n = static_cast<std::size_t>(std::stoul(argv[2]));
@@ -38,7 +35,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "sim_run: loops must be scalar or pendulum, got %s\n", loops.c_str());
       return 2;
     }
-    const SimulationConfig config = make_config(*protocol, loops == "pendulum", n, bench_steps(n));
+    const SimulationConfig config = make_config(argv[1], loops == "pendulum", n, bench_steps(n));
     const RunResult result = simulate(config, 0);
     // As sim_bench counts: a diverged run's last, incomplete step is not counted.
     const auto steps = result.diverged ? result.steps_simulated - 1 : result.steps_simulated;

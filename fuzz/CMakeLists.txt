@@ -8,7 +8,7 @@ set(ncsmac_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=
                       -fno-omit-frame-pointer)
 
 # The wire format's sources are compiled into the fuzzer, instrumented, instead of linking
-# ncsmac_lib: building this target builds nothing else.
+# ncsmac_mac: building this target builds nothing else.
 add_executable(decode_fuzzer
   decode_fuzzer.cpp
   ${PROJECT_SOURCE_DIR}/src/mac/crc16.cpp

@@ -5,6 +5,7 @@
 
 #include "command_exit.hpp"
 #include "inspect_command.hpp"
+#include "protocols_command.hpp"
 #include "report_command.hpp"
 #include "run_command.hpp"
 #include "ncsmac/core/config_error.hpp"
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   ncsmac::cli::add_inspect_command(app);
   ncsmac::cli::add_run_command(app);
   ncsmac::cli::add_report_command(app);
+  ncsmac::cli::add_protocols_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

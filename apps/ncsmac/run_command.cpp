@@ -21,7 +21,7 @@
 #include "ncsmac/store/result_store.hpp"
 #include "report_command.hpp"
 #include "ncsmac/sim/confidence_interval.hpp"
-#include "ncsmac/sim/protocol_factory.hpp"
+#include "ncsmac/sim/attach_protocol.hpp"
 
 namespace ncsmac::cli {
 namespace {
@@ -120,7 +120,7 @@ void print_single_point(const RunOptions& options, const RunScenario& scenario,
     nlohmann::json doc;
     doc["file"] = options.file;
     doc["scenario"] = scenario.file.name;
-    doc["protocol"] = std::string(sim::to_string(scenario.protocol.name));
+    doc["protocol"] = scenario.protocol.name;
     doc["loops"] = n;
     doc["repetitions"] = runs.size();
     doc["diverged_repetitions"] = diverged;
@@ -154,7 +154,7 @@ void print_single_point(const RunOptions& options, const RunScenario& scenario,
     return;
   }
   std::cout << fmt::format("{}: {} with N = {}, {} repetitions, 99 % confidence intervals\n",
-                           options.file, sim::to_string(scenario.protocol.name), n, runs.size());
+                           options.file, scenario.protocol.name, n, runs.size());
   for (const Row& row : network) std::cout << fmt::format("  {:<26}{}\n", row.name, estimate_text(row.value));
   if (diverged > 0) {
     std::cout << fmt::format("  {} of {} repetitions diverged (the run ended early), e.g. {}\n",

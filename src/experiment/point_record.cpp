@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "ncsmac/control/error_model.hpp"
-#include "ncsmac/sim/protocol_factory.hpp"
+#include "ncsmac/mac/protocol_factory.hpp"
 #include "ncsmac/theory/aoi_formulas.hpp"
 
 namespace ncsmac::experiment {
@@ -12,9 +12,8 @@ store::PointRecord point_record(const SweepPoint& point, const RunScenario& scen
   record.point_id = point.index;
   record.label = point.label;
   for (const SweepParameter& p : point.parameters) record.parameters.emplace_back(p.key, p.value_label);
-  const sim::ProtocolSpec& spec = scenario.protocol;
-  record.protocol = std::string(sim::to_string(spec.name));
-  record.metric = std::string(sim::to_string(spec.metric));
+  record.protocol = scenario.protocol.name;
+  record.metric = mac::name(scenario.protocol.metric);
   record.preset = scenario.medium_preset;
   record.loops = scenario.simulation.loops.size();
   record.repetitions = scenario.repetitions;
@@ -38,22 +37,27 @@ store::PointRecord point_record(const SweepPoint& point, const RunScenario& scen
     record.classes.push_back(std::move(c));
   }
 
+  // The parameters the machines run with, defaults decided (SA's p, ADRA's (δ, p)).
+  const mac::ProtocolFactory factory(
+      scenario.protocol, mac::MacNetwork{record.loops, scenario.simulation.sample_period});
+  const mac::ProtocolSpec& spec = factory.spec();
+  const mac::ProtocolInfo& protocol = factory.protocol();
   const int n = static_cast<int>(record.loops);
   record.theory.emplace_back("sa_optimal_mean_aoi",
                              theory::slotted_aloha_mean_aoi(n, theory::slotted_aloha_optimal_p(n)));
-  if (spec.name == sim::ProtocolName::slotted_aloha) {
-    const double p = spec.access_probability.value_or(theory::slotted_aloha_optimal_p(n));
+  if (protocol.mechanism == mac::Mechanism::slotted_aloha) {
+    const double p = *spec.access_probability;
     record.theory.emplace_back("mean_aoi", theory::slotted_aloha_mean_aoi(n, p));
     record.theory.emplace_back("access_probability", p);
-  } else if (spec.name == sim::ProtocolName::adra) {
-    const sim::AdraParameters adra = sim::adra_parameters(spec, record.loops);
+  } else if (protocol.mechanism == mac::Mechanism::adra) {
     // The nodes compare Δ̂ = s + 1 − ν_ack with δ; the formula's δ applies to s − ν_ack.
-    const int theory_delta = std::max(1, adra.age_threshold - 1);
-    record.theory.emplace_back("mean_aoi", theory::adra_mean_aoi(n, theory_delta, adra.access_probability));
-    record.theory.emplace_back("access_probability", adra.access_probability);
-    record.theory.emplace_back("age_threshold", adra.age_threshold);
+    const int theory_delta = std::max(1, *spec.age_threshold - 1);
+    record.theory.emplace_back("mean_aoi", theory::adra_mean_aoi(n, theory_delta, *spec.access_probability));
+    record.theory.emplace_back("access_probability", *spec.access_probability);
+    record.theory.emplace_back("age_threshold", *spec.age_threshold);
     record.theory.emplace_back("age_threshold_theory", theory_delta);
-  } else if (spec.name == sim::ProtocolName::round_robin) {
+  } else if (protocol.mechanism == mac::Mechanism::beacon_schedule &&
+             protocol.policy == "round_robin") {
     record.theory.emplace_back("mean_aoi", theory::round_robin_mean_aoi(n));
   }
   return record;

@@ -19,6 +19,13 @@ const char* name(RankingMetric metric) {
   return "unknown";
 }
 
+std::optional<RankingMetric> parse_ranking_metric(std::string_view text) {
+  for (RankingMetric metric : {RankingMetric::nmse, RankingMetric::mse, RankingMetric::age}) {
+    if (text == name(metric)) return metric;
+  }
+  return std::nullopt;
+}
+
 void RankingPolicy::throw_no_error_model(const LoopView& view) const {
   throw std::invalid_argument(std::string("RankingPolicy: metric ") + name(metric) +
                               " needs an error model for loop " + std::to_string(view.loop));

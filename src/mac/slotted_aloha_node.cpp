@@ -6,14 +6,6 @@
 
 namespace ncsmac::mac {
 
-double age_optimal_access_probability(int loop_count) {
-  if (loop_count < 1) {
-    throw std::invalid_argument(
-        "age_optimal_access_probability: N = " + std::to_string(loop_count) + ", need N >= 1");
-  }
-  return 1.0 / static_cast<double>(loop_count);
-}
-
 namespace {
 
 double checked_probability(double p) {

@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include "ncsmac/control/lqr.hpp"
+#include "ncsmac/mac/protocol_registry.hpp"
 #include "ncsmac/scenario/toml_override.hpp"
 #include "ncsmac/scenario/toml_reader.hpp"
 #include "ncsmac/sim/presets.hpp"
@@ -103,18 +104,18 @@ void read_network(TomlReader& top, RunScenario& scenario) {
   network->finish(kNetworkKeys);
 }
 
-void read_protocol(TomlReader& top, sim::ProtocolSpec& protocol) {
+void read_protocol(TomlReader& top, mac::ProtocolSpec& protocol) {
   auto proto = top.table("protocol");
   if (!proto) throw top.error("protocol", "is required, e.g. [protocol] name = \"pmef\"");
   const auto name = proto->string("name");
-  constexpr const char* kAllowed =
-      "allowed: aloha, slotted_aloha, adra, round_robin, mef, wifresh, pmef";
-  if (!name) throw proto->error("name", fmt::format("is required; {}", kAllowed));
-  const auto parsed = sim::parse_protocol_name(*name);
-  if (!parsed) throw proto->error("name", fmt::format("unknown protocol \"{}\"; {}", *name, kAllowed));
-  protocol.name = *parsed;
+  const std::string allowed = "allowed: " + mac::registered_protocol_names();
+  if (!name) throw proto->error("name", fmt::format("is required; {}", allowed));
+  if (mac::find_protocol(*name) == nullptr) {
+    throw proto->error("name", fmt::format("unknown protocol \"{}\"; {}", *name, allowed));
+  }
+  protocol.name = *name;
   if (const auto metric = proto->string("metric")) {
-    const auto m = sim::parse_error_metric(*metric);
+    const auto m = mac::parse_ranking_metric(*metric);
     if (!m) throw proto->error("metric", "must be \"nmse\", \"mse\" or \"age\"");
     protocol.metric = *m;
   }
@@ -139,9 +140,9 @@ void read_protocol(TomlReader& top, sim::ProtocolSpec& protocol) {
       from_ms(positive(*proto, "reliability_window_ms", 500.0, "milliseconds"));
   if (const auto queue = proto->string("queue")) {
     if (*queue == "lcfs") {
-      protocol.queue = sim::Queueing::lcfs;
+      protocol.queue = mac::QueueDiscipline::lcfs;
     } else if (*queue == "fcfs") {
-      protocol.queue = sim::Queueing::fcfs;
+      protocol.queue = mac::QueueDiscipline::fcfs;
     } else {
       throw proto->error("queue", "must be \"lcfs\" or \"fcfs\"");
     }
@@ -150,7 +151,7 @@ void read_protocol(TomlReader& top, sim::ProtocolSpec& protocol) {
 }
 
 // Returns the medium preset's name.
-std::string read_timing_and_medium(TomlReader& top, const sim::ProtocolSpec& protocol,
+std::string read_timing_and_medium(TomlReader& top, const mac::ProtocolSpec& protocol,
                                    sim::SimulationConfig& sim) {
   auto timing = top.table("timing");
   if (timing) sim.sample_period = from_ms(positive(*timing, "sample_period_ms", 10.0, "milliseconds"));

@@ -1,4 +1,5 @@
 # tests/contract: the MAC machines' sans-I/O contract, observed inside simulator runs
-ncsmac_add_test_program(contract_tests TEST_PREFIX "contract."
+ncsmac_add_test_program(contract_tests TEST_PREFIX "contract." LINKS ncsmac_sim
+  SOURCES
   protocol_contract_test.cpp
 )

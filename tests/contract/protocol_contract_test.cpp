@@ -151,7 +151,7 @@ class RecordingGateway final : public mac::GatewayMac {
 };
 
 // The config of `name` with every machine wrapped, recording into `recorder`.
-SimulationConfig recorded_config(ProtocolName name, const std::shared_ptr<Recorder>& recorder) {
+SimulationConfig recorded_config(const std::string& name, const std::shared_ptr<Recorder>& recorder) {
   SimulationConfig config = make_config(5, spec_of(name), "lab", {"easy", "mid", "hard"});
   config.step_count = 200;  // 2 s at 100 Hz
   config.window = EvaluationWindow{21, 199};
@@ -169,27 +169,27 @@ SimulationConfig recorded_config(ProtocolName name, const std::shared_ptr<Record
 bool is_data(const mac::Frame& frame) { return frame.type() == mac::FrameType::data; }
 
 // Whether a node of `name` may emit a data frame from this call.
-bool may_send_data(ProtocolName name, const Action& a) {
+bool may_send_data(const std::string& name, const Action& a) {
   switch (name) {
-    case ProtocolName::aloha:
+    case "aloha":
       return a.call == Call::update;
-    case ProtocolName::slotted_aloha:
-    case ProtocolName::adra:
-    case ProtocolName::round_robin:
-    case ProtocolName::mef:
+    case "slotted_aloha":
+    case "adra":
+    case "round_robin":
+    case "mef":
       return a.call == Call::timer ||
              (a.call == Call::frame && a.received == mac::FrameType::beacon);
-    case ProtocolName::wifresh:
-    case ProtocolName::pmef:
+    case "wifresh":
+    case "pmef":
       return a.call == Call::frame && a.received == mac::FrameType::poll;
   }
   return false;
 }
 
-class ProtocolContract : public ::testing::TestWithParam<ProtocolName> {};
+class ProtocolContract : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ProtocolContract, DeadlinesMoveForwardAndDataComesFromTheRightCalls) {
-  const ProtocolName name = GetParam();
+  const std::string& name = GetParam();
   auto recorder = std::make_shared<Recorder>();
   const RunResult result = simulate(recorded_config(name, recorder), 0);
   EXPECT_FALSE(result.diverged);
@@ -226,7 +226,7 @@ TEST_P(ProtocolContract, DeadlinesMoveForwardAndDataComesFromTheRightCalls) {
 }
 
 TEST_P(ProtocolContract, SameSeedGivesTheSameActionTrace) {
-  const ProtocolName name = GetParam();
+  const std::string& name = GetParam();
   auto first = std::make_shared<Recorder>();
   auto second = std::make_shared<Recorder>();
   auto other = std::make_shared<Recorder>();
@@ -265,7 +265,7 @@ class BrokenNode final : public mac::NodeMac {
 
 TEST(ProtocolContractChecks, CatchABrokenNode) {
   auto recorder = std::make_shared<Recorder>();
-  SimulationConfig config = recorded_config(ProtocolName::slotted_aloha, recorder);
+  SimulationConfig config = recorded_config("slotted_aloha", recorder);
   config.make_node = [recorder](mac::LoopId loop, RandomStream) {
     return std::make_unique<RecordingNode>(std::make_unique<BrokenNode>(loop), recorder);
   };
@@ -279,7 +279,7 @@ TEST(ProtocolContractChecks, CatchABrokenNode) {
   std::size_t wrong_origin = 0;
   for (const Action& a : recorder->actions) {
     for (const mac::Frame& frame : a.sent) {
-      if (a.machine != 0 && is_data(frame) && !may_send_data(ProtocolName::slotted_aloha, a)) {
+      if (a.machine != 0 && is_data(frame) && !may_send_data("slotted_aloha", a)) {
         ++wrong_origin;
       }
     }
@@ -288,8 +288,8 @@ TEST(ProtocolContractChecks, CatchABrokenNode) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllProtocols, ProtocolContract, ::testing::ValuesIn(all_protocols()),
-                         [](const ::testing::TestParamInfo<ProtocolName>& param) {
-                           return std::string(to_string(param.param));
+                         [](const ::testing::TestParamInfo<std::string>& param) {
+                           return std::string(param.param);
                          });
 
 }  // namespace

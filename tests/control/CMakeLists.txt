@@ -1,5 +1,6 @@
 # tests/control
-ncsmac_add_test_program(control_tests TEST_PREFIX "control."
+ncsmac_add_test_program(control_tests TEST_PREFIX "control." LINKS ncsmac_control
+  SOURCES
   control_loop_test.cpp
   error_model_test.cpp
   inverted_pendulum_test.cpp

@@ -1,5 +1,6 @@
 # tests/core
-ncsmac_add_test_program(core_tests TEST_PREFIX "core."
+ncsmac_add_test_program(core_tests TEST_PREFIX "core." LINKS ncsmac_core
+  SOURCES
   config_error_test.cpp
   linalg_test.cpp
   random_stream_test.cpp)

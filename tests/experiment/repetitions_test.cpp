@@ -13,7 +13,6 @@
 namespace ncsmac::experiment {
 namespace {
 
-using sim::ProtocolName;
 using sim::RunResult;
 using sim::SimulationConfig;
 using sim::simulate;
@@ -22,7 +21,7 @@ using sim::testing::expect_identical;
 using sim::testing::make_config;
 using sim::testing::spec_of;
 
-SimulationConfig short_lab_config(ProtocolName name) {
+SimulationConfig short_lab_config(const std::string& name) {
   SimulationConfig config = make_config(5, spec_of(name), "lab", {"easy", "mid", "hard"});
   config.step_count = 200;
   config.window = EvaluationWindow{21, 199};
@@ -30,8 +29,8 @@ SimulationConfig short_lab_config(ProtocolName name) {
 }
 
 TEST(Repetitions, SameResultsForAnyThreadCount) {
-  for (const ProtocolName name : all_protocols()) {
-    SCOPED_TRACE(std::string(to_string(name)));
+  for (const std::string& name : all_protocols()) {
+    SCOPED_TRACE(std::string(name));
     const SimulationConfig config = short_lab_config(name);
     const std::vector<RunResult> one = run_repetitions(config, 5, 1);
     for (const std::size_t threads : {2u, 4u}) {
@@ -44,7 +43,7 @@ TEST(Repetitions, SameResultsForAnyThreadCount) {
 }
 
 TEST(Repetitions, RepetitionRIsSimulateOfR) {
-  const SimulationConfig config = short_lab_config(ProtocolName::adra);
+  const SimulationConfig config = short_lab_config("adra");
   const std::vector<RunResult> runs = run_repetitions(config, 3, 2);
   ASSERT_EQ(runs.size(), 3u);
   for (std::size_t r = 0; r < runs.size(); ++r) {
@@ -54,8 +53,8 @@ TEST(Repetitions, RepetitionRIsSimulateOfR) {
 }
 
 TEST(Repetitions, DifferentRepetitionsDiffer) {
-  for (const ProtocolName name : all_protocols()) {
-    SCOPED_TRACE(std::string(to_string(name)));
+  for (const std::string& name : all_protocols()) {
+    SCOPED_TRACE(std::string(name));
     const std::vector<RunResult> runs = run_repetitions(short_lab_config(name), 3, 2);
     // Plant noise alone makes the costs differ; the lab's random phases and jitter the rest.
     EXPECT_NE(runs[0].network.mean_lqg_cost, runs[1].network.mean_lqg_cost);
@@ -65,13 +64,13 @@ TEST(Repetitions, DifferentRepetitionsDiffer) {
 }
 
 TEST(Repetitions, ZeroRepetitionsGiveNothing) {
-  EXPECT_TRUE(run_repetitions(short_lab_config(ProtocolName::aloha), 0, 2).empty());
+  EXPECT_TRUE(run_repetitions(short_lab_config("aloha"), 0, 2).empty());
 }
 
 TEST(Repetitions, ProgressCountsEveryRepetition) {
   std::vector<std::size_t> seen;
   std::size_t total_seen = 0;
-  run_repetitions(short_lab_config(ProtocolName::aloha), 5, 2,
+  run_repetitions(short_lab_config("aloha"), 5, 2,
                   [&](std::size_t finished, std::size_t total) {
                     seen.push_back(finished);
                     total_seen = total;
@@ -81,7 +80,7 @@ TEST(Repetitions, ProgressCountsEveryRepetition) {
 }
 
 TEST(Repetitions, FailingRepetitionsThrowAfterTheOthersNamingTheFirst) {
-  SimulationConfig config = short_lab_config(ProtocolName::aloha);
+  SimulationConfig config = short_lab_config("aloha");
   std::size_t finished = 0;
   config.loops.clear();  // every repetition throws std::invalid_argument
   try {

@@ -13,9 +13,8 @@
 namespace ncsmac::experiment {
 namespace {
 
-using sim::ProtocolName;
 
-sim::SimulationConfig short_config(ProtocolName name, std::size_t loops) {
+sim::SimulationConfig short_config(const std::string& name, std::size_t loops) {
   sim::SimulationConfig config = sim::testing::make_config(loops, sim::testing::spec_of(name), "lab");
   config.step_count = 150;
   config.window = EvaluationWindow{11, 149};
@@ -31,8 +30,8 @@ std::vector<RunTask> tasks_of(const std::vector<const sim::SimulationConfig*>& c
 }
 
 TEST(TaskRunner, EveryTaskIsSimulateOfItsPointAndRepetitionAtAnyThreadCount) {
-  const sim::SimulationConfig a = short_config(ProtocolName::pmef, 4);
-  const sim::SimulationConfig b = short_config(ProtocolName::slotted_aloha, 3);
+  const sim::SimulationConfig a = short_config("pmef", 4);
+  const sim::SimulationConfig b = short_config("slotted_aloha", 3);
   const std::vector<RunTask> tasks = tasks_of({&a, &b}, 3);
   const std::atomic<bool> stop{false};
   for (const std::size_t threads : {1u, 2u, 3u}) {
@@ -57,7 +56,7 @@ TEST(TaskRunner, EveryTaskIsSimulateOfItsPointAndRepetitionAtAnyThreadCount) {
 }
 
 TEST(TaskRunner, AFailingPointIsReportedOnceAndTheOthersFinish) {
-  const sim::SimulationConfig good = short_config(ProtocolName::round_robin, 3);
+  const sim::SimulationConfig good = short_config("round_robin", 3);
   sim::SimulationConfig bad = good;
   bad.make_node = [](mac::LoopId, RandomStream) -> std::unique_ptr<mac::NodeMac> {
     throw std::runtime_error("no radio");
@@ -81,7 +80,7 @@ TEST(TaskRunner, AFailingPointIsReportedOnceAndTheOthersFinish) {
 
 TEST(TaskRunner, AStopRequestStartsNoNewTaskAndReportsTheFinishedOnes) {
   // Whole 30 s runs: all 400 would take the pool far longer than reporting five takes.
-  sim::SimulationConfig config = short_config(ProtocolName::wifresh, 3);
+  sim::SimulationConfig config = short_config("wifresh", 3);
   config.step_count = 3000;
   config.window = EvaluationWindow{501, 2500};
   const std::vector<RunTask> tasks = tasks_of({&config}, 400);
@@ -101,7 +100,7 @@ TEST(TaskRunner, AStopRequestStartsNoNewTaskAndReportsTheFinishedOnes) {
 }
 
 TEST(TaskRunner, AStopRequestBeforeTheStartRunsNothing) {
-  const sim::SimulationConfig config = short_config(ProtocolName::wifresh, 3);
+  const sim::SimulationConfig config = short_config("wifresh", 3);
   const std::atomic<bool> stop{true};
   std::size_t results = 0;
   TaskCallbacks callbacks;
@@ -112,7 +111,7 @@ TEST(TaskRunner, AStopRequestBeforeTheStartRunsNothing) {
 }
 
 TEST(TaskRunner, ACallbackErrorStopsThePoolAndIsRethrown) {
-  const sim::SimulationConfig config = short_config(ProtocolName::mef, 3);
+  const sim::SimulationConfig config = short_config("mef", 3);
   const std::vector<RunTask> tasks = tasks_of({&config}, 20);
   const std::atomic<bool> stop{false};
   TaskCallbacks callbacks;

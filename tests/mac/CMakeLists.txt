@@ -1,5 +1,6 @@
 # tests/mac
-ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
+ncsmac_add_test_program(mac_tests TEST_PREFIX "mac." LINKS ncsmac_mac
+  SOURCES
   adra_node_test.cpp
   aloha_node_test.cpp
   beacon_schedule_gateway_test.cpp
@@ -16,6 +17,8 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
   gateway_age_tracker_test.cpp
   polling_gateway_test.cpp
   polling_node_test.cpp
+  protocol_factory_test.cpp
+  protocol_registry_test.cpp
   ranking_policy_test.cpp
   slot_clock_test.cpp
   slot_start_timer_test.cpp

@@ -23,6 +23,7 @@
 #include "ncsmac/mac/adra_node.hpp"
 #include "ncsmac/mac/random_access_gateway.hpp"
 #include "ncsmac/mac/slotted_aloha_node.hpp"
+#include "ncsmac/theory/aoi_formulas.hpp"
 #include "random_access_test_support.hpp"
 
 namespace ncsmac::mac {
@@ -111,7 +112,7 @@ constexpr std::uint64_t batches = 20;
 // with this seed), and a correct implementation misses 1/q by more than 5 of them with
 // negligible probability, while a bias of 2% would show.
 TEST(RandomAccessNetwork, SlottedAlohaMeetsTheTheoreticalMeanAoi) {
-  const double p = age_optimal_access_probability(loop_count);
+  const double p = theory::slotted_aloha_optimal_p(loop_count);
   std::vector<std::unique_ptr<NodeMac>> nodes;
   for (LoopId loop = 1; loop <= loop_count; ++loop) {
     nodes.push_back(
@@ -155,7 +156,7 @@ TEST(RandomAccessNetwork, AdraFollowsTheTheoryWithThresholdShiftedByOne) {
   const NetworkAoi aoi = run(nodes, gateway, slots, warmup, batches);
   const double theory = adra_theory(delta - 1, p, loop_count);
   EXPECT_NEAR(aoi.mean, theory, 0.01 * theory + 5.0 * aoi.standard_error);
-  const double p_sa = age_optimal_access_probability(loop_count);
+  const double p_sa = theory::slotted_aloha_optimal_p(loop_count);
   const double sa_theory = 1.0 / (p_sa * std::pow(1.0 - p_sa, loop_count - 1));
   EXPECT_LT(aoi.mean + 5.0 * aoi.standard_error, sa_theory);
 }

@@ -285,11 +285,5 @@ TEST(SlottedAlohaNode, RejectsAMissingOrInvalidProbability) {
   EXPECT_NO_THROW(SlottedAlohaNode(1, SlottedAlohaNodeConfig{0.0, QueueDiscipline::lcfs}, random));
 }
 
-TEST(SlottedAlohaNode, AgeOptimalProbabilityIsOneOverN) {
-  EXPECT_DOUBLE_EQ(age_optimal_access_probability(1), 1.0);
-  EXPECT_DOUBLE_EQ(age_optimal_access_probability(8), 0.125);
-  EXPECT_THROW(age_optimal_access_probability(0), std::invalid_argument);
-}
-
 }  // namespace
 }  // namespace ncsmac::mac

@@ -1,4 +1,5 @@
-ncsmac_add_test_program(paper_tests TEST_PREFIX "paper." paper_orderings_test.cpp)
+ncsmac_add_test_program(paper_tests TEST_PREFIX "paper." LINKS ncsmac_experiment
+  SOURCES paper_orderings_test.cpp)
 
 # The main job at reduced scale (./run --quick): every paper scenario into its store, every
 # figure, the report; check_reproduction.py says what is missing.

@@ -1,7 +1,7 @@
 // The paper's qualitative results, on its own scenarios (experiments/paper/*.toml, lab
 // preset, 20 repetitions of 30 s): section "Contention-Free Protocols' Performance" and
-// "Contention-Based Protocols' Performance", and the headline claims in
-// shared/reference/protocol-notes.md. An ordering A < B holds here only if the 99 %
+// "Contention-Based Protocols' Performance", and the headline claims listed in
+// docs/paper-claims.md. An ordering A < B holds here only if the 99 %
 // confidence intervals over repetitions do not overlap (mean_A + h_A < mean_B − h_B): the
 // runs have fixed seeds, so the test is deterministic, and the CI separation says the
 // ordering is not an accident of those seeds.
@@ -12,7 +12,7 @@
 
 #include "ncsmac/scenario/run_scenario.hpp"
 #include "ncsmac/sim/confidence_interval.hpp"
-#include "ncsmac/sim/protocol_factory.hpp"
+#include "ncsmac/sim/attach_protocol.hpp"
 #include "ncsmac/experiment/repetitions.hpp"
 
 namespace ncsmac {

@@ -4,7 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "ncsmac/sim/protocol_factory.hpp"
+#include "ncsmac/sim/attach_protocol.hpp"
 #include "ncsmac/sim/simulator.hpp"
 #include "scenario/scenario_test_support.hpp"
 
@@ -41,7 +41,7 @@ TEST(RunScenario, ClassesRepeatInOrderAndDefaultsAreThePapers) {
   EXPECT_EQ(s.loop_classes, (std::vector<std::string>{"easy", "hard", "easy", "hard", "easy"}));
   ASSERT_EQ(s.simulation.loops.size(), 5u);
   EXPECT_EQ(s.simulation.loops[1].system.A()(0, 0), 1.2);
-  EXPECT_EQ(s.protocol.name, sim::ProtocolName::round_robin);
+  EXPECT_EQ(s.protocol.name, "round_robin");
   EXPECT_EQ(s.protocol.frame_length_slots, 20);
   EXPECT_EQ(s.protocol.slot_duration, 10 * kMillisecond);
   EXPECT_EQ(s.simulation.step_count, 3000);  // 30 s at 100 Hz
@@ -70,8 +70,8 @@ TEST(RunScenario, SetOverridesValuesAndAddsSections) {
       testing::write_temp_toml(kMinimal),
       {"protocol.name=pmef", "protocol.metric=mse", "network.loops=7", "run.repetitions=3",
        "medium.loss_probability=0.5", "timing.phases=aligned"});
-  EXPECT_EQ(s.protocol.name, sim::ProtocolName::pmef);
-  EXPECT_EQ(s.protocol.metric, sim::ErrorMetric::mse);
+  EXPECT_EQ(s.protocol.name, "pmef");
+  EXPECT_EQ(s.protocol.metric, mac::RankingMetric::mse);
   EXPECT_EQ(s.loop_classes.size(), 7u);
   EXPECT_EQ(s.repetitions, 3u);
   EXPECT_EQ(s.simulation.medium.default_link.loss_probability, 0.5);

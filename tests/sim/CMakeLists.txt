@@ -1,9 +1,9 @@
 # tests/sim
-ncsmac_add_test_program(sim_tests TEST_PREFIX "sim."
+ncsmac_add_test_program(sim_tests TEST_PREFIX "sim." LINKS ncsmac_experiment
+  SOURCES
   confidence_interval_test.cpp
   event_queue_test.cpp
   presets_test.cpp
-  protocol_factory_test.cpp
   simulator_test.cpp
   simulator_digest_test.cpp
 )

@@ -6,12 +6,14 @@
 
 #include <cmath>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ncsmac/control/loop_catalogue.hpp"
 #include "ncsmac/control/lqr.hpp"
 #include "ncsmac/sim/presets.hpp"
-#include "ncsmac/sim/protocol_factory.hpp"
+#include "ncsmac/mac/protocol_registry.hpp"
+#include "ncsmac/sim/attach_protocol.hpp"
 #include "ncsmac/sim/run_result.hpp"
 #include "ncsmac/sim/simulation_config.hpp"
 
@@ -26,7 +28,7 @@ inline LoopSetup loop_of(const std::string& class_name) {
 }
 
 // `n` loops cycling through `classes`, the named preset for 10 ms slots, the protocol attached.
-inline SimulationConfig make_config(std::size_t n, const ProtocolSpec& spec,
+inline SimulationConfig make_config(std::size_t n, const mac::ProtocolSpec& spec,
                                     const std::string& preset = "ideal",
                                     const std::vector<std::string>& classes = {"easy"}) {
   SimulationConfig config;
@@ -37,16 +39,18 @@ inline SimulationConfig make_config(std::size_t n, const ProtocolSpec& spec,
   return config;
 }
 
-inline ProtocolSpec spec_of(ProtocolName name) {
-  ProtocolSpec spec;
-  spec.name = name;
+inline mac::ProtocolSpec spec_of(std::string_view name) {
+  mac::ProtocolSpec spec;
+  spec.name = std::string(name);
   return spec;
 }
 
-inline const std::vector<ProtocolName>& all_protocols() {
-  static const std::vector<ProtocolName> names = {
-      ProtocolName::aloha, ProtocolName::slotted_aloha, ProtocolName::adra,
-      ProtocolName::round_robin, ProtocolName::mef, ProtocolName::wifresh, ProtocolName::pmef};
+// Every registered protocol's name (mac/protocol_registry.hpp).
+inline std::vector<std::string> all_protocols() {
+  std::vector<std::string> names;
+  for (const mac::ProtocolInfo& protocol : mac::registered_protocols()) {
+    names.emplace_back(protocol.name);
+  }
   return names;
 }
 

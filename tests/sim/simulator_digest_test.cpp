@@ -101,13 +101,13 @@ std::uint64_t digest_of(const RunResult& r) {
 }
 
 struct Case {
-  ProtocolName protocol;
+  std::string protocol;
   std::size_t n;
   std::string preset;
   std::string loops;  // scalar, pendulum, mixed
 
   std::string name() const {
-    return std::string(to_string(protocol)) + "/" + std::to_string(n) + "/" + preset + "/" + loops;
+    return std::string(protocol) + "/" + std::to_string(n) + "/" + preset + "/" + loops;
   }
 };
 
@@ -129,7 +129,7 @@ SimulationConfig config_of(const Case& c) {
 
 std::vector<Case> all_cases() {
   std::vector<Case> cases;
-  for (const ProtocolName protocol : all_protocols()) {
+  for (const std::string& protocol : all_protocols()) {
     for (const std::size_t n : {std::size_t{3}, std::size_t{15}, std::size_t{100}}) {
       for (const char* preset : {"lab", "ideal"}) {
         for (const char* loops : {"scalar", "pendulum", "mixed"}) {
@@ -174,9 +174,8 @@ TEST(SimulatorDigest, EveryProtocolSizePresetAndLoopMixIsBitIdentical) {
 
 // The same repetitions at 1, 2 and 3 threads, each equal to its single run.
 TEST(SimulatorDigest, RepetitionsAreBitIdenticalAtAnyThreadCount) {
-  for (const ProtocolName protocol :
-       {ProtocolName::aloha, ProtocolName::round_robin, ProtocolName::pmef}) {
-    SCOPED_TRACE(std::string(to_string(protocol)));
+  for (const char* protocol : {"aloha", "round_robin", "pmef"}) {
+    SCOPED_TRACE(std::string(protocol));
     const SimulationConfig config = config_of(Case{protocol, 15, "lab", "mixed"});
     std::vector<std::uint64_t> single;
     for (std::uint64_t r = 0; r < 4; ++r) single.push_back(digest_of(simulate(config, r)));

@@ -38,7 +38,7 @@ std::vector<double> network_ages(const std::vector<RunResult>& runs) {
 TEST(SimulatorTheory, RoundRobinMeanAoiIsExactlyHalfOfNPlusOne) {
   for (int n = 2; n <= 15; ++n) {
     SCOPED_TRACE("N = " + std::to_string(n));
-    SimulationConfig config = make_config(static_cast<std::size_t>(n), spec_of(ProtocolName::round_robin));
+    SimulationConfig config = make_config(static_cast<std::size_t>(n), spec_of("round_robin"));
     const Step cycles = 30;
     config.window = EvaluationWindow{101, 100 + cycles * n};
     config.step_count = config.window.last + 1;
@@ -67,7 +67,7 @@ TEST(SimulatorTheory, SlottedAlohaMeetsAoiFormula) {
   const std::size_t kSaReps = std::getenv("SA_REPS") ? std::stoul(std::getenv("SA_REPS")) : 40;
   for (const int n : {3, 5, 10}) {
     SCOPED_TRACE("N = " + std::to_string(n));
-    ProtocolSpec spec = spec_of(ProtocolName::slotted_aloha);
+    mac::ProtocolSpec spec = spec_of("slotted_aloha");
     const double p = 1.0 / n;
     spec.access_probability = p;
     const SimulationConfig config = make_config(static_cast<std::size_t>(n), spec);
@@ -102,10 +102,10 @@ TEST(SimulatorTheory, AdraMeetsAoiFormulaAtSmallAccessProbability) {
   const int n = 5;
   for (const Point point : {Point{2, 0.3}, Point{3, 0.3}, Point{4, 0.2}}) {
     SCOPED_TRACE("delta = " + std::to_string(point.delta) + ", p = " + std::to_string(point.p));
-    ProtocolSpec spec = spec_of(ProtocolName::adra);
+    mac::ProtocolSpec spec = spec_of("adra");
     spec.age_threshold = point.delta + 1;
     spec.access_probability = point.p;
-    const AdraParameters used = adra_parameters(spec, n);
+    const mac::ProtocolSpec used = mac::ProtocolFactory(spec, {n, kSlot}).spec();
     EXPECT_EQ(used.age_threshold, point.delta + 1);
     EXPECT_EQ(used.access_probability, point.p);
     SimulationConfig config = make_config(n, spec);
@@ -136,7 +136,7 @@ TEST(SimulatorTheory, PureAlohaDeliveryRatioMatchesPhaseOverlapProbability) {
   };
   for (const Point point : {Point{3, 1 * kMillisecond}, Point{6, 500 * kMicrosecond}}) {
     SCOPED_TRACE("N = " + std::to_string(point.n));
-    SimulationConfig config = make_config(point.n, spec_of(ProtocolName::aloha));
+    SimulationConfig config = make_config(point.n, spec_of("aloha"));
     config.phases = PhaseMode::random;
     config.data_airtime = point.airtime;
     config.step_count = 40;
@@ -182,8 +182,8 @@ TEST(SimulatorTheory, PureAlohaDeliveryRatioMatchesPhaseOverlapProbability) {
 // sample per 10 ms against 3 ms frames and ≤ 3.5 ms of delay). Network counters are the sums,
 // plus the GW's own frames in `transmissions`.
 TEST(Simulator, CountersAddUpForEveryProtocol) {
-  for (const ProtocolName name : all_protocols()) {
-    SCOPED_TRACE(std::string(to_string(name)));
+  for (const std::string& name : all_protocols()) {
+    SCOPED_TRACE(std::string(name));
     SimulationConfig config = make_config(5, spec_of(name), "lab", {"easy", "mid", "hard"});
     config.step_count = 300;
     config.traced_loops = {3};
@@ -211,12 +211,12 @@ TEST(Simulator, CountersAddUpForEveryProtocol) {
     EXPECT_EQ(result.deliveries, delivered);
     EXPECT_EQ(result.collisions, collided);
     EXPECT_NEAR(shares, 1.0, 1e-12);
-    if (name == ProtocolName::aloha) {
+    if (name == "aloha") {
       EXPECT_EQ(result.transmissions, sent);  // no beacons, polls or ACKs
     } else {
       EXPECT_GT(result.transmissions, sent);
     }
-    const bool polling = name == ProtocolName::wifresh || name == ProtocolName::pmef;
+    const bool polling = name == "wifresh" || name == "pmef";
     EXPECT_EQ(result.poll_round_trips > 0, polling);
     if (polling) {
       EXPECT_LE(result.poll_round_trips, result.deliveries);
@@ -232,8 +232,8 @@ TEST(Simulator, CountersAddUpForEveryProtocol) {
 // simulate is a pure function of (config, repetition), bit for bit, for every protocol (lab
 // preset: random phases, jitter, capture, all drawn from the seeded streams).
 TEST(Simulator, SameRepetitionGivesBitIdenticalResults) {
-  for (const ProtocolName name : all_protocols()) {
-    SCOPED_TRACE(std::string(to_string(name)));
+  for (const std::string& name : all_protocols()) {
+    SCOPED_TRACE(std::string(name));
     SimulationConfig config = make_config(5, spec_of(name), "lab", {"easy", "mid", "hard"});
     config.step_count = 300;
     config.window = EvaluationWindow{51, 299};
@@ -249,7 +249,7 @@ TEST(Simulator, SameRepetitionGivesBitIdenticalResults) {
 }
 
 TEST(Simulator, DeliverySharesAreZeroWithoutDeliveries) {
-  ProtocolSpec spec = spec_of(ProtocolName::slotted_aloha);
+  mac::ProtocolSpec spec = spec_of("slotted_aloha");
   spec.access_probability = 0.0;
   SimulationConfig config = make_config(3, spec);
   config.step_count = 100;
@@ -267,7 +267,7 @@ TEST(Simulator, DeliverySharesAreZeroWithoutDeliveries) {
 // x̂[t] = A^Δ x[t − Δ] + Σ_{q=1..Δ} A^{q−1} B u[t − q] (scalar mid loop: A = 1.1, B = 1), with
 // x[0] = 0 known (Δ[t] ≤ t); Δ ≥ 1 always; u = −L x̂.
 TEST(Simulator, TraceRecordsStateEstimateAndInputConsistentWithAge) {
-  ProtocolSpec spec = spec_of(ProtocolName::slotted_aloha);
+  mac::ProtocolSpec spec = spec_of("slotted_aloha");
   spec.access_probability = 0.3;
   SimulationConfig config = make_config(3, spec, "ideal", {"easy", "mid"});
   config.step_count = 400;
@@ -311,7 +311,7 @@ TEST(Simulator, TraceRecordsStateEstimateAndInputConsistentWithAge) {
 }
 
 TEST(Simulator, UntracedRunsHaveNoTrace) {
-  SimulationConfig config = make_config(2, spec_of(ProtocolName::round_robin));
+  SimulationConfig config = make_config(2, spec_of("round_robin"));
   config.step_count = 50;
   EXPECT_TRUE(simulate(config, 0).trace.empty());
   config.traced_loops = {1, 2};
@@ -321,7 +321,7 @@ TEST(Simulator, UntracedRunsHaveNoTrace) {
 // A hard loop (A = 1.2) that never gets an update runs open loop (x̂ stays at the known x[0] = 0,
 // so u = 0) and |x|² passes 1e200 after about 1260 steps: the run stops there.
 TEST(Simulator, DivergedLoopEndsTheRunAndIsNamed) {
-  ProtocolSpec spec = spec_of(ProtocolName::slotted_aloha);
+  mac::ProtocolSpec spec = spec_of("slotted_aloha");
   spec.access_probability = 1e-12;
   SimulationConfig config = make_config(2, spec, "ideal", {"easy", "hard"});
   config.step_count = 3000;
@@ -337,7 +337,7 @@ TEST(Simulator, DivergedLoopEndsTheRunAndIsNamed) {
 // The threshold is the config's: with |x|² > 4 counting as diverged, even a served easy loop
 // (unit plant noise) stops within a few hundred steps, and the message names loop and step.
 TEST(Simulator, DivergenceThresholdIsConfigurable) {
-  SimulationConfig config = make_config(3, spec_of(ProtocolName::round_robin));
+  SimulationConfig config = make_config(3, spec_of("round_robin"));
   config.step_count = 3000;
   config.divergence_threshold = 4.0;
   const RunResult result = simulate(config, 0);
@@ -349,7 +349,7 @@ TEST(Simulator, DivergenceThresholdIsConfigurable) {
 }
 
 TEST(Simulator, StableLoopsDoNotDiverge) {
-  SimulationConfig config = make_config(2, spec_of(ProtocolName::round_robin), "ideal", {"hard"});
+  SimulationConfig config = make_config(2, spec_of("round_robin"), "ideal", {"hard"});
   config.step_count = 1000;
   const RunResult result = simulate(config, 0);
   EXPECT_FALSE(result.diverged);
@@ -358,7 +358,7 @@ TEST(Simulator, StableLoopsDoNotDiverge) {
 }
 
 TEST(Simulator, InvalidConfigurationsThrow) {
-  const SimulationConfig valid = make_config(2, spec_of(ProtocolName::round_robin));
+  const SimulationConfig valid = make_config(2, spec_of("round_robin"));
   SimulationConfig no_loops = valid;
   no_loops.loops.clear();
   EXPECT_THROW(simulate(no_loops, 0), std::invalid_argument);
@@ -376,14 +376,14 @@ TEST(Simulator, InvalidConfigurationsThrow) {
 // docs/calibration.md: under the lab preset the poll round trip (poll on the air, node
 // processing 0.5 + U[0, 3] ms, the 3 ms answer) is 4–10 ms, under one 10 ms slot.
 TEST(Simulator, LabPollRoundTripIsUnderOneSlot) {
-  for (const ProtocolName name : {ProtocolName::wifresh, ProtocolName::pmef}) {
-    SCOPED_TRACE(std::string(to_string(name)));
+  for (const std::string_view name : {"wifresh", "pmef"}) {
+    SCOPED_TRACE(std::string(name));
     SimulationConfig config = make_config(5, spec_of(name), "lab", {"easy", "mid", "hard"});
     config.step_count = 300;
     config.window = EvaluationWindow{51, 299};
     const RunResult result = simulate(config, 0);
     std::printf("%s lab poll RTT: mean %.3f ms, max %.3f ms over %llu\n",
-                std::string(to_string(name)).c_str(), result.mean_poll_round_trip_ms,
+                std::string(name).c_str(), result.mean_poll_round_trip_ms,
                 result.max_poll_round_trip_ms,
                 static_cast<unsigned long long>(result.poll_round_trips));
     EXPECT_GT(result.poll_round_trips, 100u);
@@ -396,8 +396,8 @@ TEST(Simulator, LabPollRoundTripIsUnderOneSlot) {
 // ties to the lowest id serves the loops in turn, so it meets RR's (N + 1)/2.
 TEST(SimulatorTheory, MefByAgeWithIdenticalLoopsIsRoundRobin) {
   for (const int n : {3, 5}) {
-    ProtocolSpec spec = spec_of(ProtocolName::mef);
-    spec.metric = ErrorMetric::age;
+    mac::ProtocolSpec spec = spec_of("mef");
+    spec.metric = mac::RankingMetric::age;
     SimulationConfig config = make_config(static_cast<std::size_t>(n), spec);
     config.window = EvaluationWindow{101, 100 + 60 * n};
     config.step_count = config.window.last + 1;
@@ -413,16 +413,16 @@ TEST(SimulatorTheory, MefByAgeWithIdenticalLoopsIsRoundRobin) {
 // next sampling instant. With identical, always reliable loops argmax r·Δ̃ (WiFresh) and pMEF by
 // AoI serve the loops in turn: (N + 1)/2 as RR.
 TEST(SimulatorTheory, PollingByAgeWithIdenticalLoopsIsRoundRobin) {
-  for (const ProtocolName name : {ProtocolName::wifresh, ProtocolName::pmef}) {
+  for (const std::string_view name : {"wifresh", "pmef"}) {
     for (const int n : {3, 5}) {
-      SCOPED_TRACE(std::string(to_string(name)) + " N = " + std::to_string(n));
-      ProtocolSpec spec = spec_of(name);
-      spec.metric = ErrorMetric::age;
+      SCOPED_TRACE(std::string(name) + " N = " + std::to_string(n));
+      mac::ProtocolSpec spec = spec_of(name);
+      spec.metric = mac::RankingMetric::age;
       SimulationConfig config = make_config(static_cast<std::size_t>(n), spec);
       config.window = EvaluationWindow{101, 100 + 60 * n};
       config.step_count = config.window.last + 1;
       const RunResult result = simulate(config, 0);
-      std::printf("%s(age) ideal N=%d: %.6f\n", std::string(to_string(name)).c_str(), n,
+      std::printf("%s(age) ideal N=%d: %.6f\n", std::string(name).c_str(), n,
                   result.network.mean_age);
       EXPECT_NEAR(result.network.mean_age, (n + 1) / 2.0, 1e-9);
     }

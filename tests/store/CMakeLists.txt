@@ -1,2 +1,3 @@
 # tests/store
-ncsmac_add_test_program(store_tests TEST_PREFIX "store." result_store_test.cpp)
+ncsmac_add_test_program(store_tests TEST_PREFIX "store." LINKS ncsmac_store
+  SOURCES result_store_test.cpp)

@@ -1,4 +1,5 @@
 # tests/theory
-ncsmac_add_test_program(theory_tests TEST_PREFIX "theory."
+ncsmac_add_test_program(theory_tests TEST_PREFIX "theory." LINKS ncsmac_theory
+  SOURCES
   aoi_formulas_test.cpp
 )

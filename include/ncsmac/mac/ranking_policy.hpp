@@ -13,7 +13,9 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <span>
+#include <string_view>
 
 #include "ncsmac/control/error_model.hpp"
 #include "ncsmac/core/step.hpp"
@@ -37,6 +39,8 @@ enum class RankingMetric {
 
 // "age", "mse", "nmse".
 const char* name(RankingMetric metric);
+// The metric of that name, or nullopt.
+std::optional<RankingMetric> parse_ranking_metric(std::string_view text);
 
 struct RankingPolicy {
   RankingMetric metric = RankingMetric::nmse;

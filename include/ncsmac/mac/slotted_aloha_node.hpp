@@ -31,14 +31,10 @@
 
 namespace ncsmac::mac {
 
-// The paper's (and Kaul & Yates') age-optimal access probability p* = 1/N for N ≥ 1 loops
-// (std::invalid_argument for N < 1).
-double age_optimal_access_probability(int loop_count);
-
 struct SlottedAlohaNodeConfig {
   // p, the probability of transmitting in a slot that finds an update in the buffer, 0..1.
   // Required: the default NaN is rejected, because the right value depends on N (paper:
-  // p = 1/N, see age_optimal_access_probability).
+  // p = 1/N, the age-optimal value; mac::ProtocolFactory decides it).
   double access_probability = std::numeric_limits<double>::quiet_NaN();
   QueueDiscipline queue_discipline = QueueDiscipline::lcfs;
 };

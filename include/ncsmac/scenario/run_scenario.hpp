@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "ncsmac/scenario/scenario_file.hpp"
-#include "ncsmac/sim/protocol_spec.hpp"
+#include "ncsmac/mac/protocol_spec.hpp"
 #include "ncsmac/sim/simulation_config.hpp"
 
 namespace ncsmac {
@@ -37,8 +37,8 @@ namespace ncsmac {
 struct RunScenario {
   ScenarioFile file;
   std::vector<std::string> loop_classes;  // class of loop i + 1
-  sim::ProtocolSpec protocol;
-  // Everything but the MAC factories (sim/protocol_factory.hpp adds them).
+  mac::ProtocolSpec protocol;
+  // Everything but the MAC factories (sim/attach_protocol.hpp adds them).
   sim::SimulationConfig simulation;
   std::string medium_preset;
   // [network.loop.K] uplink settings, applied to the medium's default link of loop K.
