@@ -4,9 +4,10 @@
 //   - deadlines move forward: next_wakeup() never lies before the `now` of that call (the
 //     simulator clamps such a value to now, so a run alone would not show it), and the runtime
 //     calls handle_timer only once it is due;
-//   - who may send data, and from which entry point: slotted nodes (SA, ADRA, RR, MEF) only from
-//     handle_timer or handle_frame(beacon), ALOHA nodes only from handle_update, polling nodes
-//     (WiFresh, pMEF) only from handle_frame(poll); a gateway never sends data;
+//   - who may send data, and from which entry point, by the protocol's registered mechanism:
+//     slotted nodes (SA, ADRA, beacon schedule) only from handle_timer or handle_frame(beacon),
+//     ALOHA nodes only from handle_update, polling nodes only from handle_frame(poll); a
+//     gateway never sends data;
 //   - a handle_update that returns false changed neither next_wakeup() nor the actions (the
 //     simulator then skips re-reading them);
 //   - the same seed and repetition give the same action trace.
@@ -168,19 +169,18 @@ SimulationConfig recorded_config(const std::string& name, const std::shared_ptr<
 
 bool is_data(const mac::Frame& frame) { return frame.type() == mac::FrameType::data; }
 
-// Whether a node of `name` may emit a data frame from this call.
+// Whether a node of protocol `name` may emit a data frame from this call, by its mechanism
+// (mac/protocol_registry.hpp).
 bool may_send_data(const std::string& name, const Action& a) {
-  switch (name) {
-    case "aloha":
+  switch (mac::find_protocol(name)->mechanism) {
+    case mac::Mechanism::pure_aloha:
       return a.call == Call::update;
-    case "slotted_aloha":
-    case "adra":
-    case "round_robin":
-    case "mef":
+    case mac::Mechanism::slotted_aloha:
+    case mac::Mechanism::adra:
+    case mac::Mechanism::beacon_schedule:
       return a.call == Call::timer ||
              (a.call == Call::frame && a.received == mac::FrameType::beacon);
-    case "wifresh":
-    case "pmef":
+    case mac::Mechanism::polling:
       return a.call == Call::frame && a.received == mac::FrameType::poll;
   }
   return false;

@@ -26,13 +26,13 @@
 namespace ncsmac::mac {
 namespace {
 
-mac::ProtocolSpec spec_of(const std::string& name) {
-  mac::ProtocolSpec spec;
+ProtocolSpec spec_of(const std::string& name) {
+  ProtocolSpec spec;
   spec.name = name;
   return spec;
 }
 
-ProtocolFactory factory_of(const mac::ProtocolSpec& spec, std::size_t loops = 4) {
+ProtocolFactory factory_of(const ProtocolSpec& spec, std::size_t loops = 4) {
   return ProtocolFactory(spec, MacNetwork{loops, 10 * kMillisecond});
 }
 
@@ -94,7 +94,7 @@ TEST(ProtocolFactory, EveryRegisteredProtocolBuilds) {
 TEST(ProtocolFactory, MetricPoliciesNeedErrorModels) {
   EXPECT_TRUE(factory_of(spec_of("pmef")).needs_error_models());
   EXPECT_TRUE(factory_of(spec_of("mef")).needs_error_models());
-  mac::ProtocolSpec by_age = spec_of("pmef");
+  ProtocolSpec by_age = spec_of("pmef");
   by_age.metric = RankingMetric::age;
   EXPECT_FALSE(factory_of(by_age).needs_error_models());
   EXPECT_FALSE(factory_of(spec_of("wifresh")).needs_error_models());
@@ -110,7 +110,7 @@ TEST(ProtocolFactory, NodesOutsideTheNetworkThrow) {
 
 // Impossible values throw when the factory is made, naming the scenario key.
 TEST(ProtocolFactory, ImpossibleValuesThrowNamingTheKey) {
-  const auto message = [](const mac::ProtocolSpec& spec, std::size_t loops = 3) {
+  const auto message = [](const ProtocolSpec& spec, std::size_t loops = 3) {
     try {
       factory_of(spec, loops);
     } catch (const std::invalid_argument& e) {
@@ -122,21 +122,21 @@ TEST(ProtocolFactory, ImpossibleValuesThrowNamingTheKey) {
   EXPECT_THAT(message(spec_of("token_ring")),
               HasSubstr("protocol.name: unknown protocol \"token_ring\"; allowed: aloha, slotted_aloha"));
   EXPECT_THAT(message(spec_of("pmef"), 0), HasSubstr("1..65534"));
-  mac::ProtocolSpec sa = spec_of("slotted_aloha");
+  ProtocolSpec sa = spec_of("slotted_aloha");
   sa.access_probability = 1.5;
   EXPECT_THAT(message(sa), HasSubstr("protocol.access_probability: 1.5 is not in [0, 1]"));
   sa.access_probability = -0.1;
   EXPECT_THAT(message(sa), HasSubstr("protocol.access_probability"));
-  mac::ProtocolSpec adra = spec_of("adra");
+  ProtocolSpec adra = spec_of("adra");
   adra.age_threshold = 0;
   EXPECT_THAT(message(adra), HasSubstr("protocol.age_threshold: 0 is below 1"));
-  mac::ProtocolSpec rr = spec_of("round_robin");
+  ProtocolSpec rr = spec_of("round_robin");
   rr.frame_length_slots = 0;
   EXPECT_THAT(message(rr), HasSubstr("protocol.frame_length_slots"));
   rr = spec_of("round_robin");
   rr.slot_duration = 1500;  // ns: not whole microseconds
   EXPECT_THAT(message(rr), HasSubstr("protocol.slot_ms"));
-  mac::ProtocolSpec polling = spec_of("pmef");
+  ProtocolSpec polling = spec_of("pmef");
   polling.poll_timeout = 0;
   EXPECT_THAT(message(polling), HasSubstr("protocol.poll_timeout_ms"));
   polling = spec_of("pmef");
@@ -147,7 +147,7 @@ TEST(ProtocolFactory, ImpossibleValuesThrowNamingTheKey) {
 TEST(ProtocolFactory, SlottedAlohaDefaultsToOneOverN) {
   EXPECT_EQ(factory_of(spec_of("slotted_aloha"), 8).spec().access_probability, 0.125);
   EXPECT_EQ(factory_of(spec_of("slotted_aloha"), 1).spec().access_probability, 1.0);
-  mac::ProtocolSpec given = spec_of("slotted_aloha");
+  ProtocolSpec given = spec_of("slotted_aloha");
   given.access_probability = 0.3;
   EXPECT_EQ(factory_of(given, 8).spec().access_probability, 0.3);
   // Protocols without p leave it unset.
@@ -157,7 +157,7 @@ TEST(ProtocolFactory, SlottedAlohaDefaultsToOneOverN) {
 TEST(ProtocolFactory, AdraDefaultsAreTheCappedOptimumWithTheNodeOffset) {
   for (const int n : {3, 5, 10}) {
     const theory::AdraOptimum optimum = theory::adra_optimum(n);
-    const mac::ProtocolSpec& p = factory_of(spec_of("adra"), static_cast<std::size_t>(n)).spec();
+    const ProtocolSpec p = factory_of(spec_of("adra"), static_cast<std::size_t>(n)).spec();
     EXPECT_EQ(p.age_threshold, optimum.delta + 1);  // node δ = theory δ + 1
     EXPECT_EQ(p.access_probability, optimum.p);
     EXPECT_LE(optimum.delta, 3 * n / 2);
@@ -167,7 +167,7 @@ TEST(ProtocolFactory, AdraDefaultsAreTheCappedOptimumWithTheNodeOffset) {
 TEST(ProtocolFactory, AdraWithTwoLoopsKeepsTheAccessProbabilityAtMostOneHalf) {
   // The formula's optimum for N = 2 is p = 1, which jams; the default keeps p ≤ 1 − 1/N and
   // is then the formula's best such point (checked on a grid here, independently).
-  const mac::ProtocolSpec& p = factory_of(spec_of("adra"), 2).spec();
+  const ProtocolSpec p = factory_of(spec_of("adra"), 2).spec();
   EXPECT_LE(*p.access_probability, 0.5);
   EXPECT_GT(*p.access_probability, 0.0);
   const double chosen = theory::adra_mean_aoi(2, *p.age_threshold - 1, *p.access_probability);
@@ -180,16 +180,16 @@ TEST(ProtocolFactory, AdraWithTwoLoopsKeepsTheAccessProbabilityAtMostOneHalf) {
 }
 
 TEST(ProtocolFactory, AdraExplicitValuesStandAndAThresholdAloneGetsItsBestP) {
-  mac::ProtocolSpec spec = spec_of("adra");
+  ProtocolSpec spec = spec_of("adra");
   spec.age_threshold = 4;
   spec.access_probability = 0.25;
-  const mac::ProtocolSpec both = factory_of(spec, 5).spec();
+  const ProtocolSpec both = factory_of(spec, 5).spec();
   EXPECT_EQ(both.age_threshold, 4);
   EXPECT_EQ(both.access_probability, 0.25);
   const theory::AdraOptimum optimum = theory::adra_optimum(5);
-  mac::ProtocolSpec only_delta = spec_of("adra");
+  ProtocolSpec only_delta = spec_of("adra");
   only_delta.age_threshold = 4;
-  const mac::ProtocolSpec delta_decided = factory_of(only_delta, 5).spec();
+  const ProtocolSpec delta_decided = factory_of(only_delta, 5).spec();
   EXPECT_EQ(delta_decided.age_threshold, 4);
   // p: the best for that δ (theory δ = 3) on a grid of step 0.8 / 1000 in (0, 1 − 1/N].
   const double p_for_delta = *delta_decided.access_probability;
@@ -199,9 +199,9 @@ TEST(ProtocolFactory, AdraExplicitValuesStandAndAThresholdAloneGetsItsBestP) {
     if (other <= 0.0 || other > 0.8) continue;
     EXPECT_LE(theory::adra_mean_aoi(5, 3, p_for_delta), theory::adra_mean_aoi(5, 3, other)) << other;
   }
-  mac::ProtocolSpec only_p = spec_of("adra");
+  ProtocolSpec only_p = spec_of("adra");
   only_p.access_probability = 0.25;
-  const mac::ProtocolSpec p_decided = factory_of(only_p, 5).spec();
+  const ProtocolSpec p_decided = factory_of(only_p, 5).spec();
   EXPECT_EQ(p_decided.age_threshold, optimum.delta + 1);
   EXPECT_EQ(p_decided.access_probability, 0.25);
 }
