@@ -76,3 +76,12 @@ add_test(NAME cli.sweep_bad_axis_names_the_key
   COMMAND ncsmac run ${small_sweep} --set "sweep.network.loops=3")
 set_tests_properties(cli.sweep_bad_axis_names_the_key PROPERTIES PASS_REGULAR_EXPRESSION
   "small_sweep.toml: sweep.network.loops: a sweep axis is an array")
+
+# ncsmac protocols: the registry as text and as JSON that Python reads.
+add_test(NAME cli.protocols_lists_every_registered_protocol
+  COMMAND sh -c "$<TARGET_FILE:ncsmac> protocols --json | /usr/bin/python3 -c 'import json, sys; print(\" \".join(p[\"name\"] + \"=\" + p[\"mechanism\"] for p in json.load(sys.stdin)[\"protocols\"]))'")
+set_tests_properties(cli.protocols_lists_every_registered_protocol PROPERTIES PASS_REGULAR_EXPRESSION
+  "^aloha=pure_aloha slotted_aloha=slotted_aloha adra=adra round_robin=beacon_schedule mef=beacon_schedule wifresh=polling pmef=polling\n$")
+add_test(NAME cli.protocols_text_describes_each COMMAND ncsmac protocols)
+set_tests_properties(cli.protocols_text_describes_each PROPERTIES PASS_REGULAR_EXPRESSION
+  "pmef +pMEF +polling, policy pmef\n  polling maximum error first.*eq. polmef")

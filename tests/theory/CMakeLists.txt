@@ -1,5 +1,5 @@
 # tests/theory
-ncsmac_add_test_program(theory_tests TEST_PREFIX "theory." LINKS ncsmac_theory
+ncsmac_add_test_program(theory_tests TEST_PREFIX "theory." LINKS ncsmac_theory ncsmac_core
   SOURCES
   aoi_formulas_test.cpp
 )
