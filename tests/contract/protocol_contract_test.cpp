@@ -4,9 +4,10 @@
 //   - deadlines move forward: next_wakeup() never lies before the `now` of that call (the
 //     simulator clamps such a value to now, so a run alone would not show it), and the runtime
 //     calls handle_timer only once it is due;
-//   - who may send data, and from which entry point: slotted nodes (SA, ADRA, RR, MEF) only from
-//     handle_timer or handle_frame(beacon), ALOHA nodes only from handle_update, polling nodes
-//     (WiFresh, pMEF) only from handle_frame(poll); a gateway never sends data;
+//   - who may send data, and from which entry point, by the protocol's registered mechanism:
+//     slotted nodes (SA, ADRA, beacon schedule) only from handle_timer or handle_frame(beacon),
+//     ALOHA nodes only from handle_update, polling nodes only from handle_frame(poll); a
+//     gateway never sends data;
 //   - a handle_update that returns false changed neither next_wakeup() nor the actions (the
 //     simulator then skips re-reading them);
 //   - the same seed and repetition give the same action trace.
@@ -151,7 +152,7 @@ class RecordingGateway final : public mac::GatewayMac {
 };
 
 // The config of `name` with every machine wrapped, recording into `recorder`.
-SimulationConfig recorded_config(ProtocolName name, const std::shared_ptr<Recorder>& recorder) {
+SimulationConfig recorded_config(const std::string& name, const std::shared_ptr<Recorder>& recorder) {
   SimulationConfig config = make_config(5, spec_of(name), "lab", {"easy", "mid", "hard"});
   config.step_count = 200;  // 2 s at 100 Hz
   config.window = EvaluationWindow{21, 199};
@@ -168,28 +169,27 @@ SimulationConfig recorded_config(ProtocolName name, const std::shared_ptr<Record
 
 bool is_data(const mac::Frame& frame) { return frame.type() == mac::FrameType::data; }
 
-// Whether a node of `name` may emit a data frame from this call.
-bool may_send_data(ProtocolName name, const Action& a) {
-  switch (name) {
-    case ProtocolName::aloha:
+// Whether a node of protocol `name` may emit a data frame from this call, by its mechanism
+// (mac/protocol_registry.hpp).
+bool may_send_data(const std::string& name, const Action& a) {
+  switch (mac::find_protocol(name)->mechanism) {
+    case mac::Mechanism::pure_aloha:
       return a.call == Call::update;
-    case ProtocolName::slotted_aloha:
-    case ProtocolName::adra:
-    case ProtocolName::round_robin:
-    case ProtocolName::mef:
+    case mac::Mechanism::slotted_aloha:
+    case mac::Mechanism::adra:
+    case mac::Mechanism::beacon_schedule:
       return a.call == Call::timer ||
              (a.call == Call::frame && a.received == mac::FrameType::beacon);
-    case ProtocolName::wifresh:
-    case ProtocolName::pmef:
+    case mac::Mechanism::polling:
       return a.call == Call::frame && a.received == mac::FrameType::poll;
   }
   return false;
 }
 
-class ProtocolContract : public ::testing::TestWithParam<ProtocolName> {};
+class ProtocolContract : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ProtocolContract, DeadlinesMoveForwardAndDataComesFromTheRightCalls) {
-  const ProtocolName name = GetParam();
+  const std::string& name = GetParam();
   auto recorder = std::make_shared<Recorder>();
   const RunResult result = simulate(recorded_config(name, recorder), 0);
   EXPECT_FALSE(result.diverged);
@@ -226,7 +226,7 @@ TEST_P(ProtocolContract, DeadlinesMoveForwardAndDataComesFromTheRightCalls) {
 }
 
 TEST_P(ProtocolContract, SameSeedGivesTheSameActionTrace) {
-  const ProtocolName name = GetParam();
+  const std::string& name = GetParam();
   auto first = std::make_shared<Recorder>();
   auto second = std::make_shared<Recorder>();
   auto other = std::make_shared<Recorder>();
@@ -265,7 +265,7 @@ class BrokenNode final : public mac::NodeMac {
 
 TEST(ProtocolContractChecks, CatchABrokenNode) {
   auto recorder = std::make_shared<Recorder>();
-  SimulationConfig config = recorded_config(ProtocolName::slotted_aloha, recorder);
+  SimulationConfig config = recorded_config("slotted_aloha", recorder);
   config.make_node = [recorder](mac::LoopId loop, RandomStream) {
     return std::make_unique<RecordingNode>(std::make_unique<BrokenNode>(loop), recorder);
   };
@@ -279,7 +279,7 @@ TEST(ProtocolContractChecks, CatchABrokenNode) {
   std::size_t wrong_origin = 0;
   for (const Action& a : recorder->actions) {
     for (const mac::Frame& frame : a.sent) {
-      if (a.machine != 0 && is_data(frame) && !may_send_data(ProtocolName::slotted_aloha, a)) {
+      if (a.machine != 0 && is_data(frame) && !may_send_data("slotted_aloha", a)) {
         ++wrong_origin;
       }
     }
@@ -288,8 +288,8 @@ TEST(ProtocolContractChecks, CatchABrokenNode) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllProtocols, ProtocolContract, ::testing::ValuesIn(all_protocols()),
-                         [](const ::testing::TestParamInfo<ProtocolName>& param) {
-                           return std::string(to_string(param.param));
+                         [](const ::testing::TestParamInfo<std::string>& param) {
+                           return std::string(param.param);
                          });
 
 }  // namespace
