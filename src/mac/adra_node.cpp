@@ -117,7 +117,7 @@ void AdraNode::handle_timer(TimeNs now, MacActions& out) {
 }
 
 void AdraNode::send(MacActions& out) {
-  frames_.fill(out.transmit.add(), buffer_.front());
+  frames_.send(buffer_.front(), out.transmit);
 }
 
 }  // namespace ncsmac::mac

@@ -5,8 +5,7 @@ namespace ncsmac::mac {
 AlohaNode::AlohaNode(LoopId loop) : frames_(loop) {}
 
 bool AlohaNode::handle_update(TimeNs /*now*/, const Data& update, MacActions& out) {
-  frames_.check_loop(update);  // before add(): a wrong update leaves no frame behind
-  frames_.fill(out.transmit.add(), update);
+  frames_.send(update, out.transmit);
   return true;  // it transmitted
 }
 

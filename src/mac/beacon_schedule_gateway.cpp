@@ -80,13 +80,14 @@ void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
     if (loop != no_loop) reliability_.on_poll_sent(now, loop);
   }
 
-  Beacon beacon;
+  Beacon& beacon = std::get<Beacon>(
+      out.transmit
+          .emplace_back(MacHeader{next_sequence_++, gateway_address, broadcast_address}, Beacon{})
+          .payload);
   beacon.frame_length_slots = config_.frame_length_slots;
   beacon.slot_duration_us = static_cast<std::uint32_t>(config_.slot_duration / kMicrosecond);
   beacon.slot_index = first_slot;
   beacon.schedule = schedule_;
-  Frame frame{MacHeader{next_sequence_++, gateway_address, broadcast_address}, std::move(beacon)};
-  out.transmit.push_back(std::move(frame));
   ++beacons_sent_;
 }
 

@@ -63,9 +63,8 @@ void BeaconScheduleNode::decide(std::uint64_t slot, MacActions& out) {
   decided_through_ = slot;
   walk_valid_ = false;
   if (!*mine || buffer_.empty()) return;
-  Frame& frame = out.transmit.add();
-  frame.header = MacHeader{next_sequence_++, node_address(loop_), gateway_address};
-  assign_payload(frame, buffer_.front());
+  out.transmit.emplace_back(MacHeader{next_sequence_++, node_address(loop_), gateway_address},
+                            buffer_.front());
   buffer_.drop_front();
   ++data_frames_sent_;
 }

@@ -4,8 +4,6 @@
 
 namespace ncsmac::mac {
 
-void assign_data_general(Data& to, const Data& from) { to = from; }
-
 namespace {
 
 bool is_loop_id(LoopId id) {
@@ -48,7 +46,7 @@ std::optional<std::string> payload_problem(const Data& data) {
   if (auto problem = loop_id_problem("data", data.loop_id)) {
     return problem;
   }
-  if (data.state.size() < min_state_entries || data.state.size() > max_state_entries) {
+  if (data.state.size() < min_state_entries) {  // more than max_state_entries cannot be built
     return fmt::format("data.state has {} entries, must be {}..{}", data.state.size(),
                        min_state_entries, max_state_entries);
   }

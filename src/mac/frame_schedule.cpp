@@ -1,6 +1,7 @@
 #include "ncsmac/mac/frame_schedule.hpp"
 
 #include <stdexcept>
+#include <vector>
 
 namespace ncsmac::mac {
 
@@ -11,18 +12,17 @@ LoopId round_robin_loop(std::uint64_t slot, std::size_t loop_count) {
   return static_cast<LoopId>(slot % loop_count + 1);
 }
 
-std::vector<LoopId> round_robin_schedule(std::uint64_t first_slot, std::uint16_t frame_length_slots,
-                                         std::size_t loop_count) {
-  std::vector<LoopId> schedule;
-  schedule.reserve(frame_length_slots);
+Schedule round_robin_schedule(std::uint64_t first_slot, std::uint16_t frame_length_slots,
+                              std::size_t loop_count) {
+  Schedule schedule;
   for (std::uint64_t k = 0; k < frame_length_slots; ++k) {
     schedule.push_back(round_robin_loop(first_slot + k, loop_count));
   }
   return schedule;
 }
 
-std::vector<LoopId> greedy_schedule(std::span<const LoopView> frame_start,
-                                    std::uint16_t frame_length_slots, const RankingPolicy& policy) {
+Schedule greedy_schedule(std::span<const LoopView> frame_start, std::uint16_t frame_length_slots,
+                         const RankingPolicy& policy) {
   // select(predicted, policy) slot by slot, with log r computed once per loop (the
   // prediction keeps each loop's reliability for the whole frame): the same scores, the same
   // comparisons and tie-breaks, without a log per loop and slot.
@@ -31,8 +31,7 @@ std::vector<LoopId> greedy_schedule(std::span<const LoopView> frame_start,
   for (std::size_t i = 0; i < predicted.size(); ++i) {
     log_r[i] = policy.log_reliability_term(predicted[i]);
   }
-  std::vector<LoopId> schedule;
-  schedule.reserve(frame_length_slots);
+  Schedule schedule;
   for (std::uint16_t k = 0; k < frame_length_slots; ++k) {
     LoopArgmax argmax;
     for (std::size_t i = 0; i < predicted.size(); ++i) {

@@ -199,8 +199,8 @@ void PollingGateway::poll_next(TimeNs now, MacActions& out) {
   poll_time_ = now;
   reliability_.on_poll_sent(now, loop);
   reliability_changed(loop);  // TX^P + 1
-  out.transmit.push_back(
-      Frame{MacHeader{next_sequence_++, gateway_address, node_address(loop)}, Poll{loop}});
+  out.transmit.emplace_back(MacHeader{next_sequence_++, gateway_address, node_address(loop)},
+                            Poll{loop});
   ++polls_sent_;
 }
 
@@ -212,7 +212,7 @@ void PollingGateway::start(TimeNs now, MacActions& out) {
 void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
   const auto* data = std::get_if<Data>(&frame.payload);
   if (data == nullptr || frame.header.destination != gateway_address) return;
-  out.deliver.push_back(*data);  // reuses the list's kept storage (UpdateList)
+  out.deliver.push_back(*data);
   const LoopId loop = data->loop_id;
   if (loop == no_loop || loop > loop_count_) return;
   if (ages_.on_data(now, loop, data->generation_step)) {

@@ -13,28 +13,8 @@ PollingNode::PollingNode(LoopId loop) : loop_(loop) {
 }
 
 bool PollingNode::handle_update(TimeNs, const Data& update, MacActions&) {
-  // The per-sample case, a scalar loop's update over the scalar one held: assign_data's copy
-  // without a stack frame (the first update, or a state of another size, goes to hold()).
-  // It returns false: a polling node never has a wakeup and answers polls only.
-  if (scalar_held_ && update.state.size() == 1) {
-    Data& held = *newest_;
-    held.loop_id = update.loop_id;
-    held.update_sequence = update.update_sequence;
-    held.generation_step = update.generation_step;
-    held.state[0] = update.state[0];
-    return false;
-  }
-  hold(update);
-  return false;
-}
-
-void PollingNode::hold(const Data& update) {
-  if (newest_) {
-    assign_data(*newest_, update);  // reuses the held state's storage
-  } else {
-    newest_ = update;
-  }
-  scalar_held_ = newest_->state.size() == 1;
+  newest_ = update;
+  return false;  // a polling node never has a wakeup and answers polls only
 }
 
 void PollingNode::handle_frame(TimeNs, const Frame& frame, MacActions& out) {
@@ -45,14 +25,9 @@ void PollingNode::handle_frame(TimeNs, const Frame& frame, MacActions& out) {
     return;
   }
   if (!newest_) return;
-  Frame& answer = out.transmit.add();
-  answer.header = MacHeader{next_sequence_++, node_address(loop_), gateway_address};
-  assign_payload(answer, *newest_);
-  if (last_sent_) {
-    assign_data(*last_sent_, *newest_);  // reuses the last sent state's storage
-  } else {
-    last_sent_ = newest_;
-  }
+  out.transmit.emplace_back(MacHeader{next_sequence_++, node_address(loop_), gateway_address},
+                            *newest_);
+  last_sent_ = newest_;
   ++data_frames_sent_;
 }
 

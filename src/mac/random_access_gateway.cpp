@@ -75,13 +75,11 @@ void RandomAccessGateway::handle_timer(TimeNs now, MacActions& out) {
 }
 
 void RandomAccessGateway::send_beacon(std::uint64_t frame_index, MacActions& out) {
-  Frame frame = next_frame(broadcast_address);
-  Beacon beacon;
+  Beacon& beacon = std::get<Beacon>(
+      out.transmit.emplace_back(next_header(broadcast_address), Beacon{}).payload);
   beacon.frame_length_slots = config_.frame_length_slots;
   beacon.slot_duration_us = static_cast<std::uint32_t>(config_.slot_duration / kMicrosecond);
   beacon.slot_index = frame_index * config_.frame_length_slots;
-  frame.payload = std::move(beacon);
-  out.transmit.push_back(std::move(frame));
   next_frame_index_ = frame_index + 1;
   ++beacons_sent_;
 }
@@ -97,9 +95,8 @@ void RandomAccessGateway::handle_frame(TimeNs /*now*/, const Frame& frame, MacAc
   ++data_received_total_;
   out.deliver.push_back(*data);
   if (!config_.send_acks) return;
-  Frame ack_frame = next_frame(node_address(data->loop_id));
-  ack_frame.payload = Ack{data->loop_id, data->update_sequence, data->generation_step};
-  out.transmit.push_back(std::move(ack_frame));
+  out.transmit.emplace_back(next_header(node_address(data->loop_id)),
+                            Ack{data->loop_id, data->update_sequence, data->generation_step});
   ++acks_sent_;
 }
 
@@ -108,13 +105,10 @@ std::uint64_t RandomAccessGateway::data_received(LoopId loop) const {
   return data_received_[loop - 1U];
 }
 
-Frame RandomAccessGateway::next_frame(NodeAddress destination) {
-  Frame frame;
-  frame.header.sequence = next_sequence_;
-  frame.header.source = gateway_address;
-  frame.header.destination = destination;
+MacHeader RandomAccessGateway::next_header(NodeAddress destination) {
+  const MacHeader header{next_sequence_, gateway_address, destination};
   ++next_sequence_;  // unsigned: wraps at 2^16 as the header field does
-  return frame;
+  return header;
 }
 
 }  // namespace ncsmac::mac

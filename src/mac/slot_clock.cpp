@@ -12,7 +12,7 @@ void SlotClock::on_beacon(TimeNs now, const Beacon& beacon) {
   sync_slot_ = beacon.slot_index;
   slot_duration_ns_ = static_cast<DurationNs>(beacon.slot_duration_us) * kMicrosecond;
   frame_length_slots_ = beacon.frame_length_slots;
-  schedule_ = beacon.schedule;
+  schedule_.assign(beacon.schedule.begin(), beacon.schedule.end());
 }
 
 void SlotClock::throw_unsynchronised() {

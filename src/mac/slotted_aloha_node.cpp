@@ -82,7 +82,7 @@ void SlottedAlohaNode::draw_coins_ahead() {
 }
 
 void SlottedAlohaNode::send(MacActions& out) {
-  frames_.fill(out.transmit.add(), buffer_.front());
+  frames_.send(buffer_.front(), out.transmit);
   buffer_.drop_front();
 }
 

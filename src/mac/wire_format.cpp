@@ -146,7 +146,9 @@ DecodeError length_error(std::string_view type, std::size_t payload_bytes, std::
 // Each read_payload gets exactly the payload bytes the header announced (the length is
 // checked against the buffer already), checks them against the type's layout and fills the
 // payload, which read_payload_as constructs in place in the frame: moving a std::variant here
-// trips GCC 12's -Wmaybe-uninitialized under -fsanitize=address.
+// trips GCC 12's -Wmaybe-uninitialized under -fsanitize=address. A count past the inline
+// capacity of the schedule or state is a bad field, found before anything is stored; the
+// other limits are frame_problem's, checked on the whole frame.
 std::optional<DecodeError> read_payload(std::span<const std::uint8_t> payload, Beacon& beacon) {
   if (payload.size() < beacon_fixed_bytes) {
     return length_error("beacon", payload.size(), beacon_fixed_bytes, "the fixed part");
@@ -160,6 +162,12 @@ std::optional<DecodeError> read_payload(std::span<const std::uint8_t> payload, B
   if (payload.size() != needed) {
     return length_error("beacon", payload.size(), needed,
                         fmt::format("a schedule of {} entries", entries));
+  }
+  if (entries > Schedule::capacity()) {
+    return error(DecodeErrorCode::bad_field,
+                 fmt::format("beacon.schedule has {} entries, more than the {} slots of the "
+                             "longest frame",
+                             entries, max_frame_length_slots));
   }
   beacon.schedule.resize(entries);
   for (LoopId& loop : beacon.schedule) {
@@ -190,6 +198,11 @@ std::optional<DecodeError> read_payload(std::span<const std::uint8_t> payload, D
   if (payload.size() != needed) {
     return length_error("data", payload.size(), needed,
                         fmt::format("a state of {} entries", entries));
+  }
+  if (entries > UpdateState::capacity()) {
+    return error(DecodeErrorCode::bad_field,
+                 fmt::format("data.state has {} entries, must be {}..{}", entries,
+                             min_state_entries, max_state_entries));
   }
   data.state.resize(entries);
   for (double& x : data.state) {

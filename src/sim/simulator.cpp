@@ -26,11 +26,10 @@ constexpr TimeNs kNoTimer = std::numeric_limits<TimeNs>::max();
 // One radio: the gateway (index 0) or a loop's node (index i). Its frames are in `ring`, in
 // order: the one on the air first while `sending` (from its transmission_start until its
 // receivers handled it at its transmission_end; a half-duplex radio has one frame on the air
-// at most, the medium refuses a second), then the ones waiting until the radio is free. The
-// ring's elements keep their storage: a frame is copied into the element of a frame sent
-// before (a node's data frame into a data frame: no allocation), and one that ends stays
-// there for the next. The timer's fields come first: every call into a MAC reads them (one
-// cache line per radio, not three, for a beacon heard by N nodes).
+// at most, the medium refuses a second), then the ones waiting until the radio is free. A
+// frame is copied into the ring (its used part: frames hold their state inline), and the
+// element of one that ends is the next one's. The timer's fields come first: every call into
+// a MAC reads them (one cache line per radio, not three, for a beacon heard by N nodes).
 //
 // Timers are re-armed lazily. A MAC that moves its wakeup later while its timer event is
 // queued (a polling gateway moves its timeout at every poll) leaves that event in the queue:
@@ -55,7 +54,7 @@ struct Radio {
   Frame& front() { return ring[head]; }
   void enqueue(const Frame& frame) {
     if (count == ring.size()) grow();
-    mac::assign_frame(ring[(head + count) & (ring.size() - 1)], frame);
+    ring[(head + count) & (ring.size() - 1)] = frame;
     ++count;
   }
   // After the front's transmission_end: its element becomes the ring's free end.
@@ -105,16 +104,10 @@ class Simulation {
   // After every call into a MAC: queues its frames, forwards its updates, re-reads its wakeup.
   // Inline, for the common call that asked for nothing.
   void after_mac_call(RadioId radio, TimeNs now) {
-    MacActions& actions = actions_of(radio);
-    if (!actions.empty()) take_actions(radio, actions, now);
+    if (!actions_.empty()) take_actions(radio, now);
     rearm_timer(radio, now);
   }
-  // The gateway and the nodes answer into lists of their own: each list's kept frames stay of
-  // one kind (data frames from nodes; polls, beacons and ACKs from the gateway), so filling
-  // one reuses its storage. One shared list would turn a node's data frame into a poll and
-  // back on every exchange, freeing and allocating its state each time.
-  MacActions& actions_of(RadioId radio) { return radio == 0 ? gateway_actions_ : node_actions_; }
-  void take_actions(RadioId radio, MacActions& actions, TimeNs now);
+  void take_actions(RadioId radio, TimeNs now);
   void rearm_timer(RadioId radio, TimeNs now) {
     const std::optional<TimeNs> wake = next_wakeup(radio);
     const TimeNs at = wake ? std::max(*wake, now) : kNoTimer;
@@ -147,8 +140,7 @@ class Simulation {
   std::vector<Radio> radios_;
   medium::Medium medium_;
   EventQueue events_;
-  MacActions gateway_actions_;
-  MacActions node_actions_;
+  MacActions actions_;  // every MAC call's, carried out and cleared after the call
   // Per loop id (index 0 unused): the start of its outstanding poll.
   std::vector<std::optional<TimeNs>> outstanding_polls_;
   RunResult result_;
@@ -291,18 +283,18 @@ void Simulation::deliver_to_controller(const mac::Data& update) {
 // Without actions schedule_start would change nothing (after_mac_call skips this): a radio
 // with queued frames always has its start pending (set when frames are queued, renewed when
 // one of several starts).
-void Simulation::take_actions(RadioId radio, MacActions& actions, TimeNs now) {
-  for (const Frame& frame : actions.transmit) radios_[radio].enqueue(frame);
-  for (const mac::Data& update : actions.deliver) deliver_to_controller(update);
-  actions.clear();
+void Simulation::take_actions(RadioId radio, TimeNs now) {
+  for (const Frame& frame : actions_.transmit) radios_[radio].enqueue(frame);
+  for (const mac::Data& update : actions_.deliver) deliver_to_controller(update);
+  actions_.clear();
   schedule_start(radio, now);
 }
 
 void Simulation::hand_frame(RadioId receiver, const Frame& frame, TimeNs now) {
   if (receiver == 0) {
-    gateway_->handle_frame(now, frame, gateway_actions_);
+    gateway_->handle_frame(now, frame, actions_);
   } else {
-    nodes_[receiver - 1]->handle_frame(now, frame, node_actions_);
+    nodes_[receiver - 1]->handle_frame(now, frame, actions_);
   }
   after_mac_call(receiver, now);
 }
@@ -310,7 +302,7 @@ void Simulation::hand_frame(RadioId receiver, const Frame& frame, TimeNs now) {
 void Simulation::on_sampling_instant(std::size_t loop_index, Step step, TimeNs now) {
   LoopRuntime& loop = loops_[loop_index];
   const auto loop_id = static_cast<mac::LoopId>(loop_index + 1);
-  mac::Data& update = update_;  // reused: its state vector keeps its storage
+  mac::Data& update = update_;
   update.loop_id = loop_id;
   update.update_sequence = loop.next_update_sequence++;
   update.generation_step = step;
@@ -330,7 +322,7 @@ void Simulation::on_sampling_instant(std::size_t loop_index, Step step, TimeNs n
     return;
   }
   // false: the node's wakeup is unchanged and it asked for nothing (node_mac.hpp).
-  if (loop.mac->handle_update(now, update, node_actions_)) after_mac_call(loop_id, now);
+  if (loop.mac->handle_update(now, update, actions_)) after_mac_call(loop_id, now);
 }
 
 void Simulation::stop_diverged(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
@@ -346,7 +338,8 @@ void Simulation::record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step
     if (traced != loop_id) continue;
     const Vector& xh = loop.control.estimate();
     const Vector& u = loop.control.input();
-    result_.trace.push_back(TraceRow{loop_id, step, loop.control.age(), update.state,
+    result_.trace.push_back(TraceRow{loop_id, step, loop.control.age(),
+                                     std::vector<double>(update.state.begin(), update.state.end()),
                                      std::vector<double>(xh.data(), xh.data() + xh.size()),
                                      std::vector<double>(u.data(), u.data() + u.size())});
   }
@@ -366,9 +359,9 @@ void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {
   }
   r.timer_at = kNoTimer;
   if (radio == 0) {
-    gateway_->handle_timer(now, gateway_actions_);
+    gateway_->handle_timer(now, actions_);
   } else {
-    nodes_[radio - 1]->handle_timer(now, node_actions_);
+    nodes_[radio - 1]->handle_timer(now, actions_);
   }
   after_mac_call(radio, now);
 }
@@ -448,7 +441,7 @@ void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs n
 }
 
 RunResult Simulation::run() {
-  gateway_->start(0, gateway_actions_);
+  gateway_->start(0, actions_);
   after_mac_call(0, 0);
   sampling_order_.resize(loops_.size());
   for (std::size_t i = 0; i < loops_.size(); ++i)

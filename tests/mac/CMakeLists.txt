@@ -10,7 +10,6 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
   frame_schedule_test.cpp
   frame_test.cpp
   gateway_loop_views_test.cpp
-  kept_list_test.cpp
   random_access_gateway_test.cpp
   random_access_network_test.cpp
   gateway_age_tracker_test.cpp

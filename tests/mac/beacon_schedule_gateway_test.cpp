@@ -113,12 +113,12 @@ TEST(BeaconScheduleGateway, MefSchedulesGreedilyFromTheEstimatedAges) {
   BeaconScheduleGateway gw(config, 3, {&easy, &mid, &hard});
   MacActions out;
   gw.start(0, out);
-  EXPECT_EQ(only_beacon(out).schedule, (std::vector<LoopId>{1, 3, 2, 1, 3, 2}));
+  EXPECT_EQ(only_beacon(out).schedule, (Schedule{1, 3, 2, 1, 3, 2}));
   EXPECT_EQ(gw.next_wakeup(), 60 * ms);
   out.clear();
   gw.handle_timer(60 * ms, out);
   EXPECT_EQ(only_beacon(out).slot_index, 6u);
-  EXPECT_EQ(only_beacon(out).schedule, (std::vector<LoopId>{3, 2, 1, 3, 2, 1}));
+  EXPECT_EQ(only_beacon(out).schedule, (Schedule{3, 2, 1, 3, 2, 1}));
 }
 
 TEST(BeaconScheduleGateway, RejectsBadConfigs) {

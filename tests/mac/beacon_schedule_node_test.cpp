@@ -11,14 +11,14 @@ namespace {
 
 constexpr DurationNs ms = kMillisecond;
 
-Frame beacon_frame(std::uint64_t slot_index, std::vector<LoopId> schedule,
+Frame beacon_frame(std::uint64_t slot_index, Schedule schedule,
                    NodeAddress source = gateway_address) {
   Beacon b;
   b.frame_length_slots = 4;
   b.slot_duration_us = 10'000;
   b.slot_index = slot_index;
-  b.schedule = std::move(schedule);
-  return Frame{MacHeader{0, source, broadcast_address}, std::move(b)};
+  b.schedule = schedule;
+  return Frame{MacHeader{0, source, broadcast_address}, b};
 }
 
 Data update(LoopId loop, Step nu) {

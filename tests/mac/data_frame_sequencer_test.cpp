@@ -1,5 +1,6 @@
-// DataFrameSequencer: the header of a node's data frames, and the frame filled in place.
+// DataFrameSequencer: the header of a node's data frames, appended to a transmit list.
 #include "ncsmac/mac/data_frame_sequencer.hpp"
+#include "ncsmac/mac/mac_actions.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,31 +18,27 @@ Data update(LoopId loop, Step step, double x) {
   return d;
 }
 
-TEST(DataFrameSequencer, FillsHeaderAndPayloadWithSequencesCountingUp) {
+TEST(DataFrameSequencer, AppendsHeaderAndPayloadWithSequencesCountingUp) {
   DataFrameSequencer frames(3);
-  Frame frame{MacHeader{99, broadcast_address, 42}, Poll{9}};  // anything: fill overwrites it
-  frames.fill(frame, update(3, 10, 1.25));
-  EXPECT_EQ(frame.header, (MacHeader{0, node_address(3), gateway_address}));
-  EXPECT_EQ(std::get<Data>(frame.payload), update(3, 10, 1.25));
-  frames.fill(frame, update(3, 11, -4.0));
-  EXPECT_EQ(frame.header.sequence, 1);
-  EXPECT_EQ(std::get<Data>(frame.payload), update(3, 11, -4.0));
+  MacActions out;
+  out.transmit.emplace_back(MacHeader{99, broadcast_address, 42}, Poll{9});
+  frames.send(update(3, 10, 1.25), out.transmit);
+  ASSERT_EQ(out.transmit.size(), 2u);
+  EXPECT_EQ(out.transmit[0], (Frame{MacHeader{99, broadcast_address, 42}, Poll{9}}));  // kept
+  EXPECT_EQ(out.transmit[1].header, (MacHeader{0, node_address(3), gateway_address}));
+  EXPECT_EQ(std::get<Data>(out.transmit[1].payload), update(3, 10, 1.25));
+  frames.send(update(3, 11, -4.0), out.transmit);
+  ASSERT_EQ(out.transmit.size(), 3u);
+  EXPECT_EQ(out.transmit[2].header.sequence, 1);
+  EXPECT_EQ(std::get<Data>(out.transmit[2].payload), update(3, 11, -4.0));
   EXPECT_EQ(frames.frames_sent(), 2u);
-}
-
-TEST(DataFrameSequencer, ReusesTheStateStorageOfADataFrame) {
-  DataFrameSequencer frames(1);
-  Frame frame;
-  frames.fill(frame, update(1, 1, 0.5));
-  const double* storage = std::get<Data>(frame.payload).state.data();
-  frames.fill(frame, update(1, 2, 0.75));
-  EXPECT_EQ(std::get<Data>(frame.payload).state.data(), storage);
 }
 
 TEST(DataFrameSequencer, RejectsAnotherLoopsUpdate) {
   DataFrameSequencer frames(1);
-  Frame frame;
-  EXPECT_THROW(frames.fill(frame, update(2, 1, 0.5)), std::invalid_argument);
+  MacActions out;
+  EXPECT_THROW(frames.send(update(2, 1, 0.5), out.transmit), std::invalid_argument);
+  EXPECT_TRUE(out.transmit.empty());  // a wrong update leaves no frame behind
   EXPECT_EQ(frames.frames_sent(), 0u);
   EXPECT_THROW(DataFrameSequencer{no_loop}, std::invalid_argument);
 }

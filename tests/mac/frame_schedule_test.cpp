@@ -31,7 +31,7 @@ TEST(FrameSchedule, RoundRobinFollowsThePapersRuleAcrossFrames) {
   for (const std::size_t n : {3u, 15u, 25u}) {
     for (std::uint64_t frame = 0; frame < 10; ++frame) {
       const std::uint64_t first_slot = frame * 20;
-      const std::vector<LoopId> schedule = round_robin_schedule(first_slot, 20, n);
+      const Schedule schedule = round_robin_schedule(first_slot, 20, n);
       ASSERT_EQ(schedule.size(), 20u);
       for (std::uint64_t k = 0; k < 20; ++k) {
         EXPECT_EQ(schedule[k], paper_round_robin(first_slot + k + 1, n))
@@ -40,7 +40,7 @@ TEST(FrameSchedule, RoundRobinFollowsThePapersRuleAcrossFrames) {
     }
   }
   EXPECT_EQ(round_robin_schedule(20, 20, 3),
-            (std::vector<LoopId>{3, 1, 2, 3, 1, 2, 3, 1, 2, 3, 1, 2, 3, 1, 2, 3, 1, 2, 3, 1}));
+            (Schedule{3, 1, 2, 3, 1, 2, 3, 1, 2, 3, 1, 2, 3, 1, 2, 3, 1, 2, 3, 1}));
   EXPECT_EQ(round_robin_loop(0, 25), 1);
   EXPECT_EQ(round_robin_loop(24, 25), 25);
   EXPECT_EQ(round_robin_loop(25, 25), 1);
@@ -65,9 +65,9 @@ TEST(FrameSchedule, GreedyMefAsComputedByHand) {
   const ErrorModel mid = scalar_model(1.1);
   const ErrorModel hard = scalar_model(1.2);
   const std::vector<LoopView> start{{1, 1, 1.0, &easy}, {2, 1, 1.0, &mid}, {3, 1, 1.0, &hard}};
-  EXPECT_EQ(greedy_schedule(start, 6, mef()), (std::vector<LoopId>{1, 3, 2, 1, 3, 2}));
+  EXPECT_EQ(greedy_schedule(start, 6, mef()), (Schedule{1, 3, 2, 1, 3, 2}));
   EXPECT_EQ(greedy_schedule(start, 6, mef(RankingMetric::age)),
-            (std::vector<LoopId>{1, 2, 3, 1, 2, 3}));
+            (Schedule{1, 2, 3, 1, 2, 3}));
 }
 
 // Starting ages matter: easy at Δ̃ = 5 (nMSE 5) beats hard at Δ̃ = 3 (4.51) once, then
@@ -80,14 +80,14 @@ TEST(FrameSchedule, GreedyMefFromUnequalAges) {
   const ErrorModel mid = scalar_model(1.1);
   const ErrorModel hard = scalar_model(1.2);
   const std::vector<LoopView> start{{1, 5, 1.0, &easy}, {2, 5, 1.0, &mid}, {3, 3, 1.0, &hard}};
-  EXPECT_EQ(greedy_schedule(start, 3, mef()), (std::vector<LoopId>{2, 3, 1}));
+  EXPECT_EQ(greedy_schedule(start, 3, mef()), (Schedule{2, 3, 1}));
 }
 
 TEST(FrameSchedule, GreedyKeepsReliabilitiesForTheWholeFrame) {
   // A channel-aware policy on beacons: loop 1's r = 1/4 makes it wait until 0.25·Δ̃1 > Δ̃2.
   const std::vector<LoopView> start{{1, 8, 0.25, nullptr}, {2, 1, 1.0, nullptr}};
   // slot 0: 2 vs 1 → 1; then 0.25·Δ̃1 = 0.25, 0.5, 0.75 against Δ̃2 = 2, 1, 1 → 2, 2, 2.
-  EXPECT_EQ(greedy_schedule(start, 4, wifresh()), (std::vector<LoopId>{1, 2, 2, 2}));
+  EXPECT_EQ(greedy_schedule(start, 4, wifresh()), (Schedule{1, 2, 2, 2}));
 }
 
 }  // namespace

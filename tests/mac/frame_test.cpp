@@ -3,19 +3,21 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 namespace ncsmac::mac {
 namespace {
 
 using ::testing::HasSubstr;
 
-Frame beacon_frame(std::uint16_t frame_length_slots, std::vector<LoopId> schedule) {
+Frame beacon_frame(std::uint16_t frame_length_slots, const Schedule& schedule) {
   return Frame{{1, gateway_address, broadcast_address},
-               Beacon{frame_length_slots, 10'000, 0, std::move(schedule)}};
+               Beacon{frame_length_slots, 10'000, 0, schedule}};
 }
 
 Frame data_frame(std::size_t state_entries) {
   return Frame{{1, node_address(1), gateway_address},
-               Data{1, 1, 1, std::vector<double>(state_entries, 0.5)}};
+               Data{1, 1, 1, UpdateState(state_entries, 0.5)}};
 }
 
 TEST(Frame, TypeFollowsThePayload) {
@@ -51,7 +53,7 @@ TEST(Frame, LoopNodesHaveTheLoopIdAsAddress) {
 TEST(FrameProblem, AcceptsFramesAtTheLimits) {
   EXPECT_EQ(frame_problem(beacon_frame(1, {})), std::nullopt);
   EXPECT_EQ(frame_problem(beacon_frame(1024, {})), std::nullopt);
-  EXPECT_EQ(frame_problem(beacon_frame(1024, std::vector<LoopId>(1024, max_loop_id))),
+  EXPECT_EQ(frame_problem(beacon_frame(1024, Schedule(1024, max_loop_id))),
             std::nullopt);
   EXPECT_EQ(frame_problem(beacon_frame(3, {no_loop, 1, 2})), std::nullopt);
   EXPECT_EQ(frame_problem(data_frame(1)), std::nullopt);
@@ -73,9 +75,12 @@ TEST(FrameProblem, RejectsBeaconsOutsideTheLimits) {
   EXPECT_THAT(frame_problem(zero_slot).value(), HasSubstr("slot_duration_us"));
 }
 
-TEST(FrameProblem, RejectsDataWithoutStateOrWithTooLargeState) {
+// A state of more than 16 entries or a schedule of more than 1024 cannot be built at all
+// (UpdateState, Schedule); the decoder rejects their counts (WireFormatDecode).
+TEST(FrameProblem, RejectsDataWithoutStateAndTooLargeFieldsCannotBeBuilt) {
   EXPECT_THAT(frame_problem(data_frame(0)).value(), HasSubstr("data.state has 0 entries"));
-  EXPECT_THAT(frame_problem(data_frame(17)).value(), HasSubstr("data.state has 17 entries"));
+  EXPECT_THROW(data_frame(17), std::length_error);
+  EXPECT_THROW(Schedule(max_frame_length_slots + 1, 1), std::length_error);
 }
 
 TEST(FrameProblem, RejectsLoopIdsThatNameNoLoop) {

@@ -10,12 +10,12 @@
 namespace ncsmac::mac {
 namespace {
 
-Beacon beacon(std::uint64_t slot_index, std::vector<LoopId> schedule = {}) {
+Beacon beacon(std::uint64_t slot_index, Schedule schedule = {}) {
   Beacon b;
   b.frame_length_slots = 20;
   b.slot_duration_us = 10'000;
   b.slot_index = slot_index;
-  b.schedule = std::move(schedule);
+  b.schedule = schedule;
   return b;
 }
 
@@ -53,7 +53,7 @@ TEST(SlotClock, ResynchronisesOnTheNextBeacon) {
 
 TEST(SlotClock, ScheduleOfTheLastBeaconsFrame) {
   SlotClock clock;
-  std::vector<LoopId> schedule(20, no_loop);
+  Schedule schedule(20, no_loop);
   schedule[0] = 3;
   schedule[19] = 7;
   clock.on_beacon(0, beacon(40, schedule));

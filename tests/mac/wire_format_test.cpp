@@ -180,7 +180,7 @@ Frame pendulum_data_frame() {
   return Frame{{17, node_address(2), gateway_address}, Data{2, 42, 1234, {0.01, -0.2, 0.03, 0.4}}};
 }
 Frame twenty_slot_beacon() {
-  std::vector<LoopId> schedule(20);
+  Schedule schedule(20);
   for (std::size_t slot = 0; slot < schedule.size(); ++slot) {
     schedule[slot] = static_cast<LoopId>(slot % 15 + 1);
   }
@@ -190,7 +190,7 @@ Frame unscheduled_beacon() {
   return Frame{{3, gateway_address, broadcast_address}, Beacon{20, 10'000, 60, {}}};
 }
 Frame max_beacon() {
-  std::vector<LoopId> schedule(max_frame_length_slots);
+  Schedule schedule(max_frame_length_slots);
   for (std::size_t slot = 0; slot < schedule.size(); ++slot) {
     schedule[slot] = static_cast<LoopId>(slot % 2 == 0 ? max_loop_id - slot : slot);
   }
@@ -207,7 +207,7 @@ Frame special_values_data_frame() {
       0x7FF0000000000000, 0xFFF0000000000000, 0x8000000000000000, 0x0000000000000001,
       0x7FEFFFFFFFFFFFFF, 0xFFEFFFFFFFFFFFFF, 0x0010000000000000, 0x3FF0000000000000,
       0x0000000000000000, 0x7FFFFFFFFFFFFFFF, 0xFFFFFFFFFFFFFFFF, 0x400921FB54442D18};
-  std::vector<double> state;
+  UpdateState state;
   for (const std::uint64_t b : bits) {
     state.push_back(std::bit_cast<double>(b));
   }
@@ -477,7 +477,7 @@ TEST(WireFormatEncode, RefusesFramesOutsideTheLimits) {
   const Frame empty_state{{1, 1, 0}, Data{1, 0, 0, {}}};
   EXPECT_THROW(encode(empty_state), std::invalid_argument);
   EXPECT_THROW(encoded_size(empty_state), std::invalid_argument);
-  const Frame huge_schedule{{1, 0, 0xFFFF}, Beacon{20, 10'000, 0, std::vector<LoopId>(2000, 1)}};
+  const Frame huge_schedule{{1, 0, 0xFFFF}, Beacon{20, 10'000, 0, Schedule(1024, 1)}};
   EXPECT_THROW(encode(huge_schedule), std::invalid_argument);
   EXPECT_THROW(encoded_size(huge_schedule), std::invalid_argument);
 }

@@ -66,7 +66,7 @@ class BeaconScheduleGateway final : public GatewayMac {
   const GatewayAgeTracker& age_tracker() const { return ages_; }
   const ChannelReliability& channel_reliability() const { return reliability_; }
   // The schedule of the last beacon sent, and the absolute index of that frame's first slot.
-  const std::vector<LoopId>& current_schedule() const { return schedule_; }
+  const Schedule& current_schedule() const { return schedule_; }
   std::uint64_t current_frame_first_slot() const {
     return frame_index_ * config_.frame_length_slots;
   }
@@ -84,7 +84,7 @@ class BeaconScheduleGateway final : public GatewayMac {
   bool started_ = false;
   TimeNs frame_start_ = 0;  // of the frame of the last beacon
   std::uint64_t frame_index_ = 0;
-  std::vector<LoopId> schedule_;
+  Schedule schedule_;
   std::uint16_t next_sequence_ = 0;
   std::uint64_t beacons_sent_ = 0;
 };

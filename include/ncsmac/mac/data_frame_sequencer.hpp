@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "ncsmac/mac/frame.hpp"
 
@@ -18,15 +19,12 @@ class DataFrameSequencer {
   // `loop` 1..max_loop_id; std::invalid_argument otherwise.
   explicit DataFrameSequencer(LoopId loop);
 
-  // Makes `frame` the next frame carrying `update`, which must belong to this node's loop
-  // (std::invalid_argument otherwise: the runtime connected the wrong plant). Overwrites all
-  // of `frame`, reusing the storage of a data payload it holds (FrameList::add()).
-  void fill(Frame& frame, const Data& update) {
+  // Appends to `transmit` the next frame carrying `update`, which must belong to this node's
+  // loop (std::invalid_argument otherwise: the runtime connected the wrong plant), built in
+  // place (MacActions::transmit).
+  void send(const Data& update, std::vector<Frame>& transmit) {
     check_loop(update);
-    frame.header.sequence = next_sequence_;
-    frame.header.source = node_address(loop_);
-    frame.header.destination = gateway_address;
-    assign_payload(frame, update);
+    transmit.emplace_back(MacHeader{next_sequence_, node_address(loop_), gateway_address}, update);
     ++next_sequence_;  // unsigned: wraps at 2^16 as the header field does
     ++frames_sent_;
   }
@@ -37,7 +35,7 @@ class DataFrameSequencer {
   }
 
   LoopId loop() const { return loop_; }
-  // Frames made by fill since construction.
+  // Frames made by send since construction.
   std::uint64_t frames_sent() const { return frames_sent_; }
 
  private:

@@ -16,8 +16,8 @@
 #include <string>
 #include <type_traits>
 #include <variant>
-#include <vector>
 
+#include "ncsmac/core/bounded_vector.hpp"
 #include "ncsmac/core/step.hpp"
 
 namespace ncsmac::mac {
@@ -44,6 +44,11 @@ inline constexpr std::size_t max_frame_length_slots = 1024;  // beacon frame len
 inline constexpr std::size_t min_state_entries = 1;          // data: state dimension n
 inline constexpr std::size_t max_state_entries = 16;
 
+// The two variable-length fields, inline up to the limits above: making, copying or
+// destroying a frame never allocates, and a copy copies the used entries only.
+using Schedule = BoundedVector<LoopId, max_frame_length_slots>;
+using UpdateState = BoundedVector<double, max_state_entries>;
+
 // The MAC header without its type field: on the air the header also carries the frame type,
 // which is derived from the payload (Frame::type()) so that the two can never disagree.
 struct MacHeader {
@@ -64,7 +69,7 @@ struct Beacon {
   std::uint64_t slot_index = 0;  // absolute index of this frame's first slot since the start
   // One loop id per slot of this frame (RR, MEF), or empty for protocols without a schedule
   // (SA, ADRA); no_loop marks an unassigned slot.
-  std::vector<LoopId> schedule;
+  Schedule schedule;
 
   friend bool operator==(const Beacon&, const Beacon&) = default;
 };
@@ -88,24 +93,10 @@ struct Data {
   Step generation_step = 0;           // ν, in sampling periods since the start (may be < 0)
   // x[ν], min_state_entries..max_state_entries entries; any bit pattern (NaN, ±inf) is carried
   // unchanged. Note that operator== compares values, so a NaN entry makes two frames unequal.
-  std::vector<double> state;
+  UpdateState state;
 
   friend bool operator==(const Data&, const Data&) = default;
 };
-
-// to = from, reusing to.state's storage; a state of one entry is copied without a call to
-// memmove (the per-sample copy of a scalar loop's update). The same result as operator=.
-void assign_data_general(Data& to, const Data& from);  // any sizes: to = from
-inline void assign_data(Data& to, const Data& from) {
-  if (from.state.size() != 1 || to.state.size() != 1) {
-    assign_data_general(to, from);
-    return;
-  }
-  to.loop_id = from.loop_id;
-  to.update_sequence = from.update_sequence;
-  to.generation_step = from.generation_step;
-  to.state[0] = from.state[0];
-}
 
 // The GW confirms that it received update `acked_update_sequence` of loop `loop_id`, generated
 // at step `generation_step`; ADRA's nodes count their AoI from the last acknowledged ν.
@@ -131,26 +122,6 @@ struct Frame {
 
   friend bool operator==(const Frame&, const Frame&) = default;
 };
-
-// frame.payload = update, reusing the state's storage when the payload already is a data
-// frame's (a kept element of a FrameList): no allocation per data frame.
-inline void assign_payload(Frame& frame, const Data& update) {
-  if (auto* data = std::get_if<Data>(&frame.payload)) {
-    assign_data(*data, update);
-  } else {
-    frame.payload = update;
-  }
-}
-
-// to = from, a data payload as assign_payload writes it.
-inline void assign_frame(Frame& to, const Frame& from) {
-  to.header = from.header;
-  if (const auto* data = std::get_if<Data>(&from.payload)) {
-    assign_payload(to, *data);
-  } else {
-    to.payload = from.payload;
-  }
-}
 
 // "beacon", "poll", "data", "ack", or "unknown" for a value outside the enum.
 const char* name(FrameType type);

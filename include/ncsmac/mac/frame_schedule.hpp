@@ -6,7 +6,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
-#include <vector>
 
 #include "ncsmac/mac/frame.hpp"
 #include "ncsmac/mac/ranking_policy.hpp"
@@ -18,9 +17,10 @@ namespace ncsmac::mac {
 // slots from t = 1 with i*[1] = 1; this is the same rule on a grid that starts at 0.
 LoopId round_robin_loop(std::uint64_t slot, std::size_t loop_count);
 
-// The round-robin schedule of the frame whose first slot is `first_slot`.
-std::vector<LoopId> round_robin_schedule(std::uint64_t first_slot, std::uint16_t frame_length_slots,
-                                         std::size_t loop_count);
+// The round-robin schedule of the frame whose first slot is `first_slot`. Both schedules
+// have frame_length_slots ≤ max_frame_length_slots entries (std::length_error beyond).
+Schedule round_robin_schedule(std::uint64_t first_slot, std::uint16_t frame_length_slots,
+                              std::size_t loop_count);
 
 // MEF's schedule (paper: the GW "allocates each of those 20 slots in advance as if all
 // transmissions were to be successful"), greedy slot by slot: slot k goes to
@@ -28,7 +28,7 @@ std::vector<LoopId> round_robin_schedule(std::uint64_t first_slot, std::uint16_t
 // chosen loop's becomes 1. `frame_start` holds each loop's view at the frame's start (Δ̃ from
 // the GatewayAgeTracker, r from ChannelReliability); reliabilities are kept for the whole frame.
 // Assumes one slot = one sampling period (the paper: both 10 ms).
-std::vector<LoopId> greedy_schedule(std::span<const LoopView> frame_start,
-                                    std::uint16_t frame_length_slots, const RankingPolicy& policy);
+Schedule greedy_schedule(std::span<const LoopView> frame_start, std::uint16_t frame_length_slots,
+                         const RankingPolicy& policy);
 
 }  // namespace ncsmac::mac

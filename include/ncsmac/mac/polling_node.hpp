@@ -29,13 +29,8 @@ class PollingNode final : public NodeMac {
   std::uint64_t data_frames_sent() const { return data_frames_sent_; }
 
  private:
-  // handle_update beyond the scalar case: the first update, or a state of another size. Out
-  // of line, so that the scalar case needs no stack frame.
-  [[gnu::noinline]] void hold(const Data& update);
-
   LoopId loop_;
   std::optional<Data> newest_;
-  bool scalar_held_ = false;  // newest_ holds a state of one entry
   std::optional<Data> last_sent_;
   std::uint16_t next_sequence_ = 0;
   std::uint64_t data_frames_sent_ = 0;

@@ -73,7 +73,7 @@ class RandomAccessGateway final : public GatewayMac {
 
  private:
   void send_beacon(std::uint64_t frame_index, MacActions& out);
-  Frame next_frame(NodeAddress destination);
+  MacHeader next_header(NodeAddress destination);
 
   RandomAccessGatewayConfig config_;
   std::optional<TimeNs> start_time_;

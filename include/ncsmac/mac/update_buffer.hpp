@@ -22,11 +22,10 @@ class UpdateBuffer {
                         std::size_t fcfs_capacity = 64);
 
   // Stores `update`; returns how many stored updates it pushed out (0 or 1). Inline: a
-  // node calls it for every sample, and LCFS writes the one update in place, reusing the
-  // state vector's storage (no allocation per sample, also after drop_front()).
+  // node calls it for every sample, and LCFS writes the one update in place.
   std::size_t push(const Data& update) {
     if (discipline_ != QueueDiscipline::lcfs) return push_fcfs(update);
-    assign_data(lcfs_update_, update);
+    lcfs_update_ = update;
     const std::size_t replaced = lcfs_held_ ? 1 : 0;
     discarded_ += replaced;
     lcfs_held_ = true;
@@ -40,8 +39,8 @@ class UpdateBuffer {
   const Data& front() const {
     return discipline_ == QueueDiscipline::lcfs ? lcfs_update_ : updates_.front();
   }
-  // Removes front(), keeping an LCFS buffer's state storage for the next push (a node sends
-  // a copy of front(), then drops it). Requires !empty() (std::logic_error).
+  // Removes front() (a node sends a copy of front(), then drops it). Requires !empty()
+  // (std::logic_error).
   void drop_front() {
     if (discipline_ == QueueDiscipline::lcfs && lcfs_held_) {
       lcfs_held_ = false;
