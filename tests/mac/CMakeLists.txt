@@ -22,3 +22,6 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac."
   update_buffer_test.cpp
   wire_format_test.cpp
 )
+
+# Its own program: it replaces the global operator new to count allocations.
+ncsmac_add_test_program(mac_allocation_tests TEST_PREFIX "mac." frame_allocation_test.cpp)

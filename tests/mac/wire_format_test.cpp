@@ -439,6 +439,12 @@ TEST(WireFormatRejects, FieldsOutsideTheFrameLimits) {
   EXPECT_EQ(outcome(beacon(20, 0, {})), "bad_field");
   EXPECT_EQ(outcome(beacon(3, 10'000, {1, 2})), "bad_field");
   EXPECT_EQ(outcome(beacon(2, 10'000, {1, 0xFFFF})), "bad_field");
+  // Schedule counts past the 1024 entries a beacon can hold, rejected before they are stored.
+  EXPECT_EQ(outcome(beacon(1024, 10'000, std::vector<std::uint16_t>(1024, 1))), "ok");
+  EXPECT_EQ(outcome(beacon(1024, 10'000, std::vector<std::uint16_t>(1025, 1))), "bad_field");
+  EXPECT_EQ(outcome(beacon(1024, 10'000, std::vector<std::uint16_t>(30'000, 1))), "bad_field");
+  EXPECT_THAT(decode(beacon(1024, 10'000, std::vector<std::uint16_t>(1025, 1))).error().message,
+              HasSubstr("beacon.schedule has 1025 entries"));
 
   const auto data = [](std::uint16_t loop, std::size_t entries) {
     RawBytes out;
