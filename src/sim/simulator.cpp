@@ -63,12 +63,15 @@ struct Radio {
     --count;
     sending = false;
   }
-  // Doubles the ring, its frames in order from element 0.
+  // Doubles the ring, its frames in order from element 0. The free elements start as copies
+  // of a poll, which writes a few bytes each: a default Frame (a value-initialised beacon)
+  // would zero all of its 2 KiB of inline schedule.
   void grow() {
-    std::vector<Frame> grown(std::max<std::size_t>(2, 2 * ring.size()));
-    for (std::size_t k = 0; k < count; ++k) {
-      grown[k] = std::move(ring[(head + k) & (ring.size() - 1)]);
-    }
+    const std::size_t size = std::max<std::size_t>(2, 2 * ring.size());
+    std::vector<Frame> grown;
+    grown.reserve(size);
+    for (std::size_t k = 0; k < count; ++k) grown.push_back(ring[(head + k) & (ring.size() - 1)]);
+    grown.resize(size, Frame{mac::MacHeader{}, mac::Poll{}});
     ring = std::move(grown);
     head = 0;
   }
