@@ -9,7 +9,7 @@
 namespace ncsmac::mac {
 
 BeaconScheduleNode::BeaconScheduleNode(LoopId loop, BeaconScheduleNodeConfig config)
-    : loop_(loop), config_(config), buffer_(config.queue, config.fcfs_capacity) {
+    : loop_(loop), buffer_(config.queue, config.fcfs_capacity), config_(config) {
   if (loop == no_loop || loop > max_loop_id) {
     throw std::invalid_argument("BeaconScheduleNode: loop must be in 1..max_loop_id, got " +
                                 std::to_string(loop));

@@ -62,12 +62,9 @@ class BeaconScheduleNode final : public NodeMac {
   // it would make every sample save and restore the registers the walk needs.
   [[gnu::noinline]] void update_wakeup(TimeNs now);
 
+  // The members a sample touches come first (handle_update: the walk's check and the buffer's
+  // head), so that most samples read and write the node's first two cache lines only.
   LoopId loop_;
-  BeaconScheduleNodeConfig config_;
-  SlotClock clock_;
-  UpdateBuffer buffer_;
-  std::optional<std::uint64_t> decided_through_;  // the last slot decided with knowledge
-  std::optional<TimeNs> next_wakeup_;
   // The last walk of update_wakeup: it started at slot walk_start_ and ended at walk_end_ (the
   // slot it found, or where it learnt that it cannot know), judging every slot between as not
   // this loop's. While the clock and decided_through_ stay unchanged, a walk starting in
@@ -75,6 +72,11 @@ class BeaconScheduleNode final : public NodeMac {
   bool walk_valid_ = false;
   TimeNs walk_made_at_ = 0;
   TimeNs walk_end_start_ = 0;  // clock_.slot_start(walk_end_)
+  UpdateBuffer buffer_;
+  BeaconScheduleNodeConfig config_;
+  SlotClock clock_;
+  std::optional<std::uint64_t> decided_through_;  // the last slot decided with knowledge
+  std::optional<TimeNs> next_wakeup_;
   std::uint64_t walk_start_ = 0;
   std::uint64_t walk_end_ = 0;
   std::uint16_t next_sequence_ = 0;

@@ -56,14 +56,16 @@ class UpdateBuffer {
   std::size_t push_fcfs(const Data& update);
   void drop_fcfs_front();  // or throws for an empty buffer
 
+  // What push() touches first, then the update's head (ids, ν, the first state entries): the
+  // per-sample path of an LCFS buffer reads and writes one or two cache lines.
   QueueDiscipline discipline_;
-  std::size_t capacity_;
+  bool lcfs_held_ = false;
+  std::uint64_t discarded_ = 0;
   // LCFS: the one held update, kept in place (not in the deque: size() and front() of a
   // deque cost more than the copy itself on the per-sample path).
   Data lcfs_update_;
-  bool lcfs_held_ = false;
+  std::size_t capacity_;
   std::deque<Data> updates_;  // FCFS
-  std::uint64_t discarded_ = 0;
 };
 
 }  // namespace ncsmac::mac
