@@ -9,7 +9,7 @@
 namespace ncsmac::mac {
 
 BeaconScheduleNode::BeaconScheduleNode(LoopId loop, BeaconScheduleNodeConfig config)
-    : loop_(loop), config_(config), buffer_(config.queue, config.fcfs_capacity) {
+    : loop_(loop), buffer_(config.queue, config.fcfs_capacity), config_(config) {
   if (loop == no_loop || loop > max_loop_id) {
     throw std::invalid_argument("BeaconScheduleNode: loop must be in 1..max_loop_id, got " +
                                 std::to_string(loop));
@@ -63,9 +63,8 @@ void BeaconScheduleNode::decide(std::uint64_t slot, MacActions& out) {
   decided_through_ = slot;
   walk_valid_ = false;
   if (!*mine || buffer_.empty()) return;
-  Frame& frame = out.transmit.add();
-  frame.header = MacHeader{next_sequence_++, node_address(loop_), gateway_address};
-  assign_payload(frame, buffer_.front());
+  out.transmit.emplace_back(MacHeader{next_sequence_++, node_address(loop_), gateway_address},
+                            buffer_.front());
   buffer_.drop_front();
   ++data_frames_sent_;
 }

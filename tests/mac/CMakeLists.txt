@@ -11,7 +11,6 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac." LINKS ncsmac_mac
   frame_schedule_test.cpp
   frame_test.cpp
   gateway_loop_views_test.cpp
-  kept_list_test.cpp
   random_access_gateway_test.cpp
   random_access_network_test.cpp
   gateway_age_tracker_test.cpp
@@ -26,3 +25,7 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac." LINKS ncsmac_mac
   update_buffer_test.cpp
   wire_format_test.cpp
 )
+
+# Its own program: it replaces the global operator new to count allocations.
+ncsmac_add_test_program(mac_allocation_tests TEST_PREFIX "mac." LINKS ncsmac_mac
+  SOURCES frame_allocation_test.cpp)
