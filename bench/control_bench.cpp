@@ -30,7 +30,7 @@ void run_loop_steps(benchmark::State& state, const char* class_name) {
     benchmark::DoNotOptimize(loop.input().data());
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["mean_aoi"] = loop.metrics().mean_age();
+  state.counters["mean_aoi"] = loop.metrics().mean_aoi();
 }
 
 void BM_ScalarLoopStep(benchmark::State& state) { run_loop_steps(state, "hard"); }

@@ -30,13 +30,13 @@ void run_simulations(benchmark::State& state, const SimulationConfig& config) {
   std::int64_t loop_steps = 0;
   std::int64_t runs = 0;
   std::int64_t diverged = 0;
-  double mean_age = 0;
+  double mean_aoi = 0;
   for (auto _ : state) {
     RunResult result = simulate(config, 0);
     const Step counted = result.diverged ? result.steps_simulated - 1 : result.steps_simulated;
     loop_steps += counted * n;
     diverged += result.diverged ? 1 : 0;
-    mean_age = result.network.mean_age;
+    mean_aoi = result.network.mean_aoi;
     ++runs;
     benchmark::DoNotOptimize(result);
   }
@@ -45,7 +45,7 @@ void run_simulations(benchmark::State& state, const SimulationConfig& config) {
   state.counters["steps_per_run"] =
       runs > 0 ? static_cast<double>(loop_steps) / static_cast<double>(runs * n) : 0.0;
   state.counters["diverged_runs"] = static_cast<double>(diverged);
-  state.counters["mean_aoi"] = mean_age;
+  state.counters["mean_aoi"] = mean_aoi;
   // Wall-clock cost of one simulated second of the whole network.
   state.counters["sim_s"] = benchmark::Counter(
       static_cast<double>(loop_steps) / static_cast<double>(n) *

@@ -32,15 +32,15 @@ KpiMeans network_metrics(std::span<const LoopMetrics> loops) {
   KpiMeans network;
   if (loops.empty()) return network;
   for (const LoopMetrics& loop : loops) {
-    network.mean_age += loop.mean_age();
+    network.mean_aoi += loop.mean_aoi();
     network.mean_mse += loop.mean_mse();
     network.mean_nmse += loop.mean_nmse();
     network.mean_estimation_error_sq += loop.mean_estimation_error_sq();
     network.mean_lqg_cost += loop.mean_lqg_cost();
-    network.max_age = std::max(network.max_age, loop.max_age());
+    network.max_aoi = std::max(network.max_aoi, loop.max_aoi());
   }
   const auto n = static_cast<double>(loops.size());
-  network.mean_age /= n;
+  network.mean_aoi /= n;
   network.mean_mse /= n;
   network.mean_nmse /= n;
   network.mean_estimation_error_sq /= n;

@@ -89,8 +89,8 @@ TEST(ControlLoop, DelayOneUpdatesGiveAgeOneAndFiniteCost) {
     }
     const LoopMetrics& m = loop.metrics();
     EXPECT_EQ(m.samples(), 2000) << name;
-    EXPECT_EQ(m.mean_age(), 1.0) << name;
-    EXPECT_EQ(m.max_age(), 1) << name;
+    EXPECT_EQ(m.mean_aoi(), 1.0) << name;
+    EXPECT_EQ(m.max_aoi(), 1) << name;
     // Δ ≡ 1 ⇒ MSE = MSE(1) = tr Σ and nMSE = 1 (eq. normalizedMSE), up to the rounding of
     // summing 2000 equal terms (≤ 2000 ε relative).
     EXPECT_NEAR(m.mean_mse(), d.system.sigma().trace(), 1e-12 * d.system.sigma().trace()) << name;
@@ -181,8 +181,8 @@ TEST(ControlLoop, ModelMseMatchesEmpiricalSquaredError) {
       run_fixed_delay(loop, window.last + 1, age);
       const LoopMetrics& m = loop.metrics();
       ASSERT_EQ(m.samples(), kPeriods);
-      ASSERT_EQ(m.mean_age(), static_cast<double>(age)) << name;
-      ASSERT_EQ(m.max_age(), age) << name;
+      ASSERT_EQ(m.mean_aoi(), static_cast<double>(age)) << name;
+      ASSERT_EQ(m.max_aoi(), age) << name;
       const double mse = loop.error_model().mse(age);
       // Mean of 50000 equal terms: exact up to the summation's ≤ 50000 ε relative.
       EXPECT_NEAR(m.mean_mse(), mse, 1e-10 * mse) << name << " age " << age;
@@ -261,8 +261,8 @@ void expect_identical(const RunResult& a, const RunResult& b, const std::string&
     ASSERT_TRUE(a.states[t] == b.states[t]) << what << " differs at t=" << t;
   }
   EXPECT_EQ(a.metrics.samples(), b.metrics.samples()) << what;
-  EXPECT_EQ(a.metrics.mean_age(), b.metrics.mean_age()) << what;
-  EXPECT_EQ(a.metrics.max_age(), b.metrics.max_age()) << what;
+  EXPECT_EQ(a.metrics.mean_aoi(), b.metrics.mean_aoi()) << what;
+  EXPECT_EQ(a.metrics.max_aoi(), b.metrics.max_aoi()) << what;
   EXPECT_EQ(a.metrics.mean_mse(), b.metrics.mean_mse()) << what;
   EXPECT_EQ(a.metrics.mean_nmse(), b.metrics.mean_nmse()) << what;
   EXPECT_EQ(a.metrics.mean_estimation_error_sq(), b.metrics.mean_estimation_error_sq()) << what;
@@ -275,7 +275,7 @@ TEST(ControlLoop, SameSeedGivesBitIdenticalRuns) {
   const RunResult second = run_alone(d, kSeed, 3);
   expect_identical(first, second, "same seed");
   // The pattern really varies the AoI, so the comparison covers replays and idle steps.
-  EXPECT_GT(first.metrics.max_age(), 2);
+  EXPECT_GT(first.metrics.max_aoi(), 2);
 }
 
 TEST(ControlLoop, DifferentSeedOrLoopGivesDifferentRuns) {

@@ -41,12 +41,12 @@ TEST(EvaluationWindow, DefaultIsThePapersWindow) {
 TEST(LoopMetrics, NoSamplesGiveNaN) {
   const LoopMetrics m;
   EXPECT_EQ(m.samples(), 0);
-  EXPECT_TRUE(std::isnan(m.mean_age()));
+  EXPECT_TRUE(std::isnan(m.mean_aoi()));
   EXPECT_TRUE(std::isnan(m.mean_mse()));
   EXPECT_TRUE(std::isnan(m.mean_nmse()));
   EXPECT_TRUE(std::isnan(m.mean_estimation_error_sq()));
   EXPECT_TRUE(std::isnan(m.mean_lqg_cost()));
-  EXPECT_EQ(m.max_age(), 0);
+  EXPECT_EQ(m.max_aoi(), 0);
 }
 
 TEST(LoopMetrics, SamplesOutsideTheWindowAreIgnored) {
@@ -55,7 +55,7 @@ TEST(LoopMetrics, SamplesOutsideTheWindowAreIgnored) {
   m.record(2501, sample_at(2501));
   m.record(-3, sample_at(-3));
   EXPECT_EQ(m.samples(), 0);
-  EXPECT_TRUE(std::isnan(m.mean_age()));
+  EXPECT_TRUE(std::isnan(m.mean_aoi()));
 }
 
 TEST(LoopMetrics, MeansOverThePapersWindow) {
@@ -72,8 +72,8 @@ TEST(LoopMetrics, MeansOverThePapersWindow) {
   EXPECT_DOUBLE_EQ(m.mean_nmse(), 0.5 * 1500.5);
   EXPECT_DOUBLE_EQ(m.mean_estimation_error_sq(), (S(2500) - S(500)) / 2000.0);
   EXPECT_DOUBLE_EQ(m.mean_lqg_cost(), 3.0);
-  EXPECT_DOUBLE_EQ(m.mean_age(), (285.0 * 28.0 + 21.0) / 2000.0);
-  EXPECT_EQ(m.max_age(), 7);
+  EXPECT_DOUBLE_EQ(m.mean_aoi(), (285.0 * 28.0 + 21.0) / 2000.0);
+  EXPECT_EQ(m.max_aoi(), 7);
 }
 
 TEST(LoopMetrics, MaxAgeOnlyCountsTheWindow) {
@@ -87,24 +87,24 @@ TEST(LoopMetrics, MaxAgeOnlyCountsTheWindow) {
   m.record(20, s);
   s.age = 50;
   m.record(21, s);  // outside
-  EXPECT_EQ(m.max_age(), 9);
-  EXPECT_DOUBLE_EQ(m.mean_age(), 6.5);
+  EXPECT_EQ(m.max_aoi(), 9);
+  EXPECT_DOUBLE_EQ(m.mean_aoi(), 6.5);
   EXPECT_EQ(m.window().first, 10);
   EXPECT_EQ(m.window().last, 20);
 }
 
 TEST(LoopMetrics, MeansGatherTheAccessorsAndAreNanWithoutSamples) {
   LoopMetrics m(EvaluationWindow{1, 3});
-  EXPECT_TRUE(std::isnan(m.means().mean_age));
+  EXPECT_TRUE(std::isnan(m.means().mean_aoi));
   EXPECT_TRUE(std::isnan(m.means().mean_lqg_cost));
   for (Step t = 1; t <= 3; ++t) m.record(t, sample_at(t, 2.0 * static_cast<double>(t)));
   const KpiMeans means = m.means();
-  EXPECT_EQ(means.mean_age, m.mean_age());
+  EXPECT_EQ(means.mean_aoi, m.mean_aoi());
   EXPECT_EQ(means.mean_mse, m.mean_mse());
   EXPECT_EQ(means.mean_nmse, m.mean_nmse());
   EXPECT_EQ(means.mean_estimation_error_sq, m.mean_estimation_error_sq());
   EXPECT_EQ(means.mean_lqg_cost, m.mean_lqg_cost());
-  EXPECT_EQ(means.max_age, m.max_age());
+  EXPECT_EQ(means.max_aoi, m.max_aoi());
   EXPECT_NE(means.mean_mse, means.mean_lqg_cost);  // the fields are not one value repeated
 }
 
@@ -130,13 +130,13 @@ TEST(NetworkMetrics, MeanOverLoopsEqualsDoubleSumOfThePaper) {
   }
   const KpiMeans net = network_metrics(loops);
   const double n = 3.0 * 100.0;
-  EXPECT_DOUBLE_EQ(net.mean_age, age_sum / n);
+  EXPECT_DOUBLE_EQ(net.mean_aoi, age_sum / n);
   EXPECT_DOUBLE_EQ(net.mean_mse, mse_sum / n);
   EXPECT_DOUBLE_EQ(net.mean_nmse, nmse_sum / n);
   EXPECT_DOUBLE_EQ(net.mean_estimation_error_sq, error_sum / n);
   EXPECT_DOUBLE_EQ(net.mean_lqg_cost, lqg_sum / n);
-  EXPECT_EQ(net.max_age, max_age);
-  EXPECT_EQ(net.max_age, 17);  // loop 2: ages up to 7 + 10
+  EXPECT_EQ(net.max_aoi, max_age);
+  EXPECT_EQ(net.max_aoi, 17);  // loop 2: ages up to 7 + 10
 }
 
 TEST(NetworkMetrics, LoopsWeighEqually) {

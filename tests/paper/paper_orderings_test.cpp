@@ -29,7 +29,7 @@ Kpis run(const std::string& scenario, const std::vector<std::string>& overrides)
   const auto runs = experiment::run_repetitions(s.simulation, s.repetitions);
   std::vector<double> aoi, mse, lqg;
   for (const sim::RunResult& r : runs) {
-    aoi.push_back(r.network.mean_age);
+    aoi.push_back(r.network.mean_aoi);
     mse.push_back(r.network.mean_mse);
     lqg.push_back(r.network.mean_lqg_cost);
   }

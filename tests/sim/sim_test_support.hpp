@@ -60,12 +60,12 @@ inline void expect_identical(const RunResult& a, const RunResult& b) {
     const LoopResult& x = a.loops[i];
     const LoopResult& y = b.loops[i];
     EXPECT_EQ(x.class_name, y.class_name);
-    EXPECT_EQ(x.mean_age, y.mean_age);
+    EXPECT_EQ(x.mean_aoi, y.mean_aoi);
     EXPECT_EQ(x.mean_mse, y.mean_mse);
     EXPECT_EQ(x.mean_nmse, y.mean_nmse);
     EXPECT_EQ(x.mean_estimation_error_sq, y.mean_estimation_error_sq);
     EXPECT_EQ(x.mean_lqg_cost, y.mean_lqg_cost);
-    EXPECT_EQ(x.max_age, y.max_age);
+    EXPECT_EQ(x.max_aoi, y.max_aoi);
     EXPECT_EQ(x.transmissions, y.transmissions);
     EXPECT_EQ(x.deliveries, y.deliveries);
     EXPECT_EQ(x.collisions, y.collisions);
@@ -73,12 +73,12 @@ inline void expect_identical(const RunResult& a, const RunResult& b) {
     EXPECT_EQ(x.half_duplex_losses, y.half_duplex_losses);
     EXPECT_EQ(x.delivery_share, y.delivery_share);
   }
-  EXPECT_EQ(a.network.mean_age, b.network.mean_age);
+  EXPECT_EQ(a.network.mean_aoi, b.network.mean_aoi);
   EXPECT_EQ(a.network.mean_mse, b.network.mean_mse);
   EXPECT_EQ(a.network.mean_nmse, b.network.mean_nmse);
   EXPECT_EQ(a.network.mean_estimation_error_sq, b.network.mean_estimation_error_sq);
   EXPECT_EQ(a.network.mean_lqg_cost, b.network.mean_lqg_cost);
-  EXPECT_EQ(a.network.max_age, b.network.max_age);
+  EXPECT_EQ(a.network.max_aoi, b.network.max_aoi);
   EXPECT_EQ(a.transmissions, b.transmissions);
   EXPECT_EQ(a.deliveries, b.deliveries);
   EXPECT_EQ(a.collisions, b.collisions);

@@ -60,12 +60,12 @@ std::uint64_t digest_of(const RunResult& r) {
   d.u64(r.loops.size());
   for (const LoopResult& l : r.loops) {
     d.str(l.class_name);
-    d.f64(l.mean_age);
+    d.f64(l.mean_aoi);
     d.f64(l.mean_mse);
     d.f64(l.mean_nmse);
     d.f64(l.mean_estimation_error_sq);
     d.f64(l.mean_lqg_cost);
-    d.i64(l.max_age);
+    d.i64(l.max_aoi);
     d.u64(l.transmissions);
     d.u64(l.deliveries);
     d.u64(l.collisions);
@@ -73,12 +73,12 @@ std::uint64_t digest_of(const RunResult& r) {
     d.u64(l.half_duplex_losses);
     d.f64(l.delivery_share);
   }
-  d.f64(r.network.mean_age);
+  d.f64(r.network.mean_aoi);
   d.f64(r.network.mean_mse);
   d.f64(r.network.mean_nmse);
   d.f64(r.network.mean_estimation_error_sq);
   d.f64(r.network.mean_lqg_cost);
-  d.i64(r.network.max_age);
+  d.i64(r.network.max_aoi);
   d.u64(r.transmissions);
   d.u64(r.deliveries);
   d.u64(r.collisions);

@@ -26,7 +26,7 @@ using testing::standard_error;
 
 std::vector<double> network_ages(const std::vector<RunResult>& runs) {
   std::vector<double> ages;
-  for (const RunResult& r : runs) ages.push_back(r.network.mean_age);
+  for (const RunResult& r : runs) ages.push_back(r.network.mean_aoi);
   return ages;
 }
 
@@ -45,12 +45,12 @@ TEST(SimulatorTheory, RoundRobinMeanAoiIsExactlyHalfOfNPlusOne) {
     const RunResult result = simulate(config, 0);
     const double expected = theory::round_robin_mean_aoi(n);
     EXPECT_DOUBLE_EQ(expected, (n + 1) / 2.0);
-    EXPECT_NEAR(result.network.mean_age, expected, 1e-9);
-    EXPECT_EQ(result.network.max_age, n);
+    EXPECT_NEAR(result.network.mean_aoi, expected, 1e-9);
+    EXPECT_EQ(result.network.max_aoi, n);
     EXPECT_EQ(result.collisions, 0u);
     for (const LoopResult& loop : result.loops) {
-      EXPECT_NEAR(loop.mean_age, expected, 1e-9);
-      EXPECT_EQ(loop.max_age, n);
+      EXPECT_NEAR(loop.mean_aoi, expected, 1e-9);
+      EXPECT_EQ(loop.max_aoi, n);
     }
   }
 }
@@ -259,7 +259,7 @@ TEST(Simulator, DeliverySharesAreZeroWithoutDeliveries) {
   for (const LoopResult& loop : result.loops) {
     EXPECT_EQ(loop.transmissions, 0u);
     EXPECT_EQ(loop.delivery_share, 0.0);
-    EXPECT_EQ(loop.max_age, 99);  // nothing arrives: Δ[t] = t
+    EXPECT_EQ(loop.max_aoi, 99);  // nothing arrives: Δ[t] = t
   }
 }
 
@@ -402,8 +402,8 @@ TEST(SimulatorTheory, MefByAgeWithIdenticalLoopsIsRoundRobin) {
     config.window = EvaluationWindow{101, 100 + 60 * n};
     config.step_count = config.window.last + 1;
     const RunResult result = simulate(config, 0);
-    std::printf("MEF(age) N=%d: %.6f\n", n, result.network.mean_age);
-    EXPECT_NEAR(result.network.mean_age, (n + 1) / 2.0, 1e-9);
+    std::printf("MEF(age) N=%d: %.6f\n", n, result.network.mean_aoi);
+    EXPECT_NEAR(result.network.mean_aoi, (n + 1) / 2.0, 1e-9);
   }
 }
 
@@ -423,8 +423,8 @@ TEST(SimulatorTheory, PollingByAgeWithIdenticalLoopsIsRoundRobin) {
       config.step_count = config.window.last + 1;
       const RunResult result = simulate(config, 0);
       std::printf("%s(age) ideal N=%d: %.6f\n", std::string(to_string(name)).c_str(), n,
-                  result.network.mean_age);
-      EXPECT_NEAR(result.network.mean_age, (n + 1) / 2.0, 1e-9);
+                  result.network.mean_aoi);
+      EXPECT_NEAR(result.network.mean_aoi, (n + 1) / 2.0, 1e-9);
     }
   }
 }

@@ -48,7 +48,7 @@ PointRecord point(std::size_t id, std::size_t repetitions = 2) {
 sim::RunResult result(std::uint64_t repetition, double aoi) {
   sim::RunResult r;
   r.repetition = repetition;
-  r.network.mean_age = aoi;
+  r.network.mean_aoi = aoi;
   r.network.mean_lqg_cost = std::numeric_limits<double>::infinity();
   r.loops.resize(2);
   r.loops[0].class_name = "easy";

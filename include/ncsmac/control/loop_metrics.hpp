@@ -35,12 +35,12 @@ double lqg_stage_cost(const Matrix& Q, const Matrix& R, const Vector& x, const V
 // The KPIs' means over the evaluation window and the largest AoI in it, of one loop
 // (LoopMetrics::means) or of the network (network_metrics).
 struct KpiMeans {
-  double mean_age = 0;
+  double mean_aoi = 0;
   double mean_mse = 0;
   double mean_nmse = 0;
   double mean_estimation_error_sq = 0;
   double mean_lqg_cost = 0;
-  Step max_age = 0;
+  Step max_aoi = 0;
 };
 
 class LoopMetrics {
@@ -51,25 +51,25 @@ class LoopMetrics {
   void record(Step t, const LoopStepSample& sample) {
     if (!window_.contains(t)) return;
     ++samples_;
-    age_sum_ += static_cast<double>(sample.age);
+    aoi_sum_ += static_cast<double>(sample.age);
     mse_sum_ += sample.mse;
     nmse_sum_ += sample.nmse;
     error_sum_ += sample.estimation_error_sq;
     lqg_sum_ += sample.lqg_cost;
-    max_age_ = std::max(max_age_, sample.age);
+    max_aoi_ = std::max(max_aoi_, sample.age);
   }
 
   Step samples() const { return samples_; }
   // Means over the recorded samples; NaN when none was recorded.
-  double mean_age() const { return mean(age_sum_); }
+  double mean_aoi() const { return mean(aoi_sum_); }
   double mean_mse() const { return mean(mse_sum_); }
   double mean_nmse() const { return mean(nmse_sum_); }
   double mean_estimation_error_sq() const { return mean(error_sum_); }
   double mean_lqg_cost() const { return mean(lqg_sum_); }
-  Step max_age() const { return max_age_; }
+  Step max_aoi() const { return max_aoi_; }
   KpiMeans means() const {
-    return {mean_age(), mean_mse(), mean_nmse(), mean_estimation_error_sq(), mean_lqg_cost(),
-            max_age_};
+    return {mean_aoi(), mean_mse(), mean_nmse(), mean_estimation_error_sq(), mean_lqg_cost(),
+            max_aoi_};
   }
   const EvaluationWindow& window() const { return window_; }
 
@@ -78,11 +78,11 @@ class LoopMetrics {
 
   EvaluationWindow window_;
   Step samples_ = 0;
-  double age_sum_ = 0, mse_sum_ = 0, nmse_sum_ = 0, error_sum_ = 0, lqg_sum_ = 0;
-  Step max_age_ = 0;
+  double aoi_sum_ = 0, mse_sum_ = 0, nmse_sum_ = 0, error_sum_ = 0, lqg_sum_ = 0;
+  Step max_aoi_ = 0;
 };
 
-// The network-wide means: each loop weighs equally (the loops share one window); max_age is
+// The network-wide means: each loop weighs equally (the loops share one window); max_aoi is
 // the largest of any loop.
 KpiMeans network_metrics(std::span<const LoopMetrics> loops);
 

@@ -11,7 +11,7 @@
 
 namespace ncsmac::sim {
 
-// One loop: its KPIs' means (KpiMeans: mean_age, ..., max_age) and its frames.
+// One loop: its KPIs' means (KpiMeans: mean_aoi, ..., max_aoi) and its frames.
 struct LoopResult : KpiMeans {
   std::string class_name;
   // Over the whole run: data frames the node sent, updates the GW received from it, and why
