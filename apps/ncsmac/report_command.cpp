@@ -1,5 +1,6 @@
 #include "report_command.hpp"
 
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <iostream>
@@ -8,6 +9,7 @@
 
 #include "json_number.hpp"
 #include "ncsmac/sim/confidence_interval.hpp"
+#include "ncsmac/sim/run_kpis.hpp"
 
 namespace ncsmac::cli {
 namespace {
@@ -18,11 +20,10 @@ struct ReportOptions {
   std::string csv_table;
 };
 
-// The network KPIs the summary shows, as columns of the repetitions table.
-const std::vector<std::pair<std::string, std::string>> kColumns = {
-    {"mean_aoi", "mean AoI"},      {"mean_mse", "MSE"},           {"mean_nmse", "nMSE"},
-    {"mean_lqg_cost", "LQG cost"}, {"max_aoi", "max AoI"},        {"deliveries", "deliveries"},
-    {"collisions", "collisions"},  {"mean_poll_round_trip_ms", "poll RTT ms"}};
+// The network KPIs the text summary shows (the JSON has all of sim::kRepetitionKpis).
+constexpr std::array<const Kpi<sim::RunResult>*, 3> kTableKpis = {
+    &kpi_named(sim::kRepetitionKpis, "mean_aoi"), &kpi_named(sim::kRepetitionKpis, "mean_mse"),
+    &kpi_named(sim::kRepetitionKpis, "mean_lqg_cost")};
 
 std::string estimate_text(const sim::Estimate& e) {
   if (e.count == 0) return fmt::format("{:>21}", "-");
@@ -45,11 +46,12 @@ void print_store_report(store::ResultStore& store, bool json, std::ostream& out)
       nlohmann::json point = {{"point_id", p.point_id}, {"label", p.label},   {"protocol", p.protocol},
                               {"loops", p.loops},       {"status", p.status}, {"repetitions", p.finished}};
       if (!p.error.empty()) point["error"] = p.error;
-      for (const auto& [column, title] : kColumns) {
-        const auto values = store.repetition_column(p.point_id, column);
-        const sim::Estimate e = sim::estimate_mean(values);
+      for (const Kpi<sim::RunResult>& kpi : sim::kRepetitionKpis) {
+        const std::string column(kpi.name);
+        const sim::Estimate e = sim::estimate_mean(store.repetition_column(p.point_id, column));
         point["network"][column] = {{"mean", number_json(e.mean)},
-                                    {"ci99_half_width", number_json(e.half_width)}};
+                                    {"ci99_half_width", number_json(e.half_width)},
+                                    {"unit", kpi.unit}};
       }
       double diverged = 0;
       for (const double d : store.repetition_column(p.point_id, "diverged")) diverged += d;
@@ -68,19 +70,18 @@ void print_store_report(store::ResultStore& store, bool json, std::ostream& out)
                      experiment.name, experiment.file, points.size(), done, failed);
   std::size_t label_width = 5;
   for (const store::StoredPoint& p : points) label_width = std::max(label_width, p.label.size());
-  out << fmt::format("{:>4}  {:<{}}  {:<7} {:>5}  {:^21} {:^21} {:^21} {:>8}\n", "#", "point", label_width,
-                     "status", "reps", "mean AoI", "MSE", "LQG cost", "diverged");
+  out << fmt::format("{:>4}  {:<{}}  {:<7} {:>5} ", "#", "point", label_width, "status", "reps");
+  for (const auto* kpi : kTableKpis) out << fmt::format(" {:^21}", kpi->name);
+  out << fmt::format(" {:>8}\n", "diverged");
   for (const store::StoredPoint& p : points) {
-    const auto column = [&](const std::string& name) {
-      return sim::estimate_mean(store.repetition_column(p.point_id, name));
-    };
     double diverged = 0;
     for (const double d : store.repetition_column(p.point_id, "diverged")) diverged += d;
-    out << fmt::format("{:>4}  {:<{}}  {:<7} {:>5}  {} {} {} {:>8}\n", p.point_id,
-                       p.label.empty() ? p.protocol : p.label, label_width, p.status,
-                       fmt::format("{}/{}", p.finished, p.repetitions), estimate_text(column("mean_aoi")),
-                       estimate_text(column("mean_mse")), estimate_text(column("mean_lqg_cost")),
-                       static_cast<long>(diverged));
+    out << fmt::format("{:>4}  {:<{}}  {:<7} {:>5} ", p.point_id, p.label.empty() ? p.protocol : p.label,
+                       label_width, p.status, fmt::format("{}/{}", p.finished, p.repetitions));
+    for (const auto* kpi : kTableKpis) {
+      out << ' ' << estimate_text(sim::estimate_mean(store.repetition_column(p.point_id, std::string(kpi->name))));
+    }
+    out << fmt::format(" {:>8}\n", static_cast<long>(diverged));
     if (!p.error.empty()) out << fmt::format("      error: {}\n", p.error);
   }
 }

@@ -1,11 +1,13 @@
 #include "run_command.hpp"
 
 #include <fmt/format.h>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -22,6 +24,7 @@
 #include "report_command.hpp"
 #include "ncsmac/sim/confidence_interval.hpp"
 #include "ncsmac/sim/protocol_factory.hpp"
+#include "ncsmac/sim/run_kpis.hpp"
 
 namespace ncsmac::cli {
 namespace {
@@ -72,9 +75,9 @@ void write_trace(const std::string& file, const std::vector<sim::RunResult>& run
   }
 }
 
-nlohmann::json estimate_json(const sim::Estimate& e) {
+nlohmann::json estimate_json(const sim::Estimate& e, std::string_view unit) {
   return {{"mean", number_json(e.mean)}, {"ci99_half_width", number_json(e.half_width)},
-          {"repetitions", e.count}};
+          {"repetitions", e.count}, {"unit", unit}};
 }
 
 template <typename Get>
@@ -90,31 +93,25 @@ std::string estimate_text(const sim::Estimate& e) {
   return fmt::format("{:>12.5g} ± {:<10.3g}", e.mean, e.half_width);
 }
 
-// The detailed KPIs of a single point, from its repetitions in memory.
+// The per-loop KPIs the text table shows (all are in the JSON).
+constexpr std::array<const Kpi<sim::LoopResult>*, 4> kLoopTableKpis = {
+    &kpi_named(sim::kLoopKpis, "mean_aoi"), &kpi_named(sim::kLoopKpis, "mean_mse"),
+    &kpi_named(sim::kLoopKpis, "mean_lqg_cost"), &kpi_named(sim::kLoopKpis, "delivery_share")};
+
+// The detailed KPIs of a single point, from its repetitions in memory: every KPI of
+// sim::kRepetitionKpis and sim::kLoopKpis in the JSON, a selection in the text.
 void print_single_point(const RunOptions& options, const RunScenario& scenario,
                         const std::vector<sim::RunResult>& runs) {
-  struct Row {
-    const char* name;
-    sim::Estimate value;
-  };
-  const std::vector<Row> network = {
-      {"mean_aoi", across(runs, [](const sim::RunResult& r) { return r.network.mean_aoi; })},
-      {"mean_mse", across(runs, [](const sim::RunResult& r) { return r.network.mean_mse; })},
-      {"mean_nmse", across(runs, [](const sim::RunResult& r) { return r.network.mean_nmse; })},
-      {"mean_estimation_error_sq",
-       across(runs, [](const sim::RunResult& r) { return r.network.mean_estimation_error_sq; })},
-      {"mean_lqg_cost", across(runs, [](const sim::RunResult& r) { return r.network.mean_lqg_cost; })},
-      {"max_aoi", across(runs, [](const sim::RunResult& r) { return static_cast<double>(r.network.max_aoi); })},
-      {"transmissions", across(runs, [](const sim::RunResult& r) { return static_cast<double>(r.transmissions); })},
-      {"deliveries", across(runs, [](const sim::RunResult& r) { return static_cast<double>(r.deliveries); })},
-      {"collisions", across(runs, [](const sim::RunResult& r) { return static_cast<double>(r.collisions); })},
-      {"mean_poll_round_trip_ms", across(runs, [](const sim::RunResult& r) {
-         return r.poll_round_trips > 0 ? r.mean_poll_round_trip_ms : std::nan("");
-       })},
+  std::vector<sim::Estimate> network;
+  for (const Kpi<sim::RunResult>& kpi : sim::kRepetitionKpis) {
+    network.push_back(across(runs, [&](const sim::RunResult& r) { return kpi.number(r); }));
+  }
+  const std::size_t n = scenario.simulation.loops.size();
+  const auto loop_estimate = [&](std::size_t i, const Kpi<sim::LoopResult>& kpi) {
+    return across(runs, [&](const sim::RunResult& r) { return kpi.number(r.loops[i]); });
   };
   std::size_t diverged = 0;
   for (const sim::RunResult& r : runs) diverged += r.diverged ? 1 : 0;
-  const std::size_t n = scenario.simulation.loops.size();
 
   if (options.json) {
     nlohmann::json doc;
@@ -124,25 +121,17 @@ void print_single_point(const RunOptions& options, const RunScenario& scenario,
     doc["loops"] = n;
     doc["repetitions"] = runs.size();
     doc["diverged_repetitions"] = diverged;
-    for (const Row& row : network) doc["network"][row.name] = estimate_json(row.value);
+    for (std::size_t k = 0; k < network.size(); ++k) {
+      const Kpi<sim::RunResult>& kpi = sim::kRepetitionKpis[k];
+      doc["network"][std::string(kpi.name)] = estimate_json(network[k], kpi.unit);
+    }
     nlohmann::json loops = nlohmann::json::array();
     for (std::size_t i = 0; i < n; ++i) {
-      const auto loop = [&](auto get) {
-        return estimate_json(across(runs, [&](const sim::RunResult& r) { return get(r.loops[i]); }));
-      };
-      loops.push_back({{"loop", i + 1},
-                       {"class", scenario.loop_classes[i]},
-                       {"mean_aoi", loop([](const sim::LoopResult& l) { return l.mean_aoi; })},
-                       {"mean_mse", loop([](const sim::LoopResult& l) { return l.mean_mse; })},
-                       {"mean_nmse", loop([](const sim::LoopResult& l) { return l.mean_nmse; })},
-                       {"mean_lqg_cost", loop([](const sim::LoopResult& l) { return l.mean_lqg_cost; })},
-                       {"delivery_share", loop([](const sim::LoopResult& l) { return l.delivery_share; })},
-                       {"max_aoi", loop([](const sim::LoopResult& l) { return static_cast<double>(l.max_aoi); })},
-                       {"transmissions", loop([](const sim::LoopResult& l) { return static_cast<double>(l.transmissions); })},
-                       {"deliveries", loop([](const sim::LoopResult& l) { return static_cast<double>(l.deliveries); })},
-                       {"collisions", loop([](const sim::LoopResult& l) { return static_cast<double>(l.collisions); })},
-                       {"link_losses", loop([](const sim::LoopResult& l) { return static_cast<double>(l.link_losses); })},
-                       {"half_duplex_losses", loop([](const sim::LoopResult& l) { return static_cast<double>(l.half_duplex_losses); })}});
+      nlohmann::json loop = {{"loop", i + 1}, {"class", scenario.loop_classes[i]}};
+      for (const Kpi<sim::LoopResult>& kpi : sim::kLoopKpis) {
+        loop[std::string(kpi.name)] = estimate_json(loop_estimate(i, kpi), kpi.unit);
+      }
+      loops.push_back(loop);
     }
     doc["per_loop"] = loops;
     nlohmann::json divergences = nlohmann::json::array();
@@ -155,7 +144,10 @@ void print_single_point(const RunOptions& options, const RunScenario& scenario,
   }
   std::cout << fmt::format("{}: {} with N = {}, {} repetitions, 99 % confidence intervals\n",
                            options.file, sim::to_string(scenario.protocol.name), n, runs.size());
-  for (const Row& row : network) std::cout << fmt::format("  {:<26}{}\n", row.name, estimate_text(row.value));
+  for (std::size_t k = 0; k < network.size(); ++k) {
+    const Kpi<sim::RunResult>& kpi = sim::kRepetitionKpis[k];
+    std::cout << fmt::format("  {:<26}{} {}\n", kpi.name, estimate_text(network[k]), kpi.unit);
+  }
   if (diverged > 0) {
     std::cout << fmt::format("  {} of {} repetitions diverged (the run ended early), e.g. {}\n",
                              diverged, runs.size(),
@@ -163,18 +155,13 @@ void print_single_point(const RunOptions& options, const RunScenario& scenario,
                                return r.diverged;
                              })->divergence);
   }
-  std::cout << fmt::format("  {:>4} {:<18} {:>10} {:>12} {:>12} {:>8}\n", "loop", "class", "mean AoI",
-                           "mean MSE", "LQG cost", "share");
+  std::cout << fmt::format("  {:>4} {:<18}", "loop", "class");
+  for (const auto* kpi : kLoopTableKpis) std::cout << fmt::format(" {:>14}", kpi->name);
+  std::cout << '\n';
   for (std::size_t i = 0; i < n; ++i) {
-    const auto mean = [&](auto get) {
-      return across(runs, [&](const sim::RunResult& r) { return get(r.loops[i]); }).mean;
-    };
-    std::cout << fmt::format("  {:>4} {:<18} {:>10.4g} {:>12.5g} {:>12.5g} {:>8.3f}\n", i + 1,
-                             scenario.loop_classes[i],
-                             mean([](const sim::LoopResult& l) { return l.mean_aoi; }),
-                             mean([](const sim::LoopResult& l) { return l.mean_mse; }),
-                             mean([](const sim::LoopResult& l) { return l.mean_lqg_cost; }),
-                             mean([](const sim::LoopResult& l) { return l.delivery_share; }));
+    std::cout << fmt::format("  {:>4} {:<18}", i + 1, scenario.loop_classes[i]);
+    for (const auto* kpi : kLoopTableKpis) std::cout << fmt::format(" {:>14.5g}", loop_estimate(i, *kpi).mean);
+    std::cout << '\n';
   }
 }
 

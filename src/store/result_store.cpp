@@ -5,15 +5,19 @@
 #include <filesystem>
 #include <fmt/chrono.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <variant>
 
+#include "ncsmac/sim/run_kpis.hpp"
 #include "ncsmac/version.hpp"
 
 namespace ncsmac::store {
 namespace {
 
-constexpr const char* kSchema = R"sql(
+// The tables besides the KPI tables (repetitions, loop_results), which schema_sql() adds.
+constexpr const char* kFixedSchema = R"sql(
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE experiment (
   id INTEGER PRIMARY KEY CHECK (id = 1), name TEXT, description TEXT, file TEXT,
@@ -24,18 +28,9 @@ CREATE TABLE points (
   preset TEXT, repetitions INTEGER, status TEXT NOT NULL, error TEXT);
 CREATE TABLE point_parameters (
   point_id INTEGER NOT NULL, key TEXT NOT NULL, value TEXT, PRIMARY KEY (point_id, key));
-CREATE TABLE repetitions (
-  point_id INTEGER NOT NULL, repetition INTEGER NOT NULL, mean_aoi REAL, mean_mse REAL,
-  mean_nmse REAL, mean_estimation_error_sq REAL, mean_lqg_cost REAL, max_aoi INTEGER,
-  transmissions INTEGER, deliveries INTEGER, collisions INTEGER, poll_round_trips INTEGER,
-  mean_poll_round_trip_ms REAL, max_poll_round_trip_ms REAL, diverged INTEGER, divergence TEXT,
-  steps_simulated INTEGER, PRIMARY KEY (point_id, repetition));
-CREATE TABLE loop_results (
-  point_id INTEGER NOT NULL, repetition INTEGER NOT NULL, loop INTEGER NOT NULL, class TEXT,
-  mean_aoi REAL, mean_mse REAL, mean_nmse REAL, mean_estimation_error_sq REAL,
-  mean_lqg_cost REAL, max_aoi INTEGER, transmissions INTEGER, deliveries INTEGER,
-  collisions INTEGER, link_losses INTEGER, half_duplex_losses INTEGER, delivery_share REAL,
-  PRIMARY KEY (point_id, repetition, loop));
+CREATE TABLE kpis (
+  table_name TEXT NOT NULL, name TEXT NOT NULL, unit TEXT NOT NULL, meaning TEXT NOT NULL,
+  PRIMARY KEY (table_name, name));
 CREATE TABLE loop_classes (
   point_id INTEGER NOT NULL, class TEXT NOT NULL, state_dimension INTEGER,
   input_dimension INTEGER, spectral_radius REAL, noise_trace REAL, PRIMARY KEY (point_id, class));
@@ -49,6 +44,81 @@ CREATE TABLE traces (
   first_step INTEGER, steps INTEGER, state_dimension INTEGER, input_dimension INTEGER,
   age BLOB, state BLOB, estimate BLOB, input BLOB, PRIMARY KEY (point_id, repetition, loop));
 )sql";
+
+// A KPI table: its key and text columns, then one column per KPI (REAL or INTEGER).
+struct KpiTable {
+  const char* name;
+  const char* key_columns;   // with types
+  const char* text_columns;  // with types
+  const char* primary_key;
+};
+constexpr KpiTable kRepetitionsTable{"repetitions",
+                                     "point_id INTEGER NOT NULL, repetition INTEGER NOT NULL",
+                                     "divergence TEXT", "point_id, repetition"};
+constexpr KpiTable kLoopResultsTable{
+    "loop_results", "point_id INTEGER NOT NULL, repetition INTEGER NOT NULL, loop INTEGER NOT NULL",
+    "class TEXT", "point_id, repetition, loop"};
+
+template <typename Record, std::size_t N>
+std::string create_kpi_table(const KpiTable& table, const std::array<Kpi<Record>, N>& kpis) {
+  std::string sql = fmt::format("CREATE TABLE {} (\n  {}, {}", table.name, table.key_columns, table.text_columns);
+  for (const Kpi<Record>& kpi : kpis) sql += fmt::format(", {} {}", kpi.name, kpi.is_count() ? "INTEGER" : "REAL");
+  return sql + fmt::format(", PRIMARY KEY ({}));\n", table.primary_key);
+}
+
+std::string schema_sql() {
+  return kFixedSchema + create_kpi_table(kRepetitionsTable, sim::kRepetitionKpis) +
+         create_kpi_table(kLoopResultsTable, sim::kLoopKpis);
+}
+
+// INSERT OR REPLACE of a row: `fixed` columns (key and text), then the KPIs, by name.
+template <typename Record, std::size_t N>
+std::string insert_kpi_row(const std::string& table, const std::string& fixed, std::size_t fixed_count,
+                           const std::array<Kpi<Record>, N>& kpis) {
+  std::string columns = fixed;
+  for (const Kpi<Record>& kpi : kpis) columns += fmt::format(", {}", kpi.name);
+  std::string values = "?";
+  for (std::size_t i = 1; i < fixed_count + N; ++i) values += ", ?";
+  return fmt::format("INSERT OR REPLACE INTO {} ({}) VALUES ({})", table, columns, values);
+}
+
+// Binds the record's KPIs to parameters first, first + 1, ... (a NaN binds as NULL).
+template <typename Record, std::size_t N>
+void bind_kpis(SqliteStatement& statement, int first, const std::array<Kpi<Record>, N>& kpis,
+               const Record& record) {
+  for (std::size_t i = 0; i < N; ++i) {
+    std::visit([&](auto read) { statement.bind(first + static_cast<int>(i), read(record)); }, kpis[i].read);
+  }
+}
+
+template <typename Record, std::size_t N>
+void insert_kpi_definitions(SqliteDatabase& database, const std::string& table,
+                            const std::array<Kpi<Record>, N>& kpis) {
+  auto row = database.prepare("INSERT INTO kpis VALUES (?, ?, ?, ?)");
+  for (const Kpi<Record>& kpi : kpis) {
+    row.bind(1, table)
+        .bind(2, std::string(kpi.name))
+        .bind(3, std::string(kpi.unit))
+        .bind(4, std::string(kpi.meaning))
+        .run();
+  }
+}
+
+// The KPI names of `table` in the store's `kpis` table, in column order.
+std::vector<std::string> stored_kpi_names(SqliteDatabase& database, const std::string& table) {
+  auto statement = database.prepare("SELECT name FROM kpis WHERE table_name = ? ORDER BY rowid");
+  statement.bind(1, table);
+  std::vector<std::string> names;
+  while (statement.step()) names.push_back(statement.column_text(0));
+  return names;
+}
+
+template <typename Record, std::size_t N>
+std::vector<std::string> kpi_names(const std::array<Kpi<Record>, N>& kpis) {
+  std::vector<std::string> names;
+  for (const Kpi<Record>& kpi : kpis) names.emplace_back(kpi.name);
+  return names;
+}
 
 std::string utc_now() {
   const auto now = std::chrono::floor<std::chrono::seconds>(std::chrono::system_clock::now());
@@ -76,9 +146,28 @@ void check_schema(SqliteDatabase& database) {
   auto statement = database.prepare("SELECT value FROM meta WHERE key='schema_version'");
   const std::string version = statement.step() ? statement.column_text(0) : "";
   if (version != std::to_string(kSchemaVersion)) {
-    throw StoreError(fmt::format("{}: result store schema version \"{}\"; this ncsmac reads version {}",
-                                 database.path(), version, kSchemaVersion));
+    throw StoreError(fmt::format(
+        "{}: result store schema version \"{}\"; this ncsmac reads and writes version {} "
+        "(docs/results-store.md); nothing was changed: run the experiment again into a new --db "
+        "file (or remove this one), or read it with the ncsmac that wrote it",
+        database.path(), version, kSchemaVersion));
   }
+}
+
+// A store of this schema version whose KPI columns are not this build's: resuming would mix
+// rows of two definitions.
+void check_kpi_columns(SqliteDatabase& database) {
+  const auto check = [&](const std::string& table, const std::vector<std::string>& wanted) {
+    const std::vector<std::string> stored = stored_kpi_names(database, table);
+    if (stored != wanted) {
+      throw StoreError(fmt::format(
+          "{}: the KPI columns of table {} ({}) are not this ncsmac's ({}); nothing was changed: "
+          "pass another --db or remove the file to start over",
+          database.path(), table, fmt::join(stored, ", "), fmt::join(wanted, ", ")));
+    }
+  };
+  check(kRepetitionsTable.name, kpi_names(sim::kRepetitionKpis));
+  check(kLoopResultsTable.name, kpi_names(sim::kLoopKpis));
 }
 
 }  // namespace
@@ -118,6 +207,7 @@ ResultStore::ResultStore(const std::string& path, const ExperimentRecord& experi
     return;
   }
   check_schema(database_);
+  check_kpi_columns(database_);
   const std::string stored = stored_hash();
   const std::string wanted = scenario_hash(experiment.scenario_text, experiment.overrides);
   if (stored != wanted) {
@@ -132,7 +222,9 @@ ResultStore::ResultStore(const std::string& path) : database_(path) { check_sche
 
 void ResultStore::create_schema(const ExperimentRecord& experiment) {
   SqliteTransaction transaction(database_);
-  database_.execute(kSchema);
+  database_.execute(schema_sql());
+  insert_kpi_definitions(database_, kRepetitionsTable.name, sim::kRepetitionKpis);
+  insert_kpi_definitions(database_, kLoopResultsTable.name, sim::kLoopKpis);
   auto meta = database_.prepare("INSERT INTO meta VALUES (?, ?)");
   meta.bind(1, std::string("schema_version")).bind(2, std::to_string(kSchemaVersion)).run();
   meta.bind(1, std::string("software_version")).bind(2, std::string(kVersionAndRevision)).run();
@@ -229,54 +321,24 @@ void ResultStore::add_repetition(std::size_t point_id, const sim::RunResult& res
   const auto id = static_cast<std::int64_t>(point_id);
   const auto repetition = static_cast<std::int64_t>(result.repetition);
   SqliteTransaction transaction(database_);
-  auto row = database_.prepare(
-      "INSERT OR REPLACE INTO repetitions VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  row.bind(1, id)
-      .bind(2, repetition)
-      .bind(3, result.network.mean_aoi)
-      .bind(4, result.network.mean_mse)
-      .bind(5, result.network.mean_nmse)
-      .bind(6, result.network.mean_estimation_error_sq)
-      .bind(7, result.network.mean_lqg_cost)
-      .bind(8, static_cast<std::int64_t>(result.network.max_aoi))
-      .bind(9, static_cast<std::int64_t>(result.transmissions))
-      .bind(10, static_cast<std::int64_t>(result.deliveries))
-      .bind(11, static_cast<std::int64_t>(result.collisions))
-      .bind(12, static_cast<std::int64_t>(result.poll_round_trips));
-  if (result.poll_round_trips > 0) {
-    row.bind(13, result.mean_poll_round_trip_ms).bind(14, result.max_poll_round_trip_ms);
-  } else {
-    row.bind_null(13).bind_null(14);
-  }
-  row.bind(15, static_cast<std::int64_t>(result.diverged ? 1 : 0));
+  auto row = database_.prepare(insert_kpi_row(kRepetitionsTable.name, "point_id, repetition, divergence", 3,
+                                              sim::kRepetitionKpis));
+  row.bind(1, id).bind(2, repetition);
   if (result.diverged) {
-    row.bind(16, result.divergence);
+    row.bind(3, result.divergence);
   } else {
-    row.bind_null(16);
+    row.bind_null(3);
   }
-  row.bind(17, static_cast<std::int64_t>(result.steps_simulated)).run();
+  bind_kpis(row, 4, sim::kRepetitionKpis, result);
+  row.run();
 
   auto loop = database_.prepare(
-      "INSERT OR REPLACE INTO loop_results VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      insert_kpi_row(kLoopResultsTable.name, "point_id, repetition, loop, class", 4, sim::kLoopKpis));
   for (std::size_t i = 0; i < result.loops.size(); ++i) {
     const sim::LoopResult& l = result.loops[i];
-    loop.bind(1, id)
-        .bind(2, repetition)
-        .bind(3, static_cast<std::int64_t>(i + 1))
-        .bind(4, l.class_name)
-        .bind(5, l.mean_aoi)
-        .bind(6, l.mean_mse)
-        .bind(7, l.mean_nmse)
-        .bind(8, l.mean_estimation_error_sq)
-        .bind(9, l.mean_lqg_cost)
-        .bind(10, static_cast<std::int64_t>(l.max_aoi))
-        .bind(11, static_cast<std::int64_t>(l.transmissions))
-        .bind(12, static_cast<std::int64_t>(l.deliveries))
-        .bind(13, static_cast<std::int64_t>(l.collisions))
-        .bind(14, static_cast<std::int64_t>(l.link_losses))
-        .bind(15, static_cast<std::int64_t>(l.half_duplex_losses))
-        .bind(16, l.delivery_share)
-        .run();
+    loop.bind(1, id).bind(2, repetition).bind(3, static_cast<std::int64_t>(i + 1)).bind(4, l.class_name);
+    bind_kpis(loop, 5, sim::kLoopKpis, l);
+    loop.run();
   }
 
   // Traces: one row per loop, its steps in the range as flat arrays.
@@ -349,12 +411,10 @@ std::vector<StoredPoint> ResultStore::points() {
 }
 
 std::vector<double> ResultStore::repetition_column(std::size_t point_id, const std::string& column) {
-  static const std::vector<std::string> kColumns = {
-      "mean_aoi", "mean_mse", "mean_nmse", "mean_estimation_error_sq", "mean_lqg_cost", "max_aoi",
-      "transmissions", "deliveries", "collisions", "poll_round_trips", "mean_poll_round_trip_ms",
-      "max_poll_round_trip_ms", "diverged", "steps_simulated"};
-  if (std::find(kColumns.begin(), kColumns.end(), column) == kColumns.end()) {
-    throw StoreError(fmt::format("{}: repetitions has no KPI column \"{}\"", database_.path(), column));
+  const auto& kpis = sim::kRepetitionKpis;
+  if (std::none_of(kpis.begin(), kpis.end(), [&](const auto& kpi) { return kpi.name == column; })) {
+    throw StoreError(fmt::format("{}: repetitions has no KPI column \"{}\"; allowed: {}", database_.path(), column,
+                                 fmt::join(kpi_names(kpis), ", ")));
   }
   auto statement = database_.prepare(
       fmt::format("SELECT {} FROM repetitions WHERE point_id = ? ORDER BY repetition", column));

@@ -3,6 +3,7 @@ ncsmac_add_test_program(control_tests TEST_PREFIX "control."
   control_loop_test.cpp
   error_model_test.cpp
   inverted_pendulum_test.cpp
+  kpi_means_test.cpp
   loop_catalogue_test.cpp
   loop_metrics_test.cpp
   lqr_test.cpp

@@ -1,5 +1,6 @@
 # tests/core
 ncsmac_add_test_program(core_tests TEST_PREFIX "core."
   config_error_test.cpp
+  kpi_test.cpp
   linalg_test.cpp
   random_stream_test.cpp)

@@ -4,6 +4,7 @@ ncsmac_add_test_program(sim_tests TEST_PREFIX "sim."
   event_queue_test.cpp
   presets_test.cpp
   protocol_factory_test.cpp
+  run_kpis_test.cpp
   simulator_test.cpp
   simulator_digest_test.cpp
 )

@@ -7,9 +7,12 @@
 #include <filesystem>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 #include <limits>
+#include <map>
 #include <sstream>
 
+#include "ncsmac/sim/run_kpis.hpp"
 #include "ncsmac/version.hpp"
 
 namespace ncsmac::store {
@@ -186,6 +189,87 @@ TEST(ResultStore, NotAStoreIsAClearError) {
   { SqliteDatabase plain(path); plain.execute("CREATE TABLE x (a)"); }
   EXPECT_THAT([&] { ResultStore store(path); },
               ::testing::ThrowsMessage<StoreError>(HasSubstr("not an ncsmac result store")));
+}
+
+// The KPI tables follow sim::kRepetitionKpis and sim::kLoopKpis: a column of the KPI's kind
+// per KPI, and the `kpis` table lists them, in column order, with their units and meanings.
+template <std::size_t N, typename Record>
+void expect_kpi_table(SqliteDatabase& database, const std::string& table,
+                      const std::array<Kpi<Record>, N>& kpis) {
+  std::map<std::string, std::string> types;
+  auto info = database.prepare("SELECT name, type FROM pragma_table_info(?)");
+  info.bind(1, table);
+  while (info.step()) types[info.column_text(0)] = info.column_text(1);
+  auto rows = database.prepare("SELECT name, unit, meaning FROM kpis WHERE table_name = ? ORDER BY rowid");
+  rows.bind(1, table);
+  for (const Kpi<Record>& kpi : kpis) {
+    const std::string name(kpi.name);
+    ASSERT_TRUE(types.contains(name)) << table << " has no column " << name;
+    EXPECT_EQ(types[name], kpi.is_count() ? "INTEGER" : "REAL") << table << "." << name;
+    ASSERT_TRUE(rows.step()) << "kpis has no row for " << table << "." << name;
+    EXPECT_EQ(rows.column_text(0), name);
+    EXPECT_EQ(rows.column_text(1), kpi.unit);
+    EXPECT_EQ(rows.column_text(2), kpi.meaning);
+  }
+  EXPECT_FALSE(rows.step()) << "kpis lists more KPIs of " << table << " than the definition";
+}
+
+TEST(ResultStore, EveryKpiHasAColumnOfItsKindAndARowWithItsUnitInTheKpisTable) {
+  ResultStore store(temp_store(), experiment());
+  expect_kpi_table(store.database(), "repetitions", sim::kRepetitionKpis);
+  expect_kpi_table(store.database(), "loop_results", sim::kLoopKpis);
+}
+
+TEST(ResultStore, StoresEveryKpiOfARepetitionAndItsLoopsAsReadByTheDefinition) {
+  ResultStore store(temp_store(), experiment());
+  store.add_point(point(0));
+  sim::RunResult r = result(0, 2.25);
+  r.network.max_aoi = 9;
+  r.transmissions = 41;
+  r.poll_round_trips = 3;
+  r.mean_poll_round_trip_ms = 4.75;
+  r.steps_simulated = 300;
+  r.loops[1].half_duplex_losses = 5;
+  r.loops[1].mean_nmse = 0.5;
+  store.add_repetition(0, r, {0, 4});
+  for (const auto& kpi : sim::kRepetitionKpis) {
+    const std::string column(kpi.name);
+    EXPECT_EQ(store.repetition_column(0, column), std::vector<double>{kpi.number(r)}) << column;
+  }
+  for (const auto& kpi : sim::kLoopKpis) {
+    auto statement = store.database().prepare(
+        fmt::format("SELECT {} FROM loop_results WHERE loop = 2", kpi.name));
+    ASSERT_TRUE(statement.step());
+    EXPECT_EQ(statement.column_double(0), kpi.number(r.loops[1])) << kpi.name;
+  }
+  EXPECT_THAT([&] { store.repetition_column(0, "class"); },
+              ::testing::ThrowsMessage<StoreError>(HasSubstr("no KPI column \"class\"; allowed: mean_aoi")));
+}
+
+TEST(ResultStore, AStoreOfAnotherSchemaVersionIsRefusedWithWhatToDo) {
+  const std::string path = temp_store();
+  {
+    ResultStore store(path, experiment());
+    store.database().execute("UPDATE meta SET value = '1' WHERE key = 'schema_version'");
+  }
+  const auto refused = ::testing::ThrowsMessage<StoreError>(::testing::AllOf(
+      HasSubstr(path), HasSubstr("schema version \"1\"; this ncsmac reads and writes version " +
+                                 std::to_string(kSchemaVersion)),
+      HasSubstr("into a new --db file")));
+  EXPECT_THAT([&] { ResultStore resumed(path, experiment()); }, refused);
+  EXPECT_THAT([&] { ResultStore read(path); }, refused);
+}
+
+TEST(ResultStore, AStoreWithOtherKpiColumnsIsNotResumed) {
+  const std::string path = temp_store();
+  {
+    ResultStore store(path, experiment());
+    store.database().execute("DELETE FROM kpis WHERE table_name = 'loop_results' AND name = 'link_losses'");
+  }
+  EXPECT_THAT([&] { ResultStore resumed(path, experiment()); },
+              ::testing::ThrowsMessage<StoreError>(::testing::AllOf(
+                  HasSubstr(path), HasSubstr("the KPI columns of table loop_results"),
+                  HasSubstr("half_duplex_losses, delivery_share) are not this ncsmac's"))));
 }
 
 TEST(ScenarioHash, DependsOnTextAndOverridesAndWhereTheyEnd) {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <span>
 
+#include "ncsmac/control/kpi_means.hpp"
 #include "ncsmac/core/linalg.hpp"
 #include "ncsmac/core/step.hpp"
 
@@ -31,17 +32,6 @@ struct LoopStepSample {
 
 // xᵀ Q x + uᵀ R u, the stage cost of eq. lqg_cost.
 double lqg_stage_cost(const Matrix& Q, const Matrix& R, const Vector& x, const Vector& u);
-
-// The KPIs' means over the evaluation window and the largest AoI in it, of one loop
-// (LoopMetrics::means) or of the network (network_metrics).
-struct KpiMeans {
-  double mean_aoi = 0;
-  double mean_mse = 0;
-  double mean_nmse = 0;
-  double mean_estimation_error_sq = 0;
-  double mean_lqg_cost = 0;
-  Step max_aoi = 0;
-};
 
 class LoopMetrics {
  public:

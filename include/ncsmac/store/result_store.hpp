@@ -14,7 +14,7 @@
 
 namespace ncsmac::store {
 
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 
 struct ExperimentRecord {
   std::string name;
