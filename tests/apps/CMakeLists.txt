@@ -76,3 +76,14 @@ add_test(NAME cli.sweep_bad_axis_names_the_key
   COMMAND ncsmac run ${small_sweep} --set "sweep.network.loops=3")
 set_tests_properties(cli.sweep_bad_axis_names_the_key PROPERTIES PASS_REGULAR_EXPRESSION
   "small_sweep.toml: sweep.network.loops: a sweep axis is an array")
+
+# Every KPI ncsmac defines (the store's kpis table) is in `run --json` and `report --json`,
+# with its unit, and nothing else is.
+set(kpi_point --set network.loops=3 --set protocol.name=pmef --set run.repetitions=2 --set run.duration_s=2
+    --set run.evaluation_first_step=21 --set run.evaluation_last_step=180 --quiet)
+string(REPLACE ";" " " kpi_point_text "${kpi_point}")
+set(kpi_store ${CMAKE_CURRENT_BINARY_DIR}/kpi_json.sqlite)
+add_test(NAME cli.run_and_report_json_have_every_kpi_with_its_unit
+  COMMAND sh -c "rm -f ${kpi_store} && $<TARGET_FILE:ncsmac> run ${paper_cf} ${kpi_point_text} --db ${kpi_store} >/dev/null && $<TARGET_FILE:ncsmac> run ${paper_cf} ${kpi_point_text} --json | /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_kpi_json.py ${kpi_store} && $<TARGET_FILE:ncsmac> report ${kpi_store} --json | /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_kpi_json.py ${kpi_store}")
+set_tests_properties(cli.run_and_report_json_have_every_kpi_with_its_unit PROPERTIES
+  PASS_REGULAR_EXPRESSION "every KPI with its unit: 14 per repetition, 12 per loop.*every KPI with its unit")

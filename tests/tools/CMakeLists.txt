@@ -3,3 +3,12 @@
 add_test(NAME tools.paper_plots
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paper_tools.py)
 set_tests_properties(tools.paper_plots PROPERTIES TIMEOUT 600 ENVIRONMENT "MPLBACKEND=Agg")
+
+# The schema ncsmac writes (its KPI columns and kpis table from the C++ definition of the
+# KPIs) is the committed result_store_schema.sql the synthetic stores are built from, and
+# docs/results-store.md lists the same KPIs.
+set(schema_store ${CMAKE_CURRENT_BINARY_DIR}/schema_check.sqlite)
+add_test(NAME tools.synthetic_store_schema_is_ncsmacs
+  COMMAND sh -c "rm -f ${schema_store} && $<TARGET_FILE:ncsmac> run ${PROJECT_SOURCE_DIR}/experiments/paper/contention_free.toml --set network.loops=2 --set protocol.name=round_robin --set run.repetitions=1 --set run.duration_s=1 --set run.evaluation_first_step=11 --set run.evaluation_last_step=90 --db ${schema_store} --quiet >/dev/null && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/store_schema.py check ${schema_store}")
+set_tests_properties(tools.synthetic_store_schema_is_ncsmacs PROPERTIES
+  PASS_REGULAR_EXPRESSION "schema and KPIs agree")

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Write small synthetic result stores that follow docs/results-store.md (schema 1) exactly.
+"""Write small synthetic result stores that follow docs/results-store.md (schema 2) exactly.
 
 They exist to test tools/paper (figures.py, report.py) without running the simulator: every
 table and column of the contract is present, the numbers are small and plausible (shaped like
@@ -23,35 +23,9 @@ import sqlite3
 
 import numpy as np
 
-SCHEMA_SQL = """
-create table meta(key text primary key, value text);
-create table experiment(name text, description text, file text, scenario_text text,
-    overrides text, scenario_hash text, seed integer, software_version text, created_utc text);
-create table points(point_id integer primary key, label text, protocol text, metric text,
-    loops integer, preset text, repetitions integer, status text, error text);
-create table point_parameters(point_id integer, key text, value text,
-    primary key (point_id, key));
-create table repetitions(point_id integer, repetition integer, mean_aoi real, mean_mse real,
-    mean_nmse real, mean_estimation_error_sq real, mean_lqg_cost real, max_aoi real,
-    transmissions integer, deliveries integer, collisions integer, poll_round_trips integer,
-    mean_poll_round_trip_ms real, max_poll_round_trip_ms real, diverged integer,
-    divergence text, steps_simulated integer, primary key (point_id, repetition));
-create table loop_results(point_id integer, repetition integer, loop integer, class text,
-    mean_aoi real, mean_mse real, mean_nmse real, mean_estimation_error_sq real,
-    mean_lqg_cost real, max_aoi real, transmissions integer, deliveries integer,
-    collisions integer, link_losses integer, half_duplex_losses integer, delivery_share real,
-    primary key (point_id, repetition, loop));
-create table loop_classes(point_id integer, class text, state_dimension integer,
-    input_dimension integer, spectral_radius real, noise_trace real,
-    primary key (point_id, class));
-create table error_model(point_id integer, class text, age integer, mse real, nmse real,
-    primary key (point_id, class, age));
-create table theory(point_id integer, quantity text, value real,
-    primary key (point_id, quantity));
-create table traces(point_id integer, repetition integer, loop integer, first_step integer,
-    steps integer, state_dimension integer, input_dimension integer, age blob, state blob,
-    estimate blob, input blob, primary key (point_id, repetition, loop));
-"""
+# ncsmac's schema, its version and its `kpis` table (the KPI definitions), as ncsmac writes
+# them (CTest tools.synthetic_store_schema_is_ncsmacs compares this file with a fresh store).
+SCHEMA_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "result_store_schema.sql")
 
 SOFTWARE_VERSION = "0.0.0-synthetic"
 STEPS_SIMULATED = 3000  # 30 s at T_s = 10 ms
@@ -107,13 +81,13 @@ class StoreWriter:
         if os.path.exists(path):
             os.remove(path)
         self.db = sqlite3.connect(path)
-        self.db.executescript(SCHEMA_SQL)
+        with open(SCHEMA_FILE, encoding="utf-8") as handle:
+            self.db.executescript(handle.read())
         self.repetitions = repetitions
         text = f'[scenario]\nname = "{name}"\ndescription = "{description}"\n'
         overrides = ["run.repetitions=%d" % repetitions]
-        self.db.executemany("insert into meta values (?, ?)",
-                            [("schema_version", "1"), ("software_version", SOFTWARE_VERSION)])
-        self.db.execute("insert into experiment values (?,?,?,?,?,?,?,?,?)", (
+        self.db.execute("insert into meta values ('software_version', ?)", (SOFTWARE_VERSION,))
+        self.db.execute("insert into experiment values (1,?,?,?,?,?,?,?,?,?)", (
             name, description, f"experiments/paper/{name}.toml", text, json.dumps(overrides),
             fnv1a64_hex(text + "\n".join(overrides)), 1, SOFTWARE_VERSION,
             "2024-01-01T00:00:00Z"))
@@ -154,21 +128,30 @@ class StoreWriter:
         transmissions = [d + int(rng.integers(0, 20)) for d in deliveries]
         for loop in range(n):
             error_sq = mse_per_loop[loop] * (1.0 + 0.05 * rng.standard_normal())
-            self.db.execute("insert into loop_results values (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)", (
-                point_id, repetition, loop + 1, classes[loop], aoi_per_loop[loop],
-                mse_per_loop[loop], nmse_per_loop[loop], error_sq, lqg_per_loop[loop],
-                max_aoi, transmissions[loop], deliveries[loop], collisions // max(n, 1),
-                int(rng.integers(0, 5)), 0, share_per_loop[loop]))
+            self.insert("loop_results", point_id=point_id, repetition=repetition, loop=loop + 1,
+                        **{"class": classes[loop]}, mean_aoi=aoi_per_loop[loop],
+                        mean_mse=mse_per_loop[loop], mean_nmse=nmse_per_loop[loop],
+                        mean_estimation_error_sq=error_sq, mean_lqg_cost=lqg_per_loop[loop],
+                        max_aoi=max_aoi, transmissions=transmissions[loop],
+                        deliveries=deliveries[loop], collisions=collisions // max(n, 1),
+                        link_losses=int(rng.integers(0, 5)), half_duplex_losses=0,
+                        delivery_share=share_per_loop[loop])
         with np.errstate(over="ignore", invalid="ignore"):
             lqg = float(np.mean(lqg_per_loop))
         round_trips = sum(transmissions) if polling else 0
         divergence = None if diverged_loop is None else f"loop {diverged_loop} at step 1234"
-        self.db.execute("insert into repetitions values (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)", (
-            point_id, repetition, float(np.mean(aoi_per_loop)), float(np.mean(mse_per_loop)),
-            float(np.mean(nmse_per_loop)), float(np.mean(mse_per_loop)), lqg, max_aoi,
-            sum(transmissions) + (round_trips if polling else 150), sum(deliveries), collisions,
-            round_trips, 4.2 if polling else None, 7.9 if polling else None,
-            0 if diverged_loop is None else 1, divergence, STEPS_SIMULATED))
+        self.insert("repetitions", point_id=point_id, repetition=repetition,
+                    divergence=divergence, mean_aoi=float(np.mean(aoi_per_loop)),
+                    mean_mse=float(np.mean(mse_per_loop)),
+                    mean_nmse=float(np.mean(nmse_per_loop)),
+                    mean_estimation_error_sq=float(np.mean(mse_per_loop)), mean_lqg_cost=lqg,
+                    max_aoi=max_aoi,
+                    transmissions=sum(transmissions) + (round_trips if polling else 150),
+                    deliveries=sum(deliveries), collisions=collisions,
+                    poll_round_trips=round_trips,
+                    mean_poll_round_trip_ms=4.2 if polling else None,
+                    max_poll_round_trip_ms=7.9 if polling else None,
+                    diverged=0 if diverged_loop is None else 1, steps_simulated=STEPS_SIMULATED)
 
     def add_trace(self, point_id: int, repetition: int, loop: int, first_step: int,
                   age, state, estimate, control_input) -> None:
@@ -179,6 +162,11 @@ class StoreWriter:
             point_id, repetition, loop, first_step, len(age), state.shape[1],
             control_input.shape[1], np.asarray(age, dtype="<f8").tobytes(), state.tobytes(),
             estimate.tobytes(), control_input.tobytes()))
+
+    def insert(self, table: str, **row) -> None:
+        """One row by column name, so it follows the schema's column order."""
+        self.db.execute(f"insert into {table} ({', '.join(row)}) "
+                        f"values ({', '.join('?' * len(row))})", tuple(row.values()))
 
     def close(self) -> None:
         self.db.commit()

@@ -3,7 +3,7 @@
 
 Plain script (exit status 0 = pass, 1 = fail), run by CTest as tools.paper_plots:
     /usr/bin/python3 tests/tools/test_paper_tools.py
-It writes synthetic schema-1 stores (make_synthetic_stores.py) into a temporary directory,
+It writes synthetic schema-2 stores (make_synthetic_stores.py) into a temporary directory,
 runs figures.py and report.py as the lead would (subprocess, /usr/bin/python3), and checks
 that every paper figure exists as PNG and SVG, that the report's claims table lists every
 claim id, and that missing stores are skipped with a warning instead of a crash.
@@ -169,11 +169,12 @@ class PaperToolsTest(unittest.TestCase):
         # The columns docs/results-store.md names, table by table (keeps the generator honest).
         documented = {
             "meta": {"key", "value"},
-            "experiment": {"name", "description", "file", "scenario_text", "overrides",
+            "experiment": {"id", "name", "description", "file", "scenario_text", "overrides",
                            "scenario_hash", "seed", "software_version", "created_utc"},
             "points": {"point_id", "label", "protocol", "metric", "loops", "preset",
                        "repetitions", "status", "error"},
             "point_parameters": {"point_id", "key", "value"},
+            "kpis": {"table_name", "name", "unit", "meaning"},
             "repetitions": {"point_id", "repetition", "mean_aoi", "mean_mse", "mean_nmse",
                             "mean_estimation_error_sq", "mean_lqg_cost", "max_aoi",
                             "transmissions", "deliveries", "collisions", "poll_round_trips",

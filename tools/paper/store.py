@@ -1,10 +1,14 @@
-"""Read-only access to one ncsmac result store (SQLite, docs/results-store.md, schema 1).
+"""Read-only access to one ncsmac result store (SQLite, docs/results-store.md, schema 2).
 
 The figures (figures.py) and the report (report.py) read the simulator's output only through
 these helpers, so the store contract is interpreted in one place:
 
-* `Store.open(path)` opens a store read-only; `Store.find(results_dir, experiment)` returns
-  None (with no exception) when `<results_dir>/<experiment>.sqlite` does not exist.
+* `Store.open(path)` opens a store read-only (StoreSchemaError for another schema version);
+  `Store.find(results_dir, experiment)` returns None (with no exception) when
+  `<results_dir>/<experiment>.sqlite` does not exist.
+* `Store.kpis(table)` are the KPIs of `repetitions` or `loop_results` as the store's `kpis`
+  table defines them (written by ncsmac from its one definition of the KPIs): the columns
+  `repetition_column` and `loop_column` accept, with their units and meanings.
 * `Store.points()` lists the sweep points with their swept parameters.
 * `Store.repetition_column(point_id, column)` and `summarise(values)` give per-point means
   with 99 % Student-t confidence half-widths (the paper's "vertical bars illustrate 99 %
@@ -27,7 +31,11 @@ import numpy as np
 from confidence import student_t_quantile
 
 CONFIDENCE_LEVEL = 0.99  # the paper draws 99 % confidence intervals everywhere
-SUPPORTED_SCHEMA_VERSION = "1"
+SUPPORTED_SCHEMA_VERSION = "2"
+
+
+class StoreSchemaError(Exception):
+    """A store of a schema version these tools do not read."""
 
 
 def as_float(value) -> float:
@@ -134,6 +142,7 @@ class Store:
     def __init__(self, path: str, connection: sqlite3.Connection):
         self.path = path
         self.db = connection
+        self._kpis: dict[str, dict[str, tuple[str, str]]] = {}
 
     # ----------------------------------------------------------------- opening
     @classmethod
@@ -141,7 +150,15 @@ class Store:
         # mode=ro: the plots must never alter (or create) a store the simulator owns.
         connection = sqlite3.connect(f"file:{os.path.abspath(path)}?mode=ro", uri=True)
         connection.row_factory = sqlite3.Row
-        return cls(path, connection)
+        store = cls(path, connection)
+        version = store.meta().get("schema_version")
+        if version != SUPPORTED_SCHEMA_VERSION:
+            connection.close()
+            raise StoreSchemaError(
+                f"{path}: result store schema version {version!r}; tools/paper reads version "
+                f"{SUPPORTED_SCHEMA_VERSION} (docs/results-store.md): run the experiment again "
+                "with this ncsmac into a new --db file")
+        return store
 
     @classmethod
     def find(cls, results_dir: str, experiment: str) -> "Store | None":
@@ -201,19 +218,23 @@ class Store:
                 self.db.execute("select status, count(*) from points group by status")}
 
     # ---------------------------------------------------------- KPIs
-    _REPETITION_COLUMNS = {
-        "mean_aoi", "mean_mse", "mean_nmse", "mean_estimation_error_sq", "mean_lqg_cost",
-        "max_aoi", "transmissions", "deliveries", "collisions", "poll_round_trips",
-        "mean_poll_round_trip_ms", "max_poll_round_trip_ms", "diverged", "steps_simulated"}
-    _LOOP_COLUMNS = {
-        "mean_aoi", "mean_mse", "mean_nmse", "mean_estimation_error_sq", "mean_lqg_cost",
-        "max_aoi", "transmissions", "deliveries", "collisions", "link_losses",
-        "half_duplex_losses", "delivery_share"}
+    def kpis(self, table: str) -> dict[str, tuple[str, str]]:
+        """{name: (unit, meaning)} of the KPI columns of `repetitions` or `loop_results`, in
+        column order, from the store's `kpis` table."""
+        if table not in self._kpis:
+            self._kpis[table] = {r["name"]: (r["unit"], r["meaning"]) for r in self.db.execute(
+                "select name, unit, meaning from kpis where table_name=? order by rowid",
+                (table,))}
+        return self._kpis[table]
+
+    def _check_kpi(self, table: str, column: str) -> None:
+        if column not in self.kpis(table):  # columns cannot be bound as parameters
+            raise ValueError(f"{self.path}: {table} has no KPI column {column!r}; its KPIs: "
+                             + ", ".join(self.kpis(table)))
 
     def repetition_column(self, point_id: int, column: str) -> np.ndarray:
         """One network-wide KPI of every finished repetition of a point (NULL -> nan)."""
-        if column not in self._REPETITION_COLUMNS:  # columns cannot be bound as parameters
-            raise ValueError(f"unknown repetitions column {column!r}")
+        self._check_kpi("repetitions", column)
         rows = self.db.execute(
             f"select {column} from repetitions where point_id=? order by repetition",
             (point_id,)).fetchall()
@@ -224,8 +245,7 @@ class Store:
 
     def loop_column(self, point_id: int, column: str) -> list[tuple[int, int, str, float]]:
         """(repetition, loop, class, value) of one per-loop KPI for every loop and repetition."""
-        if column not in self._LOOP_COLUMNS:
-            raise ValueError(f"unknown loop_results column {column!r}")
+        self._check_kpi("loop_results", column)
         rows = self.db.execute(
             f"select repetition, loop, class, {column} from loop_results where point_id=? "
             "order by repetition, loop", (point_id,)).fetchall()
