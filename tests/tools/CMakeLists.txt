@@ -12,3 +12,6 @@ add_test(NAME tools.synthetic_store_schema_is_ncsmacs
   COMMAND sh -c "rm -f ${schema_store} && $<TARGET_FILE:ncsmac> run ${PROJECT_SOURCE_DIR}/experiments/paper/contention_free.toml --set network.loops=2 --set protocol.name=round_robin --set run.repetitions=1 --set run.duration_s=1 --set run.evaluation_first_step=11 --set run.evaluation_last_step=90 --db ${schema_store} --quiet >/dev/null && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/store_schema.py check ${schema_store}")
 set_tests_properties(tools.synthetic_store_schema_is_ncsmacs PROPERTIES
   PASS_REGULAR_EXPRESSION "schema and KPIs agree")
+
+# tools/paper/store.py reads its KPI columns from the store's kpis table.
+add_test(NAME tools.store_kpis COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_store.py)

@@ -1,0 +1,83 @@
+#!/usr/bin/python3
+"""Tests of tools/paper/store.py's reading of the KPI definitions: its KPI columns are the
+store's `kpis` table (no list of its own), and a store of another schema version is refused.
+
+Plain script (exit status 0 = pass, 1 = fail), run by CTest as tools.store_kpis.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import sqlite3
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "tools", "paper"))
+
+import make_synthetic_stores  # noqa: E402
+from store import Store, StoreSchemaError  # noqa: E402
+
+
+class StoreKpisTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="store-kpis-")
+        self.path = make_synthetic_stores.write_all(self.tmp, repetitions=2,
+                                                    only=["estimation_error"])[0]
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def edit(self, *statements: str) -> None:
+        db = sqlite3.connect(self.path)
+        for statement in statements:
+            db.execute(statement)
+        db.commit()
+        db.close()
+
+    def test_kpis_are_the_rows_of_the_kpis_table_in_column_order(self):
+        db = sqlite3.connect(self.path)
+        rows = db.execute("select table_name, name, unit, meaning from kpis order by rowid").fetchall()
+        db.close()
+        store = Store.open(self.path)
+        try:
+            for table in ("repetitions", "loop_results"):
+                expected = {n: (u, m) for t, n, u, m in rows if t == table}
+                self.assertTrue(expected, table)
+                self.assertEqual(list(store.kpis(table).items()), list(expected.items()))
+            self.assertEqual(store.kpis("repetitions")["mean_aoi"][0], "steps")
+        finally:
+            store.close()
+
+    def test_a_kpi_the_table_defines_is_read_and_one_it_does_not_is_refused(self):
+        self.edit("alter table repetitions add column energy_mj real",
+                  "update repetitions set energy_mj = 2.5",
+                  "insert into kpis values ('repetitions', 'energy_mj', 'mJ', 'radio energy')",
+                  "delete from kpis where table_name = 'loop_results' and name = 'link_losses'")
+        store = Store.open(self.path)
+        try:
+            point = store.points()[0].point_id
+            self.assertEqual(list(store.repetition_column(point, "energy_mj")), [2.5, 2.5])
+            with self.assertRaisesRegex(ValueError, "loop_results has no KPI column 'link_losses'"
+                                        "; its KPIs: mean_aoi, "):
+                store.loop_column(point, "link_losses")
+            with self.assertRaisesRegex(ValueError, "repetitions has no KPI column 'divergence'"):
+                store.repetition_column(point, "divergence")
+        finally:
+            store.close()
+
+    def test_another_schema_version_is_refused_naming_the_file(self):
+        self.edit("update meta set value = '1' where key = 'schema_version'")
+        with self.assertRaisesRegex(StoreSchemaError,
+                                    f"{re.escape(self.path)}: result store schema version '1'; tools/paper "
+                                    "reads version 2 .* into a new --db file"):
+            Store.open(self.path)
+
+
+if __name__ == "__main__":
+    result = unittest.main(exit=False, verbosity=2).result
+    sys.exit(0 if result.wasSuccessful() else 1)
