@@ -71,15 +71,15 @@ std::string schema_sql() {
          create_kpi_table(kLoopResultsTable, sim::kLoopKpis);
 }
 
-// INSERT OR REPLACE of a row: `fixed` columns (key and text), then the KPIs, by name.
+// INSERT OR REPLACE of a row: the `fixed` columns (key and text), then the KPIs, by name.
 template <typename Record, std::size_t N>
-std::string insert_kpi_row(const std::string& table, const std::string& fixed, std::size_t fixed_count,
+std::string insert_kpi_row(const std::string& table, const std::vector<std::string>& fixed,
                            const std::array<Kpi<Record>, N>& kpis) {
-  std::string columns = fixed;
-  for (const Kpi<Record>& kpi : kpis) columns += fmt::format(", {}", kpi.name);
-  std::string values = "?";
-  for (std::size_t i = 1; i < fixed_count + N; ++i) values += ", ?";
-  return fmt::format("INSERT OR REPLACE INTO {} ({}) VALUES ({})", table, columns, values);
+  std::vector<std::string> columns = fixed;
+  for (const Kpi<Record>& kpi : kpis) columns.emplace_back(kpi.name);
+  const std::vector<std::string> parameters(columns.size(), "?");
+  return fmt::format("INSERT OR REPLACE INTO {} ({}) VALUES ({})", table, fmt::join(columns, ", "),
+                     fmt::join(parameters, ", "));
 }
 
 // Binds the record's KPIs to parameters first, first + 1, ... (a NaN binds as NULL).
@@ -321,7 +321,7 @@ void ResultStore::add_repetition(std::size_t point_id, const sim::RunResult& res
   const auto id = static_cast<std::int64_t>(point_id);
   const auto repetition = static_cast<std::int64_t>(result.repetition);
   SqliteTransaction transaction(database_);
-  auto row = database_.prepare(insert_kpi_row(kRepetitionsTable.name, "point_id, repetition, divergence", 3,
+  auto row = database_.prepare(insert_kpi_row(kRepetitionsTable.name, {"point_id", "repetition", "divergence"},
                                               sim::kRepetitionKpis));
   row.bind(1, id).bind(2, repetition);
   if (result.diverged) {
@@ -333,7 +333,7 @@ void ResultStore::add_repetition(std::size_t point_id, const sim::RunResult& res
   row.run();
 
   auto loop = database_.prepare(
-      insert_kpi_row(kLoopResultsTable.name, "point_id, repetition, loop, class", 4, sim::kLoopKpis));
+      insert_kpi_row(kLoopResultsTable.name, {"point_id", "repetition", "loop", "class"}, sim::kLoopKpis));
   for (std::size_t i = 0; i < result.loops.size(); ++i) {
     const sim::LoopResult& l = result.loops[i];
     loop.bind(1, id).bind(2, repetition).bind(3, static_cast<std::int64_t>(i + 1)).bind(4, l.class_name);

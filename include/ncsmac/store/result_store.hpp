@@ -1,5 +1,6 @@
 // The result store of one experiment: an SQLite database with the scenario, its sweep points
-// and every finished repetition (schema: docs/results-store.md). Each repetition is one
+// and every finished repetition (schema: docs/results-store.md; its KPI columns and `kpis`
+// table follow sim::kRepetitionKpis and sim::kLoopKpis). Each repetition is one
 // transaction, so a killed run leaves a consistent store and a rerun resumes where it stopped.
 #pragma once
 
@@ -90,7 +91,8 @@ class ResultStore {
   ExperimentRecord experiment();
   std::string stored_hash();
   std::vector<StoredPoint> points();
-  // One network KPI column of `repetitions` (e.g. "mean_aoi") of a point, by repetition.
+  // One network KPI column of `repetitions` (a name in sim::kRepetitionKpis, e.g. "mean_aoi";
+  // StoreError listing them otherwise) of a point, by repetition.
   std::vector<double> repetition_column(std::size_t point_id, const std::string& column);
   // The rows of "points", "repetitions" or "loops" as CSV (with the point's label, protocol
   // and N on every row), header first.
