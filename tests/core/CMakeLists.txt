@@ -3,5 +3,6 @@ ncsmac_add_test_program(core_tests TEST_PREFIX "core." LINKS ncsmac_core
   SOURCES
   bounded_vector_test.cpp
   config_error_test.cpp
+  kpi_test.cpp
   linalg_test.cpp
   random_stream_test.cpp)
