@@ -41,7 +41,8 @@ bool AdraNode::handle_update(TimeNs now, const Data& update, MacActions& /*out*/
   frames_.check_loop(update);
   pass_slots(now);
   const bool could_send = may_send();
-  buffer_.push(update);
+  ++stats_.updates_received;
+  stats_.updates_dropped += buffer_.push(update);
   newest_step_ =
       newest_step_ ? std::max(*newest_step_, update.generation_step) : update.generation_step;
   // A newer update only raises Δ̂: a node that could send still can, and its wakeup stands.
@@ -52,10 +53,12 @@ bool AdraNode::handle_update(TimeNs now, const Data& update, MacActions& /*out*/
 
 void AdraNode::handle_frame(TimeNs now, const Frame& frame, MacActions& /*out*/) {
   pass_slots(now);
+  ++stats_.frames_received;
   if (!slots_.on_frame(now, frame)) {
     const auto* ack = std::get_if<Ack>(&frame.payload);
     if (ack == nullptr || frame.header.source != gateway_address ||
         frame.header.destination != node_address(loop()) || ack->loop_id != loop()) {
+      SlotStartTimer::count_unused(stats_, frame);
       return;
     }
     handle_ack(*ack);
@@ -67,9 +70,10 @@ void AdraNode::handle_ack(const Ack& ack) {
   if (!newest_step_ || ack.generation_step <= acknowledged_step_ ||
       ack.generation_step > *newest_step_) {
     ++acks_ignored_;
+    ++stats_.frames_ignored;
     return;
   }
-  ++acks_accepted_;
+  ++stats_.acks_received;
   acknowledged_step_ = ack.generation_step;
   // The buffer holds updates in generation order (LCFS: one; FCFS: oldest first).
   while (!buffer_.empty() && buffer_.front().generation_step <= acknowledged_step_) {
@@ -118,6 +122,7 @@ void AdraNode::handle_timer(TimeNs now, MacActions& out) {
 
 void AdraNode::send(MacActions& out) {
   frames_.send(buffer_.front(), out.transmit);
+  ++stats_.data_frames_sent;
 }
 
 }  // namespace ncsmac::mac

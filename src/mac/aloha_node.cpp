@@ -5,11 +5,16 @@ namespace ncsmac::mac {
 AlohaNode::AlohaNode(LoopId loop) : frames_(loop) {}
 
 bool AlohaNode::handle_update(TimeNs /*now*/, const Data& update, MacActions& out) {
+  ++stats_.updates_received;
   frames_.send(update, out.transmit);
+  ++stats_.data_frames_sent;
   return true;  // it transmitted
 }
 
-void AlohaNode::handle_frame(TimeNs /*now*/, const Frame& /*frame*/, MacActions& /*out*/) {}
+void AlohaNode::handle_frame(TimeNs /*now*/, const Frame& /*frame*/, MacActions& /*out*/) {
+  ++stats_.frames_received;
+  ++stats_.frames_ignored;
+}
 
 void AlohaNode::handle_timer(TimeNs /*now*/, MacActions& /*out*/) {}
 

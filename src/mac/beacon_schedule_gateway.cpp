@@ -88,14 +88,22 @@ void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
   beacon.slot_duration_us = static_cast<std::uint32_t>(config_.slot_duration / kMicrosecond);
   beacon.slot_index = first_slot;
   beacon.schedule = schedule_;
-  ++beacons_sent_;
+  ++stats_.beacons_sent;
 }
 
 void BeaconScheduleGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
+  ++stats_.frames_received;
   const auto* data = std::get_if<Data>(&frame.payload);
-  if (data == nullptr || frame.header.destination != gateway_address) return;
+  if (data == nullptr || frame.header.destination != gateway_address) {
+    ++stats_.frames_ignored;
+    return;
+  }
+  if (data->loop_id == no_loop || data->loop_id > loop_count_ ||
+      frame.header.source != node_address(data->loop_id)) {
+    ++stats_.frames_rejected;  // an unknown source
+    return;
+  }
   out.deliver.push_back(*data);
-  if (data->loop_id == no_loop || data->loop_id > loop_count_) return;
   ages_.on_data(now, data->loop_id, data->generation_step);
   reliability_.on_data_received(now, data->loop_id);
 }

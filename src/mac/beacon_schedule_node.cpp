@@ -22,7 +22,8 @@ BeaconScheduleNode::BeaconScheduleNode(LoopId loop, BeaconScheduleNodeConfig con
 }
 
 bool BeaconScheduleNode::handle_update(TimeNs now, const Data& update, MacActions&) {
-  buffer_.push(update);
+  ++stats_.updates_received;
+  stats_.updates_dropped += buffer_.push(update);
   // A sample changes neither the clock nor the slots decided, only `now`; while now has not
   // passed the start of the slot where the last walk ended (made at walk_made_at_ ≤ now),
   // that walk is what a new one would find: next_slot(now) lies between its start and its end.
@@ -32,9 +33,16 @@ bool BeaconScheduleNode::handle_update(TimeNs now, const Data& update, MacAction
 }
 
 void BeaconScheduleNode::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
+  ++stats_.frames_received;
   const auto* beacon = std::get_if<Beacon>(&frame.payload);
-  if (beacon == nullptr || frame.header.source != gateway_address) return;
-  if (beacon->slot_duration_us == 0) return;  // not a valid beacon
+  if (beacon == nullptr || frame.header.source != gateway_address) {
+    ++stats_.frames_ignored;
+    return;
+  }
+  if (beacon->slot_duration_us == 0) {  // breaks the frame limits
+    ++stats_.frames_rejected;
+    return;
+  }
   // A beacon from before the slots already decided means the GW's grid restarted.
   if (decided_through_ && beacon->slot_index < *decided_through_) decided_through_.reset();
   clock_.on_beacon(now, *beacon);
@@ -66,7 +74,7 @@ void BeaconScheduleNode::decide(std::uint64_t slot, MacActions& out) {
   out.transmit.emplace_back(MacHeader{next_sequence_++, node_address(loop_), gateway_address},
                             buffer_.front());
   buffer_.drop_front();
-  ++data_frames_sent_;
+  ++stats_.data_frames_sent;
 }
 
 void BeaconScheduleNode::update_wakeup(TimeNs now) {

@@ -47,6 +47,7 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
   }
   static_assert(sizeof(LoopRank) == 48);
   ranks_.assign(loop_count_, LoopRank{});
+  timed_out_.assign(loop_count_, 0);
   log_f_table_.assign(loop_count_, 0);
   if (config_.policy.metric == RankingMetric::age) {
     log_f_models_.push_back(nullptr);
@@ -201,7 +202,8 @@ void PollingGateway::poll_next(TimeNs now, MacActions& out) {
   reliability_changed(loop);  // TX^P + 1
   out.transmit.emplace_back(MacHeader{next_sequence_++, gateway_address, node_address(loop)},
                             Poll{loop});
-  ++polls_sent_;
+  ++stats_.polls_sent;
+  timed_out_[loop - 1U] = 0;  // its next answer is this poll's
 }
 
 void PollingGateway::start(TimeNs now, MacActions& out) {
@@ -210,11 +212,18 @@ void PollingGateway::start(TimeNs now, MacActions& out) {
 }
 
 void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
+  ++stats_.frames_received;
   const auto* data = std::get_if<Data>(&frame.payload);
-  if (data == nullptr || frame.header.destination != gateway_address) return;
-  out.deliver.push_back(*data);
+  if (data == nullptr || frame.header.destination != gateway_address) {
+    ++stats_.frames_ignored;
+    return;
+  }
   const LoopId loop = data->loop_id;
-  if (loop == no_loop || loop > loop_count_) return;
+  if (loop == no_loop || loop > loop_count_ || frame.header.source != node_address(loop)) {
+    ++stats_.frames_rejected;  // an unknown source
+    return;
+  }
+  out.deliver.push_back(*data);
   if (ages_.on_data(now, loop, data->generation_step)) {
     // A fresher update: t_i = now, Δ̃ = 1 until now + T_s (an older or repeated one changes
     // nothing).
@@ -223,7 +232,16 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
     rank.age_until = now + ages_.sample_period();
     rank.log_f = log_f(rank, loop - 1U);
   }
-  if (!started_ || loop != polled_loop_) return;
+  if (!started_) return;
+  if (loop != polled_loop_) {
+    stats_.late_poll_answers += timed_out_[loop - 1U];
+    timed_out_[loop - 1U] = 0;
+    return;
+  }
+  const DurationNs round_trip = now - poll_time_;
+  ++stats_.poll_round_trips;
+  stats_.poll_round_trip_total_ns += round_trip;
+  stats_.poll_round_trip_max_ns = std::max(stats_.poll_round_trip_max_ns, round_trip);
   reliability_.on_data_received(now, loop);
   reliability_changed(loop);  // RX^D + 1
   poll_next(now, out);
@@ -231,7 +249,8 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
 
 void PollingGateway::handle_timer(TimeNs now, MacActions& out) {
   if (!started_ || now < poll_time_ + config_.poll_timeout) return;
-  ++timeouts_;
+  ++stats_.poll_timeouts;
+  timed_out_[polled_loop_ - 1U] = 1;
   poll_next(now, out);
 }
 

@@ -13,22 +13,28 @@ PollingNode::PollingNode(LoopId loop) : loop_(loop) {
 }
 
 bool PollingNode::handle_update(TimeNs, const Data& update, MacActions&) {
+  ++stats_.updates_received;
+  stats_.updates_dropped += newest_unsent_ ? 1 : 0;  // replaced before any poll asked for it
+  newest_unsent_ = true;
   newest_ = update;
   return false;  // a polling node never has a wakeup and answers polls only
 }
 
 void PollingNode::handle_frame(TimeNs, const Frame& frame, MacActions& out) {
+  ++stats_.frames_received;
   const auto* poll = std::get_if<Poll>(&frame.payload);
-  if (poll == nullptr || poll->loop_id != loop_) return;
-  if (frame.header.destination != node_address(loop_) &&
-      frame.header.destination != broadcast_address) {
+  if (poll == nullptr || poll->loop_id != loop_ ||
+      (frame.header.destination != node_address(loop_) &&
+       frame.header.destination != broadcast_address)) {
+    ++stats_.frames_ignored;
     return;
   }
   if (!newest_) return;
   out.transmit.emplace_back(MacHeader{next_sequence_++, node_address(loop_), gateway_address},
                             *newest_);
   last_sent_ = newest_;
-  ++data_frames_sent_;
+  newest_unsent_ = false;
+  ++stats_.data_frames_sent;
 }
 
 void PollingNode::handle_timer(TimeNs, MacActions&) {}

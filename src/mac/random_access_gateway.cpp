@@ -81,14 +81,19 @@ void RandomAccessGateway::send_beacon(std::uint64_t frame_index, MacActions& out
   beacon.slot_duration_us = static_cast<std::uint32_t>(config_.slot_duration / kMicrosecond);
   beacon.slot_index = frame_index * config_.frame_length_slots;
   next_frame_index_ = frame_index + 1;
-  ++beacons_sent_;
+  ++stats_.beacons_sent;
 }
 
 void RandomAccessGateway::handle_frame(TimeNs /*now*/, const Frame& frame, MacActions& out) {
+  ++stats_.frames_received;
   const auto* data = std::get_if<Data>(&frame.payload);
-  if (data == nullptr || frame.header.destination != gateway_address || data->loop_id == no_loop ||
-      data->loop_id > config_.loop_count || frame.header.source != node_address(data->loop_id)) {
-    ++frames_ignored_;
+  if (data == nullptr || frame.header.destination != gateway_address) {
+    ++stats_.frames_ignored;
+    return;
+  }
+  if (data->loop_id == no_loop || data->loop_id > config_.loop_count ||
+      frame.header.source != node_address(data->loop_id)) {
+    ++stats_.frames_rejected;  // an unknown source
     return;
   }
   ++data_received_[data->loop_id - 1U];
@@ -97,7 +102,7 @@ void RandomAccessGateway::handle_frame(TimeNs /*now*/, const Frame& frame, MacAc
   if (!config_.send_acks) return;
   out.transmit.emplace_back(next_header(node_address(data->loop_id)),
                             Ack{data->loop_id, data->update_sequence, data->generation_step});
-  ++acks_sent_;
+  ++stats_.acks_sent;
 }
 
 std::uint64_t RandomAccessGateway::data_received(LoopId loop) const {

@@ -26,8 +26,9 @@ SlottedAlohaNode::SlottedAlohaNode(LoopId loop, SlottedAlohaNodeConfig config, R
 
 bool SlottedAlohaNode::handle_update(TimeNs now, const Data& update, MacActions& /*out*/) {
   frames_.check_loop(update);
+  ++stats_.updates_received;
   const bool was_empty = buffer_.empty();
-  buffer_.push(update);
+  stats_.updates_dropped += buffer_.push(update);
   if (!was_empty || !slots_.synchronised()) return false;  // the coins ahead stand
   pass_empty_slots(now);
   draw_coins_ahead();
@@ -37,7 +38,11 @@ bool SlottedAlohaNode::handle_update(TimeNs now, const Data& update, MacActions&
 void SlottedAlohaNode::handle_frame(TimeNs now, const Frame& frame, MacActions& /*out*/) {
   if (buffer_.empty()) pass_empty_slots(now);  // on the grid they started on
   const bool was_synchronised = slots_.synchronised();
-  if (!slots_.on_frame(now, frame)) return;
+  ++stats_.frames_received;
+  if (!slots_.on_frame(now, frame)) {
+    SlotStartTimer::count_unused(stats_, frame);
+    return;
+  }
   // The first beacon of a node that already holds an update: its coins, from that slot on.
   if (!was_synchronised && !buffer_.empty()) draw_coins_ahead();
 }
@@ -75,6 +80,7 @@ void SlottedAlohaNode::draw_coins_ahead() {
 
 void SlottedAlohaNode::send(MacActions& out) {
   frames_.send(buffer_.front(), out.transmit);
+  ++stats_.data_frames_sent;
   buffer_.drop_front();
 }
 

@@ -13,7 +13,6 @@ std::size_t UpdateBuffer::push_fcfs(const Data& update) {
   std::size_t pushed_out = 0;
   if (updates_.size() == capacity_) {
     updates_.pop_front();
-    ++discarded_;
     pushed_out = 1;
   }
   updates_.push_back(update);

@@ -131,7 +131,7 @@ TEST(AdraNode, AnAckResetsTheEstimateAndALostAckKeepsItGrowing) {
   node.handle_frame(45 * kMillisecond, ack_frame(loop_id, 3, 3, node_address(loop_id)), out);
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(node.acknowledged_step(), 3);
-  EXPECT_EQ(node.acks_accepted(), 1u);
+  EXPECT_EQ(node.stats().acks_received, 1u);
   EXPECT_EQ(node.estimated_age(), 2);      // (4 + 1) − 3
   EXPECT_EQ(node.buffer().size(), 1u);     // u4 stays: it is newer than the ACK
   EXPECT_TRUE(run_slot(node, 5).empty());  // Δ̂ = 2 < 3
@@ -173,7 +173,7 @@ TEST(AdraNode, IgnoresAcksOfOtherLoopsAndNodesAndFromOthersThanTheGateway) {
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(node.acknowledged_step(), 0);
   EXPECT_EQ(node.estimated_age(), before);
-  EXPECT_EQ(node.acks_accepted(), 0u);
+  EXPECT_EQ(node.stats().acks_received, 0u);
   // The one for this node and loop from the GW is taken.
   node.handle_frame(0, ack_frame(loop_id, 4, 4, node_address(loop_id)), out);
   EXPECT_EQ(node.acknowledged_step(), 4);
@@ -191,7 +191,7 @@ TEST(AdraNode, IgnoresOlderAndImpossibleAcks) {
   EXPECT_EQ(node.acknowledged_step(), 5);
   EXPECT_EQ(node.estimated_age(), 3);
   EXPECT_EQ(node.acks_ignored(), 3u);
-  EXPECT_EQ(node.acks_accepted(), 1u);
+  EXPECT_EQ(node.stats().acks_received, 1u);
 }
 
 // Offset 3: ν_ack starts at −3, so Δ̂ = k + 3 at slot k and δ = 5 is reached in slot 2, three
@@ -302,7 +302,7 @@ TEST(AdraNode, WakingOnlyWhenAskedSendsWhatWakingEverySlotSends) {
     }
     EXPECT_GT(sent, 100u) << "p = " << p;
     EXPECT_GT(acks, 50u) << "p = " << p;
-    EXPECT_EQ(every_slot.acks_accepted(), when_asked.acks_accepted());
+    EXPECT_EQ(every_slot.stats().acks_received, when_asked.stats().acks_received);
   }
 }
 
@@ -326,6 +326,39 @@ TEST(AdraNode, RejectsMissingOrInvalidParameters) {
   EXPECT_THROW(AdraNode(1, config(0, 0.5), random), std::invalid_argument);
   EXPECT_THROW(AdraNode(no_loop, config(3, 0.5), random), std::invalid_argument);
   EXPECT_NO_THROW(AdraNode(1, config(1, 0.0), random));
+}
+
+// δ = 1, p = 1, loop 2: the update of slot 0 goes out in slot 1; ν=1 replaces it before its
+// ACK (dropped: sent, but not acknowledged); the ACK of ν=1 is accepted and empties the buffer,
+// a repeat of it is stale and an ACK of loop 1 is not this node's (both ignored); a beacon of
+// 0 µs slots is rejected.
+//   time (ms)  0       3     10        13     14                          15          23
+//   GW         B(0)                           ACK ν=1, ACK ν=1, ACK(1)    B 0 µs
+//   plant              ν=0             ν=1                                            ν=2
+//   node 2                   tx ν=0
+TEST(AdraNode, CountsAcksUpdatesAndFrames) {
+  AdraNode node = synchronised_node(1, 1.0);
+  EXPECT_TRUE(run_slot(node, 0).empty());
+  EXPECT_EQ(run_slot(node, 1).size(), 1u);
+  MacActions out;
+  node.handle_frame(14 * kMillisecond, ack_frame(loop_id, 1, 1, node_address(loop_id)), out);
+  node.handle_frame(14 * kMillisecond, ack_frame(loop_id, 1, 1, node_address(loop_id)), out);
+  node.handle_frame(14 * kMillisecond, ack_frame(1, 1, 1, node_address(1)), out);
+  Frame broken = beacon_frame(20);
+  std::get<Beacon>(broken.payload).slot_duration_us = 0;
+  node.handle_frame(15 * kMillisecond, broken, out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_TRUE(run_slot(node, 2).empty());  // the buffer was empty at slot 2's start
+  EXPECT_EQ(node.acks_ignored(), 1u);
+  MacStats expected;
+  expected.updates_received = 3;
+  expected.updates_dropped = 1;
+  expected.data_frames_sent = 1;
+  expected.acks_received = 1;
+  expected.frames_received = 5;  // B(0), three ACKs, the 0 µs beacon
+  expected.frames_ignored = 2;
+  expected.frames_rejected = 1;
+  EXPECT_EQ(node.stats(), expected);
 }
 
 }  // namespace

@@ -37,7 +37,7 @@ TEST(AlohaNode, SendsEveryUpdateAtOnceWithIncreasingSequence) {
     EXPECT_EQ(frame_problem(frame), std::nullopt);
     EXPECT_EQ(node.next_wakeup(), std::nullopt);
   }
-  EXPECT_EQ(node.frames_sent(), 3u);
+  EXPECT_EQ(node.stats().data_frames_sent, 3u);
 }
 
 TEST(AlohaNode, IgnoresEveryFrameAndTimer) {
@@ -62,7 +62,7 @@ TEST(AlohaNode, SequenceWrapsAtTwoToTheSixteen) {
   }
   ASSERT_EQ(out.transmit.size(), 1u);
   EXPECT_EQ(out.transmit[0].header.sequence, 0);  // frame number 65536
-  EXPECT_EQ(node.frames_sent(), 65537u);
+  EXPECT_EQ(node.stats().data_frames_sent, 65537u);
 }
 
 TEST(AlohaNode, RejectsAnInvalidLoopAndAnotherLoopsUpdate) {
@@ -72,6 +72,22 @@ TEST(AlohaNode, RejectsAnInvalidLoopAndAnotherLoopsUpdate) {
   MacActions out;
   EXPECT_THROW(node.handle_update(0, update(2, 0, 0), out), std::invalid_argument);
   EXPECT_TRUE(out.empty());
+}
+
+// Every update goes out at once, nothing is dropped, every frame heard is ignored.
+TEST(AlohaNode, CountsUpdatesSentAndFramesIgnored) {
+  AlohaNode node(1);
+  MacActions out;
+  node.handle_update(0, update(1, 0, 0), out);
+  node.handle_update(10 * kMillisecond, update(1, 1, 1), out);
+  node.handle_frame(11 * kMillisecond, beacon_frame(0), out);
+  node.handle_frame(12 * kMillisecond, ack_frame(1, 1, 1, node_address(1)), out);
+  MacStats expected;
+  expected.updates_received = 2;
+  expected.data_frames_sent = 2;
+  expected.frames_received = 2;
+  expected.frames_ignored = 2;
+  EXPECT_EQ(node.stats(), expected);
 }
 
 }  // namespace

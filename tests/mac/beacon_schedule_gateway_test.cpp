@@ -79,7 +79,7 @@ TEST(BeaconScheduleGateway, SendsARoundRobinBeaconEveryFrame) {
   EXPECT_EQ(only_beacon(out).slot_index, 60u);
   EXPECT_EQ(gw.current_frame_first_slot(), 60u);
   EXPECT_EQ(gw.next_wakeup(), 800 * ms);
-  EXPECT_EQ(gw.beacons_sent(), 3u);
+  EXPECT_EQ(gw.stats().beacons_sent, 3u);
 }
 
 TEST(BeaconScheduleGateway, IgnoresFramesThatAreNotDataForIt) {
@@ -92,8 +92,10 @@ TEST(BeaconScheduleGateway, IgnoresFramesThatAreNotDataForIt) {
   gw.handle_frame(5 * ms, to_node, out);
   gw.handle_frame(5 * ms, Frame{MacHeader{}, Poll{1}}, out);
   EXPECT_TRUE(out.empty());
-  gw.handle_frame(6 * ms, data_frame(9, 4), out);  // not one of loops 1..2: delivered only
-  EXPECT_EQ(out.deliver.size(), 1u);
+  gw.handle_frame(6 * ms, data_frame(9, 4), out);  // not one of loops 1..2: rejected
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(gw.stats().frames_ignored, 2u);
+  EXPECT_EQ(gw.stats().frames_rejected, 1u);
 }
 
 // MEF with loops easy (A = 1.0), mid (1.1), hard (1.2), frames of 6 slots of 10 ms, nothing
@@ -329,6 +331,39 @@ TEST(BeaconScheduleGateway, RunsDifferWhenAnInputDiffers) {
   }
   EXPECT_NE(reference.scheduled, swapped_models.scheduled);
   EXPECT_NE(reference.scheduled, other_policy.scheduled);
+}
+
+// RR, N = 2, 2 slots of 10 ms: beacons at 0 and 20 ms; between them one data frame of each
+// loop, and frames that are not the GW's (ignored) or from unknown sources (rejected).
+TEST(BeaconScheduleGateway, CountsBeaconsAndRejectsDataFromUnknownSources) {
+  BeaconScheduleGatewayConfig config;
+  config.frame_length_slots = 2;
+  BeaconScheduleGateway gw(config, 2);
+  MacActions out;
+  gw.start(0, out);
+  out.clear();
+  gw.handle_frame(1 * ms, data_frame(1, 0), out);
+  gw.handle_frame(11 * ms, data_frame(2, 1), out);
+  EXPECT_EQ(out.deliver.size(), 2u);
+  out.clear();
+  gw.handle_frame(12 * ms, data_frame(no_loop, 1), out);
+  gw.handle_frame(12 * ms, data_frame(3, 1), out);  // N = 2
+  Frame from_node_1 = data_frame(2, 1);
+  from_node_1.header.source = node_address(1);
+  gw.handle_frame(12 * ms, from_node_1, out);
+  Frame to_node_1 = data_frame(2, 1);
+  to_node_1.header.destination = node_address(1);
+  gw.handle_frame(12 * ms, to_node_1, out);
+  gw.handle_frame(12 * ms, Frame{MacHeader{0, gateway_address, broadcast_address}, Beacon{}}, out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(gw.age_tracker().freshest_generation_step(2), 1);
+  gw.handle_timer(20 * ms, out);
+  MacStats expected;
+  expected.beacons_sent = 2;
+  expected.frames_received = 7;
+  expected.frames_rejected = 3;
+  expected.frames_ignored = 2;
+  EXPECT_EQ(gw.stats(), expected);
 }
 
 }  // namespace

@@ -68,7 +68,7 @@ TEST(BeaconScheduleNode, RoundRobinKeepsItsSlotsThroughALostBeacon) {
   node.handle_frame(81 * ms, beacon_frame(8, {3, 1, 2, 3}), out);
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(node.next_wakeup(), 101 * ms);  // slot 10 on the new grid
-  EXPECT_EQ(node.data_frames_sent(), 3u);
+  EXPECT_EQ(node.stats().data_frames_sent, 3u);
 }
 
 // RR, the node's own count reaches its slot before the beacon of that slot arrives:
@@ -153,6 +153,33 @@ TEST(BeaconScheduleNode, RejectsBadConfigs) {
   EXPECT_THROW(BeaconScheduleNode(0), std::invalid_argument);
   EXPECT_THROW(BeaconScheduleNode(4, BeaconScheduleNodeConfig{3}), std::invalid_argument);
   EXPECT_EQ(BeaconScheduleNode(3, BeaconScheduleNodeConfig{3}).loop(), 3);
+}
+
+// Counters, RR, node of loop 2, beacon B(0) [1 2 1 2] (slots of 10 ms):
+//   time (ms)  0        1     2     10          15          20
+//   GW         B(0)                             B(0) 0 µs   poll
+//   plant               ν=0   ν=1
+//   node 2                          tx ν=1      rejected    ignored
+TEST(BeaconScheduleNode, CountsUpdatesFramesAndRejectsABeaconWithoutSlotDuration) {
+  BeaconScheduleNode node(2, BeaconScheduleNodeConfig{2});
+  MacActions out;
+  node.handle_frame(0, beacon_frame(0, Schedule{1, 2, 1, 2}), out);
+  node.handle_update(1 * ms, update(2, 0), out);
+  node.handle_update(2 * ms, update(2, 1), out);  // replaces ν=0 unsent
+  node.handle_timer(10 * ms, out);
+  EXPECT_EQ(sent_data(out, 2, 0), update(2, 1));
+  Frame broken = beacon_frame(4, Schedule{1, 2, 1, 2});
+  std::get<Beacon>(broken.payload).slot_duration_us = 0;
+  node.handle_frame(15 * ms, broken, out);
+  node.handle_frame(20 * ms, Frame{MacHeader{0, gateway_address, node_address(2)}, Poll{2}}, out);
+  MacStats expected;
+  expected.updates_received = 2;
+  expected.updates_dropped = 1;
+  expected.data_frames_sent = 1;
+  expected.frames_received = 3;
+  expected.frames_rejected = 1;
+  expected.frames_ignored = 1;
+  EXPECT_EQ(node.stats(), expected);
 }
 
 }  // namespace

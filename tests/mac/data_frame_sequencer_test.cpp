@@ -31,7 +31,6 @@ TEST(DataFrameSequencer, AppendsHeaderAndPayloadWithSequencesCountingUp) {
   ASSERT_EQ(out.transmit.size(), 3u);
   EXPECT_EQ(out.transmit[2].header.sequence, 1);
   EXPECT_EQ(std::get<Data>(out.transmit[2].payload), update(3, 11, -4.0));
-  EXPECT_EQ(frames.frames_sent(), 2u);
 }
 
 TEST(DataFrameSequencer, RejectsAnotherLoopsUpdate) {
@@ -39,7 +38,6 @@ TEST(DataFrameSequencer, RejectsAnotherLoopsUpdate) {
   MacActions out;
   EXPECT_THROW(frames.send(update(2, 1, 0.5), out.transmit), std::invalid_argument);
   EXPECT_TRUE(out.transmit.empty());  // a wrong update leaves no frame behind
-  EXPECT_EQ(frames.frames_sent(), 0u);
   EXPECT_THROW(DataFrameSequencer{no_loop}, std::invalid_argument);
 }
 

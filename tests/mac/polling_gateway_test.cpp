@@ -72,8 +72,8 @@ TEST(PollingGateway, PollsTheNextLoopAsSoonAsTheAnswerArrives) {
   gw.handle_timer(24 * ms, out);
   EXPECT_TRUE(out.deliver.empty());
   EXPECT_EQ(polled(out, 3), 1);
-  EXPECT_EQ(gw.timeouts(), 1u);
-  EXPECT_EQ(gw.polls_sent(), 4u);
+  EXPECT_EQ(gw.stats().poll_timeouts, 1u);
+  EXPECT_EQ(gw.stats().polls_sent, 4u);
   EXPECT_EQ(gw.channel_reliability().polls_in_window(1, 24 * ms), 3u);
   EXPECT_EQ(gw.channel_reliability().data_in_window(1, 24 * ms), 1u);
   EXPECT_EQ(gw.next_wakeup(), 32 * ms);
@@ -156,21 +156,22 @@ TEST(PollingGateway, IgnoresFramesThatAreNotDataForIt) {
   gw.handle_frame(2 * ms, Frame{MacHeader{0, gateway_address, node_address(1)}, Poll{1}}, out);
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(gw.age_tracker().freshest_generation_step(1), std::nullopt);
-  EXPECT_EQ(gw.polls_sent(), 1u);
-  gw.handle_frame(3 * ms, data_frame(7, 0), out);  // not one of loops 1..2: delivered only
-  EXPECT_EQ(out.deliver.size(), 1u);
-  EXPECT_TRUE(out.transmit.empty());
+  EXPECT_EQ(gw.stats().polls_sent, 1u);
+  gw.handle_frame(3 * ms, data_frame(7, 0), out);  // not one of loops 1..2: rejected
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(gw.stats().frames_ignored, 2u);
+  EXPECT_EQ(gw.stats().frames_rejected, 1u);
 }
 
-// Every data frame for the GW is delivered as it came, whatever the size of its state and
-// whatever the bits of its entries.
+// Every data frame for the GW from loops 1..N is delivered as it came, whatever the size of its
+// state and whatever the bits of its entries.
 TEST(PollingGateway, DeliversDataUnchanged) {
   PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
   MacActions out;
   gw.start(0, out);
   const double payload_nan = std::bit_cast<double>(std::uint64_t{0x7FF4'0000'0000'0ABCu});
   const std::vector<Data> sent = {Data{1, 3, 2, {payload_nan}}, Data{2, 4, 5, {1.5, -0.0, 2.5}},
-                                  Data{7, 1, 1, {-0.0}}};
+                                  Data{2, 1, 1, {-0.0}}};
   for (const Data& d : sent) {
     out.clear();
     gw.handle_frame(2 * ms, Frame{MacHeader{9, node_address(d.loop_id), gateway_address}, d}, out);
@@ -291,7 +292,7 @@ TEST(PollingGateway, PmefFavoursTheHardClassWiFreshSharesEqually) {
   for (const RankingPolicy policy : {pmef(), wifresh()}) {
     PollingNetwork net(PollingGatewayConfig{policy}, models, no_loop);
     net.run(2000 * ms);
-    EXPECT_EQ(net.gw.timeouts(), 1u);
+    EXPECT_EQ(net.gw.stats().poll_timeouts, 1u);
     std::size_t per_class[3] = {0, 0, 0};
     for (std::size_t i = 0; i < 15; ++i) per_class[i % 3] += net.fresh[i];
     EXPECT_GT(per_class[0] + per_class[1] + per_class[2], 600u);  // 3 ms per poll, 2 s
@@ -313,7 +314,7 @@ TEST(PollingGateway, AnUnansweringLoopCostsATimeoutPerPoll) {
   PollingNetwork w(PollingGatewayConfig{wifresh()}, {nullptr, nullptr, nullptr}, 2);
   w.run(2000 * ms);
   EXPECT_EQ(w.fresh[1], 0u);
-  EXPECT_EQ(w.gw.timeouts(), w.polls[1] + 1 - (w.gw.polled_loop() == 2 ? 1u : 0u));
+  EXPECT_EQ(w.gw.stats().poll_timeouts, w.polls[1] + 1 - (w.gw.polled_loop() == 2 ? 1u : 0u));
   EXPECT_LT(w.gw.channel_reliability().reliability(2, 2000 * ms), 0.1);
   EXPECT_GT(w.fresh[0], 80u);
   EXPECT_GT(w.fresh[2], 80u);
@@ -396,7 +397,7 @@ TEST(PollingGateway, EveryPollGoesToTheReferenceArgmax) {
             newest[loop - 1] = std::max(newest[loop - 1], nu);
           }
           gw.handle_frame(now, data_frame(loop, nu), out);
-          ASSERT_EQ(out.deliver.size(), 1u);
+          ASSERT_EQ(out.deliver.size(), loop <= loops ? 1u : 0u);  // loop N + 1: rejected
           if (loop <= loops) ages.on_data(now, loop, nu);
           if (loop == polled_loop) {
             reliability.on_data_received(now, loop);
@@ -422,7 +423,7 @@ TEST(PollingGateway, EveryPollGoesToTheReferenceArgmax) {
         }
       }
       EXPECT_GT(polls, 1000u);
-      EXPECT_EQ(gw.polls_sent(), polls);
+      EXPECT_EQ(gw.stats().polls_sent, polls);
     }
   }
 }
@@ -514,6 +515,97 @@ TEST(PollingGateway, RunsDifferWhenAnInputDiffers) {
   EXPECT_FALSE(same_first_polls(reference.log, all_answer.log));
   EXPECT_FALSE(same_first_polls(reference.log, swapped_models.log));
   EXPECT_FALSE(same_first_polls(reference.log, other_policy.log));
+}
+
+// The counters of the exchange in PollsTheNextLoopAsSoonAsTheAnswerArrives: two round trips
+// of 3 ms (10 → 13, 13 → 16), then a timeout.
+TEST(PollingGateway, CountsPollsRoundTripsAndTimeouts) {
+  PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
+  MacActions out;
+  gw.start(10 * ms, out);
+  gw.handle_frame(13 * ms, data_frame(1, 0), out);
+  gw.handle_frame(16 * ms, data_frame(2, 1), out);
+  gw.handle_timer(24 * ms, out);
+  MacStats expected;
+  expected.polls_sent = 4;
+  expected.poll_timeouts = 1;
+  expected.poll_round_trips = 2;
+  expected.poll_round_trip_total_ns = 6 * ms;
+  expected.poll_round_trip_max_ns = 3 * ms;
+  expected.frames_received = 2;
+  EXPECT_EQ(gw.stats(), expected);
+  EXPECT_DOUBLE_EQ(gw.stats().mean_poll_round_trip_ns(), 3e6);
+}
+
+// An answer after its poll's timeout, N = 2, WiFresh, poll timeout 8 ms:
+//   time (ms)  10      18               19                 20                   21
+//   GW         P(1)    timeout → P(2)   rx 1: late,        rx 2: round trip     rx 1 again:
+//                                       no poll            2 ms → P(2)          not late twice,
+//                                                          (r2·Δ̃2 = 1 >         no poll
+//                                                          r1·Δ̃1 = 1/2)
+//   wakeups    18      26               26                 28                   28
+TEST(PollingGateway, CountsAnAnswerAfterItsTimeoutAsLateNotAsARoundTrip) {
+  PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
+  MacActions out;
+  gw.start(10 * ms, out);
+  out.clear();
+  gw.handle_timer(18 * ms, out);
+  EXPECT_EQ(polled(out, 1), 2);
+
+  out.clear();
+  gw.handle_frame(19 * ms, data_frame(1, 0), out);
+  EXPECT_EQ(out.deliver.size(), 1u);
+  EXPECT_TRUE(out.transmit.empty());  // the timeout already polled the next loop
+  EXPECT_EQ(gw.stats().late_poll_answers, 1u);
+  EXPECT_EQ(gw.stats().poll_round_trips, 0u);
+  EXPECT_EQ(gw.next_wakeup(), 26 * ms);
+
+  out.clear();
+  gw.handle_frame(20 * ms, data_frame(2, 1), out);
+  EXPECT_EQ(polled(out, 2), 2);
+  EXPECT_EQ(gw.stats().poll_round_trips, 1u);
+  EXPECT_EQ(gw.stats().poll_round_trip_max_ns, 2 * ms);
+
+  out.clear();
+  gw.handle_frame(21 * ms, data_frame(1, 1), out);
+  EXPECT_EQ(out.deliver.size(), 1u);
+  EXPECT_TRUE(out.transmit.empty());
+  EXPECT_EQ(gw.stats().late_poll_answers, 1u);
+  EXPECT_EQ(gw.stats().poll_round_trips, 1u);
+  EXPECT_EQ(gw.stats().polls_sent, 3u);
+  EXPECT_EQ(gw.stats().poll_timeouts, 1u);
+  EXPECT_EQ(gw.next_wakeup(), 28 * ms);
+}
+
+// Data frames of loop ids outside 1..N, or whose source is another node, are rejected: not
+// delivered, no answer to the outstanding poll. Frames not for the GW are ignored.
+TEST(PollingGateway, RejectsDataFromUnknownSources) {
+  PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
+  MacActions out;
+  gw.start(10 * ms, out);
+  EXPECT_EQ(polled(out, 0), 1);
+  out.clear();
+  gw.handle_frame(11 * ms, data_frame(no_loop, 0), out);
+  gw.handle_frame(11 * ms, data_frame(3, 0), out);  // N = 2
+  Frame from_node_2 = data_frame(1, 0);
+  from_node_2.header.source = node_address(2);
+  gw.handle_frame(11 * ms, from_node_2, out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(gw.age_tracker().freshest_generation_step(1), std::nullopt);
+  gw.handle_frame(11 * ms, Frame{MacHeader{0, gateway_address, node_address(1)}, Poll{1}}, out);
+  Frame to_node_2 = data_frame(1, 0);
+  to_node_2.header.destination = node_address(2);
+  gw.handle_frame(11 * ms, to_node_2, out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(gw.stats().frames_received, 5u);
+  EXPECT_EQ(gw.stats().frames_rejected, 3u);
+  EXPECT_EQ(gw.stats().frames_ignored, 2u);
+
+  gw.handle_frame(12 * ms, data_frame(1, 0), out);  // the answer
+  EXPECT_EQ(out.deliver.size(), 1u);
+  EXPECT_EQ(polled(out, 1), 2);
+  EXPECT_EQ(gw.stats().poll_round_trips, 1u);
+  EXPECT_EQ(gw.stats().poll_round_trip_total_ns, 2 * ms);
 }
 
 }  // namespace

@@ -52,7 +52,7 @@ TEST(PollingNode, AnswersEachPollWithTheNewestUpdate) {
   ASSERT_EQ(out.transmit.size(), 1u);
   EXPECT_EQ(out.transmit[0].header.sequence, 1);
   EXPECT_EQ(std::get<Data>(out.transmit[0].payload), update(1, 1));
-  EXPECT_EQ(node.data_frames_sent(), 2u);
+  EXPECT_EQ(node.stats().data_frames_sent, 2u);
   node.handle_timer(20 * ms, out);
   EXPECT_EQ(out.transmit.size(), 1u);
 }
@@ -95,7 +95,7 @@ TEST(PollingNode, HoldsTheNewestUpdateWhateverItsSize) {
     }
   }
   EXPECT_EQ(node.newest_update()->state[0], 7.0);
-  EXPECT_EQ(node.data_frames_sent(), 5u);
+  EXPECT_EQ(node.stats().data_frames_sent, 5u);
 }
 
 TEST(PollingNode, IgnoresPollsAddressedElsewhereAndOtherFrames) {
@@ -109,6 +109,32 @@ TEST(PollingNode, IgnoresPollsAddressedElsewhereAndOtherFrames) {
   node.handle_frame(1 * ms, Frame{MacHeader{}, beacon}, out);
   EXPECT_TRUE(out.empty());
   EXPECT_THROW(PollingNode(0), std::invalid_argument);
+}
+
+// Counters: ν=0 and ν=1 come before any poll, so ν=0 is dropped unsent; ν=1 answers two polls
+// (a repeat is sent again); a poll for loop 2 and a data frame are ignored.
+//   time (ms)  1     2     5       6       7       8
+//   plant 1    ν=0   ν=1
+//   GW                     P(1)    P(2)    P(1)    data
+//   node 1                 tx ν=1  -       tx ν=1  -
+TEST(PollingNode, CountsUpdatesAnswersAndIgnoredFrames) {
+  PollingNode node(1);
+  MacActions out;
+  node.handle_update(1 * ms, update(1, 0), out);
+  node.handle_update(2 * ms, update(1, 1), out);
+  node.handle_frame(5 * ms, poll_frame(1, node_address(1)), out);
+  node.handle_frame(6 * ms, poll_frame(2, node_address(2)), out);
+  node.handle_frame(7 * ms, poll_frame(1, broadcast_address), out);
+  node.handle_frame(8 * ms, Frame{MacHeader{0, node_address(2), gateway_address}, update(2, 0)},
+                    out);
+  EXPECT_EQ(out.transmit.size(), 2u);
+  MacStats expected;
+  expected.updates_received = 2;
+  expected.updates_dropped = 1;
+  expected.data_frames_sent = 2;
+  expected.frames_received = 4;
+  expected.frames_ignored = 2;
+  EXPECT_EQ(node.stats(), expected);
 }
 
 }  // namespace

@@ -68,7 +68,7 @@ TEST(RandomAccessGateway, BeaconTimingAndContents) {
   ASSERT_EQ(out.transmit.size(), 1u);
   expect_beacon(out.transmit[0], 3, 60);
   EXPECT_EQ(gateway.next_wakeup(), 807 * kMillisecond);
-  EXPECT_EQ(gateway.beacons_sent(), 4u);
+  EXPECT_EQ(gateway.stats().beacons_sent, 4u);
   EXPECT_TRUE(out.deliver.empty());
 }
 
@@ -100,8 +100,8 @@ TEST(RandomAccessGateway, AlohaSendsNoBeaconsAndNoAcks) {
   EXPECT_TRUE(out.transmit.empty());
   ASSERT_EQ(out.deliver.size(), 1u);
   EXPECT_EQ(out.deliver[0], update(3, 11, 12));
-  EXPECT_EQ(gateway.acks_sent(), 0u);
-  EXPECT_EQ(gateway.beacons_sent(), 0u);
+  EXPECT_EQ(gateway.stats().acks_sent, 0u);
+  EXPECT_EQ(gateway.stats().beacons_sent, 0u);
 }
 
 TEST(RandomAccessGateway, SlottedAlohaDeliversWithoutAck) {
@@ -134,22 +134,24 @@ TEST(RandomAccessGateway, AdraAcknowledgesEveryDataFrame) {
   EXPECT_EQ(out.deliver.size(), 1u);
   ASSERT_EQ(out.transmit.size(), 1u);
   EXPECT_EQ(out.transmit[0].header.sequence, 2);
-  EXPECT_EQ(gateway.acks_sent(), 2u);
+  EXPECT_EQ(gateway.stats().acks_sent, 2u);
 }
 
-TEST(RandomAccessGateway, IgnoresFramesNotForItOrFromInvalidLoops) {
+TEST(RandomAccessGateway, IgnoresFramesNotForItAndRejectsUnknownSources) {
   RandomAccessGateway gateway(adra_gateway_config(3));
   MacActions out;
   gateway.handle_frame(0, data_frame(2, 1, 1, node_address(2), node_address(3)), out);
   gateway.handle_frame(0, data_frame(2, 1, 1, node_address(2), broadcast_address), out);
-  gateway.handle_frame(0, data_frame(no_loop, 1, 1, node_address(1)), out);
-  gateway.handle_frame(0, data_frame(4, 1, 1), out);                   // N = 3
-  gateway.handle_frame(0, data_frame(2, 1, 1, node_address(1)), out);  // source ≠ loop's node
+  gateway.handle_frame(0, data_frame(no_loop, 1, 1, node_address(1)), out);  // rejected
+  gateway.handle_frame(0, data_frame(4, 1, 1), out);                   // rejected: N = 3
+  gateway.handle_frame(0, data_frame(2, 1, 1, node_address(1)), out);  // rejected: source ≠ loop's node
   gateway.handle_frame(0, testing::beacon_frame(0, gateway_address, gateway_address), out);
   gateway.handle_frame(0, testing::ack_frame(1, 1, 1, gateway_address), out);
   gateway.handle_frame(0, Frame{MacHeader{0, node_address(1), gateway_address}, Poll{1}}, out);
   EXPECT_TRUE(out.empty());
-  EXPECT_EQ(gateway.frames_ignored(), 8u);
+  EXPECT_EQ(gateway.stats().frames_received, 8u);
+  EXPECT_EQ(gateway.stats().frames_ignored, 5u);
+  EXPECT_EQ(gateway.stats().frames_rejected, 3u);
   EXPECT_EQ(gateway.data_received_total(), 0u);
 }
 

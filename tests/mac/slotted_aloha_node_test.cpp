@@ -111,7 +111,7 @@ TEST(SlottedAlohaNode, WithPOneTransmitsInEverySlotThatHasAnUpdate) {
   pause.clear();
   node.handle_timer(slot_start(52), pause);
   EXPECT_TRUE(pause.empty());
-  EXPECT_EQ(node.frames_sent(), 51u);
+  EXPECT_EQ(node.stats().data_frames_sent, 51u);
   EXPECT_EQ(node.slots_with_update(), 51u);
   EXPECT_EQ(node.slots_without_update(), 2u);
 }
@@ -121,7 +121,7 @@ TEST(SlottedAlohaNode, WithPZeroNeverTransmits) {
   MacActions out;
   node.handle_frame(0, beacon_frame(0), out);
   for (std::uint64_t slot = 0; slot < 1000; ++slot) EXPECT_TRUE(run_slot(node, slot).empty());
-  EXPECT_EQ(node.frames_sent(), 0u);
+  EXPECT_EQ(node.stats().data_frames_sent, 0u);
   // The update of slot 0 drew the coins of slots 1..kMaxCoinsAhead at once, all failed; the
   // node wakes after them to draw on.
   EXPECT_EQ(node.slots_with_update(), SlottedAlohaNode::kMaxCoinsAhead);
@@ -161,7 +161,7 @@ TEST(SlottedAlohaNode, CountsThroughALostBeaconAndResynchronisesOnTheNext) {
   MacActions out;
   node.handle_frame(0, beacon_frame(0), out);
   for (std::uint64_t slot = 0; slot < 40; ++slot) run_slot(node, slot);
-  EXPECT_EQ(node.frames_sent(), 39u);  // slots 1..39, through the lost beacon of slot 20
+  EXPECT_EQ(node.stats().data_frames_sent, 39u);  // slots 1..39, through the lost beacon of slot 20
   EXPECT_EQ(node.next_wakeup(), 400 * kMillisecond);
   node.handle_timer(400 * kMillisecond, out);  // slot 40 by the node's own count
   ASSERT_EQ(sent_data(out).size(), 1u);
@@ -283,6 +283,30 @@ TEST(SlottedAlohaNode, RejectsAMissingOrInvalidProbability) {
       SlottedAlohaNode(no_loop, SlottedAlohaNodeConfig{0.5, QueueDiscipline::lcfs}, random),
       std::invalid_argument);
   EXPECT_NO_THROW(SlottedAlohaNode(1, SlottedAlohaNodeConfig{0.0, QueueDiscipline::lcfs}, random));
+}
+
+// p = 1, loop 2: it sends in every slot after the first (slot 0's update comes 3 ms into it);
+// a beacon with a slot duration of 0 is rejected, an ACK ignored.
+//   slot       0          1          2
+//   plant      ν=0 (3 ms) ν=1        ν=2
+//   node 2     -          tx ν=0     tx ν=1
+TEST(SlottedAlohaNode, CountsUpdatesFramesAndRejectsABeaconWithoutSlotDuration) {
+  SlottedAlohaNode node = make_node(1.0);
+  MacActions out;
+  node.handle_frame(0, beacon_frame(0), out);
+  for (std::uint64_t slot = 0; slot < 3; ++slot) run_slot(node, slot);
+  Frame broken = beacon_frame(20);
+  std::get<Beacon>(broken.payload).slot_duration_us = 0;
+  node.handle_frame(slot_start(2) + 5 * kMillisecond, broken, out);
+  node.handle_frame(slot_start(2) + 6 * kMillisecond,
+                    testing::ack_frame(2, 1, 1, node_address(2)), out);
+  MacStats expected;
+  expected.updates_received = 3;
+  expected.data_frames_sent = 2;
+  expected.frames_received = 3;
+  expected.frames_rejected = 1;
+  expected.frames_ignored = 1;
+  EXPECT_EQ(node.stats(), expected);
 }
 
 }  // namespace

@@ -24,7 +24,6 @@ TEST(UpdateBuffer, LcfsReplacesTheUnsentUpdate) {
   EXPECT_EQ(buffer.push(update(2)), 1u);
   EXPECT_EQ(buffer.push(update(3)), 1u);
   EXPECT_EQ(buffer.size(), 1u);
-  EXPECT_EQ(buffer.discarded(), 2u);
   EXPECT_EQ(buffer.front().update_sequence, 3u);
   buffer.drop_front();
   EXPECT_TRUE(buffer.empty());
@@ -47,7 +46,6 @@ TEST(UpdateBuffer, FcfsServesOldestFirstAndDropsTheOldestWhenFull) {
   buffer.push(update(1));
   buffer.push(update(2));
   EXPECT_EQ(buffer.push(update(3)), 1u);  // 1 is dropped
-  EXPECT_EQ(buffer.discarded(), 1u);
   EXPECT_EQ(buffer.front().update_sequence, 2u);
   buffer.drop_front();
   EXPECT_EQ(buffer.front().update_sequence, 3u);

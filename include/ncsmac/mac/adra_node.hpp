@@ -102,12 +102,12 @@ class AdraNode final : public NodeMac {
   Step acknowledged_step() const { return acknowledged_step_; }
 
   // Counters since construction, for KPIs and tests.
-  std::uint64_t frames_sent() const { return frames_.frames_sent(); }
   // Slot counts up to the node's last call (slots it was not woken for are counted then).
   std::uint64_t slots_eligible() const { return slots_eligible_; }  // coin flips drawn
   std::uint64_t slots_below_threshold() const { return slots_below_threshold_; }
-  std::uint64_t acks_accepted() const { return acks_accepted_; }
-  std::uint64_t acks_ignored() const { return acks_ignored_; }  // this loop's, but stale
+  // ACKs of this loop that were stale (also in stats().frames_ignored); those it accepted are
+  // stats().acks_received.
+  std::uint64_t acks_ignored() const { return acks_ignored_; }
   std::uint64_t slots_skipped() const { return slots_.slots_skipped(); }
   const UpdateBuffer& buffer() const { return buffer_; }
   const SlotClock& slot_clock() const { return slots_.clock(); }
@@ -166,7 +166,6 @@ class AdraNode final : public NodeMac {
   std::optional<TimeNs> wakeup_;
   std::uint64_t slots_eligible_ = 0;
   std::uint64_t slots_below_threshold_ = 0;
-  std::uint64_t acks_accepted_ = 0;
   std::uint64_t acks_ignored_ = 0;
 };
 

@@ -23,15 +23,13 @@ class AlohaNode final : public NodeMac {
   // (LCFS or FCFS) would change nothing. `update.loop_id` must be this node's loop
   // (std::invalid_argument otherwise).
   bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
-  // Ignores every frame: pure ALOHA listens to nothing.
+  // Ignores every frame (counted in stats().frames_ignored): pure ALOHA listens to nothing.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
   void handle_timer(TimeNs now, MacActions& out) override;
   // Always nullopt.
   std::optional<TimeNs> next_wakeup() const override { return std::nullopt; }
 
   LoopId loop() const override { return frames_.loop(); }
-  // Data frames sent since construction.
-  std::uint64_t frames_sent() const { return frames_.frames_sent(); }
 
  private:
   DataFrameSequencer frames_;

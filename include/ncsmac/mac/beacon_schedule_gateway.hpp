@@ -9,8 +9,9 @@
 //   schedule = RankedSchedule      greedy_schedule() of the policy over predicted ages (MEF:
 //                                  mef(); any RankingPolicy works)
 //
-// Every data frame addressed to the GW is delivered; those of loops 1..N also update the
-// GatewayAgeTracker (Δ̃) and ChannelReliability. For the latter, each slot given to a loop counts
+// Every data frame addressed to the GW from loops 1..N is delivered and updates the
+// GatewayAgeTracker (Δ̃) and ChannelReliability; one of another loop id, or whose source is not
+// its loop's node, is rejected (MacStats::frames_rejected), not delivered. For the latter, each slot given to a loop counts
 // as one poll sent at the beacon's time, so a channel-aware policy sees r = (RX + 1)/(grants + 1).
 #pragma once
 
@@ -70,7 +71,6 @@ class BeaconScheduleGateway final : public GatewayMac {
   std::uint64_t current_frame_first_slot() const {
     return frame_index_ * config_.frame_length_slots;
   }
-  std::uint64_t beacons_sent() const { return beacons_sent_; }
 
  private:
   DurationNs frame_duration() const { return config_.slot_duration * config_.frame_length_slots; }
@@ -86,7 +86,6 @@ class BeaconScheduleGateway final : public GatewayMac {
   std::uint64_t frame_index_ = 0;
   Schedule schedule_;
   std::uint16_t next_sequence_ = 0;
-  std::uint64_t beacons_sent_ = 0;
 };
 
 }  // namespace ncsmac::mac

@@ -39,7 +39,8 @@ class BeaconScheduleNode final : public NodeMac {
   explicit BeaconScheduleNode(LoopId loop, BeaconScheduleNodeConfig config = {});
 
   bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
-  // Beacons from the GW re-synchronise the clock; every other frame is ignored.
+  // Beacons from the GW re-synchronise the clock; every other frame is ignored, a beacon with a
+  // slot duration of 0 rejected.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
   void handle_timer(TimeNs now, MacActions& out) override;
   // The start of the next slot scheduled for this loop (by the last beacon, or for RR by eq.
@@ -50,7 +51,6 @@ class BeaconScheduleNode final : public NodeMac {
 
   const SlotClock& slot_clock() const { return clock_; }
   const UpdateBuffer& buffer() const { return buffer_; }
-  std::uint64_t data_frames_sent() const { return data_frames_sent_; }
 
  private:
   // Whether `slot` is this loop's, by the last beacon's schedule or the RR fallback; nullopt
@@ -63,7 +63,8 @@ class BeaconScheduleNode final : public NodeMac {
   [[gnu::noinline]] void update_wakeup(TimeNs now);
 
   // The members a sample touches come first (handle_update: the walk's check and the buffer's
-  // head), so that most samples read and write the node's first two cache lines only.
+  // head), right after NodeMac's stats_ whose first fields a sample counts in, so that most
+  // samples read and write few cache lines.
   LoopId loop_;
   // The last walk of update_wakeup: it started at slot walk_start_ and ended at walk_end_ (the
   // slot it found, or where it learnt that it cannot know), judging every slot between as not
@@ -80,7 +81,6 @@ class BeaconScheduleNode final : public NodeMac {
   std::uint64_t walk_start_ = 0;
   std::uint64_t walk_end_ = 0;
   std::uint16_t next_sequence_ = 0;
-  std::uint64_t data_frames_sent_ = 0;
 };
 
 }  // namespace ncsmac::mac

@@ -26,7 +26,6 @@ class DataFrameSequencer {
     check_loop(update);
     transmit.emplace_back(MacHeader{next_sequence_, node_address(loop_), gateway_address}, update);
     ++next_sequence_;  // unsigned: wraps at 2^16 as the header field does
-    ++frames_sent_;
   }
   // Throws std::invalid_argument unless `update.loop_id` is this node's loop; for checks at
   // handle_update, before the update is stored.
@@ -35,15 +34,12 @@ class DataFrameSequencer {
   }
 
   LoopId loop() const { return loop_; }
-  // Frames made by send since construction.
-  std::uint64_t frames_sent() const { return frames_sent_; }
 
  private:
   [[noreturn]] void throw_wrong_loop(LoopId got) const;
 
   LoopId loop_;
   std::uint16_t next_sequence_ = 0;
-  std::uint64_t frames_sent_ = 0;
 };
 
 }  // namespace ncsmac::mac

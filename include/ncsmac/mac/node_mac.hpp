@@ -8,12 +8,14 @@
 // false, which promises that the call left next_wakeup() unchanged and asked for nothing (the
 // common case of a sample that only replaces the buffered update: a runtime may skip the
 // re-read, the per-sample cost that matters when N loops sample every T_s).
+// What the machine did is counted in stats() (mac/mac_stats.hpp), for the runtime to read.
 #pragma once
 
 #include <optional>
 
 #include "ncsmac/core/time.hpp"
 #include "ncsmac/mac/mac_actions.hpp"
+#include "ncsmac/mac/mac_stats.hpp"
 
 namespace ncsmac::mac {
 
@@ -31,6 +33,12 @@ class NodeMac {
   virtual std::optional<TimeNs> next_wakeup() const = 0;
 
   virtual LoopId loop() const = 0;
+
+  // Counters since construction; the machine keeps them, a runtime only reads them.
+  const MacStats& stats() const { return stats_; }
+
+ protected:
+  MacStats stats_;
 };
 
 }  // namespace ncsmac::mac

@@ -6,9 +6,12 @@
 // up and the next best loop is polled; it stays counted as a poll without data in
 // ChannelReliability (eq. channelrel).
 //
-// Every data frame addressed to the GW is delivered and updates Δ̃ (GatewayAgeTracker) for
-// loops 1..N, also one from a loop that was not polled (e.g. an answer after its timeout); only
-// the answer to the outstanding poll counts as RX^D and triggers the next poll.
+// Every data frame addressed to the GW from loops 1..N is delivered and updates Δ̃
+// (GatewayAgeTracker), also one from a loop that was not polled (e.g. an answer after its
+// timeout); only the answer to the outstanding poll counts as RX^D, as a round trip in
+// stats(), and triggers the next poll. An answer after its poll's timeout counts as late
+// (MacStats::late_poll_answers). A data frame of another loop id, or whose source is not its
+// loop's node, is rejected (not delivered).
 #pragma once
 
 #include <cstddef>
@@ -53,8 +56,6 @@ class PollingGateway final : public GatewayMac {
   const ChannelReliability& channel_reliability() const { return reliability_; }
   // The loop of the outstanding poll (no_loop before start()).
   LoopId polled_loop() const { return polled_loop_; }
-  std::uint64_t polls_sent() const { return polls_sent_; }
-  std::uint64_t timeouts() const { return timeouts_; }
 
   // The views the policy ranks at `now` (index loop − 1), for inspection and tests.
   std::vector<LoopView> loop_views(TimeNs now) const;
@@ -117,8 +118,9 @@ class PollingGateway final : public GatewayMac {
   LoopId polled_loop_ = no_loop;
   TimeNs poll_time_ = 0;
   std::uint16_t next_sequence_ = 0;
-  std::uint64_t polls_sent_ = 0;
-  std::uint64_t timeouts_ = 0;
+  // Per loop (index loop − 1): 1 while its last poll timed out unanswered, so that its answer
+  // counts as late (once).
+  std::vector<std::uint8_t> timed_out_;
   std::vector<LoopRank> ranks_;  // index loop − 1
   TimeNs last_select_ = std::numeric_limits<TimeNs>::min();
   // log f(Δ) by Δ = 0..log_f_entries_ − 1: one table for the age metric (log Δ), else one per

@@ -18,7 +18,8 @@ class PollingNode final : public NodeMac {
 
   bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
   // A Poll for this loop (destination its address or broadcast, loop_id its loop) is answered
-  // at once with the newest update; without any update yet it is not answered.
+  // at once with the newest update; without any update yet it is not answered. Every other
+  // frame is ignored.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
   void handle_timer(TimeNs now, MacActions& out) override;
   std::optional<TimeNs> next_wakeup() const override { return std::nullopt; }
@@ -26,14 +27,13 @@ class PollingNode final : public NodeMac {
 
   const std::optional<Data>& newest_update() const { return newest_; }
   const std::optional<Data>& last_sent_update() const { return last_sent_; }
-  std::uint64_t data_frames_sent() const { return data_frames_sent_; }
 
  private:
   LoopId loop_;
   std::optional<Data> newest_;
   std::optional<Data> last_sent_;
   std::uint16_t next_sequence_ = 0;
-  std::uint64_t data_frames_sent_ = 0;
+  bool newest_unsent_ = false;  // newest_ was not sent yet: a new update drops it
 };
 
 }  // namespace ncsmac::mac

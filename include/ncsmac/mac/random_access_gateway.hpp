@@ -20,7 +20,7 @@
 namespace ncsmac::mac {
 
 struct RandomAccessGatewayConfig {
-  // Loops are 1..loop_count; a data frame of any other loop is ignored. Required (≥ 1, at
+  // Loops are 1..loop_count; a data frame of any other loop is rejected. Required (≥ 1, at
   // most max_loop_id): the default 0 is rejected.
   LoopId loop_count = 0;
   bool send_beacons = true;  // SA, ADRA: true; ALOHA: false
@@ -50,8 +50,9 @@ class RandomAccessGateway final : public GatewayMac {
   // node_address(loop id) is delivered (out.deliver) and, with send_acks, answered by an ACK
   // {loop_id, acked_update_sequence = update_sequence, generation_step} to
   // node_address(loop id), in that call. Duplicates are delivered and acknowledged again: the
-  // GW does not filter, the controller keeps the freshest. Every other frame is ignored
-  // (counted by frames_ignored()). Works before start() too.
+  // GW does not filter, the controller keeps the freshest. A data frame to the GW of another
+  // loop id or source is rejected (stats().frames_rejected), every other frame is ignored
+  // (stats().frames_ignored). Works before start() too.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
   // With beacons, at now ≥ next_wakeup(): sends the beacon of the frame that contains `now`
   // (frames whose start the runtime let pass without a call get no beacon, and the grid does
@@ -63,13 +64,10 @@ class RandomAccessGateway final : public GatewayMac {
   const RandomAccessGatewayConfig& config() const { return config_; }
   DurationNs frame_duration() const;
 
-  // Counters since construction, for KPIs.
+  // Counters since construction, for KPIs, besides stats().
   // Data frames of loop `loop` (1..loop_count) received and delivered; 0 for other loops.
   std::uint64_t data_received(LoopId loop) const;
   std::uint64_t data_received_total() const { return data_received_total_; }
-  std::uint64_t acks_sent() const { return acks_sent_; }
-  std::uint64_t beacons_sent() const { return beacons_sent_; }
-  std::uint64_t frames_ignored() const { return frames_ignored_; }
 
  private:
   void send_beacon(std::uint64_t frame_index, MacActions& out);
@@ -81,9 +79,6 @@ class RandomAccessGateway final : public GatewayMac {
   std::uint16_t next_sequence_ = 0;
   std::vector<std::uint64_t> data_received_;  // index loop − 1
   std::uint64_t data_received_total_ = 0;
-  std::uint64_t acks_sent_ = 0;
-  std::uint64_t beacons_sent_ = 0;
-  std::uint64_t frames_ignored_ = 0;
 };
 
 }  // namespace ncsmac::mac

@@ -20,6 +20,7 @@
 
 #include "ncsmac/core/time.hpp"
 #include "ncsmac/mac/frame.hpp"
+#include "ncsmac/mac/mac_stats.hpp"
 #include "ncsmac/mac/slot_clock.hpp"
 
 namespace ncsmac::mac {
@@ -30,6 +31,13 @@ class SlotStartTimer {
   // destination broadcast_address, slot duration ≥ 1 µs) and re-synchronises on it; returns
   // whether it did. Any other frame leaves the timer unchanged.
   bool on_frame(TimeNs now, const Frame& frame);
+  // Counts in `stats` a frame the node had no use for, on_frame included: a beacon with a slot
+  // duration of 0 breaks the frame limits (frames_rejected), any other is ignored.
+  static void count_unused(MacStats& stats, const Frame& frame) {
+    const auto* beacon = std::get_if<Beacon>(&frame.payload);
+    ++(beacon != nullptr && beacon->slot_duration_us == 0 ? stats.frames_rejected
+                                                          : stats.frames_ignored);
+  }
 
   // Start of the first slot not handed out yet; nullopt before the first beacon. Inline and
   // cached: a node reads it after every call into it.

@@ -51,7 +51,7 @@ class SlottedAlohaNode final : public NodeMac {
   bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
   // A beacon from the GW to broadcast_address re-synchronises the slot grid (order of events:
   // see SlotStartTimer; a beacon for a slot not acted on yet makes next_wakeup() == now).
-  // Every other frame is ignored.
+  // Every other frame is ignored; one with a slot duration of 0 is rejected.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
   // At a slot start (now ≥ next_wakeup()): with an update in the buffer, uses the slot's coin,
   // bernoulli(p) from the stream (drawn ahead, or now), and on success transmits buffer.pop()
@@ -71,8 +71,7 @@ class SlottedAlohaNode final : public NodeMac {
   // The coins drawn at once at most: the node wakes at the slot after them to draw on.
   static constexpr std::uint64_t kMaxCoinsAhead = 1024;
 
-  // Counters since construction, for KPIs and tests.
-  std::uint64_t frames_sent() const { return frames_.frames_sent(); }
+  // Counters since construction, for KPIs and tests, besides stats().
   // Coin flips drawn, those drawn ahead for slots still to come included.
   std::uint64_t slots_with_update() const { return slots_with_update_; }
   // Slots that started with an empty buffer, counted up to the node's last call.

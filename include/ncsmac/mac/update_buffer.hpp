@@ -21,13 +21,14 @@ class UpdateBuffer {
   explicit UpdateBuffer(QueueDiscipline discipline = QueueDiscipline::lcfs,
                         std::size_t fcfs_capacity = 64);
 
-  // Stores `update`; returns how many stored updates it pushed out (0 or 1). Inline: a
-  // node calls it for every sample, and LCFS writes the one update in place.
+  // Stores `update`; returns how many stored updates it pushed out unsent (0 or 1: LCFS
+  // replaced one, FCFS dropped the oldest of a full queue), for the node's
+  // MacStats::updates_dropped. Inline: a node calls it for every sample, and LCFS writes the
+  // one update in place.
   std::size_t push(const Data& update) {
     if (discipline_ != QueueDiscipline::lcfs) return push_fcfs(update);
     lcfs_update_ = update;
     const std::size_t replaced = lcfs_held_ ? 1 : 0;
-    discarded_ += replaced;
     lcfs_held_ = true;
     return replaced;
   }
@@ -48,8 +49,6 @@ class UpdateBuffer {
     }
     drop_fcfs_front();
   }
-  // Updates replaced (LCFS) or dropped (FCFS) without being sent, since construction.
-  std::uint64_t discarded() const { return discarded_; }
   QueueDiscipline discipline() const { return discipline_; }
 
  private:
@@ -60,7 +59,6 @@ class UpdateBuffer {
   // per-sample path of an LCFS buffer reads and writes one or two cache lines.
   QueueDiscipline discipline_;
   bool lcfs_held_ = false;
-  std::uint64_t discarded_ = 0;
   // LCFS: the one held update, kept in place (not in the deque: size() and front() of a
   // deque cost more than the copy itself on the per-sample path).
   Data lcfs_update_;
