@@ -144,12 +144,9 @@ class Simulation {
   medium::Medium medium_;
   EventQueue events_;
   MacActions actions_;  // every MAC call's, carried out and cleared after the call
-  // Per loop id (index 0 unused): the start of its outstanding poll.
-  std::vector<std::optional<TimeNs>> outstanding_polls_;
   RunResult result_;
   mac::Data update_;        // scratch of on_sampling_instant
   Vector delivered_state_;  // scratch of deliver_to_controller
-  double poll_round_trip_sum_ms_ = 0;
   std::uint64_t events_since_forget_ = 0;
   // The sampling instants, outside the event queue: loop i samples at phase_i + t·T_s, and
   // within one instant loops of equal phase sample in index order (what the queue's insertion
@@ -216,7 +213,6 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   for (std::size_t i = 1; i <= n; ++i) {
     if (config.loops[i - 1].uplink) medium_.set_link(static_cast<RadioId>(i), 0, *config.loops[i - 1].uplink);
   }
-  outstanding_polls_.resize(n + 1);
   result_.repetition = repetition;
   result_.loops.resize(n);
 }
@@ -382,10 +378,6 @@ void Simulation::on_transmission_start(RadioId radio, TimeNs now) {
   if (radio != 0 && std::holds_alternative<mac::Data>(frame.payload)) {
     ++loops_[radio - 1].counters.transmissions;
   }
-  if (const auto* poll = std::get_if<mac::Poll>(&frame.payload)) {
-    if (poll->loop_id >= outstanding_polls_.size()) outstanding_polls_.resize(poll->loop_id + 1u);
-    outstanding_polls_[poll->loop_id] = now;
-  }
   events_.push(end, EventKind::transmission_end, radio, id);
   if (r.waiting() > 0) schedule_start(radio, end);
 }
@@ -421,16 +413,6 @@ void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs n
         case medium::Reception::half_duplex:
           ++counters.half_duplex_losses;
           break;
-      }
-      if (reception == medium::Reception::received) {
-        if (data->loop_id < outstanding_polls_.size() && outstanding_polls_[data->loop_id]) {
-          std::optional<TimeNs>& poll = outstanding_polls_[data->loop_id];
-          const double rtt_ms = to_milliseconds(now - *poll);
-          ++result_.poll_round_trips;
-          poll_round_trip_sum_ms_ += rtt_ms;
-          result_.max_poll_round_trip_ms = std::max(result_.max_poll_round_trip_ms, rtt_ms);
-          poll.reset();
-        }
       }
     }
     if (reception == medium::Reception::received) hand_frame(destination, frame, now);
@@ -507,10 +489,11 @@ RunResult Simulation::run() {
                                                 : 0.0;
   }
   result_.network = network_metrics(metrics);
-  if (result_.poll_round_trips > 0) {
-    result_.mean_poll_round_trip_ms =
-        poll_round_trip_sum_ms_ / static_cast<double>(result_.poll_round_trips);
-  }
+  // The gateway measured its poll round trips (mac/mac_stats.hpp).
+  const mac::MacStats& gateway = gateway_->stats();
+  result_.poll_round_trips = gateway.poll_round_trips;
+  result_.mean_poll_round_trip_ms = gateway.mean_poll_round_trip_ns() * 1e-6;
+  result_.max_poll_round_trip_ms = to_milliseconds(gateway.poll_round_trip_max_ns);
   return result_;
 }
 

@@ -1,7 +1,7 @@
 // Bit-identity guard for the simulator engine: a 64-bit FNV-1a digest of every field of
 // RunResult (doubles by their bit patterns, strings, the full trace) for all seven protocols,
 // N = 3, 15 and 100, scalar / pendulum / mixed loops, the lab and ideal presets, compared with
-// digests recorded from the engine before its speed work (commit a88b996). A change to the
+// recorded digests (simulator_digests.inc). A change to the
 // engine that alters any result — one bit of one KPI, one trace row, the order of tied
 // events — changes a digest.
 //
@@ -141,7 +141,7 @@ std::vector<Case> all_cases() {
   return cases;
 }
 
-// Recorded from commit a88b996 (before the engine's speed work), repetition 1.
+// Repetition 1 of each case, recorded as simulator_digests.inc says.
 const std::map<std::string, std::uint64_t>& expected_digests() {
   static const std::map<std::string, std::uint64_t> digests = {
 #include "sim/simulator_digests.inc"

@@ -392,6 +392,24 @@ TEST(Simulator, LabPollRoundTripIsUnderOneSlot) {
   }
 }
 
+// Under the ideal preset a poll takes 1 µs on the air and its answer the rest of the 10 ms slot,
+// with no processing delay, turnaround or loss: the GW, which measures from its poll to the
+// answer's end (mac::MacStats), sees every round trip take exactly one slot, and no poll times
+// out (12 ms) or is answered late.
+TEST(Simulator, IdealPollRoundTripIsOneSlot) {
+  for (const std::string_view name : {"wifresh", "pmef"}) {
+    SCOPED_TRACE(std::string(name));
+    SimulationConfig config = make_config(3, spec_of(name), "ideal", {"easy", "mid", "hard"});
+    config.step_count = 200;
+    config.window = EvaluationWindow{51, 199};
+    const RunResult result = simulate(config, 0);
+    EXPECT_EQ(result.poll_round_trips, result.deliveries);
+    EXPECT_GT(result.poll_round_trips, 190u);
+    EXPECT_EQ(result.mean_poll_round_trip_ms, 10.0);
+    EXPECT_EQ(result.max_poll_round_trip_ms, 10.0);
+  }
+}
+
 // MEF ranking by AoI with identical loops under the ideal preset: greedy max-age-first with
 // ties to the lowest id serves the loops in turn, so it meets RR's (N + 1)/2.
 TEST(SimulatorTheory, MefByAgeWithIdenticalLoopsIsRoundRobin) {
