@@ -494,6 +494,8 @@ RunResult Simulation::run() {
   result_.poll_round_trips = gateway.poll_round_trips;
   result_.mean_poll_round_trip_ms = gateway.mean_poll_round_trip_ns() * 1e-6;
   result_.max_poll_round_trip_ms = to_milliseconds(gateway.poll_round_trip_max_ns);
+  result_.poll_timeouts = gateway.poll_timeouts;
+  result_.late_poll_answers = gateway.late_poll_answers;
   return result_;
 }
 

@@ -95,4 +95,4 @@ set(kpi_store ${CMAKE_CURRENT_BINARY_DIR}/kpi_json.sqlite)
 add_test(NAME cli.run_and_report_json_have_every_kpi_with_its_unit
   COMMAND sh -c "rm -f ${kpi_store} && $<TARGET_FILE:ncsmac> run ${paper_cf} ${kpi_point_text} --db ${kpi_store} >/dev/null && $<TARGET_FILE:ncsmac> run ${paper_cf} ${kpi_point_text} --json | /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_kpi_json.py ${kpi_store} && $<TARGET_FILE:ncsmac> report ${kpi_store} --json | /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_kpi_json.py ${kpi_store}")
 set_tests_properties(cli.run_and_report_json_have_every_kpi_with_its_unit PROPERTIES
-  PASS_REGULAR_EXPRESSION "every KPI with its unit: 14 per repetition, 12 per loop.*every KPI with its unit")
+  PASS_REGULAR_EXPRESSION "every KPI with its unit: 16 per repetition, 12 per loop.*every KPI with its unit")

@@ -21,6 +21,8 @@ RunResult distinct_run() {
   r.poll_round_trips = 10;
   r.mean_poll_round_trip_ms = 11.5;
   r.max_poll_round_trip_ms = 12.5;
+  r.poll_timeouts = 14;
+  r.late_poll_answers = 15;
   r.diverged = true;
   r.steps_simulated = 13;
   return r;
@@ -55,6 +57,7 @@ TEST(RunKpis, TheNetworkKpisReadTheFieldsOfTheirNames) {
       {"mean_estimation_error_sq", 4.5}, {"mean_lqg_cost", 5.5}, {"max_aoi", 6},
       {"transmissions", 7},    {"deliveries", 8},         {"collisions", 9},
       {"poll_round_trips", 10}, {"mean_poll_round_trip_ms", 11.5}, {"max_poll_round_trip_ms", 12.5},
+      {"poll_timeouts", 14},   {"late_poll_answers", 15},
       {"diverged", 1},         {"steps_simulated", 13}};
   EXPECT_EQ(values(kRepetitionKpis, distinct_run()), expected);
   EXPECT_EQ(kRepetitionKpis.front().name, "mean_aoi");  // the KpiMeans first, as the store's columns

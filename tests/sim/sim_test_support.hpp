@@ -89,6 +89,8 @@ inline void expect_identical(const RunResult& a, const RunResult& b) {
   EXPECT_EQ(a.poll_round_trips, b.poll_round_trips);
   EXPECT_EQ(a.mean_poll_round_trip_ms, b.mean_poll_round_trip_ms);
   EXPECT_EQ(a.max_poll_round_trip_ms, b.max_poll_round_trip_ms);
+  EXPECT_EQ(a.poll_timeouts, b.poll_timeouts);
+  EXPECT_EQ(a.late_poll_answers, b.late_poll_answers);
   EXPECT_EQ(a.diverged, b.diverged);
   EXPECT_EQ(a.divergence, b.divergence);
   EXPECT_EQ(a.steps_simulated, b.steps_simulated);

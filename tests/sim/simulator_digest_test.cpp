@@ -85,6 +85,8 @@ std::uint64_t digest_of(const RunResult& r) {
   d.u64(r.poll_round_trips);
   d.f64(r.mean_poll_round_trip_ms);
   d.f64(r.max_poll_round_trip_ms);
+  d.u64(r.poll_timeouts);
+  d.u64(r.late_poll_answers);
   d.u64(r.diverged ? 1 : 0);
   d.str(r.divergence);
   d.i64(r.steps_simulated);

@@ -407,6 +407,8 @@ TEST(Simulator, IdealPollRoundTripIsOneSlot) {
     EXPECT_GT(result.poll_round_trips, 190u);
     EXPECT_EQ(result.mean_poll_round_trip_ms, 10.0);
     EXPECT_EQ(result.max_poll_round_trip_ms, 10.0);
+    EXPECT_EQ(result.poll_timeouts, 0u);
+    EXPECT_EQ(result.late_poll_answers, 0u);
   }
 }
 

@@ -152,6 +152,7 @@ class StoreWriter:
                     poll_round_trips=round_trips,
                     mean_poll_round_trip_ms=4.2 if polling else None,
                     max_poll_round_trip_ms=7.9 if polling else None,
+                    poll_timeouts=3 if polling else 0, late_poll_answers=1 if polling else 0,
                     diverged=0 if diverged_loop is None else 1, steps_simulated=STEPS_SIMULATED)
 
     def replace_error_model(self, point_id: int, loop_class: str, nmse_by_age) -> None:

@@ -28,7 +28,7 @@ CREATE TABLE traces (
   first_step INTEGER, steps INTEGER, state_dimension INTEGER, input_dimension INTEGER,
   age BLOB, state BLOB, estimate BLOB, input BLOB, PRIMARY KEY (point_id, repetition, loop));
 CREATE TABLE repetitions (
-  point_id INTEGER NOT NULL, repetition INTEGER NOT NULL, divergence TEXT, mean_aoi REAL, mean_mse REAL, mean_nmse REAL, mean_estimation_error_sq REAL, mean_lqg_cost REAL, max_aoi INTEGER, transmissions INTEGER, deliveries INTEGER, collisions INTEGER, poll_round_trips INTEGER, mean_poll_round_trip_ms REAL, max_poll_round_trip_ms REAL, diverged INTEGER, steps_simulated INTEGER, PRIMARY KEY (point_id, repetition));
+  point_id INTEGER NOT NULL, repetition INTEGER NOT NULL, divergence TEXT, mean_aoi REAL, mean_mse REAL, mean_nmse REAL, mean_estimation_error_sq REAL, mean_lqg_cost REAL, max_aoi INTEGER, transmissions INTEGER, deliveries INTEGER, collisions INTEGER, poll_round_trips INTEGER, mean_poll_round_trip_ms REAL, max_poll_round_trip_ms REAL, poll_timeouts INTEGER, late_poll_answers INTEGER, diverged INTEGER, steps_simulated INTEGER, PRIMARY KEY (point_id, repetition));
 CREATE TABLE loop_results (
   point_id INTEGER NOT NULL, repetition INTEGER NOT NULL, loop INTEGER NOT NULL, class TEXT, mean_aoi REAL, mean_mse REAL, mean_nmse REAL, mean_estimation_error_sq REAL, mean_lqg_cost REAL, max_aoi INTEGER, transmissions INTEGER, deliveries INTEGER, collisions INTEGER, link_losses INTEGER, half_duplex_losses INTEGER, delivery_share REAL, PRIMARY KEY (point_id, repetition, loop));
 INSERT INTO meta VALUES ('schema_version', '2');
@@ -41,9 +41,11 @@ INSERT INTO kpis VALUES ('repetitions', 'max_aoi', 'steps', 'largest age of info
 INSERT INTO kpis VALUES ('repetitions', 'transmissions', 'frames', 'frames put on the air over the whole run, the GW''s included');
 INSERT INTO kpis VALUES ('repetitions', 'deliveries', 'frames', 'data frames the GW received over the whole run');
 INSERT INTO kpis VALUES ('repetitions', 'collisions', 'frames', 'data frames lost to a collision at the GW over the whole run');
-INSERT INTO kpis VALUES ('repetitions', 'poll_round_trips', 'round trips', 'polls answered by a data frame the GW received (0 without polling)');
-INSERT INTO kpis VALUES ('repetitions', 'mean_poll_round_trip_ms', 'ms', 'mean time from a poll''s start to the end of its answer at the GW (NULL without polls)');
-INSERT INTO kpis VALUES ('repetitions', 'max_poll_round_trip_ms', 'ms', 'longest poll round trip (NULL without polls)');
+INSERT INTO kpis VALUES ('repetitions', 'poll_round_trips', 'round trips', 'polls answered by a data frame the GW received before the poll timed out (0 without polling)');
+INSERT INTO kpis VALUES ('repetitions', 'mean_poll_round_trip_ms', 'ms', 'mean time from the GW''s poll to the end of its answer at the GW, as the GW measures it (NULL without round trips)');
+INSERT INTO kpis VALUES ('repetitions', 'max_poll_round_trip_ms', 'ms', 'longest poll round trip (NULL without round trips)');
+INSERT INTO kpis VALUES ('repetitions', 'poll_timeouts', 'polls', 'polls the GW gave up after the poll timeout without an answer (0 without polling)');
+INSERT INTO kpis VALUES ('repetitions', 'late_poll_answers', 'frames', 'answers the GW received after their poll had timed out: not round trips (0 without polling)');
 INSERT INTO kpis VALUES ('repetitions', 'diverged', '0/1', '1 when a state''s squared norm passed 1e200 or stopped being finite and the run ended early');
 INSERT INTO kpis VALUES ('repetitions', 'steps_simulated', 'steps', 'sampling periods simulated (fewer after a divergence)');
 INSERT INTO kpis VALUES ('loop_results', 'mean_aoi', 'steps', 'mean age of information Δ[t] over the evaluation window (paper eqs. meanAoI, simAoI)');

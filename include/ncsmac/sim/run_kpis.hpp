@@ -18,7 +18,7 @@ namespace run_kpis_detail {
 constexpr const KpiMeans& network_means(const RunResult& run) { return run.network; }
 constexpr const KpiMeans& loop_means(const LoopResult& loop) { return loop; }
 constexpr std::int64_t count(std::uint64_t n) { return static_cast<std::int64_t>(n); }
-// A poll round-trip time; NaN (NULL in the store) when the run had no polls.
+// A poll round-trip time; NaN (NULL in the store) when the run had no round trips.
 inline double poll_time_ms(const RunResult& run, double time_ms) {
   return run.poll_round_trips > 0 ? time_ms : std::nan("");
 }
@@ -27,7 +27,7 @@ inline double poll_time_ms(const RunResult& run, double time_ms) {
 // Counters are over the whole run, the means over the evaluation window.
 inline constexpr auto kRepetitionKpis = joined(
     kpi_means_kpis<RunResult, &run_kpis_detail::network_means>,
-    std::array<Kpi<RunResult>, 8>{{
+    std::array<Kpi<RunResult>, 10>{{
         {"transmissions", "frames", "frames put on the air over the whole run, the GW's included",
          [](const RunResult& r) { return run_kpis_detail::count(r.transmissions); }},
         {"deliveries", "frames", "data frames the GW received over the whole run",
@@ -35,13 +35,18 @@ inline constexpr auto kRepetitionKpis = joined(
         {"collisions", "frames", "data frames lost to a collision at the GW over the whole run",
          [](const RunResult& r) { return run_kpis_detail::count(r.collisions); }},
         {"poll_round_trips", "round trips",
-         "polls answered by a data frame the GW received (0 without polling)",
+         "polls answered by a data frame the GW received before the poll timed out (0 without polling)",
          [](const RunResult& r) { return run_kpis_detail::count(r.poll_round_trips); }},
         {"mean_poll_round_trip_ms", "ms",
-         "mean time from a poll's start to the end of its answer at the GW (NULL without polls)",
+         "mean time from the GW's poll to the end of its answer at the GW, as the GW measures it (NULL without round trips)",
          [](const RunResult& r) { return run_kpis_detail::poll_time_ms(r, r.mean_poll_round_trip_ms); }},
-        {"max_poll_round_trip_ms", "ms", "longest poll round trip (NULL without polls)",
+        {"max_poll_round_trip_ms", "ms", "longest poll round trip (NULL without round trips)",
          [](const RunResult& r) { return run_kpis_detail::poll_time_ms(r, r.max_poll_round_trip_ms); }},
+        {"poll_timeouts", "polls", "polls the GW gave up after the poll timeout without an answer (0 without polling)",
+         [](const RunResult& r) { return run_kpis_detail::count(r.poll_timeouts); }},
+        {"late_poll_answers", "frames",
+         "answers the GW received after their poll had timed out: not round trips (0 without polling)",
+         [](const RunResult& r) { return run_kpis_detail::count(r.late_poll_answers); }},
         {"diverged", "0/1",
          "1 when a state's squared norm passed 1e200 or stopped being finite and the run ended early",
          [](const RunResult& r) -> std::int64_t { return r.diverged ? 1 : 0; }},

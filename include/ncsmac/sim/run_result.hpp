@@ -38,10 +38,14 @@ struct RunResult {
   std::uint64_t transmissions = 0;  // every frame on the air, GW's included
   std::uint64_t deliveries = 0;
   std::uint64_t collisions = 0;
-  // Poll round trips (poll start to response end at the GW), in ms; empty without polling.
+  // The GW's poll counters (mac::MacStats): round trips answered in time, measured from the
+  // GW's poll to the answer's end at the GW, in ms (0 without round trips); polls that timed
+  // out, and answers that came after their poll's timeout. All 0 without polling.
   std::uint64_t poll_round_trips = 0;
   double mean_poll_round_trip_ms = 0;
   double max_poll_round_trip_ms = 0;
+  std::uint64_t poll_timeouts = 0;
+  std::uint64_t late_poll_answers = 0;
   bool diverged = false;
   std::string divergence;  // which loop and step, when diverged
   Step steps_simulated = 0;
