@@ -10,6 +10,7 @@
 #include <ostream>
 #include <variant>
 
+#include "ncsmac/mac/protocol_registry.hpp"
 #include "ncsmac/sim/run_kpis.hpp"
 #include "ncsmac/version.hpp"
 
@@ -31,6 +32,9 @@ CREATE TABLE point_parameters (
 CREATE TABLE kpis (
   table_name TEXT NOT NULL, name TEXT NOT NULL, unit TEXT NOT NULL, meaning TEXT NOT NULL,
   PRIMARY KEY (table_name, name));
+CREATE TABLE protocols (
+  name TEXT PRIMARY KEY, label TEXT NOT NULL, mechanism TEXT NOT NULL, scheduled INTEGER NOT NULL,
+  policy TEXT NOT NULL, description TEXT NOT NULL);
 CREATE TABLE loop_classes (
   point_id INTEGER NOT NULL, class TEXT NOT NULL, state_dimension INTEGER,
   input_dimension INTEGER, spectral_radius REAL, noise_trace REAL, PRIMARY KEY (point_id, class));
@@ -88,6 +92,21 @@ void bind_kpis(SqliteStatement& statement, int first, const std::array<Kpi<Recor
                const Record& record) {
   for (std::size_t i = 0; i < N; ++i) {
     std::visit([&](auto read) { statement.bind(first + static_cast<int>(i), read(record)); }, kpis[i].read);
+  }
+}
+
+// The protocol registry (mac/protocol_registry.hpp), so that a store names every protocol it
+// may hold with its label and mechanism, for tools that read only the store.
+void insert_protocols(SqliteDatabase& database) {
+  auto row = database.prepare("INSERT INTO protocols VALUES (?, ?, ?, ?, ?, ?)");
+  for (const mac::ProtocolInfo& protocol : mac::registered_protocols()) {
+    row.bind(1, std::string(protocol.name))
+        .bind(2, std::string(protocol.label))
+        .bind(3, std::string(mac::name(protocol.mechanism)))
+        .bind(4, static_cast<std::int64_t>(mac::is_scheduled(protocol.mechanism) ? 1 : 0))
+        .bind(5, std::string(protocol.policy))
+        .bind(6, std::string(protocol.description))
+        .run();
   }
 }
 
@@ -225,6 +244,7 @@ void ResultStore::create_schema(const ExperimentRecord& experiment) {
   database_.execute(schema_sql());
   insert_kpi_definitions(database_, kRepetitionsTable.name, sim::kRepetitionKpis);
   insert_kpi_definitions(database_, kLoopResultsTable.name, sim::kLoopKpis);
+  insert_protocols(database_);
   auto meta = database_.prepare("INSERT INTO meta VALUES (?, ?)");
   meta.bind(1, std::string("schema_version")).bind(2, std::to_string(kSchemaVersion)).run();
   meta.bind(1, std::string("software_version")).bind(2, std::string(kVersionAndRevision)).run();

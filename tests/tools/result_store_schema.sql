@@ -15,6 +15,9 @@ CREATE TABLE point_parameters (
 CREATE TABLE kpis (
   table_name TEXT NOT NULL, name TEXT NOT NULL, unit TEXT NOT NULL, meaning TEXT NOT NULL,
   PRIMARY KEY (table_name, name));
+CREATE TABLE protocols (
+  name TEXT PRIMARY KEY, label TEXT NOT NULL, mechanism TEXT NOT NULL, scheduled INTEGER NOT NULL,
+  policy TEXT NOT NULL, description TEXT NOT NULL);
 CREATE TABLE loop_classes (
   point_id INTEGER NOT NULL, class TEXT NOT NULL, state_dimension INTEGER,
   input_dimension INTEGER, spectral_radius REAL, noise_trace REAL, PRIMARY KEY (point_id, class));
@@ -58,3 +61,10 @@ INSERT INTO kpis VALUES ('loop_results', 'collisions', 'frames', 'the node''s da
 INSERT INTO kpis VALUES ('loop_results', 'link_losses', 'frames', 'the node''s data frames lost on the link (medium reliability)');
 INSERT INTO kpis VALUES ('loop_results', 'half_duplex_losses', 'frames', 'the node''s data frames lost because the GW was sending');
 INSERT INTO kpis VALUES ('loop_results', 'delivery_share', '1', 'this loop''s share of all deliveries (they sum to 1 over loops)');
+INSERT INTO protocols VALUES ('aloha', 'ALOHA', 'pure_aloha', '0', '', 'pure ALOHA: every sample is sent at once, without slots or ACKs');
+INSERT INTO protocols VALUES ('slotted_aloha', 'SA', 'slotted_aloha', '0', '', 'slotted ALOHA: send the buffered update with probability p at each slot start (eq. AoISA)');
+INSERT INTO protocols VALUES ('adra', 'ADRA', 'adra', '0', '', 'age-dependent random access: slotted ALOHA for nodes whose estimated AoI is at least delta, the AoI learnt from the gateway''s ACKs (eq. adrathreshold)');
+INSERT INTO protocols VALUES ('round_robin', 'RR', 'beacon_schedule', '1', 'round_robin', 'round robin: the beacon gives the slots to the loops in id order, continuing across frames (eq. roundrobin)');
+INSERT INTO protocols VALUES ('mef', 'MEF', 'beacon_schedule', '1', 'mef', 'maximum error first: the beacon''s schedule is filled greedily by the largest predicted error metric (eq. mef)');
+INSERT INTO protocols VALUES ('wifresh', 'WiFresh', 'polling', '1', 'wifresh', 'WiFresh: poll the loop of largest channel reliability times estimated AoI (eq. wifresh, eq. channelrel)');
+INSERT INTO protocols VALUES ('pmef', 'pMEF', 'polling', '1', 'pmef', 'polling maximum error first: poll the loop of largest channel reliability times normalised MSE at its estimated AoI (eq. polmef, eq. normalizedMSE)');

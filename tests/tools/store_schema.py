@@ -3,7 +3,7 @@
 docs/results-store.md agree on it (docs/results-store.md).
 
     store_schema.py dump STORE            the schema text of STORE (its CREATE TABLE statements,
-                                          its schema version and its `kpis` rows)
+                                          its schema version, its `kpis` and `protocols` rows)
     store_schema.py check NCSMAC_STORE    exit 1 unless the store ncsmac wrote, the committed
                                           result_store_schema.sql (which make_synthetic_stores.py
                                           builds its stores from), a synthetic store and the KPI
@@ -40,7 +40,8 @@ def literal(value) -> str:
 
 
 def schema_text(path: str) -> str:
-    """The CREATE TABLE statements in creation order, the schema version and the kpis rows."""
+    """The CREATE TABLE statements in creation order, the schema version, the kpis rows and
+    the protocols rows."""
     db = sqlite3.connect(f"file:{os.path.abspath(path)}?mode=ro", uri=True)
     try:
         lines = [row[0] + ";" for row in db.execute(
@@ -49,6 +50,8 @@ def schema_text(path: str) -> str:
         lines.append(f"INSERT INTO meta VALUES ('schema_version', {literal(version[0])});")
         for row in db.execute("select table_name, name, unit, meaning from kpis order by rowid"):
             lines.append(f"INSERT INTO kpis VALUES ({', '.join(literal(v) for v in row)});")
+        for row in db.execute("select * from protocols order by rowid"):
+            lines.append(f"INSERT INTO protocols VALUES ({', '.join(literal(v) for v in row)});")
     finally:
         db.close()
     return "\n".join(lines) + "\n"

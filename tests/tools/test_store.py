@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Tests of tools/paper/store.py's reading of the KPI definitions: its KPI columns are the
-store's `kpis` table (no list of its own), and a store of another schema version is refused.
+"""Tests of tools/paper/store.py's reading of the definitions a store carries: its KPI columns
+are the store's `kpis` table and its protocols the `protocols` table (no lists of their own),
+and a store of another schema version is refused.
 
 Plain script (exit status 0 = pass, 1 = fail), run by CTest as tools.store_kpis.
 """
@@ -67,6 +68,34 @@ class StoreKpisTest(unittest.TestCase):
                 store.loop_column(point, "link_losses")
             with self.assertRaisesRegex(ValueError, "repetitions has no KPI column 'divergence'"):
                 store.repetition_column(point, "divergence")
+        finally:
+            store.close()
+
+    def test_protocols_come_from_the_protocols_table_in_registry_order(self):
+        # A protocol the registry adds (here a row and a point the test writes) is listed by
+        # its mechanism and labelled as its row says, with no list in tools/paper to edit.
+        self.edit("insert into protocols values ('max_age_poll', 'MaxAge', 'polling', 1, "
+                  "'max_age', 'poll the loop of largest estimated AoI')",
+                  "update points set protocol = 'max_age_poll' where point_id = "
+                  "(select max(point_id) from points)")
+        sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "tools", "paper"))
+        import figures  # noqa: E402 (matplotlib; only this test needs it)
+        store = Store.open(self.path)
+        try:
+            names = list(store.protocols())
+            self.assertEqual(names[:7], ["aloha", "slotted_aloha", "adra", "round_robin", "mef",
+                                         "wifresh", "pmef"])
+            self.assertEqual(store.protocols()["pmef"]["label"], "pMEF")
+            run = {p.protocol for p in store.points()}
+            scheduled = store.protocols_run(scheduled=True)
+            self.assertIn("max_age_poll", scheduled)
+            self.assertEqual(scheduled, [n for n in names if n in run
+                                         and store.protocols()[n]["scheduled"] == 1])
+            self.assertTrue(all(store.protocols()[n]["scheduled"] == 0
+                                for n in store.protocols_run(scheduled=False)))
+            self.assertEqual(figures.protocol_label(store, "max_age_poll"), "MaxAge")
+            self.assertEqual(figures.protocol_label(store, "unregistered"), "unregistered")
+            self.assertIn(figures.protocol_style("max_age_poll"), figures.EXTRA_STYLES)
         finally:
             store.close()
 

@@ -30,14 +30,34 @@ from store import Store, Summary  # noqa: E402
 
 DEFAULT_RESULTS_DIR = os.path.join("results", "paper")
 
-PROTOCOL_LABEL = {"aloha": "ALOHA", "slotted_aloha": "SA", "adra": "ADRA",
-                  "round_robin": "RR", "mef": "MEF", "wifresh": "WiFresh", "pmef": "pMEF"}
+# Colours and markers of the paper's protocols; a protocol without one (a new registry entry)
+# takes the next of EXTRA_STYLES by its name, so that it keeps its look from figure to figure.
 PROTOCOL_STYLE = {"slotted_aloha": ("tab:blue", "o"), "adra": ("tab:orange", "s"),
                   "aloha": ("tab:gray", "v"), "round_robin": ("tab:blue", "o"),
                   "mef": ("tab:orange", "s"), "wifresh": ("tab:green", "^"),
                   "pmef": ("tab:red", "D")}
-CONTENTION_FREE = ("round_robin", "mef", "wifresh", "pmef")
-CONTENTION_BASED = ("slotted_aloha", "adra")  # ALOHA omitted as in the paper (fig. ra_mean_aoi)
+EXTRA_STYLES = [("tab:purple", "P"), ("tab:brown", "X"), ("tab:pink", "*"),
+                ("tab:olive", "h"), ("tab:cyan", "p")]
+
+
+def protocol_label(store: Store, protocol: str) -> str:
+    """The protocol's label as the paper writes it (pMEF), from the store's protocols table."""
+    return store.protocols().get(protocol, {}).get("label", protocol)
+
+
+def protocol_style(protocol: str) -> tuple[str, str]:
+    if protocol in PROTOCOL_STYLE:
+        return PROTOCOL_STYLE[protocol]
+    return EXTRA_STYLES[sum(protocol.encode()) % len(EXTRA_STYLES)]
+
+
+def contention_based(store: Store) -> list[str]:
+    """The store's random-access protocols but pure ALOHA, which the paper's contention-based
+    figures leave out (fig. ra_mean_aoi)."""
+    return [p for p in store.protocols_run(scheduled=False)
+            if store.protocols()[p]["mechanism"] != "pure_aloha"]
+
+
 CLASS_LABEL = {"easy": r"$\mathcal{I}_{easy}$", "mid": r"$\mathcal{I}_{mid}$",
                "hard": r"$\mathcal{I}_{hard}$", "pendulum": "IP"}
 CLASS_COLOUR = {"easy": "tab:green", "mid": "tab:blue", "hard": "tab:red",
@@ -105,16 +125,16 @@ def plot_series(ax, store: Store, protocol: str, column: str, *, log: bool,
     loops = np.array([n for n, _, _ in series], dtype=float)
     means = np.array([s.mean for _, s, _ in series])
     half_widths = np.array([s.half_width for _, s, _ in series])
-    colour, marker = PROTOCOL_STYLE[protocol]
+    colour, marker = protocol_style(protocol)
     yerr = log_safe_yerr(means, half_widths) if log else np.nan_to_num(half_widths)
     ax.errorbar(loops, means, yerr=yerr, color=colour, marker=marker, capsize=3,
-                label=label or PROTOCOL_LABEL[protocol])
+                label=label or protocol_label(store, protocol))
     # A point with an inf/NULL repetition shows the mean of its finite ones: ring it.
     partial = [(n, s.mean) for n, s, _ in series if s.n_nonfinite and math.isfinite(s.mean)]
     if partial:
         ax.plot(*zip(*partial), linestyle="none", marker="o", markersize=12,
                 markerfacecolor="none", color=colour,
-                label=f"{PROTOCOL_LABEL[protocol]}: diverged repetitions left out")
+                label=f"{protocol_label(store, protocol)}: diverged repetitions left out")
     return [(n, s) for n, s, _ in series]
 
 
@@ -136,18 +156,18 @@ def fig_ra_mean_aoi(stores: Stores):
     store = stores.get("random_access")
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     drawn = False
-    for protocol in CONTENTION_BASED:
+    for protocol in contention_based(store):
         if not plot_series(ax, store, protocol, "mean_aoi", log=False,
-                           label=f"{PROTOCOL_LABEL[protocol]} (measured)"):
+                           label=f"{protocol_label(store, protocol)} (measured)"):
             continue
         drawn = True
         theory = [(p.loops, store.theory(p.point_id).get("mean_aoi", math.nan))
                   for p in store.points(done_only=True, protocol=protocol)]
         theory = sorted((n, v) for n, v in theory if math.isfinite(v))
         if theory:
-            colour, _ = PROTOCOL_STYLE[protocol]
+            colour, _ = protocol_style(protocol)
             ax.plot(*zip(*theory), color=colour, linestyle="--",
-                    label=rf"$\bar{{\Delta}}_{{{PROTOCOL_LABEL[protocol]}}}$ (theory)")
+                    label=rf"$\bar{{\Delta}}_{{{protocol_label(store, protocol)}}}$ (theory)")
     require(drawn, "random_access has no done SA or ADRA points")
     loops_axis(ax)
     ax.set_ylabel(r"mean AoI $\bar{\Delta}$ (steps of 10 ms)")
@@ -217,12 +237,12 @@ def fig_ra_lqg_cost(stores: Stores):
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     drawn = False
     diverged_labelled = False
-    for protocol in CONTENTION_BASED:
+    for protocol in contention_based(store):
         series = store.series("mean_lqg_cost", protocol=protocol)
         if not series:
             continue
         drawn = True
-        colour, marker = PROTOCOL_STYLE[protocol]
+        colour, marker = protocol_style(protocol)
         bounded = [(n, s) for n, s, _ in series
                    if s.n_nonfinite == 0 and math.isfinite(s.mean) and s.mean <= RA_LQG_Y_LIMIT]
         if bounded:
@@ -230,12 +250,12 @@ def fig_ra_lqg_cost(stores: Stores):
             means = np.array([s.mean for _, s in bounded])
             yerr = log_safe_yerr(means, np.array([s.half_width for _, s in bounded]))
             ax.errorbar(loops, means, yerr=yerr, color=colour, marker=marker, capsize=3,
-                        label=PROTOCOL_LABEL[protocol])
+                        label=protocol_label(store, protocol))
         clipped = [n for n, s, _ in series if (n, s) not in bounded]
         if clipped:
             ax.plot(clipped, [RA_LQG_Y_LIMIT] * len(clipped), linestyle="none", marker="^",
                     markerfacecolor="none", color=colour, markersize=9,
-                    label=(f"{PROTOCOL_LABEL[protocol]} diverged / above limit"))
+                    label=(f"{protocol_label(store, protocol)} diverged / above limit"))
             diverged_labelled = True
     require(drawn, "random_access has no done SA or ADRA points")
     ax.set_yscale("log")
@@ -253,7 +273,8 @@ def contention_free_figure(stores: Stores, column: str, ylabel: str, with_rr_the
     99 % CIs on a log y-axis."""
     store = stores.get("contention_free")
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    drawn = [p for p in CONTENTION_FREE if plot_series(ax, store, p, column, log=True)]
+    drawn = [p for p in store.protocols_run(scheduled=True)
+             if plot_series(ax, store, p, column, log=True)]
     require(drawn, "contention_free has no done points")
     if with_rr_theory:  # eq. roundrobin_aoi: (N+1)/2
         loops = sorted({p.loops for p in store.points(done_only=True)})
@@ -284,7 +305,7 @@ def fig_fractions(stores: Stores):
     contention-free protocol at N = 15 (the largest done N if 15 is missing)."""
     store = stores.get("contention_free")
     bars = []
-    for protocol in CONTENTION_FREE:
+    for protocol in store.protocols_run(scheduled=True):
         points = store.points(done_only=True, protocol=protocol)
         if points:
             point = max(points, key=lambda p: p.loops)
@@ -301,7 +322,7 @@ def fig_fractions(stores: Stores):
                [s.mean if s else 0.0 for s in shares], width,
                yerr=[np.nan_to_num(s.half_width) if s else 0.0 for s in shares], capsize=3,
                color=CLASS_COLOUR[loop_class], label=CLASS_LABEL[loop_class])
-    ax.set_xticks(x, [f"{PROTOCOL_LABEL[p]}\n(N={n})" for p, n, _ in bars])
+    ax.set_xticks(x, [f"{protocol_label(store, p)}\n(N={n})" for p, n, _ in bars])
     ax.set_ylabel("share of deliveries")
     ax.axhline(1 / len(classes), color="black", linestyle=":", linewidth=1, label="equal share")
     ax.grid(True, axis="y", alpha=0.3)
@@ -480,9 +501,9 @@ def pendulum_trajectory_figure(stores: Stores, component: int, scale: float, yla
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     for protocol, traces in by_protocol.items():
         steps, low, high = min_max_band(traces, component, scale)
-        colour, _ = PROTOCOL_STYLE[protocol]
+        colour, _ = protocol_style(protocol)
         ax.fill_between(steps, low, high, color=colour, alpha=0.25, linewidth=0,
-                        label=f"{PROTOCOL_LABEL[protocol]} min/max ({len(traces)} traces)")
+                        label=f"{protocol_label(store, protocol)} min/max ({len(traces)} traces)")
     example_pool = by_protocol.get("pmef") or next(iter(by_protocol.values()))
     example = example_pool[np.random.default_rng(EXAMPLE_TRACE_SEED).integers(len(example_pool))]
     steps, values = trajectory_window(example, component, scale)
@@ -514,14 +535,14 @@ def fig_mses_pend(stores: Stores):
     Non-finite values (diverged loops) are left out."""
     store = stores.get("pendulum")
     data: dict[tuple[str, str], list[float]] = {}
-    for protocol in CONTENTION_FREE:
+    for protocol in store.protocols_run(scheduled=True):
         for point in store.points(done_only=True, protocol=protocol):
             for _rep, _loop, loop_class, value in store.loop_column(point.point_id, "mean_nmse"):
                 if math.isfinite(value) and value > 0:
                     data.setdefault((loop_class, protocol), []).append(value)
     require(data, "pendulum has no finite per-loop nMSE")
     classes = [c for c in ("easy", "pendulum", "mid", "hard") if any(k[0] == c for k in data)]
-    protocols = [p for p in CONTENTION_FREE if any(k[1] == p for k in data)]
+    protocols = [p for p in store.protocols_run(scheduled=True) if any(k[1] == p for k in data)]
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
     width = 0.8 / len(protocols)
     for k, protocol in enumerate(protocols):
@@ -529,11 +550,11 @@ def fig_mses_pend(stores: Stores):
         values = [data.get((c, protocol), [math.nan]) for c in classes]
         boxes = ax.boxplot(values, positions=positions, widths=width * 0.9, patch_artist=True,
                            manage_ticks=False, medianprops={"color": "black"})
-        colour, _ = PROTOCOL_STYLE[protocol]
+        colour, _ = protocol_style(protocol)
         for patch in boxes["boxes"]:
             patch.set_facecolor(colour)
             patch.set_alpha(0.6)
-        ax.plot([], [], color=colour, linewidth=8, alpha=0.6, label=PROTOCOL_LABEL[protocol])
+        ax.plot([], [], color=colour, linewidth=8, alpha=0.6, label=protocol_label(store, protocol))
     ax.set_xticks(range(len(classes)), [CLASS_LABEL[c] for c in classes])
     ax.set_yscale("log")
     ax.set_ylabel("mean nMSE per loop and repetition")

@@ -143,6 +143,7 @@ class Store:
         self.path = path
         self.db = connection
         self._kpis: dict[str, dict[str, tuple[str, str]]] = {}
+        self._protocols: dict[str, dict] | None = None
 
     # ----------------------------------------------------------------- opening
     @classmethod
@@ -193,6 +194,21 @@ class Store:
             return {}
         row = self.db.execute("select * from experiment limit 1").fetchone()
         return dict(row) if row else {}
+
+    def protocols(self) -> dict[str, dict]:
+        """Every protocol the ncsmac that made the store knows, name -> its `protocols` row
+        (label, mechanism, scheduled, policy, description), in the registry's order."""
+        if self._protocols is None:
+            self._protocols = {r["name"]: dict(r) for r in self.db.execute(
+                "select * from protocols order by rowid")}
+        return self._protocols
+
+    def protocols_run(self, *, scheduled: bool) -> list[str]:
+        """The scheduled (or random-access) protocols of this store's points, in the
+        registry's order."""
+        run = {p.protocol for p in self.points()}
+        return [name for name, row in self.protocols().items()
+                if name in run and bool(row["scheduled"]) == scheduled]
 
     # ---------------------------------------------------------- points
     def points(self, *, done_only: bool = False, **where) -> list[Point]:
