@@ -4,18 +4,12 @@
 #include <string>
 #include <utility>
 
-#include "ncsmac/mac/gateway_loop_views.hpp"
-
 #include "ncsmac/mac/frame_schedule.hpp"
+#include "ncsmac/mac/gateway_loop_views.hpp"
 
 namespace ncsmac::mac {
 
 namespace {
-
-bool needs_error_models(const ScheduleKind& kind) {
-  const auto* ranked = std::get_if<RankedSchedule>(&kind);
-  return ranked != nullptr && ranked->policy.metric != RankingMetric::age;
-}
 
 void check(bool ok, const std::string& problem) {
   if (!ok) throw std::invalid_argument("BeaconScheduleGateway: " + problem);
@@ -40,7 +34,8 @@ BeaconScheduleGateway::BeaconScheduleGateway(BeaconScheduleGatewayConfig config,
   check(config_.slot_duration / kMicrosecond <= 0xFFFF'FFFF, "slot_duration must fit a u32 in us");
   check(error_models_.empty() || error_models_.size() == loop_count,
         "give one error model per loop or none");
-  if (needs_error_models(config_.schedule)) {
+  check(config_.policy != nullptr, "a scheduling policy is required");
+  if (config_.policy->needs_error_models()) {
     check(error_models_.size() == loop_count, "the mse and nmse metrics need error models");
     for (const ErrorModel* model : error_models_) {
       check(model != nullptr, "the mse and nmse metrics need an error model for every loop");
@@ -70,12 +65,8 @@ std::optional<TimeNs> BeaconScheduleGateway::next_wakeup() const {
 
 void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
   const std::uint64_t first_slot = current_frame_first_slot();
-  if (std::holds_alternative<RoundRobinSchedule>(config_.schedule)) {
-    schedule_ = round_robin_schedule(first_slot, config_.frame_length_slots, loop_count_);
-  } else {
-    schedule_ = greedy_schedule(gateway_loop_views(now, ages_, reliability_, error_models_), config_.frame_length_slots,
-                                std::get<RankedSchedule>(config_.schedule).policy);
-  }
+  schedule_ = greedy_schedule(gateway_loop_views(now, ages_, reliability_, error_models_),
+                              config_.frame_length_slots, *config_.policy, now, first_slot);
   for (LoopId loop : schedule_) {
     if (loop != no_loop) reliability_.on_poll_sent(now, loop);
   }
@@ -88,6 +79,7 @@ void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
   Frame frame{MacHeader{next_sequence_++, gateway_address, broadcast_address}, std::move(beacon)};
   out.transmit.push_back(std::move(frame));
   ++beacons_sent_;
+  config_.policy->on_schedule_broadcast(now, first_slot, schedule_);
 }
 
 void BeaconScheduleGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
@@ -97,6 +89,7 @@ void BeaconScheduleGateway::handle_frame(TimeNs now, const Frame& frame, MacActi
   if (data->loop_id == no_loop || data->loop_id > loop_count_) return;
   ages_.on_data(now, data->loop_id, data->generation_step);
   reliability_.on_data_received(now, data->loop_id);
+  config_.policy->on_update_delivered(now, data->loop_id);
 }
 
 }  // namespace ncsmac::mac

@@ -21,25 +21,13 @@ std::vector<LoopId> round_robin_schedule(std::uint64_t first_slot, std::uint16_t
   return schedule;
 }
 
-std::vector<LoopId> greedy_schedule(std::span<const LoopView> frame_start,
-                                    std::uint16_t frame_length_slots, const RankingPolicy& policy) {
-  // select(predicted, policy) slot by slot, with log r computed once per loop (the
-  // prediction keeps each loop's reliability for the whole frame): the same scores, the same
-  // comparisons and tie-breaks, without a log per loop and slot.
-  std::vector<LoopView> predicted(frame_start.begin(), frame_start.end());
-  std::vector<double> log_r(predicted.size());
-  for (std::size_t i = 0; i < predicted.size(); ++i) {
-    log_r[i] = policy.log_reliability_term(predicted[i]);
-  }
+std::vector<LoopId> greedy_schedule(std::vector<LoopView> predicted,
+                                    std::uint16_t frame_length_slots, SchedulingPolicy& policy,
+                                    TimeNs now, std::uint64_t first_slot) {
   std::vector<LoopId> schedule;
   schedule.reserve(frame_length_slots);
   for (std::uint16_t k = 0; k < frame_length_slots; ++k) {
-    LoopArgmax argmax;
-    for (std::size_t i = 0; i < predicted.size(); ++i) {
-      const double log_f = policy.log_metric(predicted[i]);
-      argmax.offer(predicted[i].loop, policy.channel_aware ? log_r[i] + log_f : log_f);
-    }
-    const LoopId chosen = argmax.best;
+    const LoopId chosen = policy.select(now, first_slot + k, predicted);
     schedule.push_back(chosen);
     for (LoopView& view : predicted) {
       view.estimated_age = view.loop == chosen ? 1 : view.estimated_age + 1;

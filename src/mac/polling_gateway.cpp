@@ -34,21 +34,24 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
       error_models_(std::move(error_models)),
       ages_(loop_count, sample_period),
       reliability_(loop_count, config.reliability_window) {
+  check(config_.policy != nullptr, "a scheduling policy is required");
+  ranking_ = config_.policy->ranking();
   check(loop_count >= 1 && loop_count <= max_loop_id,
         "loop_count must be in 1..max_loop_id, got " + std::to_string(loop_count));
   check(config_.poll_timeout > 0, "poll_timeout must be > 0 ns");
   check(error_models_.empty() || error_models_.size() == loop_count,
         "give one error model per loop or none");
-  if (config_.policy.metric != RankingMetric::age) {
+  if (config_.policy->needs_error_models()) {
     check(error_models_.size() == loop_count, "the mse and nmse metrics need error models");
     for (const ErrorModel* model : error_models_) {
       check(model != nullptr, "the mse and nmse metrics need an error model for every loop");
     }
   }
   static_assert(sizeof(LoopRank) == 48);
+  if (!ranking_) return;  // select_next asks the policy: no cached scores
   ranks_.assign(loop_count_, LoopRank{});
   log_f_table_.assign(loop_count_, 0);
-  if (config_.policy.metric == RankingMetric::age) {
+  if (ranking_->metric == RankingMetric::age) {
     log_f_models_.push_back(nullptr);
   } else {
     std::unordered_map<const ErrorModel*, std::size_t> table_of;
@@ -63,7 +66,7 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
     // Before any update t_i = 0: Δ̃ = 1 until T_s.
     rank.age_until = ages_.sample_period();
     rank.log_f = log_f(rank, i);
-    if (!config_.policy.channel_aware) {
+    if (!ranking_->channel_aware) {
       rank.reliability_until = std::numeric_limits<TimeNs>::max();
     }
   }
@@ -83,7 +86,7 @@ double PollingGateway::log_f_slow(std::size_t index) {
     if (model == nullptr) {
       value = a > 0 ? std::log(static_cast<double>(a)) : -std::numeric_limits<double>::infinity();
     } else {
-      value = config_.policy.metric == RankingMetric::mse ? model->log_mse(a) : model->log_nmse(a);
+      value = ranking_->metric == RankingMetric::mse ? model->log_mse(a) : model->log_nmse(a);
     }
     return std::isnan(value) ? -std::numeric_limits<double>::infinity() : value;
   };
@@ -185,12 +188,12 @@ LoopId PollingGateway::select_cached(TimeNs now) {
 }
 
 LoopId PollingGateway::select_next(TimeNs now) {
-  if (now < last_select_) {
-    // Time went back: let the trackers report it as the views would.
-    return select(loop_views(now), config_.policy);
+  if (!ranking_ || now < last_select_) {
+    // Another policy, or time went back (the trackers report it as the views would).
+    return config_.policy->select(now, polls_sent_, loop_views(now));
   }
   last_select_ = now;
-  return config_.policy.channel_aware ? select_cached<true>(now) : select_cached<false>(now);
+  return ranking_->channel_aware ? select_cached<true>(now) : select_cached<false>(now);
 }
 
 void PollingGateway::poll_next(TimeNs now, MacActions& out) {
@@ -202,6 +205,7 @@ void PollingGateway::poll_next(TimeNs now, MacActions& out) {
   out.transmit.push_back(
       Frame{MacHeader{next_sequence_++, gateway_address, node_address(loop)}, Poll{loop}});
   ++polls_sent_;
+  if (!ranking_) config_.policy->on_poll_sent(now, loop);
 }
 
 void PollingGateway::start(TimeNs now, MacActions& out) {
@@ -215,7 +219,7 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
   out.deliver.push_back(*data);  // reuses the list's kept storage (UpdateList)
   const LoopId loop = data->loop_id;
   if (loop == no_loop || loop > loop_count_) return;
-  if (ages_.on_data(now, loop, data->generation_step)) {
+  if (ages_.on_data(now, loop, data->generation_step) && ranking_) {
     // A fresher update: t_i = now, Δ̃ = 1 until now + T_s (an older or repeated one changes
     // nothing).
     LoopRank& rank = ranks_[loop - 1U];
@@ -223,15 +227,18 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
     rank.age_until = now + ages_.sample_period();
     rank.log_f = log_f(rank, loop - 1U);
   }
+  if (!ranking_) config_.policy->on_update_delivered(now, loop);
   if (!started_ || loop != polled_loop_) return;
   reliability_.on_data_received(now, loop);
   reliability_changed(loop);  // RX^D + 1
+  if (!ranking_) config_.policy->on_poll_answered(now, loop);
   poll_next(now, out);
 }
 
 void PollingGateway::handle_timer(TimeNs now, MacActions& out) {
   if (!started_ || now < poll_time_ + config_.poll_timeout) return;
   ++timeouts_;
+  if (!ranking_) config_.policy->on_poll_timed_out(now, polled_loop_);
   poll_next(now, out);
 }
 

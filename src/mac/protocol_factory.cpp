@@ -11,6 +11,7 @@
 #include "ncsmac/mac/aloha_node.hpp"
 #include "ncsmac/mac/beacon_schedule_gateway.hpp"
 #include "ncsmac/mac/beacon_schedule_node.hpp"
+#include "ncsmac/mac/policy_registry.hpp"
 #include "ncsmac/mac/polling_gateway.hpp"
 #include "ncsmac/mac/polling_node.hpp"
 #include "ncsmac/mac/random_access_gateway.hpp"
@@ -68,11 +69,15 @@ void decide_adra_parameters(ProtocolSpec& spec, int n) {
   if (!spec.access_probability) spec.access_probability = optimum.p;
 }
 
-RankingPolicy ranking_policy(const ProtocolSpec& spec, const ProtocolInfo& protocol) {
-  if (protocol.policy == "wifresh") return wifresh();
-  if (protocol.policy == "mef") return mef(spec.metric);
-  if (protocol.policy == "pmef") return pmef(spec.metric);
-  fail("name", fmt::format("\"{}\": no ranking policy \"{}\"", protocol.name, protocol.policy));
+// The protocol's scheduling policy (mac/policy_registry.hpp), a fresh one per gateway.
+std::shared_ptr<SchedulingPolicy> scheduling_policy(const ProtocolSpec& spec,
+                                                    const ProtocolInfo& protocol) {
+  const PolicyInfo* policy = find_policy(protocol.policy);
+  if (policy == nullptr) {
+    fail("name", fmt::format("\"{}\": no scheduling policy \"{}\"; registered: {}", protocol.name,
+                             protocol.policy, registered_policy_names()));
+  }
+  return policy->make(spec.metric);
 }
 
 }  // namespace
@@ -121,7 +126,8 @@ ProtocolFactory::ProtocolFactory(ProtocolSpec spec, MacNetwork network)
 }
 
 bool ProtocolFactory::needs_error_models() const {
-  return protocol_->ranks_by_metric && spec_.metric != RankingMetric::age;
+  return is_scheduled(protocol_->mechanism) &&
+         scheduling_policy(spec_, *protocol_)->needs_error_models();
 }
 
 std::unique_ptr<GatewayMac> ProtocolFactory::make_gateway(
@@ -145,19 +151,17 @@ std::unique_ptr<GatewayMac> ProtocolFactory::make_gateway(
       gateway.slot_duration = spec_.slot_duration;
       gateway.sample_period = network_.sample_period;
       gateway.reliability_window = spec_.reliability_window;
-      if (protocol_->policy != "round_robin") {
-        gateway.schedule = RankedSchedule{ranking_policy(spec_, *protocol_)};
-      }
+      gateway.policy = scheduling_policy(spec_, *protocol_);
       return std::make_unique<BeaconScheduleGateway>(gateway, network_.loop_count,
                                                      std::move(error_models));
     }
     case Mechanism::polling: {
       PollingGatewayConfig gateway;
-      gateway.policy = ranking_policy(spec_, *protocol_);
+      gateway.policy = scheduling_policy(spec_, *protocol_);
       gateway.poll_timeout = spec_.poll_timeout;
       gateway.reliability_window = spec_.reliability_window;
-      return std::make_unique<PollingGateway>(gateway, network_.loop_count,
-                                              network_.sample_period, std::move(error_models));
+      return std::make_unique<PollingGateway>(gateway, network_.loop_count, network_.sample_period,
+                                              std::move(error_models));
     }
   }
   throw std::logic_error("ProtocolFactory: unknown mechanism");
@@ -183,8 +187,10 @@ std::unique_ptr<NodeMac> ProtocolFactory::make_node(LoopId loop, RandomStream ra
       // Staggered ages: loop i starts as if its last acknowledged update were
       // (i − 1)·δ/N periods older, so the nodes do not all reach δ in the same slot.
       if (spec_.stagger_initial_ages) {
-        node.initial_age_offset_steps = static_cast<Step>(
-            (static_cast<std::size_t>(loop - 1) * static_cast<std::size_t>(node.age_threshold_delta)) / n);
+        node.initial_age_offset_steps =
+            static_cast<Step>((static_cast<std::size_t>(loop - 1) *
+                               static_cast<std::size_t>(node.age_threshold_delta)) /
+                              n);
       }
       return std::make_unique<AdraNode>(loop, node, random);
     }

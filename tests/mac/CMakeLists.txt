@@ -16,10 +16,14 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac." LINKS ncsmac_mac
   random_access_network_test.cpp
   gateway_age_tracker_test.cpp
   polling_gateway_test.cpp
+  policy_registry_test.cpp
   polling_node_test.cpp
   protocol_factory_test.cpp
   protocol_registry_test.cpp
+  ranked_policy_test.cpp
   ranking_policy_test.cpp
+  round_robin_policy_test.cpp
+  scheduling_policy_test.cpp
   slot_clock_test.cpp
   slot_start_timer_test.cpp
   slotted_aloha_node_test.cpp

@@ -7,10 +7,16 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "ncsmac/mac/beacon_schedule_node.hpp"
 #include "ncsmac/mac/frame_schedule.hpp"
+#include "ncsmac/mac/policy_registry.hpp"
+#include "ncsmac/mac/ranked_policy.hpp"
+#include "ncsmac/mac/round_robin_policy.hpp"
 
 namespace ncsmac::mac {
 namespace {
@@ -109,7 +115,7 @@ TEST(BeaconScheduleGateway, MefSchedulesGreedilyFromTheEstimatedAges) {
   const ErrorModel hard = scalar_model(1.2);
   BeaconScheduleGatewayConfig config;
   config.frame_length_slots = 6;
-  config.schedule = RankedSchedule{mef()};
+  config.policy = std::make_shared<RankedPolicy>("mef", mef());
   BeaconScheduleGateway gw(config, 3, {&easy, &mid, &hard});
   MacActions out;
   gw.start(0, out);
@@ -124,11 +130,11 @@ TEST(BeaconScheduleGateway, MefSchedulesGreedilyFromTheEstimatedAges) {
 TEST(BeaconScheduleGateway, RejectsBadConfigs) {
   const ErrorModel easy = scalar_model(1.0);
   BeaconScheduleGatewayConfig mef_config;
-  mef_config.schedule = RankedSchedule{mef()};
+  mef_config.policy = std::make_shared<RankedPolicy>("mef", mef());
   EXPECT_THROW(BeaconScheduleGateway(mef_config, 2), std::invalid_argument);
   EXPECT_THROW(BeaconScheduleGateway(mef_config, 2, {&easy, nullptr}), std::invalid_argument);
   EXPECT_NO_THROW(BeaconScheduleGateway(mef_config, 2, {&easy, &easy}));
-  mef_config.schedule = RankedSchedule{mef(RankingMetric::age)};
+  mef_config.policy = std::make_shared<RankedPolicy>("mef", mef(RankingMetric::age));
   EXPECT_NO_THROW(BeaconScheduleGateway(mef_config, 2));
   EXPECT_THROW(BeaconScheduleGateway(BeaconScheduleGatewayConfig{}, 0), std::invalid_argument);
   BeaconScheduleGatewayConfig bad_slot;
@@ -284,7 +290,7 @@ TEST(BeaconScheduleGateway, MefGivesTheHardClassMoreSlots) {
     models.push_back(i % 3 == 0 ? &easy : i % 3 == 1 ? &mid : &hard);
   }
   BeaconScheduleGatewayConfig config;
-  config.schedule = RankedSchedule{mef()};
+  config.policy = std::make_shared<RankedPolicy>("mef", mef());
   Network net(config, 15, models, 0);
   net.run(10'000 * ms);
   for (const auto& [slot, loop] : net.transmissions) {
@@ -302,7 +308,7 @@ TEST(BeaconScheduleGateway, RunsAreDeterministic) {
   const ErrorModel easy = scalar_model(1.0);
   const ErrorModel hard = scalar_model(1.2);
   BeaconScheduleGatewayConfig config;
-  config.schedule = RankedSchedule{mef()};
+  config.policy = std::make_shared<RankedPolicy>("mef", mef());
   Network a(config, 4, {&easy, &hard, &easy, &hard}, 0);
   Network b(config, 4, {&easy, &hard, &easy, &hard}, 0);
   a.run(2000 * ms);
@@ -310,6 +316,91 @@ TEST(BeaconScheduleGateway, RunsAreDeterministic) {
   EXPECT_EQ(a.transmissions, b.transmissions);
   EXPECT_EQ(a.scheduled, b.scheduled);
   EXPECT_EQ(a.aoi, b.aoi);
+}
+
+
+// Round robin as a policy continues eq. roundrobin across frames and over skipped frames: the
+// beacon of the frame with first slot s carries round_robin_schedule(s, ...).
+TEST(BeaconScheduleGateway, RoundRobinPolicyContinuesAcrossSkippedFrames) {
+  BeaconScheduleGatewayConfig config;
+  config.frame_length_slots = 7;
+  config.policy = std::make_shared<RoundRobinPolicy>();
+  BeaconScheduleGateway gw(config, 4);
+  MacActions out;
+  gw.start(0, out);
+  EXPECT_EQ(only_beacon(out).schedule, round_robin_schedule(0, 7, 4));
+  for (const TimeNs late : {70 * ms, 300 * ms, 355 * ms, 1000 * ms}) {
+    out.clear();
+    gw.handle_timer(late, out);
+    const Beacon& beacon = only_beacon(out);
+    EXPECT_EQ(beacon.schedule, round_robin_schedule(beacon.slot_index, 7, 4))
+        << "slot " << beacon.slot_index;
+  }
+  EXPECT_EQ(gw.current_frame_first_slot(), 98u);
+}
+
+// Any registered policy drives the beacon schedule: max_age (the oldest estimated update
+// first, channel-unaware) from equal ages cycles 1 2 3 like MEF on age alone. After loop 2's
+// update at 15 ms the frame at 60 ms starts from ages 7 5 7:
+//   slot  0      1      2      3      4      5
+//   ages  7 5 7  1 6 8  2 7 1  3 1 2  1 2 3  2 3 1
+//   →     1      3      2      1      3      2     (ties to the lowest id)
+TEST(BeaconScheduleGateway, TakesAnyRegisteredPolicy) {
+  BeaconScheduleGatewayConfig config;
+  config.frame_length_slots = 6;
+  config.policy = make_policy("max_age");
+  BeaconScheduleGateway gw(config, 3);
+  MacActions out;
+  gw.start(0, out);
+  EXPECT_EQ(only_beacon(out).schedule, (std::vector<LoopId>{1, 2, 3, 1, 2, 3}));
+  out.clear();
+  gw.handle_frame(15 * ms, data_frame(2, 1), out);
+  out.clear();
+  gw.handle_timer(60 * ms, out);
+  EXPECT_EQ(gw.age_tracker().estimated_age(2, 60 * ms), 5);
+  EXPECT_EQ(only_beacon(out).schedule, (std::vector<LoopId>{1, 3, 2, 1, 3, 2}));
+}
+
+// What the policy hears: each beacon's schedule, and every delivered update of loops 1..N.
+TEST(BeaconScheduleGateway, FeedsThePolicyItsFeedback) {
+  class Recording final : public SchedulingPolicy {
+   public:
+    std::string_view name() const override { return "recording"; }
+    LoopId select(TimeNs, std::uint64_t grant, std::span<const LoopView> loops) override {
+      grants.push_back(grant);
+      return loops[grant % loops.size()].loop;
+    }
+    void on_update_delivered(TimeNs now, LoopId loop) override {
+      delivered.push_back({now, loop});
+    }
+    void on_schedule_broadcast(TimeNs now, std::uint64_t first_slot,
+                               std::span<const LoopId> schedule) override {
+      broadcasts.push_back({now, first_slot, {schedule.begin(), schedule.end()}});
+    }
+    struct Broadcast {
+      TimeNs now;
+      std::uint64_t first_slot;
+      std::vector<LoopId> schedule;
+      bool operator==(const Broadcast&) const = default;
+    };
+    std::vector<std::uint64_t> grants;
+    std::vector<std::pair<TimeNs, LoopId>> delivered;
+    std::vector<Broadcast> broadcasts;
+  };
+  const auto policy = std::make_shared<Recording>();
+  BeaconScheduleGatewayConfig config;
+  config.frame_length_slots = 3;
+  config.policy = policy;
+  BeaconScheduleGateway gw(config, 2);
+  MacActions out;
+  gw.start(0, out);
+  gw.handle_frame(5 * ms, data_frame(2, 0), out);
+  gw.handle_frame(6 * ms, data_frame(3, 0), out);  // not a loop of this network
+  gw.handle_timer(95 * ms, out);                   // frames 1 and 2 skipped
+  EXPECT_EQ(policy->grants, (std::vector<std::uint64_t>{0, 1, 2, 9, 10, 11}));
+  EXPECT_EQ(policy->delivered, (std::vector<std::pair<TimeNs, LoopId>>{{5 * ms, 2}}));
+  EXPECT_EQ(policy->broadcasts, (std::vector<Recording::Broadcast>{{0, 0, {1, 2, 1}},
+                                                                   {95 * ms, 9, {2, 1, 2}}}));
 }
 
 }  // namespace

@@ -3,10 +3,21 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <vector>
+
+#include "ncsmac/mac/ranked_policy.hpp"
+#include "ncsmac/mac/round_robin_policy.hpp"
 
 namespace ncsmac::mac {
 namespace {
+
+// greedy_schedule of the ranking family's policy with these parameters.
+std::vector<LoopId> greedy_schedule(const std::vector<LoopView>& start,
+                                    std::uint16_t frame_length_slots, RankingPolicy ranking) {
+  RankedPolicy policy("ranked", ranking);
+  return mac::greedy_schedule(start, frame_length_slots, policy);
+}
 
 ErrorModel scalar_model(double a) {
   return ErrorModel(Matrix::Constant(1, 1, a), Matrix::Constant(1, 1, 1.0));
@@ -88,6 +99,25 @@ TEST(FrameSchedule, GreedyKeepsReliabilitiesForTheWholeFrame) {
   const std::vector<LoopView> start{{1, 8, 0.25, nullptr}, {2, 1, 1.0, nullptr}};
   // slot 0: 2 vs 1 → 1; then 0.25·Δ̃1 = 0.25, 0.5, 0.75 against Δ̃2 = 2, 1, 1 → 2, 2, 2.
   EXPECT_EQ(greedy_schedule(start, 4, wifresh()), (std::vector<LoopId>{1, 2, 2, 2}));
+}
+
+
+// Round robin as a policy, asked slot by slot, gives round_robin_schedule for any frame: slot s
+// of the frame starting at first_slot goes to loop (s mod N) + 1, whatever the views.
+TEST(FrameSchedule, GreedyWithRoundRobinPolicyIsTheRoundRobinSchedule) {
+  RoundRobinPolicy policy;
+  for (const std::size_t n : {1u, 3u, 15u, 25u}) {
+    std::vector<LoopView> views;
+    for (std::size_t i = 1; i <= n; ++i) {
+      views.push_back({static_cast<LoopId>(i), static_cast<Step>(7 * i % 5), 1.0, nullptr});
+    }
+    for (const std::uint64_t first_slot : {std::uint64_t{0}, std::uint64_t{20}, std::uint64_t{37},
+                                           std::uint64_t{1'000'003}}) {
+      EXPECT_EQ(mac::greedy_schedule(views, 20, policy, 0, first_slot),
+                round_robin_schedule(first_slot, 20, n))
+          << "N = " << n << ", first slot " << first_slot;
+    }
+  }
 }
 
 }  // namespace

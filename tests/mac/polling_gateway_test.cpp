@@ -9,16 +9,28 @@
 #include <cstdint>
 #include <memory>
 #include <random>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "ncsmac/mac/gateway_loop_views.hpp"
+#include "ncsmac/mac/policy_registry.hpp"
 #include "ncsmac/mac/polling_node.hpp"
+#include "ncsmac/mac/round_robin_policy.hpp"
 #include "same_update.hpp"
 
 namespace ncsmac::mac {
 namespace {
 
 constexpr DurationNs ms = kMillisecond;
+
+// The ranking family's policy with these parameters (what the registry builds for wifresh,
+// mef, pmef and max_age).
+std::shared_ptr<SchedulingPolicy> ranked(RankingPolicy ranking) {
+  return std::make_shared<RankedPolicy>("ranked", ranking);
+}
 
 ErrorModel scalar_model(double a) {
   return ErrorModel(Matrix::Constant(1, 1, a), Matrix::Constant(1, 1, 1.0));
@@ -45,7 +57,7 @@ LoopId polled(const MacActions& out, std::uint16_t sequence) {
 //                                                                        r2·Δ̃2 = 1·1
 //   wakeups    18                21                   24                 32
 TEST(PollingGateway, PollsTheNextLoopAsSoonAsTheAnswerArrives) {
-  PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
+  PollingGateway gw(PollingGatewayConfig{ranked(wifresh())}, 2, 10 * ms);
   EXPECT_EQ(gw.next_wakeup(), std::nullopt);
   MacActions out;
   gw.start(10 * ms, out);
@@ -83,7 +95,7 @@ TEST(PollingGateway, PollsTheNextLoopAsSoonAsTheAnswerArrives) {
 //   GW         P(1)          no answer: r1 = 1/2, Δ̃1 = 2 → 1;  r2 = 1, Δ̃2 = 2 → 2: P(2)
 //                                                 19: late answer of loop 1: delivered, no poll
 TEST(PollingGateway, TimeoutPollsTheNextBestLoop) {
-  PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
+  PollingGateway gw(PollingGatewayConfig{ranked(wifresh())}, 2, 10 * ms);
   MacActions out;
   gw.start(10 * ms, out);
   out.clear();
@@ -108,7 +120,7 @@ TEST(PollingGateway, TimeoutPollsTheNextBestLoop) {
 //   r2·Δ̃2      1·1            1·1                 1/2·2 = 1           1/2·3 = 1.5
 //   next       (tie) 1        2                   (tie) 1             2
 TEST(PollingGateway, WiFreshPrefersTheHigherReliabilityTimesAge) {
-  PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
+  PollingGateway gw(PollingGatewayConfig{ranked(wifresh())}, 2, 10 * ms);
   MacActions out;
   gw.start(0, out);
   EXPECT_EQ(polled(out, 0), 1);
@@ -132,8 +144,8 @@ TEST(PollingGateway, WiFreshPrefersTheHigherReliabilityTimesAge) {
 TEST(PollingGateway, PmefPrefersTheHardLoopAtEqualAges) {
   const ErrorModel easy = scalar_model(1.0);
   const ErrorModel hard = scalar_model(1.2);
-  PollingGateway pmef_gw(PollingGatewayConfig{pmef()}, 2, 10 * ms, {&easy, &hard});
-  PollingGateway wifresh_gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms, {&easy, &hard});
+  PollingGateway pmef_gw(PollingGatewayConfig{ranked(pmef())}, 2, 10 * ms, {&easy, &hard});
+  PollingGateway wifresh_gw(PollingGatewayConfig{ranked(wifresh())}, 2, 10 * ms, {&easy, &hard});
   MacActions out;
   pmef_gw.start(20 * ms, out);
   EXPECT_EQ(polled(out, 0), 2);
@@ -145,7 +157,7 @@ TEST(PollingGateway, PmefPrefersTheHardLoopAtEqualAges) {
 // Only data frames addressed to the GW count: one to a node, or a poll heard back, changes
 // nothing and sends no poll.
 TEST(PollingGateway, IgnoresFramesThatAreNotDataForIt) {
-  PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
+  PollingGateway gw(PollingGatewayConfig{ranked(wifresh())}, 2, 10 * ms);
   MacActions out;
   gw.start(0, out);
   out.clear();
@@ -164,7 +176,7 @@ TEST(PollingGateway, IgnoresFramesThatAreNotDataForIt) {
 // Every data frame for the GW is delivered as it came, whatever the size of its state and
 // whatever the bits of its entries.
 TEST(PollingGateway, DeliversDataUnchanged) {
-  PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
+  PollingGateway gw(PollingGatewayConfig{ranked(wifresh())}, 2, 10 * ms);
   MacActions out;
   gw.start(0, out);
   const double payload_nan = std::bit_cast<double>(std::uint64_t{0x7FF4'0000'0000'0ABCu});
@@ -180,13 +192,13 @@ TEST(PollingGateway, DeliversDataUnchanged) {
 
 TEST(PollingGateway, RejectsBadConfigs) {
   const ErrorModel easy = scalar_model(1.0);
-  EXPECT_THROW(PollingGateway(PollingGatewayConfig{pmef()}, 2, 10 * ms), std::invalid_argument);
-  EXPECT_THROW(PollingGateway(PollingGatewayConfig{pmef()}, 2, 10 * ms, {&easy, nullptr}),
+  EXPECT_THROW(PollingGateway(PollingGatewayConfig{ranked(pmef())}, 2, 10 * ms), std::invalid_argument);
+  EXPECT_THROW(PollingGateway(PollingGatewayConfig{ranked(pmef())}, 2, 10 * ms, {&easy, nullptr}),
                std::invalid_argument);
-  EXPECT_THROW(PollingGateway(PollingGatewayConfig{wifresh(), 0}, 2, 10 * ms),
+  EXPECT_THROW(PollingGateway(PollingGatewayConfig{ranked(wifresh()), 0}, 2, 10 * ms),
                std::invalid_argument);
-  EXPECT_THROW(PollingGateway(PollingGatewayConfig{wifresh()}, 2, 0), std::invalid_argument);
-  EXPECT_THROW(PollingGateway(PollingGatewayConfig{wifresh()}, 0, 10 * ms), std::invalid_argument);
+  EXPECT_THROW(PollingGateway(PollingGatewayConfig{ranked(wifresh())}, 2, 0), std::invalid_argument);
+  EXPECT_THROW(PollingGateway(PollingGatewayConfig{ranked(wifresh())}, 0, 10 * ms), std::invalid_argument);
 }
 
 // GW and PollingNodes on a hand-driven channel on a 1 ms grid: a poll reaches its node 1 ms
@@ -288,7 +300,7 @@ TEST(PollingGateway, PmefFavoursTheHardClassWiFreshSharesEqually) {
     models.push_back(i % 3 == 0 ? &easy : i % 3 == 1 ? &mid : &hard);
   }
   for (const RankingPolicy policy : {pmef(), wifresh()}) {
-    PollingNetwork net(PollingGatewayConfig{policy}, models, no_loop);
+    PollingNetwork net(PollingGatewayConfig{ranked(policy)}, models, no_loop);
     net.run(2000 * ms);
     EXPECT_EQ(net.gw.timeouts(), 1u);
     std::size_t per_class[3] = {0, 0, 0};
@@ -309,7 +321,7 @@ TEST(PollingGateway, PmefFavoursTheHardClassWiFreshSharesEqually) {
 // still get a fresh update at most of their polls. Timeouts: all of loop 2's finished polls
 // plus the first poll at 0 ms (before any sample).
 TEST(PollingGateway, AnUnansweringLoopCostsATimeoutPerPoll) {
-  PollingNetwork w(PollingGatewayConfig{wifresh()}, {nullptr, nullptr, nullptr}, 2);
+  PollingNetwork w(PollingGatewayConfig{ranked(wifresh())}, {nullptr, nullptr, nullptr}, 2);
   w.run(2000 * ms);
   EXPECT_EQ(w.fresh[1], 0u);
   EXPECT_EQ(w.gw.timeouts(), w.polls[1] + 1 - (w.gw.polled_loop() == 2 ? 1u : 0u));
@@ -357,7 +369,7 @@ TEST(PollingGateway, EveryPollGoesToTheReferenceArgmax) {
       SCOPED_TRACE(testing::Message()
                    << name(policy.metric) << (policy.channel_aware ? " r" : "") << " window "
                    << timing.window << " period " << timing.period);
-      PollingGatewayConfig config{policy, timing.timeout, timing.window};
+      PollingGatewayConfig config{ranked(policy), timing.timeout, timing.window};
       PollingGateway gw(config, loops, timing.period, models);
       GatewayAgeTracker ages(loops, timing.period);
       ChannelReliability reliability(loops, timing.window);
@@ -428,7 +440,7 @@ TEST(PollingGateway, EveryPollGoesToTheReferenceArgmax) {
 
 // Without error models (WiFresh needs none) the ranking is the same.
 TEST(PollingGateway, WiFreshWithoutModelsMatchesTheReference) {
-  PollingGateway gw(PollingGatewayConfig{wifresh(), 2 * ms, 15 * ms}, 4, 3 * ms);
+  PollingGateway gw(PollingGatewayConfig{ranked(wifresh()), 2 * ms, 15 * ms}, 4, 3 * ms);
   GatewayAgeTracker ages(4, 3 * ms);
   ChannelReliability reliability(4, 15 * ms);
   MacActions out;
@@ -460,7 +472,7 @@ TEST(PollingGateway, HugeAgesMatchTheReference) {
   const ErrorModel hard = scalar_model(1.2);
   const std::vector<const ErrorModel*> models = {&easy, &hard, &easy};
   for (const RankingPolicy policy : {wifresh(), pmef()}) {
-    PollingGateway gw(PollingGatewayConfig{policy, 30'000, 50'000}, 3, 1, models);
+    PollingGateway gw(PollingGatewayConfig{ranked(policy), 30'000, 50'000}, 3, 1, models);
     MacActions out;
     TimeNs now = 100'000;
     for (int k = 0; k < 12; ++k) {
@@ -481,12 +493,154 @@ TEST(PollingGateway, HugeAgesMatchTheReference) {
 TEST(PollingGateway, RunsAreDeterministic) {
   const ErrorModel easy = scalar_model(1.0);
   const ErrorModel hard = scalar_model(1.2);
-  PollingNetwork a(PollingGatewayConfig{pmef()}, {&easy, &hard, &hard}, 3);
-  PollingNetwork b(PollingGatewayConfig{pmef()}, {&easy, &hard, &hard}, 3);
+  PollingNetwork a(PollingGatewayConfig{ranked(pmef())}, {&easy, &hard, &hard}, 3);
+  PollingNetwork b(PollingGatewayConfig{ranked(pmef())}, {&easy, &hard, &hard}, 3);
   a.run(1000 * ms);
   b.run(1000 * ms);
   EXPECT_EQ(a.log, b.log);
   EXPECT_FALSE(a.log.empty());
+}
+
+
+// `inner` without its ranking() capability: the gateway must then ask select() at every poll
+// (counted), over loop_views(now).
+class PlainOnly final : public SchedulingPolicy {
+ public:
+  explicit PlainOnly(std::shared_ptr<SchedulingPolicy> inner) : inner_(std::move(inner)) {}
+  std::string_view name() const override { return inner_->name(); }
+  bool needs_error_models() const override { return inner_->needs_error_models(); }
+  LoopId select(TimeNs now, std::uint64_t grant, std::span<const LoopView> loops) override {
+    ++selects;
+    return inner_->select(now, grant, loops);
+  }
+  std::uint64_t selects = 0;
+
+ private:
+  std::shared_ptr<SchedulingPolicy> inner_;
+};
+
+// The cached scorer against the policy's own plain select(): two gateways, one with the
+// ranking policy (cached, select_cached) and one with the same policy behind PlainOnly (plain
+// select over the views), fed the same seeded pseudo-random events (answers, unpolled and old
+// data, timeouts, short windows and periods so Δ̃ ticks and events leave the window between
+// polls), send the same poll at every poll, for every ranking policy of the registry and
+// metric.
+TEST(PollingGateway, CachedSelectionEqualsThePlainSelectOfTheSamePolicy) {
+  const ErrorModel easy = scalar_model(1.0);
+  const ErrorModel hard = scalar_model(1.2);
+  const ErrorModel noiseless(Matrix::Constant(1, 1, 1.1), Matrix::Zero(1, 1));
+  constexpr std::size_t loops = 7;
+  const std::vector<const ErrorModel*> models = {&easy, &hard, &noiseless, &hard,
+                                                 &easy, &hard, &easy};
+  std::uint64_t seed = 11;
+  for (const PolicyInfo& info : registered_policies()) {
+    for (const RankingMetric metric : {RankingMetric::nmse, RankingMetric::mse, RankingMetric::age}) {
+      const std::shared_ptr<SchedulingPolicy> policy = info.make(metric);
+      if (!policy->ranking()) continue;  // not of the ranking family: no cached scorer
+      SCOPED_TRACE(testing::Message() << info.name << " " << name(metric));
+      const auto plain = std::make_shared<PlainOnly>(info.make(metric));
+      PollingGateway cached_gw(PollingGatewayConfig{policy, 2 * ms, 20 * ms}, loops, 3 * ms,
+                               models);
+      PollingGateway plain_gw(PollingGatewayConfig{plain, 2 * ms, 20 * ms}, loops, 3 * ms,
+                              models);
+      std::mt19937_64 rng(seed++);
+      std::vector<Step> newest(loops, 0);
+      MacActions cached_out;
+      MacActions plain_out;
+      const auto same_actions = [&](const char* event) {
+        ASSERT_EQ(cached_out.transmit.size(), plain_out.transmit.size()) << event;
+        if (!cached_out.transmit.empty()) {
+          ASSERT_EQ(std::get<Poll>(cached_out.transmit[0].payload).loop_id,
+                    std::get<Poll>(plain_out.transmit[0].payload).loop_id)
+              << event << ", poll " << cached_gw.polls_sent();
+        }
+        cached_out.clear();
+        plain_out.clear();
+      };
+      TimeNs now = 0;
+      cached_gw.start(now, cached_out);
+      plain_gw.start(now, plain_out);
+      same_actions("start");
+      for (int k = 0; k < 3000 && !testing::Test::HasFatalFailure(); ++k) {
+        now += static_cast<TimeNs>(rng() % 9) * (ms / 4);
+        if (rng() % 3 == 0) {
+          cached_gw.handle_timer(now, cached_out);
+          plain_gw.handle_timer(now, plain_out);
+          same_actions("timer");
+          continue;
+        }
+        const LoopId loop = rng() % 2 == 0 ? cached_gw.polled_loop()
+                                           : static_cast<LoopId>(1 + rng() % loops);
+        const Step nu = rng() % 4 == 0 ? newest[loop - 1] - 1 : newest[loop - 1] + 1;
+        newest[loop - 1] = std::max(newest[loop - 1], nu);
+        cached_gw.handle_frame(now, data_frame(loop, nu), cached_out);
+        plain_gw.handle_frame(now, data_frame(loop, nu), plain_out);
+        same_actions("data");
+      }
+      EXPECT_GT(cached_gw.polls_sent(), 1000u);
+      EXPECT_EQ(plain_gw.polls_sent(), cached_gw.polls_sent());
+      EXPECT_EQ(plain->selects, plain_gw.polls_sent());
+    }
+  }
+}
+
+// A policy outside the ranking family on the polling mechanism: round robin polls 1, 2, ..., N,
+// 1, ... by the poll count, answered or timed out.
+TEST(PollingGateway, TakesAnyPolicyRoundRobinPollsInIdOrder) {
+  PollingGateway gw(PollingGatewayConfig{std::make_shared<RoundRobinPolicy>(), 8 * ms}, 3,
+                    10 * ms);
+  MacActions out;
+  gw.start(0, out);
+  std::vector<LoopId> polls{polled(out, 0)};
+  TimeNs now = 0;
+  for (std::uint16_t k = 1; k < 7; ++k) {
+    out.clear();
+    if (k % 2 == 0) {
+      now += ms;
+      gw.handle_frame(now, data_frame(gw.polled_loop(), k), out);
+    } else {
+      now = gw.next_wakeup().value();
+      gw.handle_timer(now, out);
+    }
+    polls.push_back(polled(out, k));
+  }
+  EXPECT_EQ(polls, (std::vector<LoopId>{1, 2, 3, 1, 2, 3, 1}));
+}
+
+// What the policy hears: every poll sent, answered or timed out, and every delivered update of
+// loops 1..N, in order.
+TEST(PollingGateway, FeedsThePolicyItsFeedback) {
+  class Recording final : public SchedulingPolicy {
+   public:
+    std::string_view name() const override { return "recording"; }
+    LoopId select(TimeNs, std::uint64_t grant, std::span<const LoopView> loops) override {
+      return loops[grant % loops.size()].loop;
+    }
+    void on_poll_sent(TimeNs now, LoopId loop) override { record("sent", now, loop); }
+    void on_poll_answered(TimeNs now, LoopId loop) override { record("answered", now, loop); }
+    void on_poll_timed_out(TimeNs now, LoopId loop) override { record("timeout", now, loop); }
+    void on_update_delivered(TimeNs now, LoopId loop) override {
+      record("delivered", now, loop);
+    }
+    std::vector<std::string> events;
+
+   private:
+    void record(const char* what, TimeNs now, LoopId loop) {
+      events.push_back(std::string(what) + " " + std::to_string(now / ms) + " " +
+                       std::to_string(loop));
+    }
+  };
+  const auto policy = std::make_shared<Recording>();
+  PollingGateway gw(PollingGatewayConfig{policy, 8 * ms}, 2, 10 * ms);
+  MacActions out;
+  gw.start(0, out);                                 // poll 1
+  gw.handle_frame(2 * ms, data_frame(2, 0), out);   // unpolled data
+  gw.handle_frame(3 * ms, data_frame(1, 0), out);   // the answer: poll 2
+  gw.handle_frame(4 * ms, data_frame(3, 0), out);   // not a loop of this network
+  gw.handle_timer(11 * ms, out);                    // poll 2 times out: poll 1
+  EXPECT_EQ(policy->events,
+            (std::vector<std::string>{"sent 0 1", "delivered 2 2", "delivered 3 1", "answered 3 1",
+                                      "sent 3 2", "timeout 11 2", "sent 11 1"}));
 }
 
 }  // namespace

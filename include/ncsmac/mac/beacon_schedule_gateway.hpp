@@ -5,9 +5,9 @@
 // schedule (one loop per slot). Every slot is a data slot: the beacon opens slot 0 and the
 // loop scheduled there sends once it has heard it.
 //
-//   schedule = RoundRobinSchedule  eq. roundrobin, continuing across frames
-//   schedule = RankedSchedule      greedy_schedule() of the policy over predicted ages (MEF:
-//                                  mef(); any RankingPolicy works)
+// The schedule comes from a SchedulingPolicy asked slot by slot over predicted views
+// (greedy_schedule, mac/frame_schedule.hpp): RoundRobinPolicy gives eq. roundrobin, continuing
+// across frames; RankedPolicy with mef() gives MEF (eq. mef); any registered policy works.
 //
 // Every data frame addressed to the GW is delivered; those of loops 1..N also update the
 // GatewayAgeTracker (Δ̃) and ChannelReliability. For the latter, each slot given to a loop counts
@@ -16,30 +16,24 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
-#include <variant>
 #include <vector>
 
 #include "ncsmac/control/error_model.hpp"
 #include "ncsmac/mac/channel_reliability.hpp"
 #include "ncsmac/mac/gateway_age_tracker.hpp"
 #include "ncsmac/mac/gateway_mac.hpp"
-#include "ncsmac/mac/ranking_policy.hpp"
+#include "ncsmac/mac/round_robin_policy.hpp"
+#include "ncsmac/mac/scheduling_policy.hpp"
 
 namespace ncsmac::mac {
-
-// eq. roundrobin.
-struct RoundRobinSchedule {};
-// Greedy per slot by `policy` (eq. mef with mef(); default metric nMSE, eq. normalizedMSE).
-struct RankedSchedule {
-  RankingPolicy policy = mef();
-};
-using ScheduleKind = std::variant<RoundRobinSchedule, RankedSchedule>;
 
 struct BeaconScheduleGatewayConfig {
   std::uint16_t frame_length_slots = 20;         // 1..max_frame_length_slots (paper: 20)
   DurationNs slot_duration = 10 * kMillisecond;  // whole µs, ≥ 1 µs (paper: 10 ms)
-  ScheduleKind schedule = RoundRobinSchedule{};
+  // Non-null. A policy may keep state: give each gateway its own (policy_registry.hpp).
+  std::shared_ptr<SchedulingPolicy> policy = std::make_shared<RoundRobinPolicy>();
   DurationNs sample_period = 10 * kMillisecond;  // T_s of Δ̃ (paper: = slot duration)
   DurationNs reliability_window = default_reliability_window;  // eq. channelrel: 0.5 s
 };
@@ -47,7 +41,7 @@ struct BeaconScheduleGatewayConfig {
 class BeaconScheduleGateway final : public GatewayMac {
  public:
   // loop_count 1..max_loop_id. error_models: empty, or one per loop (index loop − 1), each
-  // non-null when a ranked schedule uses the mse or nmse metric. The models must outlive the
+  // non-null when the policy needs_error_models(). The models must outlive the
   // gateway. std::invalid_argument for a bad config.
   BeaconScheduleGateway(BeaconScheduleGatewayConfig config, std::size_t loop_count,
                         std::vector<const ErrorModel*> error_models = {});

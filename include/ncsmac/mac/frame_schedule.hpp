@@ -1,5 +1,5 @@
 // The schedule a beacon carries for one frame of slots (paper, "Round Robin" and "Maximum Error
-// First"): one loop id per slot, computed by the GW at the frame's start. Pure functions, so
+// First"): one loop id per slot, computed by the GW at the frame's start. Free functions, so
 // that the GW, its tests and any analysis compute the same schedule.
 #pragma once
 
@@ -8,8 +8,10 @@
 #include <span>
 #include <vector>
 
+#include "ncsmac/core/time.hpp"
 #include "ncsmac/mac/frame.hpp"
-#include "ncsmac/mac/ranking_policy.hpp"
+#include "ncsmac/mac/loop_view.hpp"
+#include "ncsmac/mac/scheduling_policy.hpp"
 
 namespace ncsmac::mac {
 
@@ -22,13 +24,15 @@ LoopId round_robin_loop(std::uint64_t slot, std::size_t loop_count);
 std::vector<LoopId> round_robin_schedule(std::uint64_t first_slot, std::uint16_t frame_length_slots,
                                          std::size_t loop_count);
 
-// MEF's schedule (paper: the GW "allocates each of those 20 slots in advance as if all
-// transmissions were to be successful"), greedy slot by slot: slot k goes to
-// select(predicted views, policy); then every loop's predicted age grows by one slot and the
-// chosen loop's becomes 1. `frame_start` holds each loop's view at the frame's start (Δ̃ from
-// the GatewayAgeTracker, r from ChannelReliability); reliabilities are kept for the whole frame.
-// Assumes one slot = one sampling period (the paper: both 10 ms).
-std::vector<LoopId> greedy_schedule(std::span<const LoopView> frame_start,
-                                    std::uint16_t frame_length_slots, const RankingPolicy& policy);
+// A frame's schedule from a scheduling policy, slot by slot (paper, MEF: the GW "allocates each
+// of those 20 slots in advance as if all transmissions were to be successful"): slot k goes to
+// policy.select(now, first_slot + k, predicted views); then every loop's predicted age grows
+// by one slot and the chosen loop's becomes 1. `frame_start` (the predictions' storage) holds each loop's view at the
+// frame's start (Δ̃ from the GatewayAgeTracker, r from ChannelReliability); reliabilities are
+// kept for the whole frame. Assumes one slot = one sampling period (the paper: both 10 ms).
+// With RoundRobinPolicy this is round_robin_schedule(first_slot, ...); with mef() eq. mef.
+std::vector<LoopId> greedy_schedule(std::vector<LoopView> frame_start,
+                                    std::uint16_t frame_length_slots, SchedulingPolicy& policy,
+                                    TimeNs now = 0, std::uint64_t first_slot = 0);
 
 }  // namespace ncsmac::mac

@@ -1,19 +1,27 @@
 // The GW of the polling protocols, WiFresh and polling MEF (pMEF) (paper, "WiFresh" and
 // "Our Proposed Polling-based MEF Scheduler"). Asynchronous, without slots: the GW polls one
-// loop at a time, the best by its RankingPolicy (wifresh(): eq. wifresh, pmef(): eq. polmef),
-// and "immediately begins with the next polling procedure once the outstanding poll packet has
-// been responded to by a data packet". A poll that is not answered within poll_timeout is given
-// up and the next best loop is polled; it stays counted as a poll without data in
-// ChannelReliability (eq. channelrel).
+// loop at a time, the one its SchedulingPolicy selects (WiFresh: eq. wifresh, pMEF: eq. polmef;
+// any registered policy works), and "immediately begins with the next polling procedure once the
+// outstanding poll packet has been responded to by a data packet". A poll that is not answered
+// within poll_timeout is given up and the next best loop is polled; it stays counted as a poll
+// without data in ChannelReliability (eq. channelrel).
 //
 // Every data frame addressed to the GW is delivered and updates Δ̃ (GatewayAgeTracker) for
 // loops 1..N, also one from a loop that was not polled (e.g. an answer after its timeout); only
-// the answer to the outstanding poll counts as RX^D and triggers the next poll.
+// the answer to the outstanding poll counts as RX^D and triggers the next poll. The policy hears
+// every poll sent, answered and timed out and every delivered update (its feedback hooks), unless
+// it is of the ranking family, which ignores them.
+//
+// A policy of the ranking family (SchedulingPolicy::ranking(), e.g. RankedPolicy) is ranked by
+// the gateway's cached scorer, which keeps each loop's log f(Δ̃) and log r between polls and
+// makes the same choice as the policy's select() over loop_views(now); any other policy is
+// asked select(now, polls_sent(), loop_views(now)) at each poll.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -21,12 +29,14 @@
 #include "ncsmac/mac/channel_reliability.hpp"
 #include "ncsmac/mac/gateway_age_tracker.hpp"
 #include "ncsmac/mac/gateway_mac.hpp"
-#include "ncsmac/mac/ranking_policy.hpp"
+#include "ncsmac/mac/ranked_policy.hpp"
+#include "ncsmac/mac/scheduling_policy.hpp"
 
 namespace ncsmac::mac {
 
 struct PollingGatewayConfig {
-  RankingPolicy policy = pmef();               // wifresh() or pmef(metric), or any policy
+  // Non-null. A policy may keep state: give each gateway its own (policy_registry.hpp).
+  std::shared_ptr<SchedulingPolicy> policy = std::make_shared<RankedPolicy>("pmef", pmef());
   DurationNs poll_timeout = 8 * kMillisecond;  // > 0; the paper's poll round trip was < 1 slot
   DurationNs reliability_window = default_reliability_window;  // eq. channelrel: 0.5 s
 };
@@ -56,7 +66,7 @@ class PollingGateway final : public GatewayMac {
   std::uint64_t polls_sent() const { return polls_sent_; }
   std::uint64_t timeouts() const { return timeouts_; }
 
-  // The views the policy ranks at `now` (index loop − 1), for inspection and tests.
+  // The views the policy selects from at `now` (index loop − 1), for inspection and tests.
   std::vector<LoopView> loop_views(TimeNs now) const;
 
  private:
@@ -75,12 +85,13 @@ class PollingGateway final : public GatewayMac {
   static constexpr TimeNs stale = std::numeric_limits<TimeNs>::min();
 
   void poll_next(TimeNs now, MacActions& out);
-  // select(loop_views(now), config_.policy), without the views: the same scores from the same
+  // The policy's choice at `now`: select_cached for the ranking family, else its select().
+  LoopId select_next(TimeNs now);
+  // select(loop_views(now), *ranking_), without the views: the same scores from the same
   // arithmetic, the same tie-break (the lowest loop id; a NaN score counts as −infinity).
   // Each loop's log f(Δ̃) is kept for its Δ̃, and its log r until an event leaves the window
   // or one is added; a poll moves Δ̃ on by its ticks since the last poll, refreshes the stale
   // log r and adds the two.
-  LoopId select_next(TimeNs now);
   template <bool channel_aware>
   LoopId select_cached(TimeNs now);
   // log r from the window at `now` (eq. channelrel), and when it goes stale.
@@ -103,12 +114,13 @@ class PollingGateway final : public GatewayMac {
   double log_reliability_slow(std::size_t data, std::size_t polls);
   // After an event that changes TX^P or RX^D of `loop`.
   void reliability_changed(LoopId loop) {
-    if (!config_.policy.channel_aware) return;
+    if (!ranking_ || !ranking_->channel_aware) return;
     LoopRank& rank = ranks_[loop - 1U];
     rank.reliability_until = stale;
   }
 
   PollingGatewayConfig config_;
+  std::optional<RankingPolicy> ranking_;  // config_.policy->ranking(): the cached scorer's
   std::size_t loop_count_;
   std::vector<const ErrorModel*> error_models_;
   GatewayAgeTracker ages_;

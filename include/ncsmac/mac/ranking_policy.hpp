@@ -1,6 +1,6 @@
-// How the GW ranks loops for the next slot or poll (paper section "MAC Protocols for Real-time
-// NCSs"). A policy is a pure function of per-loop plain values, so every mechanism (beacon
-// schedule, polling) can use every policy:
+// The parameters of the ranking family of scheduling policies (paper section "MAC Protocols for
+// Real-time NCSs"; the policy itself is mac/ranked_policy.hpp): a pure function of per-loop
+// plain values,
 //   score_i = r_i^ch · f(Δ̃_i)   (channel_aware)      score_i = f(Δ̃_i)   (otherwise)
 // with f(Δ) = Δ (age), MSE(Δ) (eq. MSEage) or nMSE(Δ) (eq. normalizedMSE). The presets:
 //   wifresh()     max r·Δ̃            eq. wifresh
@@ -20,16 +20,9 @@
 #include "ncsmac/control/error_model.hpp"
 #include "ncsmac/core/step.hpp"
 #include "ncsmac/mac/frame.hpp"
+#include "ncsmac/mac/loop_view.hpp"
 
 namespace ncsmac::mac {
-
-// What a policy sees of one loop.
-struct LoopView {
-  LoopId loop = no_loop;
-  Step estimated_age = 1;                   // Δ̃, in sampling periods, ≥ 0
-  double reliability = 1.0;                 // r^ch (eq. channelrel), > 0
-  const ErrorModel* error_model = nullptr;  // required by the mse and nmse metrics
-};
 
 enum class RankingMetric {
   age,   // f(Δ) = Δ
