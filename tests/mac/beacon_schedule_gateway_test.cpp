@@ -318,7 +318,6 @@ TEST(BeaconScheduleGateway, RunsAreDeterministic) {
   EXPECT_EQ(a.aoi, b.aoi);
 }
 
-
 // Round robin as a policy continues eq. roundrobin across frames and over skipped frames: the
 // beacon of the frame with first slot s carries round_robin_schedule(s, ...).
 TEST(BeaconScheduleGateway, RoundRobinPolicyContinuesAcrossSkippedFrames) {
@@ -370,9 +369,7 @@ TEST(BeaconScheduleGateway, FeedsThePolicyItsFeedback) {
       grants.push_back(grant);
       return loops[grant % loops.size()].loop;
     }
-    void on_update_delivered(TimeNs now, LoopId loop) override {
-      delivered.push_back({now, loop});
-    }
+    void on_update_delivered(TimeNs now, LoopId loop) override { delivered.push_back({now, loop}); }
     void on_schedule_broadcast(TimeNs now, std::uint64_t first_slot,
                                std::span<const LoopId> schedule) override {
       broadcasts.push_back({now, first_slot, {schedule.begin(), schedule.end()}});
@@ -399,8 +396,8 @@ TEST(BeaconScheduleGateway, FeedsThePolicyItsFeedback) {
   gw.handle_timer(95 * ms, out);                   // frames 1 and 2 skipped
   EXPECT_EQ(policy->grants, (std::vector<std::uint64_t>{0, 1, 2, 9, 10, 11}));
   EXPECT_EQ(policy->delivered, (std::vector<std::pair<TimeNs, LoopId>>{{5 * ms, 2}}));
-  EXPECT_EQ(policy->broadcasts, (std::vector<Recording::Broadcast>{{0, 0, {1, 2, 1}},
-                                                                   {95 * ms, 9, {2, 1, 2}}}));
+  EXPECT_EQ(policy->broadcasts,
+            (std::vector<Recording::Broadcast>{{0, 0, {1, 2, 1}}, {95 * ms, 9, {2, 1, 2}}}));
 }
 
 }  // namespace

@@ -101,7 +101,6 @@ TEST(FrameSchedule, GreedyKeepsReliabilitiesForTheWholeFrame) {
   EXPECT_EQ(greedy_schedule(start, 4, wifresh()), (std::vector<LoopId>{1, 2, 2, 2}));
 }
 
-
 // Round robin as a policy, asked slot by slot, gives round_robin_schedule for any frame: slot s
 // of the frame starting at first_slot goes to loop (s mod N) + 1, whatever the views.
 TEST(FrameSchedule, GreedyWithRoundRobinPolicyIsTheRoundRobinSchedule) {
@@ -111,8 +110,8 @@ TEST(FrameSchedule, GreedyWithRoundRobinPolicyIsTheRoundRobinSchedule) {
     for (std::size_t i = 1; i <= n; ++i) {
       views.push_back({static_cast<LoopId>(i), static_cast<Step>(7 * i % 5), 1.0, nullptr});
     }
-    for (const std::uint64_t first_slot : {std::uint64_t{0}, std::uint64_t{20}, std::uint64_t{37},
-                                           std::uint64_t{1'000'003}}) {
+    for (const std::uint64_t first_slot :
+         {std::uint64_t{0}, std::uint64_t{20}, std::uint64_t{37}, std::uint64_t{1'000'003}}) {
       EXPECT_EQ(mac::greedy_schedule(views, 20, policy, 0, first_slot),
                 round_robin_schedule(first_slot, 20, n))
           << "N = " << n << ", first slot " << first_slot;

@@ -192,13 +192,16 @@ TEST(PollingGateway, DeliversDataUnchanged) {
 
 TEST(PollingGateway, RejectsBadConfigs) {
   const ErrorModel easy = scalar_model(1.0);
-  EXPECT_THROW(PollingGateway(PollingGatewayConfig{ranked(pmef())}, 2, 10 * ms), std::invalid_argument);
+  EXPECT_THROW(PollingGateway(PollingGatewayConfig{ranked(pmef())}, 2, 10 * ms),
+               std::invalid_argument);
   EXPECT_THROW(PollingGateway(PollingGatewayConfig{ranked(pmef())}, 2, 10 * ms, {&easy, nullptr}),
                std::invalid_argument);
   EXPECT_THROW(PollingGateway(PollingGatewayConfig{ranked(wifresh()), 0}, 2, 10 * ms),
                std::invalid_argument);
-  EXPECT_THROW(PollingGateway(PollingGatewayConfig{ranked(wifresh())}, 2, 0), std::invalid_argument);
-  EXPECT_THROW(PollingGateway(PollingGatewayConfig{ranked(wifresh())}, 0, 10 * ms), std::invalid_argument);
+  EXPECT_THROW(PollingGateway(PollingGatewayConfig{ranked(wifresh())}, 2, 0),
+               std::invalid_argument);
+  EXPECT_THROW(PollingGateway(PollingGatewayConfig{ranked(wifresh())}, 0, 10 * ms),
+               std::invalid_argument);
 }
 
 // GW and PollingNodes on a hand-driven channel on a 1 ms grid: a poll reaches its node 1 ms
@@ -501,7 +504,6 @@ TEST(PollingGateway, RunsAreDeterministic) {
   EXPECT_FALSE(a.log.empty());
 }
 
-
 // `inner` without its ranking() capability: the gateway must then ask select() at every poll
 // (counted), over loop_views(now).
 class PlainOnly final : public SchedulingPolicy {
@@ -534,15 +536,15 @@ TEST(PollingGateway, CachedSelectionEqualsThePlainSelectOfTheSamePolicy) {
                                                  &easy, &hard, &easy};
   std::uint64_t seed = 11;
   for (const PolicyInfo& info : registered_policies()) {
-    for (const RankingMetric metric : {RankingMetric::nmse, RankingMetric::mse, RankingMetric::age}) {
+    for (const RankingMetric metric :
+         {RankingMetric::nmse, RankingMetric::mse, RankingMetric::age}) {
       const std::shared_ptr<SchedulingPolicy> policy = info.make(metric);
       if (!policy->ranking()) continue;  // not of the ranking family: no cached scorer
       SCOPED_TRACE(testing::Message() << info.name << " " << name(metric));
       const auto plain = std::make_shared<PlainOnly>(info.make(metric));
       PollingGateway cached_gw(PollingGatewayConfig{policy, 2 * ms, 20 * ms}, loops, 3 * ms,
                                models);
-      PollingGateway plain_gw(PollingGatewayConfig{plain, 2 * ms, 20 * ms}, loops, 3 * ms,
-                              models);
+      PollingGateway plain_gw(PollingGatewayConfig{plain, 2 * ms, 20 * ms}, loops, 3 * ms, models);
       std::mt19937_64 rng(seed++);
       std::vector<Step> newest(loops, 0);
       MacActions cached_out;
@@ -569,8 +571,8 @@ TEST(PollingGateway, CachedSelectionEqualsThePlainSelectOfTheSamePolicy) {
           same_actions("timer");
           continue;
         }
-        const LoopId loop = rng() % 2 == 0 ? cached_gw.polled_loop()
-                                           : static_cast<LoopId>(1 + rng() % loops);
+        const LoopId loop =
+            rng() % 2 == 0 ? cached_gw.polled_loop() : static_cast<LoopId>(1 + rng() % loops);
         const Step nu = rng() % 4 == 0 ? newest[loop - 1] - 1 : newest[loop - 1] + 1;
         newest[loop - 1] = std::max(newest[loop - 1], nu);
         cached_gw.handle_frame(now, data_frame(loop, nu), cached_out);
@@ -587,8 +589,7 @@ TEST(PollingGateway, CachedSelectionEqualsThePlainSelectOfTheSamePolicy) {
 // A policy outside the ranking family on the polling mechanism: round robin polls 1, 2, ..., N,
 // 1, ... by the poll count, answered or timed out.
 TEST(PollingGateway, TakesAnyPolicyRoundRobinPollsInIdOrder) {
-  PollingGateway gw(PollingGatewayConfig{std::make_shared<RoundRobinPolicy>(), 8 * ms}, 3,
-                    10 * ms);
+  PollingGateway gw(PollingGatewayConfig{std::make_shared<RoundRobinPolicy>(), 8 * ms}, 3, 10 * ms);
   MacActions out;
   gw.start(0, out);
   std::vector<LoopId> polls{polled(out, 0)};
@@ -619,9 +620,7 @@ TEST(PollingGateway, FeedsThePolicyItsFeedback) {
     void on_poll_sent(TimeNs now, LoopId loop) override { record("sent", now, loop); }
     void on_poll_answered(TimeNs now, LoopId loop) override { record("answered", now, loop); }
     void on_poll_timed_out(TimeNs now, LoopId loop) override { record("timeout", now, loop); }
-    void on_update_delivered(TimeNs now, LoopId loop) override {
-      record("delivered", now, loop);
-    }
+    void on_update_delivered(TimeNs now, LoopId loop) override { record("delivered", now, loop); }
     std::vector<std::string> events;
 
    private:
@@ -633,11 +632,11 @@ TEST(PollingGateway, FeedsThePolicyItsFeedback) {
   const auto policy = std::make_shared<Recording>();
   PollingGateway gw(PollingGatewayConfig{policy, 8 * ms}, 2, 10 * ms);
   MacActions out;
-  gw.start(0, out);                                 // poll 1
-  gw.handle_frame(2 * ms, data_frame(2, 0), out);   // unpolled data
-  gw.handle_frame(3 * ms, data_frame(1, 0), out);   // the answer: poll 2
-  gw.handle_frame(4 * ms, data_frame(3, 0), out);   // not a loop of this network
-  gw.handle_timer(11 * ms, out);                    // poll 2 times out: poll 1
+  gw.start(0, out);                                // poll 1
+  gw.handle_frame(2 * ms, data_frame(2, 0), out);  // unpolled data
+  gw.handle_frame(3 * ms, data_frame(1, 0), out);  // the answer: poll 2
+  gw.handle_frame(4 * ms, data_frame(3, 0), out);  // not a loop of this network
+  gw.handle_timer(11 * ms, out);                   // poll 2 times out: poll 1
   EXPECT_EQ(policy->events,
             (std::vector<std::string>{"sent 0 1", "delivered 2 2", "delivered 3 1", "answered 3 1",
                                       "sent 3 2", "timeout 11 2", "sent 11 1"}));

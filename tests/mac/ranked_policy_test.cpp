@@ -22,9 +22,8 @@ TEST(RankedPolicy, SelectsAsTheRankingArgmaxOnRandomViews) {
   const ErrorModel noiseless = scalar_model(1.1, 0.0);  // f = 0: log f = −infinity
   const ErrorModel* models[] = {&easy, &hard, &noiseless};
   std::mt19937_64 rng(5);
-  for (const RankingPolicy ranking :
-       {wifresh(), mef(), mef(RankingMetric::mse), mef(RankingMetric::age), pmef(),
-        pmef(RankingMetric::mse)}) {
+  for (const RankingPolicy ranking : {wifresh(), mef(), mef(RankingMetric::mse),
+                                      mef(RankingMetric::age), pmef(), pmef(RankingMetric::mse)}) {
     RankedPolicy policy("ranked", ranking);
     for (int k = 0; k < 2000; ++k) {
       std::vector<LoopView> views;

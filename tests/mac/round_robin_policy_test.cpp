@@ -16,8 +16,8 @@ TEST(RoundRobinPolicy, GrantGGoesToLoopGModNPlusOne) {
   EXPECT_EQ(policy.name(), "round_robin");
   EXPECT_FALSE(policy.needs_error_models());
   EXPECT_EQ(policy.ranking(), std::nullopt);
-  const std::vector<LoopView> views{{1, 9, 0.1, nullptr}, {2, 1, 1.0, nullptr},
-                                    {3, 0, 1.0, nullptr}};
+  const std::vector<LoopView> views{
+      {1, 9, 0.1, nullptr}, {2, 1, 1.0, nullptr}, {3, 0, 1.0, nullptr}};
   for (std::uint64_t grant = 0; grant < 100; ++grant) {
     EXPECT_EQ(policy.select(0, grant, views), round_robin_loop(grant, 3)) << "grant " << grant;
   }
