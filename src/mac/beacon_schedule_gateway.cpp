@@ -41,6 +41,9 @@ BeaconScheduleGateway::BeaconScheduleGateway(BeaconScheduleGatewayConfig config,
       check(model != nullptr, "the mse and nmse metrics need an error model for every loop");
     }
   }
+  for (std::size_t i = 1; i <= loop_count_; ++i) {
+    loop_ids_.push_back(LoopView{static_cast<LoopId>(i)});
+  }
 }
 
 void BeaconScheduleGateway::start(TimeNs now, MacActions& out) {
@@ -65,8 +68,13 @@ std::optional<TimeNs> BeaconScheduleGateway::next_wakeup() const {
 
 void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
   const std::uint64_t first_slot = current_frame_first_slot();
-  schedule_ = greedy_schedule(gateway_loop_views(now, ages_, reliability_, error_models_),
-                              config_.frame_length_slots, *config_.policy, now, first_slot);
+  if (config_.policy->reads_views()) {
+    schedule_ = greedy_schedule(gateway_loop_views(now, ages_, reliability_, error_models_),
+                                config_.frame_length_slots, *config_.policy, now, first_slot);
+  } else {
+    schedule_ = greedy_schedule(loop_ids_, config_.frame_length_slots, *config_.policy, now,
+                                first_slot);
+  }
   for (LoopId loop : schedule_) {
     if (loop != no_loop) reliability_.on_poll_sent(now, loop);
   }

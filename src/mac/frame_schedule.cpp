@@ -21,11 +21,18 @@ std::vector<LoopId> round_robin_schedule(std::uint64_t first_slot, std::uint16_t
   return schedule;
 }
 
-std::vector<LoopId> greedy_schedule(std::vector<LoopView> predicted,
+std::vector<LoopId> greedy_schedule(std::span<const LoopView> frame_start,
                                     std::uint16_t frame_length_slots, SchedulingPolicy& policy,
                                     TimeNs now, std::uint64_t first_slot) {
   std::vector<LoopId> schedule;
   schedule.reserve(frame_length_slots);
+  if (!policy.reads_views()) {
+    for (std::uint16_t k = 0; k < frame_length_slots; ++k) {
+      schedule.push_back(policy.select(now, first_slot + k, frame_start));
+    }
+    return schedule;
+  }
+  std::vector<LoopView> predicted(frame_start.begin(), frame_start.end());
   for (std::uint16_t k = 0; k < frame_length_slots; ++k) {
     const LoopId chosen = policy.select(now, first_slot + k, predicted);
     schedule.push_back(chosen);

@@ -16,6 +16,7 @@ TEST(RoundRobinPolicy, GrantGGoesToLoopGModNPlusOne) {
   EXPECT_EQ(policy.name(), "round_robin");
   EXPECT_FALSE(policy.needs_error_models());
   EXPECT_EQ(policy.ranking(), std::nullopt);
+  EXPECT_FALSE(policy.reads_views());  // the beacon schedule then passes only the loop ids
   const std::vector<LoopView> views{
       {1, 9, 0.1, nullptr}, {2, 1, 1.0, nullptr}, {3, 0, 1.0, nullptr}};
   for (std::uint64_t grant = 0; grant < 100; ++grant) {

@@ -1,5 +1,5 @@
-// SchedulingPolicy's defaults: no error models, no ranking capability, feedback ignored; a
-// policy needs only name() and select().
+// SchedulingPolicy's defaults: no error models, views read, no ranking capability, feedback
+// ignored; a policy needs only name() and select().
 #include "ncsmac/mac/scheduling_policy.hpp"
 
 #include <gtest/gtest.h>
@@ -24,6 +24,7 @@ TEST(SchedulingPolicy, DefaultsNeedNothingAndIgnoreFeedback) {
   SchedulingPolicy& base = policy;
   EXPECT_FALSE(base.needs_error_models());
   EXPECT_EQ(base.ranking(), std::nullopt);
+  EXPECT_TRUE(base.reads_views());
   const std::vector<LoopId> schedule{1, 2};
   base.on_poll_sent(0, 1);
   base.on_poll_answered(1, 1);

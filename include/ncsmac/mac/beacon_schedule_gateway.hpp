@@ -79,6 +79,7 @@ class BeaconScheduleGateway final : public GatewayMac {
   TimeNs frame_start_ = 0;  // of the frame of the last beacon
   std::uint64_t frame_index_ = 0;
   std::vector<LoopId> schedule_;
+  std::vector<LoopView> loop_ids_;  // loops 1..N with default views, for !reads_views()
   std::uint16_t next_sequence_ = 0;
   std::uint64_t beacons_sent_ = 0;
 };

@@ -28,11 +28,11 @@ std::vector<LoopId> round_robin_schedule(std::uint64_t first_slot, std::uint16_t
 // of those 20 slots in advance as if all transmissions were to be successful"): slot k goes to
 // policy.select(now, first_slot + k, predicted views); then every loop's predicted age grows
 // by one slot and the chosen loop's becomes 1. `frame_start` holds each loop's view at the
-// frame's start (Δ̃ from the GatewayAgeTracker, r from ChannelReliability) and is then the
-// predictions' storage; reliabilities are kept for the whole frame. Assumes one slot = one
-// sampling period (the paper: both 10 ms). With RoundRobinPolicy this is
+// frame's start (Δ̃ from the GatewayAgeTracker, r from ChannelReliability), or only the loop
+// ids when the policy does not read_views() (nothing is predicted then); reliabilities are
+// kept for the whole frame. Assumes one slot = one sampling period (the paper: both 10 ms). With RoundRobinPolicy this is
 // round_robin_schedule(first_slot, ...) (eq. roundrobin); with mef() eq. mef.
-std::vector<LoopId> greedy_schedule(std::vector<LoopView> frame_start,
+std::vector<LoopId> greedy_schedule(std::span<const LoopView> frame_start,
                                     std::uint16_t frame_length_slots, SchedulingPolicy& policy,
                                     TimeNs now = 0, std::uint64_t first_slot = 0);
 

@@ -12,6 +12,7 @@ namespace ncsmac::mac {
 class RoundRobinPolicy final : public SchedulingPolicy {
  public:
   std::string_view name() const override { return "round_robin"; }
+  bool reads_views() const override { return false; }
   // The loop at position grant mod N of `loops`; no_loop for an empty span.
   LoopId select(TimeNs now, std::uint64_t grant, std::span<const LoopView> loops) override;
 };

@@ -38,6 +38,10 @@ class SchedulingPolicy {
   // polls sent before this one for polling. `loops` holds loops 1..N in id order.
   virtual LoopId select(TimeNs now, std::uint64_t grant, std::span<const LoopView> loops) = 0;
 
+  // false when select() reads of `loops` only their ids and count (round robin): a mechanism
+  // may then pass views whose other fields are left at their defaults, and skip predicting.
+  virtual bool reads_views() const { return true; }
+
   // The r^a·f(Δ̃) parameters when select() is exactly select(loops, ranking) of
   // mac/ranking_policy.hpp and ignores `now`, `grant` and the feedback: a mechanism may then
   // compute the same choice with its own cached scorer (PollingGateway does) instead of
