@@ -17,6 +17,7 @@
 #include "ncsmac/mac/aloha_node.hpp"
 #include "ncsmac/mac/beacon_schedule_gateway.hpp"
 #include "ncsmac/mac/beacon_schedule_node.hpp"
+#include "ncsmac/mac/policy_registry.hpp"
 #include "ncsmac/mac/polling_gateway.hpp"
 #include "ncsmac/mac/polling_node.hpp"
 #include "ncsmac/mac/random_access_gateway.hpp"
@@ -100,6 +101,30 @@ TEST(ProtocolFactory, MetricPoliciesNeedErrorModels) {
   EXPECT_FALSE(factory_of(spec_of("wifresh")).needs_error_models());
   EXPECT_FALSE(factory_of(spec_of("round_robin")).needs_error_models());
   EXPECT_THROW(factory_of(spec_of("pmef")).make_gateway({}), std::invalid_argument);
+}
+
+// Each scheduled protocol's gateway runs the registered policy its entry names
+// (mac/policy_registry.hpp), with the spec's metric, and every gateway gets its own.
+TEST(ProtocolFactory, ScheduledGatewaysRunTheirRegisteredPolicy) {
+  const auto policy_of = [](const GatewayMac& gateway) -> const SchedulingPolicy& {
+    if (const auto* beacon = dynamic_cast<const BeaconScheduleGateway*>(&gateway)) {
+      return *beacon->config().policy;
+    }
+    return *dynamic_cast<const PollingGateway&>(gateway).config().policy;
+  };
+  ErrorModels models(4);
+  for (const ProtocolInfo& protocol : registered_protocols()) {
+    if (!is_scheduled(protocol.mechanism)) continue;
+    SCOPED_TRACE(std::string(protocol.name));
+    ProtocolSpec spec = spec_of(std::string(protocol.name));
+    spec.metric = RankingMetric::mse;
+    const ProtocolFactory factory = factory_of(spec);
+    const std::unique_ptr<GatewayMac> a = factory.make_gateway(models.pointers);
+    const std::unique_ptr<GatewayMac> b = factory.make_gateway(models.pointers);
+    EXPECT_EQ(policy_of(*a).name(), protocol.policy);
+    EXPECT_EQ(policy_of(*a).ranking(), make_policy(protocol.policy, RankingMetric::mse)->ranking());
+    EXPECT_NE(&policy_of(*a), &policy_of(*b));
+  }
 }
 
 TEST(ProtocolFactory, NodesOutsideTheNetworkThrow) {
