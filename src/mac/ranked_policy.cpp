@@ -7,8 +7,8 @@ namespace ncsmac::mac {
 RankedPolicy::RankedPolicy(std::string name, RankingPolicy ranking)
     : name_(std::move(name)), ranking_(ranking) {}
 
-LoopId RankedPolicy::select(TimeNs now, std::uint64_t grant, std::span<const LoopView> loops) {
-  (void)now, (void)grant;
+LoopId RankedPolicy::select([[maybe_unused]] TimeNs now, [[maybe_unused]] std::uint64_t grant,
+                            std::span<const LoopView> loops) {
   // RankingPolicy::log_score's terms, with the channel-awareness decided once per call: the
   // same sums, so the same choice as select(loops, ranking_).
   LoopArgmax argmax;

@@ -2,8 +2,8 @@
 
 namespace ncsmac::mac {
 
-LoopId RoundRobinPolicy::select(TimeNs now, std::uint64_t grant, std::span<const LoopView> loops) {
-  (void)now;
+LoopId RoundRobinPolicy::select([[maybe_unused]] TimeNs now, std::uint64_t grant,
+                                std::span<const LoopView> loops) {
   if (loops.empty()) return no_loop;
   return loops[grant % loops.size()].loop;
 }

@@ -1,4 +1,4 @@
-// What a gateway knows of each loop at `now`, as the plain values a RankingPolicy ranks:
+// What a gateway knows of each loop at `now`, as the plain values a SchedulingPolicy selects from:
 // the estimated AoI Δ̃ (GatewayAgeTracker), the channel reliability r (ChannelReliability,
 // eq. channelrel) and the loop's error model. Shared by the beacon-schedule and polling
 // gateways, so both mechanisms feed every policy the same view.
@@ -9,7 +9,7 @@
 #include "ncsmac/control/error_model.hpp"
 #include "ncsmac/mac/channel_reliability.hpp"
 #include "ncsmac/mac/gateway_age_tracker.hpp"
-#include "ncsmac/mac/ranking_policy.hpp"
+#include "ncsmac/mac/loop_view.hpp"
 
 namespace ncsmac::mac {
 

@@ -50,19 +50,18 @@ class SchedulingPolicy {
 
   // Feedback, in the order the mechanism sees the events.
   // Polling: a poll to `loop` went out (after select() chose it).
-  virtual void on_poll_sent(TimeNs now, LoopId loop) { (void)now, (void)loop; }
+  virtual void on_poll_sent([[maybe_unused]] TimeNs now, [[maybe_unused]] LoopId loop) {}
   // Polling: the outstanding poll to `loop` was answered by a data frame.
-  virtual void on_poll_answered(TimeNs now, LoopId loop) { (void)now, (void)loop; }
+  virtual void on_poll_answered([[maybe_unused]] TimeNs now, [[maybe_unused]] LoopId loop) {}
   // Polling: the outstanding poll to `loop` was given up at its deadline.
-  virtual void on_poll_timed_out(TimeNs now, LoopId loop) { (void)now, (void)loop; }
+  virtual void on_poll_timed_out([[maybe_unused]] TimeNs now, [[maybe_unused]] LoopId loop) {}
   // Both: a data frame of `loop` (1..N) reached the gateway and was delivered, fresh or not.
-  virtual void on_update_delivered(TimeNs now, LoopId loop) { (void)now, (void)loop; }
+  virtual void on_update_delivered([[maybe_unused]] TimeNs now, [[maybe_unused]] LoopId loop) {}
   // Beacon schedule: the beacon of the frame whose first slot is `first_slot` went out with
   // `schedule` (one loop per slot).
-  virtual void on_schedule_broadcast(TimeNs now, std::uint64_t first_slot,
-                                     std::span<const LoopId> schedule) {
-    (void)now, (void)first_slot, (void)schedule;
-  }
+  virtual void on_schedule_broadcast([[maybe_unused]] TimeNs now,
+                                     [[maybe_unused]] std::uint64_t first_slot,
+                                     [[maybe_unused]] std::span<const LoopId> schedule) {}
 };
 
 }  // namespace ncsmac::mac
