@@ -22,23 +22,17 @@ Schedule round_robin_schedule(std::uint64_t first_slot, std::uint16_t frame_leng
 }
 
 Schedule greedy_schedule(std::span<const LoopView> frame_start, std::uint16_t frame_length_slots,
-                         const RankingPolicy& policy) {
-  // select(predicted, policy) slot by slot, with log r computed once per loop (the
-  // prediction keeps each loop's reliability for the whole frame): the same scores, the same
-  // comparisons and tie-breaks, without a log per loop and slot.
-  std::vector<LoopView> predicted(frame_start.begin(), frame_start.end());
-  std::vector<double> log_r(predicted.size());
-  for (std::size_t i = 0; i < predicted.size(); ++i) {
-    log_r[i] = policy.log_reliability_term(predicted[i]);
-  }
+                         SchedulingPolicy& policy, TimeNs now, std::uint64_t first_slot) {
   Schedule schedule;
-  for (std::uint16_t k = 0; k < frame_length_slots; ++k) {
-    LoopArgmax argmax;
-    for (std::size_t i = 0; i < predicted.size(); ++i) {
-      const double log_f = policy.log_metric(predicted[i]);
-      argmax.offer(predicted[i].loop, policy.channel_aware ? log_r[i] + log_f : log_f);
+  if (!policy.reads_views()) {
+    for (std::uint16_t k = 0; k < frame_length_slots; ++k) {
+      schedule.push_back(policy.select(now, first_slot + k, frame_start));
     }
-    const LoopId chosen = argmax.best;
+    return schedule;
+  }
+  std::vector<LoopView> predicted(frame_start.begin(), frame_start.end());
+  for (std::uint16_t k = 0; k < frame_length_slots; ++k) {
+    const LoopId chosen = policy.select(now, first_slot + k, predicted);
     schedule.push_back(chosen);
     for (LoopView& view : predicted) {
       view.estimated_age = view.loop == chosen ? 1 : view.estimated_age + 1;

@@ -34,22 +34,25 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
       error_models_(std::move(error_models)),
       ages_(loop_count, sample_period),
       reliability_(loop_count, config.reliability_window) {
+  check(config_.policy != nullptr, "a scheduling policy is required");
+  ranking_ = config_.policy->ranking();
   check(loop_count >= 1 && loop_count <= max_loop_id,
         "loop_count must be in 1..max_loop_id, got " + std::to_string(loop_count));
   check(config_.poll_timeout > 0, "poll_timeout must be > 0 ns");
   check(error_models_.empty() || error_models_.size() == loop_count,
         "give one error model per loop or none");
-  if (config_.policy.metric != RankingMetric::age) {
+  if (config_.policy->needs_error_models()) {
     check(error_models_.size() == loop_count, "the mse and nmse metrics need error models");
     for (const ErrorModel* model : error_models_) {
       check(model != nullptr, "the mse and nmse metrics need an error model for every loop");
     }
   }
   static_assert(sizeof(LoopRank) == 48);
-  ranks_.assign(loop_count_, LoopRank{});
   timed_out_.assign(loop_count_, 0);
+  if (!ranking_) return;  // select_next asks the policy: no cached scores
+  ranks_.assign(loop_count_, LoopRank{});
   log_f_table_.assign(loop_count_, 0);
-  if (config_.policy.metric == RankingMetric::age) {
+  if (ranking_->metric == RankingMetric::age) {
     log_f_models_.push_back(nullptr);
   } else {
     std::unordered_map<const ErrorModel*, std::size_t> table_of;
@@ -64,7 +67,7 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
     // Before any update t_i = 0: Δ̃ = 1 until T_s.
     rank.age_until = ages_.sample_period();
     rank.log_f = log_f(rank, i);
-    if (!config_.policy.channel_aware) {
+    if (!ranking_->channel_aware) {
       rank.reliability_until = std::numeric_limits<TimeNs>::max();
     }
   }
@@ -84,7 +87,7 @@ double PollingGateway::log_f_slow(std::size_t index) {
     if (model == nullptr) {
       value = a > 0 ? std::log(static_cast<double>(a)) : -std::numeric_limits<double>::infinity();
     } else {
-      value = config_.policy.metric == RankingMetric::mse ? model->log_mse(a) : model->log_nmse(a);
+      value = ranking_->metric == RankingMetric::mse ? model->log_mse(a) : model->log_nmse(a);
     }
     return std::isnan(value) ? -std::numeric_limits<double>::infinity() : value;
   };
@@ -186,12 +189,12 @@ LoopId PollingGateway::select_cached(TimeNs now) {
 }
 
 LoopId PollingGateway::select_next(TimeNs now) {
-  if (now < last_select_) {
-    // Time went back: let the trackers report it as the views would.
-    return select(loop_views(now), config_.policy);
+  if (!ranking_ || now < last_select_) {
+    // Another policy, or time went back (the trackers report it as the views would).
+    return config_.policy->select(now, stats_.polls_sent, loop_views(now));
   }
   last_select_ = now;
-  return config_.policy.channel_aware ? select_cached<true>(now) : select_cached<false>(now);
+  return ranking_->channel_aware ? select_cached<true>(now) : select_cached<false>(now);
 }
 
 void PollingGateway::poll_next(TimeNs now, MacActions& out) {
@@ -204,6 +207,7 @@ void PollingGateway::poll_next(TimeNs now, MacActions& out) {
                             Poll{loop});
   ++stats_.polls_sent;
   timed_out_[loop - 1U] = 0;  // its next answer is this poll's
+  if (!ranking_) config_.policy->on_poll_sent(now, loop);
 }
 
 void PollingGateway::start(TimeNs now, MacActions& out) {
@@ -224,7 +228,7 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
     return;
   }
   out.deliver.push_back(*data);
-  if (ages_.on_data(now, loop, data->generation_step)) {
+  if (ages_.on_data(now, loop, data->generation_step) && ranking_) {
     // A fresher update: t_i = now, Δ̃ = 1 until now + T_s (an older or repeated one changes
     // nothing).
     LoopRank& rank = ranks_[loop - 1U];
@@ -232,6 +236,7 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
     rank.age_until = now + ages_.sample_period();
     rank.log_f = log_f(rank, loop - 1U);
   }
+  if (!ranking_) config_.policy->on_update_delivered(now, loop);
   if (!started_) return;
   if (loop != polled_loop_) {
     stats_.late_poll_answers += timed_out_[loop - 1U];
@@ -244,6 +249,7 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
   stats_.poll_round_trip_max_ns = std::max(stats_.poll_round_trip_max_ns, round_trip);
   reliability_.on_data_received(now, loop);
   reliability_changed(loop);  // RX^D + 1
+  if (!ranking_) config_.policy->on_poll_answered(now, loop);
   poll_next(now, out);
 }
 
@@ -251,6 +257,7 @@ void PollingGateway::handle_timer(TimeNs now, MacActions& out) {
   if (!started_ || now < poll_time_ + config_.poll_timeout) return;
   ++stats_.poll_timeouts;
   timed_out_[polled_loop_ - 1U] = 1;
+  if (!ranking_) config_.policy->on_poll_timed_out(now, polled_loop_);
   poll_next(now, out);
 }
 
