@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "ncsmac/core/config_error.hpp"
 #include "ncsmac/mac/adra_node.hpp"
 #include "ncsmac/mac/aloha_node.hpp"
 #include "ncsmac/mac/beacon_schedule_gateway.hpp"
@@ -21,8 +22,9 @@
 namespace ncsmac::mac {
 namespace {
 
+// A ModelError on the scenario key protocol.FIELD (the scenario layer adds the file).
 [[noreturn]] void fail(const std::string& field, const std::string& problem) {
-  throw std::invalid_argument(fmt::format("protocol.{}: {}", field, problem));
+  throw ModelError("protocol." + field, problem);
 }
 
 // ADRA's (δ, p) for N loops when the spec leaves one or both out.
@@ -69,15 +71,10 @@ void decide_adra_parameters(ProtocolSpec& spec, int n) {
   if (!spec.access_probability) spec.access_probability = optimum.p;
 }
 
-// The protocol's scheduling policy (mac/policy_registry.hpp), a fresh one per gateway.
-std::shared_ptr<SchedulingPolicy> scheduling_policy(const ProtocolSpec& spec,
-                                                    const ProtocolInfo& protocol) {
-  const PolicyInfo* policy = find_policy(protocol.policy);
-  if (policy == nullptr) {
-    fail("name", fmt::format("\"{}\": no scheduling policy \"{}\"; registered: {}", protocol.name,
-                             protocol.policy, registered_policy_names()));
-  }
-  return policy->make(spec.metric);
+// The spec's scheduling policy (mac/policy_registry.hpp; decided in the constructor), a fresh
+// one per gateway.
+std::shared_ptr<SchedulingPolicy> scheduling_policy(const ProtocolSpec& spec) {
+  return find_policy(*spec.policy)->make(spec.metric);
 }
 
 }  // namespace
@@ -110,6 +107,18 @@ ProtocolFactory::ProtocolFactory(ProtocolSpec spec, MacNetwork network)
   if (spec_.poll_timeout <= 0) fail("poll_timeout_ms", "must be > 0");
   if (spec_.reliability_window <= 0) fail("reliability_window_ms", "must be > 0");
 
+  if (is_scheduled(protocol_->mechanism)) {
+    if (!spec_.policy) spec_.policy = std::string(protocol_->policy);
+    if (find_policy(*spec_.policy) == nullptr) {
+      fail("policy", fmt::format("unknown scheduling policy \"{}\"; allowed: {}", *spec_.policy,
+                                 registered_policy_names()));
+    }
+  } else if (spec_.policy) {
+    fail("policy", fmt::format("\"{}\" is random access and has no scheduling policy; a policy "
+                               "applies to the beacon schedule and polling protocols",
+                               protocol_->name));
+  }
+
   const int n = static_cast<int>(network_.loop_count);
   switch (protocol_->mechanism) {
     case Mechanism::slotted_aloha:
@@ -127,7 +136,7 @@ ProtocolFactory::ProtocolFactory(ProtocolSpec spec, MacNetwork network)
 
 bool ProtocolFactory::needs_error_models() const {
   return is_scheduled(protocol_->mechanism) &&
-         scheduling_policy(spec_, *protocol_)->needs_error_models();
+         scheduling_policy(spec_)->needs_error_models();
 }
 
 std::unique_ptr<GatewayMac> ProtocolFactory::make_gateway(
@@ -151,13 +160,13 @@ std::unique_ptr<GatewayMac> ProtocolFactory::make_gateway(
       gateway.slot_duration = spec_.slot_duration;
       gateway.sample_period = network_.sample_period;
       gateway.reliability_window = spec_.reliability_window;
-      gateway.policy = scheduling_policy(spec_, *protocol_);
+      gateway.policy = scheduling_policy(spec_);
       return std::make_unique<BeaconScheduleGateway>(gateway, network_.loop_count,
                                                      std::move(error_models));
     }
     case Mechanism::polling: {
       PollingGatewayConfig gateway;
-      gateway.policy = scheduling_policy(spec_, *protocol_);
+      gateway.policy = scheduling_policy(spec_);
       gateway.poll_timeout = spec_.poll_timeout;
       gateway.reliability_window = spec_.reliability_window;
       return std::make_unique<PollingGateway>(gateway, network_.loop_count, network_.sample_period,
@@ -196,7 +205,7 @@ std::unique_ptr<NodeMac> ProtocolFactory::make_node(LoopId loop, RandomStream ra
     }
     case Mechanism::beacon_schedule: {
       BeaconScheduleNodeConfig node;
-      node.round_robin_loop_count = protocol_->policy == "round_robin" ? n : 0;
+      node.round_robin_loop_count = *spec_.policy == "round_robin" ? n : 0;
       node.queue = spec_.queue;
       return std::make_unique<BeaconScheduleNode>(loop, node);
     }

@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include "ncsmac/control/lqr.hpp"
+#include "ncsmac/mac/protocol_factory.hpp"
 #include "ncsmac/mac/protocol_registry.hpp"
 #include "ncsmac/scenario/toml_override.hpp"
 #include "ncsmac/scenario/toml_reader.hpp"
@@ -21,7 +22,8 @@ const std::vector<std::string> kNetworkKeys = {"classes", "loops", "loop"};
 const std::vector<std::string> kLoopOverrideKeys = {"class", "rx_power_dbm", "loss_probability"};
 const std::vector<std::string> kProtocolKeys = {
     "name",          "metric",   "access_probability", "age_threshold", "stagger_initial_ages",
-    "frame_length_slots", "slot_ms", "poll_timeout_ms", "reliability_window_ms", "queue"};
+    "frame_length_slots", "slot_ms", "poll_timeout_ms", "reliability_window_ms", "queue",
+    "policy"};
 const std::vector<std::string> kTimingKeys = {"sample_period_ms", "phases", "processing_delay_ms",
                                               "processing_jitter_ms"};
 const std::vector<std::string> kMediumKeys = {
@@ -114,6 +116,8 @@ void read_protocol(TomlReader& top, mac::ProtocolSpec& protocol) {
     throw proto->error("name", fmt::format("unknown protocol \"{}\"; {}", *name, allowed));
   }
   protocol.name = *name;
+  // Checked against the policy registry by the protocol factory (mac/protocol_factory.hpp).
+  if (const auto policy = proto->string("policy")) protocol.policy = *policy;
   if (const auto metric = proto->string("metric")) {
     const auto m = mac::parse_ranking_metric(*metric);
     if (!m) throw proto->error("metric", "must be \"nmse\", \"mse\" or \"age\"");
@@ -283,6 +287,14 @@ RunScenario load_run_scenario(const std::string& file, const std::vector<std::st
     if (o.rx_power_dbm) link.rx_power_dbm = *o.rx_power_dbm;
     if (o.loss_probability) link.loss_probability = *o.loss_probability;
     scenario.simulation.loops[o.loop - 1].uplink = link;
+  }
+  // The protocol's values as its factory checks them (an unknown policy, p outside [0, 1], ...),
+  // reported on their key in this file.
+  try {
+    mac::ProtocolFactory(scenario.protocol, mac::MacNetwork{scenario.simulation.loops.size(),
+                                                            scenario.simulation.sample_period});
+  } catch (const ModelError& e) {
+    throw ConfigError(file, e.field(), std::string(e.what()).substr(e.field().size() + 2));
   }
   return scenario;
 }

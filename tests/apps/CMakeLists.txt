@@ -96,3 +96,15 @@ add_test(NAME cli.run_and_report_json_have_every_kpi_with_its_unit
   COMMAND sh -c "rm -f ${kpi_store} && $<TARGET_FILE:ncsmac> run ${paper_cf} ${kpi_point_text} --db ${kpi_store} >/dev/null && $<TARGET_FILE:ncsmac> run ${paper_cf} ${kpi_point_text} --json | /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_kpi_json.py ${kpi_store} && $<TARGET_FILE:ncsmac> report ${kpi_store} --json | /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_kpi_json.py ${kpi_store}")
 set_tests_properties(cli.run_and_report_json_have_every_kpi_with_its_unit PROPERTIES
   PASS_REGULAR_EXPRESSION "every KPI with its unit: 14 per repetition, 12 per loop.*every KPI with its unit")
+
+# protocol.policy: any registered scheduling policy on a scheduled protocol, checked with the
+# file and key.
+add_test(NAME cli.run_with_another_policy
+  COMMAND ncsmac run ${paper_cf} --set network.loops=4 --set protocol.name=wifresh --set protocol.policy=max_age
+          --set run.repetitions=2 --set run.duration_s=2 --set run.evaluation_first_step=21 --set run.evaluation_last_step=180)
+set_tests_properties(cli.run_with_another_policy PROPERTIES PASS_REGULAR_EXPRESSION
+  "wifresh with N = 4, 2 repetitions.*mean_aoi +[0-9.]+ ± ")
+add_test(NAME cli.run_unknown_policy_names_file_and_key
+  COMMAND ncsmac run ${paper_cf} --set network.loops=4 --set protocol.name=wifresh --set protocol.policy=lottery)
+set_tests_properties(cli.run_unknown_policy_names_file_and_key PROPERTIES PASS_REGULAR_EXPRESSION
+  "contention_free.toml: protocol.policy: unknown scheduling policy \"lottery\"; allowed: round_robin, max_age")

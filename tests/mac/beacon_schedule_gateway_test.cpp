@@ -370,13 +370,13 @@ TEST(BeaconScheduleGateway, TakesAnyRegisteredPolicy) {
   BeaconScheduleGateway gw(config, 3);
   MacActions out;
   gw.start(0, out);
-  EXPECT_EQ(only_beacon(out).schedule, (std::vector<LoopId>{1, 2, 3, 1, 2, 3}));
+  EXPECT_EQ(only_beacon(out).schedule, (Schedule{1, 2, 3, 1, 2, 3}));
   out.clear();
   gw.handle_frame(15 * ms, data_frame(2, 1), out);
   out.clear();
   gw.handle_timer(60 * ms, out);
   EXPECT_EQ(gw.age_tracker().estimated_age(2, 60 * ms), 5);
-  EXPECT_EQ(only_beacon(out).schedule, (std::vector<LoopId>{1, 3, 2, 1, 3, 2}));
+  EXPECT_EQ(only_beacon(out).schedule, (Schedule{1, 3, 2, 1, 3, 2}));
 }
 
 // What the policy hears: each beacon's schedule, and every delivered update of loops 1..N.

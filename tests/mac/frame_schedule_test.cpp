@@ -13,8 +13,8 @@ namespace ncsmac::mac {
 namespace {
 
 // greedy_schedule of the ranking family's policy with these parameters.
-std::vector<LoopId> greedy_schedule(const std::vector<LoopView>& start,
-                                    std::uint16_t frame_length_slots, RankingPolicy ranking) {
+Schedule greedy_schedule(const std::vector<LoopView>& start, std::uint16_t frame_length_slots,
+                         RankingPolicy ranking) {
   RankedPolicy policy("ranked", ranking);
   return mac::greedy_schedule(start, frame_length_slots, policy);
 }

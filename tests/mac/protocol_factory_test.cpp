@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ncsmac/control/error_model.hpp"
+#include "ncsmac/core/config_error.hpp"
 #include "ncsmac/mac/adra_node.hpp"
 #include "ncsmac/mac/aloha_node.hpp"
 #include "ncsmac/mac/beacon_schedule_gateway.hpp"
@@ -105,13 +106,14 @@ TEST(ProtocolFactory, MetricPoliciesNeedErrorModels) {
 
 // Each scheduled protocol's gateway runs the registered policy its entry names
 // (mac/policy_registry.hpp), with the spec's metric, and every gateway gets its own.
+const SchedulingPolicy& policy_of(const GatewayMac& gateway) {
+  if (const auto* beacon = dynamic_cast<const BeaconScheduleGateway*>(&gateway)) {
+    return *beacon->config().policy;
+  }
+  return *dynamic_cast<const PollingGateway&>(gateway).config().policy;
+}
+
 TEST(ProtocolFactory, ScheduledGatewaysRunTheirRegisteredPolicy) {
-  const auto policy_of = [](const GatewayMac& gateway) -> const SchedulingPolicy& {
-    if (const auto* beacon = dynamic_cast<const BeaconScheduleGateway*>(&gateway)) {
-      return *beacon->config().policy;
-    }
-    return *dynamic_cast<const PollingGateway&>(gateway).config().policy;
-  };
   ErrorModels models(4);
   for (const ProtocolInfo& protocol : registered_protocols()) {
     if (!is_scheduled(protocol.mechanism)) continue;
@@ -125,6 +127,49 @@ TEST(ProtocolFactory, ScheduledGatewaysRunTheirRegisteredPolicy) {
     EXPECT_EQ(policy_of(*a).ranking(), make_policy(protocol.policy, RankingMetric::mse)->ranking());
     EXPECT_NE(&policy_of(*a), &policy_of(*b));
   }
+}
+
+// protocol.policy puts any registered policy on a scheduled mechanism; unset, spec() names the
+// protocol's own; a random-access protocol has none to replace.
+TEST(ProtocolFactory, APolicyOfTheSpecReplacesTheProtocols) {
+  ErrorModels models(4);
+  for (const char* protocol : {"round_robin", "mef", "wifresh", "pmef"}) {
+    for (const PolicyInfo& policy : registered_policies()) {
+      SCOPED_TRACE(std::string(protocol) + " with " + std::string(policy.name));
+      ProtocolSpec spec = spec_of(protocol);
+      spec.policy = std::string(policy.name);
+      const ProtocolFactory factory = factory_of(spec);
+      EXPECT_EQ(factory.spec().policy, policy.name);
+      EXPECT_EQ(policy_of(*factory.make_gateway(models.pointers)).name(), policy.name);
+    }
+  }
+  EXPECT_EQ(factory_of(spec_of("pmef")).spec().policy, "pmef");
+  EXPECT_EQ(factory_of(spec_of("round_robin")).spec().policy, "round_robin");
+  EXPECT_FALSE(factory_of(spec_of("adra")).spec().policy.has_value());
+  // max_age ranks by age alone: the gateway needs no error models then.
+  ProtocolSpec by_age = spec_of("pmef");
+  by_age.policy = "max_age";
+  EXPECT_FALSE(factory_of(by_age).needs_error_models());
+  EXPECT_NE(factory_of(by_age).make_gateway({}), nullptr);
+}
+
+TEST(ProtocolFactory, APolicyMustBeRegisteredAndOnAScheduledProtocol) {
+  const auto message = [](const char* protocol, const char* policy) {
+    ProtocolSpec spec = spec_of(protocol);
+    spec.policy = policy;
+    try {
+      factory_of(spec);
+    } catch (const ModelError& e) {
+      EXPECT_EQ(e.field(), "protocol.policy");
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(message("pmef", "lottery"),
+              ::testing::HasSubstr("protocol.policy: unknown scheduling policy \"lottery\"; "
+                                   "allowed: round_robin, max_age"));
+  EXPECT_THAT(message("slotted_aloha", "max_age"),
+              ::testing::HasSubstr("protocol.policy: \"slotted_aloha\" is random access"));
 }
 
 TEST(ProtocolFactory, NodesOutsideTheNetworkThrow) {

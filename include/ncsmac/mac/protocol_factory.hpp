@@ -27,7 +27,8 @@ struct MacNetwork {
 
 class ProtocolFactory {
  public:
-  // std::invalid_argument naming the field for an unregistered name or an impossible value:
+  // ModelError (a std::invalid_argument) naming the scenario key, protocol.FIELD, for an
+  // unregistered protocol or policy, a policy on a random-access protocol, or an impossible value:
   // p outside [0, 1], δ < 1, a frame length outside 1..max_frame_length_slots, a slot that is
   // not a whole number of µs, a non-positive duration, N outside 1..max_loop_id.
   ProtocolFactory(ProtocolSpec spec, MacNetwork network);

@@ -16,6 +16,9 @@ namespace ncsmac::mac {
 struct ProtocolSpec {
   // A registered protocol's name (mac/protocol_registry.hpp), e.g. "pmef".
   std::string name = "pmef";
+  // Scheduled protocols: the scheduling policy (mac/policy_registry.hpp, e.g. "max_age") in
+  // place of the protocol's own; unset: the protocol's (the factory's spec() then names it).
+  std::optional<std::string> policy;
   // What the ranking policies of MEF and pMEF rank by: nMSE (the paper's proposal), MSE or AoI.
   RankingMetric metric = RankingMetric::nmse;
   // SA and ADRA: access probability p in [0, 1] (default: SA 1/N, ADRA the constrained optimum).

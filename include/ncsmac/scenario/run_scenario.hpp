@@ -3,9 +3,12 @@
 //   [network]   classes = ["easy", "mid", "hard"]  the repeating order of classes over loops
 //               loops = 15                          N (default: one loop per listed class)
 //   [network.loop.K]  class, rx_power_dbm, loss_probability: loop K's own class or uplink
-//   [protocol]  name = "aloha" | "slotted_aloha" | "adra" | "round_robin" | "mef" |
-//                      "wifresh" | "pmef"
-//               metric = "nmse" | "mse" | "age"     (mef, pmef; default nmse)
+//   [protocol]  name = a registered protocol (`ncsmac protocols`): "aloha" | "slotted_aloha" |
+//                      "adra" | "round_robin" | "mef" | "wifresh" | "pmef"
+//               policy = a registered scheduling policy in place of the protocol's own
+//                        (scheduled protocols only): "round_robin" | "max_age" | "mef" |
+//                        "wifresh" | "pmef"
+//               metric = "nmse" | "mse" | "age"     (policies that rank by it; default nmse)
 //               access_probability, age_threshold, stagger_initial_ages (slotted_aloha, adra)
 //               frame_length_slots = 20, slot_ms = 10, poll_timeout_ms = 12,
 //               reliability_window_ms = 500, queue = "lcfs" | "fcfs"
