@@ -143,8 +143,9 @@ TEST(RandomAccessGateway, IgnoresFramesNotForItAndRejectsUnknownSources) {
   gateway.handle_frame(0, data_frame(2, 1, 1, node_address(2), node_address(3)), out);
   gateway.handle_frame(0, data_frame(2, 1, 1, node_address(2), broadcast_address), out);
   gateway.handle_frame(0, data_frame(no_loop, 1, 1, node_address(1)), out);  // rejected
-  gateway.handle_frame(0, data_frame(4, 1, 1), out);                   // rejected: N = 3
-  gateway.handle_frame(0, data_frame(2, 1, 1, node_address(1)), out);  // rejected: source ≠ loop's node
+  gateway.handle_frame(0, data_frame(4, 1, 1), out);                         // rejected: N = 3
+  // Rejected: the source is not the loop's node.
+  gateway.handle_frame(0, data_frame(2, 1, 1, node_address(1)), out);
   gateway.handle_frame(0, testing::beacon_frame(0, gateway_address, gateway_address), out);
   gateway.handle_frame(0, testing::ack_frame(1, 1, 1, gateway_address), out);
   gateway.handle_frame(0, Frame{MacHeader{0, node_address(1), gateway_address}, Poll{1}}, out);

@@ -11,8 +11,9 @@
 //
 // Every data frame addressed to the GW from loops 1..N is delivered and updates the
 // GatewayAgeTracker (Δ̃) and ChannelReliability; one of another loop id, or whose source is not
-// its loop's node, is rejected (MacStats::frames_rejected), not delivered. For the latter, each slot given to a loop counts
-// as one poll sent at the beacon's time, so a channel-aware policy sees r = (RX + 1)/(grants + 1).
+// its loop's node, is rejected (MacStats::frames_rejected), not delivered. For
+// ChannelReliability, each slot given to a loop counts as one poll sent at the beacon's time, so a
+// channel-aware policy sees r = (RX + 1)/(grants + 1).
 #pragma once
 
 #include <cstddef>

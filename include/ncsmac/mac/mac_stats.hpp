@@ -41,11 +41,11 @@ struct MacStats {
   std::uint64_t acks_sent = 0;         // GW: ADRA
 
   // Polls (GW of WiFresh and pMEF).
-  std::uint64_t poll_timeouts = 0;      // polls given up after poll_timeout without an answer
-  std::uint64_t poll_round_trips = 0;   // polls answered in time by a data frame
+  std::uint64_t poll_timeouts = 0;          // polls given up after poll_timeout without an answer
+  std::uint64_t poll_round_trips = 0;       // polls answered in time by a data frame
   DurationNs poll_round_trip_total_ns = 0;  // sum of those round trips, ns
   DurationNs poll_round_trip_max_ns = 0;    // longest of them, ns; 0 without round trips
-  std::uint64_t late_poll_answers = 0;  // answers after their poll timed out
+  std::uint64_t late_poll_answers = 0;      // answers after their poll timed out
 
   // Frames received (handle_frame calls), and those of no use to the machine.
   std::uint64_t frames_received = 0;
