@@ -173,15 +173,16 @@ void check_schema(SqliteDatabase& database) {
   }
 }
 
-// A store of this schema version whose KPI columns are not this build's: resuming would mix
-// rows of two definitions.
+// A store of this schema version whose KPI columns are not this build's (another ncsmac made
+// it): resuming would mix rows of two definitions, and reading it would miss columns.
 void check_kpi_columns(SqliteDatabase& database) {
   const auto check = [&](const std::string& table, const std::vector<std::string>& wanted) {
     const std::vector<std::string> stored = stored_kpi_names(database, table);
     if (stored != wanted) {
       throw StoreError(fmt::format(
-          "{}: the KPI columns of table {} ({}) are not this ncsmac's ({}); nothing was changed: "
-          "pass another --db or remove the file to start over",
+          "{}: the KPI columns of table {} ({}) are not this ncsmac's ({}): another ncsmac made "
+          "it; nothing was changed: read it with that ncsmac, or run the experiment again into "
+          "another --db (or remove the file to start over)",
           database.path(), table, fmt::join(stored, ", "), fmt::join(wanted, ", ")));
     }
   };
@@ -237,7 +238,10 @@ ResultStore::ResultStore(const std::string& path, const ExperimentRecord& experi
   }
 }
 
-ResultStore::ResultStore(const std::string& path) : database_(path) { check_schema(database_); }
+ResultStore::ResultStore(const std::string& path) : database_(path) {
+  check_schema(database_);
+  check_kpi_columns(database_);
+}
 
 void ResultStore::create_schema(const ExperimentRecord& experiment) {
   SqliteTransaction transaction(database_);

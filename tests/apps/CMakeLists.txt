@@ -65,7 +65,7 @@ set_tests_properties(cli.sweep_without_db_prints_every_point PROPERTIES PASS_REG
   "small_sweep .*6 points, 6 done.*protocol.name=pmef network.loops=5 +done +2/2")
 
 add_test(NAME cli.report_json_has_intervals
-  COMMAND sh -c "$<TARGET_FILE:ncsmac> run ${small_sweep} --set run.repetitions=3 --db ${CMAKE_CURRENT_BINARY_DIR}/report_json.sqlite --quiet >/dev/null; $<TARGET_FILE:ncsmac> report ${CMAKE_CURRENT_BINARY_DIR}/report_json.sqlite --json")
+  COMMAND sh -c "rm -f ${CMAKE_CURRENT_BINARY_DIR}/report_json.sqlite && $<TARGET_FILE:ncsmac> run ${small_sweep} --set run.repetitions=3 --db ${CMAKE_CURRENT_BINARY_DIR}/report_json.sqlite --quiet >/dev/null; $<TARGET_FILE:ncsmac> report ${CMAKE_CURRENT_BINARY_DIR}/report_json.sqlite --json")
 set_tests_properties(cli.report_json_has_intervals PROPERTIES PASS_REGULAR_EXPRESSION
   "\"label\": \"protocol.name=slotted_aloha network.loops=5\".*\"ci99_half_width\"")
 

@@ -260,16 +260,19 @@ TEST(ResultStore, AStoreOfAnotherSchemaVersionIsRefusedWithWhatToDo) {
   EXPECT_THAT([&] { ResultStore read(path); }, refused);
 }
 
-TEST(ResultStore, AStoreWithOtherKpiColumnsIsNotResumed) {
+// Neither resumed nor read (ncsmac report): another ncsmac made it.
+TEST(ResultStore, AStoreWithOtherKpiColumnsIsNotResumedNorRead) {
   const std::string path = temp_store();
   {
     ResultStore store(path, experiment());
     store.database().execute("DELETE FROM kpis WHERE table_name = 'loop_results' AND name = 'link_losses'");
   }
-  EXPECT_THAT([&] { ResultStore resumed(path, experiment()); },
-              ::testing::ThrowsMessage<StoreError>(::testing::AllOf(
-                  HasSubstr(path), HasSubstr("the KPI columns of table loop_results"),
-                  HasSubstr("half_duplex_losses, delivery_share) are not this ncsmac's"))));
+  const auto refused = ::testing::ThrowsMessage<StoreError>(::testing::AllOf(
+      HasSubstr(path), HasSubstr("the KPI columns of table loop_results"),
+      HasSubstr("half_duplex_losses, delivery_share) are not this ncsmac's"),
+      HasSubstr("another ncsmac made it")));
+  EXPECT_THAT([&] { ResultStore resumed(path, experiment()); }, refused);
+  EXPECT_THAT([&] { ResultStore read(path); }, refused);
 }
 
 TEST(ScenarioHash, DependsOnTextAndOverridesAndWhereTheyEnd) {
