@@ -73,7 +73,7 @@ ncsmac_add_layer(mac
           frame_schedule.cpp gateway_age_tracker.cpp gateway_loop_views.cpp
           polling_gateway.cpp polling_node.cpp protocol_factory.cpp protocol_registry.cpp
           random_access_gateway.cpp ranking_policy.cpp slot_clock.cpp slot_start_timer.cpp
-          slotted_aloha_node.cpp update_buffer.cpp wire_format.cpp
+          slotted_aloha_node.cpp time_contract.cpp update_buffer.cpp wire_format.cpp
   LINKS ncsmac_control ncsmac_theory)
 
 ncsmac_add_layer(medium SOURCES medium.cpp LINKS ncsmac_core)

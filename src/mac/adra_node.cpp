@@ -38,6 +38,7 @@ AdraNode::AdraNode(LoopId loop, AdraNodeConfig config, RandomStream random)
 
 
 bool AdraNode::handle_update(TimeNs now, const Data& update, MacActions& /*out*/) {
+  time_.enter(now, "AdraNode", loop(), "handle_update");
   frames_.check_loop(update);
   pass_slots(now);
   const bool could_send = may_send();
@@ -51,6 +52,7 @@ bool AdraNode::handle_update(TimeNs now, const Data& update, MacActions& /*out*/
 }
 
 void AdraNode::handle_frame(TimeNs now, const Frame& frame, MacActions& /*out*/) {
+  time_.enter(now, "AdraNode", loop(), "handle_frame");
   pass_slots(now);
   if (!slots_.on_frame(now, frame)) {
     const auto* ack = std::get_if<Ack>(&frame.payload);
@@ -105,6 +107,7 @@ void AdraNode::plan_wakeup() {
 }
 
 void AdraNode::handle_timer(TimeNs now, MacActions& out) {
+  time_.enter(now, "AdraNode", loop(), "handle_timer");
   pass_slots(now);
   if (!slots_.take_slot(now)) return;
   if (may_send()) {

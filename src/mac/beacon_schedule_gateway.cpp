@@ -49,6 +49,7 @@ BeaconScheduleGateway::BeaconScheduleGateway(BeaconScheduleGatewayConfig config,
 }
 
 void BeaconScheduleGateway::start(TimeNs now, MacActions& out) {
+  time_.enter(now, "BeaconScheduleGateway", 0, "start");
   started_ = true;
   frame_start_ = now;
   frame_index_ = 0;
@@ -56,6 +57,7 @@ void BeaconScheduleGateway::start(TimeNs now, MacActions& out) {
 }
 
 void BeaconScheduleGateway::handle_timer(TimeNs now, MacActions& out) {
+  time_.enter(now, "BeaconScheduleGateway", 0, "handle_timer");
   if (!started_ || now < frame_start_ + frame_duration()) return;
   const auto frames_ahead = static_cast<std::uint64_t>((now - frame_start_) / frame_duration());
   frame_index_ += frames_ahead;
@@ -91,6 +93,7 @@ void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
 }
 
 void BeaconScheduleGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
+  time_.enter(now, "BeaconScheduleGateway", 0, "handle_frame");
   const auto* data = std::get_if<Data>(&frame.payload);
   if (data == nullptr || frame.header.destination != gateway_address) return;
   out.deliver.push_back(*data);

@@ -22,6 +22,7 @@ BeaconScheduleNode::BeaconScheduleNode(LoopId loop, BeaconScheduleNodeConfig con
 }
 
 bool BeaconScheduleNode::handle_update(TimeNs now, const Data& update, MacActions&) {
+  time_.enter(now, "BeaconScheduleNode", loop_, "handle_update");
   buffer_.push(update);
   // A sample changes neither the clock nor the slots decided, only `now`; while now has not
   // passed the start of the slot where the last walk ended (made at walk_made_at_ ≤ now),
@@ -32,6 +33,7 @@ bool BeaconScheduleNode::handle_update(TimeNs now, const Data& update, MacAction
 }
 
 void BeaconScheduleNode::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
+  time_.enter(now, "BeaconScheduleNode", loop_, "handle_frame");
   const auto* beacon = std::get_if<Beacon>(&frame.payload);
   if (beacon == nullptr || frame.header.source != gateway_address) return;
   if (beacon->slot_duration_us == 0) return;  // not a valid beacon
@@ -44,6 +46,7 @@ void BeaconScheduleNode::handle_frame(TimeNs now, const Frame& frame, MacActions
 }
 
 void BeaconScheduleNode::handle_timer(TimeNs now, MacActions& out) {
+  time_.enter(now, "BeaconScheduleNode", loop_, "handle_timer");
   if (const auto slot = clock_.slot_at(now)) decide(*slot, out);
   update_wakeup(now);
 }

@@ -205,11 +205,13 @@ void PollingGateway::poll_next(TimeNs now, MacActions& out) {
 }
 
 void PollingGateway::start(TimeNs now, MacActions& out) {
+  time_.enter(now, "PollingGateway", 0, "start");
   started_ = true;
   poll_next(now, out);
 }
 
 void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
+  time_.enter(now, "PollingGateway", 0, "handle_frame");
   const auto* data = std::get_if<Data>(&frame.payload);
   if (data == nullptr || frame.header.destination != gateway_address) return;
   out.deliver.push_back(*data);  // reuses the list's kept storage (UpdateList)
@@ -230,6 +232,7 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
 }
 
 void PollingGateway::handle_timer(TimeNs now, MacActions& out) {
+  time_.enter(now, "PollingGateway", 0, "handle_timer");
   if (!started_ || now < poll_time_ + config_.poll_timeout) return;
   ++timeouts_;
   poll_next(now, out);

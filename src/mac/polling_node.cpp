@@ -12,7 +12,8 @@ PollingNode::PollingNode(LoopId loop) : loop_(loop) {
   }
 }
 
-bool PollingNode::handle_update(TimeNs, const Data& update, MacActions&) {
+bool PollingNode::handle_update(TimeNs now, const Data& update, MacActions&) {
+  time_.enter(now, "PollingNode", loop_, "handle_update");
   // The per-sample case, a scalar loop's update over the scalar one held: assign_data's copy
   // without a stack frame (the first update, or a state of another size, goes to hold()).
   // It returns false: a polling node never has a wakeup and answers polls only.
@@ -37,7 +38,8 @@ void PollingNode::hold(const Data& update) {
   scalar_held_ = newest_->state.size() == 1;
 }
 
-void PollingNode::handle_frame(TimeNs, const Frame& frame, MacActions& out) {
+void PollingNode::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
+  time_.enter(now, "PollingNode", loop_, "handle_frame");
   const auto* poll = std::get_if<Poll>(&frame.payload);
   if (poll == nullptr || poll->loop_id != loop_) return;
   if (frame.header.destination != node_address(loop_) &&
@@ -56,6 +58,8 @@ void PollingNode::handle_frame(TimeNs, const Frame& frame, MacActions& out) {
   ++data_frames_sent_;
 }
 
-void PollingNode::handle_timer(TimeNs, MacActions&) {}
+void PollingNode::handle_timer(TimeNs now, MacActions&) {
+  time_.enter(now, "PollingNode", loop_, "handle_timer");
+}
 
 }  // namespace ncsmac::mac

@@ -58,6 +58,7 @@ DurationNs RandomAccessGateway::frame_duration() const {
 }
 
 void RandomAccessGateway::start(TimeNs now, MacActions& out) {
+  time_.enter(now, "RandomAccessGateway", 0, "start");
   if (start_time_) throw std::logic_error("RandomAccessGateway::start called twice");
   start_time_ = now;
   if (config_.send_beacons) send_beacon(0, out);
@@ -69,6 +70,7 @@ std::optional<TimeNs> RandomAccessGateway::next_wakeup() const {
 }
 
 void RandomAccessGateway::handle_timer(TimeNs now, MacActions& out) {
+  time_.enter(now, "RandomAccessGateway", 0, "handle_timer");
   const auto due = next_wakeup();
   if (!due || now < *due) return;
   send_beacon(static_cast<std::uint64_t>((now - *start_time_) / frame_duration()), out);
@@ -86,7 +88,8 @@ void RandomAccessGateway::send_beacon(std::uint64_t frame_index, MacActions& out
   ++beacons_sent_;
 }
 
-void RandomAccessGateway::handle_frame(TimeNs /*now*/, const Frame& frame, MacActions& out) {
+void RandomAccessGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
+  time_.enter(now, "RandomAccessGateway", 0, "handle_frame");
   const auto* data = std::get_if<Data>(&frame.payload);
   if (data == nullptr || frame.header.destination != gateway_address || data->loop_id == no_loop ||
       data->loop_id > config_.loop_count || frame.header.source != node_address(data->loop_id)) {

@@ -25,6 +25,7 @@ SlottedAlohaNode::SlottedAlohaNode(LoopId loop, SlottedAlohaNodeConfig config, R
       buffer_(config.queue_discipline) {}
 
 bool SlottedAlohaNode::handle_update(TimeNs now, const Data& update, MacActions& /*out*/) {
+  time_.enter(now, "SlottedAlohaNode", loop(), "handle_update");
   frames_.check_loop(update);
   const bool was_empty = buffer_.empty();
   buffer_.push(update);
@@ -35,6 +36,7 @@ bool SlottedAlohaNode::handle_update(TimeNs now, const Data& update, MacActions&
 }
 
 void SlottedAlohaNode::handle_frame(TimeNs now, const Frame& frame, MacActions& /*out*/) {
+  time_.enter(now, "SlottedAlohaNode", loop(), "handle_frame");
   if (buffer_.empty()) pass_empty_slots(now);  // on the grid they started on
   const bool was_synchronised = slots_.synchronised();
   if (!slots_.on_frame(now, frame)) return;
@@ -43,6 +45,7 @@ void SlottedAlohaNode::handle_frame(TimeNs now, const Frame& frame, MacActions& 
 }
 
 void SlottedAlohaNode::handle_timer(TimeNs now, MacActions& out) {
+  time_.enter(now, "SlottedAlohaNode", loop(), "handle_timer");
   if (!slots_.take_slot(now)) return;
   if (buffer_.empty()) {
     ++slots_without_update_;

@@ -165,17 +165,18 @@ TEST(AdraNode, IgnoresAcksOfOtherLoopsAndNodesAndFromOthersThanTheGateway) {
   for (std::uint64_t slot = 0; slot <= 5; ++slot) run_slot(node, slot);
   const auto before = node.estimated_age();
   MacActions out;
-  node.handle_frame(0, ack_frame(3, 4, 4, node_address(3)), out);        // another node's
-  node.handle_frame(0, ack_frame(3, 4, 4, node_address(loop_id)), out);  // another loop
-  node.handle_frame(0, ack_frame(loop_id, 4, 4, node_address(3)), out);  // not to this node
-  node.handle_frame(0, ack_frame(loop_id, 4, 4, broadcast_address), out);
-  node.handle_frame(0, ack_frame(loop_id, 4, 4, node_address(loop_id), node_address(1)), out);
+  const TimeNs now = slot_start(5) + 5 * kMillisecond;  // after run_slot's calls
+  node.handle_frame(now, ack_frame(3, 4, 4, node_address(3)), out);        // another node's
+  node.handle_frame(now, ack_frame(3, 4, 4, node_address(loop_id)), out);  // another loop
+  node.handle_frame(now, ack_frame(loop_id, 4, 4, node_address(3)), out);  // not to this node
+  node.handle_frame(now, ack_frame(loop_id, 4, 4, broadcast_address), out);
+  node.handle_frame(now, ack_frame(loop_id, 4, 4, node_address(loop_id), node_address(1)), out);
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(node.acknowledged_step(), 0);
   EXPECT_EQ(node.estimated_age(), before);
   EXPECT_EQ(node.acks_accepted(), 0u);
   // The one for this node and loop from the GW is taken.
-  node.handle_frame(0, ack_frame(loop_id, 4, 4, node_address(loop_id)), out);
+  node.handle_frame(now, ack_frame(loop_id, 4, 4, node_address(loop_id)), out);
   EXPECT_EQ(node.acknowledged_step(), 4);
 }
 
@@ -183,11 +184,12 @@ TEST(AdraNode, IgnoresOlderAndImpossibleAcks) {
   AdraNode node = synchronised_node(3, 1.0);
   for (std::uint64_t slot = 0; slot <= 7; ++slot) run_slot(node, slot);  // s = 7
   MacActions out;
-  node.handle_frame(0, ack_frame(loop_id, 5, 5, node_address(loop_id)), out);
+  const TimeNs now = slot_start(7) + 5 * kMillisecond;  // after run_slot's calls
+  node.handle_frame(now, ack_frame(loop_id, 5, 5, node_address(loop_id)), out);
   EXPECT_EQ(node.acknowledged_step(), 5);
-  node.handle_frame(0, ack_frame(loop_id, 3, 3, node_address(loop_id)), out);  // older
-  node.handle_frame(0, ack_frame(loop_id, 5, 5, node_address(loop_id)), out);  // same again
-  node.handle_frame(0, ack_frame(loop_id, 8, 8, node_address(loop_id)), out);  // never sampled
+  node.handle_frame(now, ack_frame(loop_id, 3, 3, node_address(loop_id)), out);  // older
+  node.handle_frame(now, ack_frame(loop_id, 5, 5, node_address(loop_id)), out);  // same again
+  node.handle_frame(now, ack_frame(loop_id, 8, 8, node_address(loop_id)), out);  // never sampled
   EXPECT_EQ(node.acknowledged_step(), 5);
   EXPECT_EQ(node.estimated_age(), 3);
   EXPECT_EQ(node.acks_ignored(), 3u);

@@ -96,7 +96,7 @@ TEST(RandomAccessGateway, AlohaSendsNoBeaconsAndNoAcks) {
   EXPECT_EQ(gateway.next_wakeup(), std::nullopt);
   gateway.handle_timer(kSecond, out);
   EXPECT_TRUE(out.empty());
-  gateway.handle_frame(5, data_frame(3, 11, 12), out);
+  gateway.handle_frame(kSecond + 5, data_frame(3, 11, 12), out);
   EXPECT_TRUE(out.transmit.empty());
   ASSERT_EQ(out.deliver.size(), 1u);
   EXPECT_EQ(out.deliver[0], update(3, 11, 12));

@@ -43,6 +43,7 @@
 #include "ncsmac/core/step.hpp"
 #include "ncsmac/mac/data_frame_sequencer.hpp"
 #include "ncsmac/mac/node_mac.hpp"
+#include "ncsmac/mac/time_contract.hpp"
 #include "ncsmac/mac/slot_start_timer.hpp"
 #include "ncsmac/mac/update_buffer.hpp"
 
@@ -113,6 +114,7 @@ class AdraNode final : public NodeMac {
   const SlotClock& slot_clock() const { return slots_.clock(); }
 
  private:
+  CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   void handle_ack(const Ack& ack);
   // Whether a slot starting now would draw a coin: an update held, Δ̂ ≥ δ.
   bool may_send() const {

@@ -9,6 +9,7 @@
 
 #include "ncsmac/mac/data_frame_sequencer.hpp"
 #include "ncsmac/mac/node_mac.hpp"
+#include "ncsmac/mac/time_contract.hpp"
 
 namespace ncsmac::mac {
 
@@ -34,6 +35,7 @@ class AlohaNode final : public NodeMac {
   std::uint64_t frames_sent() const { return frames_.frames_sent(); }
 
  private:
+  CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   DataFrameSequencer frames_;
 };
 

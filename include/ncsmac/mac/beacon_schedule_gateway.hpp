@@ -24,6 +24,7 @@
 #include "ncsmac/mac/channel_reliability.hpp"
 #include "ncsmac/mac/gateway_age_tracker.hpp"
 #include "ncsmac/mac/gateway_mac.hpp"
+#include "ncsmac/mac/time_contract.hpp"
 #include "ncsmac/mac/ranking_policy.hpp"
 
 namespace ncsmac::mac {
@@ -73,6 +74,7 @@ class BeaconScheduleGateway final : public GatewayMac {
   std::uint64_t beacons_sent() const { return beacons_sent_; }
 
  private:
+  CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   DurationNs frame_duration() const { return config_.slot_duration * config_.frame_length_slots; }
   void send_beacon(TimeNs now, MacActions& out);
 

@@ -22,6 +22,7 @@
 #include <optional>
 
 #include "ncsmac/mac/node_mac.hpp"
+#include "ncsmac/mac/time_contract.hpp"
 #include "ncsmac/mac/slot_clock.hpp"
 #include "ncsmac/mac/update_buffer.hpp"
 
@@ -53,6 +54,7 @@ class BeaconScheduleNode final : public NodeMac {
   std::uint64_t data_frames_sent() const { return data_frames_sent_; }
 
  private:
+  CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   // Whether `slot` is this loop's, by the last beacon's schedule or the RR fallback; nullopt
   // when the node cannot know (MEF outside the last beacon's frame).
   std::optional<bool> is_mine(std::uint64_t slot) const;

@@ -2,6 +2,11 @@
 // forwarding of every received status update to its loop's controller (MacActions::deliver).
 // Sans-I/O, like NodeMac: the runtime calls start() once at the experiment's start, then
 // handle_frame / handle_timer, re-reading next_wakeup() after each call.
+//
+// Time contract, as for NodeMac (mac/node_mac.hpp, mac/time_contract.hpp): `now` never
+// decreases between calls, start() included; an earlier `now` throws std::logic_error naming
+// the gateway, the call and both times. Late and early handle_timer calls are allowed, and
+// next_wakeup() keeps the rules NodeMac states.
 #pragma once
 
 #include <optional>

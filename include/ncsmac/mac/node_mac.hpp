@@ -8,6 +8,14 @@
 // false, which promises that the call left next_wakeup() unchanged and asked for nothing (the
 // common case of a sample that only replaces the buffered update: a runtime may skip the
 // re-read, the per-sample cost that matters when N loops sample every T_s).
+//
+// Time contract (mac/time_contract.hpp): `now` never decreases between calls into one machine;
+// many calls at the same `now` are fine. A call with an earlier `now` throws std::logic_error
+// naming the machine, the call and both times, before the machine changes anything. A runtime
+// may call handle_timer late (the machine acts on the slot that contains `now` and skips the
+// ones it missed) or early (the call does nothing). Until the runtime calls handle_timer,
+// next_wakeup() may stay at a time that already passed; after any other call it is that
+// unchanged overdue time, nullopt, or ≥ now, and after handle_timer(now) it is nullopt or > now.
 #pragma once
 
 #include <optional>

@@ -21,6 +21,7 @@
 #include "ncsmac/mac/channel_reliability.hpp"
 #include "ncsmac/mac/gateway_age_tracker.hpp"
 #include "ncsmac/mac/gateway_mac.hpp"
+#include "ncsmac/mac/time_contract.hpp"
 #include "ncsmac/mac/ranking_policy.hpp"
 
 namespace ncsmac::mac {
@@ -60,6 +61,7 @@ class PollingGateway final : public GatewayMac {
   std::vector<LoopView> loop_views(TimeNs now) const;
 
  private:
+  CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   // Δ̃ (kept as age with the time it next ticks, age_until = t_i + age · T_s, so t_i need not
   // be kept: Δ̃ = age for now < age_until, also before t_i where Δ̃ is clamped to 1), its
   // log f and log r, with when log r goes stale: the inputs of one loop's score, in one dense

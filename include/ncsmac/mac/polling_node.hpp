@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "ncsmac/mac/node_mac.hpp"
+#include "ncsmac/mac/time_contract.hpp"
 
 namespace ncsmac::mac {
 
@@ -29,6 +30,7 @@ class PollingNode final : public NodeMac {
   std::uint64_t data_frames_sent() const { return data_frames_sent_; }
 
  private:
+  CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   // handle_update beyond the scalar case: the first update, or a state of another size. Out
   // of line, so that the scalar case needs no stack frame.
   [[gnu::noinline]] void hold(const Data& update);

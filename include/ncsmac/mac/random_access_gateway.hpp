@@ -16,6 +16,7 @@
 
 #include "ncsmac/core/time.hpp"
 #include "ncsmac/mac/gateway_mac.hpp"
+#include "ncsmac/mac/time_contract.hpp"
 
 namespace ncsmac::mac {
 
@@ -72,6 +73,7 @@ class RandomAccessGateway final : public GatewayMac {
   std::uint64_t frames_ignored() const { return frames_ignored_; }
 
  private:
+  CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   void send_beacon(std::uint64_t frame_index, MacActions& out);
   Frame next_frame(NodeAddress destination);
 

@@ -26,6 +26,7 @@
 #include "ncsmac/core/random_stream.hpp"
 #include "ncsmac/mac/data_frame_sequencer.hpp"
 #include "ncsmac/mac/node_mac.hpp"
+#include "ncsmac/mac/time_contract.hpp"
 #include "ncsmac/mac/slot_start_timer.hpp"
 #include "ncsmac/mac/update_buffer.hpp"
 
@@ -82,6 +83,7 @@ class SlottedAlohaNode final : public NodeMac {
   const SlotClock& slot_clock() const { return slots_.clock(); }
 
  private:
+  CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   DataFrameSequencer frames_;
   double access_probability_;
   RandomStream random_;
