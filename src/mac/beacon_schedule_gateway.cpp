@@ -95,9 +95,8 @@ void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
 void BeaconScheduleGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
   time_.enter(now, "BeaconScheduleGateway", 0, "handle_frame");
   const auto* data = std::get_if<Data>(&frame.payload);
-  if (data == nullptr || frame.header.destination != gateway_address) return;
+  if (data == nullptr || !is_from_a_node_of(frame, *data, loop_count_)) return;
   out.deliver.push_back(*data);
-  if (data->loop_id == no_loop || data->loop_id > loop_count_) return;
   ages_.on_data(now, data->loop_id, data->generation_step);
   reliability_.on_data_received(now, data->loop_id);
 }

@@ -213,10 +213,9 @@ void PollingGateway::start(TimeNs now, MacActions& out) {
 void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
   time_.enter(now, "PollingGateway", 0, "handle_frame");
   const auto* data = std::get_if<Data>(&frame.payload);
-  if (data == nullptr || frame.header.destination != gateway_address) return;
+  if (data == nullptr || !is_from_a_node_of(frame, *data, loop_count_)) return;
   out.deliver.push_back(*data);  // reuses the list's kept storage (UpdateList)
   const LoopId loop = data->loop_id;
-  if (loop == no_loop || loop > loop_count_) return;
   if (ages_.on_data(now, loop, data->generation_step)) {
     // A fresher update: t_i = now, Δ̃ = 1 until now + T_s (an older or repeated one changes
     // nothing).

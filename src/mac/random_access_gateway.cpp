@@ -91,8 +91,7 @@ void RandomAccessGateway::send_beacon(std::uint64_t frame_index, MacActions& out
 void RandomAccessGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
   time_.enter(now, "RandomAccessGateway", 0, "handle_frame");
   const auto* data = std::get_if<Data>(&frame.payload);
-  if (data == nullptr || frame.header.destination != gateway_address || data->loop_id == no_loop ||
-      data->loop_id > config_.loop_count || frame.header.source != node_address(data->loop_id)) {
+  if (data == nullptr || !is_from_a_node_of(frame, *data, config_.loop_count)) {
     ++frames_ignored_;
     return;
   }

@@ -92,7 +92,18 @@ TEST(BeaconScheduleGateway, IgnoresFramesThatAreNotDataForIt) {
   gw.handle_frame(5 * ms, to_node, out);
   gw.handle_frame(5 * ms, Frame{MacHeader{}, Poll{1}}, out);
   EXPECT_TRUE(out.empty());
-  gw.handle_frame(6 * ms, data_frame(9, 4), out);  // not one of loops 1..2: delivered only
+  // Not one of loops 1..2, from a stranger, or one node speaking for another loop: a forged
+  // step 10^6 would freeze the loop's Δ̃ for good.
+  gw.handle_frame(6 * ms, data_frame(9, 4), out);
+  Frame stranger = data_frame(1, 1'000'000);
+  stranger.header.source = 0x0100;
+  gw.handle_frame(6 * ms, stranger, out);
+  Frame other_node = data_frame(1, 1'000'000);
+  other_node.header.source = node_address(2);
+  gw.handle_frame(6 * ms, other_node, out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(gw.age_tracker().freshest_generation_step(1), std::nullopt);
+  gw.handle_frame(7 * ms, data_frame(1, 4), out);
   EXPECT_EQ(out.deliver.size(), 1u);
 }
 

@@ -156,12 +156,21 @@ TEST(PollingGateway, IgnoresFramesThatAreNotDataForIt) {
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(gw.age_tracker().freshest_generation_step(1), std::nullopt);
   EXPECT_EQ(gw.polls_sent(), 1u);
-  gw.handle_frame(3 * ms, data_frame(7, 0), out);  // not one of loops 1..2: delivered only
-  EXPECT_EQ(out.deliver.size(), 1u);
-  EXPECT_TRUE(out.transmit.empty());
+  // Not one of loops 1..2, from a stranger, or one node speaking for the polled loop: a forged
+  // step 10^6 would freeze the loop's Δ̃ for good, and an answer would trigger a poll.
+  gw.handle_frame(3 * ms, data_frame(7, 0), out);
+  Frame stranger = data_frame(1, 1'000'000);
+  stranger.header.source = 0x0100;
+  gw.handle_frame(3 * ms, stranger, out);
+  Frame other_node = data_frame(1, 1'000'000);
+  other_node.header.source = node_address(2);
+  gw.handle_frame(3 * ms, other_node, out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(gw.age_tracker().freshest_generation_step(1), std::nullopt);
+  EXPECT_EQ(gw.polls_sent(), 1u);
 }
 
-// Every data frame for the GW is delivered as it came, whatever the size of its state and
+// Every data frame of a loop 1..N from its node is delivered as it came, whatever the size of its state and
 // whatever the bits of its entries.
 TEST(PollingGateway, DeliversDataUnchanged) {
   PollingGateway gw(PollingGatewayConfig{wifresh()}, 2, 10 * ms);
@@ -169,7 +178,7 @@ TEST(PollingGateway, DeliversDataUnchanged) {
   gw.start(0, out);
   const double payload_nan = std::bit_cast<double>(std::uint64_t{0x7FF4'0000'0000'0ABCu});
   const std::vector<Data> sent = {Data{1, 3, 2, {payload_nan}}, Data{2, 4, 5, {1.5, -0.0, 2.5}},
-                                  Data{7, 1, 1, {-0.0}}};
+                                  Data{1, 1, 1, {-0.0}}};
   for (const Data& d : sent) {
     out.clear();
     gw.handle_frame(2 * ms, Frame{MacHeader{9, node_address(d.loop_id), gateway_address}, d}, out);
@@ -395,7 +404,7 @@ TEST(PollingGateway, EveryPollGoesToTheReferenceArgmax) {
             newest[loop - 1] = std::max(newest[loop - 1], nu);
           }
           gw.handle_frame(now, data_frame(loop, nu), out);
-          ASSERT_EQ(out.deliver.size(), 1u);
+          ASSERT_EQ(out.deliver.size(), loop <= loops ? 1u : 0u);  // N + 1: ignored
           if (loop <= loops) ages.on_data(now, loop, nu);
           if (loop == polled_loop) {
             reliability.on_data_received(now, loop);

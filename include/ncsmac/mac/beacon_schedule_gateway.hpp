@@ -9,8 +9,8 @@
 //   schedule = RankedSchedule      greedy_schedule() of the policy over predicted ages (MEF:
 //                                  mef(); any RankingPolicy works)
 //
-// Every data frame addressed to the GW is delivered; those of loops 1..N also update the
-// GatewayAgeTracker (Δ̃) and ChannelReliability. For the latter, each slot given to a loop counts
+// Every data frame from a node of loops 1..N (is_from_a_node_of, mac/gateway_mac.hpp) is
+// delivered and updates the GatewayAgeTracker (Δ̃) and ChannelReliability. For the latter, each slot given to a loop counts
 // as one poll sent at the beacon's time, so a channel-aware policy sees r = (RX + 1)/(grants + 1).
 #pragma once
 

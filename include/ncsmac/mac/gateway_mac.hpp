@@ -9,12 +9,22 @@
 // next_wakeup() keeps the rules NodeMac states.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 
 #include "ncsmac/core/time.hpp"
 #include "ncsmac/mac/mac_actions.hpp"
 
 namespace ncsmac::mac {
+
+// Whether a gateway serving loops 1..loop_count takes `data`, the payload of `frame`: the frame
+// is addressed to the gateway and comes from the node of the loop it names, one of 1..loop_count.
+// Every gateway ignores any other data frame (a stranger's, one node speaking for another
+// loop, a loop beyond the network): it delivers nothing and updates no estimate.
+inline bool is_from_a_node_of(const Frame& frame, const Data& data, std::size_t loop_count) {
+  return frame.header.destination == gateway_address && data.loop_id != no_loop &&
+         data.loop_id <= loop_count && frame.header.source == node_address(data.loop_id);
+}
 
 class GatewayMac {
  public:

@@ -6,8 +6,8 @@
 // up and the next best loop is polled; it stays counted as a poll without data in
 // ChannelReliability (eq. channelrel).
 //
-// Every data frame addressed to the GW is delivered and updates Δ̃ (GatewayAgeTracker) for
-// loops 1..N, also one from a loop that was not polled (e.g. an answer after its timeout); only
+// Every data frame from a node of loops 1..N (is_from_a_node_of, mac/gateway_mac.hpp) is
+// delivered and updates Δ̃ (GatewayAgeTracker), also one from a loop that was not polled (e.g. an answer after its timeout); only
 // the answer to the outstanding poll counts as RX^D and triggers the next poll.
 #pragma once
 
