@@ -41,7 +41,7 @@ void PollingNode::hold(const Data& update) {
 void PollingNode::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
   time_.enter(now, "PollingNode", loop_, "handle_frame");
   const auto* poll = std::get_if<Poll>(&frame.payload);
-  if (poll == nullptr || poll->loop_id != loop_) return;
+  if (poll == nullptr || poll->loop_id != loop_ || frame.header.source != gateway_address) return;
   if (frame.header.destination != node_address(loop_) &&
       frame.header.destination != broadcast_address) {
     return;

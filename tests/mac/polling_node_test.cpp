@@ -107,7 +107,14 @@ TEST(PollingNode, IgnoresPollsAddressedElsewhereAndOtherFrames) {
   beacon.frame_length_slots = 1;
   beacon.slot_duration_us = 10'000;
   node.handle_frame(1 * ms, Frame{MacHeader{}, beacon}, out);
+  // A poll for this loop from a stranger, or from another node: only the GW polls.
+  Frame stranger = poll_frame(3, node_address(3));
+  stranger.header.source = 0x0100;
+  node.handle_frame(1 * ms, stranger, out);
+  stranger.header.source = node_address(1);
+  node.handle_frame(1 * ms, stranger, out);
   EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.data_frames_sent(), 0u);
   EXPECT_THROW(PollingNode(0), std::invalid_argument);
 }
 

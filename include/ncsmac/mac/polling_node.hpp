@@ -18,8 +18,9 @@ class PollingNode final : public NodeMac {
   explicit PollingNode(LoopId loop);
 
   bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
-  // A Poll for this loop (destination its address or broadcast, loop_id its loop) is answered
-  // at once with the newest update; without any update yet it is not answered.
+  // A Poll from the GW for this loop (source gateway_address, destination its address or
+  // broadcast, loop_id its loop) is answered at once with the newest update; without any
+  // update yet it is not answered.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
   void handle_timer(TimeNs now, MacActions& out) override;
   std::optional<TimeNs> next_wakeup() const override { return std::nullopt; }
