@@ -109,7 +109,12 @@ void AdraNode::plan_wakeup() {
 void AdraNode::handle_timer(TimeNs now, MacActions& out) {
   time_.enter(now, "AdraNode", loop(), "handle_timer");
   pass_slots(now);
-  if (!slots_.take_slot(now)) return;
+  if (!slots_.take_slot(now)) {
+    // Early, or late past the slot it was woken for (pass_slots took that slot's coin): the
+    // wakeup moves to the next slot whose coin succeeds, never stays in the past.
+    plan_wakeup();
+    return;
+  }
   if (may_send()) {
     ++slots_eligible_;
     if (next_coin()) send(out);

@@ -160,6 +160,23 @@ TEST(AdraNode, ResendsTheSameUpdateUntilAcknowledged) {
   EXPECT_TRUE(out.empty());
 }
 
+// A runtime late by more than a slot: the slot it was woken for is gone (its coin taken), and
+// the wakeup moves to a slot to come instead of staying in the past, where a runtime would
+// call handle_timer again and again at one now.
+TEST(AdraNode, ALateTimerMovesTheWakeupPastNow) {
+  AdraNode node = synchronised_node(1, 1.0);
+  MacActions out;
+  node.handle_update(phase_ns, update(loop_id, 0, 0), out);
+  ASSERT_EQ(node.next_wakeup(), slot_start(1));
+  const TimeNs late = slot_start(2) + 5 * kMillisecond;
+  node.handle_timer(late, out);
+  EXPECT_TRUE(out.empty());
+  ASSERT_TRUE(node.next_wakeup().has_value());
+  EXPECT_GT(*node.next_wakeup(), late);
+  node.handle_timer(*node.next_wakeup(), out);
+  EXPECT_EQ(sent_data(out).size(), 1u);
+}
+
 TEST(AdraNode, IgnoresAcksOfOtherLoopsAndNodesAndFromOthersThanTheGateway) {
   AdraNode node = synchronised_node(3, 1.0);
   for (std::uint64_t slot = 0; slot <= 5; ++slot) run_slot(node, slot);
