@@ -47,6 +47,9 @@ void BeaconScheduleNode::handle_frame(TimeNs now, const Frame& frame, MacActions
 
 void BeaconScheduleNode::handle_timer(TimeNs now, MacActions& out) {
   time_.enter(now, "BeaconScheduleNode", loop_, "handle_timer");
+  // An early call (a clock that stood still, a spurious wakeup) does nothing: the slot at
+  // `now` may be this loop's, but it was passed over when the wakeup moved on.
+  if (!next_wakeup_ || now < *next_wakeup_) return;
   if (const auto slot = clock_.slot_at(now)) decide(*slot, out);
   update_wakeup(now);
 }

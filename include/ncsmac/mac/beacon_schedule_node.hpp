@@ -42,6 +42,8 @@ class BeaconScheduleNode final : public NodeMac {
   bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
   // Beacons from the GW re-synchronise the clock; every other frame is ignored.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
+  // At now ≥ next_wakeup(): decides the slot that contains `now` (a late call skips the slots
+  // in between). An early call does nothing.
   void handle_timer(TimeNs now, MacActions& out) override;
   // The start of the next slot scheduled for this loop (by the last beacon, or for RR by eq.
   // roundrobin beyond that beacon's frame); nullopt before the first beacon, and for MEF when the
