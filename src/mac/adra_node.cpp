@@ -108,7 +108,15 @@ void AdraNode::plan_wakeup() {
 
 void AdraNode::handle_timer(TimeNs now, MacActions& out) {
   time_.enter(now, "AdraNode", loop(), "handle_timer");
-  pass_slots(now);
+  // A late call acts on the slot that contains `now`, as SlottedAlohaNode does: only the slots
+  // before it pass (else any lateness, even 1 ns, would pass the slot woken for, and the node
+  // would never send). Woken on time, now is that slot's start.
+  if (wakeup_ && now == *wakeup_) {
+    pass_slots(now);
+  } else {
+    const std::optional<std::uint64_t> slot = slots_.clock().slot_at(now);
+    pass_slots(slot ? slots_.clock().slot_start(*slot) : now);
+  }
   if (!slots_.take_slot(now)) {
     // Early, or late past the slot it was woken for (pass_slots took that slot's coin): the
     // wakeup moves to the next slot whose coin succeeds, never stays in the past.

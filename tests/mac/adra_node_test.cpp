@@ -160,15 +160,28 @@ TEST(AdraNode, ResendsTheSameUpdateUntilAcknowledged) {
   EXPECT_TRUE(out.empty());
 }
 
-// A runtime late by more than a slot: the slot it was woken for is gone (its coin taken), and
-// the wakeup moves to a slot to come instead of staying in the past, where a runtime would
-// call handle_timer again and again at one now.
+// A runtime late inside the slot it was woken for: the node acts on that slot.
+TEST(AdraNode, ALateTimerActsOnTheSlotThatContainsNow) {
+  AdraNode node = synchronised_node(1, 1.0);
+  MacActions out;
+  node.handle_update(phase_ns, update(loop_id, 0, 0), out);
+  ASSERT_EQ(node.next_wakeup(), slot_start(1));
+  node.handle_timer(slot_start(1) + 2 * kMillisecond, out);
+  EXPECT_EQ(sent_data(out).size(), 1u);
+  EXPECT_EQ(node.next_wakeup(), slot_start(2));
+}
+
+// A runtime late by more than a slot, with a frame before the timer: the slot it was woken for
+// and the one that contains now are gone (their coins taken), and the wakeup moves to a slot
+// to come instead of staying in the past, where a runtime would call handle_timer again and
+// again at one now.
 TEST(AdraNode, ALateTimerMovesTheWakeupPastNow) {
   AdraNode node = synchronised_node(1, 1.0);
   MacActions out;
   node.handle_update(phase_ns, update(loop_id, 0, 0), out);
   ASSERT_EQ(node.next_wakeup(), slot_start(1));
   const TimeNs late = slot_start(2) + 5 * kMillisecond;
+  node.handle_frame(late, ack_frame(3, 4, 4, node_address(3)), out);  // another node's: ignored
   node.handle_timer(late, out);
   EXPECT_TRUE(out.empty());
   ASSERT_TRUE(node.next_wakeup().has_value());
