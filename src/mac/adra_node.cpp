@@ -118,8 +118,8 @@ void AdraNode::handle_timer(TimeNs now, MacActions& out) {
     pass_slots(slot ? slots_.clock().slot_start(*slot) : now);
   }
   if (!slots_.take_slot(now)) {
-    // Early, or late past the slot it was woken for (pass_slots took that slot's coin): the
-    // wakeup moves to the next slot whose coin succeeds, never stays in the past.
+    // Early, or late with a call in between that passed the slot containing now (and took its
+    // coin): the wakeup moves to the next slot whose coin succeeds, never stays in the past.
     plan_wakeup();
     return;
   }

@@ -27,7 +27,7 @@
 //   - corrupted bytes (a flipped bit, a cut tail) never decode; random bytes that do decode
 //     re-encode to themselves (the format is canonical), and are not delivered;
 //   - progress: after the hostile phase every loop's updates keep arriving, at most
-//     kProgressBound apart (justified there).
+//     kProgressBound apart (justified there); during it at most the blackout longer.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -81,8 +81,9 @@ class AdraNode final : public NodeMac {
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
   // At a slot start (now ≥ next_wakeup()): with an update in the buffer and Δ̂ ≥ δ, draws one
   // bernoulli(p) and on success transmits the buffer's front as one data frame
-  // (DataFrameSequencer), keeping it stored; otherwise draws nothing. An early call does
-  // nothing.
+  // (DataFrameSequencer), keeping it stored; otherwise draws nothing. A late call acts on the
+  // slot that contains `now` (the slots before it pass, their coins taken). An early call
+  // sends nothing and leaves next_wakeup() as it was.
   void handle_timer(TimeNs now, MacActions& out) override;
   // Only the slots that need a call (see "Wakeups" above): while the node may send, the start
   // of the slot whose coin will succeed (or of the first after kMaxCoinsAhead failures);
