@@ -28,6 +28,9 @@ bool BeaconScheduleNode::handle_update(TimeNs now, const Data& update, MacAction
   // passed the start of the slot where the last walk ended (made at walk_made_at_ ≤ now),
   // that walk is what a new one would find: next_slot(now) lies between its start and its end.
   if (walk_valid_ && walk_made_at_ <= now && now <= walk_end_start_) return false;
+  // A due wakeup (a runtime late for this loop's slot) stays for handle_timer, which decides the
+  // slot that contains now: moved on from here, it would pass over that slot.
+  if (next_wakeup_ && *next_wakeup_ <= now) return false;
   update_wakeup(now);
   return true;
 }

@@ -89,21 +89,23 @@ TEST(BeaconScheduleNode, SendsAtMostOncePerSlot) {
 }
 
 // RR, N = 3, node of loop 2 (slots 1, 4, ...), a runtime late for slot 1: the sample at 15 ms
-// moves the wakeup on to slot 4 (40 ms), and a spurious handle_timer at 16 ms, inside slot 1,
-// is early and does nothing; the node sends at 40 ms.
-TEST(BeaconScheduleNode, AnEarlyTimerDoesNothing) {
+// leaves the due wakeup (10 ms) for the timer, which sends at 16 ms, inside slot 1; a spurious
+// handle_timer at 20 ms (slot 2, not this loop's) is early and does nothing.
+TEST(BeaconScheduleNode, ALateTimerStillSendsInItsSlotAndAnEarlyOneDoesNothing) {
   BeaconScheduleNode node(2, BeaconScheduleNodeConfig{3});
   MacActions out;
   node.handle_frame(0, beacon_frame(0, {1, 2, 3, 1}), out);
   node.handle_update(5 * ms, update(2, 0), out);
   EXPECT_EQ(node.next_wakeup(), 10 * ms);
-  node.handle_update(15 * ms, update(2, 1), out);
-  EXPECT_EQ(node.next_wakeup(), 40 * ms);
+  EXPECT_FALSE(node.handle_update(15 * ms, update(2, 1), out));
+  EXPECT_EQ(node.next_wakeup(), 10 * ms);
   node.handle_timer(16 * ms, out);
+  EXPECT_EQ(sent_data(out, 2, 0), update(2, 1));
+  EXPECT_EQ(node.next_wakeup(), 40 * ms);
+  out.clear();
+  node.handle_timer(20 * ms, out);
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(node.next_wakeup(), 40 * ms);
-  node.handle_timer(40 * ms, out);
-  EXPECT_EQ(sent_data(out, 2, 0), update(2, 1));
 }
 
 // MEF (no round-robin fallback), node of loop 2:
