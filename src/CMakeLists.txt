@@ -74,7 +74,7 @@ ncsmac_add_layer(mac
           polling_gateway.cpp polling_node.cpp protocol_factory.cpp protocol_registry.cpp
           policy_registry.cpp random_access_gateway.cpp ranked_policy.cpp ranking_policy.cpp
           round_robin_policy.cpp slot_clock.cpp slot_start_timer.cpp
-          slotted_aloha_node.cpp update_buffer.cpp wire_format.cpp
+          slotted_aloha_node.cpp time_contract.cpp update_buffer.cpp wire_format.cpp
   LINKS ncsmac_control ncsmac_theory)
 
 ncsmac_add_layer(medium SOURCES medium.cpp LINKS ncsmac_core)

@@ -38,6 +38,7 @@ AdraNode::AdraNode(LoopId loop, AdraNodeConfig config, RandomStream random)
 
 
 bool AdraNode::handle_update(TimeNs now, const Data& update, MacActions& /*out*/) {
+  time_.enter(now, "AdraNode", loop(), "handle_update");
   frames_.check_loop(update);
   pass_slots(now);
   const bool could_send = may_send();
@@ -52,6 +53,7 @@ bool AdraNode::handle_update(TimeNs now, const Data& update, MacActions& /*out*/
 }
 
 void AdraNode::handle_frame(TimeNs now, const Frame& frame, MacActions& /*out*/) {
+  time_.enter(now, "AdraNode", loop(), "handle_frame");
   pass_slots(now);
   ++stats_.frames_received;
   if (!slots_.on_frame(now, frame)) {
@@ -109,8 +111,22 @@ void AdraNode::plan_wakeup() {
 }
 
 void AdraNode::handle_timer(TimeNs now, MacActions& out) {
-  pass_slots(now);
-  if (!slots_.take_slot(now)) return;
+  time_.enter(now, "AdraNode", loop(), "handle_timer");
+  // A late call acts on the slot that contains `now`, as SlottedAlohaNode does: only the slots
+  // before it pass (else any lateness, even 1 ns, would pass the slot woken for, and the node
+  // would never send). Woken on time, now is that slot's start.
+  if (wakeup_ && now == *wakeup_) {
+    pass_slots(now);
+  } else {
+    const std::optional<std::uint64_t> slot = slots_.clock().slot_at(now);
+    pass_slots(slot ? slots_.clock().slot_start(*slot) : now);
+  }
+  if (!slots_.take_slot(now)) {
+    // Early, or late with a call in between that passed the slot containing now (and took its
+    // coin): the wakeup moves to the next slot whose coin succeeds, never stays in the past.
+    plan_wakeup();
+    return;
+  }
   if (may_send()) {
     ++slots_eligible_;
     if (next_coin()) send(out);

@@ -47,6 +47,7 @@ BeaconScheduleGateway::BeaconScheduleGateway(BeaconScheduleGatewayConfig config,
 }
 
 void BeaconScheduleGateway::start(TimeNs now, MacActions& out) {
+  time_.enter(now, "BeaconScheduleGateway", 0, "start");
   started_ = true;
   frame_start_ = now;
   frame_index_ = 0;
@@ -54,6 +55,7 @@ void BeaconScheduleGateway::start(TimeNs now, MacActions& out) {
 }
 
 void BeaconScheduleGateway::handle_timer(TimeNs now, MacActions& out) {
+  time_.enter(now, "BeaconScheduleGateway", 0, "handle_timer");
   if (!started_ || now < frame_start_ + frame_duration()) return;
   const auto frames_ahead = static_cast<std::uint64_t>((now - frame_start_) / frame_duration());
   frame_index_ += frames_ahead;
@@ -92,14 +94,14 @@ void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
 }
 
 void BeaconScheduleGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
+  time_.enter(now, "BeaconScheduleGateway", 0, "handle_frame");
   ++stats_.frames_received;
   const auto* data = std::get_if<Data>(&frame.payload);
   if (data == nullptr || frame.header.destination != gateway_address) {
     ++stats_.frames_ignored;
     return;
   }
-  if (data->loop_id == no_loop || data->loop_id > loop_count_ ||
-      frame.header.source != node_address(data->loop_id)) {
+  if (!is_from_a_node_of(frame, *data, loop_count_)) {
     ++stats_.frames_rejected;  // an unknown source
     return;
   }

@@ -22,17 +22,22 @@ BeaconScheduleNode::BeaconScheduleNode(LoopId loop, BeaconScheduleNodeConfig con
 }
 
 bool BeaconScheduleNode::handle_update(TimeNs now, const Data& update, MacActions&) {
+  time_.enter(now, "BeaconScheduleNode", loop_, "handle_update");
   ++stats_.updates_received;
   stats_.updates_dropped += buffer_.push(update);
   // A sample changes neither the clock nor the slots decided, only `now`; while now has not
   // passed the start of the slot where the last walk ended (made at walk_made_at_ ≤ now),
   // that walk is what a new one would find: next_slot(now) lies between its start and its end.
   if (walk_valid_ && walk_made_at_ <= now && now <= walk_end_start_) return false;
+  // A due wakeup (a runtime late for this loop's slot) stays for handle_timer, which decides the
+  // slot that contains now: moved on from here, it would pass over that slot.
+  if (next_wakeup_ && *next_wakeup_ <= now) return false;
   update_wakeup(now);
   return true;
 }
 
 void BeaconScheduleNode::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
+  time_.enter(now, "BeaconScheduleNode", loop_, "handle_frame");
   ++stats_.frames_received;
   const auto* beacon = std::get_if<Beacon>(&frame.payload);
   if (beacon == nullptr || frame.header.source != gateway_address) {
@@ -52,6 +57,10 @@ void BeaconScheduleNode::handle_frame(TimeNs now, const Frame& frame, MacActions
 }
 
 void BeaconScheduleNode::handle_timer(TimeNs now, MacActions& out) {
+  time_.enter(now, "BeaconScheduleNode", loop_, "handle_timer");
+  // An early call (a clock that stood still, a spurious wakeup) does nothing: the slot at
+  // `now` may be this loop's, but it was passed over when the wakeup moved on.
+  if (!next_wakeup_ || now < *next_wakeup_) return;
   if (const auto slot = clock_.slot_at(now)) decide(*slot, out);
   update_wakeup(now);
 }

@@ -211,11 +211,13 @@ void PollingGateway::poll_next(TimeNs now, MacActions& out) {
 }
 
 void PollingGateway::start(TimeNs now, MacActions& out) {
+  time_.enter(now, "PollingGateway", 0, "start");
   started_ = true;
   poll_next(now, out);
 }
 
 void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
+  time_.enter(now, "PollingGateway", 0, "handle_frame");
   ++stats_.frames_received;
   const auto* data = std::get_if<Data>(&frame.payload);
   if (data == nullptr || frame.header.destination != gateway_address) {
@@ -223,7 +225,7 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
     return;
   }
   const LoopId loop = data->loop_id;
-  if (loop == no_loop || loop > loop_count_ || frame.header.source != node_address(loop)) {
+  if (!is_from_a_node_of(frame, *data, loop_count_)) {
     ++stats_.frames_rejected;  // an unknown source
     return;
   }
@@ -254,6 +256,7 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
 }
 
 void PollingGateway::handle_timer(TimeNs now, MacActions& out) {
+  time_.enter(now, "PollingGateway", 0, "handle_timer");
   if (!started_ || now < poll_time_ + config_.poll_timeout) return;
   ++stats_.poll_timeouts;
   timed_out_[polled_loop_ - 1U] = 1;

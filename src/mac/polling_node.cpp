@@ -12,7 +12,8 @@ PollingNode::PollingNode(LoopId loop) : loop_(loop) {
   }
 }
 
-bool PollingNode::handle_update(TimeNs, const Data& update, MacActions&) {
+bool PollingNode::handle_update(TimeNs now, const Data& update, MacActions&) {
+  time_.enter(now, "PollingNode", loop_, "handle_update");
   ++stats_.updates_received;
   stats_.updates_dropped += newest_unsent_ ? 1 : 0;  // replaced before any poll asked for it
   newest_unsent_ = true;
@@ -20,13 +21,18 @@ bool PollingNode::handle_update(TimeNs, const Data& update, MacActions&) {
   return false;  // a polling node never has a wakeup and answers polls only
 }
 
-void PollingNode::handle_frame(TimeNs, const Frame& frame, MacActions& out) {
+void PollingNode::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
+  time_.enter(now, "PollingNode", loop_, "handle_frame");
   ++stats_.frames_received;
   const auto* poll = std::get_if<Poll>(&frame.payload);
   if (poll == nullptr || poll->loop_id != loop_ ||
       (frame.header.destination != node_address(loop_) &&
        frame.header.destination != broadcast_address)) {
     ++stats_.frames_ignored;
+    return;
+  }
+  if (frame.header.source != gateway_address) {
+    ++stats_.frames_rejected;  // a poll of this loop from an unknown source
     return;
   }
   if (!newest_) return;
@@ -37,6 +43,8 @@ void PollingNode::handle_frame(TimeNs, const Frame& frame, MacActions& out) {
   ++stats_.data_frames_sent;
 }
 
-void PollingNode::handle_timer(TimeNs, MacActions&) {}
+void PollingNode::handle_timer(TimeNs now, MacActions&) {
+  time_.enter(now, "PollingNode", loop_, "handle_timer");
+}
 
 }  // namespace ncsmac::mac

@@ -25,6 +25,7 @@ SlottedAlohaNode::SlottedAlohaNode(LoopId loop, SlottedAlohaNodeConfig config, R
       buffer_(config.queue_discipline) {}
 
 bool SlottedAlohaNode::handle_update(TimeNs now, const Data& update, MacActions& /*out*/) {
+  time_.enter(now, "SlottedAlohaNode", loop(), "handle_update");
   frames_.check_loop(update);
   ++stats_.updates_received;
   const bool was_empty = buffer_.empty();
@@ -36,6 +37,7 @@ bool SlottedAlohaNode::handle_update(TimeNs now, const Data& update, MacActions&
 }
 
 void SlottedAlohaNode::handle_frame(TimeNs now, const Frame& frame, MacActions& /*out*/) {
+  time_.enter(now, "SlottedAlohaNode", loop(), "handle_frame");
   if (buffer_.empty()) pass_empty_slots(now);  // on the grid they started on
   const bool was_synchronised = slots_.synchronised();
   ++stats_.frames_received;
@@ -48,6 +50,7 @@ void SlottedAlohaNode::handle_frame(TimeNs now, const Frame& frame, MacActions& 
 }
 
 void SlottedAlohaNode::handle_timer(TimeNs now, MacActions& out) {
+  time_.enter(now, "SlottedAlohaNode", loop(), "handle_timer");
   if (!slots_.take_slot(now)) return;
   if (buffer_.empty()) {
     ++slots_without_update_;

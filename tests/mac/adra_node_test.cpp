@@ -160,22 +160,53 @@ TEST(AdraNode, ResendsTheSameUpdateUntilAcknowledged) {
   EXPECT_TRUE(out.empty());
 }
 
+// A runtime late inside the slot it was woken for: the node acts on that slot.
+TEST(AdraNode, ALateTimerActsOnTheSlotThatContainsNow) {
+  AdraNode node = synchronised_node(1, 1.0);
+  MacActions out;
+  node.handle_update(phase_ns, update(loop_id, 0, 0), out);
+  ASSERT_EQ(node.next_wakeup(), slot_start(1));
+  node.handle_timer(slot_start(1) + 2 * kMillisecond, out);
+  EXPECT_EQ(sent_data(out).size(), 1u);
+  EXPECT_EQ(node.next_wakeup(), slot_start(2));
+}
+
+// A runtime late by more than a slot, with a frame before the timer: the slot it was woken for
+// and the one that contains now are gone (their coins taken), and the wakeup moves to a slot
+// to come instead of staying in the past, where a runtime would call handle_timer again and
+// again at one now.
+TEST(AdraNode, ALateTimerMovesTheWakeupPastNow) {
+  AdraNode node = synchronised_node(1, 1.0);
+  MacActions out;
+  node.handle_update(phase_ns, update(loop_id, 0, 0), out);
+  ASSERT_EQ(node.next_wakeup(), slot_start(1));
+  const TimeNs late = slot_start(2) + 5 * kMillisecond;
+  node.handle_frame(late, ack_frame(3, 4, 4, node_address(3)), out);  // another node's: ignored
+  node.handle_timer(late, out);
+  EXPECT_TRUE(out.empty());
+  ASSERT_TRUE(node.next_wakeup().has_value());
+  EXPECT_GT(*node.next_wakeup(), late);
+  node.handle_timer(*node.next_wakeup(), out);
+  EXPECT_EQ(sent_data(out).size(), 1u);
+}
+
 TEST(AdraNode, IgnoresAcksOfOtherLoopsAndNodesAndFromOthersThanTheGateway) {
   AdraNode node = synchronised_node(3, 1.0);
   for (std::uint64_t slot = 0; slot <= 5; ++slot) run_slot(node, slot);
   const auto before = node.estimated_age();
   MacActions out;
-  node.handle_frame(0, ack_frame(3, 4, 4, node_address(3)), out);        // another node's
-  node.handle_frame(0, ack_frame(3, 4, 4, node_address(loop_id)), out);  // another loop
-  node.handle_frame(0, ack_frame(loop_id, 4, 4, node_address(3)), out);  // not to this node
-  node.handle_frame(0, ack_frame(loop_id, 4, 4, broadcast_address), out);
-  node.handle_frame(0, ack_frame(loop_id, 4, 4, node_address(loop_id), node_address(1)), out);
+  const TimeNs now = slot_start(5) + 5 * kMillisecond;  // after run_slot's calls
+  node.handle_frame(now, ack_frame(3, 4, 4, node_address(3)), out);        // another node's
+  node.handle_frame(now, ack_frame(3, 4, 4, node_address(loop_id)), out);  // another loop
+  node.handle_frame(now, ack_frame(loop_id, 4, 4, node_address(3)), out);  // not to this node
+  node.handle_frame(now, ack_frame(loop_id, 4, 4, broadcast_address), out);
+  node.handle_frame(now, ack_frame(loop_id, 4, 4, node_address(loop_id), node_address(1)), out);
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(node.acknowledged_step(), 0);
   EXPECT_EQ(node.estimated_age(), before);
   EXPECT_EQ(node.stats().acks_received, 0u);
   // The one for this node and loop from the GW is taken.
-  node.handle_frame(0, ack_frame(loop_id, 4, 4, node_address(loop_id)), out);
+  node.handle_frame(now, ack_frame(loop_id, 4, 4, node_address(loop_id)), out);
   EXPECT_EQ(node.acknowledged_step(), 4);
 }
 
@@ -183,11 +214,12 @@ TEST(AdraNode, IgnoresOlderAndImpossibleAcks) {
   AdraNode node = synchronised_node(3, 1.0);
   for (std::uint64_t slot = 0; slot <= 7; ++slot) run_slot(node, slot);  // s = 7
   MacActions out;
-  node.handle_frame(0, ack_frame(loop_id, 5, 5, node_address(loop_id)), out);
+  const TimeNs now = slot_start(7) + 5 * kMillisecond;  // after run_slot's calls
+  node.handle_frame(now, ack_frame(loop_id, 5, 5, node_address(loop_id)), out);
   EXPECT_EQ(node.acknowledged_step(), 5);
-  node.handle_frame(0, ack_frame(loop_id, 3, 3, node_address(loop_id)), out);  // older
-  node.handle_frame(0, ack_frame(loop_id, 5, 5, node_address(loop_id)), out);  // same again
-  node.handle_frame(0, ack_frame(loop_id, 8, 8, node_address(loop_id)), out);  // never sampled
+  node.handle_frame(now, ack_frame(loop_id, 3, 3, node_address(loop_id)), out);  // older
+  node.handle_frame(now, ack_frame(loop_id, 5, 5, node_address(loop_id)), out);  // same again
+  node.handle_frame(now, ack_frame(loop_id, 8, 8, node_address(loop_id)), out);  // never sampled
   EXPECT_EQ(node.acknowledged_step(), 5);
   EXPECT_EQ(node.estimated_age(), 3);
   EXPECT_EQ(node.acks_ignored(), 3u);

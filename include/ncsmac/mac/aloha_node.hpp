@@ -9,6 +9,7 @@
 
 #include "ncsmac/mac/data_frame_sequencer.hpp"
 #include "ncsmac/mac/node_mac.hpp"
+#include "ncsmac/mac/time_contract.hpp"
 
 namespace ncsmac::mac {
 
@@ -32,6 +33,7 @@ class AlohaNode final : public NodeMac {
   LoopId loop() const override { return frames_.loop(); }
 
  private:
+  CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   DataFrameSequencer frames_;
 };
 

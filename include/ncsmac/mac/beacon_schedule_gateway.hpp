@@ -9,9 +9,9 @@
 // (greedy_schedule, mac/frame_schedule.hpp): RoundRobinPolicy gives eq. roundrobin, continuing
 // across frames; RankedPolicy with mef() gives MEF (eq. mef); any registered policy works.
 //
-// Every data frame addressed to the GW from loops 1..N is delivered and updates the
-// GatewayAgeTracker (Δ̃) and ChannelReliability; one of another loop id, or whose source is not
-// its loop's node, is rejected (MacStats::frames_rejected), not delivered. For
+// Every data frame from a node of loops 1..N (is_from_a_node_of, mac/gateway_mac.hpp) is
+// delivered and updates the GatewayAgeTracker (Δ̃) and ChannelReliability; any other data frame
+// is rejected (MacStats::frames_rejected), not delivered. For
 // ChannelReliability, each slot given to a loop counts as one poll sent at the beacon's time, so a
 // channel-aware policy sees r = (RX + 1)/(grants + 1).
 #pragma once
@@ -28,6 +28,7 @@
 #include "ncsmac/mac/gateway_mac.hpp"
 #include "ncsmac/mac/round_robin_policy.hpp"
 #include "ncsmac/mac/scheduling_policy.hpp"
+#include "ncsmac/mac/time_contract.hpp"
 
 namespace ncsmac::mac {
 
@@ -68,6 +69,7 @@ class BeaconScheduleGateway final : public GatewayMac {
   }
 
  private:
+  CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   DurationNs frame_duration() const { return config_.slot_duration * config_.frame_length_slots; }
   void send_beacon(TimeNs now, MacActions& out);
 

@@ -22,6 +22,7 @@
 #include <optional>
 
 #include "ncsmac/mac/node_mac.hpp"
+#include "ncsmac/mac/time_contract.hpp"
 #include "ncsmac/mac/slot_clock.hpp"
 #include "ncsmac/mac/update_buffer.hpp"
 
@@ -42,6 +43,8 @@ class BeaconScheduleNode final : public NodeMac {
   // Beacons from the GW re-synchronise the clock; every other frame is ignored, a beacon with a
   // slot duration of 0 rejected.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
+  // At now ≥ next_wakeup(): decides the slot that contains `now` (a late call skips the slots
+  // in between). An early call does nothing.
   void handle_timer(TimeNs now, MacActions& out) override;
   // The start of the next slot scheduled for this loop (by the last beacon, or for RR by eq.
   // roundrobin beyond that beacon's frame); nullopt before the first beacon, and for MEF when the
@@ -53,6 +56,7 @@ class BeaconScheduleNode final : public NodeMac {
   const UpdateBuffer& buffer() const { return buffer_; }
 
  private:
+  CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   // Whether `slot` is this loop's, by the last beacon's schedule or the RR fallback; nullopt
   // when the node cannot know (MEF outside the last beacon's frame).
   std::optional<bool> is_mine(std::uint64_t slot) const;

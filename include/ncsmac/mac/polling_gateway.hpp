@@ -6,12 +6,12 @@
 // within poll_timeout is given up and the next best loop is polled; it stays counted as a poll
 // without data in ChannelReliability (eq. channelrel).
 //
-// Every data frame addressed to the GW from loops 1..N is delivered and updates Δ̃
-// (GatewayAgeTracker), also one from a loop that was not polled (e.g. an answer after its
+// Every data frame from a node of loops 1..N (is_from_a_node_of, mac/gateway_mac.hpp) is
+// delivered and updates Δ̃ (GatewayAgeTracker), also one from a loop that was not polled (e.g. an answer after its
 // timeout); only the answer to the outstanding poll counts as RX^D, as a round trip in
 // stats(), and triggers the next poll. An answer after its poll's timeout counts as late
-// (MacStats::late_poll_answers). A data frame of another loop id, or whose source is not its
-// loop's node, is rejected (not delivered). The policy hears every poll sent, answered and
+// (MacStats::late_poll_answers). Any other data frame is rejected
+// (not delivered). The policy hears every poll sent, answered and
 // timed out and every delivered update (its feedback hooks), unless it is of the ranking
 // family, which ignores them.
 //
@@ -34,6 +34,7 @@
 #include "ncsmac/mac/gateway_mac.hpp"
 #include "ncsmac/mac/ranked_policy.hpp"
 #include "ncsmac/mac/scheduling_policy.hpp"
+#include "ncsmac/mac/time_contract.hpp"
 
 namespace ncsmac::mac {
 
@@ -71,6 +72,7 @@ class PollingGateway final : public GatewayMac {
   std::vector<LoopView> loop_views(TimeNs now) const;
 
  private:
+  CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   // Δ̃ (kept as age with the time it next ticks, age_until = t_i + age · T_s, so t_i need not
   // be kept: Δ̃ = age for now < age_until, also before t_i where Δ̃ is clamped to 1), its
   // log f and log r, with when log r goes stale: the inputs of one loop's score, in one dense

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "ncsmac/mac/node_mac.hpp"
+#include "ncsmac/mac/time_contract.hpp"
 
 namespace ncsmac::mac {
 
@@ -17,9 +18,9 @@ class PollingNode final : public NodeMac {
   explicit PollingNode(LoopId loop);
 
   bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
-  // A Poll for this loop (destination its address or broadcast, loop_id its loop) is answered
-  // at once with the newest update; without any update yet it is not answered. Every other
-  // frame is ignored.
+  // A Poll from the GW for this loop (source gateway_address, destination its address or
+  // broadcast, loop_id its loop) is answered at once with the newest update; without any
+  // update yet it is not answered. Every other frame is ignored.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
   void handle_timer(TimeNs now, MacActions& out) override;
   std::optional<TimeNs> next_wakeup() const override { return std::nullopt; }
@@ -29,6 +30,7 @@ class PollingNode final : public NodeMac {
   const std::optional<Data>& last_sent_update() const { return last_sent_; }
 
  private:
+  CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   LoopId loop_;
   std::optional<Data> newest_;
   std::optional<Data> last_sent_;
