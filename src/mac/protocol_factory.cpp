@@ -86,10 +86,12 @@ ProtocolFactory::ProtocolFactory(ProtocolSpec spec, MacNetwork network)
                              registered_protocol_names()));
   }
   if (network_.loop_count < 1 || network_.loop_count > max_loop_id) {
-    fail("name", fmt::format("a network of {} loops; allowed: 1..{}", network_.loop_count,
-                             max_loop_id));
+    throw ModelError("network.loops", fmt::format("{} loops; allowed: 1..{}",
+                                                  network_.loop_count, max_loop_id));
   }
-  if (network_.sample_period <= 0) fail("name", "the sample period must be > 0 ns");
+  if (network_.sample_period <= 0) {
+    throw ModelError("timing.sample_period_ms", "the sample period must be > 0");
+  }
   if (spec_.access_probability &&
       !(*spec_.access_probability >= 0.0 && *spec_.access_probability <= 1.0)) {
     fail("access_probability", fmt::format("{} is not in [0, 1]", *spec_.access_probability));
