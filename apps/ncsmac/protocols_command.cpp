@@ -7,17 +7,24 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "ncsmac/mac/policy_registry.hpp"
 #include "ncsmac/mac/protocol_registry.hpp"
 
 namespace ncsmac::cli {
 namespace {
+
+// Whether protocol.metric applies: the protocol's policy ranks by a metric.
+bool ranks_by_metric(const mac::ProtocolInfo& protocol) {
+  const mac::PolicyInfo* policy = mac::find_policy(protocol.policy);
+  return policy != nullptr && policy->ranks_by_metric;
+}
 
 void print_text(std::ostream& out) {
   for (const mac::ProtocolInfo& p : mac::registered_protocols()) {
     out << fmt::format("{:<14}{:<9}{}{}\n", p.name, p.label, mac::name(p.mechanism),
                        p.policy.empty() ? "" : fmt::format(", policy {}", p.policy));
     out << fmt::format("  {}\n", p.description);
-    if (p.ranks_by_metric) out << "  protocol.metric: nmse (default), mse or age\n";
+    if (ranks_by_metric(p)) out << "  protocol.metric: nmse (default), mse or age\n";
     out << fmt::format("  defaults: {}\n", p.defaults);
   }
 }
@@ -30,7 +37,7 @@ void print_json(std::ostream& out) {
                          {"mechanism", mac::name(p.mechanism)},
                          {"scheduled", mac::is_scheduled(p.mechanism)},
                          {"policy", p.policy},
-                         {"ranks_by_metric", p.ranks_by_metric},
+                         {"ranks_by_metric", ranks_by_metric(p)},
                          {"description", p.description},
                          {"defaults", p.defaults}});
   }

@@ -30,7 +30,13 @@ TEST(PolicyRegistry, EveryScheduledProtocolsPolicyIsRegistered) {
     if (!is_scheduled(protocol.mechanism)) continue;
     const PolicyInfo* policy = find_policy(protocol.policy);
     ASSERT_NE(policy, nullptr) << protocol.name;
-    EXPECT_EQ(policy->ranks_by_metric, protocol.ranks_by_metric) << protocol.name;
+  }
+  // protocol.metric applies to MEF and pMEF (eqs. mef, polmef), not to RR or WiFresh.
+  for (const char* name : {"mef", "pmef"}) {
+    EXPECT_TRUE(find_policy(find_protocol(name)->policy)->ranks_by_metric) << name;
+  }
+  for (const char* name : {"round_robin", "wifresh"}) {
+    EXPECT_FALSE(find_policy(find_protocol(name)->policy)->ranks_by_metric) << name;
   }
 }
 

@@ -35,11 +35,8 @@ TEST(ProtocolRegistry, EntriesAreConsistentWithTheirMechanism) {
     EXPECT_FALSE(protocol.label.empty());
     EXPECT_FALSE(protocol.description.empty());
     EXPECT_FALSE(protocol.defaults.empty());
-    // A policy exactly for the scheduled mechanisms; only a policy can rank by a metric.
+    // A policy exactly for the scheduled mechanisms.
     EXPECT_EQ(protocol.policy.empty(), !is_scheduled(protocol.mechanism));
-    if (protocol.ranks_by_metric) {
-      EXPECT_TRUE(is_scheduled(protocol.mechanism));
-    }
     EXPECT_NE(std::string(name(protocol.mechanism)), "unknown");
   }
 }

@@ -29,8 +29,9 @@ struct ProtocolInfo {
   std::string_view name;         // the scenario's protocol.name, e.g. "pmef"
   std::string_view label;        // as the paper writes it, e.g. "pMEF"
   Mechanism mechanism;
-  std::string_view policy;       // the scheduling policy's name; empty for random access
-  bool ranks_by_metric;          // protocol.metric (nMSE, MSE or AoI) applies
+  // The scheduling policy's name (mac/policy_registry.hpp, whose entry says whether
+  // protocol.metric applies); empty for random access.
+  std::string_view policy;
   std::string_view description;  // one sentence, with the paper's equation
   std::string_view defaults;     // what the factory decides when the scenario leaves it out
 };
