@@ -46,7 +46,7 @@ inline SimulationConfig make_config(std::string_view protocol, bool pendulum, st
   mac::ProtocolSpec spec;
   spec.name = std::string(protocol);
   spec.slot_duration = 10 * kMillisecond;
-  if (!apply_preset("lab", spec.slot_duration, config)) throw std::logic_error("no lab preset");
+  if (!apply_preset("lab", spec, config)) throw std::logic_error("no lab preset");
   attach_protocol(spec, config);
   return config;
 }

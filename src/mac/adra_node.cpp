@@ -107,7 +107,7 @@ void AdraNode::plan_wakeup() {
   wakeup_.reset();
   if (!slots_.synchronised() || !may_send()) return;
   if (!planned_) look_ahead();
-  wakeup_ = slots_.clock().slot_start(slots_.next_slot() + failures_ahead_);
+  wakeup_ = slots_.wakeup_for(slots_.next_slot() + failures_ahead_);
 }
 
 void AdraNode::handle_timer(TimeNs now, MacActions& out) {
@@ -118,10 +118,14 @@ void AdraNode::handle_timer(TimeNs now, MacActions& out) {
   if (wakeup_ && now == *wakeup_) {
     pass_slots(now);
   } else {
-    const std::optional<std::uint64_t> slot = slots_.clock().slot_at(now);
-    pass_slots(slot ? slots_.clock().slot_start(*slot) : now);
+    const std::optional<std::uint64_t> containing = slots_.clock().slot_at(now);
+    pass_slots(containing ? slots_.clock().slot_start(*containing) : now);
   }
-  if (!slots_.take_slot(now)) {
+  const std::uint64_t due = slots_.next_slot();
+  const std::optional<std::uint64_t> slot = slots_.take_slot(now);
+  // Slots handed over unacted: a frame's first slot whose beacon did not come, or (late) more.
+  spend_coins_of_passed_slots((slot ? *slot : slots_.next_slot()) - due);
+  if (!slot) {
     // Early, or late with a call in between that passed the slot containing now (and took its
     // coin): the wakeup moves to the next slot whose coin succeeds, never stays in the past.
     plan_wakeup();

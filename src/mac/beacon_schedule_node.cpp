@@ -67,6 +67,8 @@ void BeaconScheduleNode::handle_timer(TimeNs now, MacActions& out) {
 
 std::optional<bool> BeaconScheduleNode::is_mine(std::uint64_t slot) const {
   if (const auto scheduled = clock_.scheduled_loop(slot)) return *scheduled == loop_;
+  // A frame's first slot waits for its beacon, even where eq. roundrobin could decide it.
+  if (clock_.awaits_beacon(slot)) return std::nullopt;
   if (config_.round_robin_loop_count > 0) {
     return round_robin_loop(slot, config_.round_robin_loop_count) == loop_;
   }
@@ -106,9 +108,11 @@ void BeaconScheduleNode::update_wakeup(TimeNs now) {
     walk_end_ = end;
   };
   // The slots the node can judge: the rest of the last beacon's frame, whose schedule names
-  // each slot's loop, then (RR) one round-robin cycle beyond it, which always holds a slot of
-  // this loop. Every slot before the one found is not this loop's.
-  const std::uint64_t horizon = slot + max_frame_length_slots + config_.round_robin_loop_count;
+  // each slot's loop, then (RR) two round-robin cycles beyond it. Frames' first slots wait for
+  // their beacon; unless every slot of this loop is one (N a multiple of the frame length),
+  // those cycles hold one that is not. Every slot before the one found is not this loop's, or
+  // a frame's first.
+  const std::uint64_t horizon = slot + max_frame_length_slots + 2 * config_.round_robin_loop_count;
   if (slot < clock_.schedule_end()) {
     if (const auto mine = clock_.first_scheduled_slot(loop_, slot)) {
       if (*mine < horizon) {
@@ -127,6 +131,7 @@ void BeaconScheduleNode::update_wakeup(TimeNs now) {
   // Past the last beacon's schedule eq. roundrobin decides every slot: this loop's next one.
   const std::uint64_t count = config_.round_robin_loop_count;
   slot += (static_cast<std::uint64_t>(loop_) - 1 + count - slot % count) % count;
+  while (slot < horizon && clock_.awaits_beacon(slot)) slot += count;  // for its beacon
   if (slot < horizon) {
     next_wakeup_ = clock_.slot_start(slot);
     remember(slot);

@@ -28,6 +28,16 @@ std::optional<std::uint64_t> SlotClock::next_slot(TimeNs now) const {
   return sync_slot_ + slots;
 }
 
+std::uint64_t SlotClock::count_awaiting_beacon(std::uint64_t from, std::uint64_t to) const {
+  if (frame_length_slots_ == 0 || to <= sync_slot_ + 1) return 0;
+  from = std::max(from, sync_slot_ + 1);
+  if (to <= from) return 0;
+  // Frame starts after the synchronising slot are sync_slot_ + m·F, m ≥ 1: those below `to`
+  // minus those below `from`.
+  const auto below = [&](std::uint64_t slot) { return (slot - sync_slot_ - 1) / frame_length_slots_; };
+  return below(to) - below(from);
+}
+
 std::optional<LoopId> SlotClock::scheduled_loop(std::uint64_t slot) const {
   if (schedule_.empty() || slot < sync_slot_ || slot - sync_slot_ >= schedule_.size()) {
     return std::nullopt;

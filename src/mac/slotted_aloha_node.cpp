@@ -51,7 +51,15 @@ void SlottedAlohaNode::handle_frame(TimeNs now, const Frame& frame, MacActions& 
 
 void SlottedAlohaNode::handle_timer(TimeNs now, MacActions& out) {
   time_.enter(now, "SlottedAlohaNode", loop(), "handle_timer");
-  if (!slots_.take_slot(now)) return;
+  const std::uint64_t due = slots_.next_slot();
+  const std::optional<std::uint64_t> slot = slots_.take_slot(now);
+  const std::uint64_t passed = (slot ? *slot : slots_.next_slot()) - due;
+  spend_coins_of_passed_slots(passed);
+  if (!slot) {
+    // Passed up to a frame's first slot that awaits its beacon: its coin comes next.
+    if (passed > 0 && !buffer_.empty()) draw_coins_ahead();
+    return;
+  }
   if (buffer_.empty()) {
     ++slots_without_update_;
     return;
@@ -65,6 +73,16 @@ void SlottedAlohaNode::handle_timer(TimeNs now, MacActions& out) {
     send(out);
   }
   if (!buffer_.empty()) draw_coins_ahead();  // FCFS: more updates wait
+}
+
+void SlottedAlohaNode::spend_coins_of_passed_slots(std::uint64_t passed) {
+  if (passed == 0 || buffer_.empty()) return;
+  if (coin_ready_) {  // drawn ahead for the first of them
+    coin_ready_ = false;
+    --passed;
+  }
+  slots_with_update_ += passed;
+  for (; passed > 0; --passed) random_.bernoulli(access_probability_);
 }
 
 // A slot that starts at `now` itself is not passed: the runtime calls the node at a slot start

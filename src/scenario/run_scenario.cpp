@@ -162,7 +162,7 @@ std::string read_timing_and_medium(TomlReader& top, const mac::ProtocolSpec& pro
 
   auto medium = top.table("medium");
   const std::string preset = medium ? medium->string("preset").value_or("lab") : "lab";
-  if (!sim::apply_preset(preset, protocol.slot_duration, sim)) {
+  if (!sim::apply_preset(preset, protocol, sim)) {
     throw (medium ? medium->error("preset", fmt::format("unknown preset \"{}\"; allowed: {}", preset,
                                                          fmt::join(sim::preset_names(), ", ")))
                   : top.error("medium", "unknown preset"));

@@ -2,16 +2,27 @@
 
 #include <array>
 
+#include "ncsmac/mac/protocol_registry.hpp"
+
 namespace ncsmac::sim {
 namespace {
 
 constexpr std::array<std::string_view, 2> kPresets = {"lab", "ideal"};
 
+// The control frames that can share one slot with a data frame: the beacon of a frame's first
+// slot or the poll that asks for the data, and for ADRA also the ACK that answers it (in a
+// frame's last slot the ACK ends just as the next beacon is due).
+DurationNs control_frames_per_slot(const mac::ProtocolSpec& protocol) {
+  const mac::ProtocolInfo* info = mac::find_protocol(protocol.name);
+  return info != nullptr && info->mechanism == mac::Mechanism::adra ? 2 : 1;
+}
+
 }  // namespace
 
 std::span<const std::string_view> preset_names() { return kPresets; }
 
-bool apply_preset(std::string_view name, DurationNs slot_duration, SimulationConfig& config) {
+bool apply_preset(std::string_view name, const mac::ProtocolSpec& protocol,
+                  SimulationConfig& config) {
   medium::MediumConfig& m = config.medium;
   if (name == "lab") {
     m = medium::MediumConfig{};
@@ -38,7 +49,8 @@ bool apply_preset(std::string_view name, DurationNs slot_duration, SimulationCon
     m.default_link.loss_probability = 0.0;
     config.rx_power_spread_db = 0.0;
     config.control_airtime = 1 * kMicrosecond;
-    config.data_airtime = slot_duration - *config.control_airtime;
+    config.data_airtime =
+        protocol.slot_duration - control_frames_per_slot(protocol) * *config.control_airtime;
     config.processing_delay = 0;
     config.processing_jitter = 0;
     config.phases = PhaseMode::aligned;

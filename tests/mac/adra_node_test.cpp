@@ -40,11 +40,13 @@ TimeNs slot_start(std::uint64_t slot) {
   return static_cast<TimeNs>(slot) * slot_ns;
 }
 
-// The slot start of `slot` (what the node sends there is returned), then the update of step
-// `slot` 3 ms later. A runtime that calls the node at every slot start, asked or not (the
-// node acts on each slot as it starts); its wakeup never lies in the past.
+// The slot start of `slot` (what the node sends there is returned; at a frame's first slot
+// after slot 0, whose beacon the tests give themselves, the GW's beacon first), then the update
+// of step `slot` 3 ms later. A runtime that calls the node at every slot start, asked or not
+// (the node acts on each slot as it starts); its wakeup never lies in the past.
 std::vector<Data> run_slot(AdraNode& node, std::uint64_t slot) {
   MacActions out;
+  if (slot > 0 && slot % 20 == 0) node.handle_frame(slot_start(slot), beacon_frame(slot), out);
   if (const std::optional<TimeNs> wake = node.next_wakeup()) {
     EXPECT_GE(*wake, slot_start(slot));
   }
@@ -295,8 +297,9 @@ TEST(AdraNode, SameSeedSameActions) {
 }
 
 // Waking only when asked changes nothing: a node called at every slot start and one called
-// only at its next_wakeup(), with the same seed, updates, beacons (every 20th slot start) and
-// ACKs (of every other frame sent, 4 ms after it), send the same frames in the same slots.
+// only at its next_wakeup(), with the same seed, updates, beacons (every 20th slot start, but
+// every third frame's is lost) and ACKs (of every other frame sent, 1 ms after it), send the
+// same frames in the same slots, and neither sends in a frame's first slot without its beacon.
 TEST(AdraNode, WakingOnlyWhenAskedSendsWhatWakingEverySlotSends) {
   for (const double p : {0.3, 0.05, 1.0}) {
     AdraNode every_slot = make_node(3, p, 0, 11);
@@ -307,7 +310,9 @@ TEST(AdraNode, WakingOnlyWhenAskedSendsWhatWakingEverySlotSends) {
     for (std::uint64_t slot = 0; slot < 3000; ++slot) {
       MacActions a;
       MacActions b;
-      if (slot % 20 == 0) {
+      const bool frame_start = slot % 20 == 0;
+      const bool beacon_lost = frame_start && slot % 60 == 20;
+      if (frame_start && !beacon_lost) {
         every_slot.handle_frame(slot_start(slot), beacon_frame(slot), a);
         when_asked.handle_frame(slot_start(slot), beacon_frame(slot), b);
       }
@@ -318,6 +323,9 @@ TEST(AdraNode, WakingOnlyWhenAskedSendsWhatWakingEverySlotSends) {
         when_asked.handle_timer(slot_start(slot), b);
       }
       ASSERT_EQ(a.transmit, b.transmit) << "p = " << p << ", slot " << slot;
+      if (beacon_lost) {
+        ASSERT_TRUE(a.transmit.empty()) << "p = " << p << ", slot " << slot;
+      }
       for (const Data& d : sent_data(a)) {
         if (sent++ % 2 == 0) ack_due = ack_frame(loop_id, d.generation_step, d.update_sequence,
                                                  node_address(loop_id));
@@ -335,6 +343,7 @@ TEST(AdraNode, WakingOnlyWhenAskedSendsWhatWakingEverySlotSends) {
     EXPECT_GT(sent, 100u) << "p = " << p;
     EXPECT_GT(acks, 50u) << "p = " << p;
     EXPECT_EQ(every_slot.stats().acks_received, when_asked.stats().acks_received);
+    EXPECT_EQ(every_slot.slots_eligible(), when_asked.slots_eligible());
   }
 }
 

@@ -33,12 +33,14 @@ Data sent_data(const MacActions& out, LoopId loop, std::uint16_t sequence) {
   return std::get<Data>(frame.payload);
 }
 
-// RR, N = 3, node of loop 2 (slots 1, 4, 7, 10, ... by eq. roundrobin):
-//   time (ms)  0       5    10    35   40    65   70     81           101
+// RR, N = 3, node of loop 2 (slots 1, 4, 7, 10, ... by eq. roundrobin). Slot 4 is a frame's
+// first: only its beacon gives it to loop 2, and that beacon is lost, so the node sends in
+// slot 7 next:
+//   time (ms)  0       5    10    35   40         65   70     81           101
 //   slot       0            1          4          7      8 (resync)   10
 //   GW         B(0)                   B(4) lost          B(8) [3 1 2 3]
-//   plant           ν=0        ν=3        ν=6
-//   node 2                  tx ν=0     tx ν=3     tx ν=6              next wakeup
+//   plant           ν=0        ν=3            ν=6
+//   node 2                  tx ν=0     silent     tx ν=6              next wakeup
 TEST(BeaconScheduleNode, RoundRobinKeepsItsSlotsThroughALostBeacon) {
   BeaconScheduleNode node(2, BeaconScheduleNodeConfig{3});
   MacActions out;
@@ -50,42 +52,44 @@ TEST(BeaconScheduleNode, RoundRobinKeepsItsSlotsThroughALostBeacon) {
   EXPECT_EQ(node.next_wakeup(), 10 * ms);
   node.handle_timer(10 * ms, out);
   EXPECT_EQ(sent_data(out, 2, 0), update(2, 0));
-  EXPECT_EQ(node.next_wakeup(), 40 * ms);  // slot 4: beyond the frame, by eq. roundrobin
+  EXPECT_EQ(node.next_wakeup(), 70 * ms);  // slot 7: beyond the frame, by eq. roundrobin
 
   out.clear();
   node.handle_update(35 * ms, update(2, 3), out);
-  node.handle_timer(40 * ms, out);  // the beacon of slot 4 was lost
-  EXPECT_EQ(sent_data(out, 2, 1), update(2, 3));
-  EXPECT_EQ(node.next_wakeup(), 70 * ms);
-
-  out.clear();
+  node.handle_timer(40 * ms, out);  // slot 4 waits for its beacon: nothing without it
+  EXPECT_TRUE(out.empty());
   node.handle_update(65 * ms, update(2, 6), out);
   node.handle_timer(70 * ms, out);
-  EXPECT_EQ(sent_data(out, 2, 2), update(2, 6));
+  EXPECT_EQ(sent_data(out, 2, 1), update(2, 6));
   EXPECT_EQ(node.next_wakeup(), 100 * ms);  // slot 10 on the old grid
 
   out.clear();
   node.handle_frame(81 * ms, beacon_frame(8, {3, 1, 2, 3}), out);
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(node.next_wakeup(), 101 * ms);  // slot 10 on the new grid
-  EXPECT_EQ(node.stats().data_frames_sent, 3u);
+  EXPECT_EQ(node.stats().data_frames_sent, 2u);
 }
 
-// RR, the node's own count reaches its slot before the beacon of that slot arrives:
-//   time (ms)  40             41
-//   node 2     slot 4: tx     B(4) [2 3 1 2] says slot 4 is loop 2's: no second frame
-TEST(BeaconScheduleNode, SendsAtMostOncePerSlot) {
+// RR, the node's own count reaches its slot 4, a frame's first, before that frame's beacon: it
+// sends only when the beacon says slot 4 is loop 2's, and once, a repeated beacon included.
+//   time (ms)  35     40                   41
+//   node 2     ν=3    slot 4 by its count: B(4) [2 3 1 2]: tx ν=3; B(4) again: nothing
+//                     waits
+TEST(BeaconScheduleNode, SendsInAFramesFirstSlotAtItsBeaconOnlyAndOnce) {
   BeaconScheduleNode node(2, BeaconScheduleNodeConfig{3});
   MacActions out;
   node.handle_frame(0, beacon_frame(0, {1, 2, 3, 1}), out);
   node.handle_update(35 * ms, update(2, 3), out);
   node.handle_timer(40 * ms, out);
-  EXPECT_EQ(out.transmit.size(), 1u);
-  out.clear();
-  node.handle_update(40 * ms + 500'000, update(2, 4), out);
-  node.handle_frame(41 * ms, beacon_frame(4, {2, 3, 1, 2}), out);
   EXPECT_TRUE(out.empty());
-  EXPECT_EQ(node.next_wakeup(), 71 * ms);  // slot 7 on the new grid
+  node.handle_frame(41 * ms, beacon_frame(4, {2, 3, 1, 2}), out);
+  EXPECT_EQ(sent_data(out, 2, 0), update(2, 3));
+  out.clear();
+  node.handle_update(41 * ms + 500'000, update(2, 4), out);
+  node.handle_timer(41 * ms + 500'000, out);
+  node.handle_frame(42 * ms, beacon_frame(4, {2, 3, 1, 2}), out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.next_wakeup(), 72 * ms);  // slot 7 on the latest grid
 }
 
 // RR, N = 3, node of loop 2 (slots 1, 4, ...), a runtime late for slot 1: the sample at 15 ms
@@ -101,11 +105,11 @@ TEST(BeaconScheduleNode, ALateTimerStillSendsInItsSlotAndAnEarlyOneDoesNothing) 
   EXPECT_EQ(node.next_wakeup(), 10 * ms);
   node.handle_timer(16 * ms, out);
   EXPECT_EQ(sent_data(out, 2, 0), update(2, 1));
-  EXPECT_EQ(node.next_wakeup(), 40 * ms);
+  EXPECT_EQ(node.next_wakeup(), 70 * ms);  // slot 7 (slot 4, a frame's first, waits for B(4))
   out.clear();
   node.handle_timer(20 * ms, out);
   EXPECT_TRUE(out.empty());
-  EXPECT_EQ(node.next_wakeup(), 40 * ms);
+  EXPECT_EQ(node.next_wakeup(), 70 * ms);
 }
 
 // MEF (no round-robin fallback), node of loop 2:

@@ -1,10 +1,10 @@
-// SlotStartTimer: the slot starts a slotted random-access node acts on, each at most once.
+// SlotStartTimer: the slot starts a slotted random-access node acts on, each at most once, and
+// a frame's first slot only after that frame's beacon (frames of 20 slots of 10 ms).
 //
-//   time (ms)    0     10    20   ...  200         399/400/401        410/411
-//   GW           B(0)             ...  B(20) lost  B(40), early/late
-//   node         |0    |1    |2   ...  |20 counted |40 once            |41
-//                                                  (a beacon for a slot already taken moves
-//                                                   the grid, never repeats the slot)
+//   time (ms)    0     10   ...  200            210   ...  400  401        411
+//   GW           B(0)             B(20) lost                B(40), late
+//   node         |0    |1        (20 waits)      |21        (40 waits) |40  |41
+//                                 no beacon by 210: slot 20 passes     acts at its beacon
 #include "ncsmac/mac/slot_start_timer.hpp"
 
 #include <gtest/gtest.h>
@@ -63,14 +63,22 @@ TEST(SlotStartTimer, PassesTheSlotsThatStartedBeforeACall) {
   EXPECT_EQ(timer.pass_slots_started_before(20 * kMillisecond), 1u);  // slot 1; slot 2 starts now
   EXPECT_EQ(timer.pass_slots_started_before(20 * kMillisecond + 1), 1u);
   EXPECT_EQ(timer.pass_slots_started_before(50 * kMillisecond + 1), 3u);  // slots 3, 4, 5
-  EXPECT_EQ(timer.pass_slots_started_before(1000 * kMillisecond), 94u);  // 6..99
+  // Slot 100, a frame's first, has not begun while it waits for its beacon (until 1010 ms).
+  EXPECT_EQ(timer.pass_slots_started_before(1005 * kMillisecond), 94u);  // 6..99
   EXPECT_EQ(timer.next_slot(), 100u);
-  EXPECT_EQ(timer.next_wakeup(), 1000 * kMillisecond);
-  EXPECT_EQ(timer.take_slot(1000 * kMillisecond), 100u);
-  EXPECT_EQ(timer.pass_slots_before(105), 4u);
-  EXPECT_EQ(timer.pass_slots_before(104), 0u);  // not backwards
+  EXPECT_EQ(timer.next_wakeup(), 1010 * kMillisecond);
+  EXPECT_EQ(timer.pass_slots_started_before(1010 * kMillisecond), 0u);
+  EXPECT_EQ(timer.pass_slots_started_before(1050 * kMillisecond), 5u);  // 100..104
   EXPECT_EQ(timer.next_wakeup(), 1050 * kMillisecond);
+  EXPECT_EQ(timer.take_slot(1050 * kMillisecond), 105u);
+  EXPECT_EQ(timer.pass_slots_before(110), 4u);
+  EXPECT_EQ(timer.pass_slots_before(109), 0u);  // not backwards
+  EXPECT_EQ(timer.next_wakeup(), 1100 * kMillisecond);
+  // Many slots at once, up to one that waits for its beacon (slot 200, contains 2005 ms).
+  EXPECT_EQ(timer.pass_slots_started_before(2005 * kMillisecond), 90u);  // 110..199
+  EXPECT_EQ(timer.next_wakeup(), 2010 * kMillisecond);
   EXPECT_EQ(timer.slots_skipped(), 0u);
+  EXPECT_EQ(timer.slots_without_beacon(), 0u);  // passed, not woken for
 }
 
 TEST(SlotStartTimer, ALateWakeupActsOnTheCurrentSlotAndCountsTheSkippedOnes) {
@@ -82,35 +90,90 @@ TEST(SlotStartTimer, ALateWakeupActsOnTheCurrentSlotAndCountsTheSkippedOnes) {
   EXPECT_EQ(timer.next_wakeup(), 40 * kMillisecond);
 }
 
-// Beacon of slot 20 lost: the count goes on; the beacon of slot 40 comes 1 ms after the node's
-// own count reached slot 40, which the node already acted on.
-TEST(SlotStartTimer, CountsThroughALostBeaconAndNeverRepeatsASlotOnResync) {
+// A late wakeup that finds a frame's first slot awaiting its beacon hands out nothing; a later
+// one counts that slot as without beacon and the others as skipped.
+TEST(SlotStartTimer, ALateWakeupNeverActsInAFramesFirstSlotBeforeItsBeacon) {
   SlotStartTimer timer;
   timer.on_frame(0, beacon_frame(0));
-  for (std::uint64_t slot = 0; slot <= 40; ++slot) {
+  EXPECT_EQ(timer.take_slot(0), 0u);
+  EXPECT_EQ(timer.take_slot(205 * kMillisecond), std::nullopt);  // in slot 20
+  EXPECT_EQ(timer.next_slot(), 20u);
+  EXPECT_EQ(timer.next_wakeup(), 210 * kMillisecond);
+  EXPECT_EQ(timer.slots_skipped(), 19u);  // 1..19
+  EXPECT_EQ(timer.take_slot(255 * kMillisecond), 25u);
+  EXPECT_EQ(timer.slots_without_beacon(), 1u);  // 20
+  EXPECT_EQ(timer.slots_skipped(), 23u);         // and 21..24
+}
+
+// The timeline at the top: the beacon of slot 20 lost, the one of slot 40 1 ms late.
+TEST(SlotStartTimer, AFramesFirstSlotWaitsForItsBeaconUntilTheNextSlot) {
+  SlotStartTimer timer;
+  timer.on_frame(0, beacon_frame(0));
+  for (std::uint64_t slot = 0; slot < 20; ++slot) {
     const TimeNs start = static_cast<TimeNs>(slot) * slot_ns;
     ASSERT_EQ(timer.next_wakeup(), start);
     ASSERT_EQ(timer.take_slot(start), slot);
   }
+  EXPECT_EQ(timer.next_wakeup(), 210 * kMillisecond);  // slot 20 waits for its beacon
+  EXPECT_EQ(timer.take_slot(200 * kMillisecond), std::nullopt);
+  EXPECT_EQ(timer.take_slot(210 * kMillisecond), 21u);  // it did not come: the count goes on
+  EXPECT_EQ(timer.slots_without_beacon(), 1u);
+  for (std::uint64_t slot = 22; slot < 40; ++slot) {
+    ASSERT_EQ(timer.take_slot(static_cast<TimeNs>(slot) * slot_ns), slot);
+  }
+  EXPECT_EQ(timer.take_slot(400 * kMillisecond), std::nullopt);
   EXPECT_TRUE(timer.on_frame(401 * kMillisecond, beacon_frame(40)));
-  EXPECT_EQ(timer.clock().slot_start(40), 401 * kMillisecond);
-  EXPECT_EQ(timer.next_wakeup(), 411 * kMillisecond);  // slot 41 on the new grid
-  EXPECT_EQ(timer.take_slot(401 * kMillisecond), std::nullopt);
-  EXPECT_EQ(timer.take_slot(411 * kMillisecond), 41u);
+  EXPECT_EQ(timer.next_wakeup(), 401 * kMillisecond);  // slot 40 at its beacon
+  EXPECT_EQ(timer.take_slot(401 * kMillisecond), 40u);
+  EXPECT_EQ(timer.next_wakeup(), 411 * kMillisecond);
+  EXPECT_EQ(timer.slots_skipped(), 0u);
+  EXPECT_EQ(timer.slots_without_beacon(), 1u);
 }
 
-// The beacon of slot 40 comes 1 ms before the node's count reaches slot 40.
+// The beacon of slot 20 comes after the node gave up on slot 20 and acted on slot 21: the grid
+// moves, and no slot is handed out twice.
+TEST(SlotStartTimer, ABeaconAfterTheNextSlotStartedNeverRepeatsASlot) {
+  SlotStartTimer timer;
+  timer.on_frame(0, beacon_frame(0));
+  for (std::uint64_t slot = 0; slot < 20; ++slot) {
+    ASSERT_EQ(timer.take_slot(static_cast<TimeNs>(slot) * slot_ns), slot);
+  }
+  EXPECT_EQ(timer.take_slot(210 * kMillisecond), 21u);
+  EXPECT_TRUE(timer.on_frame(212 * kMillisecond, beacon_frame(20)));
+  EXPECT_EQ(timer.clock().slot_start(20), 212 * kMillisecond);
+  EXPECT_EQ(timer.next_wakeup(), 232 * kMillisecond);  // slot 22 on the new grid
+  EXPECT_EQ(timer.take_slot(212 * kMillisecond), std::nullopt);
+  EXPECT_EQ(timer.take_slot(232 * kMillisecond), 22u);
+}
+
+// The beacon of slot 20 comes 1 ms before the node's count reaches slot 20.
 TEST(SlotStartTimer, AnEarlyBeaconStartsItsSlotAtOnce) {
   SlotStartTimer timer;
   timer.on_frame(0, beacon_frame(0));
-  for (std::uint64_t slot = 0; slot < 40; ++slot) {
+  for (std::uint64_t slot = 0; slot < 20; ++slot) {
     ASSERT_EQ(timer.take_slot(static_cast<TimeNs>(slot) * slot_ns), slot);
   }
-  EXPECT_EQ(timer.next_wakeup(), 400 * kMillisecond);
-  timer.on_frame(399 * kMillisecond, beacon_frame(40));
-  EXPECT_EQ(timer.next_wakeup(), 399 * kMillisecond);
-  EXPECT_EQ(timer.take_slot(399 * kMillisecond), 40u);
-  EXPECT_EQ(timer.next_wakeup(), 409 * kMillisecond);
+  EXPECT_EQ(timer.next_wakeup(), 210 * kMillisecond);
+  timer.on_frame(199 * kMillisecond, beacon_frame(20));
+  EXPECT_EQ(timer.next_wakeup(), 199 * kMillisecond);
+  EXPECT_EQ(timer.take_slot(199 * kMillisecond), 20u);
+  EXPECT_EQ(timer.next_wakeup(), 209 * kMillisecond);
+}
+
+// One slot per frame: every slot is a frame's first and is acted on at its beacon only.
+TEST(SlotStartTimer, WithOneSlotPerFrameActsOnlyAtBeacons) {
+  SlotStartTimer timer;
+  Frame beacon = beacon_frame(0);
+  std::get<Beacon>(beacon.payload).frame_length_slots = 1;
+  timer.on_frame(0, beacon);
+  EXPECT_EQ(timer.take_slot(0), 0u);
+  EXPECT_EQ(timer.next_wakeup(), 20 * kMillisecond);  // slot 1 waits until slot 2 starts
+  EXPECT_EQ(timer.take_slot(20 * kMillisecond), std::nullopt);  // slot 2 waits too
+  EXPECT_EQ(timer.next_slot(), 2u);
+  EXPECT_EQ(timer.slots_without_beacon(), 1u);
+  std::get<Beacon>(beacon.payload).slot_index = 2;
+  timer.on_frame(22 * kMillisecond, beacon);
+  EXPECT_EQ(timer.take_slot(22 * kMillisecond), 2u);
 }
 
 }  // namespace

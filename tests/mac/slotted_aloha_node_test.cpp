@@ -2,10 +2,11 @@
 // with probability p.
 //
 //   time (ms)   0         3     10        13     20   ...  200          210   ...  401
-//   GW          B(slot 0)                                  B(20) lost              B(40)
+//   GW          B(slot 0)                                  B(20) lost              B(40), late
 //   plant             u0              u1                    (every 10 ms, phase 3 ms)
-//   node        |0 empty      |1 send u0       |2 send u1  |20 counted   |21       |40 resync
-//   (p = 1 in the timeline; other tests vary p)
+//   node        |0 empty      |1 send u0       |2 send u1  (20 waits)    |21 send  |40 send
+//   (p = 1 in the timeline; other tests vary p; a frame's first slot waits for its beacon,
+//   and passes unused if the beacon has not come when the next slot starts)
 //
 // The node draws the coins of the coming slots as soon as it holds an update and sleeps until
 // the slot whose coin succeeds; with an empty buffer it asks for no wakeup at all.
@@ -39,11 +40,15 @@ TimeNs slot_start(std::uint64_t slot) {
   return static_cast<TimeNs>(slot) * slot_ns;
 }
 
-// Drives one slot as a runtime would: the slot start (the timer, if the node's wakeup is due;
-// it is never one that passed), then the plant's update of step `slot` 3 ms later. Returns
-// what the node sent at the slot start.
-MacActions run_slot(SlottedAlohaNode& node, std::uint64_t slot) {
+// Drives one slot as a runtime would: at a frame's first slot after slot 0 (whose beacon the
+// tests give themselves) the GW's beacon, unless `beacon_heard` is false; the slot start (the
+// timer, if the node's wakeup is due; it is never one that passed), then the plant's update
+// of step `slot` 3 ms later. Returns what the node sent at the slot start.
+MacActions run_slot(SlottedAlohaNode& node, std::uint64_t slot, bool beacon_heard = true) {
   MacActions at_start;
+  if (beacon_heard && slot > 0 && slot % 20 == 0) {
+    node.handle_frame(slot_start(slot), beacon_frame(slot), at_start);
+  }
   const std::optional<TimeNs> wake = node.next_wakeup();
   if (wake && *wake <= slot_start(slot)) {
     EXPECT_EQ(*wake, slot_start(slot));
@@ -154,21 +159,27 @@ TEST(SlottedAlohaNode, TransmitFractionMatchesPOverManySlots) {
   }
 }
 
-// Beacons every 20 slots; the one of slot 20 (200 ms) is lost, the one of slot 40 comes 1 ms
-// late (401 ms), after the node's own count already acted on slot 40 at 400 ms.
-TEST(SlottedAlohaNode, CountsThroughALostBeaconAndResynchronisesOnTheNext) {
+// The timeline at the top: the beacon of slot 20 is lost, the one of slot 40 comes 1 ms after
+// the node's own count reached slot 40. The node sends in neither before its beacon: slot 20
+// passes unused when slot 21 starts, slot 40 waits for its late beacon.
+TEST(SlottedAlohaNode, WaitsForEachFramesBeaconAndCountsThroughALostOne) {
   SlottedAlohaNode node = make_node(1.0);
   MacActions out;
   node.handle_frame(0, beacon_frame(0), out);
-  for (std::uint64_t slot = 0; slot < 40; ++slot) run_slot(node, slot);
-  EXPECT_EQ(node.stats().data_frames_sent, 39u);  // slots 1..39, through the lost beacon of slot 20
-  EXPECT_EQ(node.next_wakeup(), 400 * kMillisecond);
-  node.handle_timer(400 * kMillisecond, out);  // slot 40 by the node's own count
+  for (std::uint64_t slot = 0; slot < 40; ++slot) run_slot(node, slot, slot != 20);
+  EXPECT_EQ(node.stats().data_frames_sent, 38u);  // slots 1..19 and 21..39
+  EXPECT_EQ(node.slots_without_beacon(), 1u);
+  EXPECT_EQ(node.slots_skipped(), 0u);
+  EXPECT_EQ(node.next_wakeup(), 410 * kMillisecond);  // slot 40 waits for its beacon
+  node.handle_timer(400 * kMillisecond, out);  // slot 40 by the node's own count: too early
+  EXPECT_TRUE(out.empty());
+  node.handle_frame(401 * kMillisecond, beacon_frame(40), out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.next_wakeup(), 401 * kMillisecond);
+  node.handle_timer(401 * kMillisecond, out);
   ASSERT_EQ(sent_data(out).size(), 1u);
   EXPECT_EQ(sent_data(out)[0].generation_step, 39);
   out.clear();
-  node.handle_frame(401 * kMillisecond, beacon_frame(40), out);
-  EXPECT_TRUE(out.empty());
   EXPECT_EQ(node.next_wakeup(), std::nullopt);  // an empty buffer
   node.handle_update(403 * kMillisecond, update(2, 40, 40), out);
   EXPECT_EQ(node.next_wakeup(), 411 * kMillisecond);  // slot 41 on the new grid
@@ -182,11 +193,12 @@ TEST(SlottedAlohaNode, CountsThroughALostBeaconAndResynchronisesOnTheNext) {
   EXPECT_EQ(node.next_wakeup(), 421 * kMillisecond);
 }
 
-// A beacon at exactly the start of its slot: whether the runtime delivers the beacon before or
-// after the slot's timer, the node acts on that slot once.
+// A beacon at exactly the start of its slot on the node's count: the node acts on that slot
+// once, at the beacon, whether the runtime calls the timer before the beacon (early: the slot
+// waits for it) or after.
 //
 //   time (ms)   200 (slot 20 on the node's count)
-//   order A     timer (sends)  → beacon(20): next wakeup 210, no second send
+//   order A     timer (nothing: slot 20 waits) → beacon(20): next wakeup 200 → timer (sends)
 //   order B     beacon(20): next wakeup 200 → timer (sends)
 TEST(SlottedAlohaNode, ABeaconAtASlotStartActsOnThatSlotOnce) {
   for (const bool beacon_first : {false, true}) {
@@ -195,16 +207,43 @@ TEST(SlottedAlohaNode, ABeaconAtASlotStartActsOnThatSlotOnce) {
     node.handle_frame(0, beacon_frame(0), out);
     for (std::uint64_t slot = 0; slot < 20; ++slot) run_slot(node, slot);
     out.clear();
-    if (beacon_first) node.handle_frame(200 * kMillisecond, beacon_frame(20), out);
+    if (!beacon_first) {
+      EXPECT_EQ(node.next_wakeup(), 210 * kMillisecond);
+      node.handle_timer(200 * kMillisecond, out);
+      EXPECT_TRUE(out.empty());
+    }
+    node.handle_frame(200 * kMillisecond, beacon_frame(20), out);
     EXPECT_EQ(node.next_wakeup(), 200 * kMillisecond);
     node.handle_timer(200 * kMillisecond, out);
-    if (!beacon_first) node.handle_frame(200 * kMillisecond, beacon_frame(20), out);
     EXPECT_EQ(out.transmit.size(), 1u) << "beacon first: " << beacon_first;
     node.handle_timer(200 * kMillisecond, out);
     EXPECT_EQ(out.transmit.size(), 1u);
     node.handle_update(203 * kMillisecond, update(2, 20, 20), out);
     EXPECT_EQ(node.next_wakeup(), 210 * kMillisecond);
   }
+}
+
+// A coin drawn ahead for a frame's first slot whose beacon never comes is spent there: the
+// node draws a fresh one for the next slot. Against a reference that draws one coin per slot
+// that starts with an update, acted on or not (p = 0.5, beacons of every other frame lost).
+TEST(SlottedAlohaNode, AFramesFirstSlotWithoutBeaconSpendsItsCoin) {
+  const double p = 0.5;
+  SlottedAlohaNode node = make_node(p, 5);
+  RandomStream reference(5, StreamPurpose::test, 2);
+  MacActions out;
+  node.handle_frame(0, beacon_frame(0), out);
+  std::uint64_t coins_lost = 0;  // successes in slots without their beacon
+  for (std::uint64_t slot = 0; slot < 2000; ++slot) {
+    const bool beacon_heard = slot % 40 != 20;
+    const MacActions sent = run_slot(node, slot, beacon_heard);
+    // From slot 1 on every slot starts with an update (LCFS, one per slot, 3 ms in).
+    const bool coin = slot >= 1 && reference.bernoulli(p);
+    if (coin && !beacon_heard) ++coins_lost;
+    ASSERT_EQ(sent.transmit.size(), coin && beacon_heard ? 1u : 0u) << "slot " << slot;
+  }
+  // The node waited only in those (a failed coin's slot passes without a wakeup).
+  EXPECT_GT(coins_lost, 10u);
+  EXPECT_EQ(node.slots_without_beacon(), coins_lost);
 }
 
 TEST(SlottedAlohaNode, IgnoresBeaconsNotFromTheGatewayToEveryoneAndAcks) {

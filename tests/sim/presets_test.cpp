@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
+#include <utility>
 
 #include "ncsmac/mac/wire_format.hpp"
 #include "ncsmac/medium/medium.hpp"
@@ -13,20 +15,28 @@ namespace {
 
 constexpr DurationNs kSlot = 10 * kMillisecond;
 
+mac::ProtocolSpec protocol(std::string name, DurationNs slot = kSlot) {
+  mac::ProtocolSpec spec;
+  spec.name = std::move(name);
+  spec.slot_duration = slot;
+  return spec;
+}
+const mac::ProtocolSpec kRoundRobin = protocol("round_robin");
+
 TEST(Presets, NamesAreLabAndIdeal) {
   const auto names = preset_names();
   ASSERT_EQ(names.size(), 2u);
   EXPECT_NE(std::find(names.begin(), names.end(), "lab"), names.end());
   EXPECT_NE(std::find(names.begin(), names.end(), "ideal"), names.end());
   SimulationConfig config;
-  for (const std::string_view name : names) EXPECT_TRUE(apply_preset(name, kSlot, config));
+  for (const std::string_view name : names) EXPECT_TRUE(apply_preset(name, kRoundRobin, config));
 }
 
 TEST(Presets, LabIsTheCalibratedTestbed) {
   SimulationConfig config;
   config.phases = PhaseMode::aligned;
   config.control_airtime = 5;
-  ASSERT_TRUE(apply_preset("lab", kSlot, config));
+  ASSERT_TRUE(apply_preset("lab", kRoundRobin, config));
   const medium::MediumConfig& m = config.medium;
   EXPECT_EQ(m.bit_rate_bps, 250'000.0);
   EXPECT_EQ(m.preamble_ns, 192 * kMicrosecond);
@@ -50,7 +60,7 @@ TEST(Presets, LabIsTheCalibratedTestbed) {
 // ±0.05 ms).
 TEST(Presets, LabControlFrameAirtimesAreTheDocumentedOnes) {
   SimulationConfig config;
-  ASSERT_TRUE(apply_preset("lab", kSlot, config));
+  ASSERT_TRUE(apply_preset("lab", kRoundRobin, config));
   const medium::Medium medium(config.medium, 2, 1);
   mac::Beacon beacon;
   beacon.frame_length_slots = 20;
@@ -77,7 +87,7 @@ TEST(Presets, IdealIsForTheoryChecks) {
     config.processing_delay = 7;
     config.processing_jitter = 9;
     config.rx_power_spread_db = 3;
-    ASSERT_TRUE(apply_preset("ideal", slot, config));
+    ASSERT_TRUE(apply_preset("ideal", protocol("pmef", slot), config));
     const medium::MediumConfig& m = config.medium;
     EXPECT_EQ(m.preamble_ns, 0);
     EXPECT_EQ(m.turnaround_ns, 0);
@@ -85,17 +95,34 @@ TEST(Presets, IdealIsForTheoryChecks) {
     EXPECT_EQ(m.default_link.loss_probability, 0.0);
     EXPECT_EQ(config.rx_power_spread_db, 0.0);
     EXPECT_EQ(config.control_airtime, 1 * kMicrosecond);
-    EXPECT_EQ(config.data_airtime, slot - 1 * kMicrosecond);  // a beacon and data fill a slot
+    EXPECT_EQ(config.data_airtime, slot - 1 * kMicrosecond);  // a poll and data fill a slot
     EXPECT_EQ(config.processing_delay, 0);
     EXPECT_EQ(config.processing_jitter, 0);
     EXPECT_EQ(config.phases, PhaseMode::aligned);
   }
 }
 
+// Under ideal a data frame fills what the control frames sharing its slot leave: the beacon
+// (or poll) and, for ADRA, the ACK of a frame's last slot, which would otherwise push the next
+// beacon 1 µs late (docs/calibration.md).
+TEST(Presets, IdealLeavesRoomForEveryControlFrameOfTheSlot) {
+  for (const char* name : {"aloha", "slotted_aloha", "round_robin", "mef", "wifresh", "pmef"}) {
+    SimulationConfig config;
+    ASSERT_TRUE(apply_preset("ideal", protocol(name), config));
+    EXPECT_EQ(config.data_airtime, kSlot - 1 * kMicrosecond) << name;
+  }
+  SimulationConfig adra;
+  ASSERT_TRUE(apply_preset("ideal", protocol("adra"), adra));
+  EXPECT_EQ(adra.data_airtime, kSlot - 2 * kMicrosecond);
+  SimulationConfig lab;
+  ASSERT_TRUE(apply_preset("lab", protocol("adra"), lab));
+  EXPECT_EQ(lab.data_airtime, 3 * kMillisecond);
+}
+
 TEST(Presets, LabAfterIdealResetsEverything) {
   SimulationConfig config;
-  ASSERT_TRUE(apply_preset("ideal", kSlot, config));
-  ASSERT_TRUE(apply_preset("lab", kSlot, config));
+  ASSERT_TRUE(apply_preset("ideal", kRoundRobin, config));
+  ASSERT_TRUE(apply_preset("lab", kRoundRobin, config));
   EXPECT_FALSE(config.control_airtime.has_value());
   EXPECT_EQ(config.data_airtime, 3 * kMillisecond);
   EXPECT_EQ(config.medium.preamble_ns, 192 * kMicrosecond);
@@ -105,8 +132,8 @@ TEST(Presets, UnknownNameChangesNothing) {
   SimulationConfig config;
   config.processing_delay = 42;
   config.medium.preamble_ns = 17;
-  EXPECT_FALSE(apply_preset("fast", kSlot, config));
-  EXPECT_FALSE(apply_preset("", kSlot, config));
+  EXPECT_FALSE(apply_preset("fast", kRoundRobin, config));
+  EXPECT_FALSE(apply_preset("", kRoundRobin, config));
   EXPECT_EQ(config.processing_delay, 42);
   EXPECT_EQ(config.medium.preamble_ns, 17);
 }

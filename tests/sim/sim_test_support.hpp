@@ -34,7 +34,7 @@ inline SimulationConfig make_config(std::size_t n, const mac::ProtocolSpec& spec
   SimulationConfig config;
   for (std::size_t i = 0; i < n; ++i) config.loops.push_back(loop_of(classes[i % classes.size()]));
   config.sample_period = kSlot;
-  EXPECT_TRUE(apply_preset(preset, kSlot, config));
+  EXPECT_TRUE(apply_preset(preset, spec, config));
   attach_protocol(spec, config);
   return config;
 }

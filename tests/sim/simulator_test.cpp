@@ -108,8 +108,7 @@ TEST(SimulatorTheory, AdraMeetsAoiFormulaAtSmallAccessProbability) {
     const mac::ProtocolSpec used = mac::ProtocolFactory(spec, {n, kSlot}).spec();
     EXPECT_EQ(used.age_threshold, point.delta + 1);
     EXPECT_EQ(used.access_probability, point.p);
-    SimulationConfig config = make_config(n, spec);
-    config.data_airtime = kSlot - 2 * kMicrosecond;
+    SimulationConfig config = make_config(n, spec);  // ideal: data, ACK and beacon fit a slot
     const std::vector<double> ages = network_ages(run_repetitions(config, 48, 2));
     const double mean = estimate_mean(ages).mean;
     const double se = standard_error(ages);

@@ -19,8 +19,9 @@
 // generated at or before ν: the controller has it, or a newer one.
 //
 // Slot timing as in SlottedAlohaNode (SlotStartTimer: from beacons only; never transmits
-// before the first beacon; counts on through lost beacons). An ACK must reach the node before
-// the next slot start to keep it from sending a redundant copy there.
+// before the first beacon; counts on through lost beacons; acts in a frame's first slot only
+// after its beacon). An ACK must reach the node before the next slot start to keep it from
+// sending a redundant copy there.
 //
 // Wakeups: whether a slot draws a coin (an update held, Δ̂ ≥ δ) changes only when the node
 // is called (an update, an ACK), and the stream is the node's own. So while it may send, the
@@ -111,6 +112,7 @@ class AdraNode final : public NodeMac {
   // stats().acks_received.
   std::uint64_t acks_ignored() const { return acks_ignored_; }
   std::uint64_t slots_skipped() const { return slots_.slots_skipped(); }
+  std::uint64_t slots_without_beacon() const { return slots_.slots_without_beacon(); }
   const UpdateBuffer& buffer() const { return buffer_; }
   const SlotClock& slot_clock() const { return slots_.clock(); }
 
@@ -126,8 +128,11 @@ class AdraNode final : public NodeMac {
   // fail (the wakeup was at the first that succeeds). Inline: every call starts with it. A
   // slot that starts at `now` itself is left to the call: the runtime calls the node at a
   // slot start after the frames that end and the plant's sample then, and the timer last.
-  void pass_slots(TimeNs now) {
-    const std::uint64_t passed = slots_.pass_slots_started_before(now);
+  void pass_slots(TimeNs now) { spend_coins_of_passed_slots(slots_.pass_slots_started_before(now)); }
+  // Counts `passed` slots the node did not act in, with its state as it is, and takes their
+  // coins: failures, unless a runtime woke it late or a frame's first slot's beacon did not
+  // come (a success then passes unused).
+  void spend_coins_of_passed_slots(std::uint64_t passed) {
     if (passed == 0 || buffer_.empty()) return;
     if (!may_send()) {
       slots_below_threshold_ += passed;

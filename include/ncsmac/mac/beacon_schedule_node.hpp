@@ -11,7 +11,9 @@
 //                                   i can track the current time slot index t and thus detect
 //                                   the next allocated slot");
 //   round_robin_loop_count = 0      (MEF) it stays silent until the next beacon.
-// A beacon without a schedule is treated like a lost one.
+// A beacon without a schedule is treated like a lost one. Either way a frame's first slot is
+// decided only by its own beacon (SlotClock::awaits_beacon): the GW sends it then, and a node
+// whose count runs ahead of a late beacon would otherwise send while the GW does.
 //
 // At most one data frame per slot. An update handed over after a slot's start waits for the
 // node's next scheduled slot. A sent update leaves the buffer, so an empty buffer sends nothing.

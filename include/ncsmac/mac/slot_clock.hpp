@@ -36,6 +36,17 @@ class SlotClock {
   }
   // The first slot starting at or after `now` (nullopt before the first beacon).
   std::optional<std::uint64_t> next_slot(TimeNs now) const;
+  // Whether `slot` is the first slot of a frame after the last beacon's own: a node acts in it
+  // only once that frame's beacon has arrived (the beacon then re-synchronises the clock on
+  // it, and the slot is no longer after the last beacon's), so that a node whose count runs
+  // ahead of a late beacon never transmits while the GW sends it. False before the first
+  // beacon and for a frame length of 0.
+  bool awaits_beacon(std::uint64_t slot) const {
+    return frame_length_slots_ != 0 && slot > sync_slot_ &&
+           (slot - sync_slot_) % frame_length_slots_ == 0;
+  }
+  // How many slots in [from, to) await their beacon (awaits_beacon).
+  std::uint64_t count_awaiting_beacon(std::uint64_t from, std::uint64_t to) const;
 
   // The loop the last received beacon scheduled in `slot`, if `slot` lies in that beacon's
   // frame and the beacon carried a schedule; no_loop for an unassigned slot.

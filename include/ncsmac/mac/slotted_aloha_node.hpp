@@ -4,7 +4,8 @@
 // (paper eq. AoISA), minimal at p = 1/N.
 //
 // Slot timing comes from the GW's beacons only (SlotStartTimer: beacons to broadcast_address;
-// a node that heard none never transmits; it counts on through lost beacons). There is no
+// a node that heard none never transmits; it counts on through lost beacons, and acts in a
+// frame's first slot only after that frame's beacon). There is no
 // ACK: a transmitted update leaves the buffer, the node cannot know whether it arrived. Under
 // LCFS the plant hands over a new update every T_s (= one slot), so the buffer is nearly
 // always full (paper: LCFS makes eq. AoISA hold, the node always sends the newest state).
@@ -56,8 +57,11 @@ class SlottedAlohaNode final : public NodeMac {
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
   // At a slot start (now ≥ next_wakeup()): with an update in the buffer, uses the slot's coin,
   // bernoulli(p) from the stream (drawn ahead, or now), and on success transmits buffer.pop()
-  // as one data frame (DataFrameSequencer); with an empty buffer it draws nothing. An early
-  // call does nothing.
+  // as one data frame (DataFrameSequencer); with an empty buffer it draws nothing. Slots that
+  // passed without the node acting (a frame's first slot whose beacon did not come, see
+  // SlotStartTimer; slots a late runtime let pass) spend their coins and send nothing: every
+  // slot that starts with an update in the buffer spends one coin, however the node is woken.
+  // An early call does nothing.
   void handle_timer(TimeNs now, MacActions& out) override;
   // With an update in the buffer: the start, on the beacon-learnt grid, of the slot whose coin
   // succeeded (or of the first slot whose coin is not drawn yet); nullopt before the first
@@ -78,6 +82,7 @@ class SlottedAlohaNode final : public NodeMac {
   // Slots that started with an empty buffer, counted up to the node's last call.
   std::uint64_t slots_without_update() const { return slots_without_update_; }
   std::uint64_t slots_skipped() const { return slots_.slots_skipped(); }
+  std::uint64_t slots_without_beacon() const { return slots_.slots_without_beacon(); }
   const UpdateBuffer& buffer() const { return buffer_; }
   const SlotClock& slot_clock() const { return slots_.clock(); }
 
@@ -95,6 +100,9 @@ class SlottedAlohaNode final : public NodeMac {
   // passes the failed slots.
   void draw_coins_ahead();
   void send(MacActions& out);
+  // The coins of `passed` slots handed over without acting in them (the first one's drawn
+  // ahead, if coin_ready_), with an update in the buffer: spent, nothing sent.
+  void spend_coins_of_passed_slots(std::uint64_t passed);
 
   SlotStartTimer slots_;
   // The coin of slots_.next_slot() was drawn and succeeded; only while the buffer holds an

@@ -4,21 +4,25 @@
 //          jitter, capture at 6 dB with node powers spread over 12 dB, no independent link
 //          loss (collisions were the lab's losses), unsynchronised sampling phases
 //   ideal  for theory checks: no loss, no jitter, no capture, no processing delay, control
-//          frames of 1 µs, a data frame fills the rest of its slot, aligned sampling phases
+//          frames of 1 µs, a data frame fills the rest of its slot (after the beacon or poll,
+//          and for ADRA the ACK, that share it), aligned sampling phases
 #pragma once
 
 #include <optional>
 #include <span>
 #include <string_view>
 
+#include "ncsmac/mac/protocol_spec.hpp"
 #include "ncsmac/sim/simulation_config.hpp"
 
 namespace ncsmac::sim {
 
 std::span<const std::string_view> preset_names();
 
-// Sets the medium, timing and phase fields of `config` for `name` and a slot of
-// `slot_duration`; false for an unknown name.
-bool apply_preset(std::string_view name, DurationNs slot_duration, SimulationConfig& config);
+// Sets the medium, timing and phase fields of `config` for `name` and the protocol it will run
+// (its slot duration; under "ideal", how many control frames share a slot with a data frame);
+// false for an unknown name.
+bool apply_preset(std::string_view name, const mac::ProtocolSpec& protocol,
+                  SimulationConfig& config);
 
 }  // namespace ncsmac::sim
