@@ -51,6 +51,29 @@ TEST(SlotClock, ResynchronisesOnTheNextBeacon) {
   EXPECT_EQ(clock.slot_at(411 * kMillisecond), 81u);
 }
 
+// Frames of 20 slots from a beacon of slot 40: slots 60, 80, ... are frames' first slots that
+// wait for their own beacon; slot 40 has its beacon, the others are inside frames.
+TEST(SlotClock, FramesFirstSlotsAfterTheLastBeaconAwaitTheirBeacon) {
+  SlotClock clock;
+  EXPECT_FALSE(clock.awaits_beacon(20));  // no beacon yet
+  clock.on_beacon(0, beacon(40));
+  EXPECT_FALSE(clock.awaits_beacon(40));
+  EXPECT_FALSE(clock.awaits_beacon(20));  // before the beacon's frame
+  EXPECT_FALSE(clock.awaits_beacon(59));
+  EXPECT_TRUE(clock.awaits_beacon(60));
+  EXPECT_FALSE(clock.awaits_beacon(61));
+  EXPECT_TRUE(clock.awaits_beacon(80));
+  EXPECT_EQ(clock.count_awaiting_beacon(40, 60), 0u);
+  EXPECT_EQ(clock.count_awaiting_beacon(40, 61), 1u);
+  EXPECT_EQ(clock.count_awaiting_beacon(60, 61), 1u);
+  EXPECT_EQ(clock.count_awaiting_beacon(61, 80), 0u);
+  EXPECT_EQ(clock.count_awaiting_beacon(0, 101), 3u);  // 60, 80, 100
+  EXPECT_EQ(clock.count_awaiting_beacon(90, 80), 0u);
+  clock.on_beacon(600 * kMillisecond, beacon(60));  // the beacon of slot 60 arrives
+  EXPECT_FALSE(clock.awaits_beacon(60));
+  EXPECT_TRUE(clock.awaits_beacon(80));
+}
+
 TEST(SlotClock, ScheduleOfTheLastBeaconsFrame) {
   SlotClock clock;
   Schedule schedule(20, no_loop);
