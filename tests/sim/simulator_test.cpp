@@ -175,6 +175,26 @@ TEST(SimulatorTheory, PureAlohaDeliveryRatioMatchesPhaseOverlapProbability) {
   }
 }
 
+// Nodes act in a frame's first slot only after its beacon, so on the lab preset (beacons
+// delayed by the GW's 0.5 ms + U[0, 1 ms] and 2.4 ms of airtime) no RR or slotted ALOHA node
+// sends while the GW sends a beacon. Without the rule RR lost 8.9 and SA 7.6 data frames per
+// 30 s repetition to half-duplex at N = 15 (docs/calibration.md); over these 3 × 30 s the
+// expected count without it is ≈ 25, so a single loss already means the rule is broken.
+TEST(Simulator, OnTheLabPresetNoSlottedNodeSendsOverABeacon) {
+  for (const char* name : {"round_robin", "slotted_aloha"}) {
+    SCOPED_TRACE(name);
+    const SimulationConfig config = make_config(15, spec_of(name), "lab", {"easy", "mid", "hard"});
+    std::uint64_t half_duplex = 0;
+    std::uint64_t delivered = 0;
+    for (const RunResult& run : run_repetitions(config, 3, 2)) {
+      for (const LoopResult& loop : run.loops) half_duplex += loop.half_duplex_losses;
+      delivered += run.deliveries;
+    }
+    EXPECT_GT(delivered, 3000u);
+    EXPECT_EQ(half_duplex, 0u);
+  }
+}
+
 // Per loop: nothing is delivered that was not sent, and every data frame that reached its end
 // has exactly one outcome at the GW; the frames still on the air (or queued behind the radio's
 // processing delay) when the last sample is taken have none yet, at most two per node here (one
