@@ -54,7 +54,7 @@ endfunction()
 find_package(Threads REQUIRED)
 find_package(SQLite3 REQUIRED)
 
-ncsmac_add_layer(theory SOURCES aoi_formulas.cpp)
+ncsmac_add_layer(theory SOURCES aoi_formulas.cpp scheduling_bound.cpp)
 
 ncsmac_add_layer(core
   SOURCES config_error.cpp linalg.cpp random_stream.cpp

@@ -1,0 +1,249 @@
+// scheduling_lower_bound against what schedules can reach: exactly round robin's cost for
+// identical loops (where the relaxation is tight), and never above the best periodic schedule
+// (exhaustive search) or the optimal policy (relative value iteration of the exact average-cost
+// problem) for small N, with reliable and unreliable links.
+//
+// The metric is the MSE of a scalar loop x[t+1] = a x[t] + w, w ~ N(0, 1), after Δ steps
+// without an update: f(Δ) = Σ_{j<Δ} a^{2j} (paper eq. MSEage with Σ_w = 1).
+#include "ncsmac/theory/scheduling_bound.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+namespace ncsmac::theory {
+namespace {
+
+std::vector<double> scalar_mse(double a, std::size_t ages) {
+  std::vector<double> f;
+  double sum = 0.0;
+  double power = 1.0;
+  for (std::size_t age = 1; age <= ages; ++age) {
+    sum += power;
+    power *= a * a;
+    f.push_back(sum);
+  }
+  return f;
+}
+
+BoundLoop loop(double a, std::size_t ages, double q = 1.0) {
+  return BoundLoop{scalar_mse(a, ages), q};
+}
+
+// The metric at age Δ ≥ 1, constant beyond the table (as the bound extends it).
+double metric(const BoundLoop& l, std::size_t age) {
+  return l.metric_by_age[std::min(age, l.metric_by_age.size()) - 1];
+}
+
+// Identical loops served in turn: each sees ages 1..N, so the mean is S(N)/N; no schedule does
+// better (by symmetry and convexity), and the bound reaches it.
+TEST(SchedulingBound, EqualsRoundRobinForIdenticalReliableLoops) {
+  for (const double a : {0.8, 1.2}) {
+    for (std::size_t n = 1; n <= 8; ++n) {
+      const std::vector<BoundLoop> loops(n, loop(a, 200));
+      double cumulative = 0.0;
+      for (std::size_t age = 1; age <= n; ++age) cumulative += metric(loops[0], age);
+      const SchedulingBound bound = scheduling_lower_bound(loops);
+      EXPECT_NEAR(bound.value, cumulative / static_cast<double>(n), 1e-9 * cumulative)
+          << "a = " << a << ", N = " << n;
+      EXPECT_NEAR(bound.attempts_per_slot, 1.0, 1e-9);
+      for (const double rate : bound.delivery_rates) {
+        EXPECT_NEAR(rate, 1.0 / static_cast<double>(n), 1e-12);
+      }
+    }
+  }
+}
+
+// The mean per-slot metric of the periodic schedule `sequence` (loop indices), reliable links:
+// a loop served at positions with cyclic gaps g_j pays Σ_j S(g_j) per period; a loop never
+// served pays its table's last value (the bound's extension) in every slot.
+double periodic_cost(const std::vector<BoundLoop>& loops, const std::vector<std::size_t>& sequence) {
+  const std::size_t period = sequence.size();
+  double total = 0.0;
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    std::vector<std::size_t> positions;
+    for (std::size_t t = 0; t < period; ++t) {
+      if (sequence[t] == i) positions.push_back(t);
+    }
+    if (positions.empty()) {
+      total += metric(loops[i], 1'000'000);
+      continue;
+    }
+    double per_period = 0.0;
+    for (std::size_t j = 0; j < positions.size(); ++j) {
+      const std::size_t next = j + 1 < positions.size() ? positions[j + 1] : positions[0] + period;
+      for (std::size_t age = 1; age <= next - positions[j]; ++age) per_period += metric(loops[i], age);
+    }
+    total += per_period / static_cast<double>(period);
+  }
+  return total / static_cast<double>(loops.size());
+}
+
+double best_periodic_cost(const std::vector<BoundLoop>& loops, std::size_t longest_period) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t period = 1; period <= longest_period; ++period) {
+    std::vector<std::size_t> sequence(period, 0);
+    while (true) {
+      best = std::min(best, periodic_cost(loops, sequence));
+      std::size_t k = 0;
+      while (k < period && ++sequence[k] == loops.size()) sequence[k++] = 0;
+      if (k == period) break;
+    }
+  }
+  return best;
+}
+
+// The optimal long-run mean per-slot metric of the exact problem: each slot the scheduler picks
+// one loop, whose attempt succeeds with probability q (its age is then 1 in the next slot);
+// every other age grows by one. Ages are capped at the tables' length M, beyond which the
+// metric is constant (the bound's extension), so the capped chain is the exact problem.
+// Relative value iteration on the aperiodic transform (stay put with probability 1/2).
+double optimal_cost(const std::vector<BoundLoop>& loops, std::size_t cap) {
+  const std::size_t n = loops.size();
+  std::size_t states = 1;
+  for (std::size_t i = 0; i < n; ++i) states *= cap;
+  std::vector<std::vector<std::size_t>> ages(states, std::vector<std::size_t>(n));
+  std::vector<double> cost(states, 0.0);
+  for (std::size_t s = 0; s < states; ++s) {
+    std::size_t rest = s;
+    for (std::size_t i = 0; i < n; ++i) {
+      ages[s][i] = rest % cap + 1;
+      rest /= cap;
+      cost[s] += metric(loops[i], ages[s][i]) / static_cast<double>(n);
+    }
+  }
+  const auto index = [&](const std::vector<std::size_t>& a) {
+    std::size_t s = 0;
+    for (std::size_t i = n; i-- > 0;) s = s * cap + (a[i] - 1);
+    return s;
+  };
+  // Successor of state s when loop `chosen` is served: delivered or not.
+  std::vector<std::vector<std::size_t>> delivered(states, std::vector<std::size_t>(n));
+  std::vector<std::vector<std::size_t>> missed(states, std::vector<std::size_t>(n));
+  for (std::size_t s = 0; s < states; ++s) {
+    for (std::size_t chosen = 0; chosen < n; ++chosen) {
+      std::vector<std::size_t> next(n);
+      for (std::size_t i = 0; i < n; ++i) next[i] = std::min(ages[s][i] + 1, cap);
+      missed[s][chosen] = index(next);
+      next[chosen] = 1;
+      delivered[s][chosen] = index(next);
+    }
+  }
+  std::vector<double> value(states, 0.0);
+  std::vector<double> updated(states);
+  double gain = 0.0;
+  for (int iteration = 0; iteration < 100'000; ++iteration) {
+    for (std::size_t s = 0; s < states; ++s) {
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t chosen = 0; chosen < n; ++chosen) {
+        const double q = loops[chosen].success_probability;
+        best = std::min(best, q * value[delivered[s][chosen]] + (1 - q) * value[missed[s][chosen]]);
+      }
+      updated[s] = 0.5 * value[s] + 0.5 * (cost[s] + best);
+    }
+    double low = std::numeric_limits<double>::infinity();
+    double high = -low;
+    for (std::size_t s = 0; s < states; ++s) {
+      low = std::min(low, updated[s] - value[s]);
+      high = std::max(high, updated[s] - value[s]);
+    }
+    const double reference = updated[0];
+    for (std::size_t s = 0; s < states; ++s) value[s] = updated[s] - reference;
+    gain = 0.5 * (low + high);
+    if (high - low < 1e-11 * std::max(1.0, std::abs(gain))) break;
+  }
+  return 2.0 * gain;  // the transform halves the gain
+}
+
+// Heterogeneous loops, reliable links: bound ≤ optimum ≤ best periodic schedule of period ≤ 8,
+// and the relaxation stays within 10 % of the optimum here (measured: printed).
+TEST(SchedulingBound, NeverAboveTheOptimumOrTheBestPeriodicSchedule) {
+  const std::size_t cap = 12;
+  const std::vector<std::vector<BoundLoop>> networks = {
+      {loop(0.8, cap), loop(1.2, cap)},
+      {loop(0.9, cap), loop(1.1, cap), loop(1.3, cap)},
+      {loop(0.5, cap), loop(0.5, cap), loop(1.25, cap)},
+  };
+  for (const auto& loops : networks) {
+    const double bound = scheduling_lower_bound(loops).value;
+    const double optimum = optimal_cost(loops, cap);
+    const double periodic = best_periodic_cost(loops, 8);
+    std::printf("N=%zu: bound %.6f, optimum %.6f, best periodic %.6f, bound/optimum %.4f\n",
+                loops.size(), bound, optimum, periodic, bound / optimum);
+    EXPECT_LE(bound, optimum * (1 + 1e-9));
+    EXPECT_LE(optimum, periodic * (1 + 1e-9));
+    EXPECT_GT(bound, 0.9 * optimum);
+  }
+}
+
+// Unreliable links: the budget counts attempts (rate / q); still below the optimum.
+TEST(SchedulingBound, CountsAttemptsOnUnreliableLinks) {
+  const std::size_t cap = 12;
+  const std::vector<BoundLoop> loops = {loop(0.9, cap, 0.6), loop(1.2, cap, 0.9),
+                                        loop(1.1, cap, 0.75)};
+  const SchedulingBound bound = scheduling_lower_bound(loops);
+  const double optimum = optimal_cost(loops, cap);
+  std::printf("unreliable N=3: bound %.6f, optimum %.6f, bound/optimum %.4f\n", bound.value,
+              optimum, bound.value / optimum);
+  EXPECT_LE(bound.value, optimum * (1 + 1e-9));
+  EXPECT_GT(bound.value, 0.8 * optimum);
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    EXPECT_LE(bound.delivery_rates[i], loops[i].success_probability + 1e-12);
+  }
+  // The same loops on perfect links can only be cheaper.
+  std::vector<BoundLoop> reliable = loops;
+  for (BoundLoop& l : reliable) l.success_probability = 1.0;
+  EXPECT_LT(scheduling_lower_bound(reliable).value, bound.value);
+}
+
+// Every price gives a valid bound, so a shorter table (ages beyond it priced at its last
+// value, lower than the truth for a growing metric) gives a lower or equal bound.
+TEST(SchedulingBound, AShorterTableGivesALowerBound) {
+  std::vector<BoundLoop> full;
+  std::vector<BoundLoop> short_tables;
+  for (const double a : {0.7, 0.95, 1.05, 1.15}) {
+    full.push_back(loop(a, 400));
+    short_tables.push_back(loop(a, 4));
+  }
+  EXPECT_LE(scheduling_lower_bound(short_tables).value, scheduling_lower_bound(full).value);
+  EXPECT_GT(scheduling_lower_bound(short_tables).value, 0.0);
+}
+
+// Many loops, one of them never worth serving within its table: the bound stays finite and its
+// rates respect the budget.
+TEST(SchedulingBound, ScalesToManyLoops) {
+  std::vector<BoundLoop> loops;
+  for (std::size_t i = 0; i < 1000; ++i) loops.push_back(loop(0.5 + 0.6 * double(i % 7) / 6, 3000));
+  const SchedulingBound bound = scheduling_lower_bound(loops);
+  EXPECT_TRUE(std::isfinite(bound.value));
+  EXPECT_NEAR(bound.attempts_per_slot, 1.0, 0.01);
+}
+
+TEST(SchedulingBound, RejectsBadTables) {
+  EXPECT_THROW(scheduling_lower_bound(std::vector<BoundLoop>{}), std::invalid_argument);
+  EXPECT_THROW(scheduling_lower_bound(std::vector<BoundLoop>{BoundLoop{{}, 1.0}}),
+               std::invalid_argument);
+  EXPECT_THROW(scheduling_lower_bound(std::vector<BoundLoop>{BoundLoop{{1.0, 0.5}, 1.0}}),
+               std::invalid_argument);  // decreasing
+  EXPECT_THROW(scheduling_lower_bound(std::vector<BoundLoop>{BoundLoop{{1.0, NAN}, 1.0}}),
+               std::invalid_argument);
+  EXPECT_THROW(scheduling_lower_bound(std::vector<BoundLoop>{BoundLoop{{1.0}, 0.0}}),
+               std::invalid_argument);
+  EXPECT_THROW(scheduling_lower_bound(std::vector<BoundLoop>{BoundLoop{{1.0}, 1.5}}),
+               std::invalid_argument);
+  try {
+    scheduling_lower_bound(std::vector<BoundLoop>{loop(1.0, 3), BoundLoop{{1.0, 2.0, 1.5}, 1.0}});
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("loop 2: metric at age 3"), std::string::npos)
+        << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace ncsmac::theory
