@@ -1,4 +1,4 @@
-add_executable(ncsmac main.cpp inspect_command.cpp protocols_command.cpp report_command.cpp
+add_executable(ncsmac main.cpp bound_command.cpp inspect_command.cpp protocols_command.cpp report_command.cpp
                run_command.cpp)
 target_link_libraries(ncsmac PRIVATE ncsmac_experiment CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(ncsmac ncsmac_version_header)

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <iostream>
 
+#include "bound_command.hpp"
 #include "command_exit.hpp"
 #include "inspect_command.hpp"
 #include "protocols_command.hpp"
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   ncsmac::cli::add_run_command(app);
   ncsmac::cli::add_report_command(app);
   ncsmac::cli::add_protocols_command(app);
+  ncsmac::cli::add_bound_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,7 +12,8 @@ namespace {
 // One loop's cumulative metric and the inner minimum of the dual at a price.
 class LoopTerm {
  public:
-  LoopTerm(const BoundLoop& loop, std::size_t index) : q_(loop.success_probability) {
+  LoopTerm(const BoundLoop& loop, std::size_t index, double attempts_per_slot)
+      : q_(loop.success_probability) {
     const std::string name = "scheduling_lower_bound: loop " + std::to_string(index + 1);
     if (loop.metric_by_age.empty()) throw std::invalid_argument(name + ": empty metric table");
     if (!(q_ > 0.0 && q_ <= 1.0)) {
@@ -20,6 +21,7 @@ class LoopTerm {
                                   std::to_string(q_));
     }
     cumulative_.reserve(loop.metric_by_age.size() + 1);
+    metric_.reserve(loop.metric_by_age.size());
     cumulative_.push_back(0.0);
     double previous = 0.0;
     for (std::size_t age = 0; age < loop.metric_by_age.size(); ++age) {
@@ -30,10 +32,15 @@ class LoopTerm {
                                     std::to_string(f));
       }
       previous = f;
+      // Where the sum overflows a double the table ends: ages beyond cost f(K) of the last
+      // age kept, still a lower bound.
+      if (!std::isfinite(cumulative_.back() + f)) break;
       cumulative_.push_back(cumulative_.back() + f);
+      metric_.push_back(f);
     }
-    // Gaps shorter than 1/q would ask for more than one attempt per slot of this loop.
-    shortest_gap_ = static_cast<std::size_t>(std::ceil(1.0 / q_ - 1e-12));
+    // The fastest delivery rate: once per slot, and no more attempts than fit a slot.
+    rate_limit_ = std::min(1.0, attempts_per_slot * q_);
+    shortest_gap_ = static_cast<std::size_t>(std::ceil(1.0 / rate_limit_ - 1e-12));
   }
 
   struct Choice {
@@ -62,15 +69,16 @@ class LoopTerm {
       const double cost = at_gap(lo, price);
       if (cost < best.cost) best = {cost, 1.0 / static_cast<double>(lo)};
     }
-    // x = q itself when 1/q is no whole gap: h is affine between 1/⌈1/q⌉ and 1/⌊1/q⌋.
-    if (q_ < 1.0) {
-      const double gap = 1.0 / q_;
+    // The rate limit itself when its gap is no whole number: h is affine between the whole
+    // gaps around it.
+    if (rate_limit_ < 1.0) {
+      const double gap = 1.0 / rate_limit_;
       const auto whole = static_cast<std::size_t>(std::floor(gap));
       if (whole >= 1 && whole < longest && gap > static_cast<double>(whole)) {
         const double interpolated =
             cumulative_[whole] + (gap - static_cast<double>(whole)) * metric(whole + 1);
-        const double cost = q_ * interpolated + price;
-        if (cost < best.cost) best = {cost, q_};
+        const double cost = rate_limit_ * interpolated + price * rate_limit_ / q_;
+        if (cost < best.cost) best = {cost, rate_limit_};
       }
     }
     return best;
@@ -79,24 +87,26 @@ class LoopTerm {
   double success_probability() const { return q_; }
 
  private:
-  double metric(std::size_t age) const { return cumulative_[age] - cumulative_[age - 1]; }
+  double metric(std::size_t age) const { return metric_[age - 1]; }
   double at_gap(std::size_t k, double price) const {
     return (cumulative_[k] + price / q_) / static_cast<double>(k);
   }
 
   double q_;
+  double rate_limit_ = 1.0;
   std::vector<double> cumulative_;  // S(0) = 0, S(1), …, S(K)
+  std::vector<double> metric_;      // f(1), …, f(K)
   std::size_t shortest_gap_ = 1;
 };
 
 struct DualPoint {
-  double value;     // Σ_i m_i(p) − p
-  double slope;     // Σ_i x_i / q_i − 1, a supergradient
+  double value;     // Σ_i m_i(p) − p c
+  double slope;     // Σ_i x_i / q_i − c, a supergradient
   std::vector<double> rates;
 };
 
-DualPoint dual_at(const std::vector<LoopTerm>& terms, double price) {
-  DualPoint point{-price, -1.0, {}};
+DualPoint dual_at(const std::vector<LoopTerm>& terms, double price, double attempts_per_slot) {
+  DualPoint point{-price * attempts_per_slot, -attempts_per_slot, {}};
   point.rates.reserve(terms.size());
   for (const LoopTerm& term : terms) {
     const LoopTerm::Choice choice = term.minimum(price);
@@ -109,34 +119,40 @@ DualPoint dual_at(const std::vector<LoopTerm>& terms, double price) {
 
 }  // namespace
 
-SchedulingBound scheduling_lower_bound(std::span<const BoundLoop> loops) {
+SchedulingBound scheduling_lower_bound(std::span<const BoundLoop> loops,
+                                       double attempts_per_slot) {
   if (loops.empty()) throw std::invalid_argument("scheduling_lower_bound: no loops");
+  if (!(attempts_per_slot > 0.0 && std::isfinite(attempts_per_slot))) {
+    throw std::invalid_argument("scheduling_lower_bound: attempts_per_slot must be > 0, got " +
+                                std::to_string(attempts_per_slot));
+  }
   std::vector<LoopTerm> terms;
   terms.reserve(loops.size());
-  for (std::size_t i = 0; i < loops.size(); ++i) terms.emplace_back(loops[i], i);
+  for (std::size_t i = 0; i < loops.size(); ++i) terms.emplace_back(loops[i], i, attempts_per_slot);
+  const double c = attempts_per_slot;
   const auto n = static_cast<double>(loops.size());
 
   SchedulingBound bound;
-  DualPoint low = dual_at(terms, 0.0);
+  DualPoint low = dual_at(terms, 0.0, c);
   if (low.slope <= 0.0) {  // the budget does not bind: every loop at its fastest rate
     bound.value = low.value / n;
-    bound.attempts_per_slot = low.slope + 1.0;
+    bound.attempts_per_slot = low.slope + c;
     bound.delivery_rates = std::move(low.rates);
     return bound;
   }
   // The dual is concave in p: bracket the p where its supergradient changes sign, then bisect.
   double lo = 0.0;
   double hi = 1.0;
-  DualPoint high = dual_at(terms, hi);
+  DualPoint high = dual_at(terms, hi, c);
   while (high.slope > 0.0 && std::isfinite(2.0 * hi)) {
     lo = hi;
     low = std::move(high);
     hi *= 2.0;
-    high = dual_at(terms, hi);
+    high = dual_at(terms, hi, c);
   }
   for (int iteration = 0; iteration < 200 && hi - lo > 1e-15 * hi; ++iteration) {
     const double mid = 0.5 * (lo + hi);
-    DualPoint at_mid = dual_at(terms, mid);
+    DualPoint at_mid = dual_at(terms, mid, c);
     if (at_mid.slope > 0.0) {
       lo = mid;
       low = std::move(at_mid);

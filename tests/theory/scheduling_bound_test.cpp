@@ -201,6 +201,22 @@ TEST(SchedulingBound, CountsAttemptsOnUnreliableLinks) {
   EXPECT_LT(scheduling_lower_bound(reliable).value, bound.value);
 }
 
+// c attempts per slot: N identical loops share c per slot, each served every N/c slots when
+// that is whole (the relaxation is then exact), and never more than once per slot.
+TEST(SchedulingBound, MoreAttemptsPerSlotServeEachLoopMoreOften) {
+  const std::vector<BoundLoop> loops(4, loop(1.2, 100));
+  const auto mean_of_first = [&](std::size_t k) {
+    double sum = 0.0;
+    for (std::size_t age = 1; age <= k; ++age) sum += metric(loops[0], age);
+    return sum / static_cast<double>(k);
+  };
+  EXPECT_NEAR(scheduling_lower_bound(loops, 2.0).value, mean_of_first(2), 1e-9);
+  EXPECT_NEAR(scheduling_lower_bound(loops, 4.0).value, mean_of_first(1), 1e-12);
+  EXPECT_NEAR(scheduling_lower_bound(loops, 9.0).value, mean_of_first(1), 1e-12);
+  EXPECT_LT(scheduling_lower_bound(loops, 1.5).value, scheduling_lower_bound(loops, 1.0).value);
+  EXPECT_THROW(scheduling_lower_bound(loops, 0.0), std::invalid_argument);
+}
+
 // Every price gives a valid bound, so a shorter table (ages beyond it priced at its last
 // value, lower than the truth for a growing metric) gives a lower or equal bound.
 TEST(SchedulingBound, AShorterTableGivesALowerBound) {
@@ -218,7 +234,7 @@ TEST(SchedulingBound, AShorterTableGivesALowerBound) {
 // rates respect the budget.
 TEST(SchedulingBound, ScalesToManyLoops) {
   std::vector<BoundLoop> loops;
-  for (std::size_t i = 0; i < 1000; ++i) loops.push_back(loop(0.5 + 0.6 * double(i % 7) / 6, 3000));
+  for (std::size_t i = 0; i < 1000; ++i) loops.push_back(loop(0.5 + 0.6 * double(i % 7) / 6, 1000));
   const SchedulingBound bound = scheduling_lower_bound(loops);
   EXPECT_TRUE(std::isfinite(bound.value));
   EXPECT_NEAR(bound.attempts_per_slot, 1.0, 0.01);

@@ -43,9 +43,13 @@ struct SchedulingBound {
   double attempts_per_slot = 0.0;
 };
 
-// The bound for `loops` (at least one). std::invalid_argument naming the loop (1-based) and
-// the age for a table that is empty, not finite, negative or decreasing, or a success
-// probability outside (0, 1].
-SchedulingBound scheduling_lower_bound(std::span<const BoundLoop> loops);
+// The bound for `loops` (at least one) when the channel fits `attempts_per_slot` attempts in a
+// slot (1 for a beacon schedule and for polling where a poll and its answer fill a slot; about
+// T_s / round trip for polling with shorter frames); a loop is delivered at most once per slot
+// (its age cannot fall below 1). std::invalid_argument naming the loop (1-based) and the age for
+// a table that is empty, not finite, negative or decreasing, a success probability outside
+// (0, 1], or attempts_per_slot not positive and finite.
+SchedulingBound scheduling_lower_bound(std::span<const BoundLoop> loops,
+                                       double attempts_per_slot = 1.0);
 
 }  // namespace ncsmac::theory
