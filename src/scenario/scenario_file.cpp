@@ -11,7 +11,7 @@ namespace ncsmac {
 namespace {
 
 const std::vector<std::string> kTopLevelKeys = {"scenario", "loop_class", "network", "protocol",
-                                                "timing",   "medium",     "run"};
+                                                "timing",   "medium",     "run",     "sweep"};
 const std::vector<std::string> kScenarioKeys = {"name", "description"};
 const std::vector<std::string> kLoopClassKeys = {"builtin",    "A",         "B",
                                                  "sigma",      "Q",         "R",
@@ -121,7 +121,9 @@ LoopClass read_loop_class(TomlReader& reader, const std::string& name) {
 ScenarioFile load_scenario_file(const std::string& file) {
   const toml::table root = parse_toml_file(file);
   TomlReader top(root, file, "");
-  for (const char* section : {"network", "protocol", "timing", "medium", "run"}) top.accept(section);
+  for (const char* section : {"network", "protocol", "timing", "medium", "run", "sweep"}) {
+    top.accept(section);
+  }
   ScenarioFile scenario = read_scenario_file(top, file);
   top.finish(kTopLevelKeys);
   return scenario;

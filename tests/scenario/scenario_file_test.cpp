@@ -40,6 +40,16 @@ TEST(ScenarioFile, PaperLoopsFileHasTheFiveClassesInFileOrder) {
   EXPECT_EQ(s.name, "paper-loops");
 }
 
+// Every file in experiments/ loads for inspection, its run sections and [sweep] left unread
+// (`ncsmac inspect` on a swept scenario once failed on "sweep: unknown key").
+TEST(ScenarioFile, EveryExperimentFileLoadsWithItsSweep) {
+  for (const char* name : {"contention_free", "random_access", "adra_threshold", "pendulum"}) {
+    const ScenarioFile s = load_scenario_file(std::string(NCSMAC_SOURCE_DIR) +
+                                              "/experiments/paper/" + name + ".toml");
+    EXPECT_FALSE(s.loop_classes.empty()) << name;
+  }
+}
+
 TEST(ScenarioFile, PhysicalPendulumIsTheExactZeroOrderHold) {
   const ScenarioFile s =
       load_scenario_file(std::string(NCSMAC_SOURCE_DIR) + "/experiments/paper/loops.toml");
