@@ -14,6 +14,19 @@ option(NCSMAC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(NCSMAC_TESTS "Build the tests" ON)
 option(NCSMAC_BENCHMARKS "Build the benchmarks" ON)
 option(NCSMAC_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz-decode)" OFF)
+option(NCSMAC_PYTHON "Build the Python module (python/, pybind11; not with the sanitizers)" ON)
+if(NCSMAC_SANITIZE)
+  set(NCSMAC_PYTHON OFF)  # an instrumented module would need the sanitizer runtime preloaded
+endif()
+if(NCSMAC_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the layers link into a shared module
+  # Debian's interpreter (its numpy and pytest), not another python3 earlier on PATH.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.10 CONFIG REQUIRED)
+endif()
 
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)
@@ -28,6 +41,9 @@ find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(apps/ncsmac)
+if(NCSMAC_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(NCSMAC_TESTS)
   enable_testing()
