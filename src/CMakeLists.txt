@@ -9,6 +9,7 @@
 #   ncsmac_scenario   <- sim, toml++      scenario files
 #   ncsmac_store      <- sim, SQLite      the result store
 #   ncsmac_experiment <- scenario, store  sweeps on a pool of threads
+#   ncsmac_testbed    <- mac, medium      the real-time testbed's processes over UDP (Asio)
 #
 # The build enforces the layering: each layer's headers sit alone under an include root of
 # their own (a link in the build tree, layers/<layer>/ncsmac/<layer>), and a target sees only
@@ -96,3 +97,15 @@ target_include_directories(ncsmac_store PRIVATE ${PROJECT_BINARY_DIR}/include)
 ncsmac_add_layer(experiment
   SOURCES point_record.cpp progress_text.cpp repetitions.cpp task_runner.cpp
   LINKS ncsmac_scenario ncsmac_store Threads::Threads)
+
+# Standalone Asio (Debian's libasio-dev: headers only) and spdlog (libspdlog-dev).
+find_package(spdlog REQUIRED)
+find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
+ncsmac_add_layer(testbed
+  SOURCES air_envelope.cpp air_process.cpp airtime_model.cpp app_protocol.cpp
+          controller_process.cpp gateway_process.cpp node_radio_process.cpp plant_process.cpp
+          port_layout.cpp radio_transmitter.cpp real_time_timer.cpp sequence_gaps.cpp
+          testbed_clock.cpp testbed_setup.cpp timing_samples.cpp udp_endpoint.cpp virtual_air.cpp
+  LINKS ncsmac_mac ncsmac_medium spdlog::spdlog Threads::Threads)
+target_include_directories(ncsmac_testbed SYSTEM PUBLIC ${ASIO_INCLUDE_DIR})
+target_compile_definitions(ncsmac_testbed PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)

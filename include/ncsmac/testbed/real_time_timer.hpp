@@ -1,0 +1,40 @@
+// A one-shot timer at a scenario time (TestbedClock), on an Asio steady_timer: arming it again
+// replaces the armed time. When it fires it records its lateness (steady-clock ns after the
+// wanted time) and calls the handler with the scenario time it fired at.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+
+#include <asio/io_context.hpp>
+#include <asio/steady_timer.hpp>
+
+#include "ncsmac/core/time.hpp"
+#include "ncsmac/testbed/testbed_clock.hpp"
+#include "ncsmac/testbed/timing_samples.hpp"
+
+namespace ncsmac::testbed {
+
+class RealTimeTimer {
+ public:
+  using Handler = std::function<void(TimeNs now)>;
+
+  RealTimeTimer(asio::io_context& io, const TestbedClock& clock, TimingSamples& lateness,
+                Handler handler);
+
+  // Fires at scenario time `at` (at once when it passed); replaces an armed time.
+  void arm(TimeNs at);
+  void cancel();
+  std::optional<TimeNs> armed() const { return armed_; }
+
+ private:
+  asio::steady_timer timer_;
+  const TestbedClock& clock_;
+  TimingSamples& lateness_;
+  Handler handler_;
+  std::optional<TimeNs> armed_;
+  std::uint64_t generation_ = 0;
+};
+
+}  // namespace ncsmac::testbed

@@ -1,0 +1,85 @@
+// The virtual air without I/O: the simulator's packet-level medium (medium/medium.hpp) fed
+// with frames as they arrive in real time. A frame begins when the air hears it and ends one
+// airtime later; at its end every radio that decodes it, by the medium's rules (half-duplex,
+// collisions with capture, link loss, Gilbert–Elliott), gets it: every radio but the sender
+// for a broadcast frame, the destination alone otherwise, as in the simulator. The links are
+// set as the simulator sets them (default link, rx_power_spread_db draw, loop uplinks), so a
+// frame's fate depends on the same random keys.
+//
+// It also measures each node's slot-start error against the gateway's beacon clock: a data
+// frame's start, less the processing delay its radio added on purpose, against the nearest
+// slot start of the grid the last beacon set (the beacon's end plus whole slots, where a node
+// synchronises, mac/slot_clock.hpp).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "ncsmac/core/time.hpp"
+#include "ncsmac/mac/frame.hpp"
+#include "ncsmac/medium/medium.hpp"
+#include "ncsmac/testbed/testbed_setup.hpp"
+#include "ncsmac/testbed/timing_samples.hpp"
+
+namespace ncsmac::testbed {
+
+// What the simulator counts per loop at the gateway (sim::LoopResult), for data frames.
+struct AirLoopCounters {
+  std::uint64_t transmissions = 0;
+  std::uint64_t deliveries = 0;
+  std::uint64_t collisions = 0;
+  std::uint64_t link_losses = 0;
+  std::uint64_t half_duplex_losses = 0;
+};
+
+struct AirDelivery {
+  std::uint16_t receiver = 0;  // 0 the gateway, i loop i's node
+  DurationNs airtime = 0;       // the frame's, as its sender gave it
+  mac::Frame frame;
+};
+
+class VirtualAir {
+ public:
+  explicit VirtualAir(const TestbedSetup& setup);
+
+  // Radio `sender` (0..N) puts `frame` on the air, heard at `now`, for `airtime`. A start
+  // that would go before the medium allows (the sender's previous frame has not ended on the
+  // air's clock, or an earlier frame already began later) is moved to the earliest allowed
+  // time and counted in clamped_starts(). std::out_of_range for a sender above N.
+  void begin(TimeNs now, std::uint16_t sender, DurationNs airtime, DurationNs added_delay,
+             const mac::Frame& frame);
+  // When the next frame on the air ends, or nullopt.
+  std::optional<TimeNs> next_end() const;
+  // Appends the deliveries of every frame that ended at or before `now`, in end order.
+  void finish(TimeNs now, std::vector<AirDelivery>& out);
+
+  const AirLoopCounters& loop_counters(mac::LoopId loop) const { return loops_.at(loop - 1); }
+  std::uint64_t transmissions() const { return transmissions_; }
+  std::uint64_t clamped_starts() const { return clamped_; }
+  // |error| of every data frame sent while the nodes had a beacon grid, in scenario ns.
+  const TimingSamples& slot_start_errors() const { return slot_errors_; }
+
+ private:
+  struct OnAir {
+    medium::TransmissionId id;
+    TimeNs end;
+    DurationNs airtime;
+    std::uint16_t sender;
+    mac::Frame frame;
+  };
+  std::size_t radio_count_;
+  medium::Medium medium_;
+  std::vector<OnAir> on_air_;  // the frames begun and not yet finished
+  std::vector<AirLoopCounters> loops_;
+  std::uint64_t transmissions_ = 0;
+  std::uint64_t clamped_ = 0;
+  TimeNs latest_start_ = 0;
+  std::vector<TimeNs> busy_until_;
+  std::optional<TimeNs> grid_origin_;  // end of the last beacon: a slot start on the grid
+  DurationNs slot_ns_ = 0;
+  TimingSamples slot_errors_;
+  std::uint64_t frames_since_forget_ = 0;
+};
+
+}  // namespace ncsmac::testbed

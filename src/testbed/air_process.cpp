@@ -1,0 +1,73 @@
+#include "ncsmac/testbed/air_process.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "ncsmac/testbed/air_envelope.hpp"
+
+namespace ncsmac::testbed {
+
+AirProcess::AirProcess(asio::io_context& io, const TestbedSetup& setup, const TestbedClock& clock,
+                       const PortLayout& ports, const asio::ip::address& address)
+    : clock_(clock),
+      ports_(ports),
+      air_(setup),
+      sequences_(setup.loop_count() + 1, 0),
+      socket_(io, address, ports.air(), [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
+      timer_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs now) { on_end(now); }) {
+  report_.role = "air";
+  for (const char* counter : {"frames_heard", "datagrams_rejected", "datagrams_lost", "datagrams_reordered"}) {
+    report_.counters[counter] = 0;
+  }
+}
+
+void AirProcess::on_datagram(std::span<const std::uint8_t> datagram) {
+  const TimeNs now = clock_.now();
+  const AirDecodeResult decoded = decode_air_envelope(datagram);
+  const auto* envelope = std::get_if<AirEnvelope>(&decoded);
+  if (envelope == nullptr || envelope->direction != AirDirection::to_air ||
+      envelope->radio >= sequences_.size() || now < 0) {
+    ++report_.counters["datagrams_rejected"];
+    return;
+  }
+  gaps_.observe(envelope->radio, envelope->sequence);
+  report_.counters["datagrams_lost"] = gaps_.lost();
+  report_.counters["datagrams_reordered"] = gaps_.late();
+  ++report_.counters["frames_heard"];
+  air_.begin(now, envelope->radio, envelope->airtime_ns, envelope->added_delay_ns, envelope->frame);
+  if (const std::optional<TimeNs> end = air_.next_end()) timer_.arm(*end);
+}
+
+void AirProcess::on_end(TimeNs now) {
+  deliveries_.clear();
+  air_.finish(now, deliveries_);
+  for (const AirDelivery& delivery : deliveries_) {
+    AirEnvelope envelope;
+    envelope.direction = AirDirection::from_air;
+    envelope.radio = delivery.receiver;
+    envelope.sequence = sequences_[delivery.receiver]++;
+    envelope.airtime_ns = delivery.airtime;
+    envelope.frame = delivery.frame;
+    socket_.send(ports_.radio_or_gateway(delivery.receiver), encode(envelope));
+  }
+  if (const std::optional<TimeNs> end = air_.next_end()) timer_.arm(*end);
+}
+
+ProcessReport AirProcess::report() const {
+  ProcessReport report = report_;
+  report.counters["transmissions"] = air_.transmissions();
+  report.counters["clamped_starts"] = air_.clamped_starts();
+  TimingSamples& slot = report.timings[timing::slot_start_error];
+  for (const std::int64_t error : air_.slot_start_errors().samples()) slot.add(clock_.real_ns(error));
+  for (std::size_t loop = 1; loop < sequences_.size(); ++loop) {
+    const AirLoopCounters& c = air_.loop_counters(static_cast<mac::LoopId>(loop));
+    const std::string prefix = "loop" + std::to_string(loop) + ".";
+    report.counters[prefix + "transmissions"] = c.transmissions;
+    report.counters[prefix + "deliveries"] = c.deliveries;
+    report.counters[prefix + "collisions"] = c.collisions;
+    report.counters[prefix + "link_losses"] = c.link_losses;
+    report.counters[prefix + "half_duplex_losses"] = c.half_duplex_losses;
+  }
+  return report;
+}
+
+}  // namespace ncsmac::testbed

@@ -1,0 +1,94 @@
+#include "ncsmac/testbed/node_radio_process.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "ncsmac/core/random_stream.hpp"
+#include "ncsmac/testbed/air_envelope.hpp"
+#include "ncsmac/testbed/app_protocol.hpp"
+
+namespace ncsmac::testbed {
+namespace {
+
+// SequenceGaps keys: app messages by type, air envelopes by sending radio above them.
+constexpr std::uint64_t kAirKeyOffset = 1 << 8;
+
+}  // namespace
+
+NodeRadioProcess::NodeRadioProcess(asio::io_context& io, const TestbedSetup& setup,
+                                   const TestbedClock& clock, const PortLayout& ports,
+                                   const asio::ip::address& address, mac::LoopId loop)
+    : clock_(clock),
+      loop_(loop),
+      factory_(setup.protocol, mac::MacNetwork{setup.loop_count(), setup.sample_period}),
+      // The simulator's node stream: (seed, mac_node, loop, repetition).
+      mac_(factory_.make_node(loop, RandomStream(setup.seed, StreamPurpose::mac_node, loop, setup.repetition))),
+      socket_(io, address, ports.radio(loop), [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
+      transmitter_(io, setup, clock, socket_, ports.air(), loop, report_.timings["transmit_lateness"]),
+      timer_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs now) {
+        mac_->handle_timer(now, actions_);
+        after_call(now);
+      }) {
+  report_.role = "radio";
+  report_.loop = loop;
+  for (const char* counter : {"samples", "frames_received", "datagrams_rejected", "datagrams_lost",
+                              "datagrams_reordered"}) {
+    report_.counters[counter] = 0;
+  }
+  after_call(clock_.now() < 0 ? 0 : clock_.now());
+}
+
+void NodeRadioProcess::on_datagram(std::span<const std::uint8_t> datagram) {
+  const TimeNs now = clock_.now();
+  if (now < 0) return;  // before the epoch nothing runs (the machines start at time 0)
+  if (const AppDecodeResult app = decode_app_message(datagram); const auto* sample = std::get_if<AppMessage>(&app)) {
+    if (sample->type != AppMessageType::sample || sample->loop_id != loop_) {
+      ++report_.counters["datagrams_rejected"];
+      return;
+    }
+    gaps_.observe(static_cast<std::uint64_t>(sample->type), sample->sequence);
+    ++report_.counters["samples"];
+    mac::Data update;
+    update.loop_id = loop_;
+    update.update_sequence = update_sequence_++;
+    update.generation_step = sample->step;
+    update.state.assign(sample->values.begin(), sample->values.end());
+    // false: the wakeup is unchanged and nothing was asked (mac/node_mac.hpp).
+    if (mac_->handle_update(now, update, actions_)) after_call(now);
+  } else if (const AirDecodeResult air = decode_air_envelope(datagram);
+             const auto* envelope = std::get_if<AirEnvelope>(&air)) {
+    if (envelope->direction != AirDirection::from_air) {
+      ++report_.counters["datagrams_rejected"];
+      return;
+    }
+    gaps_.observe(kAirKeyOffset + envelope->radio, envelope->sequence);
+    ++report_.counters["frames_received"];
+    mac_->handle_frame(now, envelope->frame, actions_);
+    after_call(now);
+  } else {
+    ++report_.counters["datagrams_rejected"];
+  }
+  report_.counters["datagrams_lost"] = gaps_.lost();
+  report_.counters["datagrams_reordered"] = gaps_.late();
+}
+
+void NodeRadioProcess::after_call(TimeNs now) {
+  for (const mac::Frame& frame : actions_.transmit) transmitter_.transmit(now, frame);
+  actions_.clear();
+  const std::optional<TimeNs> wake = mac_->next_wakeup();
+  if (wake) {
+    timer_.arm(*wake);
+  } else {
+    timer_.cancel();
+  }
+}
+
+ProcessReport NodeRadioProcess::report() const {
+  ProcessReport report = report_;
+  const mac::MacStats& stats = mac_->stats();
+  report.counters["mac_data_frames_sent"] = stats.data_frames_sent;
+  report.counters["mac_frames_rejected"] = stats.frames_rejected;
+  report.counters["air_frames_sent"] = transmitter_.frames_sent();
+  return report;
+}
+
+}  // namespace ncsmac::testbed

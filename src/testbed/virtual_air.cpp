@@ -1,0 +1,111 @@
+#include "ncsmac/testbed/virtual_air.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <variant>
+
+#include "ncsmac/core/random_stream.hpp"
+
+namespace ncsmac::testbed {
+namespace {
+
+// The simulator's stream of node i's received power: (seed, medium, 2'000'000 + i, repetition).
+constexpr std::uint64_t kPowerStreamOffset = 2'000'000;
+
+}  // namespace
+
+VirtualAir::VirtualAir(const TestbedSetup& setup)
+    : radio_count_(setup.loop_count() + 1),
+      medium_(setup.medium, setup.loop_count() + 1, setup.seed, setup.repetition),
+      loops_(setup.loop_count()),
+      busy_until_(setup.loop_count() + 1, 0) {
+  // As the simulator sets the links: the spread of received powers, then each loop's uplink.
+  if (setup.rx_power_spread_db > 0.0) {
+    for (std::size_t i = 1; i < radio_count_; ++i) {
+      RandomStream power(setup.seed, StreamPurpose::medium, kPowerStreamOffset + i, setup.repetition);
+      medium::LinkModel link = setup.medium.default_link;
+      link.rx_power_dbm += (power.uniform01() - 0.5) * setup.rx_power_spread_db;
+      medium_.set_link(static_cast<medium::RadioId>(i), 0, link);
+    }
+  }
+  for (std::size_t i = 1; i < radio_count_; ++i) {
+    if (setup.loops[i - 1].uplink) medium_.set_link(static_cast<medium::RadioId>(i), 0, *setup.loops[i - 1].uplink);
+  }
+}
+
+void VirtualAir::begin(TimeNs now, std::uint16_t sender, DurationNs airtime, DurationNs added_delay,
+                       const mac::Frame& frame) {
+  if (sender >= radio_count_) throw std::out_of_range("virtual air: no radio " + std::to_string(sender));
+  // The medium takes starts in order and one frame per radio at a time; datagrams from two
+  // processes may arrive a few µs out of that order.
+  TimeNs start = std::max({now, latest_start_, busy_until_[sender]});
+  if (start != now) ++clamped_;
+  const medium::TransmissionId id = medium_.begin_with_airtime(start, sender, airtime);
+  latest_start_ = start;
+  busy_until_[sender] = medium_.end_time(id);
+  ++transmissions_;
+  if (const auto* beacon = std::get_if<mac::Beacon>(&frame.payload); beacon != nullptr && sender == 0) {
+    grid_origin_ = medium_.end_time(id);
+    slot_ns_ = static_cast<DurationNs>(beacon->slot_duration_us) * kMicrosecond;
+  } else if (std::holds_alternative<mac::Data>(frame.payload) && sender != 0) {
+    ++loops_[sender - 1].transmissions;
+    if (grid_origin_ && slot_ns_ > 0) {
+      const double offset = static_cast<double>(start - added_delay - *grid_origin_);
+      const double slots = std::round(offset / static_cast<double>(slot_ns_));
+      slot_errors_.add(static_cast<std::int64_t>(std::fabs(offset - slots * static_cast<double>(slot_ns_))));
+    }
+  }
+  on_air_.push_back(OnAir{id, medium_.end_time(id), airtime, sender, frame});
+}
+
+std::optional<TimeNs> VirtualAir::next_end() const {
+  if (on_air_.empty()) return std::nullopt;
+  return std::min_element(on_air_.begin(), on_air_.end(),
+                          [](const OnAir& a, const OnAir& b) { return a.end < b.end; })
+      ->end;
+}
+
+void VirtualAir::finish(TimeNs now, std::vector<AirDelivery>& out) {
+  for (;;) {
+    auto ended = std::min_element(on_air_.begin(), on_air_.end(),
+                                  [](const OnAir& a, const OnAir& b) { return a.end < b.end; });
+    if (ended == on_air_.end() || ended->end > now) break;
+    const OnAir frame = std::move(*ended);
+    on_air_.erase(ended);
+    const mac::NodeAddress destination = frame.frame.header.destination;
+    if (destination == mac::broadcast_address) {
+      for (std::size_t r = 0; r < radio_count_; ++r) {
+        const auto receiver = static_cast<std::uint16_t>(r);
+        if (receiver == frame.sender) continue;
+        if (medium_.outcome(frame.id, receiver) == medium::Reception::received) out.push_back({receiver, frame.airtime, frame.frame});
+      }
+    } else if (destination < radio_count_ && destination != frame.sender) {
+      const medium::Reception reception = medium_.outcome(frame.id, destination);
+      if (destination == 0 && std::holds_alternative<mac::Data>(frame.frame.payload)) {
+        AirLoopCounters& counters = loops_[frame.sender - 1];
+        switch (reception) {
+          case medium::Reception::received:
+            ++counters.deliveries;
+            break;
+          case medium::Reception::collision:
+            ++counters.collisions;
+            break;
+          case medium::Reception::link_loss:
+            ++counters.link_losses;
+            break;
+          case medium::Reception::half_duplex:
+            ++counters.half_duplex_losses;
+            break;
+        }
+      }
+      if (reception == medium::Reception::received) out.push_back({destination, frame.airtime, frame.frame});
+    }
+    if (++frames_since_forget_ >= 1024 && on_air_.empty()) {
+      frames_since_forget_ = 0;
+      medium_.forget_before(frame.end);
+    }
+  }
+}
+
+}  // namespace ncsmac::testbed
