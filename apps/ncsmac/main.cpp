@@ -8,6 +8,7 @@
 #include "protocols_command.hpp"
 #include "report_command.hpp"
 #include "run_command.hpp"
+#include "testbed_commands.hpp"
 #include "ncsmac/core/config_error.hpp"
 #include "ncsmac/version.hpp"
 
@@ -19,6 +20,12 @@ int main(int argc, char** argv) {
   ncsmac::cli::add_run_command(app);
   ncsmac::cli::add_report_command(app);
   ncsmac::cli::add_protocols_command(app);
+  ncsmac::cli::add_testbed_command(app);
+  ncsmac::cli::add_plant_command(app);
+  ncsmac::cli::add_controller_command(app);
+  ncsmac::cli::add_radio_command(app);
+  ncsmac::cli::add_gateway_command(app);
+  ncsmac::cli::add_air_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

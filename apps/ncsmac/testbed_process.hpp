@@ -1,0 +1,56 @@
+// What the testbed's process subcommands (`plant`, `controller`, `radio`, `gateway`, `air`)
+// share: their options, and the run of one process: load the scenario (with --set), build its
+// TestbedSetup for --repetition, bind its port from --base-port, run its Asio loop from the
+// epoch until it is done, SIGINT/SIGTERM, or a safety deadline (the run's length plus 10 s, so
+// that no process outlives an orchestrator that died), then write its report (JSON) to
+// --report, or to stdout without one. Logs go to stderr by spdlog, warnings only by default.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <asio/io_context.hpp>
+#include <asio/ip/address.hpp>
+
+#include "ncsmac/testbed/port_layout.hpp"
+#include "ncsmac/testbed/process_report.hpp"
+#include "ncsmac/testbed/testbed_clock.hpp"
+#include "ncsmac/testbed/testbed_setup.hpp"
+
+namespace ncsmac::cli {
+
+struct TestbedProcessOptions {
+  std::string file;
+  std::vector<std::string> overrides;
+  std::uint64_t repetition = 0;
+  std::int64_t epoch_ns = 0;  // steady-clock ns; 0: now + 0.2 s (a process run by hand)
+  double time_scale = 1.0;
+  std::uint16_t base_port = 0;
+  std::string address;  // empty: loopback
+  mac::LoopId loop = 0;
+  std::string report_file;
+  std::string log_level = "warn";
+};
+
+// What a role builds once everything is known: its process, started; `done` ends the run.
+struct TestbedProcessContext {
+  asio::io_context& io;
+  const testbed::TestbedSetup& setup;
+  const testbed::TestbedClock& clock;
+  const testbed::PortLayout& ports;
+  const asio::ip::address& address;
+  mac::LoopId loop;
+  std::function<void()> done;
+};
+using ProcessReportFn = std::function<testbed::ProcessReport()>;
+using MakeProcess = std::function<ProcessReportFn(const TestbedProcessContext& context)>;
+
+// Adds subcommand `name` with the shared options (and --loop when `per_loop`).
+void add_testbed_process_command(CLI::App& app, const std::string& name, const std::string& description,
+                                 bool per_loop, MakeProcess make);
+
+}  // namespace ncsmac::cli
