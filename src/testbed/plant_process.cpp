@@ -10,7 +10,6 @@ PlantProcess::PlantProcess(asio::io_context& io, const TestbedSetup& setup, cons
                            const PortLayout& ports, const asio::ip::address& address, mac::LoopId loop,
                            std::function<void()> done)
     : setup_(setup),
-      clock_(clock),
       ports_(ports),
       loop_(loop),
       done_(std::move(done)),
@@ -19,7 +18,6 @@ PlantProcess::PlantProcess(asio::io_context& io, const TestbedSetup& setup, cons
              RandomStream(setup.seed, StreamPurpose::plant_noise, loop, setup.repetition),
              Vector::Zero(setup.loop(loop).system.state_dim())),
       applied_(Vector::Zero(setup.loop(loop).system.input_dim())),
-      received_(Vector::Zero(setup.loop(loop).system.input_dim())),
       socket_(io, address, ports.plant(loop), [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
       timer_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs now) { on_instant(now); }) {
   report_.role = "plant";
@@ -36,13 +34,14 @@ void PlantProcess::on_instant(TimeNs now) {
   const Step t = next_step_;
   if (t > 0) {
     // u[t − 1], or the actuation rule: hold the last applied input.
-    if (received_valid_) {
-      applied_ = received_;
+    const auto input = received_.find(t - 1);
+    if (input != received_.end()) {
+      applied_ = input->second;
       ++report_.counters["inputs_applied"];
     } else {
       ++report_.counters["inputs_missed"];
     }
-    received_valid_ = false;
+    received_.erase(received_.begin(), received_.upper_bound(t - 1));
     plant_.advance(applied_);
   }
   AppMessage message;
@@ -79,12 +78,14 @@ void PlantProcess::on_datagram(std::span<const std::uint8_t> datagram) {
   report_.counters["datagrams_lost"] = gaps_.lost();
   report_.counters["datagrams_reordered"] = gaps_.late();
   // The instant that applies u[s] is s + 1; next_step_ is the next instant.
-  if (message->step != next_step_ - 1) {
-    if (message->step < next_step_ - 1) ++report_.counters["inputs_late"];
+  if (message->step < next_step_ - 1) {
+    ++report_.counters["inputs_late"];
     return;
   }
-  for (Eigen::Index k = 0; k < m; ++k) received_(k) = message->values[static_cast<std::size_t>(k)];
-  received_valid_ = true;
+  if (message->step >= setup_.step_count) return;
+  Vector u(m);
+  for (Eigen::Index k = 0; k < m; ++k) u(k) = message->values[static_cast<std::size_t>(k)];
+  received_.insert_or_assign(message->step, std::move(u));
 }
 
 ProcessReport PlantProcess::report() const { return report_; }

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 
 #include "ncsmac/control/plant.hpp"
 #include "ncsmac/testbed/app_protocol.hpp"
@@ -39,15 +40,15 @@ class PlantProcess {
   void on_datagram(std::span<const std::uint8_t> datagram);
 
   const TestbedSetup& setup_;
-  const TestbedClock& clock_;
   const PortLayout& ports_;
   mac::LoopId loop_;
   std::function<void()> done_;
   ProcessReport report_;
   Plant plant_;
   Vector applied_;              // the input applied at the last advance
-  Vector received_;             // u[step − 1], when it arrived in time
-  bool received_valid_ = false;
+  // Inputs received for steps ≥ next_step_ − 1, by step: the controller's u[t] may arrive
+  // just before or just after this plant's instant t (both run on the same instants).
+  std::map<Step, Vector> received_;
   Step next_step_ = 0;          // the step the next instant samples
   std::uint32_t sample_sequence_ = 0, truth_sequence_ = 0;
   SequenceGaps gaps_;
