@@ -1,0 +1,24 @@
+# tests/testbed: the testbed layer's codecs, counters and the virtual air without sockets, then
+# (testbed.realtime_*) short real-time runs of the whole testbed through the CLI.
+ncsmac_add_test_program(testbed_tests TEST_PREFIX "testbed." LINKS ncsmac_testbed
+  SOURCES
+  air_envelope_test.cpp
+  app_protocol_test.cpp
+  port_layout_test.cpp
+  sequence_gaps_test.cpp
+  testbed_clock_test.cpp
+  timing_samples_test.cpp
+  virtual_air_test.cpp
+)
+
+# RR and pMEF at N = 4 through `ncsmac testbed` (real processes over loopback UDP, time scale
+# 2), against `ncsmac run` of the same scenario; check_realtime.py states the bands.
+set(paper_cf ${PROJECT_SOURCE_DIR}/experiments/paper/contention_free.toml)
+foreach(protocol round_robin pmef)
+  add_test(NAME testbed.realtime_${protocol}_agrees_with_the_simulator
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_realtime.py $<TARGET_FILE:ncsmac> ${paper_cf}
+            ${protocol} ${CMAKE_CURRENT_BINARY_DIR}/realtime_${protocol})
+  # Real time: each test runs ~14 processes; two at once would compete for the 2 cores.
+  set_tests_properties(testbed.realtime_${protocol}_agrees_with_the_simulator PROPERTIES
+    TIMEOUT 60 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "testbed agrees with the simulator")
+endforeach()

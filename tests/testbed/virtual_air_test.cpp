@@ -1,0 +1,111 @@
+// VirtualAir without sockets: time is driven by hand. Unless a test says otherwise: two scalar
+// loops, the medium's defaults (250 kbit/s, 192 µs preamble and turnaround, 6 dB capture, no
+// loss, every link at -60 dBm), frames of 1 ms given by the caller.
+#include "ncsmac/testbed/virtual_air.hpp"
+
+#include <gtest/gtest.h>
+
+#include "ncsmac/control/loop_catalogue.hpp"
+
+namespace ncsmac::testbed {
+namespace {
+
+constexpr DurationNs kAirtime = kMillisecond;
+
+TestbedSetup two_loops() {
+  TestbedSetup setup;
+  for (int k = 0; k < 2; ++k) {
+    const LoopClass easy = builtin_loop_class("easy");
+    setup.loops.push_back(TestbedLoop{"easy", easy.system, design_lqr(easy.system), std::nullopt});
+  }
+  return setup;
+}
+
+mac::Frame data_from(mac::LoopId loop) {
+  mac::Data data;
+  data.loop_id = loop;
+  data.state = {1.0};
+  return mac::Frame{mac::MacHeader{0, mac::node_address(loop), mac::gateway_address}, data};
+}
+
+mac::Frame beacon(std::uint32_t slot_us) {
+  mac::Beacon b;
+  b.frame_length_slots = 20;
+  b.slot_duration_us = slot_us;
+  return mac::Frame{mac::MacHeader{0, mac::gateway_address, mac::broadcast_address}, b};
+}
+
+TEST(VirtualAir, AFrameReachesItsDestinationAtItsEndOnly) {
+  VirtualAir air(two_loops());
+  air.begin(1000, 1, kAirtime, 0, data_from(1));
+  ASSERT_EQ(air.next_end(), 1000 + kAirtime);
+  std::vector<AirDelivery> out;
+  air.finish(1000 + kAirtime - 1, out);
+  EXPECT_TRUE(out.empty());
+  air.finish(1000 + kAirtime, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].receiver, 0);
+  EXPECT_EQ(out[0].airtime, kAirtime);
+  EXPECT_EQ(out[0].frame, data_from(1));
+  EXPECT_EQ(air.loop_counters(1).transmissions, 1u);
+  EXPECT_EQ(air.loop_counters(1).deliveries, 1u);
+  EXPECT_FALSE(air.next_end().has_value());
+}
+
+TEST(VirtualAir, OverlappingEqualPowerFramesCollide) {
+  VirtualAir air(two_loops());
+  air.begin(0, 1, kAirtime, 0, data_from(1));
+  air.begin(500 * kMicrosecond, 2, kAirtime, 0, data_from(2));  // after the first's preamble
+  std::vector<AirDelivery> out;
+  air.finish(2 * kMillisecond, out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(air.loop_counters(1).collisions, 1u);
+  EXPECT_EQ(air.loop_counters(2).collisions, 1u);
+  EXPECT_EQ(air.transmissions(), 2u);
+}
+
+TEST(VirtualAir, ABeaconReachesEveryNodeButNotItsSender) {
+  VirtualAir air(two_loops());
+  air.begin(0, 0, kAirtime, 0, beacon(10'000));
+  std::vector<AirDelivery> out;
+  air.finish(kAirtime, out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].receiver, 1);
+  EXPECT_EQ(out[1].receiver, 2);
+}
+
+TEST(VirtualAir, ASecondFrameOfOneSenderWaitsForItsFirstOnTheAir) {
+  VirtualAir air(two_loops());
+  air.begin(0, 1, kAirtime, 0, data_from(1));
+  air.begin(kAirtime / 2, 1, kAirtime, 0, data_from(1));  // its datagram overtook the first's end
+  EXPECT_EQ(air.clamped_starts(), 1u);
+  std::vector<AirDelivery> out;
+  air.finish(2 * kAirtime, out);
+  EXPECT_EQ(out.size(), 2u);
+}
+
+// The grid of the last beacon starts at its end (where nodes synchronise) and has the
+// beacon's slots; the radio's deliberate delay is not an error.
+TEST(VirtualAir, SlotStartErrorIsAgainstTheLastBeaconsGrid) {
+  VirtualAir air(two_loops());
+  air.begin(0, 0, kAirtime, 0, beacon(10'000));
+  std::vector<AirDelivery> out;
+  air.finish(kAirtime, out);
+  // Slot 2 of the grid starts at 1 ms + 20 ms; sent 300 µs late, 200 µs of them on purpose.
+  air.begin(21 * kMillisecond + 300 * kMicrosecond, 1, kAirtime, 200 * kMicrosecond, data_from(1));
+  // 40 µs before slot 4's start.
+  air.begin(41 * kMillisecond - 40 * kMicrosecond, 2, kAirtime, 0, data_from(2));
+  const std::vector<std::int64_t>& errors = air.slot_start_errors().samples();
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[0], 100 * kMicrosecond);
+  EXPECT_EQ(errors[1], 40 * kMicrosecond);
+}
+
+TEST(VirtualAir, NoSlotStartErrorWithoutABeacon) {
+  VirtualAir air(two_loops());
+  air.begin(0, 1, kAirtime, 0, data_from(1));
+  EXPECT_EQ(air.slot_start_errors().size(), 0u);
+}
+
+}  // namespace
+}  // namespace ncsmac::testbed
