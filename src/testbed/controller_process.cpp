@@ -20,7 +20,7 @@ ControllerProcess::ControllerProcess(asio::io_context& io, const TestbedSetup& s
       metrics_(setup.window),
       socket_(io, address, ports.controller(loop), [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
       timer_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs now) { on_instant(now); }),
-      give_up_(io, clock, report_.timings["give_up_lateness"], [this](TimeNs) { finish(); }) {
+      give_up_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs) { finish(); }) {
   report_.role = "controller";
   report_.loop = loop;
   report_.timings[timing::sample_to_controller];

@@ -40,7 +40,7 @@ GatewayProcess::GatewayProcess(asio::io_context& io, const TestbedSetup& setup, 
         mac_->handle_timer(now, actions_);
         after_call(now);
       }),
-      starter_(io, clock, report_.timings["start_lateness"], [this](TimeNs now) {
+      starter_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs now) {
         mac_->start(now, actions_);
         after_call(now);
       }) {

@@ -6,19 +6,20 @@
 Runs `ncsmac testbed` (N = 4, 4 s of scenario time at --time-scale 2: 2 s of real time, one
 repetition) and `ncsmac run` of the same scenario (20 repetitions), both into result stores,
 and checks from the stores:
-  - the testbed delivered updates: deliveries >= 75 % of the simulator's mean;
-  - its mean AoI lies within 25 % of the simulator's mean, its mean MSE within 35 % and its
+  - the testbed delivered updates: deliveries >= 65 % of the simulator's mean;
+  - its mean AoI lies within 30 % of the simulator's mean, its mean MSE within 40 % and its
     mean LQG cost within 50 %;
   - the timing report is stored: timer lateness of every role, the sampling-to-controller
     delay, and the slot-start error (beacon protocols) or the poll round trip (polling).
 Why these bands: the testbed's one repetition is compared with the simulator's mean, and one
 repetition of these 330 evaluated steps spreads by about 3 % (AoI) and 12 % (LQG cost) in
 the simulator (one standard deviation over 20 repetitions); on top, every exchange in real
-time costs 0.1-1 ms of UDP and scheduling latency on the shared 2-core machine (measured:
-pMEF makes about 9 % fewer polls per second than simulated, and its mean AoI is about 8 %
-higher). The bands are about three times those gaps, wide enough for a loaded machine and
+time costs 0.1-1 ms of UDP and scheduling latency on the shared 2-core machine, twice as
+much against the scenario's durations at time scale 2 (measured: pMEF completes 14 % fewer
+polls than simulated and its mean AoI is 12 % higher; RR, whose slots do not wait for
+answers, agrees within 2 %). The bands are about twice those gaps, for a loaded machine, and
 narrow enough to fail for a broken runtime (a controller that never gets updates has an AoI
-of about 330, one that gets every other one about twice the simulator's).
+of about 330; one that gets every other update, about twice the simulator's).
 """
 import os
 import sqlite3
@@ -54,13 +55,13 @@ def means(db):
 
 testbed, sim = means(testbed_db), means(sim_db)
 failures = []
-for kpi, band in (("mean_aoi", 0.25), ("mean_mse", 0.35), ("mean_lqg_cost", 0.50)):
+for kpi, band in (("mean_aoi", 0.30), ("mean_mse", 0.40), ("mean_lqg_cost", 0.50)):
     ratio = testbed[kpi] / sim[kpi]
     print(f"{kpi}: testbed {testbed[kpi]:.4g}, simulator {sim[kpi]:.4g} (ratio {ratio:.3f}, band ±{band:.0%})")
     if abs(ratio - 1) > band:
         failures.append(kpi)
 print(f"deliveries: testbed {testbed['deliveries']:.0f}, simulator {sim['deliveries']:.1f}")
-if not testbed["deliveries"] >= 0.75 * sim["deliveries"]:
+if not testbed["deliveries"] >= 0.65 * sim["deliveries"]:
     failures.append("deliveries")
 
 timing = dict(sqlite3.connect(testbed_db).execute(
