@@ -163,8 +163,12 @@ RepetitionRun run_repetition(const TestbedOptions& options, const std::vector<st
     if (g_stop_requested) {
       children.stop_all(std::chrono::milliseconds(2000));
       if (terminal) std::cerr << '\n';
-      throw CommandExit{130, "interrupted; every testbed process was stopped. Repetitions done before are stored; "
-                             "the same command resumes."};
+      throw CommandExit{130, options.database.empty()
+                                 ? std::string("interrupted; every testbed process was stopped and nothing was "
+                                               "stored (run with --db FILE to keep repetitions and resume)")
+                                 : fmt::format("interrupted; every testbed process was stopped. The repetitions "
+                                               "done before are in {}; the same command resumes.",
+                                               options.database)};
     }
     if (const Child* failed = children.failed()) {
       const std::string name = failed->name;

@@ -22,3 +22,10 @@ foreach(protocol round_robin pmef)
   set_tests_properties(testbed.realtime_${protocol}_agrees_with_the_simulator PROPERTIES
     TIMEOUT 60 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "testbed agrees with the simulator")
 endforeach()
+
+# Malformed datagrams on every process's socket, and Ctrl-C during a run.
+add_test(NAME testbed.processes_reject_bad_datagrams_and_stop_cleanly
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_process_faults.py $<TARGET_FILE:ncsmac> ${paper_cf}
+          ${CMAKE_CURRENT_BINARY_DIR}/process_faults)
+set_tests_properties(testbed.processes_reject_bad_datagrams_and_stop_cleanly PROPERTIES
+  TIMEOUT 90 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "every process rejected bad datagrams and stopped cleanly")
