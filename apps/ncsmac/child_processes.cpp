@@ -1,18 +1,21 @@
 #include "child_processes.hpp"
 
-#include <csignal>
 #include <fmt/format.h>
 #include <spawn.h>
-#include <stdexcept>
 #include <sys/wait.h>
-#include <thread>
 #include <unistd.h>
+
+#include <csignal>
+#include <stdexcept>
+#include <thread>
 
 extern char** environ;
 
 namespace ncsmac::cli {
 
-ChildProcesses::~ChildProcesses() { stop_all(std::chrono::milliseconds(2000)); }
+ChildProcesses::~ChildProcesses() {
+  stop_all(std::chrono::milliseconds(2000));
+}
 
 std::size_t ChildProcesses::start(const std::string& name, const std::string& program,
                                   const std::vector<std::string>& arguments) {
@@ -23,7 +26,8 @@ std::size_t ChildProcesses::start(const std::string& name, const std::string& pr
   argv.push_back(nullptr);
   pid_t pid = -1;
   const int error = posix_spawn(&pid, program.c_str(), nullptr, nullptr, argv.data(), environ);
-  if (error != 0) throw std::runtime_error(fmt::format("cannot start {} ({}): error {}", name, program, error));
+  if (error != 0)
+    throw std::runtime_error(fmt::format("cannot start {} ({}): error {}", name, program, error));
   children_.push_back(Child{name, pid, true, 0});
   return children_.size() - 1;
 }

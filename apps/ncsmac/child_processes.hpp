@@ -3,9 +3,10 @@
 // period for one that does not stop).
 #pragma once
 
+#include <sys/types.h>
+
 #include <chrono>
 #include <string>
-#include <sys/types.h>
 #include <vector>
 
 namespace ncsmac::cli {
@@ -27,7 +28,8 @@ class ChildProcesses {
 
   // Starts `program` with `arguments` (argv[1..]); std::runtime_error naming `name` if it
   // cannot. Returns its index.
-  std::size_t start(const std::string& name, const std::string& program, const std::vector<std::string>& arguments);
+  std::size_t start(const std::string& name, const std::string& program,
+                    const std::vector<std::string>& arguments);
   // Notes which children ended, without blocking.
   void poll();
   bool running(std::size_t index) const { return children_[index].running; }

@@ -1,6 +1,7 @@
 #include "process_report_json.hpp"
 
 #include <fmt/format.h>
+
 #include <stdexcept>
 
 namespace ncsmac::cli {
@@ -33,16 +34,17 @@ testbed::ProcessReport report_from_json(const nlohmann::json& json, const std::s
       testbed::TimingSamples& into = report.timings[name];
       for (const auto& ns : samples) into.add(ns.get<std::int64_t>());
     }
-    for (const auto& [name, count] : json.at("counters").items()) report.counters[name] = count.get<std::uint64_t>();
+    for (const auto& [name, count] : json.at("counters").items())
+      report.counters[name] = count.get<std::uint64_t>();
     if (json.contains("kpis")) {
       const nlohmann::json& k = json.at("kpis");
       // NaN (no step in the window) is written as null.
       const auto number = [&](const char* key) {
         return k.at(key).is_null() ? std::nan("") : k.at(key).get<double>();
       };
-      report.kpis = KpiMeans{number("mean_aoi"), number("mean_mse"), number("mean_nmse"),
-                             number("mean_estimation_error_sq"), number("mean_lqg_cost"),
-                             k.at("max_aoi").get<Step>()};
+      report.kpis = KpiMeans{number("mean_aoi"),      number("mean_mse"),
+                             number("mean_nmse"),     number("mean_estimation_error_sq"),
+                             number("mean_lqg_cost"), k.at("max_aoi").get<Step>()};
     }
     return report;
   } catch (const nlohmann::json::exception& e) {

@@ -3,21 +3,21 @@
 // a controller and a plant (one process each, as in the paper's lab), hands them one epoch,
 // waits until every plant and controller has run the scenario's steps, stops the rest, and
 // stores the repetition in the same result store as `ncsmac run --db`.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <asio/io_context.hpp>
+#include <asio/ip/udp.hpp>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <random>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
-
-#include <asio/io_context.hpp>
-#include <asio/ip/udp.hpp>
 
 #include "child_processes.hpp"
 #include "command_exit.hpp"
@@ -55,7 +55,9 @@ struct TestbedOptions {
 
 std::atomic<bool> g_stop_requested{false};
 
-extern "C" void request_testbed_stop(int) { g_stop_requested = true; }
+extern "C" void request_testbed_stop(int) {
+  g_stop_requested = true;
+}
 
 // Time for every child to start and bind before scenario time 0.
 constexpr std::chrono::milliseconds kStartMargin{400};
@@ -80,18 +82,21 @@ std::uint16_t free_base_port(const asio::ip::address& address, std::size_t loops
                     static_cast<std::uint32_t>(testbed::TestbedClock::steady_now_ns()));
   const std::size_t size = 2 + 3 * loops;
   for (int attempt = 0; attempt < 100; ++attempt) {
-    const auto base = static_cast<std::uint16_t>(20000 + pick() % static_cast<std::uint32_t>(40000 - size));
+    const auto base =
+        static_cast<std::uint16_t>(20000 + pick() % static_cast<std::uint32_t>(40000 - size));
     bool free = true;
     for (std::size_t k = 0; k < size && free; ++k) {
       asio::ip::udp::socket socket(io);
       std::error_code error;
       socket.open(address.is_v4() ? asio::ip::udp::v4() : asio::ip::udp::v6(), error);
-      if (!error) socket.bind(asio::ip::udp::endpoint(address, static_cast<std::uint16_t>(base + k)), error);
+      if (!error)
+        socket.bind(asio::ip::udp::endpoint(address, static_cast<std::uint16_t>(base + k)), error);
       free = !error;
     }
     if (free) return base;
   }
-  throw std::runtime_error(fmt::format("no {} free UDP ports in a row on {}", size, address.to_string()));
+  throw std::runtime_error(
+      fmt::format("no {} free UDP ports in a row on {}", size, address.to_string()));
 }
 
 struct RepetitionRun {
@@ -99,9 +104,11 @@ struct RepetitionRun {
   TestbedTiming timing;
 };
 
-RepetitionRun run_repetition(const TestbedOptions& options, const std::vector<std::string>& assignments,
-                             const RunScenario& scenario, std::uint64_t repetition, const std::string& label,
-                             std::size_t repetitions_total, std::size_t repetitions_done) {
+RepetitionRun run_repetition(const TestbedOptions& options,
+                             const std::vector<std::string>& assignments,
+                             const RunScenario& scenario, std::uint64_t repetition,
+                             const std::string& label, std::size_t repetitions_total,
+                             std::size_t repetitions_done) {
   const testbed::TestbedSetup setup = testbed_setup(scenario, repetition);
   const std::size_t n = setup.loop_count();
   const asio::ip::address address = testbed::endpoint_address(options.address);
@@ -109,9 +116,10 @@ RepetitionRun run_repetition(const TestbedOptions& options, const std::vector<st
   const fs::path dir = fs::path(options.work_dir) / fmt::format("rep{}-{}", repetition, getpid());
   fs::create_directories(dir);
   const auto processes = static_cast<int>(2 + 3 * n);
-  const std::int64_t epoch =
-      testbed::TestbedClock::steady_now_ns() +
-      std::chrono::duration_cast<std::chrono::nanoseconds>(kStartMargin + processes * kStartMarginPerProcess).count();
+  const std::int64_t epoch = testbed::TestbedClock::steady_now_ns() +
+                             std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 kStartMargin + processes * kStartMarginPerProcess)
+                                 .count();
   const testbed::TestbedClock clock(epoch, options.time_scale);
 
   std::vector<std::string> common{options.file};
@@ -119,10 +127,11 @@ RepetitionRun run_repetition(const TestbedOptions& options, const std::vector<st
     common.push_back("--set");
     common.push_back(a);
   }
-  for (const std::string& a : {std::string("--repetition"), std::to_string(repetition), std::string("--epoch-ns"),
-                               std::to_string(epoch), std::string("--time-scale"), fmt::format("{}", options.time_scale),
-                               std::string("--base-port"), std::to_string(base), std::string("--log-level"),
-                               options.log_level}) {
+  for (const std::string& a :
+       {std::string("--repetition"), std::to_string(repetition), std::string("--epoch-ns"),
+        std::to_string(epoch), std::string("--time-scale"), fmt::format("{}", options.time_scale),
+        std::string("--base-port"), std::to_string(base), std::string("--log-level"),
+        options.log_level}) {
     common.push_back(a);
   }
   if (!options.address.empty()) {
@@ -145,7 +154,8 @@ RepetitionRun run_repetition(const TestbedOptions& options, const std::vector<st
       args.push_back(std::to_string(loop));
     }
     report_files.push_back(report);
-    const std::size_t index = children.start(loop ? fmt::format("{} {}", role, loop) : role, program, args);
+    const std::size_t index =
+        children.start(loop ? fmt::format("{} {}", role, loop) : role, program, args);
     if (role == "plant" || role == "controller") finite.push_back(index);
   };
   start("air", 0);
@@ -163,33 +173,39 @@ RepetitionRun run_repetition(const TestbedOptions& options, const std::vector<st
     if (g_stop_requested) {
       children.stop_all(std::chrono::milliseconds(2000));
       if (terminal) std::cerr << '\n';
-      throw CommandExit{130, options.database.empty()
-                                 ? std::string("interrupted; every testbed process was stopped and nothing was "
-                                               "stored (run with --db FILE to keep repetitions and resume)")
-                                 : fmt::format("interrupted; every testbed process was stopped. The repetitions "
-                                               "done before are in {}; the same command resumes.",
-                                               options.database)};
+      throw CommandExit{
+          130, options.database.empty()
+                   ? std::string("interrupted; every testbed process was stopped and nothing was "
+                                 "stored (run with --db FILE to keep repetitions and resume)")
+                   : fmt::format("interrupted; every testbed process was stopped. The repetitions "
+                                 "done before are in {}; the same command resumes.",
+                                 options.database)};
     }
     if (const Child* failed = children.failed()) {
       const std::string name = failed->name;
       const int status = failed->status;
       children.stop_all(std::chrono::milliseconds(2000));
-      throw std::runtime_error(fmt::format("testbed process {} failed ({}); see its messages above", name,
-                                           WIFEXITED(status) ? fmt::format("exit status {}", WEXITSTATUS(status))
-                                                             : fmt::format("signal {}", WTERMSIG(status))));
+      throw std::runtime_error(
+          fmt::format("testbed process {} failed ({}); see its messages above", name,
+                      WIFEXITED(status) ? fmt::format("exit status {}", WEXITSTATUS(status))
+                                        : fmt::format("signal {}", WTERMSIG(status))));
     }
-    if (std::none_of(finite.begin(), finite.end(), [&](std::size_t k) { return children.running(k); })) break;
+    if (std::none_of(finite.begin(), finite.end(),
+                     [&](std::size_t k) { return children.running(k); }))
+      break;
     if (std::chrono::steady_clock::now() > end_by) {
       children.stop_all(std::chrono::milliseconds(2000));
-      throw std::runtime_error("a plant or controller did not end within 10 s of the run's end; all were stopped");
+      throw std::runtime_error(
+          "a plant or controller did not end within 10 s of the run's end; all were stopped");
     }
     const auto now = std::chrono::steady_clock::now();
     if (terminal && now - last_print > std::chrono::milliseconds(200)) {
       last_print = now;
       const double scenario_s = std::max(0.0, to_seconds(clock.now()));
       std::cerr << fmt::format("\r{}repetition {}/{}: {:.1f} of {:.1f} s (scenario time)   ",
-                               label.empty() ? "" : label + ": ", repetitions_done + 1, repetitions_total,
-                               std::min(scenario_s, to_seconds(run_ns)), to_seconds(run_ns))
+                               label.empty() ? "" : label + ": ", repetitions_done + 1,
+                               repetitions_total, std::min(scenario_s, to_seconds(run_ns)),
+                               to_seconds(run_ns))
                 << std::flush;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -197,15 +213,17 @@ RepetitionRun run_repetition(const TestbedOptions& options, const std::vector<st
   children.stop_all(std::chrono::milliseconds(5000));
   if (terminal) std::cerr << '\n';
   if (const Child* failed = children.failed()) {
-    throw std::runtime_error(fmt::format("testbed process {} did not stop cleanly (status {})", failed->name, failed->status));
+    throw std::runtime_error(fmt::format("testbed process {} did not stop cleanly (status {})",
+                                         failed->name, failed->status));
   }
   std::vector<testbed::ProcessReport> reports;
   RepetitionRun run;
   for (const fs::path& file : report_files) {
     std::ifstream in(file);
-    if (!in) throw std::runtime_error(fmt::format("{}: the process wrote no report", file.string()));
+    if (!in)
+      throw std::runtime_error(fmt::format("{}: the process wrote no report", file.string()));
     reports.push_back(report_from_json(nlohmann::json::parse(in), file.string()));
-    run.timing.add(reports.back());
+    run.timing.add(reports.back(), clock.real_ns(setup.sample_period));
   }
   run.result = testbed_run_result(setup, reports);
   fs::remove_all(dir);
@@ -216,7 +234,8 @@ void run_testbed(const TestbedOptions& given) {
   TestbedOptions options = given;
   const bool own_work_dir = options.work_dir.empty();
   if (own_work_dir) {
-    options.work_dir = (fs::temp_directory_path() / fmt::format("ncsmac-testbed-{}", getpid())).string();
+    options.work_dir =
+        (fs::temp_directory_path() / fmt::format("ncsmac-testbed-{}", getpid())).string();
   }
   const testbed::TestbedClock check(0, options.time_scale);  // the time scale's check
   const Sweep sweep = load_sweep(options.file, options.overrides);
@@ -228,7 +247,8 @@ void run_testbed(const TestbedOptions& given) {
     points.emplace_back(point, load_run_scenario(options.file, assignments));
   }
   const RunScenario& first = points.front().second;
-  experiment = store::ExperimentRecord{first.file.name, first.file.description, options.file, read_text(options.file),
+  experiment = store::ExperimentRecord{first.file.name,   first.file.description,
+                                       options.file,      read_text(options.file),
                                        options.overrides, first.simulation.seed};
   store::ResultStore store(options.database.empty() ? ":memory:" : options.database, experiment);
 
@@ -257,13 +277,16 @@ void run_testbed(const TestbedOptions& given) {
         ++done;
         continue;
       }
-      RepetitionRun run = run_repetition(options, assignments, scenario, r, point.label, total_repetitions, done);
-      store.add_repetition(point.index, run.result, {scenario.trace_steps.first, scenario.trace_steps.last});
+      RepetitionRun run =
+          run_repetition(options, assignments, scenario, r, point.label, total_repetitions, done);
+      store.add_repetition(point.index, run.result,
+                           {scenario.trace_steps.first, scenario.trace_steps.last});
       store_timing(store, point.index, r, run.timing);
       total.merge(run.timing);
       ++done;
       if (!options.quiet) {
-        const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        const double elapsed_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         std::cerr << experiment::progress_text(done, total_repetitions, elapsed_s, false) << '\n';
       }
     }
@@ -271,28 +294,44 @@ void run_testbed(const TestbedOptions& given) {
   if (own_work_dir) fs::remove_all(options.work_dir);
   print_store_report(store, false, std::cout);
   print_timing_report(total, std::cout);
+  for (const auto& [name, count] : total.counters) {
+    if (name.ends_with(".overloaded_timers") && count > 0) {
+      std::cerr << fmt::format(
+          "warning: overload: {} timers of {} fired more than one sampling period late; this "
+          "run did not keep real time (see the timing report)\n",
+          count, name.substr(0, name.find('.')));
+    }
+  }
 }
 
 }  // namespace
 
 void add_testbed_command(CLI::App& app) {
   auto options = std::make_shared<TestbedOptions>();
-  CLI::App* command = app.add_subcommand(
-      "testbed", "Run a scenario on the real-time testbed: one process per plant, controller and radio over local UDP");
-  command->add_option("file", options->file, "Scenario file (TOML), as for `ncsmac run`")->required();
+  CLI::App* command = app.add_subcommand("testbed",
+                                         "Run a scenario on the real-time testbed: one process per "
+                                         "plant, controller and radio over local UDP");
+  command->add_option("file", options->file, "Scenario file (TOML), as for `ncsmac run`")
+      ->required();
   command->add_option("--set", options->overrides, "Override a scenario value: dotted.key=value")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  command->add_option("--db", options->database,
-                      "Store every repetition in this SQLite file (the format of `ncsmac run --db`)");
-  command->add_option("--time-scale", options->time_scale,
-                      "Run scenario time S >= 1 times faster than real time: every duration of the scenario "
-                      "(T_s, slot, airtime, poll timeout, delays) lasts 1/S in real time; the KPIs are in scenario time");
-  command->add_option("--address", options->address,
-                      "IP address every process binds (default 127.0.0.1; anything else must be asked for)");
-  command->add_option("--log-level", options->log_level, "The processes' spdlog level (default warn)")
+  command->add_option(
+      "--db", options->database,
+      "Store every repetition in this SQLite file (the format of `ncsmac run --db`)");
+  command->add_option(
+      "--time-scale", options->time_scale,
+      "Run scenario time S >= 1 times faster than real time: every duration of the scenario "
+      "(T_s, slot, airtime, poll timeout, delays) lasts 1/S in real time; the KPIs are in scenario "
+      "time");
+  command->add_option(
+      "--address", options->address,
+      "IP address every process binds (default 127.0.0.1; anything else must be asked for)");
+  command
+      ->add_option("--log-level", options->log_level, "The processes' spdlog level (default warn)")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
-  command->add_option("--work-dir", options->work_dir, "Where the processes write their reports (default: a temporary directory)");
+  command->add_option("--work-dir", options->work_dir,
+                      "Where the processes write their reports (default: a temporary directory)");
   command->add_flag("--quiet", options->quiet, "No progress output");
   command->callback([options] { run_testbed(*options); });
 }

@@ -7,14 +7,13 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <asio/io_context.hpp>
+#include <asio/ip/address.hpp>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <asio/io_context.hpp>
-#include <asio/ip/address.hpp>
 
 #include "ncsmac/testbed/port_layout.hpp"
 #include "ncsmac/testbed/process_report.hpp"
@@ -50,7 +49,7 @@ using ProcessReportFn = std::function<testbed::ProcessReport()>;
 using MakeProcess = std::function<ProcessReportFn(const TestbedProcessContext& context)>;
 
 // Adds subcommand `name` with the shared options (and --loop when `per_loop`).
-void add_testbed_process_command(CLI::App& app, const std::string& name, const std::string& description,
-                                 bool per_loop, MakeProcess make);
+void add_testbed_process_command(CLI::App& app, const std::string& name,
+                                 const std::string& description, bool per_loop, MakeProcess make);
 
 }  // namespace ncsmac::cli

@@ -1,7 +1,8 @@
 #include "testbed_run_result.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <stdexcept>
 
 namespace ncsmac::cli {
@@ -12,7 +13,8 @@ const testbed::ProcessReport& find_report(const std::vector<testbed::ProcessRepo
   for (const testbed::ProcessReport& r : reports) {
     if (r.role == role && r.loop == loop) return r;
   }
-  throw std::runtime_error(fmt::format("the {} {}report is missing", role, loop ? fmt::format("of loop {} ", loop) : ""));
+  throw std::runtime_error(fmt::format("the {} {}report is missing", role,
+                                       loop ? fmt::format("of loop {} ", loop) : ""));
 }
 
 std::uint64_t counter(const testbed::ProcessReport& report, const std::string& name) {
@@ -31,8 +33,10 @@ sim::RunResult testbed_run_result(const testbed::TestbedSetup& setup,
   const auto n = static_cast<double>(setup.loop_count());
   result.steps_simulated = setup.step_count;
   for (std::size_t i = 1; i <= setup.loop_count(); ++i) {
-    const testbed::ProcessReport& controller = find_report(reports, "controller", static_cast<std::uint16_t>(i));
-    if (!controller.kpis) throw std::runtime_error(fmt::format("the controller of loop {} reported no KPIs", i));
+    const testbed::ProcessReport& controller =
+        find_report(reports, "controller", static_cast<std::uint16_t>(i));
+    if (!controller.kpis)
+      throw std::runtime_error(fmt::format("the controller of loop {} reported no KPIs", i));
     sim::LoopResult loop;
     static_cast<KpiMeans&>(loop) = *controller.kpis;
     loop.class_name = setup.loops[i - 1].class_name;
@@ -51,26 +55,32 @@ sim::RunResult testbed_run_result(const testbed::TestbedSetup& setup,
     result.network.mean_estimation_error_sq += loop.mean_estimation_error_sq / n;
     result.network.mean_lqg_cost += loop.mean_lqg_cost / n;
     result.network.max_aoi = std::max(result.network.max_aoi, loop.max_aoi);
-    result.steps_simulated = std::min<Step>(result.steps_simulated, static_cast<Step>(counter(controller, "steps_controlled")));
+    result.steps_simulated = std::min<Step>(
+        result.steps_simulated, static_cast<Step>(counter(controller, "steps_controlled")));
     result.loops.push_back(std::move(loop));
   }
   for (sim::LoopResult& loop : result.loops) {
-    loop.delivery_share = result.deliveries > 0 ? static_cast<double>(loop.deliveries) / static_cast<double>(result.deliveries) : 0.0;
+    loop.delivery_share = result.deliveries > 0 ? static_cast<double>(loop.deliveries) /
+                                                      static_cast<double>(result.deliveries)
+                                                : 0.0;
   }
   result.transmissions = counter(air, "transmissions");
   result.poll_round_trips = counter(gateway, "poll_round_trips");
   result.poll_timeouts = counter(gateway, "poll_timeouts");
   result.late_poll_answers = counter(gateway, "late_poll_answers");
   if (result.poll_round_trips > 0) {
-    result.mean_poll_round_trip_ms = static_cast<double>(counter(gateway, "poll_round_trip_total_ns")) * 1e-6 /
-                                     static_cast<double>(result.poll_round_trips);
-    result.max_poll_round_trip_ms = static_cast<double>(counter(gateway, "poll_round_trip_max_ns")) * 1e-6;
+    result.mean_poll_round_trip_ms =
+        static_cast<double>(counter(gateway, "poll_round_trip_total_ns")) * 1e-6 /
+        static_cast<double>(result.poll_round_trips);
+    result.max_poll_round_trip_ms =
+        static_cast<double>(counter(gateway, "poll_round_trip_max_ns")) * 1e-6;
   }
   return result;
 }
 
 void TestbedTiming::add(const testbed::ProcessReport& report) {
-  for (const auto& [name, samples] : report.timings) timings[report.role + "." + name].merge(samples);
+  for (const auto& [name, samples] : report.timings)
+    timings[report.role + "." + name].merge(samples);
   for (const auto& [name, value] : report.counters) {
     if (name.rfind("loop", 0) == 0) continue;  // per-loop frame counters: in the store
     counters[report.role + "." + name] += value;

@@ -19,10 +19,12 @@ namespace ncsmac::cli {
 sim::RunResult testbed_run_result(const testbed::TestbedSetup& setup,
                                   const std::vector<testbed::ProcessReport>& reports);
 
+// Overload: a process whose timer fired later than `overload_ns` (one sampling period in real
+// time) could not keep real time; add() counts such timers in "role.overloaded_timers".
 struct TestbedTiming {
   std::map<std::string, testbed::TimingSamples> timings;  // "role.quantity"
   std::map<std::string, std::uint64_t> counters;          // "role.counter", summed
-  void add(const testbed::ProcessReport& report);
+  void add(const testbed::ProcessReport& report, std::int64_t overload_ns);
   void merge(const TestbedTiming& other);
 };
 

@@ -6,7 +6,8 @@ testbed::TestbedSetup testbed_setup(const RunScenario& scenario, std::uint64_t r
   const sim::SimulationConfig& sim = scenario.simulation;
   testbed::TestbedSetup setup;
   for (const sim::LoopSetup& loop : sim.loops) {
-    setup.loops.push_back(testbed::TestbedLoop{loop.class_name, loop.system, loop.design, loop.uplink});
+    setup.loops.push_back(
+        testbed::TestbedLoop{loop.class_name, loop.system, loop.design, loop.uplink});
   }
   setup.protocol = scenario.protocol;
   setup.sample_period = sim.sample_period;

@@ -34,7 +34,8 @@ const char* name(AirDecodeError error) {
 
 std::vector<std::uint8_t> encode(const AirEnvelope& envelope) {
   if (envelope.airtime_ns <= 0) throw std::invalid_argument("air envelope: airtime must be > 0 ns");
-  if (envelope.added_delay_ns < 0) throw std::invalid_argument("air envelope: added delay must be >= 0 ns");
+  if (envelope.added_delay_ns < 0)
+    throw std::invalid_argument("air envelope: added delay must be >= 0 ns");
   const std::vector<std::uint8_t> frame = mac::encode(envelope.frame);
   std::vector<std::uint8_t> out;
   out.reserve(air_header_bytes + frame.size());

@@ -12,10 +12,13 @@ AirProcess::AirProcess(asio::io_context& io, const TestbedSetup& setup, const Te
       ports_(ports),
       air_(setup),
       sequences_(setup.loop_count() + 1, 0),
-      socket_(io, address, ports.air(), [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
-      timer_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs now) { on_end(now); }) {
+      socket_(io, address, ports.air(),
+              [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
+      timer_(io, clock, report_.timings[timing::timer_lateness],
+             [this](TimeNs now) { on_end(now); }) {
   report_.role = "air";
-  for (const char* counter : {"frames_heard", "datagrams_rejected", "datagrams_lost", "datagrams_reordered"}) {
+  for (const char* counter :
+       {"frames_heard", "datagrams_rejected", "datagrams_lost", "datagrams_reordered"}) {
     report_.counters[counter] = 0;
   }
 }
@@ -57,7 +60,8 @@ ProcessReport AirProcess::report() const {
   report.counters["transmissions"] = air_.transmissions();
   report.counters["clamped_starts"] = air_.clamped_starts();
   TimingSamples& slot = report.timings[timing::slot_start_error];
-  for (const std::int64_t error : air_.slot_start_errors().samples()) slot.add(clock_.real_ns(error));
+  for (const std::int64_t error : air_.slot_start_errors().samples())
+    slot.add(clock_.real_ns(error));
   for (std::size_t loop = 1; loop < sequences_.size(); ++loop) {
     const AirLoopCounters& c = air_.loop_counters(static_cast<mac::LoopId>(loop));
     const std::string prefix = "loop" + std::to_string(loop) + ".";

@@ -7,7 +7,9 @@
 namespace ncsmac::testbed {
 
 AirtimeModel::AirtimeModel(const TestbedSetup& setup)
-    : data_(setup.data_airtime), control_(setup.control_airtime), medium_(setup.medium, 1, setup.seed) {}
+    : data_(setup.data_airtime),
+      control_(setup.control_airtime),
+      medium_(setup.medium, 1, setup.seed) {}
 
 DurationNs AirtimeModel::of(const mac::Frame& frame) const {
   const bool is_data = std::holds_alternative<mac::Data>(frame.payload);

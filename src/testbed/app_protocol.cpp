@@ -1,6 +1,7 @@
 #include "ncsmac/testbed/app_protocol.hpp"
 
 #include <fmt/format.h>
+
 #include <stdexcept>
 
 #include "byte_order.hpp"
@@ -48,7 +49,8 @@ const char* name(AppDecodeError error) {
 
 std::vector<std::uint8_t> encode(const AppMessage& message) {
   if (message.loop_id == mac::no_loop || message.loop_id > mac::max_loop_id) {
-    throw std::invalid_argument(fmt::format("app message: loop id {} outside 1..{}", message.loop_id, mac::max_loop_id));
+    throw std::invalid_argument(
+        fmt::format("app message: loop id {} outside 1..{}", message.loop_id, mac::max_loop_id));
   }
   if (message.values.empty()) throw std::invalid_argument("app message: no values (1..16 allowed)");
   std::vector<std::uint8_t> out;
@@ -76,7 +78,8 @@ AppDecodeResult decode_app_message(std::span<const std::uint8_t> in) noexcept {
   AppMessage message;
   message.type = static_cast<AppMessageType>(type);
   message.loop_id = bytes::get<std::uint16_t>(in, 6);
-  if (message.loop_id == mac::no_loop || message.loop_id > mac::max_loop_id) return AppDecodeError::bad_loop;
+  if (message.loop_id == mac::no_loop || message.loop_id > mac::max_loop_id)
+    return AppDecodeError::bad_loop;
   const auto count = bytes::get<std::uint16_t>(in, 28);
   if (count == 0 || count > app_max_entries) return AppDecodeError::bad_count;
   const std::size_t length = app_header_bytes + 8 * static_cast<std::size_t>(count);
@@ -85,7 +88,8 @@ AppDecodeResult decode_app_message(std::span<const std::uint8_t> in) noexcept {
   message.sequence = bytes::get<std::uint32_t>(in, 8);
   message.step = bytes::get<std::int64_t>(in, 12);
   message.sent_ns = bytes::get<std::int64_t>(in, 20);
-  for (std::size_t k = 0; k < count; ++k) message.values.push_back(bytes::get<double>(in, app_header_bytes + 8 * k));
+  for (std::size_t k = 0; k < count; ++k)
+    message.values.push_back(bytes::get<double>(in, app_header_bytes + 8 * k));
   return message;
 }
 

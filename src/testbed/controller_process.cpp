@@ -18,19 +18,24 @@ ControllerProcess::ControllerProcess(asio::io_context& io, const TestbedSetup& s
       // The controller knows x[0] = 0, as the simulator's (ν(1) = 0).
       estimator_(model_.system.A(), model_.system.B(), 0, Vector::Zero(model_.system.state_dim())),
       metrics_(setup.window),
-      socket_(io, address, ports.controller(loop), [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
-      timer_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs now) { on_instant(now); }),
+      socket_(io, address, ports.controller(loop),
+              [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
+      timer_(io, clock, report_.timings[timing::timer_lateness],
+             [this](TimeNs now) { on_instant(now); }),
       give_up_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs) { finish(); }) {
   report_.role = "controller";
   report_.loop = loop;
   report_.timings[timing::sample_to_controller];
-  for (const char* counter : {"updates", "updates_used", "steps_controlled", "steps_recorded",
-                              "truths_missing", "datagrams_rejected", "datagrams_lost", "datagrams_reordered"}) {
+  for (const char* counter :
+       {"updates", "updates_used", "steps_controlled", "steps_recorded", "truths_missing",
+        "datagrams_rejected", "datagrams_lost", "datagrams_reordered"}) {
     report_.counters[counter] = 0;
   }
 }
 
-void ControllerProcess::start() { timer_.arm(sampling_instant(setup_, loop_, 0)); }
+void ControllerProcess::start() {
+  timer_.arm(sampling_instant(setup_, loop_, 0));
+}
 
 void ControllerProcess::on_instant(TimeNs) {
   const Step t = next_step_;
@@ -54,7 +59,8 @@ void ControllerProcess::on_instant(TimeNs) {
   while (!held_.empty() && held_.front().step < next_step_) {
     const AppMessage& held = held_.front();
     Vector state(static_cast<Eigen::Index>(held.values.size()));
-    for (Eigen::Index k = 0; k < state.size(); ++k) state(k) = held.values[static_cast<std::size_t>(k)];
+    for (Eigen::Index k = 0; k < state.size(); ++k)
+      state(k) = held.values[static_cast<std::size_t>(k)];
     if (estimator_.offer(held.step, state)) ++report_.counters["updates_used"];
     held_.pop_front();
   }
@@ -82,7 +88,8 @@ void ControllerProcess::on_datagram(std::span<const std::uint8_t> datagram) {
   Vector state(static_cast<Eigen::Index>(n));
   for (std::size_t k = 0; k < n; ++k) state(static_cast<Eigen::Index>(k)) = message->values[k];
   if (message->type == AppMessageType::truth) {
-    if (message->step >= 0 && message->step < setup_.step_count) truths_.emplace(message->step, std::move(state));
+    if (message->step >= 0 && message->step < setup_.step_count)
+      truths_.emplace(message->step, std::move(state));
     record_ready();
     return;
   }
@@ -90,7 +97,8 @@ void ControllerProcess::on_datagram(std::span<const std::uint8_t> datagram) {
   const TimeNs sampled = sampling_instant(setup_, loop_, message->step);
   const auto arrived = std::chrono::steady_clock::now();
   report_.timings[timing::sample_to_controller].add(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(arrived - clock_.to_steady(sampled)).count());
+      std::chrono::duration_cast<std::chrono::nanoseconds>(arrived - clock_.to_steady(sampled))
+          .count());
   if (message->step >= next_step_) {
     held_.push_back(*message);  // an update of step ν informs x̂[ν + 1] onwards
     return;

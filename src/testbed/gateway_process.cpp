@@ -24,8 +24,9 @@ std::vector<const ErrorModel*> pointers(const std::vector<std::unique_ptr<ErrorM
 
 }  // namespace
 
-GatewayProcess::GatewayProcess(asio::io_context& io, const TestbedSetup& setup, const TestbedClock& clock,
-                               const PortLayout& ports, const asio::ip::address& address)
+GatewayProcess::GatewayProcess(asio::io_context& io, const TestbedSetup& setup,
+                               const TestbedClock& clock, const PortLayout& ports,
+                               const asio::ip::address& address)
     : clock_(clock),
       ports_(ports),
       error_models_(error_models_of(setup)),
@@ -33,26 +34,30 @@ GatewayProcess::GatewayProcess(asio::io_context& io, const TestbedSetup& setup, 
       mac_(factory_.make_gateway(pointers(error_models_))),
       update_sequences_(setup.loop_count(), 0),
       poll_sent_(setup.loop_count()),
-      socket_(io, address, ports.gateway(), [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
+      socket_(io, address, ports.gateway(),
+              [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
       transmitter_(io, setup, clock, socket_, ports.air(), 0, report_.timings["transmit_lateness"],
                    [this](TimeNs start, const mac::Frame& frame) { on_sent(start, frame); }),
-      timer_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs now) {
-        mac_->handle_timer(now, actions_);
-        after_call(now);
-      }),
+      timer_(io, clock, report_.timings[timing::timer_lateness],
+             [this](TimeNs now) {
+               mac_->handle_timer(now, actions_);
+               after_call(now);
+             }),
       starter_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs now) {
         mac_->start(now, actions_);
         after_call(now);
       }) {
   report_.role = "gateway";
   report_.timings[timing::poll_round_trip];
-  for (const char* counter : {"frames_received", "updates_forwarded", "datagrams_rejected", "datagrams_lost",
-                              "datagrams_reordered"}) {
+  for (const char* counter : {"frames_received", "updates_forwarded", "datagrams_rejected",
+                              "datagrams_lost", "datagrams_reordered"}) {
     report_.counters[counter] = 0;
   }
 }
 
-void GatewayProcess::start() { starter_.arm(0); }
+void GatewayProcess::start() {
+  starter_.arm(0);
+}
 
 void GatewayProcess::on_datagram(std::span<const std::uint8_t> datagram) {
   const TimeNs now = clock_.now();
@@ -103,12 +108,7 @@ void GatewayProcess::after_call(TimeNs now) {
     ++report_.counters["updates_forwarded"];
   }
   actions_.clear();
-  const std::optional<TimeNs> wake = mac_->next_wakeup();
-  if (wake) {
-    timer_.arm(*wake);
-  } else {
-    timer_.cancel();
-  }
+  timer_.follow(mac_->next_wakeup());
 }
 
 ProcessReport GatewayProcess::report() const {
@@ -119,8 +119,10 @@ ProcessReport GatewayProcess::report() const {
   report.counters["poll_round_trips"] = stats.poll_round_trips;
   report.counters["poll_timeouts"] = stats.poll_timeouts;
   report.counters["late_poll_answers"] = stats.late_poll_answers;
-  report.counters["poll_round_trip_total_ns"] = static_cast<std::uint64_t>(stats.poll_round_trip_total_ns);
-  report.counters["poll_round_trip_max_ns"] = static_cast<std::uint64_t>(stats.poll_round_trip_max_ns);
+  report.counters["poll_round_trip_total_ns"] =
+      static_cast<std::uint64_t>(stats.poll_round_trip_total_ns);
+  report.counters["poll_round_trip_max_ns"] =
+      static_cast<std::uint64_t>(stats.poll_round_trip_max_ns);
   report.counters["mac_frames_rejected"] = stats.frames_rejected;
   report.counters["air_frames_sent"] = transmitter_.frames_sent();
   return report;

@@ -21,9 +21,12 @@ NodeRadioProcess::NodeRadioProcess(asio::io_context& io, const TestbedSetup& set
       loop_(loop),
       factory_(setup.protocol, mac::MacNetwork{setup.loop_count(), setup.sample_period}),
       // The simulator's node stream: (seed, mac_node, loop, repetition).
-      mac_(factory_.make_node(loop, RandomStream(setup.seed, StreamPurpose::mac_node, loop, setup.repetition))),
-      socket_(io, address, ports.radio(loop), [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
-      transmitter_(io, setup, clock, socket_, ports.air(), loop, report_.timings["transmit_lateness"]),
+      mac_(factory_.make_node(
+          loop, RandomStream(setup.seed, StreamPurpose::mac_node, loop, setup.repetition))),
+      socket_(io, address, ports.radio(loop),
+              [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
+      transmitter_(io, setup, clock, socket_, ports.air(), loop,
+                   report_.timings["transmit_lateness"]),
       timer_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs now) {
         mac_->handle_timer(now, actions_);
         after_call(now);
@@ -40,7 +43,8 @@ NodeRadioProcess::NodeRadioProcess(asio::io_context& io, const TestbedSetup& set
 void NodeRadioProcess::on_datagram(std::span<const std::uint8_t> datagram) {
   const TimeNs now = clock_.now();
   if (now < 0) return;  // before the epoch nothing runs (the machines start at time 0)
-  if (const AppDecodeResult app = decode_app_message(datagram); const auto* sample = std::get_if<AppMessage>(&app)) {
+  if (const AppDecodeResult app = decode_app_message(datagram);
+      const auto* sample = std::get_if<AppMessage>(&app)) {
     if (sample->type != AppMessageType::sample || sample->loop_id != loop_) {
       ++report_.counters["datagrams_rejected"];
       return;
@@ -74,12 +78,7 @@ void NodeRadioProcess::on_datagram(std::span<const std::uint8_t> datagram) {
 void NodeRadioProcess::after_call(TimeNs now) {
   for (const mac::Frame& frame : actions_.transmit) transmitter_.transmit(now, frame);
   actions_.clear();
-  const std::optional<TimeNs> wake = mac_->next_wakeup();
-  if (wake) {
-    timer_.arm(*wake);
-  } else {
-    timer_.cancel();
-  }
+  timer_.follow(mac_->next_wakeup());
 }
 
 ProcessReport NodeRadioProcess::report() const {

@@ -6,8 +6,9 @@
 
 namespace ncsmac::testbed {
 
-PlantProcess::PlantProcess(asio::io_context& io, const TestbedSetup& setup, const TestbedClock& clock,
-                           const PortLayout& ports, const asio::ip::address& address, mac::LoopId loop,
+PlantProcess::PlantProcess(asio::io_context& io, const TestbedSetup& setup,
+                           const TestbedClock& clock, const PortLayout& ports,
+                           const asio::ip::address& address, mac::LoopId loop,
                            std::function<void()> done)
     : setup_(setup),
       ports_(ports),
@@ -18,17 +19,21 @@ PlantProcess::PlantProcess(asio::io_context& io, const TestbedSetup& setup, cons
              RandomStream(setup.seed, StreamPurpose::plant_noise, loop, setup.repetition),
              Vector::Zero(setup.loop(loop).system.state_dim())),
       applied_(Vector::Zero(setup.loop(loop).system.input_dim())),
-      socket_(io, address, ports.plant(loop), [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
-      timer_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs now) { on_instant(now); }) {
+      socket_(io, address, ports.plant(loop),
+              [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
+      timer_(io, clock, report_.timings[timing::timer_lateness],
+             [this](TimeNs now) { on_instant(now); }) {
   report_.role = "plant";
   report_.loop = loop;
-  for (const char* counter : {"inputs_applied", "inputs_missed", "inputs_late", "datagrams_rejected",
-                              "datagrams_lost", "datagrams_reordered"}) {
+  for (const char* counter : {"inputs_applied", "inputs_missed", "inputs_late",
+                              "datagrams_rejected", "datagrams_lost", "datagrams_reordered"}) {
     report_.counters[counter] = 0;
   }
 }
 
-void PlantProcess::start() { timer_.arm(sampling_instant(setup_, loop_, 0)); }
+void PlantProcess::start() {
+  timer_.arm(sampling_instant(setup_, loop_, 0));
+}
 
 void PlantProcess::on_instant(TimeNs now) {
   const Step t = next_step_;
@@ -88,6 +93,8 @@ void PlantProcess::on_datagram(std::span<const std::uint8_t> datagram) {
   received_.insert_or_assign(message->step, std::move(u));
 }
 
-ProcessReport PlantProcess::report() const { return report_; }
+ProcessReport PlantProcess::report() const {
+  return report_;
+}
 
 }  // namespace ncsmac::testbed

@@ -36,7 +36,8 @@ void RadioTransmitter::schedule(TimeNs now) {
   if (timer_.armed() || waiting_.empty()) return;
   DurationNs delay = setup_.processing_delay;
   if (setup_.processing_jitter > 0) {
-    delay += static_cast<DurationNs>(jitter_.below(static_cast<std::uint64_t>(setup_.processing_jitter) + 1));
+    delay += static_cast<DurationNs>(
+        jitter_.below(static_cast<std::uint64_t>(setup_.processing_jitter) + 1));
   }
   waiting_.front().added_delay = delay;
   timer_.arm(std::max(now + delay, free_at_));

@@ -9,8 +9,9 @@ namespace ncsmac::testbed {
 TestbedClock::TestbedClock(std::int64_t epoch_steady_ns, double time_scale)
     : epoch_ns_(epoch_steady_ns), scale_(time_scale) {
   if (!std::isfinite(time_scale) || time_scale < 1.0) {
-    throw std::invalid_argument("time scale " + std::to_string(time_scale) +
-                                ": allowed is a number >= 1 (scenario time runs that many times faster)");
+    throw std::invalid_argument(
+        "time scale " + std::to_string(time_scale) +
+        ": allowed is a number >= 1 (scenario time runs that many times faster)");
   }
 }
 
@@ -22,7 +23,8 @@ std::int64_t TestbedClock::steady_now_ns() {
 
 TimeNs TestbedClock::to_scenario(SteadyTime steady) const {
   const std::int64_t real =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(steady.time_since_epoch()).count() - epoch_ns_;
+      std::chrono::duration_cast<std::chrono::nanoseconds>(steady.time_since_epoch()).count() -
+      epoch_ns_;
   if (scale_ == 1.0) return real;
   return static_cast<TimeNs>(std::floor(static_cast<double>(real) * scale_));
 }

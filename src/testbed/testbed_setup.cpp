@@ -1,6 +1,7 @@
 #include "ncsmac/testbed/testbed_setup.hpp"
 
 #include <fmt/format.h>
+
 #include <stdexcept>
 
 #include "ncsmac/core/random_stream.hpp"

@@ -21,12 +21,15 @@ TimingSummary TimingSamples::summary() const {
 }
 
 std::int64_t nearest_rank_percentile(std::vector<std::int64_t> samples, double percent) {
-  if (!(percent > 0 && percent <= 100)) throw std::invalid_argument("percentile: allowed is 0 < percent <= 100");
+  if (!(percent > 0 && percent <= 100))
+    throw std::invalid_argument("percentile: allowed is 0 < percent <= 100");
   if (samples.empty()) return 0;
   // Rank ⌈p/100 · n⌉, 1-based.
-  const auto rank = static_cast<std::size_t>(std::ceil(percent / 100.0 * static_cast<double>(samples.size())));
+  const auto rank =
+      static_cast<std::size_t>(std::ceil(percent / 100.0 * static_cast<double>(samples.size())));
   const std::size_t index = std::max<std::size_t>(rank, 1) - 1;
-  std::nth_element(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(index), samples.end());
+  std::nth_element(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(index),
+                   samples.end());
   return samples[index];
 }
 

@@ -2,20 +2,22 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+
 #include <stdexcept>
 #include <system_error>
 
 namespace ncsmac::testbed {
 
-UdpEndpoint::UdpEndpoint(asio::io_context& io, const asio::ip::address& address,
-                         std::uint16_t port, Handler handler)
+UdpEndpoint::UdpEndpoint(asio::io_context& io, const asio::ip::address& address, std::uint16_t port,
+                         Handler handler)
     : address_(address), socket_(io), handler_(std::move(handler)) {
   const asio::ip::udp::endpoint local(address, port);
   std::error_code error;
   socket_.open(local.protocol(), error);
   if (!error) socket_.bind(local, error);
   if (error) {
-    throw std::system_error(error, fmt::format("UDP {}:{}: cannot bind", address.to_string(), port));
+    throw std::system_error(error,
+                            fmt::format("UDP {}:{}: cannot bind", address.to_string(), port));
   }
   // Room for a burst of datagrams while the process is busy (a beacon heard by N nodes).
   std::error_code ignored;
@@ -25,7 +27,8 @@ UdpEndpoint::UdpEndpoint(asio::io_context& io, const asio::ip::address& address,
 
 void UdpEndpoint::send(std::uint16_t port, std::span<const std::uint8_t> datagram) {
   std::error_code error;
-  socket_.send_to(asio::buffer(datagram.data(), datagram.size()), asio::ip::udp::endpoint(address_, port), 0, error);
+  socket_.send_to(asio::buffer(datagram.data(), datagram.size()),
+                  asio::ip::udp::endpoint(address_, port), 0, error);
   if (error) {
     ++send_failures_;
     spdlog::debug("UDP send to port {} failed: {}", port, error.message());
@@ -33,16 +36,18 @@ void UdpEndpoint::send(std::uint16_t port, std::span<const std::uint8_t> datagra
 }
 
 void UdpEndpoint::receive() {
-  socket_.async_receive_from(asio::buffer(buffer_), sender_, [this](std::error_code error, std::size_t size) {
-    if (error == asio::error::operation_aborted) return;
-    if (error) {
-      // On Linux an ICMP "port unreachable" for an earlier send shows up here; not fatal.
-      ++receive_errors_;
-    } else {
-      handler_(std::span<const std::uint8_t>(buffer_.data(), size));
-    }
-    receive();
-  });
+  socket_.async_receive_from(asio::buffer(buffer_), sender_,
+                             [this](std::error_code error, std::size_t size) {
+                               if (error == asio::error::operation_aborted) return;
+                               if (error) {
+                                 // On Linux an ICMP "port unreachable" for an earlier send shows up
+                                 // here; not fatal.
+                                 ++receive_errors_;
+                               } else {
+                                 handler_(std::span<const std::uint8_t>(buffer_.data(), size));
+                               }
+                               receive();
+                             });
 }
 
 asio::ip::address endpoint_address(const std::string& text) {

@@ -23,20 +23,23 @@ VirtualAir::VirtualAir(const TestbedSetup& setup)
   // As the simulator sets the links: the spread of received powers, then each loop's uplink.
   if (setup.rx_power_spread_db > 0.0) {
     for (std::size_t i = 1; i < radio_count_; ++i) {
-      RandomStream power(setup.seed, StreamPurpose::medium, kPowerStreamOffset + i, setup.repetition);
+      RandomStream power(setup.seed, StreamPurpose::medium, kPowerStreamOffset + i,
+                         setup.repetition);
       medium::LinkModel link = setup.medium.default_link;
       link.rx_power_dbm += (power.uniform01() - 0.5) * setup.rx_power_spread_db;
       medium_.set_link(static_cast<medium::RadioId>(i), 0, link);
     }
   }
   for (std::size_t i = 1; i < radio_count_; ++i) {
-    if (setup.loops[i - 1].uplink) medium_.set_link(static_cast<medium::RadioId>(i), 0, *setup.loops[i - 1].uplink);
+    if (setup.loops[i - 1].uplink)
+      medium_.set_link(static_cast<medium::RadioId>(i), 0, *setup.loops[i - 1].uplink);
   }
 }
 
 void VirtualAir::begin(TimeNs now, std::uint16_t sender, DurationNs airtime, DurationNs added_delay,
                        const mac::Frame& frame) {
-  if (sender >= radio_count_) throw std::out_of_range("virtual air: no radio " + std::to_string(sender));
+  if (sender >= radio_count_)
+    throw std::out_of_range("virtual air: no radio " + std::to_string(sender));
   // The medium takes starts in order and one frame per radio at a time; datagrams from two
   // processes may arrive a few µs out of that order.
   TimeNs start = std::max({now, latest_start_, busy_until_[sender]});
@@ -45,7 +48,8 @@ void VirtualAir::begin(TimeNs now, std::uint16_t sender, DurationNs airtime, Dur
   latest_start_ = start;
   busy_until_[sender] = medium_.end_time(id);
   ++transmissions_;
-  if (const auto* beacon = std::get_if<mac::Beacon>(&frame.payload); beacon != nullptr && sender == 0) {
+  if (const auto* beacon = std::get_if<mac::Beacon>(&frame.payload);
+      beacon != nullptr && sender == 0) {
     grid_origin_ = medium_.end_time(id);
     slot_ns_ = static_cast<DurationNs>(beacon->slot_duration_us) * kMicrosecond;
   } else if (std::holds_alternative<mac::Data>(frame.payload) && sender != 0) {
@@ -53,7 +57,8 @@ void VirtualAir::begin(TimeNs now, std::uint16_t sender, DurationNs airtime, Dur
     if (grid_origin_ && slot_ns_ > 0) {
       const double offset = static_cast<double>(start - added_delay - *grid_origin_);
       const double slots = std::round(offset / static_cast<double>(slot_ns_));
-      slot_errors_.add(static_cast<std::int64_t>(std::fabs(offset - slots * static_cast<double>(slot_ns_))));
+      slot_errors_.add(
+          static_cast<std::int64_t>(std::fabs(offset - slots * static_cast<double>(slot_ns_))));
     }
   }
   on_air_.push_back(OnAir{id, medium_.end_time(id), airtime, sender, frame});
@@ -78,7 +83,8 @@ void VirtualAir::finish(TimeNs now, std::vector<AirDelivery>& out) {
       for (std::size_t r = 0; r < radio_count_; ++r) {
         const auto receiver = static_cast<std::uint16_t>(r);
         if (receiver == frame.sender) continue;
-        if (medium_.outcome(frame.id, receiver) == medium::Reception::received) out.push_back({receiver, frame.airtime, frame.frame});
+        if (medium_.outcome(frame.id, receiver) == medium::Reception::received)
+          out.push_back({receiver, frame.airtime, frame.frame});
       }
     } else if (destination < radio_count_ && destination != frame.sender) {
       const medium::Reception reception = medium_.outcome(frame.id, destination);
@@ -99,7 +105,8 @@ void VirtualAir::finish(TimeNs now, std::vector<AirDelivery>& out) {
             break;
         }
       }
-      if (reception == medium::Reception::received) out.push_back({destination, frame.airtime, frame.frame});
+      if (reception == medium::Reception::received)
+        out.push_back({destination, frame.airtime, frame.frame});
     }
     if (++frames_since_forget_ >= 1024 && on_air_.empty()) {
       frames_since_forget_ = 0;

@@ -29,3 +29,10 @@ add_test(NAME testbed.processes_reject_bad_datagrams_and_stop_cleanly
           ${CMAKE_CURRENT_BINARY_DIR}/process_faults)
 set_tests_properties(testbed.processes_reject_bad_datagrams_and_stop_cleanly PROPERTIES
   TIMEOUT 90 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "every process rejected bad datagrams and stopped cleanly")
+
+# The standard-library Python plant and controller of examples/ in place of the C++ ones.
+add_test(NAME testbed.python_examples_interoperate
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_python_examples.py $<TARGET_FILE:ncsmac> ${paper_cf}
+          ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/python_examples)
+set_tests_properties(testbed.python_examples_interoperate PROPERTIES
+  TIMEOUT 90 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "the Python examples interoperate with the C\\+\\+ processes")

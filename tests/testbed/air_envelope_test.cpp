@@ -29,7 +29,8 @@ AirEnvelope data_envelope() {
 AirDecodeError error_of(const std::vector<std::uint8_t>& bytes) {
   const AirDecodeResult result = decode_air_envelope(bytes);
   EXPECT_TRUE(std::holds_alternative<AirDecodeError>(result));
-  return std::holds_alternative<AirDecodeError>(result) ? std::get<AirDecodeError>(result) : AirDecodeError{};
+  return std::holds_alternative<AirDecodeError>(result) ? std::get<AirDecodeError>(result)
+                                                        : AirDecodeError{};
 }
 
 TEST(AirEnvelope, HeaderThenTheWireFormatFrameUnchanged) {
@@ -53,7 +54,8 @@ TEST(AirEnvelope, HeaderThenTheWireFormatFrameUnchanged) {
 TEST(AirEnvelope, MalformedEnvelopesAreRejectedWithTheirReason) {
   const std::vector<std::uint8_t> good = encode(data_envelope());
   EXPECT_EQ(error_of({}), AirDecodeError::truncated);
-  EXPECT_EQ(error_of(std::vector<std::uint8_t>(good.begin(), good.end() - 1)), AirDecodeError::truncated);
+  EXPECT_EQ(error_of(std::vector<std::uint8_t>(good.begin(), good.end() - 1)),
+            AirDecodeError::truncated);
   std::vector<std::uint8_t> bad = good;
   bad.push_back(0);
   EXPECT_EQ(error_of(bad), AirDecodeError::trailing_bytes);
@@ -86,7 +88,8 @@ TEST(AirEnvelope, RandomCorruptionsNeverCrash) {
     std::vector<std::uint8_t> bytes = good;
     bytes.resize(random.below(good.size() + 8));
     for (std::size_t k = 0; k < 3; ++k) {
-      if (!bytes.empty()) bytes[random.below(bytes.size())] = static_cast<std::uint8_t>(random.below(256));
+      if (!bytes.empty())
+        bytes[random.below(bytes.size())] = static_cast<std::uint8_t>(random.below(256));
     }
     rejected += std::holds_alternative<AirDecodeError>(decode_air_envelope(bytes)) ? 1 : 0;
   }

@@ -26,24 +26,25 @@ AppMessage sample_message() {
 AppDecodeError error_of(const std::vector<std::uint8_t>& bytes) {
   const AppDecodeResult result = decode_app_message(bytes);
   EXPECT_TRUE(std::holds_alternative<AppDecodeError>(result));
-  return std::holds_alternative<AppDecodeError>(result) ? std::get<AppDecodeError>(result) : AppDecodeError{};
+  return std::holds_alternative<AppDecodeError>(result) ? std::get<AppDecodeError>(result)
+                                                        : AppDecodeError{};
 }
 
 TEST(AppProtocol, LayoutIsTheDocumentedOne) {
   const std::vector<std::uint8_t> bytes = encode(sample_message());
   // 1.5 = 0x3FF8000000000000, -2.0 = 0xC000000000000000, little-endian.
   const std::vector<std::uint8_t> expected = {
-      'N', 'C', 'A', 'P', 1, 1, 3, 0,  7, 0, 0, 0,                     // magic, version, type, loop, sequence
-      42, 0, 0, 0, 0, 0, 0, 0,                                          // step
-      0x7B, 0xB1, 0x08, 0x19, 0, 0, 0, 0,                               // sent_ns = 420000123
-      2, 0,                                                             // count
-      0, 0, 0, 0, 0, 0, 0xF8, 0x3F, 0, 0, 0, 0, 0, 0, 0x00, 0xC0};      // values
+      'N',  'C',  'A',  'P',  1, 1, 3,    0,    7, 0, 0, 0,  // magic, version, type, loop, sequence
+      42,   0,    0,    0,    0, 0, 0,    0,                 // step
+      0x7B, 0xB1, 0x08, 0x19, 0, 0, 0,    0,                 // sent_ns = 420000123
+      2,    0,                                               // count
+      0,    0,    0,    0,    0, 0, 0xF8, 0x3F, 0, 0, 0, 0, 0, 0, 0x00, 0xC0};  // values
   EXPECT_EQ(bytes, expected);
 }
 
 TEST(AppProtocol, EveryTypeRoundTrips) {
-  for (const AppMessageType type :
-       {AppMessageType::sample, AppMessageType::truth, AppMessageType::update, AppMessageType::input}) {
+  for (const AppMessageType type : {AppMessageType::sample, AppMessageType::truth,
+                                    AppMessageType::update, AppMessageType::input}) {
     AppMessage m = sample_message();
     m.type = type;
     m.step = -5;  // steps may be negative in the format
@@ -56,8 +57,10 @@ TEST(AppProtocol, EveryTypeRoundTrips) {
 TEST(AppProtocol, MalformedDatagramsAreRejectedWithTheirReason) {
   const std::vector<std::uint8_t> good = encode(sample_message());
   EXPECT_EQ(error_of({}), AppDecodeError::truncated);
-  EXPECT_EQ(error_of(std::vector<std::uint8_t>(good.begin(), good.begin() + 29)), AppDecodeError::truncated);
-  EXPECT_EQ(error_of(std::vector<std::uint8_t>(good.begin(), good.end() - 1)), AppDecodeError::truncated);
+  EXPECT_EQ(error_of(std::vector<std::uint8_t>(good.begin(), good.begin() + 29)),
+            AppDecodeError::truncated);
+  EXPECT_EQ(error_of(std::vector<std::uint8_t>(good.begin(), good.end() - 1)),
+            AppDecodeError::truncated);
   std::vector<std::uint8_t> longer = good;
   longer.push_back(0);
   EXPECT_EQ(error_of(longer), AppDecodeError::trailing_bytes);

@@ -44,8 +44,8 @@ struct AirEnvelope {
 std::vector<std::uint8_t> encode(const AirEnvelope& envelope);
 
 enum class AirDecodeError {
-  truncated,       // shorter than the header or than its frame length asks for
-  bad_magic,       // not "NCAR"
+  truncated,  // shorter than the header or than its frame length asks for
+  bad_magic,  // not "NCAR"
   bad_version,
   bad_direction,
   bad_airtime,     // airtime ≤ 0 or added delay < 0

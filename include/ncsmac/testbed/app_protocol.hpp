@@ -40,7 +40,7 @@ struct AppMessage {
   mac::LoopId loop_id = 1;  // 1..max_loop_id
   // Per sender and message type, counting up from 0: a receiver counts the gaps as lost.
   std::uint32_t sequence = 0;
-  Step step = 0;     // t (sample, truth, input) or ν (update)
+  Step step = 0;       // t (sample, truth, input) or ν (update)
   TimeNs sent_ns = 0;  // the sender's scenario clock when it sent the message
   BoundedVector<double, app_max_entries> values;  // x (n entries) or u (m entries), 1..16
 

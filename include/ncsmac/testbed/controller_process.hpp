@@ -57,8 +57,8 @@ class ControllerProcess {
   ErrorModel error_model_;
   RemoteEstimator estimator_;
   LoopMetrics metrics_;
-  Step next_step_ = 0;  // the step the next instant controls
-  std::deque<AppMessage> held_;  // updates with ν ≥ next_step_
+  Step next_step_ = 0;               // the step the next instant controls
+  std::deque<AppMessage> held_;      // updates with ν ≥ next_step_
   std::map<Step, Pending> pending_;  // controlled steps waiting for their truth
   std::map<Step, Vector> truths_;    // truths waiting for their step's control
   std::uint32_t input_sequence_ = 0;

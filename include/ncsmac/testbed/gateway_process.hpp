@@ -44,7 +44,7 @@ class GatewayProcess {
   mac::ProtocolFactory factory_;
   std::unique_ptr<mac::GatewayMac> mac_;
   mac::MacActions actions_;
-  std::vector<std::uint32_t> update_sequences_;  // per loop, of the forwarded updates
+  std::vector<std::uint32_t> update_sequences_;   // per loop, of the forwarded updates
   std::vector<std::optional<TimeNs>> poll_sent_;  // per loop, the unanswered poll's start
   SequenceGaps gaps_;
   UdpEndpoint socket_;

@@ -45,11 +45,11 @@ class PlantProcess {
   std::function<void()> done_;
   ProcessReport report_;
   Plant plant_;
-  Vector applied_;              // the input applied at the last advance
+  Vector applied_;  // the input applied at the last advance
   // Inputs received for steps ≥ next_step_ − 1, by step: the controller's u[t] may arrive
   // just before or just after this plant's instant t (both run on the same instants).
   std::map<Step, Vector> received_;
-  Step next_step_ = 0;          // the step the next instant samples
+  Step next_step_ = 0;  // the step the next instant samples
   std::uint32_t sample_sequence_ = 0, truth_sequence_ = 0;
   SequenceGaps gaps_;
   UdpEndpoint socket_;

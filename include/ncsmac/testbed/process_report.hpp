@@ -22,7 +22,7 @@ inline constexpr const char* sample_to_controller = "sample_to_controller";
 }  // namespace timing
 
 struct ProcessReport {
-  std::string role;  // "plant", "controller", "radio", "gateway", "air"
+  std::string role;        // "plant", "controller", "radio", "gateway", "air"
   std::uint16_t loop = 0;  // 0 for the gateway and the air
   std::map<std::string, TimingSamples> timings;
   std::map<std::string, std::uint64_t> counters;

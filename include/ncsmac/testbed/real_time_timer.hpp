@@ -3,12 +3,11 @@
 // wanted time) and calls the handler with the scenario time it fired at.
 #pragma once
 
+#include <asio/io_context.hpp>
+#include <asio/steady_timer.hpp>
 #include <cstdint>
 #include <functional>
 #include <optional>
-
-#include <asio/io_context.hpp>
-#include <asio/steady_timer.hpp>
 
 #include "ncsmac/core/time.hpp"
 #include "ncsmac/testbed/testbed_clock.hpp"
@@ -26,6 +25,14 @@ class RealTimeTimer {
   // Fires at scenario time `at` (at once when it passed); replaces an armed time.
   void arm(TimeNs at);
   void cancel();
+  // A MAC machine's next_wakeup(): armed at it, or cancelled for none.
+  void follow(std::optional<TimeNs> wakeup) {
+    if (wakeup) {
+      arm(*wakeup);
+    } else {
+      cancel();
+    }
+  }
   std::optional<TimeNs> armed() const { return armed_; }
 
  private:

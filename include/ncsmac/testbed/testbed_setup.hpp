@@ -33,10 +33,10 @@ struct TestbedSetup {
   DurationNs sample_period = 10 * kMillisecond;
   Step step_count = 3000;  // steps 0 .. step_count − 1
   EvaluationWindow window{501, 2500};
-  bool random_phases = true;  // each loop samples at its own phase in [0, T_s)
-  DurationNs processing_delay = 0;   // a radio waits this + U[0, jitter] before each frame
+  bool random_phases = true;        // each loop samples at its own phase in [0, T_s)
+  DurationNs processing_delay = 0;  // a radio waits this + U[0, jitter] before each frame
   DurationNs processing_jitter = 0;
-  std::optional<DurationNs> data_airtime;     // overrides of the medium's airtime
+  std::optional<DurationNs> data_airtime;  // overrides of the medium's airtime
   std::optional<DurationNs> control_airtime;
   medium::MediumConfig medium;
   double rx_power_spread_db = 0;  // node → gateway powers spread as in the simulator

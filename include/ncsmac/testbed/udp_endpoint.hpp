@@ -5,13 +5,12 @@
 #pragma once
 
 #include <array>
+#include <asio/io_context.hpp>
+#include <asio/ip/udp.hpp>
 #include <cstdint>
 #include <functional>
 #include <span>
 #include <string>
-
-#include <asio/io_context.hpp>
-#include <asio/ip/udp.hpp>
 
 namespace ncsmac::testbed {
 

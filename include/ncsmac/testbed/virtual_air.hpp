@@ -35,7 +35,7 @@ struct AirLoopCounters {
 
 struct AirDelivery {
   std::uint16_t receiver = 0;  // 0 the gateway, i loop i's node
-  DurationNs airtime = 0;       // the frame's, as its sender gave it
+  DurationNs airtime = 0;      // the frame's, as its sender gave it
   mac::Frame frame;
 };
 
