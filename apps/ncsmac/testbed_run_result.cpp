@@ -78,9 +78,14 @@ sim::RunResult testbed_run_result(const testbed::TestbedSetup& setup,
   return result;
 }
 
-void TestbedTiming::add(const testbed::ProcessReport& report) {
+void TestbedTiming::add(const testbed::ProcessReport& report, std::int64_t overload_ns) {
   for (const auto& [name, samples] : report.timings)
     timings[report.role + "." + name].merge(samples);
+  std::uint64_t& overloaded = counters[report.role + ".overloaded_timers"];
+  if (const auto lateness = report.timings.find(testbed::timing::timer_lateness);
+      lateness != report.timings.end()) {
+    for (const std::int64_t ns : lateness->second.samples()) overloaded += ns > overload_ns ? 1 : 0;
+  }
   for (const auto& [name, value] : report.counters) {
     if (name.rfind("loop", 0) == 0) continue;  // per-loop frame counters: in the store
     counters[report.role + "." + name] += value;
