@@ -11,8 +11,8 @@ ncsmac_add_test_program(testbed_tests TEST_PREFIX "testbed." LINKS ncsmac_testbe
   virtual_air_test.cpp
 )
 
-# RR and pMEF at N = 4 through `ncsmac testbed` (real processes over loopback UDP, time scale
-# 2), against `ncsmac run` of the same scenario; check_realtime.py states the bands.
+# RR and pMEF at N = 4 through `ncsmac testbed` (real processes over loopback UDP, 4 s in real
+# time), against `ncsmac run` of the same scenario; check_realtime.py states the bands.
 set(paper_cf ${PROJECT_SOURCE_DIR}/experiments/paper/contention_free.toml)
 foreach(protocol round_robin pmef)
   add_test(NAME testbed.realtime_${protocol}_agrees_with_the_simulator
