@@ -56,13 +56,16 @@ void ControllerProcess::on_instant(TimeNs) {
   pending_.emplace(t, std::move(pending));
   next_step_ = t + 1;
   // Updates held for this step's successor may now be offered.
-  while (!held_.empty() && held_.front().step < next_step_) {
-    const AppMessage& held = held_.front();
-    Vector state(static_cast<Eigen::Index>(held.values.size()));
+  for (auto held = held_.begin(); held != held_.end();) {
+    if (held->step >= next_step_) {
+      ++held;
+      continue;
+    }
+    Vector state(static_cast<Eigen::Index>(held->values.size()));
     for (Eigen::Index k = 0; k < state.size(); ++k)
-      state(k) = held.values[static_cast<std::size_t>(k)];
-    if (estimator_.offer(held.step, state)) ++report_.counters["updates_used"];
-    held_.pop_front();
+      state(k) = held->values[static_cast<std::size_t>(k)];
+    if (estimator_.offer(held->step, state)) ++report_.counters["updates_used"];
+    held = held_.erase(held);
   }
   record_ready();
   if (next_step_ >= setup_.step_count) {
@@ -87,9 +90,14 @@ void ControllerProcess::on_datagram(std::span<const std::uint8_t> datagram) {
   report_.counters["datagrams_reordered"] = gaps_.late();
   Vector state(static_cast<Eigen::Index>(n));
   for (std::size_t k = 0; k < n; ++k) state(static_cast<Eigen::Index>(k)) = message->values[k];
+  // Nothing genuine comes from beyond the plant's next instant (its timer may run a little
+  // ahead of this controller's): a step past it is a forged or corrupted message.
+  if (message->step > next_step_ + 1 || message->step < 0) {
+    ++report_.counters["datagrams_rejected"];
+    return;
+  }
   if (message->type == AppMessageType::truth) {
-    if (message->step >= 0 && message->step < setup_.step_count)
-      truths_.emplace(message->step, std::move(state));
+    if (message->step < setup_.step_count) truths_.emplace(message->step, std::move(state));
     record_ready();
     return;
   }

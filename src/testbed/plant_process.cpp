@@ -87,7 +87,10 @@ void PlantProcess::on_datagram(std::span<const std::uint8_t> datagram) {
     ++report_.counters["inputs_late"];
     return;
   }
-  if (message->step >= setup_.step_count) return;
+  if (message->step > next_step_ + 1 || message->step >= setup_.step_count) {
+    ++report_.counters["datagrams_rejected"];  // not from a controller on this loop's instants
+    return;
+  }
   Vector u(m);
   for (Eigen::Index k = 0; k < m; ++k) u(k) = message->values[static_cast<std::size_t>(k)];
   received_.insert_or_assign(message->step, std::move(u));

@@ -62,9 +62,12 @@ ports = {"air": base, "gateway": base + 1, "radio": base + 2, "plant": base + 2 
 # A well-formed message each role does not take: for the air, gateway and controller a
 # sample (a radio's input); for the radio an input; for the plant a sample; and, for the
 # per-loop roles, a message of the other loop.
-wrong = {"air": [good_sample], "gateway": [good_sample], "controller": [good_sample, app_message(3, 2, 1, [1.0])],
+# A controller and a plant also refuse a step far beyond their next instant (nothing genuine
+# comes from the future; held, it would block the estimator).
+wrong = {"air": [good_sample], "gateway": [good_sample],
+         "controller": [good_sample, app_message(3, 2, 1, [1.0]), app_message(3, 1, 10**6, [1.0])],
          "radio": [app_message(4, 1, 1, [1.0]), app_message(1, 2, 1, [1.0])],
-         "plant": [good_sample, app_message(4, 2, 1, [1.0])]}
+         "plant": [good_sample, app_message(4, 2, 1, [1.0]), app_message(4, 1, 10**6, [1.0])]}
 failures = []
 for role, port in ports.items():
     report = os.path.join(workdir, f"{role}.json")

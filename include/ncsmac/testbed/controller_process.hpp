@@ -5,15 +5,16 @@
 // x[t] is in, records the KPIs of step t (AoI, MSE and nMSE of the AoI, ‖x − x̂‖², the LQG
 // stage cost) in the evaluation window. An update with ν ≥ t that arrives before instant t is
 // held until the estimate of step ν + 1 may use it. It also measures each update's delay from
-// its sampling instant ν to its arrival. It ends after step step_count − 1's KPIs (or when
-// its truth does not come within one sampling period).
+// its sampling instant ν to its arrival, and rejects (counts) a message whose step lies beyond
+// the next instant but one, which no plant on this loop's instants sends. It ends after step
+// step_count − 1's KPIs (or when its truth does not come within one sampling period).
 #pragma once
 
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "ncsmac/control/error_model.hpp"
 #include "ncsmac/control/loop_metrics.hpp"
