@@ -19,6 +19,7 @@ NodeRadioProcess::NodeRadioProcess(asio::io_context& io, const TestbedSetup& set
                                    const asio::ip::address& address, mac::LoopId loop)
     : clock_(clock),
       loop_(loop),
+      sample_period_(setup.sample_period),
       factory_(setup.protocol, mac::MacNetwork{setup.loop_count(), setup.sample_period}),
       // The simulator's node stream: (seed, mac_node, loop, repetition).
       mac_(factory_.make_node(
@@ -45,7 +46,10 @@ void NodeRadioProcess::on_datagram(std::span<const std::uint8_t> datagram) {
   if (now < 0) return;  // before the epoch nothing runs (the machines start at time 0)
   if (const AppDecodeResult app = decode_app_message(datagram);
       const auto* sample = std::get_if<AppMessage>(&app)) {
-    if (sample->type != AppMessageType::sample || sample->loop_id != loop_) {
+    // A plant samples step t at its instant t (≤ now / T_s + its phase): a step outside
+    // [0, now / T_s + 1] is not from this loop's plant.
+    if (sample->type != AppMessageType::sample || sample->loop_id != loop_ || sample->step < 0 ||
+        sample->step > now / sample_period_ + 1) {
       ++report_.counters["datagrams_rejected"];
       return;
     }

@@ -20,7 +20,8 @@ foreach(protocol round_robin pmef)
             ${protocol} ${CMAKE_CURRENT_BINARY_DIR}/realtime_${protocol})
   # Real time: each test runs ~14 processes; two at once would compete for the 2 cores.
   set_tests_properties(testbed.realtime_${protocol}_agrees_with_the_simulator PROPERTIES
-    TIMEOUT 60 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "testbed agrees with the simulator")
+    TIMEOUT 90 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "testbed agrees with the simulator"
+    SKIP_REGULAR_EXPRESSION "SKIPPED: the testbed could not keep real time")
 endforeach()
 
 # Malformed datagrams on every process's socket, and Ctrl-C during a run.

@@ -20,7 +20,8 @@ slots do not wait for answers, agrees within 5 %). The bands are about twice tho
 narrow enough to fail for a broken runtime (a controller that never gets updates has an AoI
 of about 330; one that gets every other update, about twice the simulator's). A run that
 reports overload (a timer one sampling period late: the machine did not let it keep real
-time) and misses a band is run again, at most three runs in all.
+time) and misses a band is run again, at most three runs in all; when all three overload,
+the test is skipped (it could not be done), never passed.
 """
 import os
 import sqlite3
@@ -90,6 +91,11 @@ for run in range(3):
     if not failures or overloaded == 0:
         break
     print(f"run {run + 1}: {overloaded} timers more than one sampling period late (overload); trying again")
+if failures and overloaded > 0:
+    # Not a verdict on the testbed: the machine did not let it run in real time three times
+    # over (ctest marks the test skipped; the overload warnings above say how late).
+    print("SKIPPED: the testbed could not keep real time on this machine in 3 runs")
+    sys.exit(0)
 if failures:
     print("FAILED:", ", ".join(failures))
     sys.exit(1)

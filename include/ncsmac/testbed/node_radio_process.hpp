@@ -34,6 +34,7 @@ class NodeRadioProcess {
 
   const TestbedClock& clock_;
   mac::LoopId loop_;
+  DurationNs sample_period_;
   ProcessReport report_;
   mac::ProtocolFactory factory_;
   std::unique_ptr<mac::NodeMac> mac_;
