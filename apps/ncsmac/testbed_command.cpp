@@ -323,7 +323,8 @@ void add_testbed_command(CLI::App& app) {
       "--time-scale", options->time_scale,
       "Run scenario time S >= 1 times faster than real time: every duration of the scenario "
       "(T_s, slot, airtime, poll timeout, delays) lasts 1/S in real time; the KPIs are in scenario "
-      "time");
+      "time")
+      ->check(CLI::Range(1.0, 1e6));
   command->add_option(
       "--address", options->address,
       "IP address every process binds (default 127.0.0.1; anything else must be asked for)");

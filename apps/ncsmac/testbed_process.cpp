@@ -31,11 +31,12 @@ void run_process(const TestbedProcessOptions& options, const std::string& role, 
   const testbed::TestbedSetup setup = testbed_setup(scenario, options.repetition);
   if (per_loop && (options.loop == 0 || options.loop > setup.loop_count())) {
     throw ConfigError(
-        "--loop", "",
+        options.file, "--loop",
         fmt::format("loop {}: allowed is 1..{} (network.loops)", options.loop, setup.loop_count()));
   }
   if (options.base_port == 0)
-    throw ConfigError("--base-port", "", "required: the first port of the run's layout, 1..65535");
+    throw ConfigError(options.file, "--base-port",
+                      "required: the first port of the run's layout, 1..65535");
   const std::int64_t epoch = options.epoch_ns != 0
                                  ? options.epoch_ns
                                  : testbed::TestbedClock::steady_now_ns() + kUnattendedStartNs;
@@ -100,8 +101,10 @@ void add_testbed_process_command(CLI::App& app, const std::string& name,
   command->add_option("--epoch-ns", options->epoch_ns,
                       "Scenario time 0 as a steady-clock reading in ns (the orchestrator's); "
                       "default: 0.2 s from now");
-  command->add_option("--time-scale", options->time_scale,
-                      "Run scenario time this many times faster than real time (>= 1)");
+  command
+      ->add_option("--time-scale", options->time_scale,
+                   "Run scenario time this many times faster than real time (>= 1)")
+      ->check(CLI::Range(1.0, 1e6));
   command
       ->add_option("--base-port", options->base_port,
                    "First UDP port of the run's layout (testbed/port_layout.hpp)")

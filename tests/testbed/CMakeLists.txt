@@ -37,3 +37,13 @@ add_test(NAME testbed.python_examples_interoperate
           ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/python_examples)
 set_tests_properties(testbed.python_examples_interoperate PROPERTIES
   TIMEOUT 90 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "the Python examples interoperate with the C\\+\\+ processes")
+
+# Bad options name the option and what is allowed.
+add_test(NAME testbed.cli_time_scale_below_one_is_an_error
+  COMMAND ncsmac testbed ${paper_cf} --time-scale 0.5)
+set_tests_properties(testbed.cli_time_scale_below_one_is_an_error PROPERTIES
+  PASS_REGULAR_EXPRESSION "--time-scale: Value 0.5 not in range 1")
+add_test(NAME testbed.cli_unknown_loop_names_file_and_option
+  COMMAND ncsmac plant ${paper_cf} --base-port 30000 --loop 99)
+set_tests_properties(testbed.cli_unknown_loop_names_file_and_option PROPERTIES
+  PASS_REGULAR_EXPRESSION "contention_free.toml: --loop: loop 99: allowed is 1..15")
