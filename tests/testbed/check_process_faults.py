@@ -21,29 +21,14 @@ import subprocess
 import sys
 import time
 
+from free_ports import free_base
+
 ncsmac, scenario, workdir = sys.argv[1:4]
 os.makedirs(workdir, exist_ok=True)
 LOOPS = 2
 sets = ["--set", f"network.loops={LOOPS}", "--set", "protocol.name=round_robin",
         "--set", "run.duration_s=3", "--set", "run.evaluation_first_step=1",
         "--set", "run.evaluation_last_step=100"]
-
-
-def free_base(size):
-    for base in range(31000, 60000, 97):
-        sockets = []
-        try:
-            for k in range(size):
-                s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-                sockets.append(s)
-                s.bind(("127.0.0.1", base + k))
-            return base
-        except OSError:
-            pass
-        finally:
-            for s in sockets:
-                s.close()
-    raise SystemExit("no free ports")
 
 
 def app_message(kind, loop, step, values):

@@ -18,11 +18,12 @@ gives no updates and an AoI in the hundreds.
 import json
 import os
 import signal
-import socket
 import sqlite3
 import subprocess
 import sys
 import time
+
+from free_ports import free_base
 
 ncsmac, scenario, examples, workdir = sys.argv[1:5]
 os.makedirs(workdir, exist_ok=True)
@@ -33,25 +34,8 @@ sets = ["--set", "network.loops=1", "--set", "network.classes=[\"easy\"]", "--se
 model = ["--a", "1", "--b", "1", "--sample-period-ms", "10", "--steps", str(STEPS)]
 
 
-def free_base(size):
-    for base in range(33000, 60000, 89):
-        sockets = []
-        try:
-            for k in range(size):
-                s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-                sockets.append(s)
-                s.bind(("127.0.0.1", base + k))
-            return base
-        except OSError:
-            pass
-        finally:
-            for s in sockets:
-                s.close()
-    raise SystemExit("no free ports")
-
-
 def run_case(name, python_role):
-    base = free_base(5)
+    base = free_base(5, 33000)
     epoch = time.monotonic_ns() + 600_000_000
     common = ["--epoch-ns", str(epoch), "--base-port", str(base)]
     servers = []
