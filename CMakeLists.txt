@@ -14,6 +14,20 @@ option(NCSMAC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(NCSMAC_TESTS "Build the tests" ON)
 option(NCSMAC_BENCHMARKS "Build the benchmarks" ON)
 option(NCSMAC_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz-decode)" OFF)
+# The GNU Radio module in gnuradio/ (docs/radios.md): on by default when GNU Radio 3.10 and
+# pybind11 are installed (scripts/apt-packages.txt lists them), except under the sanitizers,
+# whose runtime an uninstrumented python3 cannot load the module with.
+if(NOT DEFINED NCSMAC_GNURADIO OR NCSMAC_GNURADIO)
+  find_package(Gnuradio 3.10 QUIET COMPONENTS blocks fft filter analog digital pdu network)
+  find_package(pybind11 QUIET)
+endif()
+if(Gnuradio_FOUND AND pybind11_FOUND AND NOT NCSMAC_SANITIZE)
+  set(ncsmac_gnuradio_default ON)
+else()
+  set(ncsmac_gnuradio_default OFF)
+endif()
+option(NCSMAC_GNURADIO "Build the GNU Radio module in gnuradio/ (needs GNU Radio 3.10, pybind11)"
+       ${ncsmac_gnuradio_default})
 
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)
@@ -34,6 +48,9 @@ if(NCSMAC_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+if(NCSMAC_GNURADIO)
+  add_subdirectory(gnuradio)
 endif()
 if(NCSMAC_BENCHMARKS)
   find_package(benchmark REQUIRED)

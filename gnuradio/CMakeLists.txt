@@ -1,0 +1,50 @@
+# The GNU Radio 3.10 module (docs/radios.md), by hand rather than gr_modtool's template:
+#   ncsmac_radio       the MAC drivers without GNU Radio (static; gtest in tests/gnuradio)
+#   gnuradio-ncsmac    the blocks (shared, for C++ flowgraphs and the Python module)
+#   ncsmac_python      pybind11 bindings, in the build tree's python/gnuradio/ncsmac/ beside
+#                      __init__.py, so PYTHONPATH=<build>/gnuradio/python gives
+#                      `from gnuradio import ncsmac` (gnuradio's __init__ extends its path)
+# The QA tests (python/ncsmac/qa_*.py) run from the build tree under CTest (ctest -R gnuradio).
+if(NOT Gnuradio_FOUND)
+  find_package(Gnuradio 3.10 REQUIRED COMPONENTS blocks fft filter analog digital pdu network)
+endif()
+if(NOT pybind11_FOUND)
+  find_package(pybind11 REQUIRED)
+endif()
+
+# The layers the module links go into a shared library: they need position-independent code.
+foreach(layer core control theory mac medium testbed)
+  set_target_properties(ncsmac_${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endforeach()
+
+add_library(ncsmac_radio STATIC
+  lib/gateway_driver.cpp lib/mac_block_config.cpp lib/node_driver.cpp lib/stats_fields.cpp
+  lib/wakeup_thread.cpp)
+target_include_directories(ncsmac_radio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
+target_link_libraries(ncsmac_radio PUBLIC ncsmac_mac ncsmac_testbed)
+set_target_properties(ncsmac_radio PROPERTIES POSITION_INDEPENDENT_CODE ON)
+ncsmac_warnings(ncsmac_radio)
+
+add_library(gnuradio-ncsmac SHARED
+  lib/gateway_mac_impl.cc lib/node_mac_impl.cc lib/pdu_bytes.cc)
+target_include_directories(gnuradio-ncsmac PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(gnuradio-ncsmac PUBLIC gnuradio::gnuradio-runtime PRIVATE ncsmac_radio)
+ncsmac_warnings(gnuradio-ncsmac)
+
+set(python_dir ${CMAKE_CURRENT_BINARY_DIR}/python)
+pybind11_add_module(ncsmac_python python/ncsmac/bindings/python_bindings.cc)
+target_link_libraries(ncsmac_python PRIVATE gnuradio-ncsmac)
+set_target_properties(ncsmac_python PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${python_dir}/gnuradio/ncsmac)
+configure_file(python/ncsmac/__init__.py ${python_dir}/gnuradio/ncsmac/__init__.py COPYONLY)
+
+if(NCSMAC_TESTS)
+  # GNU Radio's Python is Debian's /usr/bin/python3 (another python3 may come first on PATH);
+  # info-level logging, as Debian's default is debug.
+  foreach(qa qa_node_mac qa_gateway_mac qa_mac_loop)
+    add_test(NAME gnuradio.${qa}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/ncsmac/${qa}.py)
+    set_tests_properties(gnuradio.${qa} PROPERTIES TIMEOUT 60
+      ENVIRONMENT "PYTHONPATH=${python_dir};GR_CONF_LOG_LOG_LEVEL=info")
+  endforeach()
+endif()
