@@ -41,10 +41,12 @@ configure_file(python/ncsmac/__init__.py ${python_dir}/gnuradio/ncsmac/__init__.
 if(NCSMAC_TESTS)
   # GNU Radio's Python is Debian's /usr/bin/python3 (another python3 may come first on PATH);
   # info-level logging, as Debian's default is debug.
-  foreach(qa qa_node_mac qa_gateway_mac qa_mac_loop)
+  foreach(qa qa_node_mac qa_gateway_mac qa_mac_loop qa_grc_blocks)
     add_test(NAME gnuradio.${qa}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/ncsmac/${qa}.py)
     set_tests_properties(gnuradio.${qa} PROPERTIES TIMEOUT 60
       ENVIRONMENT "PYTHONPATH=${python_dir};GR_CONF_LOG_LOG_LEVEL=info")
   endforeach()
+  # Real time with a margin per assertion: alone, so that other tests do not eat its slots.
+  set_tests_properties(gnuradio.qa_mac_loop PROPERTIES RUN_SERIAL TRUE)
 endif()
