@@ -1,8 +1,8 @@
 #include "gateway_driver.hpp"
 
-#include <stdexcept>
-
 #include <fmt/format.h>
+
+#include <stdexcept>
 
 #include "ncsmac/mac/wire_format.hpp"
 #include "ncsmac/testbed/app_protocol.hpp"

@@ -15,11 +15,10 @@
 
 #include "driver_output.hpp"
 #include "mac_block_config.hpp"
-#include "radio_counters.hpp"
-
 #include "ncsmac/control/error_model.hpp"
 #include "ncsmac/mac/gateway_mac.hpp"
 #include "ncsmac/mac/mac_actions.hpp"
+#include "radio_counters.hpp"
 
 namespace ncsmac::radio {
 
@@ -28,7 +27,8 @@ class GatewayDriver {
   // error_models: one per loop (error_models_of); may be empty when the protocol's policy
   // needs none (ProtocolFactory::needs_error_models), else std::invalid_argument naming
   // "loop_classes".
-  GatewayDriver(const MacBlockConfig& config, std::vector<std::unique_ptr<ErrorModel>> error_models);
+  GatewayDriver(const MacBlockConfig& config,
+                std::vector<std::unique_ptr<ErrorModel>> error_models);
 
   void on_phy_frame(TimeNs now, std::span<const std::uint8_t> bytes, DriverOutput& out);
   void on_timer(TimeNs now, DriverOutput& out);

@@ -1,10 +1,10 @@
 #include "mac_block_config.hpp"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "ncsmac/control/loop_catalogue.hpp"
 #include "ncsmac/mac/frame.hpp"
@@ -25,8 +25,7 @@ std::string allowed_keys() {
 
 [[noreturn]] void bad_option(std::string_view key, std::string_view value,
                              std::string_view allowed) {
-  throw std::invalid_argument(
-      fmt::format("options: {}={}: {}", key, value, allowed));
+  throw std::invalid_argument(fmt::format("options: {}={}: {}", key, value, allowed));
 }
 
 double number(std::string_view key, std::string_view value) {
@@ -116,8 +115,8 @@ mac::ProtocolSpec parse_protocol_spec(const std::string& name, std::string_view 
     const std::string_view pair = options.substr(at, end - at);
     const std::size_t equals = pair.find('=');
     if (equals == std::string_view::npos || equals == 0 || equals + 1 == pair.size()) {
-      throw std::invalid_argument(fmt::format(
-          "options: \"{}\" is not key=value; allowed keys: {}", pair, allowed_keys()));
+      throw std::invalid_argument(
+          fmt::format("options: \"{}\" is not key=value; allowed keys: {}", pair, allowed_keys()));
     }
     apply(spec, pair.substr(0, equals), pair.substr(equals + 1));
     at = end;
@@ -142,7 +141,8 @@ MacBlockConfig make_mac_block_config(const std::string& protocol, std::string_vi
   config.seed = seed;
   config.repetition = repetition;
   // The factory decides the defaults once and checks every value (ModelError on protocol.KEY).
-  config.protocol = mac::ProtocolFactory(parse_protocol_spec(protocol, options), config.network).spec();
+  config.protocol =
+      mac::ProtocolFactory(parse_protocol_spec(protocol, options), config.network).spec();
   return config;
 }
 

@@ -22,10 +22,16 @@
 namespace ncsmac::radio {
 
 // The keys the option string may hold, in the order error messages list them.
-inline constexpr std::string_view kProtocolOptionKeys[] = {
-    "policy",        "metric",          "access_probability",    "age_threshold",
-    "stagger_initial_ages", "frame_length_slots", "slot_ms", "poll_timeout_ms",
-    "reliability_window_ms", "queue"};
+inline constexpr std::string_view kProtocolOptionKeys[] = {"policy",
+                                                           "metric",
+                                                           "access_probability",
+                                                           "age_threshold",
+                                                           "stagger_initial_ages",
+                                                           "frame_length_slots",
+                                                           "slot_ms",
+                                                           "poll_timeout_ms",
+                                                           "reliability_window_ms",
+                                                           "queue"};
 
 // The spec of protocol `name` with the options applied. std::invalid_argument naming the
 // block parameter ("protocol" or "options"), the key and what is allowed, for an unknown

@@ -8,22 +8,21 @@
 // thread, never two at once, but not serialised with a thread the block starts itself.
 #pragma once
 
+#include <gnuradio/basic_block.h>
+#include <gnuradio/logger.h>
+
 #include <chrono>
 #include <cstdint>
 #include <mutex>
 #include <optional>
 #include <span>
 
-#include <gnuradio/basic_block.h>
-#include <gnuradio/logger.h>
-
 #include "driver_output.hpp"
+#include "ncsmac/testbed/testbed_clock.hpp"
+#include "ncsmac/testbed/timing_samples.hpp"
 #include "pdu_bytes.h"
 #include "stats_fields.hpp"
 #include "wakeup_thread.hpp"
-
-#include "ncsmac/testbed/testbed_clock.hpp"
-#include "ncsmac/testbed/timing_samples.hpp"
 
 namespace ncsmac::radio {
 
@@ -41,14 +40,17 @@ class MacBlockRunner {
         clock_(epoch_given_ ? epoch_steady_ns : testbed::TestbedClock::steady_now_ns(), 1.0),
         stats_period_ns_(static_cast<DurationNs>(stats_period_s * 1e9)),
         radio_(pmt::from_long(radio)),
-        timer_(mutex_, clock_, [this] { return next_wakeup(); },
-               [this](TimeNs now, TimeNs) { fire(now); }) {}
+        timer_(
+            mutex_, clock_, [this] { return next_wakeup(); },
+            [this](TimeNs now, TimeNs) { fire(now); }) {}
 
   void start() {
     {
       const std::lock_guard lock(mutex_);
-      if (!epoch_given_) clock_ = testbed::TestbedClock(testbed::TestbedClock::steady_now_ns(), 1.0);
-      next_stats_at_ = stats_period_ns_ > 0 ? std::optional<TimeNs>(stats_period_ns_) : std::nullopt;
+      if (!epoch_given_)
+        clock_ = testbed::TestbedClock(testbed::TestbedClock::steady_now_ns(), 1.0);
+      next_stats_at_ =
+          stats_period_ns_ > 0 ? std::optional<TimeNs>(stats_period_ns_) : std::nullopt;
     }
     timer_.start();
   }
@@ -123,7 +125,8 @@ class MacBlockRunner {
     const std::vector<StatsField> f = fields();
     block_.message_port_pub(stats_port_, stats_dict(f));
     const std::string line = stats_line(f);
-    logger_->info(line);  // no format arguments: GNU Radio's wrapper cannot check them at compile time
+    logger_->info(
+        line);  // no format arguments: GNU Radio's wrapper cannot check them at compile time
   }
 
   gr::basic_block& block_;

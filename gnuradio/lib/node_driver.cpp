@@ -1,9 +1,9 @@
 #include "node_driver.hpp"
 
+#include <fmt/format.h>
+
 #include <stdexcept>
 #include <variant>
-
-#include <fmt/format.h>
 
 #include "ncsmac/core/random_stream.hpp"
 #include "ncsmac/mac/wire_format.hpp"
@@ -51,8 +51,7 @@ void NodeDriver::on_app_datagram(TimeNs now, std::span<const std::uint8_t> bytes
   if (mac_->handle_update(now, update, actions_)) carry_out(out);
 }
 
-void NodeDriver::on_phy_frame(TimeNs now, std::span<const std::uint8_t> bytes,
-                              DriverOutput& out) {
+void NodeDriver::on_phy_frame(TimeNs now, std::span<const std::uint8_t> bytes, DriverOutput& out) {
   const mac::DecodeResult decoded = mac::decode(bytes);
   if (!decoded) {
     counters_.count_phy_rejected(decoded.error().code);

@@ -16,10 +16,9 @@
 
 #include "driver_output.hpp"
 #include "mac_block_config.hpp"
-#include "radio_counters.hpp"
-
 #include "ncsmac/mac/mac_actions.hpp"
 #include "ncsmac/mac/node_mac.hpp"
+#include "radio_counters.hpp"
 
 namespace ncsmac::radio {
 

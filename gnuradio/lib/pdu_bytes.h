@@ -2,12 +2,12 @@
 // conversions between a PDU and bytes, and the stats dictionary from stats_fields.
 #pragma once
 
+#include <pmt/pmt.h>
+
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
-
-#include <pmt/pmt.h>
 
 #include "stats_fields.hpp"
 

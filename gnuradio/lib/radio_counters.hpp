@@ -13,12 +13,12 @@ namespace ncsmac::radio {
 inline constexpr std::size_t kDecodeErrorCodes = 7;  // mac::DecodeErrorCode's values
 
 struct RadioCounters {
-  std::uint64_t app_received = 0;  // application datagrams taken (node: samples of its loop)
-  std::uint64_t app_rejected = 0;  // not one app message of this version, type and loop
-  std::uint64_t app_sent = 0;      // gateway: updates forwarded to the controllers
-  std::uint64_t phy_received = 0;  // wire-format frames decoded and handed to the machine
-  std::uint64_t phy_rejected = 0;  // PDUs from the PHY that are no frame (any reason below)
-  std::uint64_t phy_sent = 0;      // frames handed to the PHY
+  std::uint64_t app_received = 0;         // application datagrams taken (node: samples of its loop)
+  std::uint64_t app_rejected = 0;         // not one app message of this version, type and loop
+  std::uint64_t app_sent = 0;             // gateway: updates forwarded to the controllers
+  std::uint64_t phy_received = 0;         // wire-format frames decoded and handed to the machine
+  std::uint64_t phy_rejected = 0;         // PDUs from the PHY that are no frame (any reason below)
+  std::uint64_t phy_sent = 0;             // frames handed to the PHY
   std::uint64_t inputs_before_start = 0;  // inputs before scenario time 0, dropped
   // Messages on an input port that are no PDU, a pair (metadata, u8 vector); GNU Radio blocks
   // only: a driver sees bytes.

@@ -8,10 +8,9 @@
 #include <variant>
 #include <vector>
 
-#include "radio_counters.hpp"
-
 #include "ncsmac/mac/mac_stats.hpp"
 #include "ncsmac/testbed/timing_samples.hpp"
+#include "radio_counters.hpp"
 
 namespace ncsmac::radio {
 

@@ -36,17 +36,21 @@ TEST(MacBlockConfig, OptionsSetTheScenarioKeys) {
   EXPECT_EQ(adra.age_threshold, 7);
   EXPECT_FALSE(adra.stagger_initial_ages);
 
-  const mac::ProtocolSpec rr = parse_protocol_spec("round_robin", "frame_length_slots=8 policy=max_age");
+  const mac::ProtocolSpec rr =
+      parse_protocol_spec("round_robin", "frame_length_slots=8 policy=max_age");
   EXPECT_EQ(rr.frame_length_slots, 8);
   EXPECT_EQ(rr.policy, "max_age");
-  EXPECT_EQ(parse_protocol_spec("round_robin", "").frame_length_slots, mac::ProtocolSpec{}.frame_length_slots);
+  EXPECT_EQ(parse_protocol_spec("round_robin", "").frame_length_slots,
+            mac::ProtocolSpec{}.frame_length_slots);
 }
 
 TEST(MacBlockConfig, BadOptionsNameTheParameterTheKeyAndWhatIsAllowed) {
   EXPECT_THAT(error_of("csma", ""), HasSubstr("protocol: unknown protocol \"csma\"; allowed:"));
-  EXPECT_THAT(error_of("pmef", "slot=10"), HasSubstr("options: slot=10: unknown key; allowed: policy"));
+  EXPECT_THAT(error_of("pmef", "slot=10"),
+              HasSubstr("options: slot=10: unknown key; allowed: policy"));
   EXPECT_THAT(error_of("pmef", "slot_ms"), HasSubstr("options: \"slot_ms\" is not key=value"));
-  EXPECT_THAT(error_of("pmef", "slot_ms=ten"), HasSubstr("options: slot_ms=ten: must be a finite number"));
+  EXPECT_THAT(error_of("pmef", "slot_ms=ten"),
+              HasSubstr("options: slot_ms=ten: must be a finite number"));
   EXPECT_THAT(error_of("pmef", "metric=aoi"), HasSubstr("metric=aoi: must be nmse, mse or age"));
   EXPECT_THAT(error_of("pmef", "queue=lifo"), HasSubstr("must be lcfs or fcfs"));
   EXPECT_THAT(error_of("adra", "age_threshold=0"), HasSubstr("must be 1..100000"));
@@ -63,8 +67,9 @@ TEST(MacBlockConfig, TheFactoryDecidesDefaultsAndChecksRanges) {
   EXPECT_EQ(sa.seed, 7U);
   EXPECT_EQ(sa.repetition, 2U);
 
-  EXPECT_THROW((void)make_mac_block_config("slotted_aloha", "access_probability=1.5", 4, 10.0, 1, 0),
-               std::invalid_argument);
+  EXPECT_THROW(
+      (void)make_mac_block_config("slotted_aloha", "access_probability=1.5", 4, 10.0, 1, 0),
+      std::invalid_argument);
   EXPECT_THROW((void)make_mac_block_config("pmef", "", 0, 10.0, 1, 0), std::invalid_argument);
   EXPECT_THROW((void)make_mac_block_config("pmef", "", 4, 0.0, 1, 0), std::invalid_argument);
 }

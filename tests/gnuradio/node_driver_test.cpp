@@ -63,8 +63,12 @@ TEST(NodeDriver, MessagesOfAnotherTypeOrLoopAndGarbageAreCountedAndChangeNothing
   node.on_phy_frame(2, corrupted, out);
   node.on_phy_frame(2, {}, out);
   EXPECT_EQ(node.counters().phy_rejected, 2U);
-  EXPECT_EQ(node.counters().phy_rejected_by_reason[static_cast<std::size_t>(mac::DecodeErrorCode::bad_crc)], 1U);
-  EXPECT_EQ(node.counters().phy_rejected_by_reason[static_cast<std::size_t>(mac::DecodeErrorCode::truncated)], 1U);
+  EXPECT_EQ(node.counters()
+                .phy_rejected_by_reason[static_cast<std::size_t>(mac::DecodeErrorCode::bad_crc)],
+            1U);
+  EXPECT_EQ(node.counters()
+                .phy_rejected_by_reason[static_cast<std::size_t>(mac::DecodeErrorCode::truncated)],
+            1U);
   // Polled now, the node has no sample to send: the rejected messages left nothing behind.
   node.on_phy_frame(3, poll(2), out);
   EXPECT_TRUE(out.phy.empty());

@@ -4,13 +4,14 @@ are refused naming the parameter; malformed messages on every input are counted,
 """
 
 import os
+import socket
 import sys
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import pmt  # noqa: E402
-from gnuradio import blocks, gr  # noqa: E402
+from gnuradio import blocks, gr, network  # noqa: E402
 from gnuradio import ncsmac  # noqa: E402
 
 import qa_support as qa  # noqa: E402
@@ -86,6 +87,33 @@ class NodeMacTest(unittest.TestCase):
         last = pmt.to_python(sink.get_message(sink.num_messages() - 1))
         self.assertIn("mac_data_frames_sent", last)
         self.assertIn("timer_lateness_p99_us", last)
+
+
+class NodeMacOverUdpTest(unittest.TestCase):
+    def test_a_plant_attaches_by_udp_through_socket_pdu(self):
+        # The testbed's plants send their samples to the radio's UDP port: a socket_pdu
+        # server in front of app_in takes them unchanged.
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as probe:
+            probe.bind(("127.0.0.1", 0))
+            port = probe.getsockname()[1]
+        tb = gr.top_block()
+        server = network.socket_pdu("UDP_SERVER", "127.0.0.1", str(port), 1500)
+        node = ncsmac.node_mac("pmef", "", 3, 3)
+        sink = blocks.message_debug()
+        tb.msg_connect((server, "pdus"), (node, "app_in"))
+        tb.msg_connect((node, "phy_out"), (sink, "store"))
+        tb.start()
+        try:
+            with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as plant:
+                plant.sendto(qa.app_message(qa.SAMPLE, 3, 0, 77, [9.0]), ("127.0.0.1", port))
+            self.assertTrue(qa.wait_until(lambda: qa.stats(node)["app_received"] == 1, 2.0))
+            node.to_basic_block()._post(pmt.intern("phy_in"), qa.pdu(qa.poll_frame(3)))
+            self.assertTrue(qa.wait_until(lambda: sink.num_messages() == 1, 2.0))
+            frame = qa.pdu_data(sink.get_message(0))
+            self.assertEqual(int.from_bytes(frame[16:24], "little", signed=True), 77)
+        finally:
+            tb.stop()
+            tb.wait()
 
 
 class NodeMacParametersTest(unittest.TestCase):

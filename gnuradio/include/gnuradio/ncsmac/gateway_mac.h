@@ -9,13 +9,13 @@
 // are counted and change nothing.
 #pragma once
 
+#include <gnuradio/block.h>
+#include <gnuradio/ncsmac/api.h>
+
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <gnuradio/block.h>
-#include <gnuradio/ncsmac/api.h>
 
 namespace gr::ncsmac {
 

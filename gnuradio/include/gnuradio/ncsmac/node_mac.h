@@ -9,12 +9,12 @@
 // message handlers by one mutex. Malformed PDUs are counted (stats) and change nothing.
 #pragma once
 
+#include <gnuradio/block.h>
+#include <gnuradio/ncsmac/api.h>
+
 #include <cstdint>
 #include <memory>
 #include <string>
-
-#include <gnuradio/block.h>
-#include <gnuradio/ncsmac/api.h>
 
 namespace gr::ncsmac {
 

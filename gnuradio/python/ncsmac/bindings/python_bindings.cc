@@ -1,10 +1,9 @@
 // Hand-written pybind11 bindings of the ncsmac blocks (`from gnuradio import ncsmac`), so a
 // header edit needs no regenerated bindings (gr_modtool's are hash-checked).
-#include <pybind11/pybind11.h>
-#include <pybind11/stl.h>
-
 #include <gnuradio/ncsmac/gateway_mac.h>
 #include <gnuradio/ncsmac/node_mac.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
 
 namespace py = pybind11;
 
@@ -23,7 +22,7 @@ PYBIND11_MODULE(ncsmac_python, m) {
            py::arg("stats_period_s") = 0.0, "A loop's node MAC machine (docs/radios.md).")
       .def("stats", &node_mac::stats, "The stats dictionary (a pmt dict).");
   py::class_<gateway_mac, gr::block, gr::basic_block, std::shared_ptr<gateway_mac>>(m,
-                                                                                   "gateway_mac")
+                                                                                    "gateway_mac")
       .def(py::init(&gateway_mac::make), py::arg("protocol"), py::arg("options"),
            py::arg("loop_count"), py::arg("loop_classes"), py::arg("sample_period_ms") = 10.0,
            py::arg("seed") = 1, py::arg("repetition") = 0, py::arg("epoch_steady_ns") = 0,
