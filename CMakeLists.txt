@@ -14,20 +14,26 @@ option(NCSMAC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(NCSMAC_TESTS "Build the tests" ON)
 option(NCSMAC_BENCHMARKS "Build the benchmarks" ON)
 option(NCSMAC_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz-decode)" OFF)
-# The GNU Radio module in gnuradio/ (docs/radios.md): on by default when GNU Radio 3.10 and
-# pybind11 are installed (scripts/apt-packages.txt lists them), except under the sanitizers,
-# whose runtime an uninstrumented python3 cannot load the module with.
-if(NOT DEFINED NCSMAC_GNURADIO OR NCSMAC_GNURADIO)
+# The GNU Radio module in gnuradio/ (docs/radios.md). AUTO (the default) builds it when GNU
+# Radio 3.10 and pybind11 are installed (scripts/apt-packages.txt lists them), decided again at
+# every configure, except under the sanitizers, whose runtime an uninstrumented python3 cannot
+# load the module with; ON requires it, OFF drops it.
+set(NCSMAC_GNURADIO AUTO CACHE STRING "Build the GNU Radio module in gnuradio/: AUTO, ON or OFF")
+set_property(CACHE NCSMAC_GNURADIO PROPERTY STRINGS AUTO ON OFF)
+if(NCSMAC_GNURADIO STREQUAL "AUTO")
   find_package(Gnuradio 3.10 QUIET COMPONENTS blocks fft filter analog digital pdu network)
   find_package(pybind11 QUIET)
-endif()
-if(Gnuradio_FOUND AND pybind11_FOUND AND NOT NCSMAC_SANITIZE)
-  set(ncsmac_gnuradio_default ON)
+  if(Gnuradio_FOUND AND pybind11_FOUND AND NOT NCSMAC_SANITIZE)
+    set(NCSMAC_WITH_GNURADIO ON)
+  else()
+    set(NCSMAC_WITH_GNURADIO OFF)
+  endif()
+elseif(NCSMAC_GNURADIO)
+  set(NCSMAC_WITH_GNURADIO ON)
 else()
-  set(ncsmac_gnuradio_default OFF)
+  set(NCSMAC_WITH_GNURADIO OFF)
 endif()
-option(NCSMAC_GNURADIO "Build the GNU Radio module in gnuradio/ (needs GNU Radio 3.10, pybind11)"
-       ${ncsmac_gnuradio_default})
+message(STATUS "ncsmac: GNU Radio module (NCSMAC_GNURADIO=${NCSMAC_GNURADIO}): ${NCSMAC_WITH_GNURADIO}")
 
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)
@@ -49,7 +55,7 @@ if(NCSMAC_TESTS)
   include(GoogleTest)
   add_subdirectory(tests)
 endif()
-if(NCSMAC_GNURADIO)
+if(NCSMAC_WITH_GNURADIO)
   add_subdirectory(gnuradio)
 endif()
 if(NCSMAC_BENCHMARKS)

@@ -47,8 +47,12 @@ class MacBlockRunner {
   void start() {
     {
       const std::lock_guard lock(mutex_);
-      if (!epoch_given_)
+      // Without an epoch, scenario time 0 is the block's start, unless a message was handled
+      // before it: its `now` came from the construction's clock, which then stays, so that
+      // time never runs backwards for the machine.
+      if (!epoch_given_ && !entered_) {
         clock_ = testbed::TestbedClock(testbed::TestbedClock::steady_now_ns(), 1.0);
+      }
       next_stats_at_ =
           stats_period_ns_ > 0 ? std::optional<TimeNs>(stats_period_ns_) : std::nullopt;
     }
@@ -72,6 +76,7 @@ class MacBlockRunner {
         ++not_pdus_;
         return;
       }
+      entered_ = true;
       call(driver_, clock_.now(), *bytes, out_);
       publish();
     }
@@ -136,6 +141,7 @@ class MacBlockRunner {
   DriverOutput out_;
   bool epoch_given_;
   testbed::TestbedClock clock_;
+  bool entered_ = false;  // a handler called the driver (guarded by mutex_)
   DurationNs stats_period_ns_;
   std::optional<TimeNs> next_stats_at_;
   testbed::TimingSamples lateness_;

@@ -35,6 +35,9 @@ class NodeMacTest(unittest.TestCase):
     def test_a_poll_sends_the_latest_sample(self):
         self.post("app_in", qa.pdu(qa.app_message(qa.SAMPLE, 2, 0, 41, [1.0, 2.0])))
         self.post("app_in", qa.pdu(qa.app_message(qa.SAMPLE, 2, 1, 42, [3.0, -4.5])))
+        # Ports have queues of their own, handled in no promised order: poll once the samples
+        # are in.
+        self.assertTrue(qa.wait_until(lambda: qa.stats(self.node)["app_received"] == 2, 2.0))
         self.post("phy_in", qa.pdu(qa.poll_frame(2)))
         self.assertTrue(qa.wait_until(lambda: self.sink.num_messages() == 1, 2.0))
         message = self.sink.get_message(0)
@@ -72,6 +75,7 @@ class NodeMacTest(unittest.TestCase):
         self.assertEqual(s["mac_updates_received"], 0)
         # Still working: a sample and a poll give a data frame.
         self.post("app_in", qa.pdu(qa.app_message(qa.SAMPLE, 2, 0, 5, [1.0])))
+        self.assertTrue(qa.wait_until(lambda: qa.stats(self.node)["app_received"] == 1, 2.0))
         self.post("phy_in", qa.pdu(qa.poll_frame(2)))
         self.assertTrue(qa.wait_until(lambda: self.sink.num_messages() == 1, 2.0))
 
