@@ -15,8 +15,9 @@ namespace {
 
 struct Outcome {
   std::size_t point = 0;
-  std::optional<sim::RunResult> result;  // nullopt: failed or skipped
+  std::optional<sim::RunResult> result;  // nullopt: failed, skipped or abandoned
   std::string error;                     // non-empty: failed
+  bool abandoned = false;                // stopped half-way by `stop`: not reported
 };
 
 }  // namespace
@@ -46,7 +47,9 @@ RunSummary run_tasks(const std::vector<RunTask>& tasks, std::size_t threads,
       Outcome outcome{task.point, std::nullopt, {}};
       if (!point_failed[task.point].load()) {
         try {
-          outcome.result = sim::simulate(*task.config, task.repetition);
+          outcome.result = sim::simulate(*task.config, task.repetition, stop);
+        } catch (const sim::SimulationStopped&) {
+          outcome.abandoned = true;
         } catch (const std::exception& e) {
           outcome.error = e.what();
           if (outcome.error.empty()) outcome.error = "unknown error";
@@ -74,6 +77,10 @@ RunSummary run_tasks(const std::vector<RunTask>& tasks, std::size_t threads,
     outcomes.pop_front();
     guard.unlock();
     if (callback_failure) continue;  // drain; nothing more is reported
+    if (outcome.abandoned) {
+      ++summary.abandoned;
+      continue;
+    }
     try {
       if (outcome.result) {
         if (callbacks.on_result) callbacks.on_result(outcome.point, std::move(*outcome.result));

@@ -1,6 +1,7 @@
 #include "ncsmac/sim/simulator.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -88,7 +89,8 @@ struct LoopRuntime {
 
 class Simulation {
  public:
-  Simulation(const SimulationConfig& config, std::uint64_t repetition);
+  Simulation(const SimulationConfig& config, std::uint64_t repetition,
+             const std::atomic<bool>& stop);
   RunResult run();
 
  private:
@@ -96,6 +98,7 @@ class Simulation {
   void record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
                     const mac::Data& update);
   // Ends the run: loop `loop_id`'s state left the finite range or passed the threshold.
+  [[gnu::cold, noreturn]] void throw_stopped(Step step) const;
   [[gnu::cold]] void stop_diverged(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
                                    double norm_sq);
   // The event handlers stay out of line: inlined into run()'s loop they made every sampling
@@ -132,6 +135,7 @@ class Simulation {
 
   const SimulationConfig& config_;
   std::uint64_t repetition_;
+  const std::atomic<bool>& stop_;
   struct SharedErrorModel {
     Matrix A, sigma;
     std::shared_ptr<ErrorModel> model;
@@ -158,9 +162,11 @@ class Simulation {
   Step sampling_round_ = 0;
 };
 
-Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
+Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
+                       const std::atomic<bool>& stop)
     : config_(config),
       repetition_(repetition),
+      stop_(stop),
       medium_(config.medium, config.loops.size() + 1, config.seed, repetition) {
   if (config.loops.empty()) throw std::invalid_argument("simulation: no loops");
   if (config.loops.size() > mac::max_loop_id) throw std::invalid_argument("simulation: too many loops");
@@ -331,6 +337,11 @@ void Simulation::stop_diverged(const LoopRuntime& loop, mac::LoopId loop_id, Ste
                                    loop.counters.class_name, step + 1, norm_sq);
 }
 
+void Simulation::throw_stopped(Step step) const {
+  throw SimulationStopped(fmt::format("repetition {} stopped at step {} of {}", repetition_,
+                                      step + 1, config_.step_count));
+}
+
 void Simulation::record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
                               const mac::Data& update) {
   for (const mac::LoopId traced : config_.traced_loops) {
@@ -469,6 +480,9 @@ RunResult Simulation::run() {
     if (++sampling_cursor_ == sampling_order_.size()) {
       sampling_cursor_ = 0;
       ++sampling_round_;
+      // Once per round of sampling instants, i.e. every sampling period of simulated time: a
+      // relaxed load, so that a stop reaches a long run promptly at no measurable cost.
+      if (stop_.load(std::memory_order_relaxed)) throw_stopped(step);
     }
     sampled = sampling_order_[sampling_cursor_];
     sample_time = loops_[sampled].phase + sampling_round_ * period;
@@ -502,7 +516,13 @@ RunResult Simulation::run() {
 }  // namespace
 
 RunResult simulate(const SimulationConfig& config, std::uint64_t repetition) {
-  return Simulation(config, repetition).run();
+  static const std::atomic<bool> never{false};
+  return Simulation(config, repetition, never).run();
+}
+
+RunResult simulate(const SimulationConfig& config, std::uint64_t repetition,
+                   const std::atomic<bool>& stop) {
+  return Simulation(config, repetition, stop).run();
 }
 
 }  // namespace ncsmac::sim

@@ -4,7 +4,9 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <chrono>
 #include <map>
+#include <thread>
 #include <stdexcept>
 
 #include "ncsmac/sim/simulator.hpp"
@@ -97,6 +99,36 @@ TEST(TaskRunner, AStopRequestStartsNoNewTaskAndReportsTheFinishedOnes) {
   EXPECT_GE(results, 5u);
   EXPECT_LT(results, tasks.size());
   EXPECT_EQ(summary.finished, results);
+}
+
+TEST(TaskRunner, AStopRequestEndsRunningSimulationsPromptlyAndReportsNoneOfThem) {
+  // Two runs of 10^8 steps would take the pool hours; the stop, raised 100 ms in, reaches
+  // them within one sampling period of simulated time (microseconds of CPU), so 10 s is a
+  // bound a loaded 2-core host meets by far while a simulator ignoring the flag fails it.
+  sim::SimulationConfig config = short_config("wifresh", 3);
+  config.step_count = 100'000'000;
+  config.window = EvaluationWindow{11, 149};
+  const std::vector<RunTask> tasks = tasks_of({&config}, 2);
+  std::atomic<bool> stop{false};
+  std::size_t results = 0;
+  std::size_t failures = 0;
+  TaskCallbacks callbacks;
+  callbacks.on_result = [&](std::size_t, sim::RunResult) { ++results; };
+  callbacks.on_failure = [&](std::size_t, const std::string&) { ++failures; };
+  const auto start = std::chrono::steady_clock::now();
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    stop = true;
+  });
+  const RunSummary summary = run_tasks(tasks, 2, stop, callbacks);
+  stopper.join();
+  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(elapsed_s, 10.0);
+  EXPECT_TRUE(summary.stopped);
+  EXPECT_EQ(summary.abandoned, 2u);
+  EXPECT_EQ(summary.finished, 0u);
+  EXPECT_EQ(results, 0u);
+  EXPECT_EQ(failures, 0u);
 }
 
 TEST(TaskRunner, AStopRequestBeforeTheStartRunsNothing) {

@@ -30,13 +30,16 @@ struct TaskCallbacks {
 };
 
 struct RunSummary {
-  std::size_t finished = 0;  // tasks that ran (successfully or not) or were skipped
-  bool stopped = false;      // `stop` was raised before every task had started
+  std::size_t finished = 0;   // tasks that ran to their end (successfully or not) or were skipped
+  std::size_t abandoned = 0;  // tasks `stop` ended half-way: neither reported nor finished
+  bool stopped = false;       // `stop` ended the run before every task had finished
 };
 
-// threads = 0: one per hardware thread. When `stop` becomes true no new task starts; the
-// running ones finish and are reported. An exception from a callback stops the pool and is
-// rethrown after the running tasks end.
+// threads = 0: one per hardware thread. When `stop` becomes true no new task starts and the
+// running simulations end within one sampling period of simulated time
+// (sim::SimulationStopped); those are abandoned, never reported, so a caller keeps only whole
+// repetitions. An exception from a callback stops the pool and is rethrown after the running
+// tasks end.
 RunSummary run_tasks(const std::vector<RunTask>& tasks, std::size_t threads,
                      const std::atomic<bool>& stop, const TaskCallbacks& callbacks);
 

@@ -11,11 +11,26 @@
 // as in the paper's lab).
 #pragma once
 
+#include <atomic>
+#include <stdexcept>
+
 #include "ncsmac/sim/run_result.hpp"
 #include "ncsmac/sim/simulation_config.hpp"
 
 namespace ncsmac::sim {
 
 RunResult simulate(const SimulationConfig& config, std::uint64_t repetition);
+
+// Thrown by simulate when its stop flag was raised: the run is abandoned half-way and has no
+// result (a caller stores nothing of it).
+class SimulationStopped : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// As above, but the run reads `stop` once per sampling period of simulated time (at the end
+// of each round of the loops' sampling instants) and throws SimulationStopped once it is true.
+RunResult simulate(const SimulationConfig& config, std::uint64_t repetition,
+                   const std::atomic<bool>& stop);
 
 }  // namespace ncsmac::sim
