@@ -4,9 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "ncsmac/sim/confidence_interval.hpp"
@@ -188,6 +192,9 @@ TEST(Simulator, CountersAddUpForEveryProtocol) {
     config.step_count = 300;
     config.traced_loops = {3};
     config.window = EvaluationWindow{51, 299};
+    // ALOHA's hard loop passes the default threshold (|x|^2 > 1e10) within these 300 steps;
+    // the counters are checked over whole runs, so only a non-finite state ends one here.
+    config.divergence_threshold = std::numeric_limits<double>::infinity();
     const RunResult result = simulate(config, 3);
     std::uint64_t sent = 0;
     std::uint64_t delivered = 0;
@@ -319,16 +326,20 @@ TEST(Simulator, UntracedRunsHaveNoTrace) {
 }
 
 // A hard loop (A = 1.2) that never gets an update runs open loop (x̂ stays at the known x[0] = 0,
-// so u = 0) and |x|² passes 1e200 after about 1260 steps: the run stops there.
+// so u = 0): x[t] is a sum of unit-variance noise with E x[t]² = (1.44^t − 1) / 0.44, which
+// passes the default threshold 1e10 at t ≈ 61. A χ²₁ factor of 1e-3 .. 10 (seed 1 is well
+// inside) moves that by −7 .. +19 steps, so 30 .. 120 fails only for another threshold.
 TEST(Simulator, DivergedLoopEndsTheRunAndIsNamed) {
   mac::ProtocolSpec spec = spec_of("slotted_aloha");
   spec.access_probability = 1e-12;
   SimulationConfig config = make_config(2, spec, "ideal", {"easy", "hard"});
   config.step_count = 3000;
+  EXPECT_EQ(config.divergence_threshold, kDefaultDivergenceThreshold);
+  EXPECT_EQ(kDefaultDivergenceThreshold, 1e10);
   const RunResult result = simulate(config, 0);
   EXPECT_TRUE(result.diverged);
-  EXPECT_LT(result.steps_simulated, 2000);
-  EXPECT_GT(result.steps_simulated, 500);
+  EXPECT_LT(result.steps_simulated, 120);
+  EXPECT_GT(result.steps_simulated, 30);
   EXPECT_NE(result.divergence.find("loop 2"), std::string::npos) << result.divergence;
   EXPECT_NE(result.divergence.find("hard"), std::string::npos) << result.divergence;
   EXPECT_EQ(result.deliveries, 0u);
@@ -355,6 +366,39 @@ TEST(Simulator, StableLoopsDoNotDiverge) {
   EXPECT_FALSE(result.diverged);
   EXPECT_TRUE(result.divergence.empty());
   EXPECT_EQ(result.steps_simulated, 1000);
+}
+
+TEST(Simulator, ARaisedStopFlagAbandonsTheRun) {
+  SimulationConfig config = make_config(3, spec_of("pmef"));
+  config.step_count = 3000;
+  const std::atomic<bool> stop{true};
+  EXPECT_THROW(simulate(config, 0, stop), SimulationStopped);
+}
+
+TEST(Simulator, AnUnraisedStopFlagChangesNothing) {
+  SimulationConfig config = make_config(3, spec_of("adra"));
+  config.step_count = 600;
+  config.window = EvaluationWindow{101, 599};
+  const std::atomic<bool> stop{false};
+  testing::expect_identical(simulate(config, 2, stop), simulate(config, 2));
+}
+
+// A run of 10^8 steps (hours) is stopped from another thread 100 ms in; it reads the flag
+// every sampling period of simulated time (microseconds of CPU for 3 loops), so 10 s is a
+// bound that a loaded host meets by far and a run that ignores the flag cannot.
+TEST(Simulator, AStopFlagRaisedDuringTheRunEndsItPromptly) {
+  SimulationConfig config = make_config(3, spec_of("round_robin"));
+  config.step_count = 100'000'000;
+  config.window = EvaluationWindow{11, 149};
+  std::atomic<bool> stop{false};
+  const auto start = std::chrono::steady_clock::now();
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    stop = true;
+  });
+  EXPECT_THROW(simulate(config, 0, stop), SimulationStopped);
+  stopper.join();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
 }
 
 TEST(Simulator, InvalidConfigurationsThrow) {
