@@ -98,6 +98,9 @@ class Simulation {
   void record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
                     const mac::Data& update);
   // Ends the run: loop `loop_id`'s state left the finite range or passed the threshold.
+  // After the last sampling instant of a round (`step`): the next round starts, unless the
+  // stop flag is raised. Once per sampling period of simulated time.
+  void next_round(Step step);
   [[gnu::cold, noreturn]] void throw_stopped(Step step) const;
   [[gnu::cold]] void stop_diverged(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
                                    double norm_sq);
@@ -135,7 +138,6 @@ class Simulation {
 
   const SimulationConfig& config_;
   std::uint64_t repetition_;
-  const std::atomic<bool>& stop_;
   struct SharedErrorModel {
     Matrix A, sigma;
     std::shared_ptr<ErrorModel> model;
@@ -160,14 +162,16 @@ class Simulation {
   std::vector<std::uint32_t> sampling_order_;
   std::size_t sampling_cursor_ = 0;
   Step sampling_round_ = 0;
+  // Last, so that the members the event loop touches keep their places.
+  const std::atomic<bool>& stop_;
 };
 
 Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
                        const std::atomic<bool>& stop)
     : config_(config),
       repetition_(repetition),
-      stop_(stop),
-      medium_(config.medium, config.loops.size() + 1, config.seed, repetition) {
+      medium_(config.medium, config.loops.size() + 1, config.seed, repetition),
+      stop_(stop) {
   if (config.loops.empty()) throw std::invalid_argument("simulation: no loops");
   if (config.loops.size() > mac::max_loop_id) throw std::invalid_argument("simulation: too many loops");
   if (config.sample_period <= 0) throw std::invalid_argument("simulation: sample period must be > 0");
@@ -337,6 +341,13 @@ void Simulation::stop_diverged(const LoopRuntime& loop, mac::LoopId loop_id, Ste
                                    loop.counters.class_name, step + 1, norm_sq);
 }
 
+void Simulation::next_round(Step step) {
+  sampling_cursor_ = 0;
+  ++sampling_round_;
+  // A relaxed load: the flag only has to be seen eventually, and promptly it is (one round).
+  if (stop_.load(std::memory_order_relaxed)) throw_stopped(step);
+}
+
 void Simulation::throw_stopped(Step step) const {
   throw SimulationStopped(fmt::format("repetition {} stopped at step {} of {}", repetition_,
                                       step + 1, config_.step_count));
@@ -477,13 +488,7 @@ RunResult Simulation::run() {
     const Step step = sampling_round_;
     const std::uint32_t sampling = sampled;
     const TimeNs now = sample_time;
-    if (++sampling_cursor_ == sampling_order_.size()) {
-      sampling_cursor_ = 0;
-      ++sampling_round_;
-      // Once per round of sampling instants, i.e. every sampling period of simulated time: a
-      // relaxed load, so that a stop reaches a long run promptly at no measurable cost.
-      if (stop_.load(std::memory_order_relaxed)) throw_stopped(step);
-    }
+    if (++sampling_cursor_ == sampling_order_.size()) next_round(step);
     sampled = sampling_order_[sampling_cursor_];
     sample_time = loops_[sampled].phase + sampling_round_ * period;
     on_sampling_instant(sampling, step, now);
@@ -514,11 +519,6 @@ RunResult Simulation::run() {
 }
 
 }  // namespace
-
-RunResult simulate(const SimulationConfig& config, std::uint64_t repetition) {
-  static const std::atomic<bool> never{false};
-  return Simulation(config, repetition, never).run();
-}
 
 RunResult simulate(const SimulationConfig& config, std::uint64_t repetition,
                    const std::atomic<bool>& stop) {

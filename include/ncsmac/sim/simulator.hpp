@@ -19,8 +19,6 @@
 
 namespace ncsmac::sim {
 
-RunResult simulate(const SimulationConfig& config, std::uint64_t repetition);
-
 // Thrown by simulate when its stop flag was raised: the run is abandoned half-way and has no
 // result (a caller stores nothing of it).
 class SimulationStopped : public std::runtime_error {
@@ -28,9 +26,12 @@ class SimulationStopped : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// As above, but the run reads `stop` once per sampling period of simulated time (at the end
-// of each round of the loops' sampling instants) and throws SimulationStopped once it is true.
+// The flag of a run nobody stops.
+inline const std::atomic<bool> kNeverStop{false};
+
+// The run reads `stop` once per sampling period of simulated time (at the end of each round of
+// the loops' sampling instants) and throws SimulationStopped once it is true.
 RunResult simulate(const SimulationConfig& config, std::uint64_t repetition,
-                   const std::atomic<bool>& stop);
+                   const std::atomic<bool>& stop = kNeverStop);
 
 }  // namespace ncsmac::sim
