@@ -84,7 +84,7 @@ ncsmac_add_layer(sim
   LINKS ncsmac_mac ncsmac_medium)
 
 ncsmac_add_layer(scenario
-  SOURCES run_scenario.cpp scenario_file.cpp sweep.cpp toml_override.cpp toml_reader.cpp
+  SOURCES run_limits.cpp run_scenario.cpp scenario_file.cpp sweep.cpp toml_override.cpp toml_reader.cpp
   LINKS ncsmac_sim tomlplusplus::tomlplusplus)
 
 ncsmac_add_layer(store

@@ -9,6 +9,7 @@
 #include "ncsmac/control/lqr.hpp"
 #include "ncsmac/mac/protocol_factory.hpp"
 #include "ncsmac/mac/protocol_registry.hpp"
+#include "ncsmac/scenario/run_limits.hpp"
 #include "ncsmac/scenario/toml_override.hpp"
 #include "ncsmac/scenario/toml_reader.hpp"
 #include "ncsmac/sim/presets.hpp"
@@ -35,7 +36,7 @@ const std::vector<std::string> kGilbertElliottKeys = {"mean_good_s", "mean_bad_s
 const std::vector<std::string> kRunKeys = {"duration_s", "evaluation_first_step",
                                            "evaluation_last_step", "repetitions", "seed",
                                            "threads", "trace_loops", "trace_first_step",
-                                           "trace_last_step"};
+                                           "trace_last_step", "divergence_threshold"};
 
 DurationNs from_ms(double ms) { return static_cast<DurationNs>(std::llround(ms * 1e6)); }
 DurationNs from_us(double us) { return static_cast<DurationNs>(std::llround(us * 1e3)); }
@@ -216,7 +217,22 @@ void read_run(TomlReader& top, RunScenario& scenario) {
   sim::SimulationConfig& sim = scenario.simulation;
   auto run = top.table("run");
   const double duration_s = run ? positive(*run, "duration_s", 30.0, "seconds") : 30.0;
-  sim.step_count = static_cast<Step>(std::llround(duration_s * 1e9 / static_cast<double>(sim.sample_period)));
+  const double steps = std::round(duration_s * 1e9 / static_cast<double>(sim.sample_period));
+  const std::size_t loops = scenario.loop_classes.size();
+  if (loop_steps(loops, steps) > kMaxLoopStepsPerRepetition) {
+    // Without [run] a tiny timing.sample_period_ms can pass the limit with the default 30 s.
+    const auto error = [&](const std::string& problem) {
+      return run ? run->error("duration_s", problem) : top.error("run.duration_s", problem);
+    };
+    throw error(fmt::format(
+        "{:g} s is {} steps of {:g} ms for {} loops, {} loop-steps per repetition; at most {} "
+        "(a repetition runs on one core and a stopped one is lost whole: at 40..200 ns per "
+        "loop-step {} take 1..6 hours)",
+        duration_s, work_text(steps), static_cast<double>(sim.sample_period) / 1e6, loops,
+        work_text(loop_steps(loops, steps)), work_text(kMaxLoopStepsPerRepetition),
+        work_text(kMaxLoopStepsPerRepetition)));
+  }
+  sim.step_count = static_cast<Step>(steps);
   scenario.trace_steps.last = sim.step_count - 1;
   if (!run) return;
   if (sim.step_count < 1) throw run->error("duration_s", "must cover at least one sampling period");
@@ -243,10 +259,29 @@ void read_run(TomlReader& top, RunScenario& scenario) {
     }
     sim.traced_loops.push_back(static_cast<mac::LoopId>(loop));
   }
+  const double trace_rows = loop_steps(sim.traced_loops.size(), static_cast<double>(sim.step_count));
+  if (trace_rows > kMaxTraceRowsInMemory) {
+    throw run->error("trace_loops", fmt::format(
+        "{} traced loops × {} steps are {} trace rows per repetition; at most {} (a repetition "
+        "holds its trace in memory, about 200 bytes a row: {} rows are about 1 GB); trace fewer "
+        "loops or a shorter run",
+        sim.traced_loops.size(), sim.step_count, work_text(trace_rows),
+        work_text(kMaxTraceRowsInMemory), work_text(kMaxTraceRowsInMemory)));
+  }
   scenario.trace_steps.first = run->integer("trace_first_step").value_or(0);
   scenario.trace_steps.last = run->integer("trace_last_step").value_or(sim.step_count - 1);
   if (scenario.trace_steps.first < 0 || scenario.trace_steps.last < scenario.trace_steps.first) {
     throw run->error("trace_last_step", "the traced steps must satisfy 0 <= trace_first_step <= trace_last_step");
+  }
+  if (run->has("divergence_threshold")) {
+    const double threshold = *run->number("divergence_threshold");
+    if (!(threshold > 0.0)) {
+      throw run->error("divergence_threshold",
+                       "must be a number > 0: the squared state norm |x|^2 above which a run "
+                       "counts as diverged (docs/divergence.md; default 1e10, inf: only a "
+                       "non-finite state)");
+    }
+    sim.divergence_threshold = threshold;
   }
   run->finish(kRunKeys);
 }

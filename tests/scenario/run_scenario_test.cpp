@@ -1,6 +1,7 @@
 // Reading run scenarios: sections, presets, --set overrides, and errors naming file and key.
 #include "ncsmac/scenario/run_scenario.hpp"
 
+#include <cmath>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -90,6 +91,46 @@ TEST(RunScenario, ErrorsNameTheKey) {
   EXPECT_EQ(run_error(kMinimal, {"protocol.access_probability=0"}).key(), "protocol.access_probability");
   EXPECT_EQ(run_error(kMinimal, {"timing.phases=sometimes"}).key(), "timing.phases");
   EXPECT_EQ(run_error(kMinimal, {"noequals"}).file(), "--set");
+}
+
+TEST(RunScenario, DivergenceThresholdDefaultsToTheOneDefinitionAndIsChecked) {
+  EXPECT_EQ(load_run_scenario(testing::write_temp_toml(kMinimal)).simulation.divergence_threshold,
+            sim::kDefaultDivergenceThreshold);
+  EXPECT_EQ(load_run_scenario(testing::write_temp_toml(kMinimal), {"run.divergence_threshold=1e6"})
+                .simulation.divergence_threshold,
+            1e6);
+  EXPECT_TRUE(std::isinf(load_run_scenario(testing::write_temp_toml(kMinimal), {"run.divergence_threshold=inf"})
+                             .simulation.divergence_threshold));
+  for (const char* bad : {"0", "-1", "nan", "\"big\""}) {
+    SCOPED_TRACE(bad);
+    const ConfigError e = run_error(kMinimal, {std::string("run.divergence_threshold=") + bad});
+    EXPECT_EQ(e.key(), "run.divergence_threshold");
+  }
+  EXPECT_THAT(run_error(kMinimal, {"run.divergence_threshold=0"}).problem(), HasSubstr("must be a number > 0"));
+}
+
+// 1e12 s at 100 Hz are 1e14 steps: rejected on its key with the limit and why, before any
+// step count overflows; the limit counts loops × steps, so fewer loops allow longer runs.
+TEST(RunScenario, ARepetitionThatCannotFinishIsRejectedWithTheLimit) {
+  const ConfigError e = run_error(kMinimal, {"run.duration_s=1e12"});
+  EXPECT_EQ(e.key(), "run.duration_s");
+  EXPECT_THAT(e.problem(), HasSubstr("1e+14 steps of 10 ms for 5 loops"));
+  EXPECT_THAT(e.problem(), HasSubstr("at most 1e+11"));
+  EXPECT_THAT(e.problem(), HasSubstr("one core"));
+  // 5 loops × 2e10 steps = 1e11: the limit itself is allowed, one step per loop more is not.
+  EXPECT_EQ(load_run_scenario(testing::write_temp_toml(kMinimal), {"run.duration_s=2e8"}).simulation.step_count,
+            20'000'000'000);
+  EXPECT_EQ(run_error(kMinimal, {"run.duration_s=200000000.01"}).key(), "run.duration_s");
+  // Without [run], a tiny sample period passes the limit with the default 30 s.
+  EXPECT_EQ(run_error(kMinimal, {"timing.sample_period_ms=1e-6"}).key(), "run.duration_s");
+}
+
+TEST(RunScenario, ATraceThatCannotFitInMemoryIsRejectedWithTheLimit) {
+  // 2 loops × 2.5e6 steps = 5e6 rows > 4e6; one loop (2.5e6 rows) is fine.
+  const ConfigError e = run_error(kMinimal, {"run.duration_s=25000", "run.trace_loops=[1, 2]"});
+  EXPECT_EQ(e.key(), "run.trace_loops");
+  EXPECT_THAT(e.problem(), HasSubstr("5e+06 trace rows per repetition; at most 4e+06"));
+  EXPECT_NO_THROW(load_run_scenario(testing::write_temp_toml(kMinimal), {"run.duration_s=25000", "run.trace_loops=[1]"}));
 }
 
 TEST(RunScenario, NetworkAndProtocolAreRequired) {
