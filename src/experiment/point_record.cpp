@@ -17,6 +17,7 @@ store::PointRecord point_record(const SweepPoint& point, const RunScenario& scen
   record.preset = scenario.medium_preset;
   record.loops = scenario.simulation.loops.size();
   record.repetitions = scenario.repetitions;
+  record.divergence_threshold = scenario.simulation.divergence_threshold;
 
   for (const sim::LoopSetup& loop : scenario.simulation.loops) {
     if (std::any_of(record.classes.begin(), record.classes.end(),

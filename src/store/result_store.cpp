@@ -26,7 +26,7 @@ CREATE TABLE experiment (
   software_version TEXT, created_utc TEXT);
 CREATE TABLE points (
   point_id INTEGER PRIMARY KEY, label TEXT NOT NULL, protocol TEXT, metric TEXT, loops INTEGER,
-  preset TEXT, repetitions INTEGER, status TEXT NOT NULL, error TEXT);
+  preset TEXT, repetitions INTEGER, divergence_threshold REAL, status TEXT NOT NULL, error TEXT);
 CREATE TABLE point_parameters (
   point_id INTEGER NOT NULL, key TEXT NOT NULL, value TEXT, PRIMARY KEY (point_id, key));
 CREATE TABLE kpis (
@@ -298,7 +298,7 @@ void ResultStore::add_point(const PointRecord& point) {
     transaction.commit();
     return;
   }
-  auto row = database_.prepare("INSERT INTO points VALUES (?, ?, ?, ?, ?, ?, ?, 'pending', NULL)");
+  auto row = database_.prepare("INSERT INTO points VALUES (?, ?, ?, ?, ?, ?, ?, ?, 'pending', NULL)");
   row.bind(1, id)
       .bind(2, point.label)
       .bind(3, point.protocol)
@@ -306,6 +306,7 @@ void ResultStore::add_point(const PointRecord& point) {
       .bind(5, static_cast<std::int64_t>(point.loops))
       .bind(6, point.preset)
       .bind(7, static_cast<std::int64_t>(point.repetitions))
+      .bind(8, point.divergence_threshold)
       .run();
   auto parameter = database_.prepare("INSERT INTO point_parameters VALUES (?, ?, ?)");
   for (const auto& [key, value] : point.parameters) parameter.bind(1, id).bind(2, key).bind(3, value).run();
@@ -416,7 +417,7 @@ void ResultStore::mark_failed(std::size_t point_id, const std::string& error) {
 std::vector<StoredPoint> ResultStore::points() {
   auto statement = database_.prepare(
       "SELECT p.point_id, p.label, p.protocol, p.loops, p.repetitions, p.status, p.error, "
-      "(SELECT count(*) FROM repetitions r WHERE r.point_id = p.point_id) "
+      "(SELECT count(*) FROM repetitions r WHERE r.point_id = p.point_id), p.divergence_threshold "
       "FROM points p ORDER BY p.point_id");
   std::vector<StoredPoint> result;
   while (statement.step()) {
@@ -429,6 +430,7 @@ std::vector<StoredPoint> ResultStore::points() {
     p.status = statement.column_text(5);
     p.error = statement.column_text(6);
     p.finished = static_cast<std::size_t>(statement.column_int(7));
+    p.divergence_threshold = statement.column_double(8);
     result.push_back(std::move(p));
   }
   return result;

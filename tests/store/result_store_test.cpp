@@ -96,6 +96,23 @@ TEST(ResultStore, KeepsRepetitionsLoopsAndTracesAndMarksAPointDone) {
   EXPECT_EQ(reopened.database().scalar_int("SELECT count(*) FROM error_model"), 3);
 }
 
+// Each point keeps the run.divergence_threshold its repetitions ran with (docs/divergence.md);
+// a point that failed before it had a scenario has none (NULL).
+TEST(ResultStore, KeepsEachPointsDivergenceThreshold) {
+  const std::string path = temp_store();
+  ResultStore store(path, experiment());
+  PointRecord with = point(0);
+  with.divergence_threshold = 2.5e8;
+  store.add_point(with);
+  PointRecord failed;
+  failed.point_id = 1;
+  failed.label = "bad";
+  store.add_point(failed);
+  EXPECT_EQ(store.points()[0].divergence_threshold, 2.5e8);
+  EXPECT_TRUE(std::isnan(store.points()[1].divergence_threshold));
+  EXPECT_EQ(store.database().scalar_int("SELECT count(*) FROM points WHERE divergence_threshold IS NULL"), 1);
+}
+
 // A store says which build wrote it: the version and the git commit (or "unknown").
 TEST(ResultStore, RecordsTheVersionAndTheGitCommitOfTheBuild) {
   const std::string path = temp_store();

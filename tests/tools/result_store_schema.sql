@@ -9,7 +9,7 @@ CREATE TABLE experiment (
   software_version TEXT, created_utc TEXT);
 CREATE TABLE points (
   point_id INTEGER PRIMARY KEY, label TEXT NOT NULL, protocol TEXT, metric TEXT, loops INTEGER,
-  preset TEXT, repetitions INTEGER, status TEXT NOT NULL, error TEXT);
+  preset TEXT, repetitions INTEGER, divergence_threshold REAL, status TEXT NOT NULL, error TEXT);
 CREATE TABLE point_parameters (
   point_id INTEGER NOT NULL, key TEXT NOT NULL, value TEXT, PRIMARY KEY (point_id, key));
 CREATE TABLE kpis (
@@ -34,7 +34,7 @@ CREATE TABLE repetitions (
   point_id INTEGER NOT NULL, repetition INTEGER NOT NULL, divergence TEXT, mean_aoi REAL, mean_mse REAL, mean_nmse REAL, mean_estimation_error_sq REAL, mean_lqg_cost REAL, max_aoi INTEGER, transmissions INTEGER, deliveries INTEGER, collisions INTEGER, poll_round_trips INTEGER, mean_poll_round_trip_ms REAL, max_poll_round_trip_ms REAL, poll_timeouts INTEGER, late_poll_answers INTEGER, diverged INTEGER, steps_simulated INTEGER, PRIMARY KEY (point_id, repetition));
 CREATE TABLE loop_results (
   point_id INTEGER NOT NULL, repetition INTEGER NOT NULL, loop INTEGER NOT NULL, class TEXT, mean_aoi REAL, mean_mse REAL, mean_nmse REAL, mean_estimation_error_sq REAL, mean_lqg_cost REAL, max_aoi INTEGER, transmissions INTEGER, deliveries INTEGER, collisions INTEGER, link_losses INTEGER, half_duplex_losses INTEGER, delivery_share REAL, PRIMARY KEY (point_id, repetition, loop));
-INSERT INTO meta VALUES ('schema_version', '2');
+INSERT INTO meta VALUES ('schema_version', '3');
 INSERT INTO kpis VALUES ('repetitions', 'mean_aoi', 'steps', 'mean age of information Δ[t] over the evaluation window (paper eqs. meanAoI, simAoI)');
 INSERT INTO kpis VALUES ('repetitions', 'mean_mse', 'state²', 'mean MSE(Δ[t]) = tr Σ_e(Δ[t]) of the estimate at its AoI (paper eqs. mse, simMSE)');
 INSERT INTO kpis VALUES ('repetitions', 'mean_nmse', '1', 'mean nMSE(Δ[t]), the MSE normalised by tr Σ (paper eq. normalizedMSE)');
@@ -49,7 +49,7 @@ INSERT INTO kpis VALUES ('repetitions', 'mean_poll_round_trip_ms', 'ms', 'mean t
 INSERT INTO kpis VALUES ('repetitions', 'max_poll_round_trip_ms', 'ms', 'longest poll round trip (NULL without round trips)');
 INSERT INTO kpis VALUES ('repetitions', 'poll_timeouts', 'polls', 'polls the GW gave up after the poll timeout without an answer (0 without polling)');
 INSERT INTO kpis VALUES ('repetitions', 'late_poll_answers', 'frames', 'answers the GW received after their poll had timed out: not round trips (0 without polling)');
-INSERT INTO kpis VALUES ('repetitions', 'diverged', '0/1', '1 when a state''s squared norm passed 1e200 or stopped being finite and the run ended early');
+INSERT INTO kpis VALUES ('repetitions', 'diverged', '0/1', '1 when a state''s squared norm passed run.divergence_threshold (points.divergence_threshold, default 1e10) or stopped being finite, and the run ended there');
 INSERT INTO kpis VALUES ('repetitions', 'steps_simulated', 'steps', 'sampling periods simulated (fewer after a divergence)');
 INSERT INTO kpis VALUES ('loop_results', 'mean_aoi', 'steps', 'mean age of information Δ[t] over the evaluation window (paper eqs. meanAoI, simAoI)');
 INSERT INTO kpis VALUES ('loop_results', 'mean_mse', 'state²', 'mean MSE(Δ[t]) = tr Σ_e(Δ[t]) of the estimate at its AoI (paper eqs. mse, simMSE)');

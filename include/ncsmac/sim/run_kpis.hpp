@@ -48,7 +48,8 @@ inline constexpr auto kRepetitionKpis = joined(
          "answers the GW received after their poll had timed out: not round trips (0 without polling)",
          [](const RunResult& r) { return run_kpis_detail::count(r.late_poll_answers); }},
         {"diverged", "0/1",
-         "1 when a state's squared norm passed 1e200 or stopped being finite and the run ended early",
+         "1 when a state's squared norm passed run.divergence_threshold (points.divergence_threshold, "
+         "default 1e10) or stopped being finite, and the run ended there",
          [](const RunResult& r) -> std::int64_t { return r.diverged ? 1 : 0; }},
         {"steps_simulated", "steps", "sampling periods simulated (fewer after a divergence)",
          [](const RunResult& r) { return r.steps_simulated; }},

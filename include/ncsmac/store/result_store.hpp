@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,7 +16,7 @@
 
 namespace ncsmac::store {
 
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 
 struct ExperimentRecord {
   std::string name;
@@ -49,6 +50,9 @@ struct PointRecord {
   std::string preset;
   std::size_t loops = 0;
   std::size_t repetitions = 0;
+  // run.divergence_threshold: the squared state norm above which its repetitions diverged.
+  // NaN (stored as NULL) for a point that failed before it had a scenario.
+  double divergence_threshold = std::numeric_limits<double>::quiet_NaN();
   std::vector<LoopClassRecord> classes;
   std::vector<std::pair<std::string, double>> theory;  // quantity, value
 };
@@ -62,6 +66,7 @@ struct StoredPoint {
   std::size_t finished = 0;
   std::string status;
   std::string error;
+  double divergence_threshold = std::numeric_limits<double>::quiet_NaN();  // NULL: NaN
 };
 
 // Steps [first, last] of a trace are stored.
