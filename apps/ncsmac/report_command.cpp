@@ -1,13 +1,16 @@
 #include "report_command.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "json_number.hpp"
+#include "path_checks.hpp"
 #include "ncsmac/sim/confidence_interval.hpp"
 #include "ncsmac/sim/run_kpis.hpp"
 
@@ -56,6 +59,7 @@ void print_store_report(store::ResultStore& store, bool json, std::ostream& out)
       double diverged = 0;
       for (const double d : store.repetition_column(p.point_id, "diverged")) diverged += d;
       point["diverged_repetitions"] = diverged;
+      point["divergence_threshold"] = number_json(p.divergence_threshold);
       doc["points"].push_back(point);
     }
     out << doc.dump(2) << '\n';
@@ -84,16 +88,29 @@ void print_store_report(store::ResultStore& store, bool json, std::ostream& out)
     out << fmt::format(" {:>8}\n", static_cast<long>(diverged));
     if (!p.error.empty()) out << fmt::format("      error: {}\n", p.error);
   }
+  // One definition of divergence (docs/divergence.md), the threshold each point ran with.
+  std::vector<double> thresholds;
+  for (const store::StoredPoint& p : points) {
+    if (!std::isnan(p.divergence_threshold) &&
+        std::find(thresholds.begin(), thresholds.end(), p.divergence_threshold) == thresholds.end()) {
+      thresholds.push_back(p.divergence_threshold);
+    }
+  }
+  if (!thresholds.empty()) {
+    out << fmt::format("diverged: repetitions in which a state's |x|^2 passed run.divergence_threshold = {:g}\n",
+                       fmt::join(thresholds, ", "));
+  }
 }
 
 void add_report_command(CLI::App& app) {
   auto options = std::make_shared<ReportOptions>();
   CLI::App* report = app.add_subcommand("report", "Summarise a result store (ncsmac run --db) with 99 % CIs");
-  report->add_option("database", options->database, "Result store (SQLite)")->required()->check(CLI::ExistingFile);
+  report->add_option("database", options->database, "Result store (SQLite)")->required();
   report->add_flag("--json", options->json, "Print JSON instead of text");
   report->add_option("--csv", options->csv_table, "Write a table as CSV to stdout instead")
       ->check(CLI::IsMember({"points", "repetitions", "loops"}));
   report->callback([options] {
+    check_input_path(options->database, "store", PathKind::store);
     store::ResultStore store(options->database);
     if (!options->csv_table.empty()) {
       store.write_csv(options->csv_table, std::cout);

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string_view>
@@ -15,9 +16,11 @@
 
 #include "command_exit.hpp"
 #include "json_number.hpp"
+#include "path_checks.hpp"
 #include "ncsmac/experiment/point_record.hpp"
 #include "ncsmac/experiment/progress_text.hpp"
 #include "ncsmac/experiment/task_runner.hpp"
+#include "ncsmac/scenario/run_limits.hpp"
 #include "ncsmac/scenario/run_scenario.hpp"
 #include "ncsmac/scenario/sweep.hpp"
 #include "ncsmac/store/result_store.hpp"
@@ -39,13 +42,39 @@ struct RunOptions {
   bool quiet = false;
 };
 
-// Raised by SIGINT/SIGTERM: no new repetition starts, the running ones finish and are stored.
+// Raised by SIGINT/SIGTERM: no new repetition starts and the running ones are abandoned within
+// a sampling period of simulated time (experiment/task_runner.hpp); the finished ones are
+// stored. The signal's number gives the exit status, 128 + signal, as a shell reports it.
 std::atomic<bool> g_stop_requested{false};
+std::atomic<int> g_stop_signal{0};
 
 extern "C" void request_stop(int signal_number) {
+  g_stop_signal = signal_number;
   g_stop_requested = true;
-  std::signal(signal_number, SIG_DFL);  // a second Ctrl-C ends the process at once
+  // A second signal of either kind ends the process at once (SQLite's journal keeps the store
+  // consistent: each repetition is one transaction).
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
 }
+
+// Handles SIGINT and SIGTERM for its lifetime.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_requested = false;
+    g_stop_signal = 0;
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+  }
+  ~StopSignals() {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  static int exit_status() { return 128 + g_stop_signal.load(); }
+  static std::string_view name() { return g_stop_signal.load() == SIGTERM ? "SIGTERM" : "SIGINT"; }
+};
 
 std::string read_text(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
@@ -121,6 +150,7 @@ void print_single_point(const RunOptions& options, const RunScenario& scenario,
     doc["loops"] = n;
     doc["repetitions"] = runs.size();
     doc["diverged_repetitions"] = diverged;
+    doc["divergence_threshold"] = number_json(scenario.simulation.divergence_threshold);
     for (std::size_t k = 0; k < network.size(); ++k) {
       const Kpi<sim::RunResult>& kpi = sim::kRepetitionKpis[k];
       doc["network"][std::string(kpi.name)] = estimate_json(network[k], kpi.unit);
@@ -149,8 +179,9 @@ void print_single_point(const RunOptions& options, const RunScenario& scenario,
     std::cout << fmt::format("  {:<26}{} {}\n", kpi.name, estimate_text(network[k]), kpi.unit);
   }
   if (diverged > 0) {
-    std::cout << fmt::format("  {} of {} repetitions diverged (the run ended early), e.g. {}\n",
-                             diverged, runs.size(),
+    std::cout << fmt::format("  {} of {} repetitions diverged (a state's |x|^2 passed "
+                             "run.divergence_threshold = {:g}; the run ended early), e.g. {}\n",
+                             diverged, runs.size(), scenario.simulation.divergence_threshold,
                              std::find_if(runs.begin(), runs.end(), [](const sim::RunResult& r) {
                                return r.diverged;
                              })->divergence);
@@ -207,7 +238,72 @@ class ProgressPrinter {
   double last_print_s_ = -1e9;
 };
 
+void check_paths(const RunOptions& options) {
+  check_input_path(options.file, "scenario", PathKind::scenario);
+  if (!options.database.empty()) check_output_path(options.database, "--db", PathKind::store);
+  if (!options.trace_file.empty()) check_output_path(options.trace_file, "--trace", PathKind::trace);
+}
+
+// What the store keeps of `repetitions` repetitions of a point (scenario/run_limits.hpp).
+double store_bytes_of(const RunScenario& scenario, std::size_t repetitions) {
+  const sim::SimulationConfig& config = scenario.simulation;
+  std::size_t values = 0;  // per traced step: x, x̂ and u
+  for (const mac::LoopId loop : config.traced_loops) {
+    const LtiSystem& system = config.loops[loop - 1].system;
+    values = std::max(values, static_cast<std::size_t>(2 * system.state_dim() + system.input_dim()));
+  }
+  const Step stored_steps =
+      std::min<Step>(scenario.trace_steps.last, config.step_count - 1) - scenario.trace_steps.first + 1;
+  return estimated_store_bytes(config.loops.size(), repetitions, config.traced_loops.size(),
+                               std::max<Step>(stored_steps, 0), values);
+}
+
+// Before the store is opened: the results of every point must fit on the store's disk (less
+// what an existing store already holds).
+void check_store_space(const RunOptions& options, const std::vector<PreparedPoint>& prepared) {
+  if (options.database.empty()) return;
+  double needed = 0;
+  for (const PreparedPoint& p : prepared) {
+    if (p.scenario) needed += store_bytes_of(*p.scenario, p.scenario->repetitions);
+  }
+  std::error_code error;
+  const auto existing = std::filesystem::file_size(options.database, error);
+  if (!error) needed -= static_cast<double>(existing);
+  std::filesystem::path folder = std::filesystem::absolute(options.database, error).parent_path();
+  while (!std::filesystem::exists(folder, error) && folder.has_parent_path() && folder.parent_path() != folder) {
+    folder = folder.parent_path();
+  }
+  const std::filesystem::space_info space = std::filesystem::space(folder, error);
+  if (!error && needed > static_cast<double>(space.available)) {
+    throw CommandExit{2, fmt::format("error: {}: --db: the results would need about {} and the disk has {} "
+                                     "free; run fewer repetitions, loops or traced steps, or store elsewhere",
+                                     options.database, bytes_text(needed),
+                                     bytes_text(static_cast<double>(space.available)))};
+  }
+}
+
+// The work of the repetitions to run, printed before a large run (1e9 loop-steps: about a
+// minute of one core at the simulator's fastest).
+void announce_work(const RunOptions& options, const std::vector<PreparedPoint>& prepared,
+                   const std::vector<experiment::RunTask>& tasks) {
+  double work = 0;
+  double store_bytes = 0;
+  for (const experiment::RunTask& task : tasks) {
+    const RunScenario& scenario = *prepared[task.point].scenario;
+    work += loop_steps(scenario.simulation.loops.size(), static_cast<double>(scenario.simulation.step_count));
+    store_bytes += store_bytes_of(scenario, 1);
+  }
+  constexpr double kAnnouncedWork = 1e9;
+  if (work < kAnnouncedWork || options.quiet) return;
+  std::cerr << fmt::format("{}: {} repetitions to run, {} loop-steps{}\n", options.file, tasks.size(),
+                           work_text(work),
+                           options.database.empty() ? ""
+                                                    : fmt::format(", a store of about {}", bytes_text(store_bytes)));
+}
+
 void run_scenario(const RunOptions& options) {
+  check_paths(options);
+  const StopSignals signals;
   const Sweep sweep = load_sweep(options.file, options.overrides);
   std::vector<PreparedPoint> prepared;
   for (const SweepPoint& point : sweep.points) {
@@ -238,8 +334,21 @@ void run_scenario(const RunOptions& options) {
       throw ConfigError(options.file, "run.trace_loops",
                         "--trace needs loops to trace, e.g. --set run.trace_loops=[1,2]");
     }
+    // --trace keeps every repetition's trace until the last one ends.
+    const double rows = loop_steps(first.simulation.traced_loops.size(),
+                                   static_cast<double>(first.simulation.step_count), first.repetitions);
+    if (rows > kMaxTraceRowsInMemory) {
+      throw ConfigError(options.file, "run.repetitions",
+                        fmt::format("--trace holds every repetition's trace until the run ends: {} "
+                                    "repetitions × {} traced loops × {} steps are {} rows; at most {} "
+                                    "(about 1 GB); use --db (traces are stored per repetition) or "
+                                    "fewer repetitions", first.repetitions,
+                                    first.simulation.traced_loops.size(), first.simulation.step_count,
+                                    work_text(rows), work_text(kMaxTraceRowsInMemory)));
+    }
   }
 
+  check_store_space(options, prepared);
   store::ExperimentRecord experiment{first.file.name, first.file.description, options.file,
                                      read_text(options.file), options.overrides, first.simulation.seed};
   store::ResultStore store(options.database.empty() ? ":memory:" : options.database, experiment);
@@ -272,6 +381,8 @@ void run_scenario(const RunOptions& options) {
                              already, tasks.size());
   }
 
+  announce_work(options, prepared, tasks);
+
   std::vector<sim::RunResult> single_runs;
   std::size_t failures = 0;
   ProgressPrinter progress(tasks.size(), options.quiet);
@@ -289,23 +400,27 @@ void run_scenario(const RunOptions& options) {
   };
   callbacks.on_progress = [&](std::size_t finished, std::size_t) { progress.update(finished); };
 
-  g_stop_requested = false;
-  std::signal(SIGINT, request_stop);
-  std::signal(SIGTERM, request_stop);
   const std::size_t threads = options.threads.value_or(first.threads);
   const experiment::RunSummary summary = experiment::run_tasks(tasks, threads, g_stop_requested, callbacks);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
 
-  if (summary.stopped) {
+  if (summary.stopped || g_stop_requested) {
     progress.end_line();
-    throw CommandExit{130, options.database.empty()
-                               ? fmt::format("interrupted after {} of {} repetitions; nothing was stored "
-                                             "(run with --db FILE to keep results and resume)",
-                                             summary.finished, tasks.size())
-                               : fmt::format("interrupted after {} of {} repetitions; they are stored in {}. "
-                                             "Run the same command again to resume.",
-                                             summary.finished, tasks.size(), options.database)};
+    const std::string abandoned =
+        summary.abandoned == 0 ? std::string()
+        : summary.abandoned == 1
+            ? std::string("; 1 running repetition was abandoned, nothing of it kept")
+            : fmt::format("; {} running repetitions were abandoned, nothing of them kept", summary.abandoned);
+    throw CommandExit{
+        StopSignals::exit_status(),
+        options.database.empty()
+            ? fmt::format("stopped by {}: {} of {} repetitions had finished{}; nothing was stored "
+                          "(run with --db FILE to keep results and resume)",
+                          StopSignals::name(), summary.finished, tasks.size(), abandoned)
+            : fmt::format("stopped by {}: {} of {} repetitions finished and are stored in {}{}; the "
+                          "store holds {} finished repetitions in all. Run the same command again to "
+                          "resume.",
+                          StopSignals::name(), summary.finished, tasks.size(), options.database, abandoned,
+                          already + summary.finished)};
   }
   if (single && options.database.empty() && failures == 0) {
     std::sort(single_runs.begin(), single_runs.end(),

@@ -108,3 +108,53 @@ add_test(NAME cli.run_unknown_policy_names_file_and_key
   COMMAND ncsmac run ${paper_cf} --set network.loops=4 --set protocol.name=wifresh --set protocol.policy=lottery)
 set_tests_properties(cli.run_unknown_policy_names_file_and_key PROPERTIES PASS_REGULAR_EXPRESSION
   "contention_free.toml: protocol.policy: unknown scheduling policy \"lottery\"; allowed: round_robin, max_age")
+
+# One SIGINT or SIGTERM stops a long run within a second (issue 18): exit 130 / 143, the
+# finished repetitions kept and nothing of the running one, and a resume completes the sweep
+# to the uninterrupted run's store.
+add_test(NAME cli.run_stops_promptly_on_a_signal_and_resumes
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_signal_stop.py $<TARGET_FILE:ncsmac>
+          ${data}/stop_sweep.toml ${CMAKE_CURRENT_BINARY_DIR}/signal_stop)
+set_tests_properties(cli.run_stops_promptly_on_a_signal_and_resumes PROPERTIES
+  PASS_REGULAR_EXPRESSION "all signal checks passed" SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Every path argument: missing, a directory, not a regular file, unreadable (unless root),
+# the wrong kind; each its own message and exit status 2.
+add_test(NAME cli.paths_are_checked_each_fault_with_its_message
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_paths.sh $<TARGET_FILE:ncsmac> ${paper_cf}
+          ${CMAKE_CURRENT_BINARY_DIR}/check_paths)
+set_tests_properties(cli.paths_are_checked_each_fault_with_its_message PROPERTIES
+  PASS_REGULAR_EXPRESSION "all path checks passed")
+
+# What cannot finish or fit is refused on its key with the limit (scenario/run_limits.hpp):
+# 1e14 steps, and a store of some 8 TB (more than any disk the tests run on has free) before
+# the store file is made; a large run's work is printed before it starts.
+add_test(NAME cli.run_that_cannot_finish_is_refused_with_the_limit
+  COMMAND ncsmac run ${paper_cf} --set network.loops=5 --set protocol.name=pmef --set run.duration_s=1e12)
+set_tests_properties(cli.run_that_cannot_finish_is_refused_with_the_limit PROPERTIES PASS_REGULAR_EXPRESSION
+  "contention_free.toml: run.duration_s: 1e\\+12 s is 1e\\+14 steps of 10 ms for 5 loops, 5e\\+14 loop-steps per repetition; at most 1e\\+11")
+set(too_big_store ${CMAKE_CURRENT_BINARY_DIR}/too_big.sqlite)
+add_test(NAME cli.store_that_cannot_fit_is_refused_before_it_is_made
+  COMMAND sh -c "rm -f ${too_big_store}; $<TARGET_FILE:ncsmac> run ${paper_cf} --set network.loops=2 --set protocol.name=pmef --set run.repetitions=100000 --set run.duration_s=20000 --set run.trace_loops=[1] --db ${too_big_store} 2>&1; status=$?; [ ! -e ${too_big_store} ] && echo \"status $status, no store made\"")
+set_tests_properties(cli.store_that_cannot_fit_is_refused_before_it_is_made PROPERTIES PASS_REGULAR_EXPRESSION
+  "too_big.sqlite: --db: the results would need about 8320.0 GB and the disk has .* free.*status 2, no store made")
+add_test(NAME cli.large_run_prints_its_work_first
+  COMMAND sh -c "timeout --preserve-status -s INT 1 $<TARGET_FILE:ncsmac> run ${paper_cf} --set network.loops=100 --set protocol.name=pmef --set run.repetitions=4 --set run.duration_s=30000 --threads 2 2>&1; echo \"status $?\"")
+set_tests_properties(cli.large_run_prints_its_work_first PROPERTIES PASS_REGULAR_EXPRESSION
+  "contention_free.toml: 4 repetitions to run, 1.2e\\+09 loop-steps\nstopped by SIGINT: 0 of 4 repetitions had finished; 2 running repetitions were abandoned.*status 130")
+
+# One definition of divergence: the threshold the run used is printed and stored, and a run
+# the default flags (a hard loop under pure ALOHA with N = 5 passes |x|^2 = 1e10) counts as
+# diverged in run's text, JSON and the store's report.
+set(diverging --set network.loops=5 --set protocol.name=aloha --set run.repetitions=2 --set run.duration_s=3
+    --set run.evaluation_first_step=11 --set run.evaluation_last_step=250 --quiet)
+string(REPLACE ";" " " diverging_text "${diverging}")
+add_test(NAME cli.run_reports_divergence_at_the_threshold
+  COMMAND ncsmac run ${PROJECT_SOURCE_DIR}/experiments/paper/random_access.toml ${diverging})
+set_tests_properties(cli.run_reports_divergence_at_the_threshold PROPERTIES PASS_REGULAR_EXPRESSION
+  "2 of 2 repetitions diverged \\(a state's \\|x\\|\\^2 passed run.divergence_threshold = 1e\\+10; the run ended early\\), e.g. loop [0-9]+ \\((easy|mid|hard)\\) diverged at step")
+set(diverging_store ${CMAKE_CURRENT_BINARY_DIR}/diverging.sqlite)
+add_test(NAME cli.report_counts_divergence_at_the_stored_threshold
+  COMMAND sh -c "rm -f ${diverging_store} && $<TARGET_FILE:ncsmac> run ${PROJECT_SOURCE_DIR}/experiments/paper/random_access.toml ${diverging_text} --set run.divergence_threshold=1e300 --db ${diverging_store} >/dev/null && $<TARGET_FILE:ncsmac> report ${diverging_store}")
+set_tests_properties(cli.report_counts_divergence_at_the_stored_threshold PROPERTIES PASS_REGULAR_EXPRESSION
+  "done +2/2 .* 0\ndiverged: repetitions in which a state's \\|x\\|\\^2 passed run.divergence_threshold = 1e\\+300")

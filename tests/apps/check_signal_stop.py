@@ -1,0 +1,125 @@
+#!/usr/bin/python3
+"""One SIGINT or SIGTERM stops `ncsmac run --db` promptly, as issue 18 asks:
+
+    check_signal_stop.py NCSMAC SCENARIO WORKDIR
+
+SCENARIO (data/stop_sweep.toml) has four short points, then one long repetition, on one
+thread. The signal is sent as soon as the four short rows are stored, so it reaches a
+repetition that has just started. Checked for each signal: the exit status (130 / 143)
+within BOUND_S of the signal; the message says what was kept; the store holds exactly the
+four finished repetitions, equal to an uninterrupted run's, and nothing of the abandoned one
+(no repetition, loop or trace row, its point still pending); a resume completes the sweep
+to the uninterrupted run's store, row for row.
+
+BOUND_S: the stop reaches the running simulation within one sampling period of simulated
+time (microseconds), and the rest is the process's exit (0.01 s measured); 1 s, what a user
+expects of Ctrl-C, leaves room for a loaded 2-core host. The long repetition must take at
+least twice as long in the reference run, or the test could not tell a prompt stop from a
+run that finished: then it is skipped (77).
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+BOUND_S = 1.0
+SHORT_POINTS = 4
+SKIPPED = 77
+
+
+def fail(message: str) -> None:
+    print(f"FAIL: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+def query(db: str, sql: str):
+    try:
+        with sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=5) as connection:
+            return connection.execute(sql).fetchall()
+    except sqlite3.Error:
+        return None  # not made yet
+
+
+def count(db: str, table: str, where: str = "1") -> int:
+    rows = query(db, f"select count(*) from {table} where {where}")
+    return rows[0][0] if rows else 0
+
+
+def rows(db: str, table: str, where: str = "1"):
+    return query(db, f"select * from {table} where {where} order by 1, 2, 3")
+
+
+def main() -> int:
+    ncsmac, scenario, work = sys.argv[1:4]
+    os.makedirs(work, exist_ok=True)
+    reference = os.path.join(work, "uninterrupted.sqlite")
+    for stale in os.listdir(work):
+        os.remove(os.path.join(work, stale))
+    started = time.monotonic()
+    subprocess.run([ncsmac, "run", scenario, "--db", reference, "--quiet"], check=True,
+                   stdout=subprocess.DEVNULL)
+    whole_s = time.monotonic() - started
+    if whole_s < 2 * BOUND_S:
+        print(f"skipped: the sweep took {whole_s:.2f} s here, too short to tell a prompt stop")
+        return SKIPPED
+
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        name = signal.Signals(signum).name
+        db = os.path.join(work, f"stopped_{name}.sqlite")
+        process = subprocess.Popen([ncsmac, "run", scenario, "--db", db],
+                                   stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        deadline = time.monotonic() + 60
+        while count(db, "repetitions") < SHORT_POINTS:
+            if process.poll() is not None or time.monotonic() > deadline:
+                fail(f"{name}: the short points were not stored (status {process.poll()})")
+            time.sleep(0.01)
+        sent = time.monotonic()
+        process.send_signal(signum)
+        try:
+            _, err = process.communicate(timeout=60)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            fail(f"{name}: ncsmac still ran 60 s after the signal")
+        took_s = time.monotonic() - sent
+        if process.returncode != 128 + signum:
+            fail(f"{name}: exit status {process.returncode}, expected {128 + signum}: {err}")
+        if took_s > BOUND_S:
+            fail(f"{name}: exited {took_s:.2f} s after the signal (bound {BOUND_S} s; the "
+                 f"uninterrupted sweep took {whole_s:.2f} s)")
+        expected = (f"stopped by {name}: {SHORT_POINTS} of {SHORT_POINTS + 1} repetitions "
+                    f"finished and are stored in {db}; 1 running repetition was abandoned")
+        if expected not in err or "Run the same command again to resume" not in err:
+            fail(f"{name}: the message does not say what was kept: {err!r}")
+        long_point = SHORT_POINTS
+        for table in ("repetitions", "loop_results", "traces"):
+            if count(db, table, f"point_id = {long_point}"):
+                fail(f"{name}: {table} holds rows of the abandoned repetition")
+            kept = rows(db, table)
+            if kept != rows(reference, table, f"point_id < {long_point}"):
+                fail(f"{name}: the kept {table} rows differ from the uninterrupted run's")
+        status = query(db, f"select status from points where point_id = {long_point}")
+        if status != [("pending",)]:
+            fail(f"{name}: the abandoned point is {status}, expected pending")
+        print(f"{name}: exit {process.returncode} {took_s:.2f} s after the signal, "
+              f"{count(db, 'repetitions')} repetitions kept")
+
+    db = os.path.join(work, "stopped_SIGINT.sqlite")
+    resumed = subprocess.run([ncsmac, "run", scenario, "--db", db], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.PIPE, text=True)
+    if resumed.returncode != 0 or f"resuming; {SHORT_POINTS} repetitions are stored, 1 to run" \
+            not in resumed.stderr:
+        fail(f"resume: status {resumed.returncode}: {resumed.stderr}")
+    for table in ("points", "repetitions", "loop_results", "traces"):
+        if rows(db, table) != rows(reference, table):
+            fail(f"resume: table {table} differs from the uninterrupted run's")
+    print("resumed store identical to the uninterrupted one; all signal checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
