@@ -20,3 +20,8 @@ set_tests_properties(tools.synthetic_store_schema_is_ncsmacs PROPERTIES
 
 # tools/paper/store.py reads its KPI columns from the store's kpis table.
 add_test(NAME tools.store_kpis COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_store.py)
+
+# Ctrl-C and SIGTERM stop figures.py and report.py with 130 / 143, one line and no traceback,
+# and leave no half-written figure.
+add_test(NAME tools.paper_stopping COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_stopping.py)
+set_tests_properties(tools.paper_stopping PROPERTIES TIMEOUT 300 ENVIRONMENT "MPLBACKEND=Agg")

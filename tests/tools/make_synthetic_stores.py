@@ -31,6 +31,7 @@ SCHEMA_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "result_s
 SOFTWARE_VERSION = "0.0.0-synthetic"
 STEPS_SIMULATED = 3000  # 30 s at T_s = 10 ms
 MAX_AGE = 30            # error_model covers Δ = 1..30
+DIVERGENCE_THRESHOLD = 1e10  # run.divergence_threshold, the default (docs/divergence.md)
 
 # Loop classes: (state dimension, input dimension, spectral radius of A, tr Σ). The scalar
 # classes are the paper's (A = 1.0/1.1/1.2, Σ = 1); "pendulum" stands in for the IP with the
@@ -99,8 +100,9 @@ class StoreWriter:
         point_id = self.next_point
         self.next_point += 1
         label = " ".join(f"{k}={v}" for k, v in swept.items())
-        self.db.execute("insert into points values (?,?,?,?,?,?,?,?,?)", (
-            point_id, label, protocol, metric, loops, preset, self.repetitions, status, error))
+        self.db.execute("insert into points values (?,?,?,?,?,?,?,?,?,?)", (
+            point_id, label, protocol, metric, loops, preset, self.repetitions,
+            DIVERGENCE_THRESHOLD, status, error))
         self.db.executemany("insert into point_parameters values (?,?,?)",
                             [(point_id, k, v) for k, v in swept.items()])
         for loop_class in sorted(set(classes)):
@@ -140,7 +142,9 @@ class StoreWriter:
         with np.errstate(over="ignore", invalid="ignore"):
             lqg = float(np.mean(lqg_per_loop))
         round_trips = sum(transmissions) if polling else 0
-        divergence = None if diverged_loop is None else f"loop {diverged_loop} at step 1234"
+        divergence = None if diverged_loop is None else (
+            f"loop {diverged_loop} ({classes[diverged_loop - 1]}) diverged at step 1234: "
+            f"|x|^2 = {1.5 * DIVERGENCE_THRESHOLD:g}")
         self.insert("repetitions", point_id=point_id, repetition=repetition,
                     divergence=divergence, mean_aoi=float(np.mean(aoi_per_loop)),
                     mean_mse=float(np.mean(mse_per_loop)),

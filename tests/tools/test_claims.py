@@ -279,11 +279,12 @@ CASES: dict[str, list[Case]] = {
         Case("partly", "3 of 4 below", below_theory({("adra", 3)})),
         Case("no", "2 of 4 below (half)", below_theory({("adra", 3), ("slotted_aloha", 3)})),
     ],
-    # Rule: a repetition diverges when flagged, inf, or its LQG cost is ≥ 1e10.
+    # Rule: a repetition diverged when the simulator flagged it (docs/divergence.md); a large
+    # cost without the flag is not a second definition.
     "ra_sa_diverges_n8": [
         Case("yes", "one flagged inf repetition at N = 8",
              diverging("slotted_aloha", {8: {"diverged": 1}})),
-        Case("yes", "LQG cost 1e12 at N = 3, not flagged",
+        Case("no", "LQG cost 1e12 at N = 3, not flagged",
              diverging("slotted_aloha", {3: {"mean_lqg_cost": 1e12}})),
         Case("partly", "diverged at N = 12 and 15 only",
              diverging("slotted_aloha", {12: {"diverged": 1}, 15: {"diverged": 3}})),

@@ -172,7 +172,7 @@ class PaperToolsTest(unittest.TestCase):
             "experiment": {"id", "name", "description", "file", "scenario_text", "overrides",
                            "scenario_hash", "seed", "software_version", "created_utc"},
             "points": {"point_id", "label", "protocol", "metric", "loops", "preset",
-                       "repetitions", "status", "error"},
+                       "repetitions", "divergence_threshold", "status", "error"},
             "point_parameters": {"point_id", "key", "value"},
             "kpis": {"table_name", "name", "unit", "meaning"},
             "repetitions": {"point_id", "repetition", "mean_aoi", "mean_mse", "mean_nmse",

@@ -21,7 +21,7 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "tools", "paper"))
 
 import make_synthetic_stores  # noqa: E402
-from store import Store, StoreSchemaError  # noqa: E402
+from store import Store, StoreSchemaError, results_dir_problem  # noqa: E402
 
 
 class StoreKpisTest(unittest.TestCase):
@@ -99,11 +99,42 @@ class StoreKpisTest(unittest.TestCase):
         finally:
             store.close()
 
+    def test_divergence_is_the_flag_and_reads_state_kpis_of_a_diverged_repetition_as_inf(self):
+        store = Store.open(self.path)
+        point = store.points()[0]
+        loop_2_class = [c for r, loop, c, _ in store.loop_column(point.point_id, "mean_aoi")
+                        if r == 0 and loop == 2][0]
+        store.close()
+        self.assertEqual(point.divergence_threshold, 1e10)
+        self.edit(f"update repetitions set diverged = 1, divergence = 'loop 2 ({loop_2_class}) "
+                  f"diverged at step 63: |x|^2 = 1.3e+10' where point_id = {point.point_id} "
+                  "and repetition = 0")
+        store = Store.open(self.path)
+        try:
+            self.assertEqual(store.divergences(point.point_id), {0: (2, loop_2_class, 63)})
+            cost = store.repetition_column(point.point_id, "mean_lqg_cost")
+            self.assertEqual(cost[0], float("inf"))
+            self.assertTrue(0 < cost[1] < float("inf"))
+            self.assertTrue(all(0 < a < float("inf")
+                                for a in store.repetition_column(point.point_id, "mean_aoi")))
+            loops = {(r, loop): v for r, loop, _, v in
+                     store.loop_column(point.point_id, "mean_estimation_error_sq")}
+            self.assertEqual(loops[(0, 2)], float("inf"))
+            self.assertTrue(loops[(0, 1)] < float("inf") and loops[(1, 2)] < float("inf"))
+        finally:
+            store.close()
+
+    def test_a_results_directory_that_is_missing_or_a_file_is_named(self):
+        self.assertIsNone(results_dir_problem(self.tmp))
+        self.assertEqual(results_dir_problem(os.path.join(self.tmp, "nowhere")),
+                         f"{self.tmp}/nowhere: --results: no such directory")
+        self.assertRegex(results_dir_problem(self.path), r"--results: is a file, not a directory")
+
     def test_another_schema_version_is_refused_naming_the_file(self):
         self.edit("update meta set value = '1' where key = 'schema_version'")
         with self.assertRaisesRegex(StoreSchemaError,
                                     f"{re.escape(self.path)}: result store schema version '1'; tools/paper "
-                                    "reads version 2 .* into a new --db file"):
+                                    "reads version 3 .* into a new --db file"):
             Store.open(self.path)
 
 

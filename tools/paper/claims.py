@@ -21,9 +21,9 @@ import numpy as np
 
 from store import Store, Summary
 
-# A repetition counts as diverged when the simulator flagged it or its mean LQG cost is not
-# finite or at least this large (paper fig. ra_lqg_cost: "up to 1e16 ... instability").
-DIVERGED_LQG_COST = 1e10
+# A repetition counts as diverged when the simulator flagged it (its `diverged` column: a
+# state's |x|^2 passed the point's run.divergence_threshold, docs/divergence.md): the one
+# definition that ncsmac, the store and this report share.
 REFERENCE_LOOPS = 15  # the paper's largest network, where "up to" effects are largest
 EQUAL_SHARE_TOLERANCE = 0.05  # fig. fractions: |class share − 1/#classes| for "equal"
 ANGLE_BOUND_DEG = 5.0
@@ -110,14 +110,12 @@ def percent(value: float) -> str:
 
 
 def diverged_repetitions(store: Store, point_id: int) -> tuple[int, int, float]:
-    """(diverged, total, largest LQG cost) of a point's repetitions."""
+    """(diverged, total, largest LQG cost of the others) of a point's repetitions."""
     flags = store.repetition_column(point_id, "diverged")
     costs = store.repetition_column(point_id, "mean_lqg_cost")
-    diverged = sum(1 for f, c in zip(flags, costs)
-                   if f == 1 or not math.isfinite(c) or c >= DIVERGED_LQG_COST)
-    finite_or_inf = costs[~np.isnan(costs)]
-    largest = float(finite_or_inf.max()) if finite_or_inf.size else math.nan
-    return diverged, len(costs), largest
+    controlled = costs[(flags != 1) & ~np.isnan(costs)]
+    largest = float(controlled.max()) if controlled.size else math.nan
+    return int(np.sum(flags == 1)), len(costs), largest
 
 
 # ------------------------------------------------------------------------------ rules
@@ -276,12 +274,13 @@ def first_divergence(store: Store, protocol: str) -> tuple[int | None, dict[int,
 
 
 def sa_diverges(stores) -> Verdict:
-    """yes if SA has a diverged repetition (flag, inf or LQG ≥ 1e10) at some N ≤ 8; partly
-    if only at larger N; no if never."""
+    """yes if SA has a diverged repetition (the simulator's flag) at some N ≤ 8; partly if
+    only at larger N; no if never."""
     store = get_store(stores, "random_access")
     first, per_n = first_divergence(store, "slotted_aloha")
     at8 = per_n.get(8)
-    text = (f"N=8: {at8[0]}/{at8[1]} diverged, largest {at8[2]:.3g}; " if at8 else "") + \
+    text = (f"N=8: {at8[0]}/{at8[1]} diverged, largest other cost {at8[2]:.3g}; "
+            if at8 else "") + \
         f"first divergence at N={first}"
     return Verdict(text, "no" if first is None else "yes" if first <= 8 else "partly")
 
@@ -291,7 +290,8 @@ def adra_diverges(stores) -> Verdict:
     store = get_store(stores, "random_access")
     first, per_n = first_divergence(store, "adra")
     at15 = per_n.get(REFERENCE_LOOPS)
-    text = (f"N={REFERENCE_LOOPS}: {at15[0]}/{at15[1]} diverged, largest {at15[2]:.3g}; "
+    text = (f"N={REFERENCE_LOOPS}: {at15[0]}/{at15[1]} diverged, largest other cost "
+            f"{at15[2]:.3g}; "
             if at15 else "") + f"first divergence at N={first}"
     if at15 and at15[0]:
         return Verdict(text, "yes")
@@ -403,18 +403,18 @@ def ip_between_easy_and_hard(stores) -> Verdict:
 
 
 def class_diverged_repetitions(store: Store, point_id: int, loop_class: str) -> tuple[int, int]:
-    """(repetitions in which a loop of `loop_class` has an LQG cost that is inf or ≥ 1e10,
-    all repetitions) of a point. The network-wide flag cannot tell which loop diverged."""
-    costs = store.loop_column(point_id, "mean_lqg_cost")
-    diverged = {repetition for repetition, _, c, cost in costs
-                if c == loop_class and (math.isinf(cost) or cost >= DIVERGED_LQG_COST)}
-    return len(diverged), len(store.repetition_column(point_id, "mean_lqg_cost"))
+    """(repetitions that diverged in a loop of `loop_class`, all repetitions) of a point: the
+    loop the simulator names in its divergence (the first whose state passed the threshold;
+    the run ends there)."""
+    diverged = [r for r, (_, c, _) in store.divergences(point_id).items() if c == loop_class]
+    return len(diverged), len(store.repetition_column(point_id, "diverged"))
 
 
 def raw_mse_starves(stores) -> Verdict:
     """IP share of deliveries with metric mse (pendulum_raw_mse) against metric nmse
     (pendulum) for MEF and pMEF: yes if it is at most half for both or the IP loops diverge
-    under mse (an IP loop's LQG cost inf or ≥ 1e10; another class diverging does not count);
+    under mse (the simulator names an IP loop as the one that diverged; another class
+    diverging does not count);
     partly if it drops for one; no otherwise."""
     raw = get_store(stores, "pendulum_raw_mse")
     normalised = stores.optional("pendulum")

@@ -19,14 +19,17 @@ import os
 import sys
 import traceback
 
-import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import stopping  # noqa: E402
+
+stopping.install("figures")  # before the slow imports: Ctrl-C during them exits quietly
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from store import Store, Summary  # noqa: E402
+from store import Store, Summary, results_dir_problem  # noqa: E402
 
 DEFAULT_RESULTS_DIR = os.path.join("results", "paper")
 
@@ -603,8 +606,10 @@ def draw_all(results_dir: str, out_dir: str, only=None) -> tuple[list[str], list
                 plt.close("all")
                 continue
             for extension in ("png", "svg"):
-                fig.savefig(os.path.join(out_dir, f"{name}.{extension}"), dpi=150,
-                            bbox_inches="tight")
+                stopping.write_atomically(
+                    os.path.join(out_dir, f"{name}.{extension}"),
+                    lambda path, extension=extension: fig.savefig(
+                        path, format=extension, dpi=150, bbox_inches="tight"))
             plt.close(fig)
             written.append(name)
     finally:
@@ -620,6 +625,11 @@ def main(argv=None) -> int:
                         help="directory for <figure>.png and .svg (default results/paper/figures)")
     parser.add_argument("--only", nargs="*", choices=list(FIGURES), help="draw only these")
     args = parser.parse_args(argv)
+    problem = results_dir_problem(args.results) or (
+        f"{args.out}: --out: is a file, not a directory" if os.path.isfile(args.out) else None)
+    if problem:
+        print(f"figures: error: {problem}", file=sys.stderr)
+        return 2
     written, skipped, failed = draw_all(args.results, args.out, args.only)
     print(f"figures: wrote {len(written)} ({', '.join(written)}) to {args.out}; "
           f"skipped {len(skipped)}; failed {len(failed)}")
@@ -627,4 +637,4 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(stopping.run(main, "the figures written before it are complete"))

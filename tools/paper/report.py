@@ -14,13 +14,17 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import stopping  # noqa: E402
+
+stopping.install("report")  # before the slow imports: Ctrl-C during them exits quietly
 from claims import CLAIMS, rule_text  # noqa: E402
 from figures import DEFAULT_RESULTS_DIR, FIGURES, Stores  # noqa: E402
-from store import Store  # noqa: E402
+from store import Store, results_dir_problem  # noqa: E402
 
 EXPERIMENTS = ("random_access", "contention_free", "adra_threshold", "estimation_error",
                "pendulum", "pendulum_trajectories", "pendulum_raw_mse")
@@ -130,7 +134,28 @@ def store_section(results_dir: str) -> list[str]:
     lines.append("")
     if failures:
         lines += ["Failed points (skipped in every figure and claim):", ""] + failures + [""]
+    thresholds = divergence_thresholds(results_dir)
+    if thresholds:
+        lines += ["A repetition diverged when a loop's state passed |x|² > "
+                  f"{' or '.join(f'{t:g}' for t in thresholds)} (`run.divergence_threshold`, "
+                  "docs/divergence.md): the simulator then ended it, and its LQG cost and "
+                  "estimation error count as infinite.", ""]
     return lines
+
+
+def divergence_thresholds(results_dir: str) -> list[float]:
+    """The distinct run.divergence_threshold values of the stores' points, ascending."""
+    found = set()
+    for experiment in EXPERIMENTS:
+        store = Store.find(results_dir, experiment)
+        if store is None:
+            continue
+        try:
+            found |= {p.divergence_threshold for p in store.points()
+                      if not math.isnan(p.divergence_threshold)}
+        finally:
+            store.close()
+    return sorted(found)
 
 
 def claims_section(stores: Stores) -> list[str]:
@@ -151,7 +176,8 @@ def claims_section(stores: Stores) -> list[str]:
     lines += ["", "### How each verdict is decided", "",
               "Percentages are relative reductions (worse − better) / worse of the per-point "
               "means over repetitions. A repetition counts as diverged when the simulator "
-              "flagged it or its mean LQG cost is inf or ≥ 1e10.", ""]
+              "flagged it (a state passed the point's run.divergence_threshold); its LQG cost "
+              "counts as infinite.", ""]
     lines += [f"- `{claim.claim_id}`: {rule_text(claim)}" for claim in CLAIMS]
     return lines + [""]
 
@@ -197,8 +223,11 @@ def write_report(results_dir: str, figures_dir: str, out_file: str) -> None:
     finally:
         stores.close()
     os.makedirs(os.path.dirname(os.path.abspath(out_file)), exist_ok=True)
-    with open(out_file, "w", encoding="utf-8") as handle:
-        handle.write("\n".join(lines))
+
+    def write(path: str) -> None:
+        with open(path, "w", encoding="utf-8") as handle:
+            handle.write("\n".join(lines))
+    stopping.write_atomically(out_file, write)
 
 
 def main(argv=None) -> int:
@@ -210,10 +239,16 @@ def main(argv=None) -> int:
     parser.add_argument("--out", default=os.path.join(DEFAULT_RESULTS_DIR, "report.md"),
                         help="Markdown file to write (default results/paper/report.md)")
     args = parser.parse_args(argv)
+    problem = results_dir_problem(args.results) or (
+        f"{args.out}: --out: is a directory, not a Markdown file" if os.path.isdir(args.out)
+        else None)
+    if problem:
+        print(f"report: error: {problem}", file=sys.stderr)
+        return 2
     write_report(args.results, args.figures, args.out)
     print(f"report: wrote {args.out}")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(stopping.run(main, "the report was not written (an earlier one is left as it was)"))

@@ -1,4 +1,4 @@
-"""Read-only access to one ncsmac result store (SQLite, docs/results-store.md, schema 2).
+"""Read-only access to one ncsmac result store (SQLite, docs/results-store.md, schema 3).
 
 The figures (figures.py) and the report (report.py) read the simulator's output only through
 these helpers, so the store contract is interpreted in one place:
@@ -17,12 +17,18 @@ these helpers, so the store contract is interpreted in one place:
 
 SQLite keeps +-inf as REAL and NaN as NULL (schema doc); both are mapped to float here
 (NULL -> nan) so callers can filter with numpy.isfinite.
+
+Divergence has one definition, the simulator's (docs/divergence.md): a repetition diverged
+when its `diverged` flag is 1 (a state's |x|^2 passed the point's `divergence_threshold`);
+its run ended there, so its state-dependent KPIs (STATE_KPIS) cover only the steps before and
+are read as +inf: never averaged as if the loop had been controlled.
 """
 
 from __future__ import annotations
 
 import math
 import os
+import re
 import sqlite3
 from dataclasses import dataclass, field
 
@@ -31,11 +37,28 @@ import numpy as np
 from confidence import student_t_quantile
 
 CONFIDENCE_LEVEL = 0.99  # the paper draws 99 % confidence intervals everywhere
-SUPPORTED_SCHEMA_VERSION = "2"
+SUPPORTED_SCHEMA_VERSION = "3"
+# KPIs that follow the plant's state (LQG cost, eq. simLQG; estimation error): a diverged
+# repetition's values of these are +inf (the module's docstring).
+STATE_KPIS = ("mean_lqg_cost", "mean_estimation_error_sq")
+# The simulator's divergence text: "loop 3 (hard) diverged at step 1234: |x|^2 = 1.2e+10".
+DIVERGENCE_TEXT = re.compile(r"^loop (\d+) \((.*)\) diverged at step (\d+)")
 
 
 class StoreSchemaError(Exception):
     """A store of a schema version these tools do not read."""
+
+
+def results_dir_problem(path: str) -> str | None:
+    """Why `path` cannot be a directory of result stores (missing, a file, unreadable), or
+    None. A directory without stores is fine: its figures and claims are skipped."""
+    if not os.path.exists(path):
+        return f"{path}: --results: no such directory"
+    if not os.path.isdir(path):
+        return f"{path}: --results: is a file, not a directory of <experiment>.sqlite stores"
+    if not os.access(path, os.R_OK | os.X_OK):
+        return f"{path}: --results: cannot be read (permission denied)"
+    return None
 
 
 def as_float(value) -> float:
@@ -57,6 +80,8 @@ class Point:
     status: str
     error: str | None
     parameters: dict[str, str] = field(default_factory=dict)
+    # run.divergence_threshold of the point (nan for a point that failed before it ran).
+    divergence_threshold: float = float("nan")
 
     def parameter(self, key: str, default=None):
         """A swept parameter as text (e.g. "protocol.age_threshold"), or `default`."""
@@ -222,7 +247,8 @@ class Store:
             point = Point(point_id=r["point_id"], label=r["label"] or "", protocol=r["protocol"],
                           metric=r["metric"], loops=int(r["loops"]), preset=r["preset"],
                           repetitions=int(r["repetitions"]), status=r["status"],
-                          error=r["error"], parameters=parameters.get(r["point_id"], {}))
+                          error=r["error"], parameters=parameters.get(r["point_id"], {}),
+                          divergence_threshold=as_float(r["divergence_threshold"]))
             if done_only and not point.done:
                 continue
             if all(getattr(point, k) == v for k, v in where.items()):
@@ -249,23 +275,40 @@ class Store:
                              + ", ".join(self.kpis(table)))
 
     def repetition_column(self, point_id: int, column: str) -> np.ndarray:
-        """One network-wide KPI of every finished repetition of a point (NULL -> nan)."""
+        """One network-wide KPI of every finished repetition of a point (NULL -> nan; a
+        STATE_KPIS column of a diverged repetition -> inf)."""
         self._check_kpi("repetitions", column)
         rows = self.db.execute(
-            f"select {column} from repetitions where point_id=? order by repetition",
+            f"select {column}, diverged from repetitions where point_id=? order by repetition",
             (point_id,)).fetchall()
-        return np.array([as_float(r[0]) for r in rows], dtype=float)
+        return np.array([math.inf if column in STATE_KPIS and r[1] == 1 else as_float(r[0])
+                         for r in rows], dtype=float)
+
+    def divergences(self, point_id: int) -> dict[int, tuple[int, str, int]]:
+        """{repetition: (loop, class, step)} of the point's diverged repetitions: the loop
+        whose state passed the threshold first (the run ended there)."""
+        result = {}
+        for r in self.db.execute("select repetition, divergence from repetitions "
+                                 "where point_id=? and diverged=1", (point_id,)):
+            match = DIVERGENCE_TEXT.match(r["divergence"] or "")
+            result[r["repetition"]] = ((int(match[1]), match[2], int(match[3])) if match
+                                       else (0, "", 0))
+        return result
 
     def summary(self, point_id: int, column: str) -> Summary:
         return summarise(self.repetition_column(point_id, column))
 
     def loop_column(self, point_id: int, column: str) -> list[tuple[int, int, str, float]]:
-        """(repetition, loop, class, value) of one per-loop KPI for every loop and repetition."""
+        """(repetition, loop, class, value) of one per-loop KPI for every loop and repetition;
+        a STATE_KPIS column of the loop that diverged is inf."""
         self._check_kpi("loop_results", column)
         rows = self.db.execute(
             f"select repetition, loop, class, {column} from loop_results where point_id=? "
             "order by repetition, loop", (point_id,)).fetchall()
-        return [(r[0], r[1], r[2], as_float(r[3])) for r in rows]
+        diverged = self.divergences(point_id) if column in STATE_KPIS else {}
+        return [(r[0], r[1], r[2],
+                 math.inf if diverged.get(r[0], (None,))[0] == r[1] else as_float(r[3]))
+                for r in rows]
 
     def series(self, column: str, **where) -> list[tuple[int, Summary, Point]]:
         """(N, summary of `column`, point) for the done points matching `where`, by N.
