@@ -20,6 +20,7 @@ namespace {
 
 struct Kpis {
   sim::Estimate aoi, mse, lqg;
+  std::size_t diverged = 0;  // repetitions the simulator flagged (docs/divergence.md)
 };
 
 Kpis run(const std::string& scenario, const std::vector<std::string>& overrides) {
@@ -28,12 +29,14 @@ Kpis run(const std::string& scenario, const std::vector<std::string>& overrides)
   sim::attach_protocol(s.protocol, s.simulation);
   const auto runs = experiment::run_repetitions(s.simulation, s.repetitions);
   std::vector<double> aoi, mse, lqg;
+  std::size_t diverged = 0;
   for (const sim::RunResult& r : runs) {
     aoi.push_back(r.network.mean_aoi);
     mse.push_back(r.network.mean_mse);
     lqg.push_back(r.network.mean_lqg_cost);
+    diverged += r.diverged ? 1 : 0;
   }
-  return {sim::estimate_mean(aoi), sim::estimate_mean(mse), sim::estimate_mean(lqg)};
+  return {sim::estimate_mean(aoi), sim::estimate_mean(mse), sim::estimate_mean(lqg), diverged};
 }
 
 bool clearly_below(const sim::Estimate& a, const sim::Estimate& b) {
@@ -85,18 +88,23 @@ TEST_F(ContentionFreeAtN15, MefsMeanAoiIsAboveRoundRobins) {
 }
 
 TEST(ContentionBased, SlottedAlohaLqgCostDivergesByN8) {
-  // The paper: "already for N = 8, SA reaches an LQG cost up to 1e16". Contention-free
-  // protocols at N = 15 stay near 1e3–1e4 (above); diverging here means at least 1e10.
+  // The paper: "already for N = 8, SA reaches an LQG cost up to 1e16". Diverging is the
+  // simulator's flag (a state passed |x|^2 = 1e10, docs/divergence.md): some repetitions at
+  // N = 8, none at N = 3, whose mean LQG cost (about 2e6 here, with long outages of a hard
+  // loop) stays well below what a diverged loop reaches (Q |x|^2 = 1e12 with Q = 100).
   const Kpis n3 = run("random_access.toml", {"protocol.name=slotted_aloha", "network.loops=3"});
   const Kpis n8 = run("random_access.toml", {"protocol.name=slotted_aloha", "network.loops=8"});
-  EXPECT_GT(n8.lqg.mean, 1e10) << show(n8.lqg);
-  EXPECT_GT(n8.lqg.mean, 1e3 * n3.lqg.mean) << show(n8.lqg) << " vs N = 3 " << show(n3.lqg);
+  EXPECT_GT(n8.diverged, 0u) << show(n8.lqg);
+  EXPECT_EQ(n3.diverged, 0u) << show(n3.lqg);
+  EXPECT_LT(n3.lqg.mean, 1e10) << show(n3.lqg);
 }
 
 TEST(ContentionBased, AdraBeatsSlottedAlohaInMeanAoi) {
+  // AoI does not depend on the plants' states: the runs go on past a divergence (only a
+  // non-finite state ends them), so that every repetition's AoI covers the whole window.
   for (const char* n : {"network.loops=5", "network.loops=8"}) {
-    const Kpis sa = run("random_access.toml", {"protocol.name=slotted_aloha", n});
-    const Kpis adra = run("random_access.toml", {"protocol.name=adra", n});
+    const Kpis sa = run("random_access.toml", {"protocol.name=slotted_aloha", n, "run.divergence_threshold=inf"});
+    const Kpis adra = run("random_access.toml", {"protocol.name=adra", n, "run.divergence_threshold=inf"});
     EXPECT_TRUE(clearly_below(adra.aoi, sa.aoi)) << n << ": " << show(adra.aoi) << " vs " << show(sa.aoi);
   }
 }
