@@ -55,8 +55,8 @@ else
   expect "$work/unreadable.sqlite: --db: cannot be read and written (permission denied)" run "$scenario" "${point[@]}" --db "$work/unreadable.sqlite"
 fi
 # A trace to a pipe is fine, and a good store is still read.
-"$ncsmac" run "$scenario" "${point[@]}" --set run.trace_loops=[1] --trace /dev/stdout | grep -q "^repetition,loop,step" \
-  || { echo "FAIL: --trace /dev/stdout" >&2; failures=$((failures + 1)); }
+"$ncsmac" run "$scenario" "${point[@]}" --set run.trace_loops=[1] --trace /dev/stdout | cat > "$work/piped.txt"
+grep -q "^repetition,loop,step" "$work/piped.txt" || { echo "FAIL: --trace /dev/stdout" >&2; failures=$((failures + 1)); }
 "$ncsmac" report "$store" > /dev/null || { echo "FAIL: report of a good store" >&2; failures=$((failures + 1)); }
 [ "$failures" -eq 0 ] && echo "all path checks passed"
 exit "$failures"

@@ -273,14 +273,20 @@ def first_divergence(store: Store, protocol: str) -> tuple[int | None, dict[int,
     return (min(diverging) if diverging else None), per_n
 
 
+def divergence_text(counts: tuple[int, int, float]) -> str:
+    """"3/20 diverged, the others' LQG cost up to 4.2e+06" of diverged_repetitions' tuple."""
+    diverged, total, largest = counts
+    others = f", the others' LQG cost up to {largest:.3g}" if math.isfinite(largest) else ""
+    return f"{diverged}/{total} diverged{others}"
+
+
 def sa_diverges(stores) -> Verdict:
     """yes if SA has a diverged repetition (the simulator's flag) at some N ≤ 8; partly if
     only at larger N; no if never."""
     store = get_store(stores, "random_access")
     first, per_n = first_divergence(store, "slotted_aloha")
     at8 = per_n.get(8)
-    text = (f"N=8: {at8[0]}/{at8[1]} diverged, largest other cost {at8[2]:.3g}; "
-            if at8 else "") + \
+    text = (f"N=8: {divergence_text(at8)}; " if at8 else "") + \
         f"first divergence at N={first}"
     return Verdict(text, "no" if first is None else "yes" if first <= 8 else "partly")
 
@@ -290,8 +296,7 @@ def adra_diverges(stores) -> Verdict:
     store = get_store(stores, "random_access")
     first, per_n = first_divergence(store, "adra")
     at15 = per_n.get(REFERENCE_LOOPS)
-    text = (f"N={REFERENCE_LOOPS}: {at15[0]}/{at15[1]} diverged, largest other cost "
-            f"{at15[2]:.3g}; "
+    text = (f"N={REFERENCE_LOOPS}: {divergence_text(at15)}; "
             if at15 else "") + f"first divergence at N={first}"
     if at15 and at15[0]:
         return Verdict(text, "yes")
