@@ -96,15 +96,11 @@ void check_output_path(const std::string& path, std::string_view option, PathKin
     if (const std::string problem = wrong_kind(path, kind); !problem.empty()) fail(path, option, problem);
     return;
   }
-  // A new file: the nearest existing folder above it must be a writable directory (a store's
-  // missing folders are made, a trace's must exist).
+  // A new file: its folder must be a writable directory (a store's missing folders are
+  // made, so the nearest existing one above it; a trace's must exist).
   fs::path folder = fs::path(path).parent_path();
   if (folder.empty()) folder = ".";
-  if (kind == PathKind::store) {
-    while (!fs::exists(folder, error) && folder.has_parent_path() && folder.parent_path() != folder) {
-      folder = folder.parent_path();
-    }
-  }
+  if (kind == PathKind::store) folder = nearest_existing_folder(path);
   const fs::file_status folder_status = fs::status(folder, error);
   if (folder_status.type() == fs::file_type::not_found) {
     fail(path, option, fmt::format("its folder {} does not exist", folder.string()));
@@ -115,6 +111,15 @@ void check_output_path(const std::string& path, std::string_view option, PathKin
   if (access(folder.c_str(), W_OK | X_OK) != 0) {
     fail(path, option, fmt::format("its folder {} cannot be written (permission denied)", folder.string()));
   }
+}
+
+fs::path nearest_existing_folder(const std::string& path) {
+  std::error_code error;
+  fs::path folder = fs::absolute(path, error).parent_path();
+  while (!fs::exists(folder, error) && folder.has_parent_path() && folder.parent_path() != folder) {
+    folder = folder.parent_path();
+  }
+  return folder;
 }
 
 }  // namespace ncsmac::cli

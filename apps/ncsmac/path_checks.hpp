@@ -4,6 +4,7 @@
 // the parser or SQLite makes of it. Each throws CommandExit{2, "error: PATH: OPTION: ..."}.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <string_view>
 
@@ -22,5 +23,9 @@ void check_input_path(const std::string& path, std::string_view option, PathKind
 // must exist (a store's folder may also be made) and be writable. An existing store must be
 // an SQLite file.
 void check_output_path(const std::string& path, std::string_view option, PathKind kind);
+
+// The folder a new file at `path` goes into, or the nearest one above it that exists (a
+// store's missing folders are made).
+std::filesystem::path nearest_existing_folder(const std::string& path);
 
 }  // namespace ncsmac::cli

@@ -180,7 +180,7 @@ void print_single_point(const RunOptions& options, const RunScenario& scenario,
   }
   if (diverged > 0) {
     std::cout << fmt::format("  {} of {} repetitions diverged (a state's |x|^2 passed "
-                             "run.divergence_threshold = {:g}; the run ended early), e.g. {}\n",
+                             "run.divergence_threshold = {:g}), e.g. {}\n",
                              diverged, runs.size(), scenario.simulation.divergence_threshold,
                              std::find_if(runs.begin(), runs.end(), [](const sim::RunResult& r) {
                                return r.diverged;
@@ -269,11 +269,8 @@ void check_store_space(const RunOptions& options, const std::vector<PreparedPoin
   std::error_code error;
   const auto existing = std::filesystem::file_size(options.database, error);
   if (!error) needed -= static_cast<double>(existing);
-  std::filesystem::path folder = std::filesystem::absolute(options.database, error).parent_path();
-  while (!std::filesystem::exists(folder, error) && folder.has_parent_path() && folder.parent_path() != folder) {
-    folder = folder.parent_path();
-  }
-  const std::filesystem::space_info space = std::filesystem::space(folder, error);
+  const std::filesystem::space_info space =
+      std::filesystem::space(nearest_existing_folder(options.database), error);
   if (!error && needed > static_cast<double>(space.available)) {
     throw CommandExit{2, fmt::format("error: {}: --db: the results would need about {} and the disk has {} "
                                      "free; run fewer repetitions, loops or traced steps, or store elsewhere",
@@ -282,8 +279,8 @@ void check_store_space(const RunOptions& options, const std::vector<PreparedPoin
   }
 }
 
-// The work of the repetitions to run, printed before a large run (1e9 loop-steps: about a
-// minute of one core at the simulator's fastest).
+// The work of the repetitions to run, printed before a large run (1e9 loop-steps: half a
+// minute to three minutes of one core, bench/README.md).
 void announce_work(const RunOptions& options, const std::vector<PreparedPoint>& prepared,
                    const std::vector<experiment::RunTask>& tasks) {
   double work = 0;

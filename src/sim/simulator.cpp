@@ -97,13 +97,15 @@ class Simulation {
   void on_sampling_instant(std::size_t loop_index, Step step, TimeNs now);
   void record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
                     const mac::Data& update);
-  // Ends the run: loop `loop_id`'s state left the finite range or passed the threshold.
   // After the last sampling instant of a round (`step`): the next round starts, unless the
   // stop flag is raised. Once per sampling period of simulated time.
   void next_round(Step step);
   [[gnu::cold, noreturn]] void throw_stopped(Step step) const;
-  [[gnu::cold]] void stop_diverged(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
-                                   double norm_sq);
+  // Loop `loop_id`'s next state has |x|^2 = norm_sq above the divergence threshold or not
+  // finite: the first such state flags the run as diverged; the run goes on (its MAC and AoI
+  // figures stay meaningful) until a state is not finite, which ends it. Returns false then.
+  [[gnu::cold, gnu::noinline]] bool on_large_state(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
+                                    double norm_sq);
   // The event handlers stay out of line: inlined into run()'s loop they made every sampling
   // instant pay for their registers (about 3 % more instructions per loop-step).
   [[gnu::noinline]] void on_timer(RadioId radio, std::uint64_t generation, TimeNs now);
@@ -138,6 +140,8 @@ class Simulation {
 
   const SimulationConfig& config_;
   std::uint64_t repetition_;
+  double divergence_limit_;  // the config's threshold, at most the largest finite double
+  bool ended_ = false;       // a state stopped being finite
   struct SharedErrorModel {
     Matrix A, sigma;
     std::shared_ptr<ErrorModel> model;
@@ -170,6 +174,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
                        const std::atomic<bool>& stop)
     : config_(config),
       repetition_(repetition),
+      divergence_limit_(std::min(config.divergence_threshold, std::numeric_limits<double>::max())),
       medium_(config.medium, config.loops.size() + 1, config.seed, repetition),
       stop_(stop) {
   if (config.loops.empty()) throw std::invalid_argument("simulation: no loops");
@@ -326,19 +331,22 @@ void Simulation::on_sampling_instant(std::size_t loop_index, Step step, TimeNs n
   const Vector& x_next = loop.control.sample();
   // squaredNorm of one entry is x·x (Eigen's reduction starts from the first term).
   const double norm_sq = x_next.size() == 1 ? x_next(0) * x_next(0) : x_next.squaredNorm();
-  if (!std::isfinite(norm_sq) || norm_sq > config_.divergence_threshold) {
-    stop_diverged(loop, loop_id, step, norm_sq);
-    return;
-  }
+  // One comparison: NaN and +inf fail it too (divergence_limit_ is at most the largest double).
+  if (!(norm_sq <= divergence_limit_) && !on_large_state(loop, loop_id, step, norm_sq)) return;
   // false: the node's wakeup is unchanged and it asked for nothing (node_mac.hpp).
   if (loop.mac->handle_update(now, update, actions_)) after_mac_call(loop_id, now);
 }
 
-void Simulation::stop_diverged(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
-                               double norm_sq) {
-  result_.diverged = true;
-  result_.divergence = fmt::format("loop {} ({}) diverged at step {}: |x|^2 = {:g}", loop_id,
-                                   loop.counters.class_name, step + 1, norm_sq);
+bool Simulation::on_large_state(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
+                                double norm_sq) {
+  if (!result_.diverged) {
+    result_.diverged = true;
+    result_.divergence = fmt::format("loop {} ({}) diverged at step {}: |x|^2 = {:g}", loop_id,
+                                     loop.counters.class_name, step + 1, norm_sq);
+  }
+  if (std::isfinite(norm_sq)) return true;
+  ended_ = true;
+  return false;
 }
 
 void Simulation::next_round(Step step) {
@@ -461,7 +469,7 @@ RunResult Simulation::run() {
   // The next sampling instant: loop `sampled` at `sample_time`.
   std::uint32_t sampled = sampling_order_[0];
   TimeNs sample_time = loops_[sampled].phase;
-  while (sampling_events_left > 0 && !result_.diverged) {
+  while (sampling_events_left > 0 && !ended_) {
     // Queued events go first when earlier, or at the same instant when of an earlier kind
     // (only frames that end: EventKind orders them before sampling instants).
     if (!events_.empty()) {

@@ -152,7 +152,7 @@ string(REPLACE ";" " " diverging_text "${diverging}")
 add_test(NAME cli.run_reports_divergence_at_the_threshold
   COMMAND ncsmac run ${PROJECT_SOURCE_DIR}/experiments/paper/random_access.toml ${diverging})
 set_tests_properties(cli.run_reports_divergence_at_the_threshold PROPERTIES PASS_REGULAR_EXPRESSION
-  "2 of 2 repetitions diverged \\(a state's \\|x\\|\\^2 passed run.divergence_threshold = 1e\\+10; the run ended early\\), e.g. loop [0-9]+ \\((easy|mid|hard)\\) diverged at step")
+  "2 of 2 repetitions diverged \\(a state's \\|x\\|\\^2 passed run.divergence_threshold = 1e\\+10\\), e.g. loop [0-9]+ \\((easy|mid|hard)\\) diverged at step")
 set(diverging_store ${CMAKE_CURRENT_BINARY_DIR}/diverging.sqlite)
 add_test(NAME cli.report_counts_divergence_at_the_stored_threshold
   COMMAND sh -c "rm -f ${diverging_store} && $<TARGET_FILE:ncsmac> run ${PROJECT_SOURCE_DIR}/experiments/paper/random_access.toml ${diverging_text} --set run.divergence_threshold=1e300 --db ${diverging_store} >/dev/null && $<TARGET_FILE:ncsmac> report ${diverging_store}")

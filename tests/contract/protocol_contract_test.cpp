@@ -157,8 +157,9 @@ SimulationConfig recorded_config(const std::string& name, const std::shared_ptr<
   SimulationConfig config = make_config(5, spec_of(name), "lab", {"easy", "mid", "hard"});
   config.step_count = 200;  // 2 s at 100 Hz
   config.window = EvaluationWindow{21, 199};
-  // ALOHA's hard loop passes the default divergence threshold within these steps; the
-  // contract is checked over whole runs, so only a non-finite state would end one.
+  // ALOHA's hard loop passes the default divergence threshold within these steps (the run
+  // goes on, flagged); the contract wants runs of unflagged loops, so only a non-finite state
+  // would flag one here.
   config.divergence_threshold = std::numeric_limits<double>::infinity();
   NodeFactory node = config.make_node;
   GatewayFactory gateway = config.make_gateway;

@@ -100,11 +100,9 @@ TEST(ContentionBased, SlottedAlohaLqgCostDivergesByN8) {
 }
 
 TEST(ContentionBased, AdraBeatsSlottedAlohaInMeanAoi) {
-  // AoI does not depend on the plants' states: the runs go on past a divergence (only a
-  // non-finite state ends them), so that every repetition's AoI covers the whole window.
   for (const char* n : {"network.loops=5", "network.loops=8"}) {
-    const Kpis sa = run("random_access.toml", {"protocol.name=slotted_aloha", n, "run.divergence_threshold=inf"});
-    const Kpis adra = run("random_access.toml", {"protocol.name=adra", n, "run.divergence_threshold=inf"});
+    const Kpis sa = run("random_access.toml", {"protocol.name=slotted_aloha", n});
+    const Kpis adra = run("random_access.toml", {"protocol.name=adra", n});
     EXPECT_TRUE(clearly_below(adra.aoi, sa.aoi)) << n << ": " << show(adra.aoi) << " vs " << show(sa.aoi);
   }
 }

@@ -192,8 +192,9 @@ TEST(Simulator, CountersAddUpForEveryProtocol) {
     config.step_count = 300;
     config.traced_loops = {3};
     config.window = EvaluationWindow{51, 299};
-    // ALOHA's hard loop passes the default threshold (|x|^2 > 1e10) within these 300 steps;
-    // the counters are checked over whole runs, so only a non-finite state ends one here.
+    // ALOHA's hard loop passes the default threshold (|x|^2 > 1e10) within these 300 steps
+    // (the run goes on, flagged); the test wants unflagged whole runs, so only a non-finite
+    // state would flag one here.
     config.divergence_threshold = std::numeric_limits<double>::infinity();
     const RunResult result = simulate(config, 3);
     std::uint64_t sent = 0;
@@ -327,9 +328,11 @@ TEST(Simulator, UntracedRunsHaveNoTrace) {
 
 // A hard loop (A = 1.2) that never gets an update runs open loop (x̂ stays at the known x[0] = 0,
 // so u = 0): x[t] is a sum of unit-variance noise with E x[t]² = (1.44^t − 1) / 0.44, which
-// passes the default threshold 1e10 at t ≈ 61. A χ²₁ factor of 1e-3 .. 10 (seed 1 is well
-// inside) moves that by −7 .. +19 steps, so 30 .. 120 fails only for another threshold.
-TEST(Simulator, DivergedLoopEndsTheRunAndIsNamed) {
+// passes the default threshold 1e10 at t ≈ 61 and the largest double (1.8e308) at t ≈ 1946.
+// A χ²₁ factor of 1e-3 .. 10 (seed 1 is well inside) moves each by −7 .. +19 steps, so
+// 30 .. 120 fails only for another threshold, and 1900 .. 2000 only for a run that ends at
+// the flag instead of going on until the state overflows.
+TEST(Simulator, DivergedLoopIsFlaggedAndTheRunGoesOnUntilTheStateOverflows) {
   mac::ProtocolSpec spec = spec_of("slotted_aloha");
   spec.access_probability = 1e-12;
   SimulationConfig config = make_config(2, spec, "ideal", {"easy", "hard"});
@@ -338,22 +341,28 @@ TEST(Simulator, DivergedLoopEndsTheRunAndIsNamed) {
   EXPECT_EQ(kDefaultDivergenceThreshold, 1e10);
   const RunResult result = simulate(config, 0);
   EXPECT_TRUE(result.diverged);
-  EXPECT_LT(result.steps_simulated, 120);
-  EXPECT_GT(result.steps_simulated, 30);
+  const std::size_t at = result.divergence.find("diverged at step ");
+  ASSERT_NE(at, std::string::npos) << result.divergence;
+  const long flagged_step = std::strtol(result.divergence.c_str() + at + 17, nullptr, 10);
+  EXPECT_GT(flagged_step, 30) << result.divergence;
+  EXPECT_LT(flagged_step, 120) << result.divergence;
+  EXPECT_GT(result.steps_simulated, 1900);
+  EXPECT_LT(result.steps_simulated, 2000);
   EXPECT_NE(result.divergence.find("loop 2"), std::string::npos) << result.divergence;
   EXPECT_NE(result.divergence.find("hard"), std::string::npos) << result.divergence;
   EXPECT_EQ(result.deliveries, 0u);
 }
 
 // The threshold is the config's: with |x|² > 4 counting as diverged, even a served easy loop
-// (unit plant noise) stops within a few hundred steps, and the message names loop and step.
+// (unit plant noise) is flagged within a few hundred steps, and the message names loop and
+// step; its state stays finite, so the run goes on to its end.
 TEST(Simulator, DivergenceThresholdIsConfigurable) {
   SimulationConfig config = make_config(3, spec_of("round_robin"));
   config.step_count = 3000;
   config.divergence_threshold = 4.0;
   const RunResult result = simulate(config, 0);
   ASSERT_TRUE(result.diverged);
-  EXPECT_LT(result.steps_simulated, 3000);
+  EXPECT_EQ(result.steps_simulated, 3000);
   EXPECT_NE(result.divergence.find("loop "), std::string::npos);
   EXPECT_NE(result.divergence.find("easy"), std::string::npos);
   EXPECT_NE(result.divergence.find("step "), std::string::npos);

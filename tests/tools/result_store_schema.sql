@@ -49,8 +49,8 @@ INSERT INTO kpis VALUES ('repetitions', 'mean_poll_round_trip_ms', 'ms', 'mean t
 INSERT INTO kpis VALUES ('repetitions', 'max_poll_round_trip_ms', 'ms', 'longest poll round trip (NULL without round trips)');
 INSERT INTO kpis VALUES ('repetitions', 'poll_timeouts', 'polls', 'polls the GW gave up after the poll timeout without an answer (0 without polling)');
 INSERT INTO kpis VALUES ('repetitions', 'late_poll_answers', 'frames', 'answers the GW received after their poll had timed out: not round trips (0 without polling)');
-INSERT INTO kpis VALUES ('repetitions', 'diverged', '0/1', '1 when a state''s squared norm passed run.divergence_threshold (points.divergence_threshold, default 1e10) or stopped being finite, and the run ended there');
-INSERT INTO kpis VALUES ('repetitions', 'steps_simulated', 'steps', 'sampling periods simulated (fewer after a divergence)');
+INSERT INTO kpis VALUES ('repetitions', 'diverged', '0/1', '1 when a state''s squared norm passed run.divergence_threshold (points.divergence_threshold, default 1e10) or stopped being finite; the run goes on until a state is not finite');
+INSERT INTO kpis VALUES ('repetitions', 'steps_simulated', 'steps', 'sampling periods simulated (fewer when a state stopped being finite)');
 INSERT INTO kpis VALUES ('loop_results', 'mean_aoi', 'steps', 'mean age of information Δ[t] over the evaluation window (paper eqs. meanAoI, simAoI)');
 INSERT INTO kpis VALUES ('loop_results', 'mean_mse', 'state²', 'mean MSE(Δ[t]) = tr Σ_e(Δ[t]) of the estimate at its AoI (paper eqs. mse, simMSE)');
 INSERT INTO kpis VALUES ('loop_results', 'mean_nmse', '1', 'mean nMSE(Δ[t]), the MSE normalised by tr Σ (paper eq. normalizedMSE)');

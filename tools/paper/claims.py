@@ -409,8 +409,7 @@ def ip_between_easy_and_hard(stores) -> Verdict:
 
 def class_diverged_repetitions(store: Store, point_id: int, loop_class: str) -> tuple[int, int]:
     """(repetitions that diverged in a loop of `loop_class`, all repetitions) of a point: the
-    loop the simulator names in its divergence (the first whose state passed the threshold;
-    the run ends there)."""
+    loop the simulator names in its divergence, the first whose state passed the threshold."""
     diverged = [r for r, (_, c, _) in store.divergences(point_id).items() if c == loop_class]
     return len(diverged), len(store.repetition_column(point_id, "diverged"))
 

@@ -138,8 +138,8 @@ def store_section(results_dir: str) -> list[str]:
     if thresholds:
         lines += ["A repetition diverged when a loop's state passed |x|² > "
                   f"{' or '.join(f'{t:g}' for t in thresholds)} (`run.divergence_threshold`, "
-                  "docs/divergence.md): the simulator then ended it, and its LQG cost and "
-                  "estimation error count as infinite.", ""]
+                  "docs/divergence.md); its LQG cost and estimation error count as infinite, "
+                  "its AoI and frames as measured (the run goes on).", ""]
     return lines
 
 

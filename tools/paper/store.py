@@ -20,8 +20,9 @@ SQLite keeps +-inf as REAL and NaN as NULL (schema doc); both are mapped to floa
 
 Divergence has one definition, the simulator's (docs/divergence.md): a repetition diverged
 when its `diverged` flag is 1 (a state's |x|^2 passed the point's `divergence_threshold`);
-its run ended there, so its state-dependent KPIs (STATE_KPIS) cover only the steps before and
-are read as +inf: never averaged as if the loop had been controlled.
+its state-dependent KPIs (STATE_KPIS) are then those of an uncontrolled loop (and cover only
+the steps until its state overflowed) and are read as +inf: never averaged as if the loop
+had been controlled. Its AoI and frame counts stay meaningful: the run goes on.
 """
 
 from __future__ import annotations
@@ -286,7 +287,7 @@ class Store:
 
     def divergences(self, point_id: int) -> dict[int, tuple[int, str, int]]:
         """{repetition: (loop, class, step)} of the point's diverged repetitions: the loop
-        whose state passed the threshold first (the run ended there)."""
+        whose state passed the threshold first, and when."""
         result = {}
         for r in self.db.execute("select repetition, divergence from repetitions "
                                  "where point_id=? and diverged=1", (point_id,)):

@@ -49,9 +49,9 @@ inline constexpr auto kRepetitionKpis = joined(
          [](const RunResult& r) { return run_kpis_detail::count(r.late_poll_answers); }},
         {"diverged", "0/1",
          "1 when a state's squared norm passed run.divergence_threshold (points.divergence_threshold, "
-         "default 1e10) or stopped being finite, and the run ended there",
+         "default 1e10) or stopped being finite; the run goes on until a state is not finite",
          [](const RunResult& r) -> std::int64_t { return r.diverged ? 1 : 0; }},
-        {"steps_simulated", "steps", "sampling periods simulated (fewer after a divergence)",
+        {"steps_simulated", "steps", "sampling periods simulated (fewer when a state stopped being finite)",
          [](const RunResult& r) { return r.steps_simulated; }},
     }});
 

@@ -20,7 +20,8 @@
 namespace ncsmac::sim {
 
 // The one definition of divergence (docs/divergence.md): a run diverges when a loop's state
-// x[t+1] has a squared norm above the threshold (or not finite); the run then ends. 1e10 is
+// x[t+1] has a squared norm above the threshold (or not finite). The run goes on until a
+// state is not finite (its AoI and frame counts stay meaningful). 1e10 is
 // |x| = 1e5 in the state's units: 10^5 noise standard deviations for the paper's scalar loops
 // (Σ = 1), far outside any region where a linear model holds or an actuator keeps up.
 inline constexpr double kDefaultDivergenceThreshold = 1e10;
@@ -78,8 +79,8 @@ struct SimulationConfig {
   std::uint64_t seed = 1;
   // Loops (1-based ids) whose per-step trace (t, Δ, x, x̂, u) is recorded.
   std::vector<mac::LoopId> traced_loops;
-  // A state whose squared norm exceeds this (or is not finite) counts as diverged and ends
-  // the run (run.divergence_threshold).
+  // A state whose squared norm exceeds this (or is not finite) makes the run diverged
+  // (run.divergence_threshold); a state that is not finite ends it.
   double divergence_threshold = kDefaultDivergenceThreshold;
 };
 
