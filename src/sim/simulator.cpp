@@ -1,6 +1,7 @@
 #include "ncsmac/sim/simulator.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -88,16 +89,23 @@ struct LoopRuntime {
 
 class Simulation {
  public:
-  Simulation(const SimulationConfig& config, std::uint64_t repetition);
+  Simulation(const SimulationConfig& config, std::uint64_t repetition,
+             const std::atomic<bool>& stop);
   RunResult run();
 
  private:
   void on_sampling_instant(std::size_t loop_index, Step step, TimeNs now);
   void record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
                     const mac::Data& update);
-  // Ends the run: loop `loop_id`'s state left the finite range or passed the threshold.
-  [[gnu::cold]] void stop_diverged(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
-                                   double norm_sq);
+  // After the last sampling instant of a round (`step`): the next round starts, unless the
+  // stop flag is raised. Once per sampling period of simulated time.
+  void next_round(Step step);
+  [[gnu::cold, noreturn]] void throw_stopped(Step step) const;
+  // Loop `loop_id`'s next state has |x|^2 = norm_sq above the divergence threshold or not
+  // finite: the first such state flags the run as diverged; the run goes on (its MAC and AoI
+  // figures stay meaningful) until a state is not finite, which ends it. Returns false then.
+  [[gnu::cold, gnu::noinline]] bool on_large_state(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
+                                    double norm_sq);
   // The event handlers stay out of line: inlined into run()'s loop they made every sampling
   // instant pay for their registers (about 3 % more instructions per loop-step).
   [[gnu::noinline]] void on_timer(RadioId radio, std::uint64_t generation, TimeNs now);
@@ -132,6 +140,8 @@ class Simulation {
 
   const SimulationConfig& config_;
   std::uint64_t repetition_;
+  double divergence_limit_;  // the config's threshold, at most the largest finite double
+  bool ended_ = false;       // a state stopped being finite
   struct SharedErrorModel {
     Matrix A, sigma;
     std::shared_ptr<ErrorModel> model;
@@ -156,12 +166,17 @@ class Simulation {
   std::vector<std::uint32_t> sampling_order_;
   std::size_t sampling_cursor_ = 0;
   Step sampling_round_ = 0;
+  // Last, so that the members the event loop touches keep their places.
+  const std::atomic<bool>& stop_;
 };
 
-Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
+Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
+                       const std::atomic<bool>& stop)
     : config_(config),
       repetition_(repetition),
-      medium_(config.medium, config.loops.size() + 1, config.seed, repetition) {
+      divergence_limit_(std::min(config.divergence_threshold, std::numeric_limits<double>::max())),
+      medium_(config.medium, config.loops.size() + 1, config.seed, repetition),
+      stop_(stop) {
   if (config.loops.empty()) throw std::invalid_argument("simulation: no loops");
   if (config.loops.size() > mac::max_loop_id) throw std::invalid_argument("simulation: too many loops");
   if (config.sample_period <= 0) throw std::invalid_argument("simulation: sample period must be > 0");
@@ -316,19 +331,34 @@ void Simulation::on_sampling_instant(std::size_t loop_index, Step step, TimeNs n
   const Vector& x_next = loop.control.sample();
   // squaredNorm of one entry is x·x (Eigen's reduction starts from the first term).
   const double norm_sq = x_next.size() == 1 ? x_next(0) * x_next(0) : x_next.squaredNorm();
-  if (!std::isfinite(norm_sq) || norm_sq > config_.divergence_threshold) {
-    stop_diverged(loop, loop_id, step, norm_sq);
-    return;
-  }
+  // One comparison: NaN and +inf fail it too (divergence_limit_ is at most the largest double).
+  if (!(norm_sq <= divergence_limit_) && !on_large_state(loop, loop_id, step, norm_sq)) return;
   // false: the node's wakeup is unchanged and it asked for nothing (node_mac.hpp).
   if (loop.mac->handle_update(now, update, actions_)) after_mac_call(loop_id, now);
 }
 
-void Simulation::stop_diverged(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
-                               double norm_sq) {
-  result_.diverged = true;
-  result_.divergence = fmt::format("loop {} ({}) diverged at step {}: |x|^2 = {:g}", loop_id,
-                                   loop.counters.class_name, step + 1, norm_sq);
+bool Simulation::on_large_state(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
+                                double norm_sq) {
+  if (!result_.diverged) {
+    result_.diverged = true;
+    result_.divergence = fmt::format("loop {} ({}) diverged at step {}: |x|^2 = {:g}", loop_id,
+                                     loop.counters.class_name, step + 1, norm_sq);
+  }
+  if (std::isfinite(norm_sq)) return true;
+  ended_ = true;
+  return false;
+}
+
+void Simulation::next_round(Step step) {
+  sampling_cursor_ = 0;
+  ++sampling_round_;
+  // A relaxed load: the flag only has to be seen eventually, and promptly it is (one round).
+  if (stop_.load(std::memory_order_relaxed)) throw_stopped(step);
+}
+
+void Simulation::throw_stopped(Step step) const {
+  throw SimulationStopped(fmt::format("repetition {} stopped at step {} of {}", repetition_,
+                                      step + 1, config_.step_count));
 }
 
 void Simulation::record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
@@ -439,7 +469,7 @@ RunResult Simulation::run() {
   // The next sampling instant: loop `sampled` at `sample_time`.
   std::uint32_t sampled = sampling_order_[0];
   TimeNs sample_time = loops_[sampled].phase;
-  while (sampling_events_left > 0 && !result_.diverged) {
+  while (sampling_events_left > 0 && !ended_) {
     // Queued events go first when earlier, or at the same instant when of an earlier kind
     // (only frames that end: EventKind orders them before sampling instants).
     if (!events_.empty()) {
@@ -466,10 +496,7 @@ RunResult Simulation::run() {
     const Step step = sampling_round_;
     const std::uint32_t sampling = sampled;
     const TimeNs now = sample_time;
-    if (++sampling_cursor_ == sampling_order_.size()) {
-      sampling_cursor_ = 0;
-      ++sampling_round_;
-    }
+    if (++sampling_cursor_ == sampling_order_.size()) next_round(step);
     sampled = sampling_order_[sampling_cursor_];
     sample_time = loops_[sampled].phase + sampling_round_ * period;
     on_sampling_instant(sampling, step, now);
@@ -501,8 +528,9 @@ RunResult Simulation::run() {
 
 }  // namespace
 
-RunResult simulate(const SimulationConfig& config, std::uint64_t repetition) {
-  return Simulation(config, repetition).run();
+RunResult simulate(const SimulationConfig& config, std::uint64_t repetition,
+                   const std::atomic<bool>& stop) {
+  return Simulation(config, repetition, stop).run();
 }
 
 }  // namespace ncsmac::sim
