@@ -12,6 +12,7 @@ LqrDesign design_lqr(const LtiSystem& system) {
   design.closed_loop_spectral_radius = spectral_radius(A - B * design.L);
   design.open_loop_spectral_radius = spectral_radius(A);
   design.riccati_relative_residual = riccati.relative_residual;
+  design.riccati_method = riccati.method;
   design.riccati_iterations = riccati.iterations;
   return design;
 }

@@ -10,6 +10,7 @@ ncsmac_add_test_program(control_tests TEST_PREFIX "control." LINKS ncsmac_contro
   lqr_test.cpp
   lti_system_test.cpp
   model_checks_test.cpp
+  ordered_schur_test.cpp
   plant_test.cpp
   remote_estimator_test.cpp
   riccati_test.cpp

@@ -14,12 +14,12 @@ struct LqrDesign {
   double closed_loop_spectral_radius = 0;  // ρ(A − B L) < 1
   double open_loop_spectral_radius = 0;    // ρ(A)
   double riccati_relative_residual = 0;
-  int riccati_iterations = 0;  // doubling steps
+  RiccatiMethod riccati_method = RiccatiMethod::doubling;  // the solver that found P
+  int riccati_iterations = 0;  // doubling steps, or Newton steps after the Schur method
 };
 
-// Throws ModelError when the Riccati solver finds no stabilising solution (see riccati.hpp;
-// this includes an unstable mode with zero state weight, e.g. A = 1.5, Q = 0, where a
-// stabilising solution exists but the doubling iteration, started from Q, cannot reach it).
+// Throws ModelError when the Riccati equation has no stabilising solution (see riccati.hpp:
+// (A, B) not stabilisable, or an unweighted mode on the unit circle such as A = 1, Q = 0).
 LqrDesign design_lqr(const LtiSystem& system);
 
 }  // namespace ncsmac
