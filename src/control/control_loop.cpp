@@ -9,7 +9,8 @@ namespace ncsmac {
 ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
                          const Vector& initial_state, EvaluationWindow window)
     : ControlLoop(system, design, noise, initial_state, window,
-                  std::make_shared<const ErrorModel>(system.A(), system.sigma())) {}
+                  std::make_shared<const ErrorModel>(system.A(), system.sigma(),
+                                                     design.control_cost_weight)) {}
 
 ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
                          const Vector& initial_state, EvaluationWindow window,

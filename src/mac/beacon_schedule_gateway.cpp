@@ -36,10 +36,8 @@ BeaconScheduleGateway::BeaconScheduleGateway(BeaconScheduleGatewayConfig config,
         "give one error model per loop or none");
   check(config_.policy != nullptr, "a scheduling policy is required");
   if (config_.policy->needs_error_models()) {
-    check(error_models_.size() == loop_count, "the mse and nmse metrics need error models");
-    for (const ErrorModel* model : error_models_) {
-      check(model != nullptr, "the mse and nmse metrics need an error model for every loop");
-    }
+    check_error_models(error_models_, loop_count, config_.policy->ranking(),
+                       "BeaconScheduleGateway");
   }
   for (std::size_t i = 1; i <= loop_count_; ++i) {
     loop_ids_.push_back(LoopView{static_cast<LoopId>(i)});

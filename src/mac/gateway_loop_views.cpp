@@ -1,5 +1,8 @@
 #include "ncsmac/mac/gateway_loop_views.hpp"
 
+#include <stdexcept>
+#include <string>
+
 namespace ncsmac::mac {
 
 std::vector<LoopView> gateway_loop_views(TimeNs now, const GatewayAgeTracker& ages,
@@ -13,6 +16,25 @@ std::vector<LoopView> gateway_loop_views(TimeNs now, const GatewayAgeTracker& ag
                      error_models.empty() ? nullptr : error_models[i]});
   }
   return views;
+}
+
+void check_error_models(const std::vector<const ErrorModel*>& error_models,
+                        std::size_t loop_count, const std::optional<RankingPolicy>& ranking,
+                        const char* who) {
+  const auto fail = [who](const std::string& problem) {
+    throw std::invalid_argument(std::string(who) + ": " + problem);
+  };
+  if (error_models.size() != loop_count) {
+    fail("the mse, nmse and control_cost metrics need error models");
+  }
+  for (const ErrorModel* model : error_models) {
+    if (model == nullptr) {
+      fail("the mse, nmse and control_cost metrics need an error model for every loop");
+    }
+    if (ranking && ranking->metric == RankingMetric::control_cost && !model->has_control_cost()) {
+      fail("the control_cost metric needs error models made with the control-cost weight M");
+    }
+  }
 }
 
 }  // namespace ncsmac::mac

@@ -18,13 +18,15 @@ constexpr std::array<PolicyInfo, 5> kPolicies = {{
      [](RankingMetric) -> Made {
        return std::make_unique<RankedPolicy>("max_age", mef(RankingMetric::age));
      }},
-    {"mef", true, "the largest MSE or nMSE at the estimated AoI (eq. mef, eq. normalizedMSE)",
+    {"mef", true,
+     "the largest MSE, nMSE or control cost at the estimated AoI (eq. mef, eq. normalizedMSE)",
      [](RankingMetric metric) -> Made {
        return std::make_unique<RankedPolicy>("mef", mef(metric));
      }},
     {"wifresh", false, "the largest r^ch times the estimated AoI (eq. wifresh, eq. channelrel)",
      [](RankingMetric) -> Made { return std::make_unique<RankedPolicy>("wifresh", wifresh()); }},
-    {"pmef", true, "the largest r^ch times nMSE (or MSE) at the estimated AoI (eq. polmef)",
+    {"pmef", true,
+     "the largest r^ch times nMSE (or MSE, or control cost) at the estimated AoI (eq. polmef)",
      [](RankingMetric metric) -> Made {
        return std::make_unique<RankedPolicy>("pmef", pmef(metric));
      }},

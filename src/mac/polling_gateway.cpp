@@ -42,10 +42,7 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
   check(error_models_.empty() || error_models_.size() == loop_count,
         "give one error model per loop or none");
   if (config_.policy->needs_error_models()) {
-    check(error_models_.size() == loop_count, "the mse and nmse metrics need error models");
-    for (const ErrorModel* model : error_models_) {
-      check(model != nullptr, "the mse and nmse metrics need an error model for every loop");
-    }
+    check_error_models(error_models_, loop_count, ranking_, "PollingGateway");
   }
   static_assert(sizeof(LoopRank) == 48);
   timed_out_.assign(loop_count_, 0);
@@ -87,7 +84,7 @@ double PollingGateway::log_f_slow(std::size_t index) {
     if (model == nullptr) {
       value = a > 0 ? std::log(static_cast<double>(a)) : -std::numeric_limits<double>::infinity();
     } else {
-      value = ranking_->metric == RankingMetric::mse ? model->log_mse(a) : model->log_nmse(a);
+      value = log_error_metric(ranking_->metric, *model, a);
     }
     return std::isnan(value) ? -std::numeric_limits<double>::infinity() : value;
   };

@@ -15,15 +15,33 @@ const char* name(RankingMetric metric) {
       return "mse";
     case RankingMetric::nmse:
       return "nmse";
+    case RankingMetric::control_cost:
+      return "control_cost";
   }
   return "unknown";
 }
 
+namespace {
+
+constexpr RankingMetric kMetrics[] = {RankingMetric::nmse, RankingMetric::mse, RankingMetric::age,
+                                      RankingMetric::control_cost};
+
+}  // namespace
+
 std::optional<RankingMetric> parse_ranking_metric(std::string_view text) {
-  for (RankingMetric metric : {RankingMetric::nmse, RankingMetric::mse, RankingMetric::age}) {
+  for (RankingMetric metric : kMetrics) {
     if (text == name(metric)) return metric;
   }
   return std::nullopt;
+}
+
+std::string ranking_metric_names() {
+  std::string names;
+  for (RankingMetric metric : kMetrics) {
+    if (!names.empty()) names += ", ";
+    names += std::string("\"") + name(metric) + "\"";
+  }
+  return names;
 }
 
 void RankingPolicy::throw_no_error_model(const LoopView& view) const {

@@ -120,7 +120,10 @@ void read_protocol(TomlReader& top, mac::ProtocolSpec& protocol) {
   if (const auto policy = proto->string("policy")) protocol.policy = *policy;
   if (const auto metric = proto->string("metric")) {
     const auto m = mac::parse_ranking_metric(*metric);
-    if (!m) throw proto->error("metric", "must be \"nmse\", \"mse\" or \"age\"");
+    if (!m) {
+      throw proto->error("metric", fmt::format("unknown metric \"{}\"; allowed: {}", *metric,
+                                               mac::ranking_metric_names()));
+    }
     protocol.metric = *m;
   }
   if (proto->has("access_probability")) {

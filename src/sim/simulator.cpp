@@ -126,14 +126,15 @@ class Simulation {
   }
   void hand_frame(RadioId receiver, const Frame& frame, TimeNs now);
 
-  // The gateway's error model for `system`: one per distinct (A, Σ) among the recent ones, so
-  // that N loops of a few classes share a few tables (a lookup depends on A, Σ and Δ only).
-  std::shared_ptr<ErrorModel> shared_error_model(const LtiSystem& system);
+  // The gateway's error model for a loop: one per distinct (A, Σ, M) among the recent ones,
+  // M the design's control-cost weight, so that N loops of a few classes share a few tables
+  // (a lookup depends on A, Σ, M and Δ only).
+  std::shared_ptr<ErrorModel> shared_error_model(const LoopSetup& setup);
 
   const SimulationConfig& config_;
   std::uint64_t repetition_;
   struct SharedErrorModel {
-    Matrix A, sigma;
+    Matrix A, sigma, weight;
     std::shared_ptr<ErrorModel> model;
   };
   std::vector<SharedErrorModel> error_models_;
@@ -176,8 +177,8 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   for (std::size_t i = 0; i < n; ++i) {
     const auto loop_id = static_cast<mac::LoopId>(i + 1);
     const LoopSetup& setup = config.loops[i];
-    // One error model per distinct (A, Σ) for the gateway and the controllers alike.
-    std::shared_ptr<ErrorModel> error_model = shared_error_model(setup.system);
+    // One error model per distinct (A, Σ, M) for the gateway and the controllers alike.
+    std::shared_ptr<ErrorModel> error_model = shared_error_model(setup);
     context.error_models.push_back(error_model.get());
     RandomStream noise(config.seed, StreamPurpose::plant_noise, loop_id, repetition);
     LoopRuntime runtime{
@@ -217,20 +218,23 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition)
   result_.loops.resize(n);
 }
 
-std::shared_ptr<ErrorModel> Simulation::shared_error_model(const LtiSystem& system) {
-  const Matrix& A = system.A();
-  const Matrix& sigma = system.sigma();
+std::shared_ptr<ErrorModel> Simulation::shared_error_model(const LoopSetup& setup) {
+  const Matrix& A = setup.system.A();
+  const Matrix& sigma = setup.system.sigma();
+  const Matrix& weight = setup.design.control_cost_weight;
+  const auto same = [](const Matrix& x, const Matrix& y) {
+    return x.rows() == y.rows() && x.cols() == y.cols() && x == y;
+  };
   constexpr std::size_t kRecent = 8;  // bounds the search: O(N) setup for N distinct loops
   const std::size_t first = error_models_.size() > kRecent ? error_models_.size() - kRecent : 0;
   for (std::size_t k = error_models_.size(); k-- > first;) {
     const SharedErrorModel& shared = error_models_[k];
-    if (shared.A.rows() == A.rows() && shared.A.cols() == A.cols() && shared.A == A &&
-        shared.sigma.rows() == sigma.rows() && shared.sigma.cols() == sigma.cols() &&
-        shared.sigma == sigma) {
+    if (same(shared.A, A) && same(shared.sigma, sigma) && same(shared.weight, weight)) {
       return shared.model;
     }
   }
-  error_models_.push_back(SharedErrorModel{A, sigma, std::make_shared<ErrorModel>(A, sigma)});
+  error_models_.push_back(
+      SharedErrorModel{A, sigma, weight, std::make_shared<ErrorModel>(A, sigma, weight)});
   return error_models_.back().model;
 }
 

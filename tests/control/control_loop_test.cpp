@@ -143,12 +143,14 @@ TEST(ControlLoop, LqgCostWithDelayOneMatchesClosedForm) {
   EXPECT_LT(se, 0.01 * expected);  // the check is sharp: 5 SE < 5 % of the value
 }
 
-// Var of the mean of s[t] = ‖e[t]‖² over n consecutive periods at fixed Δ. With
+// Var of the mean of s[t] = e[t]ᵀ W e[t] over n consecutive periods at fixed Δ. With
 // e[t] = Σ_{d=1..Δ} A^{d−1} w[t−d] (eq. estimationerror), e[t] and e[t+k] are jointly
 // Gaussian with cross-covariance C_k = Σ_{d=1..Δ−k} A^{d−1} Σ (A^{d+k−1})ᵀ (independent for
-// k ≥ Δ), and Cov(s[t], s[t+k]) = 2 ‖C_k‖_F² (Isserlis). Hence
-//   Var(mean) ≈ (γ₀ + 2 Σ_{k=1..Δ−1} γ_k) / n,  γ_k = 2 ‖C_k‖_F².
-double variance_of_mean_squared_error(const Matrix& A, const Matrix& sigma, Step age, double n) {
+// k ≥ Δ), and Cov(s[t], s[t+k]) = 2 tr(W C_k W C_kᵀ) (Isserlis). Hence
+//   Var(mean) ≈ (γ₀ + 2 Σ_{k=1..Δ−1} γ_k) / n,  γ_k = 2 tr(W C_k W C_kᵀ);
+// W = I gives the squared estimation error, γ_k = 2 ‖C_k‖_F².
+double variance_of_mean_quadratic_error(const Matrix& A, const Matrix& sigma, const Matrix& W,
+                                        Step age, double n) {
   const auto dim = A.rows();
   std::vector<Matrix> powers = {Matrix::Identity(dim, dim)};
   for (Step k = 1; k < 2 * age; ++k) powers.push_back(A * powers.back());
@@ -159,7 +161,7 @@ double variance_of_mean_squared_error(const Matrix& A, const Matrix& sigma, Step
       C += powers[static_cast<std::size_t>(d - 1)] * sigma *
            powers[static_cast<std::size_t>(d + k - 1)].transpose();
     }
-    const double gamma = 2.0 * C.squaredNorm();
+    const double gamma = 2.0 * (W * C * W * C.transpose()).trace();
     long_run += k == 0 ? gamma : 2.0 * gamma;
   }
   return long_run / n;
@@ -187,10 +189,93 @@ TEST(ControlLoop, ModelMseMatchesEmpiricalSquaredError) {
       // Mean of 50000 equal terms: exact up to the summation's ≤ 50000 ε relative.
       EXPECT_NEAR(m.mean_mse(), mse, 1e-10 * mse) << name << " age " << age;
       const double se =
-          std::sqrt(variance_of_mean_squared_error(d.system.A(), d.system.sigma(), age, kPeriods));
+          std::sqrt(variance_of_mean_quadratic_error(d.system.A(), d.system.sigma(),
+                                                     Matrix::Identity(d.system.state_dim(),
+                                                                      d.system.state_dim()),
+                                                     age, kPeriods));
       EXPECT_NEAR(m.mean_estimation_error_sq(), mse, 5.0 * se) << name << " age " << age;
       EXPECT_LT(5.0 * se, 0.1 * mse) << name << " age " << age;  // sharp enough to matter
       EXPECT_FALSE(loop.diverged()) << name;
+    }
+  }
+}
+
+TEST(ControlLoop, LqgCostExceedsFullInformationCostByTheControlCost) {
+  // Certainty-equivalent LQG (docs/control.md). Completing the square with the DARE gives, on
+  // every step and for any x, u,
+  //   xᵀQx + uᵀRu = xᵀPx − (Ax + Bu)ᵀP(Ax + Bu) + (u + Lx)ᵀ(R + BᵀPB)(u + Lx),
+  // and with u = −L x̂ the last term is eᵀMe, e = x − x̂, M = Lᵀ(BᵀPB + R)L. In steady state
+  // E[(Ax + Bu)ᵀP(Ax + Bu)] = E[x⁺ᵀPx⁺] − tr(PΣ) = E[xᵀPx] − tr(PΣ), so the mean stage cost
+  // is tr(PΣ) + E[eᵀMe], and at a fixed AoI Δ, E[eᵀMe] = tr(M Σ(Δ)) = control_cost(Δ). Each
+  // update is delivered with delay Δ (Δ[t] = Δ on every step of the window). Three checks:
+  //  1. the identity on every step, to rounding (1e-9 of the terms' size);
+  //  2. the mean of eᵀMe within 5 standard errors of control_cost(Δ), the SE exact from A, Σ
+  //     and M (variance_of_mean_quadratic_error), and 5 SE below a quarter of the increment
+  //     C(Δ + 1) − C(Δ), so that an age off by one fails;
+  //  3. the loop's mean LQG cost KPI within 5 SE of tr(PΣ) + C(Δ), the SE from batch means
+  //     (100 batches, each far longer than the stage cost's correlation time: Δ periods plus
+  //     the closed loop's, ρ(A − BL) ≈ 0.95 for the pendulum), so the tolerance shrinks as
+  //     1/√(periods). For the hard loop 5 SE is also below a quarter of the increment; for the
+  //     pendulum the stage cost's variance, of the order of tr(PΣ), keeps this check loose
+  //     at an affordable length and checks 1 and 2 carry the comparison.
+  constexpr Step kBatches = 100, kFirst = 200;
+  for (const std::string name : {"hard", "pendulum"}) {
+    const Designed d = designed(name);
+    const Matrix& A = d.system.A();
+    const Matrix& B = d.system.B();
+    const Matrix& P = d.design.P;
+    const Matrix& M = d.design.control_cost_weight;
+    const Step batch_length = name == "hard" ? 500 : 2000;
+    const EvaluationWindow window{kFirst, kFirst + kBatches * batch_length - 1};
+    const auto periods = static_cast<double>(window.length());
+    const double full_information = (P * d.system.sigma()).trace();
+    for (const Step age : {Step{1}, Step{2}, Step{3}, Step{5}, Step{8}}) {
+      SCOPED_TRACE(testing::Message() << name << " age " << age);
+      ControlLoop loop(d.system, d.design,
+                       RandomStream(kSeed, StreamPurpose::plant_noise, 40 + static_cast<std::uint64_t>(age)),
+                       initial_state_for(d.system), window);
+      const auto slots = static_cast<std::size_t>(age) + 1;
+      std::vector<Vector> sent(slots, Vector::Zero(d.system.state_dim()));
+      std::vector<double> batch(static_cast<std::size_t>(kBatches), 0.0);
+      double error_cost_sum = 0.0;
+      for (Step t = 0; t <= window.last; ++t) {
+        sent[static_cast<std::size_t>(t) % slots] = loop.sample();
+        if (t >= age) loop.offer_update(t - age, sent[static_cast<std::size_t>(t - age) % slots]);
+        const Vector x = loop.sample();
+        loop.control();
+        if (!window.contains(t)) continue;
+        ASSERT_EQ(loop.age(), age);
+        const Vector& u = loop.input();
+        const double cost = lqg_stage_cost(d.system.Q(), d.system.R(), x, u);
+        const Vector e = x - loop.estimate();
+        const double error_cost = e.dot(M * e);
+        const Vector next_mean = A * x + B * u;
+        const double value_now = x.dot(P * x);
+        const double value_next = next_mean.dot(P * next_mean);
+        ASSERT_NEAR(cost, value_now - value_next + error_cost,
+                    1e-9 * (value_now + value_next + error_cost + cost));
+        error_cost_sum += error_cost;
+        batch[static_cast<std::size_t>((t - kFirst) / batch_length)] +=
+            cost / static_cast<double>(batch_length);
+      }
+      const ErrorModel& model = loop.error_model();
+      const double C = model.control_cost(age);
+      const double increment = model.control_cost(age + 1) - C;
+      const double error_se = std::sqrt(
+          variance_of_mean_quadratic_error(A, d.system.sigma(), M, age, periods));
+      EXPECT_NEAR(error_cost_sum / periods, C, 5.0 * error_se) << "se " << error_se;
+      EXPECT_LT(5.0 * error_se, 0.25 * increment);
+
+      double mean = 0, var = 0;
+      for (double b : batch) mean += b / static_cast<double>(kBatches);
+      for (double b : batch) var += (b - mean) * (b - mean) / static_cast<double>(kBatches - 1);
+      const double se = std::sqrt(var / static_cast<double>(kBatches));
+      const double measured = loop.metrics().mean_lqg_cost();
+      EXPECT_NEAR(measured, mean, 1e-9 * mean);  // the KPI is the mean of those costs
+      EXPECT_NEAR(measured, full_information + C, 5.0 * se) << "se " << se << " C " << C;
+      if (name == "hard") {
+        EXPECT_LT(5.0 * se, 0.25 * increment);
+      }
     }
   }
 }

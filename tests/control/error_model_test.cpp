@@ -2,7 +2,8 @@
 //   MSE(Δ) = Σ_{d=1..Δ} tr((Aᵀ)^{d−1} A^{d−1} Σ)   (paper eq. MSEage), MSE(0) = 0,
 //   nMSE(Δ) = MSE(Δ) / tr(Σ)                       (paper eq. normalizedMSE),
 // against scipy/numpy (tests/fixtures/control/mse.toml), the scalar closed form
-// σ²(a^{2Δ} − 1)/(a² − 1), and the overflow-free logarithms for unstable A.
+// σ²(a^{2Δ} − 1)/(a² − 1), and the overflow-free logarithms for unstable A; and the control
+// cost C(Δ) = tr(M Σ(Δ)) against tests/fixtures/control/control_cost.toml and closed forms.
 #include "ncsmac/control/error_model.hpp"
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "fixture_support.hpp"
+#include "ncsmac/control/lqr.hpp"
 #include "ncsmac/core/config_error.hpp"
 
 namespace ncsmac {
@@ -219,6 +221,96 @@ TEST(ErrorModel, RejectsCovarianceThatIsNotSymmetricPositiveSemiDefinite) {
   EXPECT_EQ(rejected_field(Matrix::Identity(2, 2),
                            (Matrix(2, 2) << 1.0, 0.9, -0.9, 1.0).finished()),
             "sigma");
+}
+
+TEST(ErrorModel, ControlCostMatchesFixtureOnEveryCase) {
+  // M from our DARE and gain (design_lqr) against scipy's, then C(Δ) = tr(M Σ(Δ)) against
+  // numpy's matrix powers. M inherits the DARE's 1e-9 agreement (riccati_test); C(Δ) adds only
+  // sums of traces of PSD products (no cancellation), so 1e-9 relative for both.
+  const toml::table fixture = toml::parse_file(fixture_path("control/control_cost.toml"));
+  const toml::array& cases = *fixture["case"].as_array();
+  ASSERT_EQ(cases.size(), 3U);
+  for (const toml::node& node : cases) {
+    const toml::table& c = *node.as_table();
+    const std::string name = c["name"].value<std::string>().value();
+    const Matrix A = fixture_matrix(c["A"]);
+    const Matrix sigma = fixture_matrix(c["sigma"]);
+    const LqrDesign design = design_lqr(
+        LtiSystem(A, fixture_matrix(c["B"]), sigma, fixture_matrix(c["Q"]), fixture_matrix(c["R"])));
+    const Matrix M_ref = fixture_matrix(c["M"]);
+    EXPECT_LT(testing::relative_difference(design.control_cost_weight, M_ref), 1e-9) << name;
+    const ErrorModel model(A, sigma, design.control_cost_weight);
+    ASSERT_TRUE(model.has_control_cost());
+    EXPECT_EQ(model.control_cost(0), 0.0) << name;
+    EXPECT_EQ(model.log_control_cost(0), -kInf) << name;
+    const toml::array& cost = *c["control_cost"].as_array();
+    ASSERT_EQ(cost.size(), 30U) << name;
+    for (std::size_t i = 0; i < cost.size(); ++i) {
+      const Step age = static_cast<Step>(i) + 1;
+      const double ref = cost.get(i)->value<double>().value();
+      EXPECT_NEAR(model.control_cost(age), ref, 1e-9 * ref) << name << " age " << age;
+      EXPECT_NEAR(model.log_control_cost(age), std::log(ref), 1e-9) << name << " age " << age;
+    }
+    // The MSE tables are those of the model without M, bit for bit.
+    const ErrorModel plain(A, sigma);
+    for (Step age = 0; age <= 30; ++age) {
+      EXPECT_EQ(model.mse(age), plain.mse(age)) << name;
+      EXPECT_EQ(model.log_mse(age), plain.log_mse(age)) << name;
+    }
+  }
+}
+
+TEST(ErrorModel, ControlCostClosedFormsAndOverflow) {
+  // Scalar: C(Δ) = m·MSE(Δ) = m σ²(a^{2Δ} − 1)/(a² − 1). With M = I the control cost is the
+  // MSE (tr Σ(Δ)), up to the summation order of tr(W C) (a few ulps: 1e-14 relative).
+  for (const double a : {0.5, 1.0, 1.2}) {
+    const ErrorModel model(scalar(a), scalar(0.5), scalar(3.0));
+    for (Step age = 1; age <= 200; ++age) {
+      const double expected = 3.0 * scalar_mse(a, 0.5, age);
+      ASSERT_NEAR(model.control_cost(age), expected, 1e-12 * expected) << a << " " << age;
+    }
+  }
+  const Matrix A = (Matrix(2, 2) << 1.05, 0.3, -0.2, 0.8).finished();
+  const Matrix sigma = (Matrix(2, 2) << 1.0, 0.2, 0.2, 0.5).finished();
+  const ErrorModel identity(A, sigma, Matrix::Identity(2, 2));
+  for (Step age = 1; age <= 60; ++age) {
+    ASSERT_NEAR(identity.control_cost(age), identity.mse(age), 1e-14 * identity.mse(age)) << age;
+  }
+  // Past the overflow of the plain sum the logarithm stays finite and follows the closed
+  // form ln m + ln MSE(Δ) (1e-11 relative, as for log_mse).
+  const ErrorModel hard(scalar(1.2), scalar(1.0), scalar(144.6));
+  EXPECT_EQ(hard.control_cost(5000), kInf);
+  for (const Step age : {Step{10}, Step{1900}, Step{5000}}) {
+    const double expected = std::log(144.6) + scalar_log_mse(1.2, 1.0, age);
+    EXPECT_NEAR(hard.log_control_cost(age), expected, 1e-11 * std::abs(expected)) << age;
+  }
+  // An error that costs nothing (M = 0, e.g. a stable loop with Q = 0 and so L = 0).
+  const ErrorModel free(scalar(0.5), scalar(1.0), scalar(0.0));
+  EXPECT_EQ(free.control_cost(7), 0.0);
+  EXPECT_EQ(free.log_control_cost(7), -kInf);
+  EXPECT_THROW(hard.control_cost(-1), std::out_of_range);
+  EXPECT_THROW(hard.log_control_cost(-1), std::out_of_range);
+}
+
+TEST(ErrorModel, ControlCostNeedsAValidWeight) {
+  const ErrorModel without(scalar(1.2), scalar(1.0));
+  EXPECT_FALSE(without.has_control_cost());
+  EXPECT_THROW(without.control_cost(1), std::logic_error);
+  EXPECT_THROW(without.log_control_cost(1), std::logic_error);
+  EXPECT_THROW(without.control_cost_weight(), std::logic_error);
+  const auto rejected = [](const Matrix& weight) -> std::string {
+    try {
+      ErrorModel model(Matrix::Identity(2, 2), Matrix::Identity(2, 2), weight);
+    } catch (const ModelError& e) {
+      return e.field();
+    }
+    return "";
+  };
+  EXPECT_EQ(rejected(Matrix::Identity(2, 2)), "");
+  EXPECT_EQ(rejected(Matrix::Identity(3, 3)), "control_cost_weight");
+  EXPECT_EQ(rejected(Matrix(0, 0)), "control_cost_weight");
+  EXPECT_EQ(rejected(-Matrix::Identity(2, 2)), "control_cost_weight");
+  EXPECT_EQ(rejected((Matrix(2, 2) << 1.0, 0.5, 0.0, 1.0).finished()), "control_cost_weight");
 }
 
 }  // namespace

@@ -147,6 +147,12 @@ TEST(BeaconScheduleGateway, RejectsBadConfigs) {
   EXPECT_THROW(BeaconScheduleGateway(mef_config, 2), std::invalid_argument);
   EXPECT_THROW(BeaconScheduleGateway(mef_config, 2, {&easy, nullptr}), std::invalid_argument);
   EXPECT_NO_THROW(BeaconScheduleGateway(mef_config, 2, {&easy, &easy}));
+  // Ranking by control cost needs models made with the weight M.
+  const ErrorModel weighted(Matrix::Constant(1, 1, 1.0), Matrix::Constant(1, 1, 1.0),
+                            Matrix::Constant(1, 1, 2.0));
+  mef_config.policy = std::make_shared<RankedPolicy>("mef", mef(RankingMetric::control_cost));
+  EXPECT_THROW(BeaconScheduleGateway(mef_config, 2, {&easy, &weighted}), std::invalid_argument);
+  EXPECT_NO_THROW(BeaconScheduleGateway(mef_config, 2, {&weighted, &weighted}));
   mef_config.policy = std::make_shared<RankedPolicy>("mef", mef(RankingMetric::age));
   EXPECT_NO_THROW(BeaconScheduleGateway(mef_config, 2));
   EXPECT_THROW(BeaconScheduleGateway(BeaconScheduleGatewayConfig{}, 0), std::invalid_argument);

@@ -214,6 +214,12 @@ TEST(PollingGateway, RejectsBadConfigs) {
                std::invalid_argument);
   EXPECT_THROW(PollingGateway(PollingGatewayConfig{ranked(wifresh())}, 0, 10 * ms),
                std::invalid_argument);
+  // Ranking by control cost needs models made with the weight M.
+  const ErrorModel weighted(Matrix::Constant(1, 1, 1.0), Matrix::Constant(1, 1, 1.0),
+                            Matrix::Constant(1, 1, 2.0));
+  const auto by_cost = PollingGatewayConfig{ranked(pmef(RankingMetric::control_cost))};
+  EXPECT_THROW(PollingGateway(by_cost, 2, 10 * ms, {&weighted, &easy}), std::invalid_argument);
+  EXPECT_NO_THROW(PollingGateway(by_cost, 2, 10 * ms, {&weighted, &weighted}));
 }
 
 // GW and PollingNodes on a hand-driven channel on a 1 ms grid: a poll reaches its node 1 ms
@@ -566,16 +572,21 @@ class PlainOnly final : public SchedulingPolicy {
 // polls), send the same poll at every poll, for every ranking policy of the registry and
 // metric.
 TEST(PollingGateway, CachedSelectionEqualsThePlainSelectOfTheSamePolicy) {
-  const ErrorModel easy = scalar_model(1.0);
-  const ErrorModel hard = scalar_model(1.2);
-  const ErrorModel noiseless(Matrix::Constant(1, 1, 1.1), Matrix::Zero(1, 1));
+  // Models with a control-cost weight (unequal, so the control cost ranks unlike the MSE).
+  const auto weighted = [](double a, double sigma, double weight) {
+    return ErrorModel(Matrix::Constant(1, 1, a), Matrix::Constant(1, 1, sigma),
+                      Matrix::Constant(1, 1, weight));
+  };
+  const ErrorModel easy = weighted(1.0, 1.0, 30.0);
+  const ErrorModel hard = weighted(1.2, 1.0, 2.0);
+  const ErrorModel noiseless = weighted(1.1, 0.0, 1.0);
   constexpr std::size_t loops = 7;
   const std::vector<const ErrorModel*> models = {&easy, &hard, &noiseless, &hard,
                                                  &easy, &hard, &easy};
   std::uint64_t seed = 11;
   for (const PolicyInfo& info : registered_policies()) {
-    for (const RankingMetric metric :
-         {RankingMetric::nmse, RankingMetric::mse, RankingMetric::age}) {
+    for (const RankingMetric metric : {RankingMetric::nmse, RankingMetric::mse, RankingMetric::age,
+                                       RankingMetric::control_cost}) {
       const std::shared_ptr<SchedulingPolicy> policy = info.make(metric);
       if (!policy->ranking()) continue;  // not of the ranking family: no cached scorer
       SCOPED_TRACE(testing::Message() << info.name << " " << name(metric));

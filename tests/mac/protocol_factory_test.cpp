@@ -277,10 +277,12 @@ TEST(ProtocolFactory, AdraExplicitValuesStandAndAThresholdAloneGetsItsBestP) {
 }
 
 TEST(RankingMetric, NamesRoundTrip) {
-  for (const RankingMetric metric : {RankingMetric::nmse, RankingMetric::mse, RankingMetric::age}) {
+  for (const RankingMetric metric : {RankingMetric::nmse, RankingMetric::mse, RankingMetric::age,
+                                     RankingMetric::control_cost}) {
     EXPECT_EQ(parse_ranking_metric(name(metric)), metric);
   }
   EXPECT_FALSE(parse_ranking_metric("cost").has_value());
+  EXPECT_EQ(ranking_metric_names(), "\"nmse\", \"mse\", \"age\", \"control_cost\"");
 }
 
 }  // namespace

@@ -36,6 +36,33 @@ TEST(RankingPolicy, LogScoreIsLogOfReliabilityTimesPenalty) {
             -std::numeric_limits<double>::infinity());
 }
 
+TEST(RankingPolicy, ControlCostRanksByTheExpectedExtraLqgCost) {
+  // C(Δ) = m·MSE(Δ) for a scalar loop with weight m: hard (A = 1.2, Σ = 2, m = 5) at Δ̃ = 3 has
+  // C = 5 · 9.0272 = 45.136; mid (A = 1.1, Σ = 1, m = 50) at Δ̃ = 2 has 50 · 2.21 = 110.5.
+  const ErrorModel hard(Matrix::Constant(1, 1, 1.2), Matrix::Constant(1, 1, 2.0),
+                        Matrix::Constant(1, 1, 5.0));
+  const ErrorModel mid(Matrix::Constant(1, 1, 1.1), Matrix::Constant(1, 1, 1.0),
+                       Matrix::Constant(1, 1, 50.0));
+  const LoopView hard_view{1, 3, 0.5, &hard};
+  const LoopView mid_view{2, 2, 0.2, &mid};
+  EXPECT_STREQ(name(RankingMetric::control_cost), "control_cost");
+  EXPECT_NEAR(mef(RankingMetric::control_cost).log_score(hard_view), std::log(45.136), 1e-12);
+  EXPECT_NEAR(pmef(RankingMetric::control_cost).log_score(mid_view), std::log(0.2 * 110.5), 1e-12);
+  // Unaware: mid's 110.5 wins; aware: hard's 0.5 · 45.136 = 22.568 beats mid's 22.1. By nMSE
+  // hard wins either way (4.5136 against 2.21), so the metric changes the choice.
+  const std::vector<LoopView> views = {hard_view, mid_view};
+  EXPECT_EQ(select(views, mef(RankingMetric::control_cost)), 2);
+  EXPECT_EQ(select(views, pmef(RankingMetric::control_cost)), 1);
+  EXPECT_EQ(select(views, mef()), 1);
+  EXPECT_EQ(log_error_metric(RankingMetric::control_cost, hard, 3), hard.log_control_cost(3));
+  // A model made without M cannot rank by control cost.
+  const ErrorModel without = scalar_model(1.2);
+  EXPECT_THROW(mef(RankingMetric::control_cost).log_score(LoopView{1, 3, 1.0, &without}),
+               std::logic_error);
+  EXPECT_THROW(mef(RankingMetric::control_cost).log_score(LoopView{1, 3, 1.0, nullptr}),
+               std::invalid_argument);
+}
+
 TEST(RankingPolicy, LogScoreIsTheSumOfItsTerms) {
   const ErrorModel model = scalar_model(1.2, 0.5);
   for (const RankingPolicy policy : {wifresh(), mef(), pmef(), mef(RankingMetric::mse),

@@ -11,6 +11,9 @@ namespace ncsmac {
 struct LqrDesign {
   Matrix P;                               // Riccati solution, n×n
   Matrix L;                               // feedback gain, m×n
+  // M = Lᵀ(BᵀPB + R)L, n×n: with u = −L x̂ the stage cost exceeds the full-information one by
+  // eᵀMe in expectation, e = x − x̂ (docs/control.md); ErrorModel's control cost weight.
+  Matrix control_cost_weight;
   double closed_loop_spectral_radius = 0;  // ρ(A − B L) < 1
   double open_loop_spectral_radius = 0;    // ρ(A)
   double riccati_relative_residual = 0;

@@ -12,7 +12,7 @@ struct LoopView {
   LoopId loop = no_loop;
   Step estimated_age = 1;                   // Δ̃, in sampling periods, ≥ 0
   double reliability = 1.0;                 // r^ch (eq. channelrel), > 0
-  const ErrorModel* error_model = nullptr;  // required by the mse and nmse metrics
+  const ErrorModel* error_model = nullptr;  // required by the mse, nmse, control_cost metrics
 };
 
 }  // namespace ncsmac::mac

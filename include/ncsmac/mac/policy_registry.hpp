@@ -16,7 +16,7 @@ namespace ncsmac::mac {
 
 struct PolicyInfo {
   std::string_view name;         // e.g. "pmef"
-  bool ranks_by_metric;          // takes protocol.metric (nMSE, MSE or AoI)
+  bool ranks_by_metric;          // takes protocol.metric (nMSE, MSE, AoI or control cost)
   std::string_view description;  // one sentence, with the paper's equation
   // A fresh policy (one per gateway: a policy may keep state); `metric` is ignored unless
   // ranks_by_metric.

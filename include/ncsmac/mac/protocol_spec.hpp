@@ -19,7 +19,8 @@ struct ProtocolSpec {
   // Scheduled protocols: the scheduling policy (mac/policy_registry.hpp, e.g. "max_age") in
   // place of the protocol's own; unset: the protocol's (the factory's spec() then names it).
   std::optional<std::string> policy;
-  // What the ranking policies of MEF and pMEF rank by: nMSE (the paper's proposal), MSE or AoI.
+  // What the ranking policies of MEF and pMEF rank by: nMSE (the paper's proposal), MSE, AoI
+  // or the control cost tr(M Σ(Δ)) (mac/ranking_policy.hpp).
   RankingMetric metric = RankingMetric::nmse;
   // SA and ADRA: access probability p in [0, 1] (default: SA 1/N, ADRA the constrained optimum).
   std::optional<double> access_probability;

@@ -2,10 +2,11 @@
 // Real-time NCSs"; the policy itself is mac/ranked_policy.hpp): a pure function of per-loop
 // plain values,
 //   score_i = r_i^ch · f(Δ̃_i)   (channel_aware)      score_i = f(Δ̃_i)   (otherwise)
-// with f(Δ) = Δ (age), MSE(Δ) (eq. MSEage) or nMSE(Δ) (eq. normalizedMSE). The presets:
+// with f(Δ) = Δ (age), MSE(Δ) (eq. MSEage), nMSE(Δ) (eq. normalizedMSE) or the control cost
+// tr(M Σ(Δ)) (the expected extra LQG cost of an estimate of age Δ; docs/control.md). Presets:
 //   wifresh()     max r·Δ̃            eq. wifresh
-//   mef(metric)   max MSE or nMSE     eq. mef (the paper's beacon-based MEF)
-//   pmef(metric)  max r·MSE or r·nMSE eq. polmef (the paper's proposal; nMSE by default)
+//   mef(metric)   max f(Δ̃)           eq. mef (the paper's beacon-based MEF; f = MSE or nMSE)
+//   pmef(metric)  max r·f(Δ̃)         eq. polmef (the paper's proposal; nMSE by default)
 // Scores are compared as logarithms, log r + log f(Δ̃): the MSE of an unstable loop overflows
 // a double (A = 1.2 near Δ ≈ 1950) while its logarithm stays finite and keeps the order
 // (ncsmac/control/error_model.hpp).
@@ -15,6 +16,7 @@
 #include <limits>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "ncsmac/control/error_model.hpp"
@@ -25,22 +27,43 @@
 namespace ncsmac::mac {
 
 enum class RankingMetric {
-  age,   // f(Δ) = Δ
-  mse,   // f(Δ) = MSE(Δ), raw: loops with a small Σ (the pendulum) starve
-  nmse,  // f(Δ) = MSE(Δ) / tr(Σ)
+  age,           // f(Δ) = Δ
+  mse,           // f(Δ) = MSE(Δ), raw: loops with a small Σ (the pendulum) starve
+  nmse,          // f(Δ) = MSE(Δ) / tr(Σ)
+  control_cost,  // f(Δ) = tr(M Σ(Δ)), M = Lᵀ(BᵀPB + R)L: in LQG cost units, comparable
+                 // across loops; needs error models made with M
 };
 
-// "age", "mse", "nmse".
+// "age", "mse", "nmse", "control_cost".
 const char* name(RankingMetric metric);
 // The metric of that name, or nullopt.
 std::optional<RankingMetric> parse_ranking_metric(std::string_view text);
+// "nmse", "mse", "age", "control_cost": every name, for error messages and documentation.
+std::string ranking_metric_names();
+
+// ln f(Δ) of an error metric (mse, nmse, control_cost) from the loop's model, as every ranking
+// computes it; the age metric needs no model and is not handled here (NaN).
+inline double log_error_metric(RankingMetric metric, const ErrorModel& model, Step age) {
+  switch (metric) {
+    case RankingMetric::mse:
+      return model.log_mse(age);
+    case RankingMetric::nmse:
+      return model.log_nmse(age);
+    case RankingMetric::control_cost:
+      return model.log_control_cost(age);
+    case RankingMetric::age:
+      break;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
 
 struct RankingPolicy {
   RankingMetric metric = RankingMetric::nmse;
   bool channel_aware = true;
 
   // log score_i = [channel_aware] log r + log f(Δ̃); −infinity for f = 0 (Δ̃ = 0, a noiseless
-  // loop). std::invalid_argument when the metric needs an error model and the view has none.
+  // loop). std::invalid_argument when the metric needs an error model and the view has none;
+  // std::logic_error for control_cost when the model was made without M.
   double log_score(const LoopView& view) const;
   // The terms of log_score: log f(Δ̃) (same errors) and [channel_aware] log r (0 otherwise);
   // log_score(view) == log_reliability_term(view) + log_metric(view) when channel_aware, and
@@ -53,9 +76,9 @@ struct RankingPolicy {
                                       : -std::numeric_limits<double>::infinity();
       case RankingMetric::mse:
       case RankingMetric::nmse:
+      case RankingMetric::control_cost:
         if (view.error_model == nullptr) throw_no_error_model(view);
-        return metric == RankingMetric::mse ? view.error_model->log_mse(view.estimated_age)
-                                            : view.error_model->log_nmse(view.estimated_age);
+        return log_error_metric(metric, *view.error_model, view.estimated_age);
     }
     return 0.0;
   }
