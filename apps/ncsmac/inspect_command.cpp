@@ -58,12 +58,16 @@ void run_inspect(const InspectOptions& options) {
     } catch (const ModelError& e) {
       throw ConfigError(scenario.file, "loop_class." + loop.name, e.what());
     }
-    const ErrorModel errors(s.A(), s.sigma());
+    const ErrorModel errors(s.A(), s.sigma(), design.control_cost_weight);
+    // tr(PΣ): the mean LQG stage cost with the true state, which the control cost adds to.
+    const double full_information_cost = (design.P * s.sigma()).trace();
     nlohmann::json mse = nlohmann::json::array();
     nlohmann::json nmse = nlohmann::json::array();
+    nlohmann::json control_cost = nlohmann::json::array();
     for (int age = 1; age <= options.max_age; ++age) {
       mse.push_back(number_json(errors.mse(age)));
       nmse.push_back(number_json(errors.nmse(age)));
+      control_cost.push_back(number_json(errors.control_cost(age)));
     }
     classes.push_back({{"name", loop.name},
                        {"description", loop.description},
@@ -76,25 +80,36 @@ void run_inspect(const InspectOptions& options) {
                        {"R", matrix_json(s.R())},
                        {"P", matrix_json(design.P)},
                        {"L", matrix_json(design.L)},
+                       {"control_cost_weight", matrix_json(design.control_cost_weight)},
+                       {"full_information_cost", full_information_cost},
                        {"open_loop_spectral_radius", design.open_loop_spectral_radius},
                        {"closed_loop_spectral_radius", design.closed_loop_spectral_radius},
                        {"riccati_relative_residual", design.riccati_relative_residual},
+                       {"riccati_method", name(design.riccati_method)},
                        {"riccati_iterations", design.riccati_iterations},
                        {"mse", mse},
-                       {"nmse", nmse}});
+                       {"nmse", nmse},
+                       {"control_cost", control_cost}});
     text += fmt::format("\nloop class {} ({}x{}): {}\n", loop.name, s.state_dim(), s.input_dim(),
                         loop.description);
     text += matrix_text("A", s.A()) + matrix_text("B", s.B()) + matrix_text("Sigma", s.sigma()) +
             matrix_text("Q", s.Q()) + matrix_text("R", s.R()) + matrix_text("P", design.P) +
-            matrix_text("L", design.L);
+            matrix_text("L", design.L) + matrix_text("M", design.control_cost_weight);
     text += fmt::format(
-        "  spectral radius: open loop {:.6g}, closed loop A-BL {:.6g}; Riccati: {} doubling "
-        "steps, relative residual {:.1e}\n",
+        "  spectral radius: open loop {:.6g}, closed loop A-BL {:.6g}; Riccati: {}, {} {}, "
+        "relative residual {:.1e}\n",
         design.open_loop_spectral_radius, design.closed_loop_spectral_radius,
-        design.riccati_iterations, design.riccati_relative_residual);
-    text += fmt::format("  {:>5} {:>14} {:>14}\n", "AoI", "MSE", "nMSE");
+        name(design.riccati_method), design.riccati_iterations,
+        design.riccati_method == RiccatiMethod::doubling ? "steps" : "Newton steps after it",
+        design.riccati_relative_residual);
+    text += fmt::format(
+        "  LQG cost with the true state tr(P Sigma) {:.6g}; an estimate of age AoI adds the "
+        "control cost tr(M Sigma(AoI)), M = L^T (B^T P B + R) L\n",
+        full_information_cost);
+    text += fmt::format("  {:>5} {:>14} {:>14} {:>14}\n", "AoI", "MSE", "nMSE", "control cost");
     for (int age = 1; age <= options.max_age; ++age) {
-      text += fmt::format("  {:>5} {:>14.6g} {:>14.6g}\n", age, errors.mse(age), errors.nmse(age));
+      text += fmt::format("  {:>5} {:>14.6g} {:>14.6g} {:>14.6g}\n", age, errors.mse(age),
+                          errors.nmse(age), errors.control_cost(age));
     }
   }
   if (options.json) {
@@ -113,10 +128,11 @@ void run_inspect(const InspectOptions& options) {
 void add_inspect_command(CLI::App& app) {
   auto options = std::make_shared<InspectOptions>();
   CLI::App* inspect = app.add_subcommand(
-      "inspect", "Print each loop class's matrices, LQR design and MSE/nMSE against AoI");
+      "inspect",
+      "Print each loop class's matrices, LQR design and MSE/nMSE/control cost against AoI");
   inspect->add_option("file", options->file, "Scenario file (TOML)")->required();
   inspect->add_flag("--json", options->json, "Print JSON instead of text");
-  inspect->add_option("--max-age", options->max_age, "Largest AoI in the MSE table")
+  inspect->add_option("--max-age", options->max_age, "Largest AoI in the error tables")
       ->check(CLI::Range(1, 100000));
   inspect->callback([options] { run_inspect(*options); });
 }

@@ -22,6 +22,13 @@ add_test(NAME cli.inspect_unstabilisable_is_a_clear_error COMMAND ncsmac inspect
 set_tests_properties(cli.inspect_unstabilisable_is_a_clear_error PROPERTIES PASS_REGULAR_EXPRESSION
   "unstabilisable.toml: loop_class.stuck: .*not stabilisable")
 
+# An unweighted unstable mode: the Schur method's P = 1.25, L = 5/6, and the control cost
+# C(1) = tr(M Sigma) = L^2 (P + R) = 25/36 * 2.25 = 1.5625.
+add_test(NAME cli.inspect_unweighted_unstable_mode_uses_the_schur_method
+  COMMAND ncsmac inspect ${data}/unweighted_unstable.toml)
+set_tests_properties(cli.inspect_unweighted_unstable_mode_uses_the_schur_method PROPERTIES
+  PASS_REGULAR_EXPRESSION "P +1\\.25\n.*Riccati: schur, 1 Newton steps after it.*tr\\(P Sigma\\) 1\\.25;.*\n +1 +1 +1 +1\\.5625\n")
+
 add_test(NAME cli.inspect_missing_file COMMAND ncsmac inspect ${data}/does_not_exist.toml)
 set_tests_properties(cli.inspect_missing_file PROPERTIES WILL_FAIL TRUE)
 
@@ -104,6 +111,22 @@ add_test(NAME cli.run_with_another_policy
           --set run.repetitions=2 --set run.duration_s=2 --set run.evaluation_first_step=21 --set run.evaluation_last_step=180)
 set_tests_properties(cli.run_with_another_policy PROPERTIES PASS_REGULAR_EXPRESSION
   "wifresh with N = 4, 2 repetitions.*mean_aoi +[0-9.]+ ± ")
+# protocol.metric = "control_cost" end to end on both scheduled mechanisms (beacon schedule:
+# MEF; polling: pMEF), shortened.
+foreach(protocol mef pmef)
+  add_test(NAME cli.run_${protocol}_ranks_by_control_cost
+    COMMAND ncsmac run ${paper_cf} --set network.loops=6 --set protocol.name=${protocol}
+            --set protocol.metric=control_cost --set run.repetitions=2 --set run.duration_s=6
+            --set run.evaluation_last_step=550)
+  set_tests_properties(cli.run_${protocol}_ranks_by_control_cost PROPERTIES PASS_REGULAR_EXPRESSION
+    "${protocol} with N = 6, 2 repetitions.*mean_lqg_cost +[0-9.]+ ± ")
+endforeach()
+
+add_test(NAME cli.run_unknown_metric_names_the_allowed_ones
+  COMMAND ncsmac run ${paper_cf} --set network.loops=4 --set protocol.name=pmef --set protocol.metric=cost)
+set_tests_properties(cli.run_unknown_metric_names_the_allowed_ones PROPERTIES PASS_REGULAR_EXPRESSION
+  "contention_free.toml: protocol.metric: unknown metric \"cost\"; allowed: \"nmse\", \"mse\", \"age\", \"control_cost\"")
+
 add_test(NAME cli.run_unknown_policy_names_file_and_key
   COMMAND ncsmac run ${paper_cf} --set network.loops=4 --set protocol.name=wifresh --set protocol.policy=lottery)
 set_tests_properties(cli.run_unknown_policy_names_file_and_key PROPERTIES PASS_REGULAR_EXPRESSION

@@ -3,7 +3,9 @@
 
 For every loop class: P solves the DARE (paper eq. riccati) to a relative residual of 1e-9,
 L = (R + BᵀPB)⁻¹BᵀPA (eq. riccatisolution), the reported spectral radii are those of A and
-A − BL, and MSE/nMSE equal the direct sums of eq. MSEage / eq. normalizedMSE.
+A − BL, MSE/nMSE equal the direct sums of eq. MSEage / eq. normalizedMSE, the control-cost
+weight is M = Lᵀ(BᵀPB + R)L, the full-information cost tr(PΣ), and the control cost the direct
+sum tr(M Σ(Δ)) = Σ_{d=1..Δ} tr(M A^{d−1} Σ (A^{d−1})ᵀ) (docs/control.md).
 Usage: ncsmac inspect FILE --json | check_inspect_json.py EXPECTED_CLASS_COUNT
 """
 import json
@@ -29,6 +31,16 @@ def main() -> int:
         assert abs(c["open_loop_spectral_radius"] - rho_open) < 1e-9, c["name"]
         assert abs(c["closed_loop_spectral_radius"] - rho_closed) < 1e-9, c["name"]
         assert rho_closed < 1.0, c["name"]
+        assert c["riccati_method"] in ("doubling", "schur"), c["name"]
+        M = np.array(c["control_cost_weight"], dtype=float)
+        M_direct = L.T @ (B.T @ P @ B + R) @ L
+        assert np.allclose(M, M_direct, rtol=1e-9, atol=1e-12 * max(1.0, abs(M_direct).max())), \
+            f"{c['name']}: M"
+        assert abs(c["full_information_cost"] - np.trace(P @ S)) <= 1e-11 * np.trace(P @ S), c["name"]
+        for age, cost in enumerate(c["control_cost"], start=1):
+            direct = sum(np.trace(M @ np.linalg.matrix_power(A, d - 1) @ S @ np.linalg.matrix_power(A, d - 1).T)
+                         for d in range(1, age + 1))
+            assert abs(cost - direct) <= 1e-10 * direct, f"{c['name']}: control cost({age})"
         for age, (mse, nmse) in enumerate(zip(c["mse"], c["nmse"]), start=1):
             direct = sum(np.trace(np.linalg.matrix_power(A.T, d - 1) @ np.linalg.matrix_power(A, d - 1) @ S)
                          for d in range(1, age + 1))
