@@ -45,6 +45,10 @@ TEST(Lqr, ScalarClosedForm) {
     EXPECT_NEAR(d.closed_loop_spectral_radius, std::abs(closed), 1e-11) << c.A;
     EXPECT_EQ(d.open_loop_spectral_radius, std::abs(c.A)) << c.A;
     EXPECT_LT(d.riccati_relative_residual, 1e-8) << c.A;
+    // M = Lᵀ(BᵀPB + R)L = L²(B²P + R) for scalars (docs/control.md).
+    const double M = L * L * (c.B * c.B * P + c.R);
+    EXPECT_NEAR(d.control_cost_weight(0, 0), M, 1e-10 * M) << c.A;
+    EXPECT_EQ(d.riccati_method, RiccatiMethod::doubling) << c.A;
   }
 }
 

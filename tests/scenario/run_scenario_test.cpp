@@ -76,11 +76,16 @@ TEST(RunScenario, SetOverridesValuesAndAddsSections) {
   EXPECT_EQ(s.repetitions, 3u);
   EXPECT_EQ(s.simulation.medium.default_link.loss_probability, 0.5);
   EXPECT_EQ(s.simulation.phases, sim::PhaseMode::aligned);
+  const RunScenario by_cost =
+      load_run_scenario(testing::write_temp_toml(kMinimal), {"protocol.metric=control_cost"});
+  EXPECT_EQ(by_cost.protocol.metric, mac::RankingMetric::control_cost);
 }
 
 TEST(RunScenario, ErrorsNameTheKey) {
   EXPECT_EQ(run_error(kMinimal, {"protocol.name=token_ring"}).key(), "protocol.name");
   EXPECT_THAT(run_error(kMinimal, {"protocol.name=token_ring"}).problem(), HasSubstr("pmef"));
+  EXPECT_EQ(run_error(kMinimal, {"protocol.metric=cost"}).key(), "protocol.metric");
+  EXPECT_THAT(run_error(kMinimal, {"protocol.metric=cost"}).problem(), HasSubstr("control_cost"));
   EXPECT_EQ(run_error(kMinimal, {"protocol.nmae=pmef"}).key(), "protocol.nmae");
   EXPECT_EQ(run_error(kMinimal, {"network.classes=[\"medium\"]"}).key(), "network.classes");
   EXPECT_EQ(run_error(kMinimal, {"medium.preset=space"}).key(), "medium.preset");
