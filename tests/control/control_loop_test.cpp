@@ -229,7 +229,10 @@ TEST(ControlLoop, LqgCostExceedsFullInformationCostByTheControlCost) {
     const EvaluationWindow window{kFirst, kFirst + kBatches * batch_length - 1};
     const auto periods = static_cast<double>(window.length());
     const double full_information = (P * d.system.sigma()).trace();
-    for (const Step age : {Step{1}, Step{2}, Step{3}, Step{5}, Step{8}}) {
+    // The pendulum's runs are 4x longer: three ages keep the test short under sanitizers.
+    const std::vector<Step> ages = name == "hard" ? std::vector<Step>{1, 2, 3, 5, 8}
+                                                  : std::vector<Step>{1, 3, 8};
+    for (const Step age : ages) {
       SCOPED_TRACE(testing::Message() << name << " age " << age);
       ControlLoop loop(d.system, d.design,
                        RandomStream(kSeed, StreamPurpose::plant_noise, 40 + static_cast<std::uint64_t>(age)),
