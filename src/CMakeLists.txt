@@ -109,4 +109,8 @@ ncsmac_add_layer(testbed
           testbed_clock.cpp testbed_setup.cpp timing_samples.cpp udp_endpoint.cpp virtual_air.cpp
   LINKS ncsmac_mac ncsmac_medium spdlog::spdlog Threads::Threads)
 target_include_directories(ncsmac_testbed SYSTEM PUBLIC ${ASIO_INCLUDE_DIR})
-target_compile_definitions(ncsmac_testbed PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
+# ASIO_DISABLE_STD_ALIGNED_ALLOC: Asio picks aligned_alloc or operator new per translation unit,
+# by whether libstdc++'s config was included before it, so one unit's allocation could be freed
+# by another's `free` (AddressSanitizer: alloc-dealloc-mismatch); operator new everywhere.
+target_compile_definitions(ncsmac_testbed PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED
+                                                 ASIO_DISABLE_STD_ALIGNED_ALLOC)
