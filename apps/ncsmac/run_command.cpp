@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "command_exit.hpp"
+#include "read_text.hpp"
 #include "json_number.hpp"
 #include "path_checks.hpp"
 #include "ncsmac/experiment/point_record.hpp"
@@ -75,14 +76,6 @@ class StopSignals {
   static int exit_status() { return 128 + g_stop_signal.load(); }
   static std::string_view name() { return g_stop_signal.load() == SIGTERM ? "SIGTERM" : "SIGINT"; }
 };
-
-std::string read_text(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ConfigError(file, "", "cannot read the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::string joined(const std::vector<double>& values) {
   std::string text;

@@ -21,6 +21,7 @@
 
 #include "child_processes.hpp"
 #include "command_exit.hpp"
+#include "read_text.hpp"
 #include "ncsmac/core/config_error.hpp"
 #include "ncsmac/experiment/point_record.hpp"
 #include "ncsmac/experiment/progress_text.hpp"
@@ -64,14 +65,6 @@ constexpr std::chrono::milliseconds kStartMargin{400};
 constexpr std::chrono::milliseconds kStartMarginPerProcess{15};
 // How long after the last step a child may take to end before it counts as hung.
 constexpr std::chrono::seconds kEndMargin{10};
-
-std::string read_text(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ConfigError(file, "", "cannot read the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // A base port whose whole layout (2 + 3N ports) is free on `address` now: tried from random
 // bases in 20000..59999, each port bound and released. Another program may still take a port
