@@ -1,4 +1,4 @@
-add_executable(ncsmac main.cpp bound_command.cpp inspect_command.cpp path_checks.cpp protocols_command.cpp report_command.cpp
+add_executable(ncsmac main.cpp bound_command.cpp inspect_command.cpp path_checks.cpp point_bounds.cpp protocols_command.cpp report_command.cpp
                run_command.cpp
                air_command.cpp child_processes.cpp controller_command.cpp gateway_command.cpp
                plant_command.cpp process_report_json.cpp radio_command.cpp testbed_command.cpp

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "json_number.hpp"
+#include "point_bounds.hpp"
 #include "ncsmac/core/config_error.hpp"
 #include "ncsmac/scenario/run_scenario.hpp"
 #include "ncsmac/scenario/sweep.hpp"
@@ -25,9 +26,6 @@ struct BoundOptions {
   Step max_age = 10'000;
   double attempts_per_slot = 1.0;
 };
-
-constexpr std::array<sim::BoundMetric, 2> kMetrics = {sim::BoundMetric::mse,
-                                                      sim::BoundMetric::nmse};
 
 struct PointBound {
   std::string label;
@@ -48,10 +46,9 @@ PointBound bound_of_point(const BoundOptions& options, const SweepPoint& point) 
   result.label = point.label;
   result.loops = scenario.simulation.loops.size();
   result.classes = scenario.loop_classes;
-  for (const sim::BoundMetric metric : kMetrics) {
-    const auto loops = sim::bound_loops(scenario.simulation, metric, options.max_age);
-    result.by_metric[sim::name(metric)] =
-        theory::scheduling_lower_bound(loops, options.attempts_per_slot);
+  for (const auto& [metric, bound] :
+       network_bounds(scenario, options.attempts_per_slot, options.max_age)) {
+    result.by_metric[sim::name(metric)] = bound;
   }
   return result;
 }
@@ -94,10 +91,14 @@ void run_bound(const BoundOptions& options) {
   }
   std::cout << fmt::format("lower bounds on the network-mean metric, any scheduler (docs/bound.md): {}\n",
                            options.file);
-  std::cout << fmt::format("{:<40} {:>6} {:>14} {:>14}\n", "point", "loops", "MSE", "nMSE");
+  std::cout << fmt::format("{:<40} {:>6} {:>14} {:>14} {:>14} {:>14}\n", "point", "loops", "MSE",
+                           "nMSE", "control cost", "LQG cost");
   for (const PointBound& p : points) {
-    std::cout << fmt::format("{:<40} {:>6} {:>14.6g} {:>14.6g}\n", p.label.empty() ? "-" : p.label,
-                             p.loops, p.by_metric.at("mse").value, p.by_metric.at("nmse").value);
+    std::cout << fmt::format("{:<40} {:>6}", p.label.empty() ? "-" : p.label, p.loops);
+    for (const sim::BoundMetric metric : sim::kBoundMetrics) {
+      std::cout << fmt::format(" {:>14.6g}", p.by_metric.at(sim::name(metric)).value);
+    }
+    std::cout << '\n';
   }
 }
 
@@ -106,7 +107,7 @@ void run_bound(const BoundOptions& options) {
 void add_bound_command(CLI::App& app) {
   auto options = std::make_shared<BoundOptions>();
   CLI::App* bound = app.add_subcommand(
-      "bound", "Lower bounds on the network-mean MSE and nMSE that no scheduler can beat");
+      "bound", "Lower bounds on the network-mean MSE, nMSE, control cost and LQG cost that no scheduler can beat");
   bound->add_option("file", options->file, "Scenario file (TOML)")->required();
   bound->add_option("--set", options->overrides, "Override a scenario key: key=value (repeatable)");
   bound->add_flag("--json", options->json, "Print JSON instead of text");

@@ -7,10 +7,14 @@
 #include <fmt/ranges.h>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <string_view>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "json_number.hpp"
 #include "path_checks.hpp"
+#include "point_bounds.hpp"
 #include "ncsmac/sim/confidence_interval.hpp"
 #include "ncsmac/sim/run_kpis.hpp"
 
@@ -27,6 +31,19 @@ struct ReportOptions {
 constexpr std::array<const Kpi<sim::RunResult>*, 3> kTableKpis = {
     &kpi_named(sim::kRepetitionKpis, "mean_aoi"), &kpi_named(sim::kRepetitionKpis, "mean_mse"),
     &kpi_named(sim::kRepetitionKpis, "mean_lqg_cost")};
+
+// The KPIs a bound of docs/bound.md applies to, with its metric.
+constexpr std::array<std::pair<std::string_view, sim::BoundMetric>, 3> kBoundedKpis = {{
+    {"mean_mse", sim::BoundMetric::mse},
+    {"mean_nmse", sim::BoundMetric::nmse},
+    {"mean_lqg_cost", sim::BoundMetric::lqg_cost},
+}};
+
+std::string ratio_text(const sim::Estimate& e, const std::optional<PointBounds>& bounds,
+                       sim::BoundMetric metric) {
+  if (!bounds || e.count == 0 || !std::isfinite(e.mean)) return fmt::format("{:>8}", "-");
+  return fmt::format("{:>8.3f}", e.mean / bounds->by_metric.at(metric).value);
+}
 
 std::string estimate_text(const sim::Estimate& e) {
   if (e.count == 0) return fmt::format("{:>21}", "-");
@@ -56,6 +73,22 @@ void print_store_report(store::ResultStore& store, bool json, std::ostream& out)
                                     {"ci99_half_width", number_json(e.half_width)},
                                     {"unit", kpi.unit}};
       }
+      std::string why_not;
+      if (const auto bounds = stored_point_bounds(experiment, p.point_id, why_not)) {
+        nlohmann::json bound = {{"deliveries_per_sample_period",
+                                 number_json(bounds->deliveries_per_sample_period)}};
+        for (const auto& [column, metric] : kBoundedKpis) {
+          const double value = bounds->by_metric.at(metric).value;
+          const double mean = point["network"][std::string(column)]["mean"].is_number()
+                                  ? point["network"][std::string(column)]["mean"].get<double>()
+                                  : std::nan("");
+          bound[std::string(column)] = {{"bound", number_json(value)},
+                                        {"ratio", number_json(mean / value)}};
+        }
+        point["bound"] = bound;
+      } else {
+        point["bound"] = {{"unavailable", why_not}};
+      }
       double diverged = 0;
       for (const double d : store.repetition_column(p.point_id, "diverged")) diverged += d;
       point["diverged_repetitions"] = diverged;
@@ -76,7 +109,8 @@ void print_store_report(store::ResultStore& store, bool json, std::ostream& out)
   for (const store::StoredPoint& p : points) label_width = std::max(label_width, p.label.size());
   out << fmt::format("{:>4}  {:<{}}  {:<7} {:>5} ", "#", "point", label_width, "status", "reps");
   for (const auto* kpi : kTableKpis) out << fmt::format(" {:^21}", kpi->name);
-  out << fmt::format(" {:>8}\n", "diverged");
+  out << fmt::format(" {:>8} {:>8} {:>8}\n", "MSE/bnd", "LQG/bnd", "diverged");
+  std::vector<std::string> unbounded;
   for (const store::StoredPoint& p : points) {
     double diverged = 0;
     for (const double d : store.repetition_column(p.point_id, "diverged")) diverged += d;
@@ -85,9 +119,18 @@ void print_store_report(store::ResultStore& store, bool json, std::ostream& out)
     for (const auto* kpi : kTableKpis) {
       out << ' ' << estimate_text(sim::estimate_mean(store.repetition_column(p.point_id, std::string(kpi->name))));
     }
+    std::string why_not;
+    const std::optional<PointBounds> bounds = stored_point_bounds(experiment, p.point_id, why_not);
+    if (!bounds) unbounded.push_back(fmt::format("#{}: {}", p.point_id, why_not));
+    out << ' ' << ratio_text(sim::estimate_mean(store.repetition_column(p.point_id, "mean_mse")), bounds,
+                             sim::BoundMetric::mse);
+    out << ' ' << ratio_text(sim::estimate_mean(store.repetition_column(p.point_id, "mean_lqg_cost")),
+                             bounds, sim::BoundMetric::lqg_cost);
     out << fmt::format(" {:>8}\n", static_cast<long>(diverged));
     if (!p.error.empty()) out << fmt::format("      error: {}\n", p.error);
   }
+  out << "MSE/bnd, LQG/bnd: the mean over the lower bound no scheduler can beat (docs/bound.md)\n";
+  for (const std::string& line : unbounded) out << fmt::format("  no bound for {}\n", line);
   // One definition of divergence (docs/divergence.md), the threshold each point ran with.
   std::vector<double> thresholds;
   for (const store::StoredPoint& p : points) {

@@ -289,10 +289,8 @@ void read_run(TomlReader& top, RunScenario& scenario) {
   run->finish(kRunKeys);
 }
 
-}  // namespace
-
-RunScenario load_run_scenario(const std::string& file, const std::vector<std::string>& overrides) {
-  toml::table root = parse_toml_file(file);
+RunScenario run_scenario_of(toml::table root, const std::string& file,
+                            const std::vector<std::string>& overrides) {
   for (const std::string& assignment : overrides) apply_override(root, assignment);
   TomlReader top(root, file, "");
   top.accept("sweep");  // scenario/sweep.hpp reads it
@@ -335,6 +333,17 @@ RunScenario load_run_scenario(const std::string& file, const std::vector<std::st
     throw ConfigError(file, e.field(), std::string(e.what()).substr(e.field().size() + 2));
   }
   return scenario;
+}
+
+}  // namespace
+
+RunScenario load_run_scenario(const std::string& file, const std::vector<std::string>& overrides) {
+  return run_scenario_of(parse_toml_file(file), file, overrides);
+}
+
+RunScenario load_run_scenario_text(const std::string& text, const std::string& file,
+                                   const std::vector<std::string>& overrides) {
+  return run_scenario_of(parse_toml_text(text, file), file, overrides);
 }
 
 }  // namespace ncsmac

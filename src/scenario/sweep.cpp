@@ -90,8 +90,9 @@ std::vector<std::string> SweepPoint::assignments() const {
   return result;
 }
 
-Sweep load_sweep(const std::string& file, const std::vector<std::string>& overrides) {
-  toml::table root = parse_toml_file(file);
+namespace {
+
+Sweep sweep_of(toml::table root, const std::string& file, const std::vector<std::string>& overrides) {
   std::vector<std::string> pinned;
   for (const std::string& assignment : overrides) {
     apply_override(root, assignment);
@@ -129,6 +130,17 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
     sweep.points.push_back(std::move(point));
   }
   return sweep;
+}
+
+}  // namespace
+
+Sweep load_sweep(const std::string& file, const std::vector<std::string>& overrides) {
+  return sweep_of(parse_toml_file(file), file, overrides);
+}
+
+Sweep load_sweep_text(const std::string& text, const std::string& file,
+                      const std::vector<std::string>& overrides) {
+  return sweep_of(parse_toml_text(text, file), file, overrides);
 }
 
 }  // namespace ncsmac

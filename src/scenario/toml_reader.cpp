@@ -164,16 +164,32 @@ void TomlReader::finish(const std::vector<std::string>& allowed) const {
   }
 }
 
+namespace {
+
+ConfigError parse_failure(const toml::parse_error& e, const std::string& file) {
+  const auto& where = e.source().begin;
+  std::string problem(e.description());
+  if (where.line > 0) {
+    problem = fmt::format("line {}, column {}: {}", where.line, where.column, problem);
+  }
+  return ConfigError(file, "", problem);
+}
+
+}  // namespace
+
 toml::table parse_toml_file(const std::string& file) {
   try {
     return toml::parse_file(file);
   } catch (const toml::parse_error& e) {
-    const auto& where = e.source().begin;
-    std::string problem(e.description());
-    if (where.line > 0) {
-      problem = fmt::format("line {}, column {}: {}", where.line, where.column, problem);
-    }
-    throw ConfigError(file, "", problem);
+    throw parse_failure(e, file);
+  }
+}
+
+toml::table parse_toml_text(std::string_view text, const std::string& file) {
+  try {
+    return toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw parse_failure(e, file);
   }
 }
 

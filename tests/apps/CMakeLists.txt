@@ -76,6 +76,12 @@ add_test(NAME cli.report_json_has_intervals
 set_tests_properties(cli.report_json_has_intervals PROPERTIES PASS_REGULAR_EXPRESSION
   "\"label\": \"protocol.name=slotted_aloha network.loops=5\".*\"ci99_half_width\"")
 
+# The report's ratio to the lower bound (docs/bound.md), on the network where the bound is exact.
+add_test(NAME cli.report_divides_by_the_bound
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_bound.py $<TARGET_FILE:ncsmac>
+          ${PROJECT_SOURCE_DIR}/experiments/paper/contention_free.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/report_bound.sqlite)
+
 add_test(NAME cli.report_of_a_missing_store_is_an_error COMMAND ncsmac report ${data}/does_not_exist.sqlite)
 set_tests_properties(cli.report_of_a_missing_store_is_an_error PROPERTIES WILL_FAIL TRUE)
 

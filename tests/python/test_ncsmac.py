@@ -92,6 +92,12 @@ def test_bound_is_below_every_simulated_scheduler_on_the_ideal_preset():
         mse = ncsmac.run(CONTENTION_FREE, dict(ideal, **{"protocol.name": protocol}),
                          repetitions=1)["network"]["mean_mse"][0]
         assert mse >= bound["value"] * 0.995, protocol
+    # The LQG cost's bound is tr(PΣ) plus the control cost's (docs/bound.md): above it, and
+    # the metric names are checked.
+    lqg = ncsmac.bound(CONTENTION_FREE, ideal, metric="lqg_cost")["value"]
+    assert lqg > ncsmac.bound(CONTENTION_FREE, ideal, metric="control_cost")["value"] > 0
+    with pytest.raises(ValueError, match="lqg_cost"):
+        ncsmac.bound(CONTENTION_FREE, ideal, metric="cost")
 
 
 def test_protocols_and_sweep_points():

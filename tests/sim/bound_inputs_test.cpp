@@ -10,6 +10,7 @@
 #include <string>
 
 #include "ncsmac/control/error_model.hpp"
+#include "ncsmac/sim/confidence_interval.hpp"
 #include "ncsmac/sim/simulator.hpp"
 #include "sim/sim_test_support.hpp"
 
@@ -48,6 +49,55 @@ TEST(BoundInputs, TablesAreEachLoopsMetricAndLinkSuccess) {
   EXPECT_THROW(bound_loops(config, BoundMetric::mse, 0), std::invalid_argument);
 }
 
+// A scalar loop x+ = a x + b u + w, w ~ N(0, s), stage cost q x² + r u², against the closed
+// form: the DARE p = q + a²p − (abp)²/(r + b²p) is the quadratic b²p² + (r − a²r − qb²)p − qr = 0
+// (its positive root), L = abp/(r + b²p), M = L²(r + b²p), C(Δ) = M s Σ_{d<Δ} a^{2d} and the LQG
+// stage cost at age Δ is p s + C(Δ) (docs/control.md).
+TEST(BoundInputs, ControlAndLqgCostTablesMatchTheScalarClosedForm) {
+  const double a = 1.1, b = 0.5, s = 0.3, q = 2.0, r = 0.7;
+  SimulationConfig config = make_config(2, spec_of("round_robin"), "ideal", {"easy"});
+  const LtiSystem scalar(Matrix::Constant(1, 1, a), Matrix::Constant(1, 1, b),
+                         Matrix::Constant(1, 1, s), Matrix::Constant(1, 1, q),
+                         Matrix::Constant(1, 1, r));
+  config.loops[1] = LoopSetup{"scalar", scalar, design_lqr(scalar), std::nullopt};
+  const double linear = r - a * a * r - q * b * b;
+  const double p = (-linear + std::sqrt(linear * linear + 4 * b * b * q * r)) / (2 * b * b);
+  const double gain = a * b * p / (r + b * b * p);
+  const double weight = gain * gain * (r + b * b * p);
+  const auto control = bound_loops(config, BoundMetric::control_cost, 30);
+  const auto lqg = bound_loops(config, BoundMetric::lqg_cost, 30);
+  double growth = 0;  // Σ_{d<Δ} a^{2d}
+  for (Step age = 1; age <= 30; ++age) {
+    growth += std::pow(a, 2.0 * static_cast<double>(age - 1));
+    const auto k = static_cast<std::size_t>(age - 1);
+    EXPECT_NEAR(control[1].metric_by_age[k], weight * s * growth, 1e-10 * weight * s * growth);
+    EXPECT_NEAR(lqg[1].metric_by_age[k], p * s + weight * s * growth,
+                1e-10 * (p * s + weight * s * growth));
+  }
+  EXPECT_EQ(bound_metric_named("lqg_cost"), BoundMetric::lqg_cost);
+  EXPECT_EQ(bound_metric_named("cost"), std::nullopt);
+  EXPECT_EQ(bound_metric_names(), "\"mse\", \"nmse\", \"control_cost\", \"lqg_cost\"");
+}
+
+// The budget c per sampling period, from the frames' airtimes of docs/wire-format.md: on the lab
+// preset a data frame takes 3 ms, a poll 14 bytes at 32 µs per byte after a 192 µs preamble,
+// and the gateway's turnaround is 192 µs.
+TEST(BoundInputs, DeliveriesPerSamplePeriodFollowTheMechanism) {
+  EXPECT_EQ(deliveries_per_sample_period(make_config(3, spec_of("round_robin"), "lab"),
+                                         spec_of("round_robin")),
+            1.0);
+  mac::ProtocolSpec half_slots = spec_of("slotted_aloha");
+  half_slots.slot_duration = testing::kSlot / 2;
+  EXPECT_EQ(deliveries_per_sample_period(make_config(3, half_slots, "lab"), half_slots), 2.0);
+  const double poll_exchange_ms = 0.192 + 14 * 0.032 + 0.192 + 3.0;
+  EXPECT_NEAR(deliveries_per_sample_period(make_config(3, spec_of("pmef"), "lab"), spec_of("pmef")),
+              10.0 / poll_exchange_ms, 1e-12);
+  EXPECT_NEAR(deliveries_per_sample_period(make_config(3, spec_of("aloha"), "lab"), spec_of("aloha")),
+              10.0 / 3.0, 1e-12);
+  EXPECT_THROW(deliveries_per_sample_period(make_config(3, spec_of("aloha"), "lab"), spec_of("csma")),
+               std::invalid_argument);
+}
+
 // The paper's loop classes (easy, mid, hard in turn), ideal preset, one repetition of 30 s:
 // every scheduled protocol's mean MSE over steps 501..2500 is at least the bound (up to 0.5 %:
 // the window is a finite average of a schedule that is periodic, or nearly, and may end part
@@ -63,13 +113,40 @@ TEST(BoundInputs, NoSimulatedSchedulerBeatsTheBound) {
     for (const char* protocol : {"round_robin", "mef", "wifresh", "pmef"}) {
       const SimulationConfig config = make_config(n, spec_of(protocol), "ideal",
                                                   {"easy", "mid", "hard"});
-      const double mse = simulate(config, 1).network.mean_mse;
+      const RunResult result = simulate(config, 1);
+      const double mse = result.network.mean_mse;
       std::printf("N=%zu %s: mean MSE %.4f, bound %.4f, ratio %.4f\n", n, protocol, mse, bound,
                   mse / bound);
       EXPECT_GE(mse, bound * 0.995) << protocol << ", N = " << n;
       if (std::string(protocol) == "pmef") {
         EXPECT_LE(mse, bound * 1.05) << "N = " << n;
       }
+    }
+  }
+}
+
+// The LQG cost (the KPI mean_lqg_cost, an empirical mean of xᵀQx + uᵀRu and so noisy, unlike
+// mean_mse which is a function of the ages): over 10 repetitions no scheduler's 99 % interval
+// lies wholly below the lqg_cost bound, and ranking by the control cost comes close to it.
+TEST(BoundInputs, NoSimulatedSchedulerBeatsTheLqgCostBound) {
+  for (const std::size_t n : {std::size_t{3}, std::size_t{15}}) {
+    const SimulationConfig network = make_config(n, spec_of("round_robin"), "ideal",
+                                                 {"easy", "mid", "hard"});
+    const double bound = theory::scheduling_lower_bound(
+                             bound_loops(network, BoundMetric::lqg_cost, 10'000))
+                             .value;
+    for (const char* protocol : {"round_robin", "mef", "pmef"}) {
+      mac::ProtocolSpec spec = spec_of(protocol);
+      spec.metric = mac::RankingMetric::control_cost;
+      const SimulationConfig config = make_config(n, spec, "ideal", {"easy", "mid", "hard"});
+      std::vector<double> costs;
+      for (std::uint64_t repetition = 0; repetition < 10; ++repetition) {
+        costs.push_back(simulate(config, repetition).network.mean_lqg_cost);
+      }
+      const Estimate cost = estimate_mean(costs);
+      std::printf("N=%zu %s (control_cost): mean LQG cost %.4f ± %.4f, bound %.4f, ratio %.4f\n",
+                  n, protocol, cost.mean, cost.half_width, bound, cost.mean / bound);
+      EXPECT_GE(cost.mean + cost.half_width, bound) << protocol << ", N = " << n;
     }
   }
 }

@@ -62,5 +62,8 @@ struct RunScenario {
 
 // Throws ConfigError naming the file (or "--set") and the key.
 RunScenario load_run_scenario(const std::string& file, const std::vector<std::string>& overrides = {});
+// The same for the file's text (as a result store keeps it); `file` names it in errors.
+RunScenario load_run_scenario_text(const std::string& text, const std::string& file,
+                                   const std::vector<std::string>& overrides = {});
 
 }  // namespace ncsmac

@@ -47,5 +47,8 @@ struct Sweep {
 // Reads `[sweep]` of `file` after applying `overrides` (ConfigError naming the file and the
 // key `sweep.…` for an axis that is not a non-empty array or a valid range).
 Sweep load_sweep(const std::string& file, const std::vector<std::string>& overrides = {});
+// The same for the file's text (as a result store keeps it); `file` names it in errors.
+Sweep load_sweep_text(const std::string& text, const std::string& file,
+                      const std::vector<std::string>& overrides = {});
 
 }  // namespace ncsmac

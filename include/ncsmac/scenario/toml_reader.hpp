@@ -56,5 +56,7 @@ class TomlReader {
 
 // Parses a TOML file; a syntax error becomes a ConfigError with line and column.
 toml::table parse_toml_file(const std::string& file);
+// The same for a file's text already read (a result store keeps it); `file` names it in errors.
+toml::table parse_toml_text(std::string_view text, const std::string& file);
 
 }  // namespace ncsmac
