@@ -42,7 +42,7 @@ constexpr std::array<std::pair<std::string_view, sim::BoundMetric>, 3> kBoundedK
 std::string ratio_text(const sim::Estimate& e, const std::optional<PointBounds>& bounds,
                        sim::BoundMetric metric) {
   if (!bounds || e.count == 0 || !std::isfinite(e.mean)) return fmt::format("{:>8}", "-");
-  return fmt::format("{:>8.3f}", e.mean / bounds->by_metric.at(metric).value);
+  return fmt::format("{:>8.4g}", e.mean / bounds->by_metric.at(metric).value);
 }
 
 std::string estimate_text(const sim::Estimate& e) {
@@ -129,8 +129,6 @@ void print_store_report(store::ResultStore& store, bool json, std::ostream& out)
     out << fmt::format(" {:>8}\n", static_cast<long>(diverged));
     if (!p.error.empty()) out << fmt::format("      error: {}\n", p.error);
   }
-  out << "MSE/bnd, LQG/bnd: the mean over the lower bound no scheduler can beat (docs/bound.md)\n";
-  for (const std::string& line : unbounded) out << fmt::format("  no bound for {}\n", line);
   // One definition of divergence (docs/divergence.md), the threshold each point ran with.
   std::vector<double> thresholds;
   for (const store::StoredPoint& p : points) {
@@ -143,6 +141,8 @@ void print_store_report(store::ResultStore& store, bool json, std::ostream& out)
     out << fmt::format("diverged: repetitions in which a state's |x|^2 passed run.divergence_threshold = {:g}\n",
                        fmt::join(thresholds, ", "));
   }
+  out << "MSE/bnd, LQG/bnd: the mean over the lower bound no scheduler can beat (docs/bound.md)\n";
+  for (const std::string& line : unbounded) out << fmt::format("  no bound for {}\n", line);
 }
 
 void add_report_command(CLI::App& app) {
