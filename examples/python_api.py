@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The ncsmac Python module in a few lines: run the paper's contention-free scenario for each
-scheduled protocol at N = 15, compare each with the lower bound no scheduler can beat, and
-plot one loop's estimation error over time.
+scheduled protocol at N = 15, compare each with the lower bound no scheduler can beat, try a
+scheduling policy written in Python, and plot one loop's estimation error over time.
 
     cmake --build build/release --target _ncsmac
     PYTHONPATH=build/release/python /usr/bin/python3 examples/python_api.py [--plot FILE.png]
@@ -34,6 +34,17 @@ def main():
         print(f"{protocol:>12}: mean MSE {mse.mean():8.3f}  ({mse.mean() / bound:.3f} x bound), "
               f"mean AoI {result['network']['mean_aoi'].mean():6.2f}")
         traces[protocol] = result["trace"][3]
+
+    def costliest_first(views):
+        # A policy of one's own: poll the loop whose stale estimate costs the controller most
+        # per unit of channel, r^ch · C(Δ̃) (docs/control.md), ties to the lowest id.
+        return int(views["loop"][np.argmax(views["reliability"] * views["control_cost"])])
+
+    result = ncsmac.run(SCENARIO, dict(network, **{"protocol.name": "pmef"}),
+                        repetitions=args.repetitions, policy=costliest_first)
+    mse = result["network"]["mean_mse"]
+    print(f"{'python policy':>12}: mean MSE {mse.mean():8.3f}  ({mse.mean() / bound:.3f} x bound), "
+          f"mean AoI {result['network']['mean_aoi'].mean():6.2f}")
     if args.plot:
         import matplotlib
         matplotlib.use("Agg")

@@ -5,7 +5,7 @@
 # Python3 and pybind11 are found by the top-level CMakeLists.txt.
 
 pybind11_add_module(_ncsmac MODULE NO_EXTRAS
-  src/module.cpp src/bind_inspect.cpp src/bind_run.cpp src/bind_bound.cpp)
+  src/module.cpp src/bind_inspect.cpp src/bind_run.cpp src/bind_bound.cpp src/python_policy.cpp)
 target_link_libraries(_ncsmac PRIVATE ncsmac_experiment)
 target_include_directories(_ncsmac PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/include)
 add_dependencies(_ncsmac ncsmac_version_header)

@@ -1,7 +1,8 @@
-// ncsmac.run(file, overrides=None, repetitions=None, threads=None, seed=None, trace=()):
-// simulate a scenario's repetitions and return the KPIs as numpy arrays, named as the result
-// store's columns (sim/run_kpis.hpp, the one list of KPIs), plus the traces of the loops asked
-// for. The sweep of the file is not applied: a point is the file plus `overrides`
+// ncsmac.run(file, overrides=None, repetitions=None, threads=None, seed=None, trace=(),
+// policy=None): simulate a scenario's repetitions and return the KPIs as numpy arrays, named as
+// the result store's columns (sim/run_kpis.hpp, the one list of KPIs), plus the traces of the
+// loops asked for; `policy`, a Python function, schedules in place of the protocol's own
+// (python_policy.hpp). The sweep of the file is not applied: a point is the file plus `overrides`
 // (ncsmac.sweep(file) lists the points' overrides).
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -11,11 +12,13 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "python_policy.hpp"
 #include "ncsmac/experiment/repetitions.hpp"
 #include "ncsmac/scenario/run_scenario.hpp"
 #include "ncsmac/scenario/sweep.hpp"
 #include "ncsmac/sim/attach_protocol.hpp"
 #include "ncsmac/sim/run_kpis.hpp"
+#include "ncsmac/sim/simulator.hpp"
 
 namespace py = pybind11;
 
@@ -106,7 +109,8 @@ py::dict trace_of(const std::vector<sim::RunResult>& runs, mac::LoopId loop) {
 
 py::dict run(const std::string& file, const py::object& overrides,
              std::optional<std::size_t> repetitions, std::optional<std::size_t> threads,
-             std::optional<std::uint64_t> seed, const std::vector<mac::LoopId>& trace) {
+             std::optional<std::uint64_t> seed, const std::vector<mac::LoopId>& trace,
+             const py::object& policy) {
   RunScenario scenario = load_run_scenario(file, overrides_of(overrides));
   sim::SimulationConfig config = scenario.simulation;
   if (seed) config.seed = *seed;
@@ -117,12 +121,38 @@ py::dict run(const std::string& file, const py::object& overrides,
     }
   }
   if (!trace.empty()) config.traced_loops = trace;
-  sim::attach_protocol(scenario.protocol, config);
+  if (policy.is_none()) {
+    sim::attach_protocol(scenario.protocol, config);
+  } else {
+    if (!PyCallable_Check(policy.ptr())) {
+      throw py::type_error("ncsmac.run: policy must be a function of the views, got " +
+                           py::str(policy.get_type()).cast<std::string>());
+    }
+    const std::string name =
+        py::hasattr(policy, "__name__") ? policy.attr("__name__").cast<std::string>() : "python";
+    try {
+      sim::attach_protocol(scenario.protocol, config, python_policy_maker(policy, name));
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(std::string("ncsmac.run: ") + e.what());
+    }
+  }
   const std::size_t count = repetitions.value_or(scenario.repetitions);
   std::vector<sim::RunResult> runs;
-  {
+  if (policy.is_none()) {
     py::gil_scoped_release unlocked;
     runs = experiment::run_repetitions(config, count, threads.value_or(scenario.threads));
+  } else {
+    // A Python policy runs the repetitions in order on this thread: its calls hold the GIL
+    // anyway, a function with state sees them in order, and taking the GIL back on the thread
+    // that released it is cheap (a worker thread would need a new Python thread state each call).
+    py::gil_scoped_release unlocked;
+    for (std::size_t r = 0; r < count; ++r) {
+      try {
+        runs.push_back(sim::simulate(config, r));
+      } catch (const std::exception& e) {
+        throw std::runtime_error("repetition " + std::to_string(r) + ": " + e.what());
+      }
+    }
   }
   std::vector<const sim::RunResult*> by_repetition;
   std::vector<const sim::LoopResult*> by_loop;  // repetition-major
@@ -184,9 +214,13 @@ void bind_run(py::module_& module) {
   module.def("run", &run, py::arg("file"), py::arg("overrides") = py::none(),
              py::arg("repetitions") = py::none(), py::arg("threads") = py::none(),
              py::arg("seed") = py::none(), py::arg("trace") = std::vector<mac::LoopId>{},
+             py::arg("policy") = py::none(),
              "Simulate a scenario file's repetitions (with overrides: a dict {key: value} or a "
              "list of 'key=value'); returns a dict: 'network' {kpi: array[repetitions]}, 'loops' "
-             "{kpi: array[repetitions, loops]}, 'trace' {loop: {'step', 'age', 'state', ...}}.");
+             "{kpi: array[repetitions, loops]}, 'trace' {loop: {'step', 'age', 'state', ...}}. "
+             "policy: a function of the views {'loop', 'age', 'reliability', 'mse', 'nmse', "
+             "'control_cost', 'time_s', 'grant'} returning the loop to grant, in place of the "
+             "scheduled protocol's own policy (repetitions then run in order on this thread).");
   module.def("sweep", &sweep, py::arg("file"), py::arg("overrides") = py::none(),
              "The sweep points of a scenario file: [{'label', 'overrides'}], each point's "
              "overrides ready for run().");

@@ -71,16 +71,16 @@ void decide_adra_parameters(ProtocolSpec& spec, int n) {
   if (!spec.access_probability) spec.access_probability = optimum.p;
 }
 
-// The spec's scheduling policy (mac/policy_registry.hpp; decided in the constructor), a fresh
-// one per gateway.
-std::shared_ptr<SchedulingPolicy> scheduling_policy(const ProtocolSpec& spec) {
-  return find_policy(*spec.policy)->make(spec.metric);
-}
-
 }  // namespace
 
 ProtocolFactory::ProtocolFactory(ProtocolSpec spec, MacNetwork network)
-    : spec_(std::move(spec)), network_(network), protocol_(find_protocol(spec_.name)) {
+    : ProtocolFactory(std::move(spec), network, PolicyMaker{}) {}
+
+ProtocolFactory::ProtocolFactory(ProtocolSpec spec, MacNetwork network, PolicyMaker custom_policy)
+    : spec_(std::move(spec)),
+      network_(network),
+      protocol_(find_protocol(spec_.name)),
+      custom_policy_(std::move(custom_policy)) {
   if (protocol_ == nullptr) {
     fail("name", fmt::format("unknown protocol \"{}\"; allowed: {}", spec_.name,
                              registered_protocol_names()));
@@ -109,7 +109,14 @@ ProtocolFactory::ProtocolFactory(ProtocolSpec spec, MacNetwork network)
   if (spec_.poll_timeout <= 0) fail("poll_timeout_ms", "must be > 0");
   if (spec_.reliability_window <= 0) fail("reliability_window_ms", "must be > 0");
 
-  if (is_scheduled(protocol_->mechanism)) {
+  if (custom_policy_) {
+    if (!is_scheduled(protocol_->mechanism)) {
+      fail("policy", fmt::format("\"{}\" is random access and has no scheduling policy; a policy "
+                                 "applies to the beacon schedule and polling protocols",
+                                 protocol_->name));
+    }
+    spec_.policy = std::string(make_policy()->name());
+  } else if (is_scheduled(protocol_->mechanism)) {
     if (!spec_.policy) spec_.policy = std::string(protocol_->policy);
     if (find_policy(*spec_.policy) == nullptr) {
       fail("policy", fmt::format("unknown scheduling policy \"{}\"; allowed: {}", *spec_.policy,
@@ -136,9 +143,17 @@ ProtocolFactory::ProtocolFactory(ProtocolSpec spec, MacNetwork network)
   }
 }
 
+std::unique_ptr<SchedulingPolicy> ProtocolFactory::make_policy() const {
+  if (custom_policy_) {
+    std::unique_ptr<SchedulingPolicy> policy = custom_policy_();
+    if (!policy) throw std::logic_error("ProtocolFactory: the custom policy maker made no policy");
+    return policy;
+  }
+  return find_policy(*spec_.policy)->make(spec_.metric);
+}
+
 bool ProtocolFactory::needs_error_models() const {
-  return is_scheduled(protocol_->mechanism) &&
-         scheduling_policy(spec_)->needs_error_models();
+  return is_scheduled(protocol_->mechanism) && make_policy()->needs_error_models();
 }
 
 std::unique_ptr<GatewayMac> ProtocolFactory::make_gateway(
@@ -162,13 +177,13 @@ std::unique_ptr<GatewayMac> ProtocolFactory::make_gateway(
       gateway.slot_duration = spec_.slot_duration;
       gateway.sample_period = network_.sample_period;
       gateway.reliability_window = spec_.reliability_window;
-      gateway.policy = scheduling_policy(spec_);
+      gateway.policy = make_policy();
       return std::make_unique<BeaconScheduleGateway>(gateway, network_.loop_count,
                                                      std::move(error_models));
     }
     case Mechanism::polling: {
       PollingGatewayConfig gateway;
-      gateway.policy = scheduling_policy(spec_);
+      gateway.policy = make_policy();
       gateway.poll_timeout = spec_.poll_timeout;
       gateway.reliability_window = spec_.reliability_window;
       return std::make_unique<PollingGateway>(gateway, network_.loop_count, network_.sample_period,
@@ -207,7 +222,8 @@ std::unique_ptr<NodeMac> ProtocolFactory::make_node(LoopId loop, RandomStream ra
     }
     case Mechanism::beacon_schedule: {
       BeaconScheduleNodeConfig node;
-      node.round_robin_loop_count = *spec_.policy == "round_robin" ? n : 0;
+      // The nodes' own round-robin count only for the registered round robin.
+      node.round_robin_loop_count = !custom_policy_ && *spec_.policy == "round_robin" ? n : 0;
       node.queue = spec_.queue;
       return std::make_unique<BeaconScheduleNode>(loop, node);
     }

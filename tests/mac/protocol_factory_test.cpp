@@ -172,6 +172,45 @@ TEST(ProtocolFactory, APolicyMustBeRegisteredAndOnAScheduledProtocol) {
               ::testing::HasSubstr("protocol.policy: \"slotted_aloha\" is random access"));
 }
 
+// A policy outside the registry (what the Python module hands in): the factory makes a fresh
+// one for each gateway of either scheduled mechanism, names it in spec(), and refuses it on
+// random access.
+class HighestIdPolicy final : public SchedulingPolicy {
+ public:
+  std::string_view name() const override { return "highest_id"; }
+  LoopId select(TimeNs, std::uint64_t, std::span<const LoopView> loops) override {
+    return loops.empty() ? no_loop : loops.back().loop;
+  }
+};
+
+TEST(ProtocolFactory, ACustomPolicyReplacesTheRegisteredOne) {
+  int made = 0;
+  const PolicyMaker maker = [&made] {
+    ++made;
+    return std::make_unique<HighestIdPolicy>();
+  };
+  for (const char* protocol : {"round_robin", "pmef"}) {
+    SCOPED_TRACE(protocol);
+    ProtocolSpec spec = spec_of(protocol);
+    spec.policy = "max_age";  // ignored
+    const ProtocolFactory factory(spec, MacNetwork{4, 10 * kMillisecond}, maker);
+    EXPECT_EQ(factory.spec().policy, "highest_id");
+    EXPECT_FALSE(factory.needs_error_models());
+    const int before = made;
+    const std::unique_ptr<GatewayMac> a = factory.make_gateway({});
+    const std::unique_ptr<GatewayMac> b = factory.make_gateway({});
+    EXPECT_EQ(made, before + 2);
+    EXPECT_EQ(policy_of(*a).name(), "highest_id");
+    EXPECT_NE(&policy_of(*a), &policy_of(*b));
+  }
+  try {
+    ProtocolFactory(spec_of("slotted_aloha"), MacNetwork{4, 10 * kMillisecond}, maker);
+    ADD_FAILURE() << "a custom policy on slotted ALOHA was taken";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(e.field(), "protocol.policy");
+  }
+}
+
 TEST(ProtocolFactory, NodesOutsideTheNetworkThrow) {
   const ProtocolFactory factory = factory_of(spec_of("round_robin"), 4);
   EXPECT_THROW(factory.make_node(0, RandomStream(1, StreamPurpose::mac_node, 0)), std::invalid_argument);

@@ -106,3 +106,52 @@ def test_protocols_and_sweep_points():
     points = ncsmac.sweep(CONTENTION_FREE)
     assert len(points) == 4 * 14
     assert points[0]["overrides"] == ['protocol.name="round_robin"', "network.loops=2"]
+
+
+def max_age_policy(views):
+    return int(views["loop"][np.argmax(views["age"])])  # ties: the lowest id, as LoopArgmax
+
+
+def mef_policy(views):
+    return int(views["loop"][np.argmax(views["nmse"])])
+
+
+@pytest.mark.parametrize("protocol", ["round_robin", "pmef"])  # beacon schedule, polling
+def test_a_python_policy_runs_on_either_mechanism_as_the_same_policy_in_cpp(protocol):
+    # The paper's classes at N = 6 on the lab preset: a Python max_age and MEF (nMSE) give the
+    # registered policies' results bit for bit (np.argmax breaks ties to the first, lowest id).
+    point = dict(SMALL, **{"protocol.name": protocol, "network.loops": 6})
+    for function, registered in ((max_age_policy, "max_age"), (mef_policy, "mef")):
+        ours = ncsmac.run(CONTENTION_FREE, point, repetitions=2, policy=function)
+        theirs = ncsmac.run(CONTENTION_FREE, dict(point, **{"protocol.policy": registered}),
+                            repetitions=2)
+        for kpi, values in theirs["network"].items():
+            np.testing.assert_array_equal(ours["network"][kpi], values, err_msg=kpi)
+
+
+def test_a_python_policy_sees_the_views_and_is_checked():
+    seen = []
+
+    def first(views):
+        seen.append(views)
+        return int(views["loop"][0])
+
+    ncsmac.run(CONTENTION_FREE, dict(SMALL, **{"protocol.name": "mef", "network.loops": 3}),
+               repetitions=1, policy=first)
+    views = seen[-1]
+    assert list(views["loop"]) == [1, 2, 3]
+    assert views["grant"] == len(seen) - 1 + seen[0]["grant"]
+    assert np.all(views["age"] >= 0) and np.all(views["reliability"] > 0)
+    assert set(views) == {"loop", "age", "reliability", "mse", "nmse", "control_cost", "time_s", "grant"}
+    with pytest.raises(RuntimeError, match="returned 7; it must return one of"):
+        ncsmac.run(CONTENTION_FREE, dict(SMALL, **{"protocol.name": "pmef"}), repetitions=1,
+                   policy=lambda views: 7)
+    with pytest.raises(RuntimeError, match="raised ZeroDivisionError"):
+        ncsmac.run(CONTENTION_FREE, dict(SMALL, **{"protocol.name": "pmef"}), repetitions=1,
+                   policy=lambda views: 1 // 0)
+    with pytest.raises(ValueError, match="random access"):
+        ncsmac.run(CONTENTION_FREE, dict(SMALL, **{"protocol.name": "aloha"}), repetitions=1,
+                   policy=first)
+    with pytest.raises(TypeError, match="policy must be a function"):
+        ncsmac.run(CONTENTION_FREE, SMALL, repetitions=1, policy=3)
+

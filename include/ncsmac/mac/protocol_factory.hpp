@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "ncsmac/mac/node_mac.hpp"
 #include "ncsmac/mac/protocol_registry.hpp"
 #include "ncsmac/mac/protocol_spec.hpp"
+#include "ncsmac/mac/scheduling_policy.hpp"
 
 namespace ncsmac::mac {
 
@@ -25,6 +27,10 @@ struct MacNetwork {
   DurationNs sample_period = 10 * kMillisecond;  // T_s, > 0: the unit of the gateway's Δ̃
 };
 
+// Makes a fresh scheduling policy that is not in the registry (mac/policy_registry.hpp), for
+// instance one written in Python (python/): one per gateway, as the registry's are.
+using PolicyMaker = std::function<std::unique_ptr<SchedulingPolicy>()>;
+
 class ProtocolFactory {
  public:
   // ModelError (a std::invalid_argument) naming the scenario key, protocol.FIELD, for an
@@ -32,6 +38,10 @@ class ProtocolFactory {
   // p outside [0, 1], δ < 1, a frame length outside 1..max_frame_length_slots, a slot that is
   // not a whole number of µs, a non-positive duration, N outside 1..max_loop_id.
   ProtocolFactory(ProtocolSpec spec, MacNetwork network);
+  // The same with the gateways' policy made by `custom_policy` in place of a registered one:
+  // spec.policy is ignored and then holds the made policy's name(); ModelError on
+  // protocol.policy for a random-access protocol.
+  ProtocolFactory(ProtocolSpec spec, MacNetwork network, PolicyMaker custom_policy);
 
   const ProtocolInfo& protocol() const { return *protocol_; }
   // The spec with its defaults decided: access_probability set for SA and ADRA,
@@ -48,9 +58,13 @@ class ProtocolFactory {
   std::unique_ptr<NodeMac> make_node(LoopId loop, RandomStream random) const;
 
  private:
+  // A fresh policy for a gateway: the custom one, or the registered spec_.policy.
+  std::unique_ptr<SchedulingPolicy> make_policy() const;
+
   ProtocolSpec spec_;
   MacNetwork network_;
   const ProtocolInfo* protocol_ = nullptr;
+  PolicyMaker custom_policy_;
 };
 
 }  // namespace ncsmac::mac

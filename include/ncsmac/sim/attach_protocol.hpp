@@ -15,5 +15,10 @@ namespace ncsmac::sim {
 // std::invalid_argument as mac::ProtocolFactory does, or when the config has no loops.
 std::shared_ptr<const mac::ProtocolFactory> attach_protocol(const mac::ProtocolSpec& spec,
                                                             SimulationConfig& config);
+// The same with the gateway's scheduling policy made by `custom_policy` (a scheduled protocol
+// only; mac::ProtocolFactory's custom-policy constructor).
+std::shared_ptr<const mac::ProtocolFactory> attach_protocol(const mac::ProtocolSpec& spec,
+                                                            SimulationConfig& config,
+                                                            mac::PolicyMaker custom_policy);
 
 }  // namespace ncsmac::sim
