@@ -1,8 +1,13 @@
-"""ncsmac: the project's MAC machines as GNU Radio blocks (docs/radios.md).
+"""ncsmac: the project's MAC machines and radio stack as GNU Radio blocks (docs/radios.md).
 
-node_mac and gateway_mac wrap a node or the gateway of any protocol of `ncsmac protocols`.
+node_mac and gateway_mac wrap a node or the gateway of any protocol of `ncsmac protocols`;
+phy_tx and phy_rx are the GMSK PHY; channel_mixer is the virtual air at sample level.
 """
 
 from .ncsmac_python import gateway_mac, node_mac
+from .channel_mixer import channel_mixer
+from .phy_rx import phy_rx
+from .phy_tx import phy_tx
+from . import phy_format
 
-__all__ = ["gateway_mac", "node_mac"]
+__all__ = ["channel_mixer", "gateway_mac", "node_mac", "phy_format", "phy_rx", "phy_tx"]

@@ -66,3 +66,44 @@ def wait_until(condition, timeout_s):
             return True
         time.sleep(0.005)
     return condition()
+
+
+def wait_until_settled(count, quiet_s):
+    """Waits until count() has not changed for quiet_s (messages still in flight after a
+    stream ended)."""
+    last = count()
+    while True:
+        time.sleep(quiet_s)
+        now = count()
+        if now == last:
+            return now
+        last = now
+
+
+def beacon_frame(frame_length_slots, slot_us, slot_index, schedule, sequence=0):
+    payload = struct.pack("<HIQH", frame_length_slots, slot_us, slot_index, len(schedule)) + \
+        struct.pack("<%dH" % len(schedule), *schedule)
+    return wire_frame(1, sequence, 0, 0xFFFF, payload)
+
+
+def data_frame(loop, update_sequence, step, state, sequence=0):
+    payload = struct.pack("<HIqB", loop, update_sequence, step, len(state)) + \
+        struct.pack("<%dd" % len(state), *state)
+    return wire_frame(3, sequence, loop, 0, payload)
+
+
+def ack_frame(loop, update_sequence, step, sequence=0):
+    return wire_frame(4, sequence, 0, loop, struct.pack("<HIq", loop, update_sequence, step))
+
+
+def every_frame_type():
+    """One frame of each type and size class of docs/wire-format.md, by name."""
+    return {
+        "beacon_rr_20_slots": beacon_frame(20, 10_000, 40, [1 + k % 4 for k in range(20)]),
+        "beacon_no_schedule": beacon_frame(20, 10_000, 60, []),
+        "poll": poll_frame(3, 0xBEEF),
+        "data_scalar": data_frame(2, 7, 123, [0.5]),
+        "data_pendulum": data_frame(4, 9, -5, [1.0, -2.0, 3.5e-3, float("nan")]),
+        "data_16_states": data_frame(1, 2**32 - 1, 2**40, [k / 3 for k in range(16)]),
+        "ack": ack_frame(4, 9, -5, 0x1234),
+    }

@@ -1,0 +1,69 @@
+"""phy_tx: MAC frames (PDUs) to GMSK bursts, from stock GNU Radio blocks (docs/radios.md).
+
+PDU → protocol_formatter_async (access code + length twice, header_format_default) → preamble
+before the header and tail after the frame (pdu_lambda) → tagged streams → tagged_stream_mux
+→ gmsk_mod → one complex burst PDU per frame on `bursts`, the frame's metadata kept (the MAC
+blocks' `radio`, which the channel mixer reads). With stream_output, the bursts also leave as
+one stream with tx_sob / tx_eob on each burst's first and last sample (pdu_to_stream_c), as a
+USRP sink wants them.
+"""
+
+import numpy as np
+import pmt
+from gnuradio import blocks, digital, gr, pdu
+
+from . import phy_format as fmt
+
+
+class phy_tx(gr.hier_block2):
+    def __init__(self, sample_rate_hz=200e3, samples_per_symbol=4, bt=0.35,
+                 stream_output=False):
+        fmt.check_rates(sample_rate_hz, samples_per_symbol)
+        if not 0 < bt <= 1:
+            raise ValueError("bt: %r; allowed: 0 < bt <= 1" % (bt,))
+        gr.hier_block2.__init__(
+            self, "ncsmac_phy_tx", gr.io_signature(0, 0, 0),
+            gr.io_signature(1, 1, gr.sizeof_gr_complex) if stream_output
+            else gr.io_signature(0, 0, 0))
+        self.sample_rate_hz = sample_rate_hz
+        self.samples_per_symbol = samples_per_symbol
+        self.message_port_register_hier_in("pdus")
+        self.message_port_register_hier_out("bursts")
+
+        preamble = np.frombuffer(fmt.PREAMBLE, np.uint8)
+        tail = np.frombuffer(fmt.TAIL, np.uint8)
+        self.formatter = digital.protocol_formatter_async(
+            digital.header_format_default(fmt.ACCESS_CODE, fmt.ACCESS_CODE_THRESHOLD))
+        # Python blocks stay referenced by the hier block (GNU Radio does not hold them).
+        self.add_preamble = pdu.pdu_lambda(lambda h: np.concatenate([preamble, h]), "UVEC")
+        self.add_tail = pdu.pdu_lambda(lambda p: np.concatenate([p, tail]), "UVEC")
+        header_stream = pdu.pdu_to_tagged_stream(gr.types.byte_t, fmt.LENGTH_TAG)
+        frame_stream = pdu.pdu_to_tagged_stream(gr.types.byte_t, fmt.LENGTH_TAG)
+        mux = blocks.tagged_stream_mux(gr.sizeof_char, fmt.LENGTH_TAG)
+        modulator = digital.gmsk_mod(samples_per_symbol, bt)
+        # gmsk_mod makes 8 · sps samples of each byte; the length tag still counts bytes.
+        scale = blocks.tagged_stream_multiply_length(
+            gr.sizeof_gr_complex, fmt.LENGTH_TAG, 8 * samples_per_symbol)
+        to_pdu = pdu.tagged_stream_to_pdu(gr.types.complex_t, fmt.LENGTH_TAG)
+
+        self.msg_connect(self, "pdus", self.formatter, "in")
+        self.msg_connect(self.formatter, "header", self.add_preamble, "pdu")
+        self.msg_connect(self.formatter, "payload", self.add_tail, "pdu")
+        self.msg_connect(self.add_preamble, "pdu", header_stream, "pdus")
+        self.msg_connect(self.add_tail, "pdu", frame_stream, "pdus")
+        self.connect(header_stream, (mux, 0))
+        self.connect(frame_stream, (mux, 1))
+        self.connect(mux, modulator, scale, to_pdu)
+        self.msg_connect(to_pdu, "pdus", self, "bursts")
+        if stream_output:
+            self.to_stream = pdu.pdu_to_stream_c(pdu.EARLY_BURST_APPEND, 64)
+            self.msg_connect(to_pdu, "pdus", self.to_stream, "pdus")
+            self.connect(self.to_stream, self)
+
+    def post(self, frame, meta=None):
+        """Sends one frame (bytes) as if it had arrived on `pdus` (for tests and scripts: a
+        hier block's own message port cannot be posted to)."""
+        self.formatter.to_basic_block()._post(
+            pmt.intern("in"),
+            pmt.cons(meta if meta is not None else pmt.make_dict(),
+                     pmt.init_u8vector(len(frame), list(frame))))
