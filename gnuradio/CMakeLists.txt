@@ -37,14 +37,14 @@ target_link_libraries(ncsmac_python PRIVATE gnuradio-ncsmac)
 set_target_properties(ncsmac_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${python_dir}/gnuradio/ncsmac)
 # The Python blocks (PHY, channel mixer) beside the bindings: copied at configure time.
-foreach(module __init__ channel_mixer phy_format phy_rx phy_tx)
+foreach(module __init__ air_trial channel_mixer phy_format phy_rx phy_tx)
   configure_file(python/ncsmac/${module}.py ${python_dir}/gnuradio/ncsmac/${module}.py COPYONLY)
 endforeach()
 
 if(NCSMAC_TESTS)
   # GNU Radio's Python is Debian's /usr/bin/python3 (another python3 may come first on PATH);
   # info-level logging, as Debian's default is debug.
-  foreach(qa qa_node_mac qa_gateway_mac qa_mac_loop qa_grc_blocks qa_phy)
+  foreach(qa qa_node_mac qa_gateway_mac qa_mac_loop qa_grc_blocks qa_phy qa_channel_mixer)
     add_test(NAME gnuradio.${qa}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/ncsmac/${qa}.py)
     set_tests_properties(gnuradio.${qa} PROPERTIES TIMEOUT 60

@@ -8,6 +8,6 @@ from .ncsmac_python import gateway_mac, node_mac
 from .channel_mixer import channel_mixer
 from .phy_rx import phy_rx
 from .phy_tx import phy_tx
-from . import phy_format
+from . import air_trial, phy_format
 
-__all__ = ["channel_mixer", "gateway_mac", "node_mac", "phy_format", "phy_rx", "phy_tx"]
+__all__ = ["air_trial", "channel_mixer", "gateway_mac", "node_mac", "phy_format", "phy_rx", "phy_tx"]

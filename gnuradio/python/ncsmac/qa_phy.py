@@ -84,6 +84,26 @@ class PhyTest(unittest.TestCase):
         self.assertEqual(received, expected)
         self.assertEqual(rx.crc_failed(), 0)
 
+    def test_stream_output_tags_each_burst_for_a_usrp_sink(self):
+        frames = [qa.poll_frame(1), qa.ack_frame(2, 5, 6)]
+        tb = gr.top_block()
+        tx = ncsmac.phy_tx(SAMPLE_RATE_HZ, SPS, stream_output=True)
+        sink = blocks.vector_sink_c()
+        tb.connect(tx, sink)
+        tb.start()
+        for frame in frames:
+            tx.post(frame)
+        total = sum(ncsmac.phy_format.burst_samples(len(f), SPS) for f in frames)
+        self.assertTrue(qa.wait_until(lambda: len(sink.data()) >= total, 10))
+        tb.stop()
+        tb.wait()
+        self.assertEqual(len(sink.data()), total)
+        tags = sorted((t.offset, pmt.symbol_to_string(t.key)) for t in sink.tags()
+                      if pmt.symbol_to_string(t.key) in ("tx_sob", "tx_eob"))
+        first = ncsmac.phy_format.burst_samples(len(frames[0]), SPS)
+        self.assertEqual(tags, [(0, "tx_sob"), (first - 1, "tx_eob"),
+                                (first, "tx_sob"), (total - 1, "tx_eob")])
+
     def test_other_samples_per_symbol(self):
         frames = [qa.poll_frame(1), qa.data_frame(1, 0, 0, [1.0])]
         bursts = make_bursts(frames, sps=8)

@@ -1,0 +1,118 @@
+#!/usr/bin/env python3
+"""channel_mixer with phy_tx/phy_rx: collisions and capture happen in the signal. Two data
+frames from two nodes reach the gateway (radio 0): apart, both are decoded; overlapping at
+equal power, both are lost; one 10 dB stronger that starts first is captured. Malformed
+messages are counted, a transmitting radio hears nothing, bad parameters name themselves.
+
+Offline (air_trial: bursts placed at chosen samples, fixed seeds), so each case is the same
+signal at every run. Each case repeats 8 times with fresh carrier phases and noise; the
+outcome asserted held in 40 of 40 trials when measured (tools/radio/capture_sweep.py gives
+the whole table, docs/calibration.md), so a PHY or mixer change that moves it fails here.
+"""
+
+import os
+import sys
+import unittest
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import pmt  # noqa: E402
+from gnuradio import blocks, gr  # noqa: E402
+from gnuradio import ncsmac  # noqa: E402
+
+import qa_support as qa  # noqa: E402
+
+TRIALS = 8
+GATEWAY, NODE_A, NODE_B = 0, 1, 2
+
+
+def frames_of(loop):
+    return [qa.data_frame(loop, k, k, [float(k), 2.0, 3.0, 4.0]) for k in range(TRIALS)]
+
+
+A_FRAMES, B_FRAMES = frames_of(NODE_A), frames_of(NODE_B)
+BURSTS = ncsmac.air_trial.modulate(A_FRAMES + B_FRAMES)
+A_BURSTS, B_BURSTS = BURSTS[:TRIALS], BURSTS[TRIALS:]
+BURST = len(BURSTS[0])
+
+
+def gateway_hears(b_offset, b_gain_db, a_gain_db=0.0):
+    """A at the start of each trial, B b_offset samples later; what radio 0 decodes."""
+    gains = np.full((3, 3), -200.0)
+    gains[NODE_A, GATEWAY] = a_gain_db
+    gains[NODE_B, GATEWAY] = b_gain_db
+    spacing = 3 * BURST + 2000
+    placements = []
+    for k in range(TRIALS):
+        placements.append((NODE_A, A_BURSTS[k], 1000 + k * spacing))
+        placements.append((NODE_B, B_BURSTS[k], 1000 + k * spacing + b_offset))
+    result = ncsmac.air_trial.receive(3, placements, 1000 + TRIALS * spacing, [GATEWAY],
+                                      gain_db=gains, noise_amplitude=0.05, seed=4)
+    frames, _ = result[GATEWAY]
+    return sum(f in frames for f in A_FRAMES), sum(f in frames for f in B_FRAMES)
+
+
+class ChannelMixerTest(unittest.TestCase):
+    def test_bursts_apart_are_both_delivered(self):
+        self.assertEqual(gateway_hears(BURST + 200, 0.0), (TRIALS, TRIALS))
+
+    def test_equal_power_overlap_loses_both(self):
+        for offset in (0, BURST // 4, BURST // 2):
+            self.assertEqual(gateway_hears(offset, 0.0), (0, 0), offset)
+
+    def test_ten_db_stronger_frame_that_starts_first_is_captured(self):
+        # Overlaps of 1, 1/2 and 1/4 of a burst; with the weaker frame's start within the
+        # stronger one's header (overlap 0.75..0.95) capture at 10 dB is less sure (72..95 %
+        # measured, docs/calibration.md), so those are the sweep's to show, not a test's.
+        for offset in (0, BURST // 2, 3 * BURST // 4):
+            self.assertEqual(gateway_hears(offset, -10.0), (TRIALS, 0), offset)
+
+    def test_a_transmitting_radio_hears_nothing(self):
+        # Node 1 sends while node 2's burst is on the air: node 1 decodes nothing of it
+        # (half duplex), the gateway decodes neither (they overlap), node 2 decodes nothing
+        # of node 1 either; alone, node 2's burst reaches node 1.
+        frames = [qa.poll_frame(1), qa.poll_frame(2), qa.poll_frame(3)]
+        bursts = ncsmac.air_trial.modulate(frames)
+        placements = [(2, bursts[1], 500), (1, bursts[0], 600), (2, bursts[2], 8000)]
+        result = ncsmac.air_trial.receive(3, placements, 12000, [0, 1, 2])
+        self.assertEqual(result[1][0], [frames[2]])
+        self.assertEqual(result[2][0], [])
+        self.assertEqual(result[0][0], [frames[2]])
+
+    def test_malformed_messages_are_counted(self):
+        tb = gr.top_block()
+        mixer = ncsmac.channel_mixer(3, length_samples=20000)
+        for k in range(3):
+            tb.connect((mixer, k), blocks.null_sink(gr.sizeof_gr_complex))
+        port = pmt.intern("bursts")
+        radio = pmt.dict_add(pmt.make_dict(), pmt.intern("radio"), pmt.from_long(1))
+        wrong_radio = pmt.dict_add(pmt.make_dict(), pmt.intern("radio"), pmt.from_long(7))
+        bad = [pmt.intern("nonsense"), pmt.cons(pmt.make_dict(), pmt.init_c32vector(1, [1j])),
+               pmt.cons(radio, pmt.init_u8vector(2, [1, 2])),
+               pmt.cons(wrong_radio, pmt.init_c32vector(1, [1j])),
+               pmt.cons(radio, pmt.init_c32vector(0, []))]
+        for message in bad:
+            mixer.to_basic_block()._post(port, message)
+        mixer.to_basic_block()._post(port, pmt.cons(radio, pmt.init_c32vector(2, [1, 1j])))
+        tb.start()
+        qa.wait_until(lambda: mixer.counts()["malformed"] + mixer.counts()["bursts"] == 6, 5)
+        tb.stop()
+        tb.wait()
+        self.assertEqual(mixer.counts()["malformed"], 5)
+        self.assertEqual(mixer.counts()["bursts"], 1)
+
+    def test_bad_parameters_name_themselves(self):
+        with self.assertRaisesRegex(ValueError, "radio_count: 1; allowed"):
+            ncsmac.channel_mixer(1)
+        with self.assertRaisesRegex(ValueError, r"gain_db: shape \(2, 2\); allowed"):
+            ncsmac.channel_mixer(3, gain_db=[[0, 0], [0, 0]])
+        with self.assertRaisesRegex(ValueError, "delay_samples: allowed"):
+            ncsmac.channel_mixer(3, delay_samples=-1)
+        with self.assertRaisesRegex(ValueError, "noise_amplitude: allowed"):
+            ncsmac.channel_mixer(3, noise_amplitude=[0.1, -1, 0])
+
+
+if __name__ == "__main__":
+    unittest.main()
