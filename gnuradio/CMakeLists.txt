@@ -44,12 +44,12 @@ endforeach()
 if(NCSMAC_TESTS)
   # GNU Radio's Python is Debian's /usr/bin/python3 (another python3 may come first on PATH);
   # info-level logging, as Debian's default is debug.
-  foreach(qa qa_node_mac qa_gateway_mac qa_mac_loop qa_grc_blocks qa_phy qa_channel_mixer)
+  foreach(qa qa_node_mac qa_gateway_mac qa_mac_loop qa_grc_blocks qa_phy qa_channel_mixer qa_flowgraphs)
     add_test(NAME gnuradio.${qa}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/ncsmac/${qa}.py)
     set_tests_properties(gnuradio.${qa} PROPERTIES TIMEOUT 60
       ENVIRONMENT "PYTHONPATH=${python_dir};GR_CONF_LOG_LOG_LEVEL=info")
   endforeach()
   # Real time with a margin per assertion: alone, so that other tests do not eat its slots.
-  set_tests_properties(gnuradio.qa_mac_loop PROPERTIES RUN_SERIAL TRUE)
+  set_tests_properties(gnuradio.qa_mac_loop gnuradio.qa_flowgraphs PROPERTIES RUN_SERIAL TRUE)
 endif()

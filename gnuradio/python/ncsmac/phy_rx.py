@@ -5,7 +5,8 @@ low-pass channel filter (gmsk_demod has none) → gmsk_demod (quadrature demodul
 clock recovery, slicer) → correlate_access_code_bb_ts (access code, then the length twice)
 → repack to bytes → tagged_stream_to_pdu → crc_check with the wire format's CRC-16/KERMIT.
 Frames whose CRC holds leave on `pdus` (the whole frame, CRC included, as the MAC blocks'
-phy_in takes it); the others are counted in `crc_failed()` and leave on `failed`.
+phy_in takes it); the others are counted in `crc_failed()` and leave on `failed`; every header found
+counts in `headers_found()`.
 """
 
 import threading
@@ -54,15 +55,23 @@ class phy_rx(gr.hier_block2):
         to_bytes = blocks.repack_bits_bb(1, 8, fmt.LENGTH_TAG, False, gr.GR_MSB_FIRST)
         to_pdu = pdu.tagged_stream_to_pdu(gr.types.byte_t, fmt.LENGTH_TAG)
         crc = digital.crc_check(discard_crc=False, skip_header_bytes=0, **fmt.CRC_ARGS)
+        self.found = pdu_counter()
         self.passed = pdu_counter()
         self.failed = pdu_counter()
 
         self.connect(self, channel_filter, demodulator, correlator, to_bytes, to_pdu)
         self.msg_connect(to_pdu, "pdus", crc, "in")
+        self.msg_connect(to_pdu, "pdus", self.found, "in")
         self.msg_connect(crc, "ok", self, "pdus")
         self.msg_connect(crc, "fail", self, "failed")
         self.msg_connect(crc, "ok", self.passed, "in")
         self.msg_connect(crc, "fail", self.failed, "in")
+
+    def headers_found(self):
+        """Access codes found with a valid length header: frames attempted (crc_check drops
+        those shorter than the CRC itself without a message, so failed ones may be fewer
+        than found − passed)."""
+        return self.found.count()
 
     def frames_passed(self):
         return self.passed.count()

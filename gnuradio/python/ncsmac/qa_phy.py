@@ -121,6 +121,7 @@ class PhyTest(unittest.TestCase):
             # A header found by chance yields a frame whose CRC fails (counted); a pass
             # needs 64 access-code bits within 4 errors, equal lengths and a 16-bit CRC.
             self.assertEqual(rx.frames_passed(), 0)
+            self.assertGreaterEqual(rx.headers_found(), rx.crc_failed())
 
     def test_airtime(self):
         # 18 bytes of framing (preamble 4, access code 8, length twice 4, tail 2)
