@@ -29,7 +29,7 @@ class virtual_air(gr.top_block):
                  sample_period_ms=10.0, seed=1, repetition=0, epoch_steady_ns=0,
                  sample_rate_hz=1e6, samples_per_symbol=4, uplink_gain_db=None,
                  noise_amplitude=0.05, udp_base_port=0, udp_address="127.0.0.1",
-                 stats_period_s=0.0):
+                 stats_period_s=0.0, chunk_s=0.002):
         gr.top_block.__init__(self, "ncsmac_virtual_air", catch_exceptions=True)
         n = loop_count
         self.gateway = ncsmac.gateway_mac(protocol, options, n, list(loop_classes),
@@ -45,7 +45,7 @@ class virtual_air(gr.top_block):
             gains[1:, 0] = uplink_gain_db
         self.mixer = ncsmac.channel_mixer(n + 1, gain_db=gains, noise_amplitude=noise_amplitude,
                                           seed=seed, sample_rate_hz=sample_rate_hz,
-                                          realtime=True)
+                                          realtime=True, chunk_s=chunk_s)
         self.tx = [ncsmac.phy_tx(sample_rate_hz, samples_per_symbol) for _ in range(n + 1)]
         self.rx = [ncsmac.phy_rx(sample_rate_hz, samples_per_symbol) for _ in range(n + 1)]
         macs = [self.gateway] + self.nodes

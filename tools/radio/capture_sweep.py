@@ -6,10 +6,11 @@ survives iff it is ≥ 6 dB stronger and starts first or within the other's prea
 else survives an overlap). Prints a Markdown table (docs/calibration.md, "Capture").
 
     PYTHONPATH=build/release/gnuradio/python GR_CONF_LOG_LOG_LEVEL=info \\
-        /usr/bin/python3 tools/radio/capture_sweep.py [--trials 40] [--seed 1]
+        /usr/bin/python3 tools/radio/capture_sweep.py [--trials 40] [--seed 1] \\
+        [--sample-rate-hz 200e3] [--samples-per-symbol 4]
 
 Both frames are 4-state data frames (59 bytes, 77 with the PHY's framing: 12.3 ms at 200 kS/s
-and 4 samples per symbol). `overlap` is the fraction of a frame's airtime both are on the air;
+and 4 samples per symbol, by default). `overlap` is the fraction of a frame's airtime both are on the air;
 the later frame starts (1 − overlap) of a burst after the earlier. Each cell is `--trials`
 pairs with fresh carrier phases and noise (amplitude 0.05 against the stronger frame's 1:
 26 dB SNR, so losses are the collision's, not the noise's).
@@ -38,9 +39,9 @@ def frames(loop, count, tag):
     return [qa.data_frame(loop, tag * 100000 + k, k, [1.0, 2.0, 3.0, 4.0]) for k in range(count)]
 
 
-def cell(diff_db, overlap, stronger_first, trials, seed, tag):
+def cell(diff_db, overlap, stronger_first, trials, seed, tag, rate_hz, sps):
     strong, weak = frames(1, trials, tag), frames(2, trials, tag)
-    bursts = ncsmac.air_trial.modulate(strong + weak)
+    bursts = ncsmac.air_trial.modulate(strong + weak, rate_hz, sps)
     length = len(bursts[0])
     offset = int(round((1.0 - overlap) * length))
     gains = np.full((3, 3), -200.0)
@@ -54,7 +55,8 @@ def cell(diff_db, overlap, stronger_first, trials, seed, tag):
             first, second = second, first
         placements += [(first[0], first[1], base), (second[0], second[1], base + offset)]
     result = ncsmac.air_trial.receive(3, placements, 1000 + trials * spacing, [0],
-                                      gain_db=gains, noise_amplitude=0.05, seed=seed)
+                                      gain_db=gains, noise_amplitude=0.05, seed=seed,
+                                      sample_rate_hz=rate_hz, samples_per_symbol=sps)
     got = set(result[0][0])
     return (sum(f in got for f in strong) / trials, sum(f in got for f in weak) / trials,
             offset, length)
@@ -71,8 +73,11 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=40)
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--sample-rate-hz", type=float, default=200e3)
+    parser.add_argument("--samples-per-symbol", type=int, default=4)
     args = parser.parse_args()
-    preamble = int(round(ncsmac.phy_format.preamble_s(200e3, 4) * 200e3))
+    rate, sps = args.sample_rate_hz, args.samples_per_symbol
+    preamble = int(round(ncsmac.phy_format.preamble_s(rate, sps) * rate))
     print("| stronger starts | overlap | ΔP (dB) | stronger delivered | weaker delivered "
           "| medium (stronger, weaker) |")
     print("|---|---:|---:|---:|---:|---|")
@@ -82,7 +87,7 @@ def main():
             for diff in DIFFS_DB:
                 tag += 1
                 s, w, offset, _ = cell(diff, overlap, stronger_first, args.trials,
-                                       args.seed + tag, tag)
+                                       args.seed + tag, tag, rate, sps)
                 ms, mw = medium_rule(diff, offset, stronger_first, preamble)
                 print("| %s | %.2f | %d | %.2f | %.2f | %.0f, %.0f |" % (
                     "first" if stronger_first else "second", overlap, diff, s, w, ms, mw),

@@ -15,10 +15,11 @@ produces samples no faster than the wall clock (as a radio does), in chunks of a
 chunk_s; without it, as fast as the flowgraph takes them, and length_samples ends the stream
 (for measurements and tests that place their bursts with `start_sample` or schedule()).
 
-Python with numpy rather than C++: a work call costs one noise draw and one add per burst
-per receiver, all vectorised; at the PHY's 200 kS/s and 17 receivers this is a few per cent
-of one core (bench/radio_nodes.py measures it), while the receivers' demodulators (C++ GNU
-Radio blocks) take the rest.
+Python with numpy rather than C++: a work call costs, per receiver, one copy of noise from a
+table and one add per burst on the air, all vectorised, and the Python overhead per call is
+paid once per chunk, not per sample. Measured (load average 19, shared machine): 16 radios
+at 1 MS/s take 0.27 CPU s per second of air, while each receiver's phy_rx (C++ blocks) takes
+0.08–0.12: the mixer is not what limits the node count, so a C++ port would buy little.
 """
 
 import threading
@@ -27,6 +28,18 @@ import time
 import numpy as np
 import pmt
 from gnuradio import gr
+
+
+NOISE_TABLE = 1 << 20  # complex samples: 8 MiB, 1 s at 1 MS/s
+NOISE_BLOCK = 4096
+
+
+def _mix64(x):
+    """SplitMix64's finaliser: a 64-bit hash."""
+    x = (x + 0x9E3779B97F4A7C15) & 0xFFFFFFFFFFFFFFFF
+    x = ((x ^ (x >> 30)) * 0xBF58476D1CE4E5B9) & 0xFFFFFFFFFFFFFFFF
+    x = ((x ^ (x >> 27)) * 0x94D049BB133111EB) & 0xFFFFFFFFFFFFFFFF
+    return x ^ (x >> 31)
 
 
 def _matrix(name, value, size, default):
@@ -65,11 +78,16 @@ class channel_mixer(gr.sync_block):
         self.delay = delay.astype(np.int64)
         # The noise's standard deviation per complex sample (half in I, half in Q).
         self.noise_std = noise / np.sqrt(2.0)
-        # One generator per receiver for its noise (its stream then does not depend on how
-        # the scheduler cuts it into work calls) and one for the bursts' carrier phases.
-        seeds = np.random.SeedSequence(seed).spawn(radio_count + 1)
-        self.noise_rng = [np.random.default_rng(s) for s in seeds[:radio_count]]
-        self.phase_rng = np.random.default_rng(seeds[radio_count])
+        # Noise: one table of Gaussian samples, read by each receiver in blocks of
+        # NOISE_BLOCK samples from an offset that is a hash of (seed, receiver, block index),
+        # so a receiver's noise is a function of the absolute sample index alone (whatever
+        # sizes the scheduler's work calls have) and costs a copy, not a draw, per sample.
+        seeds = np.random.SeedSequence(seed)
+        table_rng, phase_rng = [np.random.default_rng(s) for s in seeds.spawn(2)]
+        self.noise_table = table_rng.standard_normal(2 * NOISE_TABLE, dtype=np.float32).view(
+            np.complex64)
+        self.noise_key = int(seeds.generate_state(1, np.uint64)[0])
+        self.phase_rng = phase_rng
         self.sample_rate_hz = float(sample_rate_hz)
         self.realtime = realtime
         self.length_samples = int(length_samples)
@@ -81,6 +99,8 @@ class channel_mixer(gr.sync_block):
         self.bursts = 0
         self.malformed = 0
         self.started_s = None
+        self.lag_s = 0.0
+        self.max_lag_s = 0.0
         self.message_port_register_in(pmt.intern("bursts"))
         self.set_msg_handler(pmt.intern("bursts"), self._handle_burst)
 
@@ -153,13 +173,27 @@ class channel_mixer(gr.sync_block):
                         deaf.append((start, stop))
                 self.deaf[receiver] = deaf
                 if self.noise_std[receiver] > 0:
-                    noise = self.noise_rng[receiver].standard_normal(2 * n, dtype=np.float32)
-                    out[:n] += noise.view(np.complex64) * np.float32(self.noise_std[receiver])
+                    self._add_noise(receiver, out, first, end)
             self.produced = end
+            if self.realtime:
+                self.lag_s = time.monotonic() - self.started_s - end / self.sample_rate_hz
+                self.max_lag_s = max(self.max_lag_s, self.lag_s)
         return n
 
+    def _add_noise(self, receiver, out, first, end):
+        std = np.float32(self.noise_std[receiver])
+        position = first
+        while position < end:
+            block = position // NOISE_BLOCK
+            stop = min(end, (block + 1) * NOISE_BLOCK)
+            offset = _mix64(self.noise_key ^ (receiver << 40) ^ block) % (NOISE_TABLE - NOISE_BLOCK)
+            offset += position - block * NOISE_BLOCK
+            out[position - first:stop - first] += self.noise_table[offset:offset + stop - position] * std
+            position = stop
+
     def counts(self):
-        """Bursts taken, malformed messages dropped and samples produced per receiver."""
+        """Bursts taken, malformed messages dropped, samples produced per receiver and, in
+        real time, how far the output lags the wall clock (s) now and at most."""
         with self.lock:
             return {"bursts": self.bursts, "malformed": self.malformed,
-                    "samples": self.produced}
+                    "samples": self.produced, "lag_s": self.lag_s, "max_lag_s": self.max_lag_s}
