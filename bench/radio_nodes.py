@@ -9,7 +9,7 @@ at the end (a flowgraph that cannot keep up falls further behind every second). 
 the updates the gateway delivered against RR's ideal.
 
     PYTHONPATH=build/release/gnuradio/python GR_CONF_LOG_LOG_LEVEL=info \\
-        /usr/bin/python3 bench/radio_nodes.py --loops 2 4 8 15 [--sample-rate-hz 1e6] [--duration-s 4]
+        /usr/bin/python3 bench/radio_nodes.py --loops 2 4 8 15 [--sample-rate-hz 500e3] [--samples-per-symbol 2] [--duration-s 4] [--offline]
 
 Record the load average with every figure: the machine is shared.
 """
@@ -79,8 +79,8 @@ def cpu_per_air_second(loops, sample_rate_hz, samples_per_symbol, air_s=2.0):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--loops", type=int, nargs="+", default=[2, 4, 8, 15])
-    parser.add_argument("--sample-rate-hz", type=float, default=1e6)
-    parser.add_argument("--samples-per-symbol", type=int, default=4)
+    parser.add_argument("--sample-rate-hz", type=float, default=500e3)
+    parser.add_argument("--samples-per-symbol", type=int, default=2)
     parser.add_argument("--duration-s", type=float, default=4.0)
     parser.add_argument("--chunk-s", type=float, default=0.002,
                         help="the mixer's real-time step: larger costs fewer wakeups")

@@ -6,6 +6,10 @@ headless (docs/radios.md, "Flowgraphs").
     gateway_mac ─phy_out→ phy_tx 0 ─bursts→ channel_mixer ──┤
                                                             └→ phy_rx 0 → gateway_mac phy_in
 
+The PHY runs at 500 kS/s and 2 samples per symbol by default: 250 kbit/s, the simulator's
+bit rate, so that a data frame (2.5 ms) fits a 10 ms slot as in the paper, at the lowest
+sample rate that gives it (CPU per receiver grows with the rate: bench/radio_nodes.py).
+
 The plants and controllers attach by UDP as in the testbed (docs/testbed.md): loop i's node
 takes the plant's `sample` datagrams on udp_base_port + 1 + i (a socket_pdu UDP server) and the
 gateway sends loop i's `update` datagrams to udp_base_port + 1 + 2N + i; with udp_base_port 0
@@ -27,7 +31,7 @@ from gnuradio import ncsmac
 class virtual_air(gr.top_block):
     def __init__(self, protocol="round_robin", options="", loop_count=4, loop_classes=("easy",),
                  sample_period_ms=10.0, seed=1, repetition=0, epoch_steady_ns=0,
-                 sample_rate_hz=1e6, samples_per_symbol=4, uplink_gain_db=None,
+                 sample_rate_hz=500e3, samples_per_symbol=2, uplink_gain_db=None,
                  noise_amplitude=0.05, udp_base_port=0, udp_address="127.0.0.1",
                  stats_period_s=0.0, chunk_s=0.002):
         gr.top_block.__init__(self, "ncsmac_virtual_air", catch_exceptions=True)
@@ -89,8 +93,8 @@ def main():
     parser.add_argument("--options", default="")
     parser.add_argument("--loops", type=int, default=4)
     parser.add_argument("--loop-class", action="append", default=None)
-    parser.add_argument("--sample-rate-hz", type=float, default=1e6)
-    parser.add_argument("--samples-per-symbol", type=int, default=4)
+    parser.add_argument("--sample-rate-hz", type=float, default=500e3)
+    parser.add_argument("--samples-per-symbol", type=int, default=2)
     parser.add_argument("--udp-base-port", type=int, default=0)
     parser.add_argument("--duration-s", type=float, default=0.0, help="0: until Ctrl-C")
     parser.add_argument("--stats-period-s", type=float, default=1.0)
