@@ -91,16 +91,19 @@ class PhyTest(unittest.TestCase):
         sink = blocks.vector_sink_c()
         tb.connect(tx, sink)
         tb.start()
-        for frame in frames:
-            tx.post(frame)
+        # A frame that arrives while the previous burst is still queued joins it (one USRP
+        # burst, pdu_to_stream's EARLY_BURST_APPEND), so the second waits for the first.
+        first = ncsmac.phy_format.burst_samples(len(frames[0]), SPS)
         total = sum(ncsmac.phy_format.burst_samples(len(f), SPS) for f in frames)
+        tx.post(frames[0])
+        self.assertTrue(qa.wait_until(lambda: len(sink.data()) >= first, 10))
+        tx.post(frames[1])
         self.assertTrue(qa.wait_until(lambda: len(sink.data()) >= total, 10))
         tb.stop()
         tb.wait()
         self.assertEqual(len(sink.data()), total)
         tags = sorted((t.offset, pmt.symbol_to_string(t.key)) for t in sink.tags()
                       if pmt.symbol_to_string(t.key) in ("tx_sob", "tx_eob"))
-        first = ncsmac.phy_format.burst_samples(len(frames[0]), SPS)
         self.assertEqual(tags, [(0, "tx_sob"), (first - 1, "tx_eob"),
                                 (first, "tx_sob"), (total - 1, "tx_eob")])
 
