@@ -11,7 +11,6 @@
         gnuradio/flowgraphs/usrp_gateway.py --loops 4 --serial 31YYYYY --controller-base-port 47009
 """
 
-import argparse
 import os
 import sys
 
@@ -21,7 +20,7 @@ from gnuradio import ncsmac
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from usrp_front_end import connect_front_end, front_end  # noqa: E402
-from usrp_node import run  # noqa: E402
+from flowgraph_cli import epoch, mac_arguments, radio_arguments, run  # noqa: E402
 
 
 class usrp_gateway(gr.top_block):
@@ -54,28 +53,16 @@ class usrp_gateway(gr.top_block):
 
 
 def main():
-    parser = argparse.ArgumentParser(description="the gateway MAC on a USRP")
-    parser.add_argument("--protocol", default="round_robin")
-    parser.add_argument("--options", default="")
-    parser.add_argument("--loops", type=int, default=4)
+    parser = radio_arguments(mac_arguments("the gateway MAC on a USRP"))
     parser.add_argument("--loop-class", action="append", default=None)
-    parser.add_argument("--uplink-freq-hz", type=float, default=2.47e9)
-    parser.add_argument("--downlink-freq-hz", type=float, default=2.48e9)
-    parser.add_argument("--tx-gain-db", type=float, default=60.0)
-    parser.add_argument("--rx-gain-db", type=float, default=40.0)
-    parser.add_argument("--serial", default="")
-    parser.add_argument("--sample-rate-hz", type=float, default=1e6)
-    parser.add_argument("--controller-base-port", type=int, default=0)
-    parser.add_argument("--epoch-steady-ns", type=int, default=0)
-    parser.add_argument("--duration-s", type=float, default=0.0, help="0: until Ctrl-C")
-    parser.add_argument("--dry-run", action="store_true")
+    parser.add_argument("--controller-base-port", type=int, default=0,
+                        help="loop i's updates go to this + i")
     args = parser.parse_args()
     tb = usrp_gateway(args.protocol, args.options, args.loops, args.loop_class or ["easy"],
                       args.uplink_freq_hz, args.downlink_freq_hz, args.tx_gain_db,
                       args.rx_gain_db, args.serial, args.sample_rate_hz,
                       controller_base_port=args.controller_base_port,
-                      epoch_steady_ns=args.epoch_steady_ns, stats_period_s=1.0,
-                      dry_run=args.dry_run)
+                      epoch_steady_ns=epoch(args), stats_period_s=1.0, dry_run=args.dry_run)
     run(tb, args.duration_s)
 
 

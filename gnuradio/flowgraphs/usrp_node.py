@@ -12,15 +12,14 @@ the uplink frequency and listens on the downlink (the paper's lab: 2.47 and 2.48
         gnuradio/flowgraphs/usrp_node.py --loop 1 --loops 4 --serial 31XXXXX --app-port 47002
 """
 
-import argparse
 import os
 import sys
-import time
 
 from gnuradio import gr, network
 from gnuradio import ncsmac
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from flowgraph_cli import epoch, mac_arguments, radio_arguments, run  # noqa: E402
 from usrp_front_end import connect_front_end, front_end  # noqa: E402
 
 
@@ -47,39 +46,15 @@ class usrp_node(gr.top_block):
 
 
 def main():
-    parser = argparse.ArgumentParser(description="loop i's node MAC on a USRP")
-    parser.add_argument("--protocol", default="round_robin")
-    parser.add_argument("--options", default="")
-    parser.add_argument("--loops", type=int, default=4)
+    parser = radio_arguments(mac_arguments("loop i's node MAC on a USRP"))
     parser.add_argument("--loop", type=int, default=1)
-    parser.add_argument("--uplink-freq-hz", type=float, default=2.47e9)
-    parser.add_argument("--downlink-freq-hz", type=float, default=2.48e9)
-    parser.add_argument("--tx-gain-db", type=float, default=60.0)
-    parser.add_argument("--rx-gain-db", type=float, default=40.0)
-    parser.add_argument("--serial", default="")
-    parser.add_argument("--sample-rate-hz", type=float, default=1e6)
-    parser.add_argument("--app-port", type=int, default=0)
-    parser.add_argument("--epoch-steady-ns", type=int, default=0)
-    parser.add_argument("--duration-s", type=float, default=0.0, help="0: until Ctrl-C")
-    parser.add_argument("--dry-run", action="store_true")
+    parser.add_argument("--app-port", type=int, default=0, help="the plant's datagrams")
     args = parser.parse_args()
     tb = usrp_node(args.protocol, args.options, args.loops, args.loop, args.uplink_freq_hz,
                    args.downlink_freq_hz, args.tx_gain_db, args.rx_gain_db, args.serial,
-                   args.sample_rate_hz, app_port=args.app_port,
-                   epoch_steady_ns=args.epoch_steady_ns, stats_period_s=1.0,
-                   dry_run=args.dry_run)
+                   args.sample_rate_hz, app_port=args.app_port, epoch_steady_ns=epoch(args),
+                   stats_period_s=1.0, dry_run=args.dry_run)
     run(tb, args.duration_s)
-
-
-def run(tb, duration_s):
-    """Runs a flowgraph for duration_s (0: until Ctrl-C) and stops it."""
-    tb.start()
-    try:
-        time.sleep(duration_s) if duration_s > 0 else tb.wait()
-    except KeyboardInterrupt:
-        pass
-    tb.stop()
-    tb.wait()
 
 
 if __name__ == "__main__":

@@ -19,13 +19,16 @@ nothing is bound and a script posts samples with post_sample() and reads app_out
         gnuradio/flowgraphs/virtual_air.py --protocol round_robin --loops 4 --udp-base-port 47000
 """
 
-import argparse
-import time
+import os
+import sys
 
 import numpy as np
 import pmt
 from gnuradio import blocks, gr, network, pdu
 from gnuradio import ncsmac
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from flowgraph_cli import epoch, mac_arguments, run  # noqa: E402
 
 
 class virtual_air(gr.top_block):
@@ -88,33 +91,18 @@ class virtual_air(gr.top_block):
 
 
 def main():
-    parser = argparse.ArgumentParser(description="N nodes and a gateway over the channel mixer")
-    parser.add_argument("--protocol", default="round_robin")
-    parser.add_argument("--options", default="")
-    parser.add_argument("--loops", type=int, default=4)
+    parser = mac_arguments("N nodes and a gateway over the channel mixer")
     parser.add_argument("--loop-class", action="append", default=None)
     parser.add_argument("--sample-rate-hz", type=float, default=500e3)
     parser.add_argument("--samples-per-symbol", type=int, default=2)
     parser.add_argument("--udp-base-port", type=int, default=0)
-    parser.add_argument("--duration-s", type=float, default=0.0, help="0: until Ctrl-C")
     parser.add_argument("--stats-period-s", type=float, default=1.0)
     args = parser.parse_args()
     tb = virtual_air(args.protocol, args.options, args.loops, args.loop_class or ["easy"],
-                     epoch_steady_ns=time.monotonic_ns() + 300_000_000,
-                     sample_rate_hz=args.sample_rate_hz,
+                     epoch_steady_ns=epoch(args), sample_rate_hz=args.sample_rate_hz,
                      samples_per_symbol=args.samples_per_symbol,
                      udp_base_port=args.udp_base_port, stats_period_s=args.stats_period_s)
-    tb.start()
-    try:
-        if args.duration_s > 0:
-            time.sleep(args.duration_s)
-        else:
-            while True:
-                time.sleep(1)
-    except KeyboardInterrupt:
-        pass
-    tb.stop()
-    tb.wait()
+    run(tb, args.duration_s)
 
 
 if __name__ == "__main__":
