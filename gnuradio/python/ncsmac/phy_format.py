@@ -25,6 +25,9 @@ OVERHEAD_BYTES = len(PREAMBLE) + HEADER_BYTES + len(TAIL)
 # a given position with probability sum_{k≤4} C(64,k)/2^64 ≈ 4e-14.
 ACCESS_CODE_THRESHOLD = 4
 LENGTH_TAG = "packet_len"
+# correlate_access_code_bb_ts reads 12 bits of the length field: the longest frame it takes.
+# The wire format's longest (a 1024-slot beacon) is 2076 bytes.
+MAX_FRAME_BYTES = 4095
 # The wire format's CRC (CRC-16/KERMIT): polynomial 0x1021, init 0, reflected in and out, no
 # final xor, stored little-endian.
 CRC_ARGS = dict(num_bits=16, poly=0x1021, initial_value=0, final_xor=0,

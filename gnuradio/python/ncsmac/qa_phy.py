@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """phy_tx and phy_rx back to back: every frame type of the wire format, as bursts separated by
 silence and buried in noise, comes out of the receiver byte for byte with its CRC; noise
-alone decodes nothing and is counted, never raised; the airtime is the one phy_format states.
+alone decodes nothing and is counted, never raised; malformed messages to the transmitter are
+counted and dropped; the airtime is the one phy_format states.
 
 Bursts are made by phy_tx in one flowgraph, then laid into a sample array (numpy, fixed
 seed) that a vector source plays into phy_rx in another, so the signal is the same at every
@@ -106,6 +107,25 @@ class PhyTest(unittest.TestCase):
                       if pmt.symbol_to_string(t.key) in ("tx_sob", "tx_eob"))
         self.assertEqual(tags, [(0, "tx_sob"), (first - 1, "tx_eob"),
                                 (first, "tx_sob"), (total - 1, "tx_eob")])
+
+    def test_malformed_messages_to_tx_are_counted_and_it_goes_on(self):
+        tb = gr.top_block()
+        tx = ncsmac.phy_tx(SAMPLE_RATE_HZ, SPS)
+        sink = blocks.message_debug()
+        tb.msg_connect(tx, "bursts", sink, "store")
+        tb.start()
+        port = pmt.intern("in")
+        for message in [pmt.intern("nonsense"), pmt.cons(pmt.make_dict(), pmt.init_u8vector(0, [])),
+                        pmt.cons(pmt.make_dict(), pmt.init_f32vector(2, [1, 2])),
+                        pmt.cons(pmt.intern("meta"), pmt.init_u8vector(1, [1])),
+                        pmt.cons(pmt.make_dict(), pmt.init_u8vector(4096, [0] * 4096))]:
+            tx.guard.to_basic_block()._post(port, message)
+        tx.post(qa.poll_frame(1))
+        ok = qa.wait_until(lambda: sink.num_messages() == 1, 10)
+        tb.stop()
+        tb.wait()
+        self.assertTrue(ok)
+        self.assertEqual(tx.rejected(), 5)
 
     def test_other_samples_per_symbol(self):
         frames = [qa.poll_frame(1), qa.data_frame(1, 0, 0, [1.0])]
