@@ -10,7 +10,8 @@ while it transmits (half duplex: its stream carries only noise then). Transmitte
 streams: an idle one costs nothing, and a burst costs its own length once per receiver.
 
 Time is the output's sample count. A burst starts at the first sample not yet produced (or
-at metadata `start_sample` when that is later), plus the link delay. With realtime the block
+at metadata `start_sample` when that is later, or when the sender's previous burst ends: one
+burst at a time per radio), plus the link delay. With realtime the block
 produces samples no faster than the wall clock (as a radio does), in chunks of about
 chunk_s; without it, as fast as the flowgraph takes them, and length_samples ends the stream
 (for measurements and tests that place their bursts with `start_sample` or schedule()).
@@ -96,6 +97,7 @@ class channel_mixer(gr.sync_block):
         self.produced = 0
         self.pending = [[] for _ in range(radio_count)]  # per receiver: (start, samples)
         self.deaf = [[] for _ in range(radio_count)]     # per radio: (start, end) transmitting
+        self.busy_until = [0] * radio_count
         self.bursts = 0
         self.malformed = 0
         self.started_s = None
@@ -122,7 +124,10 @@ class channel_mixer(gr.sync_block):
         """Puts one burst of `sender` on the air from max(start_sample, the next sample)."""
         samples = np.asarray(samples, dtype=np.complex64)
         with self.lock:
-            start = max(int(start_sample), self.produced)
+            # A radio sends one burst at a time: a burst that comes while the sender's previous
+            # one is still on the air follows it (as a radio's transmit queue would).
+            start = max(int(start_sample), self.produced, self.busy_until[sender])
+            self.busy_until[sender] = start + len(samples)
             self.bursts += 1
             self.deaf[sender].append((start, start + len(samples)))
             phases = np.exp(2j * np.pi * self.phase_rng.random(self.radio_count))

@@ -81,6 +81,14 @@ class ChannelMixerTest(unittest.TestCase):
         self.assertEqual(result[2][0], [])
         self.assertEqual(result[0][0], [frames[2]])
 
+    def test_a_radio_sends_one_burst_at_a_time(self):
+        # Two frames of one node asked for at once: the second follows the first, both arrive.
+        frames = [qa.poll_frame(1), qa.poll_frame(2)]
+        bursts = ncsmac.air_trial.modulate(frames)
+        placements = [(1, bursts[0], 500), (1, bursts[1], 500)]
+        result = ncsmac.air_trial.receive(2, placements, 500 + 2 * len(bursts[0]) + 3000, [0])
+        self.assertEqual(result[0][0], frames)
+
     def test_malformed_messages_are_counted(self):
         tb = gr.top_block()
         mixer = ncsmac.channel_mixer(3, length_samples=20000)
