@@ -15,7 +15,9 @@ from .phy_rx import phy_rx
 from .phy_tx import phy_tx
 
 
-def _settle(count, quiet_s=0.2):
+def settle(count, quiet_s=0.2):
+    """Waits until count() has not changed for quiet_s (messages still in flight after a
+    stream ended)."""
     last = count()
     while True:
         time.sleep(quiet_s)
@@ -67,7 +69,7 @@ def receive(radio_count, placements, length_samples, receivers, gain_db=0.0,
         else:
             tb.connect((mixer, radio), blocks.null_sink(gr.sizeof_gr_complex))
     tb.run()
-    _settle(lambda: sum(s.num_messages() + r.crc_failed() for r, s in chains.values()))
+    settle(lambda: sum(s.num_messages() + r.crc_failed() for r, s in chains.values()))
     return {radio: ([bytes(pmt.u8vector_elements(pmt.cdr(sink.get_message(k))))
                      for k in range(sink.num_messages())], rx.crc_failed())
             for radio, (rx, sink) in chains.items()}

@@ -110,15 +110,16 @@ class channel_mixer(gr.sync_block):
         try:
             meta, data = pmt.car(message), pmt.cdr(message)
             sender = pmt.to_python(pmt.dict_ref(meta, pmt.intern("radio"), pmt.PMT_NIL))
-            start = pmt.to_python(pmt.dict_ref(meta, pmt.intern("start_sample"), pmt.from_long(0)))
+            start = int(pmt.to_python(
+                pmt.dict_ref(meta, pmt.intern("start_sample"), pmt.from_long(0))))
             samples = np.asarray(pmt.c32vector_elements(data), dtype=np.complex64)
-        except Exception:  # noqa: BLE001 (anything that is not a complex PDU with a radio)
+        except Exception:  # noqa: BLE001 (not a complex PDU with a radio and a whole start)
             self.malformed += 1
             return
         if not isinstance(sender, int) or not 0 <= sender < self.radio_count or not len(samples):
             self.malformed += 1
             return
-        self.schedule(sender, samples, int(start))
+        self.schedule(sender, samples, start)
 
     def schedule(self, sender, samples, start_sample=0):
         """Puts one burst of `sender` on the air from max(start_sample, the next sample)."""

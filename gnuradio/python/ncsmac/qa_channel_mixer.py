@@ -100,15 +100,17 @@ class ChannelMixerTest(unittest.TestCase):
         bad = [pmt.intern("nonsense"), pmt.cons(pmt.make_dict(), pmt.init_c32vector(1, [1j])),
                pmt.cons(radio, pmt.init_u8vector(2, [1, 2])),
                pmt.cons(wrong_radio, pmt.init_c32vector(1, [1j])),
-               pmt.cons(radio, pmt.init_c32vector(0, []))]
+               pmt.cons(radio, pmt.init_c32vector(0, [])),
+               pmt.cons(pmt.dict_add(radio, pmt.intern("start_sample"), pmt.intern("soon")),
+                        pmt.init_c32vector(1, [1j]))]
         for message in bad:
             mixer.to_basic_block()._post(port, message)
         mixer.to_basic_block()._post(port, pmt.cons(radio, pmt.init_c32vector(2, [1, 1j])))
         tb.start()
-        qa.wait_until(lambda: mixer.counts()["malformed"] + mixer.counts()["bursts"] == 6, 5)
+        qa.wait_until(lambda: mixer.counts()["malformed"] + mixer.counts()["bursts"] == 7, 5)
         tb.stop()
         tb.wait()
-        self.assertEqual(mixer.counts()["malformed"], 5)
+        self.assertEqual(mixer.counts()["malformed"], 6)
         self.assertEqual(mixer.counts()["bursts"], 1)
 
     def test_bad_parameters_name_themselves(self):

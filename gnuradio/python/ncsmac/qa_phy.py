@@ -53,7 +53,7 @@ def receive(samples, sps=SPS):
     tb.msg_connect(rx, "pdus", sink, "store")
     tb.run()
     # The last PDUs may still be in the message queues when the stream ends.
-    qa.wait_until_settled(lambda: sink.num_messages() + rx.crc_failed(), 0.2)
+    ncsmac.air_trial.settle(lambda: sink.num_messages() + rx.crc_failed())
     return [qa.pdu_data(sink.get_message(k)) for k in range(sink.num_messages())], rx
 
 

@@ -68,18 +68,6 @@ def wait_until(condition, timeout_s):
     return condition()
 
 
-def wait_until_settled(count, quiet_s):
-    """Waits until count() has not changed for quiet_s (messages still in flight after a
-    stream ended)."""
-    last = count()
-    while True:
-        time.sleep(quiet_s)
-        now = count()
-        if now == last:
-            return now
-        last = now
-
-
 def beacon_frame(frame_length_slots, slot_us, slot_index, schedule, sequence=0):
     payload = struct.pack("<HIQH", frame_length_slots, slot_us, slot_index, len(schedule)) + \
         struct.pack("<%dH" % len(schedule), *schedule)
