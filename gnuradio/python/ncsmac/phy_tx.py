@@ -77,6 +77,9 @@ class phy_tx(gr.hier_block2):
         # gmsk_mod makes 8 · sps samples of each byte; the length tag still counts bytes.
         scale = blocks.tagged_stream_multiply_length(
             gr.sizeof_gr_complex, fmt.LENGTH_TAG, 8 * samples_per_symbol)
+        # tagged_stream_to_pdu needs a whole burst in its input buffer (8191 samples by
+        # default: 255 bytes at 4 samples per symbol; a longer burst stalls the transmitter).
+        scale.set_min_output_buffer(fmt.burst_samples(fmt.MAX_FRAME_BYTES, samples_per_symbol))
         to_pdu = pdu.tagged_stream_to_pdu(gr.types.complex_t, fmt.LENGTH_TAG)
 
         self.guard = pdu_guard(fmt.MAX_FRAME_BYTES)

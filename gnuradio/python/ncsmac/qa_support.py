@@ -85,10 +85,12 @@ def ack_frame(loop, update_sequence, step, sequence=0):
 
 
 def every_frame_type():
-    """One frame of each type and size class of docs/wire-format.md, by name."""
+    """One frame of each type and size class of docs/wire-format.md, by name (the 1024-slot
+    beacon is the longest frame the format allows: 2076 bytes)."""
     return {
         "beacon_rr_20_slots": beacon_frame(20, 10_000, 40, [1 + k % 4 for k in range(20)]),
         "beacon_no_schedule": beacon_frame(20, 10_000, 60, []),
+        "beacon_1024_slots": beacon_frame(1024, 10_000, 2048, [1 + k % 15 for k in range(1024)]),
         "poll": poll_frame(3, 0xBEEF),
         "data_scalar": data_frame(2, 7, 123, [0.5]),
         "data_pendulum": data_frame(4, 9, -5, [1.0, -2.0, 3.5e-3, float("nan")]),
