@@ -117,8 +117,8 @@ class FlowgraphTest(unittest.TestCase):
                 self.assertEqual(u["values"], (float(u["step"]), float(-u["step"])))
             per_loop.append(len(updates))
         # 2.2 s after the epoch: 11 frames of 20 slots, 5 slots per loop each, at most 55
-        # updates a loop on a perfect channel. Measured at load average 17 (two other
-        # builds): 14..61 a loop over 3 s, the losses collisions of nodes whose beacons the
+        # updates a loop on a perfect channel. Measured at load average 16–23 (other
+        # engineers' builds): 20..54 a loop, the losses collisions of nodes whose beacons the
         # loaded scheduler delivered late (the gateway counts CRC failures). Margin: ≥ 3 a loop.
         self.assertTrue(all(count >= 3 for count in per_loop), per_loop)
         print("updates per loop", per_loop, file=sys.stderr)
