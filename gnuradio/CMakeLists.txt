@@ -50,6 +50,12 @@ if(NCSMAC_TESTS)
     set_tests_properties(gnuradio.${qa} PROPERTIES TIMEOUT 60
       ENVIRONMENT "PYTHONPATH=${python_dir};GR_CONF_LOG_LOG_LEVEL=info")
   endforeach()
+  # The node-count benchmark's offline figure runs (one loop, 2 s of air).
+  add_test(NAME gnuradio.bench_radio_nodes_offline
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/bench/radio_nodes.py --offline --loops 1)
+  set_tests_properties(gnuradio.bench_radio_nodes_offline PROPERTIES TIMEOUT 60
+    ENVIRONMENT "PYTHONPATH=${python_dir};GR_CONF_LOG_LOG_LEVEL=info"
+    PASS_REGULAR_EXPRESSION "\\| 1 \\| [0-9]+\\.[0-9]+ \\|")
   # Real time with a margin per assertion: alone, so that other tests do not eat its slots.
   set_tests_properties(gnuradio.qa_mac_loop gnuradio.qa_flowgraphs PROPERTIES RUN_SERIAL TRUE)
 endif()
