@@ -26,6 +26,7 @@ std::string_view kind_text(PathKind kind) {
     case PathKind::scenario: return "a scenario file (TOML)";
     case PathKind::store: return "a result store (SQLite, made by ncsmac run --db)";
     case PathKind::trace: return "a trace file (CSV)";
+    case PathKind::capture: return "a capture file (pcap)";
   }
   return "";
 }
@@ -54,9 +55,12 @@ std::string wrong_kind(const std::string& path, PathKind kind) {
       if (fs::path(path).extension() == ".toml") return "is a TOML file (a scenario?), not a result store (SQLite)";
       return "is not an SQLite database (it does not start with SQLite's header), so not a result store";
     case PathKind::trace:
-      if (is_sqlite(head)) return "is an SQLite database (a result store?); the trace would overwrite it";
-      if (fs::path(path).extension() == ".toml") return "is a scenario file (TOML); the trace would overwrite it";
+    case PathKind::capture: {
+      const std::string_view what = kind == PathKind::trace ? "trace" : "capture";
+      if (is_sqlite(head)) return fmt::format("is an SQLite database (a result store?); the {} would overwrite it", what);
+      if (fs::path(path).extension() == ".toml") return fmt::format("is a scenario file (TOML); the {} would overwrite it", what);
       return "";
+    }
   }
   return "";
 }

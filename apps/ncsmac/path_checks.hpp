@@ -14,6 +14,7 @@ enum class PathKind {
   scenario,  // a TOML text file
   store,     // an SQLite result store
   trace,     // a CSV file ncsmac writes
+  capture,   // a pcap file the testbed's air writes
 };
 
 // `path` must be an existing, readable regular file of `kind`.

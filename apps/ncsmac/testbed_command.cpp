@@ -21,6 +21,7 @@
 
 #include "child_processes.hpp"
 #include "command_exit.hpp"
+#include "path_checks.hpp"
 #include "read_text.hpp"
 #include "ncsmac/core/config_error.hpp"
 #include "ncsmac/experiment/point_record.hpp"
@@ -51,8 +52,21 @@ struct TestbedOptions {
   std::string address;
   std::string log_level = "warn";
   std::string work_dir;
+  std::string capture;  // --pcap
   bool quiet = false;
 };
+
+// Where the air of one repetition writes its capture: --pcap's path for a run of one
+// repetition, else that path with "-p<point>-r<repetition>" before its extension.
+std::string capture_path(const std::string& given, std::size_t repetitions_total,
+                         std::size_t point, std::uint64_t repetition) {
+  if (given.empty() || repetitions_total == 1) return given;
+  const fs::path path(given);
+  return (path.parent_path() /
+          fmt::format("{}-p{}-r{}{}", path.stem().string(), point, repetition,
+                      path.extension().string()))
+      .string();
+}
 
 std::atomic<bool> g_stop_requested{false};
 
@@ -101,7 +115,7 @@ RepetitionRun run_repetition(const TestbedOptions& options,
                              const std::vector<std::string>& assignments,
                              const RunScenario& scenario, std::uint64_t repetition,
                              const std::string& label, std::size_t repetitions_total,
-                             std::size_t repetitions_done) {
+                             std::size_t repetitions_done, const std::string& capture) {
   const testbed::TestbedSetup setup = testbed_setup(scenario, repetition);
   const std::size_t n = setup.loop_count();
   const asio::ip::address address = testbed::endpoint_address(options.address);
@@ -145,6 +159,10 @@ RepetitionRun run_repetition(const TestbedOptions& options,
     if (loop) {
       args.push_back("--loop");
       args.push_back(std::to_string(loop));
+    }
+    if (role == "air" && !capture.empty()) {
+      args.push_back("--pcap");
+      args.push_back(capture);
     }
     report_files.push_back(report);
     const std::size_t index =
@@ -231,6 +249,7 @@ void run_testbed(const TestbedOptions& given) {
         (fs::temp_directory_path() / fmt::format("ncsmac-testbed-{}", getpid())).string();
   }
   const testbed::TestbedClock check(0, options.time_scale);  // the time scale's check
+  if (!options.capture.empty()) check_output_path(options.capture, "--pcap", PathKind::capture);
   const Sweep sweep = load_sweep(options.file, options.overrides);
   store::ExperimentRecord experiment;
   std::vector<std::pair<SweepPoint, RunScenario>> points;
@@ -271,7 +290,8 @@ void run_testbed(const TestbedOptions& given) {
         continue;
       }
       RepetitionRun run =
-          run_repetition(options, assignments, scenario, r, point.label, total_repetitions, done);
+          run_repetition(options, assignments, scenario, r, point.label, total_repetitions, done,
+                         capture_path(options.capture, total_repetitions, point.index, r));
       store.add_repetition(point.index, run.result,
                            {scenario.trace_steps.first, scenario.trace_steps.last});
       store_timing(store, point.index, r, run.timing);
@@ -326,6 +346,9 @@ void add_testbed_command(CLI::App& app) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   command->add_option("--work-dir", options->work_dir,
                       "Where the processes write their reports (default: a temporary directory)");
+  command->add_option("--pcap", options->capture,
+                      "Write every frame on the air with its time and outcome to this pcap file "
+                      "(one per repetition when there are several: FILE-p<point>-r<rep>.pcap)");
   command->add_flag("--quiet", options->quiet, "No progress output");
   command->callback([options] { run_testbed(*options); });
 }

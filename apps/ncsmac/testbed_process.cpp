@@ -87,7 +87,7 @@ void run_process(const TestbedProcessOptions& options, const std::string& role, 
 
 }  // namespace
 
-void add_testbed_process_command(CLI::App& app, const std::string& name,
+CLI::App* add_testbed_process_command(CLI::App& app, const std::string& name,
                                  const std::string& description, bool per_loop, MakeProcess make) {
   auto options = std::make_shared<TestbedProcessOptions>();
   CLI::App* command = app.add_subcommand(name, description);
@@ -120,6 +120,7 @@ void add_testbed_process_command(CLI::App& app, const std::string& name,
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   command->callback(
       [options, name, per_loop, make] { run_process(*options, name, per_loop, make); });
+  return command;
 }
 
 }  // namespace ncsmac::cli

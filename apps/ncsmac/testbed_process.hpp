@@ -48,8 +48,9 @@ struct TestbedProcessContext {
 using ProcessReportFn = std::function<testbed::ProcessReport()>;
 using MakeProcess = std::function<ProcessReportFn(const TestbedProcessContext& context)>;
 
-// Adds subcommand `name` with the shared options (and --loop when `per_loop`).
-void add_testbed_process_command(CLI::App& app, const std::string& name,
+// Adds subcommand `name` with the shared options (and --loop when `per_loop`); returns it, for
+// a role's own options.
+CLI::App* add_testbed_process_command(CLI::App& app, const std::string& name,
                                  const std::string& description, bool per_loop, MakeProcess make);
 
 }  // namespace ncsmac::cli

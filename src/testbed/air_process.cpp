@@ -1,13 +1,18 @@
 #include "ncsmac/testbed/air_process.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
+#include "ncsmac/testbed/air_capture.hpp"
 #include "ncsmac/testbed/air_envelope.hpp"
 
 namespace ncsmac::testbed {
 
 AirProcess::AirProcess(asio::io_context& io, const TestbedSetup& setup, const TestbedClock& clock,
-                       const PortLayout& ports, const asio::ip::address& address)
+                       const PortLayout& ports, const asio::ip::address& address,
+                       const std::string& capture_path)
     : clock_(clock),
       ports_(ports),
       air_(setup),
@@ -16,6 +21,7 @@ AirProcess::AirProcess(asio::io_context& io, const TestbedSetup& setup, const Te
               [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
       timer_(io, clock, report_.timings[timing::timer_lateness],
              [this](TimeNs now) { on_end(now); }) {
+  if (!capture_path.empty()) capture_.emplace(capture_path, pcap_linktype_user0);
   report_.role = "air";
   for (const char* counter :
        {"frames_heard", "datagrams_rejected", "datagrams_lost", "datagrams_reordered"}) {
@@ -42,7 +48,10 @@ void AirProcess::on_datagram(std::span<const std::uint8_t> datagram) {
 
 void AirProcess::on_end(TimeNs now) {
   deliveries_.clear();
-  air_.finish(now, deliveries_);
+  records_.clear();
+  air_.finish(now, deliveries_, capture_ ? &records_ : nullptr);
+  for (const AirFrameRecord& record : records_)
+    capture_->write(std::max<TimeNs>(record.start, 0), encode_capture(record));
   for (const AirDelivery& delivery : deliveries_) {
     AirEnvelope envelope;
     envelope.direction = AirDirection::from_air;
@@ -59,6 +68,15 @@ ProcessReport AirProcess::report() const {
   ProcessReport report = report_;
   report.counters["transmissions"] = air_.transmissions();
   report.counters["clamped_starts"] = air_.clamped_starts();
+  for (const mac::FrameType type :
+       {mac::FrameType::beacon, mac::FrameType::poll, mac::FrameType::data, mac::FrameType::ack}) {
+    for (std::size_t k = 1; k <= air_outcome_count; ++k) {
+      const auto outcome = static_cast<AirOutcome>(k);
+      report.counters[fmt::format("frames.{}.{}", mac::name(type), name(outcome))] =
+          air_.frame_count(type, outcome);
+    }
+  }
+  if (capture_) report.counters["captured_frames"] = capture_->records();
   TimingSamples& slot = report.timings[timing::slot_start_error];
   for (const std::int64_t error : air_.slot_start_errors().samples())
     slot.add(clock_.real_ns(error));

@@ -15,6 +15,22 @@ constexpr std::uint64_t kPowerStreamOffset = 2'000'000;
 
 }  // namespace
 
+const char* name(AirOutcome outcome) {
+  switch (outcome) {
+    case AirOutcome::delivered:
+      return "delivered";
+    case AirOutcome::partly_delivered:
+      return "partly_delivered";
+    case AirOutcome::collided:
+      return "collided";
+    case AirOutcome::link_loss:
+      return "link_loss";
+    case AirOutcome::half_duplex:
+      return "half_duplex";
+  }
+  return "unknown";
+}
+
 VirtualAir::VirtualAir(const TestbedSetup& setup)
     : radio_count_(setup.loop_count() + 1),
       medium_(setup.medium, setup.loop_count() + 1, setup.seed, setup.repetition),
@@ -61,7 +77,7 @@ void VirtualAir::begin(TimeNs now, std::uint16_t sender, DurationNs airtime, Dur
           static_cast<std::int64_t>(std::fabs(offset - slots * static_cast<double>(slot_ns_))));
     }
   }
-  on_air_.push_back(OnAir{id, medium_.end_time(id), airtime, sender, frame});
+  on_air_.push_back(OnAir{id, start, medium_.end_time(id), airtime, sender, frame});
 }
 
 std::optional<TimeNs> VirtualAir::next_end() const {
@@ -71,7 +87,8 @@ std::optional<TimeNs> VirtualAir::next_end() const {
       ->end;
 }
 
-void VirtualAir::finish(TimeNs now, std::vector<AirDelivery>& out) {
+void VirtualAir::finish(TimeNs now, std::vector<AirDelivery>& out,
+                        std::vector<AirFrameRecord>* records) {
   for (;;) {
     auto ended = std::min_element(on_air_.begin(), on_air_.end(),
                                   [](const OnAir& a, const OnAir& b) { return a.end < b.end; });
@@ -79,15 +96,26 @@ void VirtualAir::finish(TimeNs now, std::vector<AirDelivery>& out) {
     const OnAir frame = std::move(*ended);
     on_air_.erase(ended);
     const mac::NodeAddress destination = frame.frame.header.destination;
+    receivers_.clear();
+    std::size_t intended = 0;
+    std::optional<medium::Reception> first_miss;
+    const auto hear = [&](std::uint16_t receiver) {
+      ++intended;
+      const medium::Reception reception = medium_.outcome(frame.id, receiver);
+      if (reception == medium::Reception::received) {
+        receivers_.push_back(receiver);
+        out.push_back({receiver, frame.airtime, frame.frame});
+      } else if (!first_miss) {
+        first_miss = reception;
+      }
+      return reception;
+    };
     if (destination == mac::broadcast_address) {
       for (std::size_t r = 0; r < radio_count_; ++r) {
-        const auto receiver = static_cast<std::uint16_t>(r);
-        if (receiver == frame.sender) continue;
-        if (medium_.outcome(frame.id, receiver) == medium::Reception::received)
-          out.push_back({receiver, frame.airtime, frame.frame});
+        if (r != frame.sender) hear(static_cast<std::uint16_t>(r));
       }
     } else if (destination < radio_count_ && destination != frame.sender) {
-      const medium::Reception reception = medium_.outcome(frame.id, destination);
+      const medium::Reception reception = hear(destination);
       if (destination == 0 && std::holds_alternative<mac::Data>(frame.frame.payload)) {
         AirLoopCounters& counters = loops_[frame.sender - 1];
         switch (reception) {
@@ -105,8 +133,23 @@ void VirtualAir::finish(TimeNs now, std::vector<AirDelivery>& out) {
             break;
         }
       }
-      if (reception == medium::Reception::received)
-        out.push_back({destination, frame.airtime, frame.frame});
+    }
+    // A frame to an address no radio has (none intended) reached nobody: a link loss.
+    AirOutcome outcome = AirOutcome::link_loss;
+    if (intended > 0 && receivers_.size() == intended) {
+      outcome = AirOutcome::delivered;
+    } else if (!receivers_.empty()) {
+      outcome = AirOutcome::partly_delivered;
+    } else if (first_miss == medium::Reception::collision) {
+      outcome = AirOutcome::collided;
+    } else if (first_miss == medium::Reception::half_duplex) {
+      outcome = AirOutcome::half_duplex;
+    }
+    ++outcomes_[static_cast<std::size_t>(frame.frame.type()) - 1]
+               [static_cast<std::size_t>(outcome) - 1];
+    if (records != nullptr) {
+      records->push_back(
+          AirFrameRecord{frame.start, frame.airtime, frame.sender, outcome, receivers_, frame.frame});
     }
     if (++frames_since_forget_ >= 1024 && on_air_.empty()) {
       frames_since_forget_ = 0;

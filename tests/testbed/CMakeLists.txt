@@ -2,8 +2,10 @@
 # (testbed.realtime_*) short real-time runs of the whole testbed through the CLI.
 ncsmac_add_test_program(testbed_tests TEST_PREFIX "testbed." LINKS ncsmac_testbed
   SOURCES
+  air_capture_test.cpp
   air_envelope_test.cpp
   app_protocol_test.cpp
+  pcap_writer_test.cpp
   port_layout_test.cpp
   sequence_gaps_test.cpp
   testbed_clock_test.cpp
@@ -47,3 +49,11 @@ add_test(NAME testbed.cli_unknown_loop_names_file_and_option
   COMMAND ncsmac plant ${paper_cf} --base-port 30000 --loop 99)
 set_tests_properties(testbed.cli_unknown_loop_names_file_and_option PROPERTIES
   PASS_REGULAR_EXPRESSION "contention_free.toml: --loop: loop 99: allowed is 1..15")
+
+# `ncsmac testbed --pcap` read back by tshark with tools/wireshark/ncsmac.lua: frames per type
+# and outcome equal the air's counters (check_capture.py; fails when tshark is missing).
+add_test(NAME testbed.capture_matches_the_air_counters_in_tshark
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_capture.py $<TARGET_FILE:ncsmac> ${paper_cf}
+          ${PROJECT_SOURCE_DIR}/tools/wireshark/ncsmac.lua ${CMAKE_CURRENT_BINARY_DIR}/capture)
+set_tests_properties(testbed.capture_matches_the_air_counters_in_tshark PROPERTIES
+  TIMEOUT 90 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "the capture matches the air's counters")

@@ -35,6 +35,14 @@ mac::Frame beacon(std::uint32_t slot_us) {
   return mac::Frame{mac::MacHeader{0, mac::gateway_address, mac::broadcast_address}, b};
 }
 
+// The records of every frame that ended by `now`.
+std::vector<AirFrameRecord> records_until(VirtualAir& air, TimeNs now) {
+  std::vector<AirDelivery> out;
+  std::vector<AirFrameRecord> records;
+  air.finish(now, out, &records);
+  return records;
+}
+
 TEST(VirtualAir, AFrameReachesItsDestinationAtItsEndOnly) {
   VirtualAir air(two_loops());
   air.begin(1000, 1, kAirtime, 0, data_from(1));
@@ -105,6 +113,72 @@ TEST(VirtualAir, NoSlotStartErrorWithoutABeacon) {
   VirtualAir air(two_loops());
   air.begin(0, 1, kAirtime, 0, data_from(1));
   EXPECT_EQ(air.slot_start_errors().size(), 0u);
+}
+
+TEST(VirtualAir, ADeliveredFrameIsRecordedWithItsStartAndReceiver) {
+  VirtualAir air(two_loops());
+  air.begin(1000, 1, kAirtime, 0, data_from(1));
+  const std::vector<AirFrameRecord> records = records_until(air, 1000 + kAirtime);
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_EQ(records[0].start, 1000);
+  EXPECT_EQ(records[0].airtime, kAirtime);
+  EXPECT_EQ(records[0].sender, 1);
+  EXPECT_EQ(records[0].outcome, AirOutcome::delivered);
+  EXPECT_EQ(records[0].receivers, std::vector<std::uint16_t>{0});
+  EXPECT_EQ(records[0].frame, data_from(1));
+  EXPECT_EQ(air.frame_count(mac::FrameType::data, AirOutcome::delivered), 1u);
+  EXPECT_EQ(air.frame_count(mac::FrameType::data, AirOutcome::collided), 0u);
+}
+
+TEST(VirtualAir, CollidedFramesAreCountedByTypeAndOutcome) {
+  VirtualAir air(two_loops());
+  air.begin(0, 1, kAirtime, 0, data_from(1));
+  air.begin(500 * kMicrosecond, 2, kAirtime, 0, data_from(2));
+  const std::vector<AirFrameRecord> records = records_until(air, 2 * kMillisecond);
+  ASSERT_EQ(records.size(), 2u);
+  for (const AirFrameRecord& record : records) {
+    EXPECT_EQ(record.outcome, AirOutcome::collided);
+    EXPECT_TRUE(record.receivers.empty());
+  }
+  EXPECT_EQ(air.frame_count(mac::FrameType::data, AirOutcome::collided), 2u);
+}
+
+// Node 1 ends a frame 100 µs before the beacon starts, inside its 192 µs turnaround: it
+// cannot hear the beacon, node 2 can.
+TEST(VirtualAir, ABeaconSomeNodesMissIsPartlyDelivered) {
+  VirtualAir air(two_loops());
+  air.begin(0, 1, kAirtime, 0, data_from(1));
+  air.begin(kAirtime + 100 * kMicrosecond, 0, kAirtime, 0, beacon(10'000));
+  const std::vector<AirFrameRecord> records = records_until(air, 3 * kMillisecond);
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[0].outcome, AirOutcome::delivered);
+  EXPECT_EQ(records[1].outcome, AirOutcome::partly_delivered);
+  EXPECT_EQ(records[1].receivers, std::vector<std::uint16_t>{2});
+  EXPECT_EQ(air.frame_count(mac::FrameType::beacon, AirOutcome::partly_delivered), 1u);
+}
+
+// The gateway's beacon overlaps node 1's data frame: the gateway cannot receive while it
+// sends, node 1 cannot hear the beacon while it sends, and at node 2 the two equal-power
+// frames collide. No intended receiver decodes either; each is named by the lowest-numbered
+// intended receiver's reason: half-duplex (the gateway; node 1).
+TEST(VirtualAir, AFrameNobodyDecodesIsNamedByItsFirstReceiversReason) {
+  VirtualAir air(two_loops());
+  air.begin(0, 1, kAirtime, 0, data_from(1));
+  air.begin(100 * kMicrosecond, 0, kAirtime, 0, beacon(10'000));
+  const std::vector<AirFrameRecord> records = records_until(air, 3 * kMillisecond);
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[0].outcome, AirOutcome::half_duplex);
+  EXPECT_EQ(records[1].outcome, AirOutcome::half_duplex);
+  EXPECT_TRUE(records[0].receivers.empty());
+  EXPECT_TRUE(records[1].receivers.empty());
+}
+
+TEST(VirtualAir, OutcomeNames) {
+  EXPECT_STREQ(name(AirOutcome::delivered), "delivered");
+  EXPECT_STREQ(name(AirOutcome::partly_delivered), "partly_delivered");
+  EXPECT_STREQ(name(AirOutcome::collided), "collided");
+  EXPECT_STREQ(name(AirOutcome::link_loss), "link_loss");
+  EXPECT_STREQ(name(AirOutcome::half_duplex), "half_duplex");
 }
 
 }  // namespace

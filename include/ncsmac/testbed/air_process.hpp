@@ -1,11 +1,15 @@
 // The virtual air as a process: envelopes from the radios and the gateway go into the
 // VirtualAir as they arrive, and at each frame's end its deliveries go out as envelopes to
-// the receivers' ports. Runs until stopped.
+// the receivers' ports. Given a capture path, it also writes every frame at its end, with its
+// start, airtime and outcome, to that pcap file (air_capture.hpp). Runs until stopped.
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
+#include "ncsmac/testbed/pcap_writer.hpp"
 #include "ncsmac/testbed/port_layout.hpp"
 #include "ncsmac/testbed/process_report.hpp"
 #include "ncsmac/testbed/real_time_timer.hpp"
@@ -19,7 +23,8 @@ namespace ncsmac::testbed {
 class AirProcess {
  public:
   AirProcess(asio::io_context& io, const TestbedSetup& setup, const TestbedClock& clock,
-             const PortLayout& ports, const asio::ip::address& address);
+             const PortLayout& ports, const asio::ip::address& address,
+             const std::string& capture_path = {});
 
   ProcessReport report() const;
 
@@ -32,6 +37,8 @@ class AirProcess {
   ProcessReport report_;
   VirtualAir air_;
   std::vector<AirDelivery> deliveries_;
+  std::optional<PcapWriter> capture_;
+  std::vector<AirFrameRecord> records_;  // of the frames just ended, for the capture
   std::vector<std::uint32_t> sequences_;  // per receiver
   SequenceGaps gaps_;
   UdpEndpoint socket_;

@@ -12,6 +12,7 @@
 // synchronises, mac/slot_clock.hpp).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -33,6 +34,30 @@ struct AirLoopCounters {
   std::uint64_t half_duplex_losses = 0;
 };
 
+// What became of a frame at its end, over the radios meant to receive it: its destination, or
+// every radio but the sender for a broadcast. A frame that no intended receiver decoded is
+// named by the medium's reason at the lowest-numbered of them.
+enum class AirOutcome : std::uint8_t {
+  delivered = 1,         // every intended receiver decoded it
+  partly_delivered = 2,  // a broadcast that some, not all, receivers decoded
+  collided = 3,          // overlapped by another frame, not captured
+  link_loss = 4,         // lost on the link (independent or Gilbert-Elliott loss)
+  half_duplex = 5,       // the receiver was transmitting
+};
+inline constexpr std::size_t air_outcome_count = 5;
+// "delivered", "partly_delivered", "collided", "link_loss", "half_duplex".
+const char* name(AirOutcome outcome);
+
+// One frame on the air, as it ended: for the capture (testbed/air_capture.hpp).
+struct AirFrameRecord {
+  TimeNs start = 0;  // on the air's clock, after any clamp
+  DurationNs airtime = 0;
+  std::uint16_t sender = 0;
+  AirOutcome outcome = AirOutcome::delivered;
+  std::vector<std::uint16_t> receivers;  // the radios that decoded it, ascending
+  mac::Frame frame;
+};
+
 struct AirDelivery {
   std::uint16_t receiver = 0;  // 0 the gateway, i loop i's node
   DurationNs airtime = 0;      // the frame's, as its sender gave it
@@ -51,18 +76,26 @@ class VirtualAir {
              const mac::Frame& frame);
   // When the next frame on the air ends, or nullopt.
   std::optional<TimeNs> next_end() const;
-  // Appends the deliveries of every frame that ended at or before `now`, in end order.
-  void finish(TimeNs now, std::vector<AirDelivery>& out);
+  // Appends the deliveries of every frame that ended at or before `now`, in end order, and,
+  // given `records`, one record per such frame.
+  void finish(TimeNs now, std::vector<AirDelivery>& out,
+              std::vector<AirFrameRecord>* records = nullptr);
 
   const AirLoopCounters& loop_counters(mac::LoopId loop) const { return loops_.at(loop - 1); }
   std::uint64_t transmissions() const { return transmissions_; }
   std::uint64_t clamped_starts() const { return clamped_; }
+  // Frames of `type` that ended with `outcome`.
+  std::uint64_t frame_count(mac::FrameType type, AirOutcome outcome) const {
+    return outcomes_.at(static_cast<std::size_t>(type) - 1)
+        .at(static_cast<std::size_t>(outcome) - 1);
+  }
   // |error| of every data frame sent while the nodes had a beacon grid, in scenario ns.
   const TimingSamples& slot_start_errors() const { return slot_errors_; }
 
  private:
   struct OnAir {
     medium::TransmissionId id;
+    TimeNs start;
     TimeNs end;
     DurationNs airtime;
     std::uint16_t sender;
@@ -74,6 +107,8 @@ class VirtualAir {
   std::vector<AirLoopCounters> loops_;
   std::uint64_t transmissions_ = 0;
   std::uint64_t clamped_ = 0;
+  std::array<std::array<std::uint64_t, air_outcome_count>, 4> outcomes_{};  // [type][outcome]
+  std::vector<std::uint16_t> receivers_;  // of the frame being finished
   TimeNs latest_start_ = 0;
   std::vector<TimeNs> busy_until_;
   std::optional<TimeNs> grid_origin_;  // end of the last beacon: a slot start on the grid
