@@ -24,23 +24,28 @@ AirProcess::AirProcess(asio::io_context& io, const TestbedSetup& setup, const Te
   if (!capture_path.empty()) capture_.emplace(capture_path, pcap_linktype_user0);
   report_.role = "air";
   for (const char* counter :
-       {"frames_heard", "datagrams_rejected", "datagrams_lost", "datagrams_reordered"}) {
+       {"frames_heard", "datagrams_rejected", "unknown_sources"}) {
     report_.counters[counter] = 0;
   }
+  gaps_.count_into(report_.counters);
 }
 
 void AirProcess::on_datagram(std::span<const std::uint8_t> datagram) {
   const TimeNs now = clock_.now();
   const AirDecodeResult decoded = decode_air_envelope(datagram);
   const auto* envelope = std::get_if<AirEnvelope>(&decoded);
-  if (envelope == nullptr || envelope->direction != AirDirection::to_air ||
-      envelope->radio >= sequences_.size() || now < 0) {
+  if (envelope == nullptr || envelope->direction != AirDirection::to_air || now < 0) {
     ++report_.counters["datagrams_rejected"];
     return;
   }
-  gaps_.observe(envelope->radio, envelope->sequence);
-  report_.counters["datagrams_lost"] = gaps_.lost();
-  report_.counters["datagrams_reordered"] = gaps_.late();
+  // A radio the run does not have, or a frame whose MAC source is not the radio that sent it.
+  if (envelope->radio >= sequences_.size() || envelope->frame.header.source != envelope->radio) {
+    ++report_.counters["unknown_sources"];
+    return;
+  }
+  const SequenceVerdict verdict = gaps_.observe(envelope->radio, envelope->sequence);
+  gaps_.count_into(report_.counters);
+  if (!SequenceGaps::use(verdict)) return;
   ++report_.counters["frames_heard"];
   air_.begin(now, envelope->radio, envelope->airtime_ns, envelope->added_delay_ns, envelope->frame);
   if (const std::optional<TimeNs> end = air_.next_end()) timer_.arm(*end);

@@ -26,11 +26,13 @@ ControllerProcess::ControllerProcess(asio::io_context& io, const TestbedSetup& s
   report_.role = "controller";
   report_.loop = loop;
   report_.timings[timing::sample_to_controller];
+  report_.timings[timing::update_interval];
   for (const char* counter :
        {"updates", "updates_used", "steps_controlled", "steps_recorded", "truths_missing",
-        "datagrams_rejected", "datagrams_lost", "datagrams_reordered"}) {
+        "datagrams_rejected"}) {
     report_.counters[counter] = 0;
   }
+  gaps_.count_into(report_.counters);
 }
 
 void ControllerProcess::start() {
@@ -85,9 +87,10 @@ void ControllerProcess::on_datagram(std::span<const std::uint8_t> datagram) {
     ++report_.counters["datagrams_rejected"];
     return;
   }
-  gaps_.observe(static_cast<std::uint64_t>(message->type), message->sequence);
-  report_.counters["datagrams_lost"] = gaps_.lost();
-  report_.counters["datagrams_reordered"] = gaps_.late();
+  const SequenceVerdict verdict =
+      gaps_.observe(static_cast<std::uint64_t>(message->type), message->sequence);
+  gaps_.count_into(report_.counters);
+  if (!SequenceGaps::use(verdict)) return;
   Vector state(static_cast<Eigen::Index>(n));
   for (std::size_t k = 0; k < n; ++k) state(static_cast<Eigen::Index>(k)) = message->values[k];
   // Nothing genuine comes from beyond the plant's next instant (its timer may run a little
@@ -107,6 +110,12 @@ void ControllerProcess::on_datagram(std::span<const std::uint8_t> datagram) {
   report_.timings[timing::sample_to_controller].add(
       std::chrono::duration_cast<std::chrono::nanoseconds>(arrived - clock_.to_steady(sampled))
           .count());
+  if (last_update_arrival_) {
+    report_.timings[timing::update_interval].add(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(arrived - *last_update_arrival_)
+            .count());
+  }
+  last_update_arrival_ = arrived;
   if (message->step >= next_step_) {
     held_.push_back(*message);  // an update of step ν informs x̂[ν + 1] onwards
     return;

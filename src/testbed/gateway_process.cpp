@@ -49,10 +49,11 @@ GatewayProcess::GatewayProcess(asio::io_context& io, const TestbedSetup& setup,
       }) {
   report_.role = "gateway";
   report_.timings[timing::poll_round_trip];
-  for (const char* counter : {"frames_received", "updates_forwarded", "datagrams_rejected",
-                              "datagrams_lost", "datagrams_reordered"}) {
+  for (const char* counter :
+       {"frames_received", "updates_forwarded", "datagrams_rejected", "unknown_sources"}) {
     report_.counters[counter] = 0;
   }
+  gaps_.count_into(report_.counters);
 }
 
 void GatewayProcess::start() {
@@ -68,11 +69,18 @@ void GatewayProcess::on_datagram(std::span<const std::uint8_t> datagram) {
     ++report_.counters["datagrams_rejected"];
     return;
   }
-  gaps_.observe(envelope->radio, envelope->sequence);
-  report_.counters["datagrams_lost"] = gaps_.lost();
-  report_.counters["datagrams_reordered"] = gaps_.late();
-  ++report_.counters["frames_received"];
   const mac::Frame& frame = envelope->frame;
+  // Delivered to another radio, or sent by no node of the run.
+  if (envelope->radio != mac::gateway_address || frame.header.source == mac::gateway_address ||
+      frame.header.source > update_sequences_.size()) {
+    ++report_.counters["unknown_sources"];
+    return;
+  }
+  // The air numbers its envelopes per receiver: one sequence for everything it sends here.
+  const SequenceVerdict verdict = gaps_.observe(0, envelope->sequence);
+  gaps_.count_into(report_.counters);
+  if (!SequenceGaps::use(verdict)) return;
+  ++report_.counters["frames_received"];
   if (const auto* data = std::get_if<mac::Data>(&frame.payload);
       data != nullptr && data->loop_id >= 1 && data->loop_id <= poll_sent_.size() &&
       frame.header.source == mac::node_address(data->loop_id)) {

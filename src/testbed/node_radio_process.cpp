@@ -34,10 +34,11 @@ NodeRadioProcess::NodeRadioProcess(asio::io_context& io, const TestbedSetup& set
       }) {
   report_.role = "radio";
   report_.loop = loop;
-  for (const char* counter : {"samples", "frames_received", "datagrams_rejected", "datagrams_lost",
-                              "datagrams_reordered"}) {
+  for (const char* counter :
+       {"samples", "frames_received", "datagrams_rejected", "unknown_sources"}) {
     report_.counters[counter] = 0;
   }
+  gaps_.count_into(report_.counters);
   after_call(clock_.now() < 0 ? 0 : clock_.now());
 }
 
@@ -53,7 +54,10 @@ void NodeRadioProcess::on_datagram(std::span<const std::uint8_t> datagram) {
       ++report_.counters["datagrams_rejected"];
       return;
     }
-    gaps_.observe(static_cast<std::uint64_t>(sample->type), sample->sequence);
+    const SequenceVerdict verdict =
+        gaps_.observe(static_cast<std::uint64_t>(sample->type), sample->sequence);
+    gaps_.count_into(report_.counters);
+    if (!SequenceGaps::use(verdict)) return;
     ++report_.counters["samples"];
     mac::Data update;
     update.loop_id = loop_;
@@ -68,15 +72,20 @@ void NodeRadioProcess::on_datagram(std::span<const std::uint8_t> datagram) {
       ++report_.counters["datagrams_rejected"];
       return;
     }
-    gaps_.observe(kAirKeyOffset + envelope->radio, envelope->sequence);
+    // Delivered to another radio, or not from the gateway (nodes hear only its frames).
+    if (envelope->radio != loop_ || envelope->frame.header.source != mac::gateway_address) {
+      ++report_.counters["unknown_sources"];
+      return;
+    }
+    const SequenceVerdict verdict = gaps_.observe(kAirKeyOffset, envelope->sequence);
+    gaps_.count_into(report_.counters);
+    if (!SequenceGaps::use(verdict)) return;
     ++report_.counters["frames_received"];
     mac_->handle_frame(now, envelope->frame, actions_);
     after_call(now);
   } else {
     ++report_.counters["datagrams_rejected"];
   }
-  report_.counters["datagrams_lost"] = gaps_.lost();
-  report_.counters["datagrams_reordered"] = gaps_.late();
 }
 
 void NodeRadioProcess::after_call(TimeNs now) {

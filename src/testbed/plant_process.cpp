@@ -25,10 +25,11 @@ PlantProcess::PlantProcess(asio::io_context& io, const TestbedSetup& setup,
              [this](TimeNs now) { on_instant(now); }) {
   report_.role = "plant";
   report_.loop = loop;
-  for (const char* counter : {"inputs_applied", "inputs_missed", "inputs_late",
-                              "datagrams_rejected", "datagrams_lost", "datagrams_reordered"}) {
+  for (const char* counter :
+       {"inputs_applied", "inputs_missed", "inputs_late", "datagrams_rejected"}) {
     report_.counters[counter] = 0;
   }
+  gaps_.count_into(report_.counters);
 }
 
 void PlantProcess::start() {
@@ -79,9 +80,10 @@ void PlantProcess::on_datagram(std::span<const std::uint8_t> datagram) {
     ++report_.counters["datagrams_rejected"];
     return;
   }
-  gaps_.observe(static_cast<std::uint64_t>(message->type), message->sequence);
-  report_.counters["datagrams_lost"] = gaps_.lost();
-  report_.counters["datagrams_reordered"] = gaps_.late();
+  const SequenceVerdict verdict =
+      gaps_.observe(static_cast<std::uint64_t>(message->type), message->sequence);
+  gaps_.count_into(report_.counters);
+  if (!SequenceGaps::use(verdict)) return;
   // The instant that applies u[s] is s + 1; next_step_ is the next instant.
   if (message->step < next_step_ - 1) {
     ++report_.counters["inputs_late"];

@@ -33,6 +33,16 @@ add_test(NAME testbed.processes_reject_bad_datagrams_and_stop_cleanly
 set_tests_properties(testbed.processes_reject_bad_datagrams_and_stop_cleanly PROPERTIES
   TIMEOUT 90 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "every process rejected bad datagrams and stopped cleanly")
 
+# A radio, the gateway or the air killed (SIGKILL) during a run and restarted: the network is
+# back within a beacon frame or poll timeout and the controllers run through the outage.
+foreach(killed radio gateway air)
+  add_test(NAME testbed.restart_${killed}_during_a_run
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_process_faults.py $<TARGET_FILE:ncsmac> ${paper_cf}
+            ${CMAKE_CURRENT_BINARY_DIR}/process_faults restart_${killed})
+  set_tests_properties(testbed.restart_${killed}_during_a_run PROPERTIES
+    TIMEOUT 90 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "the network came back")
+endforeach()
+
 # The standard-library Python plant and controller of examples/ in place of the C++ ones.
 add_test(NAME testbed.python_examples_interoperate
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_python_examples.py $<TARGET_FILE:ncsmac> ${paper_cf}

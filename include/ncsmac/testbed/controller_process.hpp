@@ -5,15 +5,19 @@
 // x[t] is in, records the KPIs of step t (AoI, MSE and nMSE of the AoI, ‖x − x̂‖², the LQG
 // stage cost) in the evaluation window. An update with ν ≥ t that arrives before instant t is
 // held until the estimate of step ν + 1 may use it. It also measures each update's delay from
-// its sampling instant ν to its arrival, and rejects (counts) a message whose step lies beyond
+// its sampling instant ν to its arrival and the interval between consecutive updates'
+// arrivals (an outage upstream, a radio, the gateway or the air down, shows as one long
+// interval while the AoI grows), and rejects (counts) a message whose step lies beyond
 // the next instant but one, which no plant on this loop's instants sends. It ends after step
 // step_count − 1's KPIs (or when its truth does not come within one sampling period).
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "ncsmac/control/error_model.hpp"
@@ -65,6 +69,7 @@ class ControllerProcess {
   std::uint32_t input_sequence_ = 0;
   bool finished_ = false;
   SequenceGaps gaps_;
+  std::optional<std::chrono::steady_clock::time_point> last_update_arrival_;
   UdpEndpoint socket_;
   RealTimeTimer timer_;
   RealTimeTimer give_up_;
