@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "fuzz_seed.hpp"
 #include "ncsmac/core/random_stream.hpp"
 #include "ncsmac/mac/wire_format.hpp"
 
@@ -94,6 +95,32 @@ TEST(AirEnvelope, RandomCorruptionsNeverCrash) {
     rejected += std::holds_alternative<AirDecodeError>(decode_air_envelope(bytes)) ? 1 : 0;
   }
   EXPECT_GT(rejected, 19000u);  // nearly every cut or corrupted envelope
+}
+
+// A data frame to the air, and a beacon (with a schedule), a poll and an ack from it.
+TEST(AirEnvelopeCorpus, SeedFilesAreEnvelopesOfEveryFrameKind) {
+  expect_fuzz_seed("corpus_air", "to_air_data", encode(data_envelope()));
+  AirEnvelope from = data_envelope();
+  from.direction = AirDirection::from_air;
+  from.radio = 1;
+  from.added_delay_ns = 0;
+  mac::Beacon beacon;
+  beacon.frame_length_slots = 4;
+  beacon.slot_duration_us = 10'000;
+  beacon.slot_index = 80;
+  beacon.schedule = {1, 2, 0, 1};
+  from.frame = mac::Frame{mac::MacHeader{3, mac::gateway_address, mac::broadcast_address}, beacon};
+  expect_fuzz_seed("corpus_air", "from_air_beacon", encode(from));
+  mac::Poll poll;
+  poll.loop_id = 1;
+  from.frame = mac::Frame{mac::MacHeader{4, mac::gateway_address, 1}, poll};
+  expect_fuzz_seed("corpus_air", "from_air_poll", encode(from));
+  mac::Ack ack;
+  ack.loop_id = 1;
+  ack.acked_update_sequence = 9;
+  ack.generation_step = 77;
+  from.frame = mac::Frame{mac::MacHeader{5, mac::gateway_address, 1}, ack};
+  expect_fuzz_seed("corpus_air", "from_air_ack", encode(from));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "fuzz_seed.hpp"
 #include "ncsmac/core/random_stream.hpp"
 
 namespace ncsmac::testbed {
@@ -119,6 +120,18 @@ TEST(AppProtocol, EncodeRefusesWhatDecodeWouldReject) {
   m = sample_message();
   m.values.clear();
   EXPECT_THROW(encode(m), std::invalid_argument);
+}
+
+// One message of each type, the largest (16 entries) among them.
+TEST(AppProtocolCorpus, SeedFilesAreMessagesOfEveryType) {
+  for (const AppMessageType type : {AppMessageType::sample, AppMessageType::truth,
+                                    AppMessageType::update, AppMessageType::input}) {
+    AppMessage message = sample_message();
+    message.type = type;
+    if (type == AppMessageType::input) message.values = {-0.5};
+    if (type == AppMessageType::truth) message.values.assign(16, 0.125);
+    expect_fuzz_seed("corpus_app", name(type), encode(message));
+  }
 }
 
 }  // namespace
