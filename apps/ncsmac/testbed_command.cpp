@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -38,6 +39,7 @@
 #include "testbed_run_result.hpp"
 #include "testbed_scenario.hpp"
 #include "testbed_timing_report.hpp"
+#include "testbed_verdict.hpp"
 
 namespace ncsmac::cli {
 namespace {
@@ -109,6 +111,7 @@ std::uint16_t free_base_port(const asio::ip::address& address, std::size_t loops
 struct RepetitionRun {
   sim::RunResult result;
   TestbedTiming timing;
+  RealTimeAssessment real_time;
 };
 
 RepetitionRun run_repetition(const TestbedOptions& options,
@@ -237,6 +240,10 @@ RepetitionRun run_repetition(const TestbedOptions& options,
     run.timing.add(reports.back(), clock.real_ns(setup.sample_period));
   }
   run.result = testbed_run_result(setup, reports);
+  run.real_time = assess_real_time(run.timing, clock.real_ns(timing_tolerance(setup)),
+                                   clock.real_ns(setup.sample_period));
+  for (const RoleLateness& role : run.real_time.roles)
+    run.timing.counters[role.role + ".late_timers"] = role.past_tolerance;
   fs::remove_all(dir);
   return run;
 }
@@ -275,6 +282,7 @@ void run_testbed(const TestbedOptions& given) {
   } restore;
 
   TestbedTiming total;
+  std::optional<RealTimeAssessment> worst;  // of the repetitions run now
   std::size_t total_repetitions = 0;
   for (const auto& [point, scenario] : points) total_repetitions += scenario.repetitions;
   std::size_t done = 0;
@@ -296,6 +304,7 @@ void run_testbed(const TestbedOptions& given) {
                            {scenario.trace_steps.first, scenario.trace_steps.last});
       store_timing(store, point.index, r, run.timing);
       total.merge(run.timing);
+      if (!worst || run.real_time.verdict > worst->verdict) worst = run.real_time;
       ++done;
       if (!options.quiet) {
         const double elapsed_s =
@@ -307,13 +316,10 @@ void run_testbed(const TestbedOptions& given) {
   if (own_work_dir) fs::remove_all(options.work_dir);
   print_store_report(store, false, std::cout);
   print_timing_report(total, std::cout);
-  for (const auto& [name, count] : total.counters) {
-    if (name.ends_with(".overloaded_timers") && count > 0) {
-      std::cerr << fmt::format(
-          "warning: overload: {} timers of {} fired more than one sampling period late; this "
-          "run did not keep real time (see the timing report)\n",
-          count, name.substr(0, name.find('.')));
-    }
+  if (worst && worst->verdict == RealTimeVerdict::kept) {
+    std::cout << worst->text() << '\n';
+  } else if (worst) {
+    std::cerr << "warning: " << worst->text() << '\n';
   }
 }
 

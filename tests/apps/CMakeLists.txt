@@ -181,3 +181,9 @@ add_test(NAME cli.report_counts_divergence_at_the_stored_threshold
   COMMAND sh -c "rm -f ${diverging_store} && $<TARGET_FILE:ncsmac> run ${PROJECT_SOURCE_DIR}/experiments/paper/random_access.toml ${diverging_text} --set run.divergence_threshold=1e300 --db ${diverging_store} >/dev/null && $<TARGET_FILE:ncsmac> report ${diverging_store}")
 set_tests_properties(cli.report_counts_divergence_at_the_stored_threshold PROPERTIES PASS_REGULAR_EXPRESSION
   "done +2/2 .* 0\ndiverged: repetitions in which a state's \\|x\\|\\^2 passed run.divergence_threshold = 1e\\+300")
+
+# The testbed orchestrator's real-time verdict, compiled from the CLI's sources.
+ncsmac_add_test_program(testbed_verdict_tests TEST_PREFIX "cli." LINKS ncsmac_testbed ncsmac_sim
+  SOURCES testbed_verdict_test.cpp ${PROJECT_SOURCE_DIR}/apps/ncsmac/testbed_verdict.cpp
+          ${PROJECT_SOURCE_DIR}/apps/ncsmac/testbed_run_result.cpp)
+target_include_directories(testbed_verdict_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/ncsmac)
