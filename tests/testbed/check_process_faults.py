@@ -70,6 +70,15 @@ def envelope(direction, radio, frame, sequence=0):
                                   len(frame)) + frame)
 
 
+def cmdline(pid):
+    """A process's command line, or b"" for one that ended while /proc was read."""
+    try:
+        with open(f"/proc/{pid}/cmdline", "rb") as f:
+            return f.read()
+    except OSError:
+        return b""
+
+
 def bad_datagrams():
     """Cases 1 and 2: the failed checks."""
     rng = random.Random(14)
@@ -148,8 +157,7 @@ def bad_datagrams():
         run.kill()
         status = "hung"
     time.sleep(0.2)
-    left = [p for p in os.listdir("/proc") if p.isdigit() and marker.encode() in
-            open(f"/proc/{p}/cmdline", "rb").read()] if os.path.isdir("/proc") else []
+    left = [p for p in os.listdir("/proc") if p.isdigit() and marker.encode() in cmdline(p)]
     print(f"testbed after SIGINT: exit {status}, processes left {len(left)}")
     if status != 130 or left:
         failures.append("interrupt")
