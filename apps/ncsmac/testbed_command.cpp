@@ -15,12 +15,14 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
 
 #include "child_processes.hpp"
 #include "command_exit.hpp"
+#include "path_checks.hpp"
 #include "read_text.hpp"
 #include "ncsmac/core/config_error.hpp"
 #include "ncsmac/experiment/point_record.hpp"
@@ -37,6 +39,7 @@
 #include "testbed_run_result.hpp"
 #include "testbed_scenario.hpp"
 #include "testbed_timing_report.hpp"
+#include "testbed_verdict.hpp"
 
 namespace ncsmac::cli {
 namespace {
@@ -51,8 +54,21 @@ struct TestbedOptions {
   std::string address;
   std::string log_level = "warn";
   std::string work_dir;
+  std::string capture;  // --pcap
   bool quiet = false;
 };
+
+// Where the air of one repetition writes its capture: --pcap's path for a run of one
+// repetition, else that path with "-p<point>-r<repetition>" before its extension.
+std::string capture_path(const std::string& given, std::size_t repetitions_total,
+                         std::size_t point, std::uint64_t repetition) {
+  if (given.empty() || repetitions_total == 1) return given;
+  const fs::path path(given);
+  return (path.parent_path() /
+          fmt::format("{}-p{}-r{}{}", path.stem().string(), point, repetition,
+                      path.extension().string()))
+      .string();
+}
 
 std::atomic<bool> g_stop_requested{false};
 
@@ -95,13 +111,14 @@ std::uint16_t free_base_port(const asio::ip::address& address, std::size_t loops
 struct RepetitionRun {
   sim::RunResult result;
   TestbedTiming timing;
+  RealTimeAssessment real_time;
 };
 
 RepetitionRun run_repetition(const TestbedOptions& options,
                              const std::vector<std::string>& assignments,
                              const RunScenario& scenario, std::uint64_t repetition,
                              const std::string& label, std::size_t repetitions_total,
-                             std::size_t repetitions_done) {
+                             std::size_t repetitions_done, const std::string& capture) {
   const testbed::TestbedSetup setup = testbed_setup(scenario, repetition);
   const std::size_t n = setup.loop_count();
   const asio::ip::address address = testbed::endpoint_address(options.address);
@@ -145,6 +162,10 @@ RepetitionRun run_repetition(const TestbedOptions& options,
     if (loop) {
       args.push_back("--loop");
       args.push_back(std::to_string(loop));
+    }
+    if (role == "air" && !capture.empty()) {
+      args.push_back("--pcap");
+      args.push_back(capture);
     }
     report_files.push_back(report);
     const std::size_t index =
@@ -219,6 +240,10 @@ RepetitionRun run_repetition(const TestbedOptions& options,
     run.timing.add(reports.back(), clock.real_ns(setup.sample_period));
   }
   run.result = testbed_run_result(setup, reports);
+  run.real_time = assess_real_time(run.timing, clock.real_ns(timing_tolerance(setup)),
+                                   clock.real_ns(setup.sample_period));
+  for (const RoleLateness& role : run.real_time.roles)
+    run.timing.counters[role.role + ".late_timers"] = role.past_tolerance;
   fs::remove_all(dir);
   return run;
 }
@@ -231,6 +256,7 @@ void run_testbed(const TestbedOptions& given) {
         (fs::temp_directory_path() / fmt::format("ncsmac-testbed-{}", getpid())).string();
   }
   const testbed::TestbedClock check(0, options.time_scale);  // the time scale's check
+  if (!options.capture.empty()) check_output_path(options.capture, "--pcap", PathKind::capture);
   const Sweep sweep = load_sweep(options.file, options.overrides);
   store::ExperimentRecord experiment;
   std::vector<std::pair<SweepPoint, RunScenario>> points;
@@ -256,6 +282,7 @@ void run_testbed(const TestbedOptions& given) {
   } restore;
 
   TestbedTiming total;
+  std::optional<RealTimeAssessment> worst;  // of the repetitions run now
   std::size_t total_repetitions = 0;
   for (const auto& [point, scenario] : points) total_repetitions += scenario.repetitions;
   std::size_t done = 0;
@@ -271,11 +298,13 @@ void run_testbed(const TestbedOptions& given) {
         continue;
       }
       RepetitionRun run =
-          run_repetition(options, assignments, scenario, r, point.label, total_repetitions, done);
+          run_repetition(options, assignments, scenario, r, point.label, total_repetitions, done,
+                         capture_path(options.capture, total_repetitions, point.index, r));
       store.add_repetition(point.index, run.result,
                            {scenario.trace_steps.first, scenario.trace_steps.last});
       store_timing(store, point.index, r, run.timing);
       total.merge(run.timing);
+      if (!worst || run.real_time.verdict > worst->verdict) worst = run.real_time;
       ++done;
       if (!options.quiet) {
         const double elapsed_s =
@@ -287,13 +316,10 @@ void run_testbed(const TestbedOptions& given) {
   if (own_work_dir) fs::remove_all(options.work_dir);
   print_store_report(store, false, std::cout);
   print_timing_report(total, std::cout);
-  for (const auto& [name, count] : total.counters) {
-    if (name.ends_with(".overloaded_timers") && count > 0) {
-      std::cerr << fmt::format(
-          "warning: overload: {} timers of {} fired more than one sampling period late; this "
-          "run did not keep real time (see the timing report)\n",
-          count, name.substr(0, name.find('.')));
-    }
+  if (worst && worst->verdict == RealTimeVerdict::kept) {
+    std::cout << worst->text() << '\n';
+  } else if (worst) {
+    std::cerr << "warning: " << worst->text() << '\n';
   }
 }
 
@@ -326,6 +352,9 @@ void add_testbed_command(CLI::App& app) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   command->add_option("--work-dir", options->work_dir,
                       "Where the processes write their reports (default: a temporary directory)");
+  command->add_option("--pcap", options->capture,
+                      "Write every frame on the air with its time and outcome to this pcap file "
+                      "(one per repetition when there are several: FILE-p<point>-r<rep>.pcap)");
   command->add_flag("--quiet", options->quiet, "No progress output");
   command->callback([options] { run_testbed(*options); });
 }
