@@ -1,5 +1,6 @@
 // Simulator throughput: whole runs of sim::simulate (plants, controllers, node and gateway
-// MACs, medium, event queue) for each of the seven protocols, lab preset with 10 ms slots.
+// MACs, medium, event queue) for each of the seven protocols, lab preset with 10 ms slots
+// (the ideal preset for BM_Ideal).
 // One item is one simulated loop-step (one loop at one sampling instant), so items_per_second
 // is loop-steps per second. A run's construction (error models, loops, MAC machines) is part
 // of each iteration.
@@ -7,6 +8,9 @@
 //   BM_Sim/<protocol>/<loops>/<N>   loops "scalar": classes easy, mid, hard repeating;
 //                                   "pendulum": the built-in pendulum. N = 15: 30 s simulated
 //                                   (3000 steps); N = 1000: 3 s (300 steps).
+//   BM_Ideal/<protocol>/15          15 scalar loops, 30 s, the ideal preset: every loop samples
+//                                   at t·T_s (one batched sampling instant per period) on a
+//                                   lossless medium; bench/compare_numpy's simulator figure.
 //   BM_Scaling/<protocol>/<N>       3 s simulated, N = 15, 100, 1000, scalar loops, for one
 //                                   scheduled (round_robin) and one polling (pmef) protocol;
 //                                   the complexity fit reports the cost per run (= per 3
@@ -68,6 +72,13 @@ void register_all() {
           [config](benchmark::State& state) { run_simulations(state, config); })
           ->Unit(benchmark::kMillisecond);
     }
+  }
+  for (const mac::ProtocolInfo& protocol : mac::registered_protocols()) {
+    const std::string name(protocol.name);
+    const SimulationConfig config = make_config(name, false, 15, bench_steps(15), "ideal");
+    benchmark::RegisterBenchmark(("BM_Ideal/" + name + "/15").c_str(),
+                                 [config](benchmark::State& state) { run_simulations(state, config); })
+        ->Unit(benchmark::kMillisecond);
   }
   for (const char* protocol : {"round_robin", "pmef"}) {
     auto* bench = benchmark::RegisterBenchmark(

@@ -25,9 +25,11 @@ inline LoopSetup loop_setup(const char* class_name) {
 }
 
 // N loops (scalar: the classes easy, mid, hard repeating; or N pendulums), 10 ms sampling and
-// slots, the lab preset, `steps` steps, the paper's evaluation window scaled to the run.
+// slots, a preset (`lab`: random phases, the lab's radios; `ideal`: every loop samples at
+// t·T_s on a lossless medium, sim/presets.hpp), `steps` steps, the paper's evaluation window
+// scaled to the run.
 inline SimulationConfig make_config(std::string_view protocol, bool pendulum, std::size_t n,
-                                    Step steps) {
+                                    Step steps, std::string_view preset = "lab") {
   SimulationConfig config;
   if (pendulum) {
     const LoopSetup setup = loop_setup("pendulum");
@@ -46,7 +48,9 @@ inline SimulationConfig make_config(std::string_view protocol, bool pendulum, st
   mac::ProtocolSpec spec;
   spec.name = std::string(protocol);
   spec.slot_duration = 10 * kMillisecond;
-  if (!apply_preset("lab", spec, config)) throw std::logic_error("no lab preset");
+  if (!apply_preset(preset, spec, config)) {
+    throw std::invalid_argument("preset must be lab or ideal, got " + std::string(preset));
+  }
   attach_protocol(spec, config);
   return config;
 }

@@ -1,7 +1,7 @@
 // One simulator run of a BM_Sim scenario (bench/sim_bench_config.hpp), for counting its
 // instructions under callgrind (bench/count_instructions): prints the loop-steps simulated.
 //
-//   sim_run PROTOCOL N [scalar|pendulum]
+//   sim_run PROTOCOL N [scalar|pendulum] [lab|ideal]   (default scalar, lab)
 //   sim_run --list       the protocols, one per line
 #include <cstdio>
 #include <cstdlib>
@@ -19,8 +19,8 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  if (argc < 3 || argc > 4) {
-    std::fprintf(stderr, "usage: sim_run PROTOCOL N [scalar|pendulum] | sim_run --list\n");
+  if (argc < 3 || argc > 5) {
+    std::fprintf(stderr, "usage: sim_run PROTOCOL N [scalar|pendulum] [lab|ideal] | sim_run --list\n");
     return 2;
   }
   try {
@@ -30,12 +30,18 @@ int main(int argc, char** argv) {
       return 2;
     }
     const auto n = static_cast<std::size_t>(std::stoul(argv[2]));
-    const std::string loops = argc == 4 ? argv[3] : "scalar";
+    const std::string loops = argc >= 4 ? argv[3] : "scalar";
     if (loops != "scalar" && loops != "pendulum") {
       std::fprintf(stderr, "sim_run: loops must be scalar or pendulum, got %s\n", loops.c_str());
       return 2;
     }
-    const SimulationConfig config = make_config(argv[1], loops == "pendulum", n, bench_steps(n));
+    const std::string preset = argc == 5 ? argv[4] : "lab";
+    if (preset != "lab" && preset != "ideal") {
+      std::fprintf(stderr, "sim_run: preset must be lab or ideal, got %s\n", preset.c_str());
+      return 2;
+    }
+    const SimulationConfig config =
+        make_config(argv[1], loops == "pendulum", n, bench_steps(n), preset);
     const RunResult result = simulate(config, 0);
     // As sim_bench counts: a diverged run's last, incomplete step is not counted.
     const auto steps = result.diverged ? result.steps_simulated - 1 : result.steps_simulated;
