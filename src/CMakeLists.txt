@@ -65,7 +65,8 @@ target_include_directories(ncsmac_core SYSTEM PUBLIC ${PCG_INCLUDE_DIR} ${Boost_
 ncsmac_add_layer(control
   SOURCES control_loop.cpp error_model.cpp inverted_pendulum.cpp loop_catalogue.cpp
           loop_metrics.cpp lqr.cpp lti_system.cpp model_checks.cpp plant.cpp
-          ordered_schur.cpp remote_estimator.cpp riccati.cpp zero_order_hold.cpp
+          ordered_schur.cpp remote_estimator.cpp riccati.cpp scalar_loop_batch.cpp
+          zero_order_hold.cpp
   LINKS ncsmac_core)
 
 ncsmac_add_layer(mac

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ncsmac/control/control_loop.hpp"
+#include "ncsmac/control/scalar_loop_batch.hpp"
 #include "ncsmac/mac/wire_format.hpp"
 #include "ncsmac/sim/event_queue.hpp"
 
@@ -78,13 +79,22 @@ struct Radio {
   }
 };
 
-// A sample touches the first members and the control loop's hot head (kept together).
+// A sample touches the first members. A scalar loop (n = m = 1) is stepped from the
+// simulation's ScalarLoopBatch (its index `scalar`), any other by its own ControlLoop: the
+// two give the same results bit for bit (control/scalar_loop_batch.hpp).
 struct LoopRuntime {
   std::unique_ptr<mac::NodeMac> mac;
   TimeNs phase = 0;
   std::uint32_t next_update_sequence = 0;
-  ControlLoop control;
+  std::uint32_t scalar = 0;               // index in scalar_loops_ when !general
+  std::unique_ptr<ControlLoop> general;  // null for a scalar loop
   LoopResult counters;
+};
+
+// Loops that sample at one instant: sampling_order_[begin, end), all of one phase.
+struct SamplingGroup {
+  std::uint32_t begin = 0;
+  std::uint32_t end = 0;
 };
 
 class Simulation {
@@ -94,7 +104,12 @@ class Simulation {
   RunResult run();
 
  private:
-  void on_sampling_instant(std::size_t loop_index, Step step, TimeNs now);
+  // Every loop of a group at its sampling instant, in order; stops early when a state stops
+  // being finite (ended_).
+  void on_sampling_group(SamplingGroup group, Step step, TimeNs now);
+  // One loop's sample, control step and divergence check, then its MAC's handle_update;
+  // false when the run ends.
+  bool on_sampling_instant(std::size_t loop_index, Step step, TimeNs now);
   void record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
                     const mac::Data& update);
   // After the last sampling instant of a round (`step`): the next round starts, unless the
@@ -149,6 +164,7 @@ class Simulation {
   };
   std::vector<SharedErrorModel> error_models_;
   std::vector<LoopRuntime> loops_;
+  ScalarLoopBatch scalar_loops_;
   std::vector<mac::NodeMac*> nodes_;  // loops_[i].mac, packed: the event loop's lookups
   std::unique_ptr<mac::GatewayMac> gateway_;
   std::vector<Radio> radios_;
@@ -162,10 +178,14 @@ class Simulation {
   // The sampling instants, outside the event queue: loop i samples at phase_i + t·T_s, and
   // within one instant loops of equal phase sample in index order (what the queue's insertion
   // order gave them: step 0 is pushed in index order, step t + 1 when step t is handled). So
-  // the instants of one round are the loops sorted by (phase, index), and the next instant
-  // is a cursor into that order instead of N queue entries.
+  // the instants of one round are the loops sorted by (phase, index), cut into groups of one
+  // phase, and the next instant is a cursor into the groups instead of N queue entries. A
+  // group is stepped in one go: nothing a loop's sample causes can come before the next
+  // loop's sample at the same instant (MAC timers and transmission starts it queues are of
+  // later kinds, and a transmission that ends is queued only when one starts).
   std::vector<std::uint32_t> sampling_order_;
-  std::size_t sampling_cursor_ = 0;
+  std::vector<SamplingGroup> sampling_groups_;
+  std::size_t sampling_cursor_ = 0;  // the next group
   Step sampling_round_ = 0;
   // Last, so that the members the event loop touches keep their places.
   const std::atomic<bool>& stop_;
@@ -199,10 +219,15 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
     LoopRuntime runtime{
         config.make_node(loop_id,
                          RandomStream(config.seed, StreamPurpose::mac_node, loop_id, repetition)),
-        0, 0,
-        ControlLoop(setup.system, setup.design, noise, Vector::Zero(setup.system.state_dim()),
-                    config.window, std::move(error_model)),
-        LoopResult{}};
+        0, 0, 0, nullptr, LoopResult{}};
+    if (setup.system.state_dim() == 1 && setup.system.input_dim() == 1) {
+      runtime.scalar = static_cast<std::uint32_t>(scalar_loops_.add(
+          setup.system, setup.design, noise, 0.0, config.window, std::move(error_model)));
+    } else {
+      runtime.general = std::make_unique<ControlLoop>(
+          setup.system, setup.design, noise, Vector::Zero(setup.system.state_dim()),
+          config.window, std::move(error_model));
+    }
     runtime.counters.class_name = setup.class_name;
     if (config.phases == PhaseMode::random) {
       RandomStream timing(config.seed, StreamPurpose::timing, loop_id, repetition);
@@ -289,13 +314,18 @@ void Simulation::schedule_start(RadioId radio, TimeNs now) {
 void Simulation::deliver_to_controller(const mac::Data& update) {
   if (update.loop_id == mac::no_loop || update.loop_id > loops_.size()) return;
   LoopRuntime& loop = loops_[update.loop_id - 1];
-  const Eigen::Index n = loop.control.sample().size();
+  if (!loop.general) {
+    if (update.state.size() != 1) return;  // malformed: not this loop's
+    scalar_loops_.offer_update(loop.scalar, update.generation_step, update.state[0]);
+    return;
+  }
+  const Eigen::Index n = loop.general->sample().size();
   if (static_cast<Eigen::Index>(update.state.size()) != n) return;  // malformed: not this loop's
   delivered_state_.resize(n);
   for (Eigen::Index k = 0; k < n; ++k) {
     delivered_state_(k) = update.state[static_cast<std::size_t>(k)];
   }
-  loop.control.offer_update(update.generation_step, delivered_state_);
+  loop.general->offer_update(update.generation_step, delivered_state_);
 }
 
 // Without actions schedule_start would change nothing (after_mac_call skips this): a radio
@@ -317,28 +347,45 @@ void Simulation::hand_frame(RadioId receiver, const Frame& frame, TimeNs now) {
   after_mac_call(receiver, now);
 }
 
-void Simulation::on_sampling_instant(std::size_t loop_index, Step step, TimeNs now) {
+void Simulation::on_sampling_group(SamplingGroup group, Step step, TimeNs now) {
+  for (std::uint32_t i = group.begin; i < group.end; ++i) {
+    if (!on_sampling_instant(sampling_order_[i], step, now)) return;
+  }
+}
+
+bool Simulation::on_sampling_instant(std::size_t loop_index, Step step, TimeNs now) {
   LoopRuntime& loop = loops_[loop_index];
   const auto loop_id = static_cast<mac::LoopId>(loop_index + 1);
   mac::Data& update = update_;
   update.loop_id = loop_id;
   update.update_sequence = loop.next_update_sequence++;
   update.generation_step = step;
-  const Vector& x = loop.control.sample();
-  if (x.size() == 1 && update.state.size() == 1) {
-    update.state[0] = x(0);  // a scalar loop: no memmove call
+  double norm_sq = 0;
+  if (!loop.general) {
+    const double x = scalar_loops_.sample(loop.scalar);
+    if (update.state.size() == 1) {
+      update.state[0] = x;  // no memmove call
+    } else {
+      update.state.assign(&x, &x + 1);
+    }
+    scalar_loops_.control(loop.scalar);
+    if (!config_.traced_loops.empty()) record_trace(loop, loop_id, step, update);
+    const double x_next = scalar_loops_.sample(loop.scalar);
+    norm_sq = x_next * x_next;  // squaredNorm of one entry (Eigen's reduction starts from it)
   } else {
+    ControlLoop& control = *loop.general;
+    const Vector& x = control.sample();
     update.state.assign(x.data(), x.data() + x.size());
+    control.control();
+    if (!config_.traced_loops.empty()) record_trace(loop, loop_id, step, update);
+    const Vector& x_next = control.sample();
+    norm_sq = x_next.size() == 1 ? x_next(0) * x_next(0) : x_next.squaredNorm();
   }
-  loop.control.control();
-  if (!config_.traced_loops.empty()) record_trace(loop, loop_id, step, update);
-  const Vector& x_next = loop.control.sample();
-  // squaredNorm of one entry is x·x (Eigen's reduction starts from the first term).
-  const double norm_sq = x_next.size() == 1 ? x_next(0) * x_next(0) : x_next.squaredNorm();
   // One comparison: NaN and +inf fail it too (divergence_limit_ is at most the largest double).
-  if (!(norm_sq <= divergence_limit_) && !on_large_state(loop, loop_id, step, norm_sq)) return;
+  if (!(norm_sq <= divergence_limit_) && !on_large_state(loop, loop_id, step, norm_sq)) return false;
   // false: the node's wakeup is unchanged and it asked for nothing (node_mac.hpp).
   if (loop.mac->handle_update(now, update, actions_)) after_mac_call(loop_id, now);
+  return true;
 }
 
 bool Simulation::on_large_state(const LoopRuntime& loop, mac::LoopId loop_id, Step step,
@@ -369,10 +416,16 @@ void Simulation::record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step
                               const mac::Data& update) {
   for (const mac::LoopId traced : config_.traced_loops) {
     if (traced != loop_id) continue;
-    const Vector& xh = loop.control.estimate();
-    const Vector& u = loop.control.input();
-    result_.trace.push_back(TraceRow{loop_id, step, loop.control.age(),
-                                     std::vector<double>(update.state.begin(), update.state.end()),
+    std::vector<double> x(update.state.begin(), update.state.end());
+    if (!loop.general) {
+      result_.trace.push_back(TraceRow{loop_id, step, scalar_loops_.age(loop.scalar), std::move(x),
+                                       {scalar_loops_.estimate(loop.scalar)},
+                                       {scalar_loops_.input(loop.scalar)}});
+      continue;
+    }
+    const Vector& xh = loop.general->estimate();
+    const Vector& u = loop.general->input();
+    result_.trace.push_back(TraceRow{loop_id, step, loop.general->age(), std::move(x),
                                      std::vector<double>(xh.data(), xh.data() + xh.size()),
                                      std::vector<double>(u.data(), u.data() + u.size())});
   }
@@ -468,12 +521,22 @@ RunResult Simulation::run() {
   std::stable_sort(
       sampling_order_.begin(), sampling_order_.end(),
       [this](std::uint32_t a, std::uint32_t b) { return loops_[a].phase < loops_[b].phase; });
-  Step sampling_events_left = config_.step_count * static_cast<Step>(loops_.size());
+  for (std::uint32_t i = 0; i < sampling_order_.size(); ++i) {
+    if (i == 0 || loops_[sampling_order_[i]].phase != loops_[sampling_order_[i - 1]].phase) {
+      sampling_groups_.push_back(SamplingGroup{i, i});
+    }
+    ++sampling_groups_.back().end;
+  }
+  // Rounds left: every loop samples once per round.
+  Step rounds_left = config_.step_count;
   const DurationNs period = config_.sample_period;
-  // The next sampling instant: loop `sampled` at `sample_time`.
-  std::uint32_t sampled = sampling_order_[0];
-  TimeNs sample_time = loops_[sampled].phase;
-  while (sampling_events_left > 0 && !ended_) {
+  const auto phase_of = [this](const SamplingGroup& group) {
+    return loops_[sampling_order_[group.begin]].phase;
+  };
+  // The next sampling instant: group `sampled` at `sample_time`.
+  SamplingGroup sampled = sampling_groups_[0];
+  TimeNs sample_time = phase_of(sampled);
+  while (rounds_left > 0 && !ended_) {
     // Queued events go first when earlier, or at the same instant when of an earlier kind
     // (only frames that end: EventKind orders them before sampling instants).
     if (!events_.empty()) {
@@ -496,23 +559,27 @@ RunResult Simulation::run() {
         continue;
       }
     }
-    --sampling_events_left;
     const Step step = sampling_round_;
-    const std::uint32_t sampling = sampled;
+    const SamplingGroup sampling = sampled;
     const TimeNs now = sample_time;
-    if (++sampling_cursor_ == sampling_order_.size()) next_round(step);
-    sampled = sampling_order_[sampling_cursor_];
-    sample_time = loops_[sampled].phase + sampling_round_ * period;
-    on_sampling_instant(sampling, step, now);
+    if (++sampling_cursor_ == sampling_groups_.size()) {
+      --rounds_left;
+      next_round(step);
+    }
+    sampled = sampling_groups_[sampling_cursor_];
+    sample_time = phase_of(sampled) + sampling_round_ * period;
+    on_sampling_group(sampling, step, now);
   }
   std::vector<LoopMetrics> metrics;
   for (std::size_t i = 0; i < loops_.size(); ++i) {
-    const LoopMetrics& m = loops_[i].control.metrics();
+    const LoopRuntime& loop = loops_[i];
+    const LoopMetrics& m = loop.general ? loop.general->metrics() : scalar_loops_.metrics(loop.scalar);
     metrics.push_back(m);
     LoopResult& out = result_.loops[i];
-    out = loops_[i].counters;
+    out = loop.counters;
     static_cast<KpiMeans&>(out) = m.means();
-    result_.steps_simulated = std::max(result_.steps_simulated, loops_[i].control.step());
+    result_.steps_simulated = std::max(
+        result_.steps_simulated, loop.general ? loop.general->step() : scalar_loops_.step(loop.scalar));
   }
   for (LoopResult& out : result_.loops) {
     out.delivery_share = result_.deliveries > 0 ? static_cast<double>(out.deliveries) /

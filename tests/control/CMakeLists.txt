@@ -14,4 +14,5 @@ ncsmac_add_test_program(control_tests TEST_PREFIX "control." LINKS ncsmac_contro
   plant_test.cpp
   remote_estimator_test.cpp
   riccati_test.cpp
+  scalar_loop_batch_test.cpp
   zero_order_hold_test.cpp)
