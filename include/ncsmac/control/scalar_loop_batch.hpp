@@ -1,4 +1,4 @@
-// Scalar control loops (n = m = 1) stepped from structure-of-arrays storage: what a runtime
+// Scalar control loops (n = m = 1) stepped from one array of packed records: what a runtime
 // that steps many loops at one sampling instant uses instead of one ControlLoop object each.
 // Loop k behaves exactly as a ControlLoop built from the same system, design, random stream,
 // initial state, window and error model, bit for bit (same operations in the same order: the
@@ -84,7 +84,7 @@ class ScalarLoopBatch {
   }
   // One loop: what control() reads and writes, packed (one record per loop, not one array per
   // field: with an array each, every field's base address is one more load per step, and the
-  // control step measured 239 instructions against this layout's count; bench/README.md).
+  // control step measured 239 instructions against this layout's 204; bench/README.md).
   struct Loop {
     Loop(RandomStream stream, EvaluationWindow window) : noise(std::move(stream)), metrics(window) {}
     double x = 0, estimate = 0, input = 0;  // x[t], x̂ and u of the last control()
