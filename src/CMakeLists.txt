@@ -105,7 +105,8 @@ find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
 ncsmac_add_layer(testbed
   SOURCES air_envelope.cpp air_process.cpp airtime_model.cpp app_protocol.cpp
           controller_process.cpp gateway_process.cpp node_radio_process.cpp plant_process.cpp
-          port_layout.cpp radio_transmitter.cpp real_time_timer.cpp sequence_gaps.cpp
+          port_layout.cpp radio_transmitter.cpp real_time_priority.cpp real_time_timer.cpp
+          sequence_gaps.cpp
           testbed_clock.cpp testbed_setup.cpp timing_samples.cpp udp_endpoint.cpp virtual_air.cpp
   LINKS ncsmac_mac ncsmac_medium spdlog::spdlog Threads::Threads)
 target_include_directories(ncsmac_testbed SYSTEM PUBLIC ${ASIO_INCLUDE_DIR})

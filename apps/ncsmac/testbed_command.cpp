@@ -1,6 +1,7 @@
 // `ncsmac testbed FILE.toml`: the orchestrator of the real-time testbed (docs/testbed.md).
 // For every sweep point and repetition it starts the air, the gateway and, per loop, a radio,
-// a controller and a plant (one process each, as in the paper's lab), hands them one epoch,
+// a controller and a plant (one process each, as in the paper's lab; for large N grouped, one
+// process per role for each group of --loops-per-process loops), hands them one epoch,
 // waits until every plant and controller has run the scenario's steps, stops the rest, and
 // stores the repetition in the same result store as `ncsmac run --db`.
 #include <fmt/format.h>
@@ -35,6 +36,7 @@
 #include "report_command.hpp"
 #include "testbed_commands.hpp"
 #include "testbed_run_result.hpp"
+#include "testbed_process.hpp"
 #include "testbed_scenario.hpp"
 #include "testbed_timing_report.hpp"
 
@@ -51,8 +53,24 @@ struct TestbedOptions {
   std::string address;
   std::string log_level = "warn";
   std::string work_dir;
+  std::size_t loops_per_process = 0;  // 0: kAutoGroupingAbove decides
+  int rt_priority = 0;                // handed to every process
+  std::int64_t spin_us = 0;           // handed to every process
   bool quiet = false;
 };
+
+// Grouped mode by default: one process per loop up to this N (the paper's lab has 15 loops),
+// beyond it kAutoGroups processes per role, so a 2-core machine runs 2 + 3·4 processes rather
+// than 2 + 3N.
+constexpr std::size_t kAutoGroupingAbove = 15;
+constexpr std::size_t kAutoGroups = 4;
+
+// How many loops each plant, controller and radio process serves.
+std::size_t loops_per_process(const TestbedOptions& options, std::size_t loops) {
+  if (options.loops_per_process != 0) return std::min(options.loops_per_process, loops);
+  if (loops <= kAutoGroupingAbove) return 1;
+  return (loops + kAutoGroups - 1) / kAutoGroups;
+}
 
 std::atomic<bool> g_stop_requested{false};
 
@@ -108,7 +126,9 @@ RepetitionRun run_repetition(const TestbedOptions& options,
   const std::uint16_t base = free_base_port(address, n);
   const fs::path dir = fs::path(options.work_dir) / fmt::format("rep{}-{}", repetition, getpid());
   fs::create_directories(dir);
-  const auto processes = static_cast<int>(2 + 3 * n);
+  const std::size_t group = loops_per_process(options, n);
+  const std::size_t groups = (n + group - 1) / group;
+  const auto processes = static_cast<int>(2 + 3 * groups);
   const std::int64_t epoch = testbed::TestbedClock::steady_now_ns() +
                              std::chrono::duration_cast<std::chrono::nanoseconds>(
                                  kStartMargin + processes * kStartMarginPerProcess)
@@ -124,7 +144,8 @@ RepetitionRun run_repetition(const TestbedOptions& options,
        {std::string("--repetition"), std::to_string(repetition), std::string("--epoch-ns"),
         std::to_string(epoch), std::string("--time-scale"), fmt::format("{}", options.time_scale),
         std::string("--base-port"), std::to_string(base), std::string("--log-level"),
-        options.log_level}) {
+        options.log_level, std::string("--rt-priority"), std::to_string(options.rt_priority),
+        std::string("--spin-us"), std::to_string(options.spin_us)}) {
     common.push_back(a);
   }
   if (!options.address.empty()) {
@@ -135,27 +156,42 @@ RepetitionRun run_repetition(const TestbedOptions& options,
   ChildProcesses children;
   std::vector<fs::path> report_files;
   std::vector<std::size_t> finite;  // plants and controllers: they end by themselves
-  const auto start = [&](const std::string& role, mac::LoopId loop) {
+  // One process of `role` for loops first..last (first = 0: the air or the gateway).
+  const auto start = [&](const std::string& role, mac::LoopId first, mac::LoopId last) {
     std::vector<std::string> args{role};
     args.insert(args.end(), common.begin(), common.end());
-    const fs::path report = dir / (loop ? fmt::format("{}-{}.json", role, loop) : role + ".json");
+    const std::string name = first == 0      ? role
+                             : first == last ? fmt::format("{} {}", role, first)
+                                             : fmt::format("{} {}-{}", role, first, last);
+    const fs::path report = dir / (first == 0      ? role + ".json"
+                                   : first == last ? fmt::format("{}-{}.json", role, first)
+                                                   : fmt::format("{}-{}-{}.json", role, first, last));
     fs::remove(report);
     args.push_back("--report");
     args.push_back(report.string());
-    if (loop) {
+    if (first != 0) {
       args.push_back("--loop");
-      args.push_back(std::to_string(loop));
+      args.push_back(std::to_string(first));
+    }
+    if (last != first) {
+      args.push_back("--last-loop");
+      args.push_back(std::to_string(last));
     }
     report_files.push_back(report);
-    const std::size_t index =
-        children.start(loop ? fmt::format("{} {}", role, loop) : role, program, args);
+    const std::size_t index = children.start(name, program, args);
     if (role == "plant" || role == "controller") finite.push_back(index);
   };
-  start("air", 0);
-  start("gateway", 0);
-  for (mac::LoopId i = 1; i <= n; ++i) start("radio", i);
-  for (mac::LoopId i = 1; i <= n; ++i) start("controller", i);
-  for (mac::LoopId i = 1; i <= n; ++i) start("plant", i);
+  const auto start_groups = [&](const std::string& role) {
+    for (std::size_t first = 1; first <= n; first += group) {
+      start(role, static_cast<mac::LoopId>(first),
+            static_cast<mac::LoopId>(std::min(n, first + group - 1)));
+    }
+  };
+  start("air", 0, 0);
+  start("gateway", 0, 0);
+  start_groups("radio");
+  start_groups("controller");
+  start_groups("plant");
 
   const DurationNs run_ns = setup.step_count * setup.sample_period;
   const auto end_by = clock.to_steady(run_ns) + kEndMargin;
@@ -215,8 +251,12 @@ RepetitionRun run_repetition(const TestbedOptions& options,
     std::ifstream in(file);
     if (!in)
       throw std::runtime_error(fmt::format("{}: the process wrote no report", file.string()));
-    reports.push_back(report_from_json(nlohmann::json::parse(in), file.string()));
-    run.timing.add(reports.back(), clock.real_ns(setup.sample_period));
+    // A grouped process writes an array: one report per loop it served.
+    const nlohmann::json json = nlohmann::json::parse(in);
+    for (const nlohmann::json& one : json.is_array() ? json : nlohmann::json::array({json})) {
+      reports.push_back(report_from_json(one, file.string()));
+      run.timing.add(reports.back(), clock.real_ns(setup.sample_period));
+    }
   }
   run.result = testbed_run_result(setup, reports);
   fs::remove_all(dir);
@@ -326,6 +366,12 @@ void add_testbed_command(CLI::App& app) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   command->add_option("--work-dir", options->work_dir,
                       "Where the processes write their reports (default: a temporary directory)");
+  command->add_option(
+      "--loops-per-process", options->loops_per_process,
+      "Grouped mode: each plant, controller and radio process serves this many loops (default: "
+      "1 up to N = 15, beyond it N/4 rounded up, four processes per role)")
+      ->check(CLI::PositiveNumber);
+  add_real_time_options(*command, options->rt_priority, options->spin_us);
   command->add_flag("--quiet", options->quiet, "No progress output");
   command->callback([options] { run_testbed(*options); });
 }

@@ -11,6 +11,8 @@
 
 #include "ncsmac/core/config_error.hpp"
 #include "ncsmac/scenario/run_scenario.hpp"
+#include "ncsmac/testbed/real_time_priority.hpp"
+#include "ncsmac/testbed/real_time_timer.hpp"
 #include "ncsmac/testbed/udp_endpoint.hpp"
 #include "process_report_json.hpp"
 #include "testbed_scenario.hpp"
@@ -21,19 +23,38 @@ namespace {
 constexpr std::int64_t kUnattendedStartNs = 200'000'000;
 constexpr std::int64_t kDeadlineMarginNs = 10'000'000'000;
 
+// Loops first..last of a per-loop role (one loop unless --last-loop groups them), checked
+// against the scenario's N.
+std::pair<mac::LoopId, mac::LoopId> served_loops(const TestbedProcessOptions& options,
+                                                 std::size_t loop_count) {
+  if (options.loop == 0 || options.loop > loop_count) {
+    throw ConfigError(options.file, "--loop",
+                      fmt::format("loop {}: allowed is 1..{} (network.loops)", options.loop,
+                                  loop_count));
+  }
+  const mac::LoopId last = options.last_loop == 0 ? options.loop : options.last_loop;
+  if (last < options.loop || last > loop_count) {
+    throw ConfigError(options.file, "--last-loop",
+                      fmt::format("loop {}: allowed is {}..{} (from --loop to network.loops)",
+                                  last, options.loop, loop_count));
+  }
+  return {options.loop, last};
+}
+
 void run_process(const TestbedProcessOptions& options, const std::string& role, bool per_loop,
                  const MakeProcess& make) {
-  auto logger = spdlog::stderr_color_mt(
-      fmt::format("{}{}", role, per_loop ? std::to_string(options.loop) : ""));
+  const std::string name =
+      !per_loop ? role
+      : options.last_loop == 0 || options.last_loop == options.loop
+          ? fmt::format("{}{}", role, options.loop)
+          : fmt::format("{}{}-{}", role, options.loop, options.last_loop);
+  auto logger = spdlog::stderr_color_mt(name);
   spdlog::set_default_logger(logger);
   spdlog::set_level(spdlog::level::from_str(options.log_level));
   const RunScenario scenario = load_run_scenario(options.file, options.overrides);
   const testbed::TestbedSetup setup = testbed_setup(scenario, options.repetition);
-  if (per_loop && (options.loop == 0 || options.loop > setup.loop_count())) {
-    throw ConfigError(
-        options.file, "--loop",
-        fmt::format("loop {}: allowed is 1..{} (network.loops)", options.loop, setup.loop_count()));
-  }
+  const auto [first_loop, last_loop] =
+      per_loop ? served_loops(options, setup.loop_count()) : std::pair<mac::LoopId, mac::LoopId>{0, 0};
   if (options.base_port == 0)
     throw ConfigError(options.file, "--base-port",
                       "required: the first port of the run's layout, 1..65535");
@@ -44,13 +65,20 @@ void run_process(const TestbedProcessOptions& options, const std::string& role, 
   const testbed::PortLayout ports(options.base_port, setup.loop_count());
   const asio::ip::address address = testbed::endpoint_address(options.address);
 
+  testbed::set_real_time_priority(options.rt_priority);
+  testbed::RealTimeTimer::set_spin_margin(options.spin_us * 1000);
+
   asio::io_context io;
   bool done = false;
-  const ProcessReportFn report =
-      make(TestbedProcessContext{io, setup, clock, ports, address, options.loop, [&] {
-                                   done = true;
-                                   io.stop();
-                                 }});
+  std::size_t running = static_cast<std::size_t>(last_loop - first_loop) + 1;
+  std::vector<ProcessReportFn> reports;
+  for (mac::LoopId loop = first_loop; loop <= last_loop; ++loop) {
+    reports.push_back(make(TestbedProcessContext{io, setup, clock, ports, address, loop, [&] {
+                                                   if (--running > 0) return;
+                                                   done = true;
+                                                   io.stop();
+                                                 }}));
+  }
   asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](std::error_code error, int signal_number) {
     if (error) return;
@@ -68,7 +96,14 @@ void run_process(const TestbedProcessOptions& options, const std::string& role, 
   spdlog::info("{}: started, epoch {} ns, time scale {}", role, epoch, options.time_scale);
   io.run();
   spdlog::info("{}: {}", role, done ? "done" : "stopped");
-  const std::string text = report_json(report()).dump();
+  nlohmann::json json;
+  if (reports.size() == 1) {
+    json = report_json(reports.front()());
+  } else {
+    json = nlohmann::json::array();
+    for (const ProcessReportFn& report : reports) json.push_back(report_json(report()));
+  }
+  const std::string text = json.dump();
   if (options.report_file.empty()) {
     std::cout << text << '\n';
     return;
@@ -86,6 +121,18 @@ void run_process(const TestbedProcessOptions& options, const std::string& role, 
 }
 
 }  // namespace
+
+void add_real_time_options(CLI::App& command, int& rt_priority, std::int64_t& spin_us) {
+  command
+      .add_option("--rt-priority", rt_priority,
+                  "Run every timer's process as SCHED_FIFO at this priority, 1..99 (needs "
+                  "CAP_SYS_NICE; default 0: an ordinary process)")
+      ->check(CLI::Range(0, 99));
+  command
+      .add_option("--spin-us", spin_us,
+                  "Wake every timer this many µs early and busy-wait the rest (default 0)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{10'000}));
+}
 
 void add_testbed_process_command(CLI::App& app, const std::string& name,
                                  const std::string& description, bool per_loop, MakeProcess make) {
@@ -111,13 +158,19 @@ void add_testbed_process_command(CLI::App& app, const std::string& name,
       ->required();
   command->add_option("--address", options->address,
                       "IP address of every endpoint (default 127.0.0.1)");
-  if (per_loop) command->add_option("--loop", options->loop, "The loop, 1..N")->required();
+  if (per_loop) {
+    command->add_option("--loop", options->loop, "The loop, 1..N (grouped: the first loop)")
+        ->required();
+    command->add_option("--last-loop", options->last_loop,
+                        "Grouped mode: serve loops --loop..LAST in this one process");
+  }
   command->add_option("--report", options->report_file,
                       "Write the report (JSON) here at the end (default: stdout)");
   command
       ->add_option("--log-level", options->log_level,
                    "spdlog level: trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  add_real_time_options(*command, options->rt_priority, options->spin_us);
   command->callback(
       [options, name, per_loop, make] { run_process(*options, name, per_loop, make); });
 }

@@ -1,6 +1,18 @@
 #include "ncsmac/testbed/real_time_timer.hpp"
 
+#include <stdexcept>
+
 namespace ncsmac::testbed {
+namespace {
+
+std::chrono::nanoseconds g_spin_margin{0};
+
+}  // namespace
+
+void RealTimeTimer::set_spin_margin(std::int64_t real_ns) {
+  if (real_ns < 0) throw std::invalid_argument("spin margin below 0");
+  g_spin_margin = std::chrono::nanoseconds(real_ns);
+}
 
 RealTimeTimer::RealTimeTimer(asio::io_context& io, const TestbedClock& clock,
                              TimingSamples& lateness, Handler handler)
@@ -11,10 +23,11 @@ void RealTimeTimer::arm(TimeNs at) {
   armed_ = at;
   const std::uint64_t generation = ++generation_;
   const TestbedClock::SteadyTime wanted = clock_.to_steady(at);
-  timer_.expires_at(wanted);
+  timer_.expires_at(wanted - g_spin_margin);
   timer_.async_wait([this, generation, wanted](std::error_code error) {
     if (error || generation != generation_) return;  // cancelled or re-armed
-    const auto fired = std::chrono::steady_clock::now();
+    auto fired = std::chrono::steady_clock::now();
+    while (fired < wanted) fired = std::chrono::steady_clock::now();
     lateness_.add(std::chrono::duration_cast<std::chrono::nanoseconds>(fired - wanted).count());
     armed_.reset();
     handler_(clock_.to_scenario(fired));

@@ -24,6 +24,17 @@ foreach(protocol round_robin pmef)
     SKIP_REGULAR_EXPRESSION "SKIPPED: the testbed could not keep real time")
 endforeach()
 
+# Grouped mode: N = 20 in four processes per role, time-scaled; every loop gets updates.
+add_test(NAME testbed.grouped_run_delivers_to_every_loop
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_grouped.py $<TARGET_FILE:ncsmac> ${paper_cf}
+          ${CMAKE_CURRENT_BINARY_DIR}/grouped)
+set_tests_properties(testbed.grouped_run_delivers_to_every_loop PROPERTIES
+  TIMEOUT 90 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "the grouped testbed delivered updates to every loop")
+add_test(NAME testbed.cli_last_loop_before_loop_is_an_error
+  COMMAND ncsmac plant ${paper_cf} --base-port 30000 --loop 5 --last-loop 3)
+set_tests_properties(testbed.cli_last_loop_before_loop_is_an_error PROPERTIES
+  PASS_REGULAR_EXPRESSION "contention_free.toml: --last-loop: loop 3: allowed is 5..15")
+
 # Malformed datagrams on every process's socket, and Ctrl-C during a run.
 add_test(NAME testbed.processes_reject_bad_datagrams_and_stop_cleanly
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_process_faults.py $<TARGET_FILE:ncsmac> ${paper_cf}

@@ -1,6 +1,11 @@
 // A one-shot timer at a scenario time (TestbedClock), on an Asio steady_timer: arming it again
 // replaces the armed time. When it fires it records its lateness (steady-clock ns after the
 // wanted time) and calls the handler with the scenario time it fired at.
+//
+// With a spin margin (set_spin_margin, once per process, 0 by default) the Asio timer wakes
+// the process that much real time early and the timer busy-waits on the steady clock for the
+// rest, so the kernel's wakeup latency (a few tens of µs when idle) falls inside the margin;
+// the cost is up to the margin in CPU time per timer.
 #pragma once
 
 #include <asio/io_context.hpp>
@@ -34,6 +39,9 @@ class RealTimeTimer {
     }
   }
   std::optional<TimeNs> armed() const { return armed_; }
+
+  // Every timer of this process wakes `real_ns` (steady-clock ns, ≥ 0) early and spins.
+  static void set_spin_margin(std::int64_t real_ns);
 
  private:
   asio::steady_timer timer_;
