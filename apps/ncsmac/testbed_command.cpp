@@ -78,9 +78,12 @@ extern "C" void request_testbed_stop(int) {
   g_stop_requested = true;
 }
 
-// Time for every child to start and bind before scenario time 0.
+// Time for every child to start and bind before scenario time 0. Each child needs ~20 ms of
+// CPU to load the scenario; with 47 of them (N = 15) starting beside other work on 2 cores,
+// 15 ms per process left the first sampling instants of some plants 0.5 s late (measured,
+// load average 19), so 30.
 constexpr std::chrono::milliseconds kStartMargin{400};
-constexpr std::chrono::milliseconds kStartMarginPerProcess{15};
+constexpr std::chrono::milliseconds kStartMarginPerProcess{30};
 // How long after the last step a child may take to end before it counts as hung.
 constexpr std::chrono::seconds kEndMargin{10};
 

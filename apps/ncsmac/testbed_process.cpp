@@ -43,6 +43,10 @@ std::pair<mac::LoopId, mac::LoopId> served_loops(const TestbedProcessOptions& op
 
 void run_process(const TestbedProcessOptions& options, const std::string& role, bool per_loop,
                  const MakeProcess& make) {
+  // First, so that loading the scenario (and binding) before the epoch runs at that priority
+  // too: under load, 2 + 3N processes starting at once are what makes the first instants late.
+  testbed::set_real_time_priority(options.rt_priority);
+  testbed::RealTimeTimer::set_spin_margin(options.spin_us * 1000);
   const std::string name =
       !per_loop ? role
       : options.last_loop == 0 || options.last_loop == options.loop
@@ -64,9 +68,6 @@ void run_process(const TestbedProcessOptions& options, const std::string& role, 
   const testbed::TestbedClock clock(epoch, options.time_scale);
   const testbed::PortLayout ports(options.base_port, setup.loop_count());
   const asio::ip::address address = testbed::endpoint_address(options.address);
-
-  testbed::set_real_time_priority(options.rt_priority);
-  testbed::RealTimeTimer::set_spin_margin(options.spin_us * 1000);
 
   asio::io_context io;
   bool done = false;
