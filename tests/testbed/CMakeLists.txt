@@ -5,6 +5,8 @@ ncsmac_add_test_program(testbed_tests TEST_PREFIX "testbed." LINKS ncsmac_testbe
   air_envelope_test.cpp
   app_protocol_test.cpp
   port_layout_test.cpp
+  real_time_priority_test.cpp
+  real_time_timer_test.cpp
   sequence_gaps_test.cpp
   testbed_clock_test.cpp
   timing_samples_test.cpp
