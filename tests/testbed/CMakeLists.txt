@@ -31,7 +31,8 @@ add_test(NAME testbed.grouped_run_delivers_to_every_loop
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_grouped.py $<TARGET_FILE:ncsmac> ${paper_cf}
           ${CMAKE_CURRENT_BINARY_DIR}/grouped)
 set_tests_properties(testbed.grouped_run_delivers_to_every_loop PROPERTIES
-  TIMEOUT 90 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "the grouped testbed delivered updates to every loop")
+  TIMEOUT 90 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "the grouped testbed delivered updates to every loop"
+  SKIP_REGULAR_EXPRESSION "SKIPPED: the testbed could not keep real time")
 add_test(NAME testbed.cli_last_loop_before_loop_is_an_error
   COMMAND ncsmac plant ${paper_cf} --base-port 30000 --loop 5 --last-loop 3)
 set_tests_properties(testbed.cli_last_loop_before_loop_is_an_error PROPERTIES

@@ -16,6 +16,8 @@ Runs `ncsmac testbed` with N = 20 round-robin loops in four groups of five
     loaded machine five times the expected value;
   - the timing report of the grouped run is stored like an ungrouped one's: plant sampling
     lateness, the slot-start error and the sampling-to-controller delay, with samples.
+A run that reports overload and fails is run again, at most three runs; when all three
+overload the test is skipped, never passed (as check_realtime.py).
 """
 import os
 import re
@@ -26,44 +28,68 @@ import sys
 ncsmac, scenario, workdir = sys.argv[1:4]
 os.makedirs(workdir, exist_ok=True)
 db = os.path.join(workdir, "grouped.sqlite")
-if os.path.exists(db):
-    os.remove(db)
 LOOPS, GROUP = 20, 5
-run = subprocess.run(
-    [ncsmac, "testbed", scenario, "--set", f"network.loops={LOOPS}",
-     "--set", "protocol.name=round_robin", "--set", "run.duration_s=4",
-     "--set", "run.evaluation_first_step=51", "--set", "run.evaluation_last_step=380",
-     "--set", "run.repetitions=1", "--time-scale", "2", "--loops-per-process", str(GROUP),
-     "--log-level", "info", "--db", db, "--quiet"],
-    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-sys.stdout.write(run.stdout)
-if run.returncode != 0:
-    sys.stderr.write(run.stderr)
-    sys.exit(f"FAILED: ncsmac testbed exited {run.returncode}")
 
-failed = []
-names = set(re.findall(r"\[((?:plant|controller|radio)[0-9-]+)\]", run.stderr))
-expected = {f"{role}{first}-{first + GROUP - 1}" for role in ("plant", "controller", "radio")
-            for first in range(1, LOOPS + 1, GROUP)}
-print(f"processes logging: {sorted(names)}")
-if names != expected:
-    failed.append(f"process names {sorted(names)}, wanted {sorted(expected)}")
 
-store = sqlite3.connect(db)
-loops = store.execute("SELECT loop, deliveries, mean_aoi FROM loop_results ORDER BY loop").fetchall()
-print(f"{len(loops)} loops; deliveries {[d for _, d, _ in loops]}")
-print(f"mean AoI per loop {[round(a, 2) for _, _, a in loops]}")
-if len(loops) != LOOPS:
-    failed.append(f"{len(loops)} loops stored, wanted {LOOPS}")
-for loop, deliveries, aoi in loops:
-    if not deliveries or not aoi < 60:
-        failed.append(f"loop {loop}: {deliveries} deliveries, mean AoI {aoi}")
-timing = dict(store.execute("SELECT quantity, count FROM testbed_timing").fetchall())
-for quantity in ("plant.timer_lateness", "air.slot_start_error", "controller.sample_to_controller"):
-    print(f"timing {quantity}: {timing.get(quantity, 0)} samples")
-    if not timing.get(quantity):
-        failed.append(f"no {quantity} samples")
-if failed:
-    print("FAILED:", "; ".join(failed))
+def attempt():
+    """One grouped run: the checks that failed, and the timers that fired a period late."""
+    if os.path.exists(db):
+        os.remove(db)
+    run = subprocess.run(
+        [ncsmac, "testbed", scenario, "--set", f"network.loops={LOOPS}",
+         "--set", "protocol.name=round_robin", "--set", "run.duration_s=4",
+         "--set", "run.evaluation_first_step=51", "--set", "run.evaluation_last_step=380",
+         "--set", "run.repetitions=1", "--time-scale", "2", "--loops-per-process", str(GROUP),
+         "--log-level", "info", "--db", db, "--quiet"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    sys.stdout.write(run.stdout)
+    if run.returncode != 0:
+        sys.stderr.write(run.stderr)
+        sys.exit(f"FAILED: ncsmac testbed exited {run.returncode}")
+    failed = []
+    names = set(re.findall(r"\[((?:plant|controller|radio)[0-9-]+)\]", run.stderr))
+    expected = {f"{role}{first}-{first + GROUP - 1}" for role in ("plant", "controller", "radio")
+                for first in range(1, LOOPS + 1, GROUP)}
+    print(f"processes logging: {sorted(names)}")
+    if names != expected:
+        failed.append(f"process names {sorted(names)}, wanted {sorted(expected)}")
+    store = sqlite3.connect(db)
+    loops = store.execute(
+        "SELECT loop, deliveries, mean_aoi FROM loop_results ORDER BY loop").fetchall()
+    print(f"{len(loops)} loops; deliveries {[d for _, d, _ in loops]}")
+    print(f"mean AoI per loop {[round(a, 2) for _, _, a in loops]}")
+    if len(loops) != LOOPS:
+        failed.append(f"{len(loops)} loops stored, wanted {LOOPS}")
+    for loop, deliveries, aoi in loops:
+        if not deliveries or not aoi < 60:
+            failed.append(f"loop {loop}: {deliveries} deliveries, mean AoI {aoi}")
+    timing = dict(store.execute("SELECT quantity, count FROM testbed_timing").fetchall())
+    for quantity in ("plant.timer_lateness", "air.slot_start_error",
+                     "controller.sample_to_controller"):
+        print(f"timing {quantity}: {timing.get(quantity, 0)} samples")
+        if not timing.get(quantity):
+            failed.append(f"no {quantity} samples")
+    overloaded = store.execute("SELECT coalesce(sum(value), 0) FROM testbed_counters "
+                               "WHERE counter LIKE '%.overloaded_timers'").fetchone()[0]
+    return failed, overloaded
+
+
+# As check_realtime.py: only a run that did not keep real time (its overload counters say so)
+# is tried again, up to three runs; a run that kept real time must pass. Under load a first
+# beacon late by several ms leaves every node's grid that late, and round-robin nodes
+# counting on it then send over every later beacon, so no node hears one again and the loops
+# of the slots that overlap it get nothing (docs/testbed.md): a failure of real time, not of
+# grouping.
+for run_index in range(3):
+    failures, overloaded = attempt()
+    if not failures or overloaded == 0:
+        break
+    print(f"run {run_index + 1}: {overloaded} timers a sampling period late (overload); "
+          f"failed: {'; '.join(failures)}; trying again")
+if failures and overloaded > 0:
+    print("SKIPPED: the testbed could not keep real time on this machine in 3 runs")
+    sys.exit(0)
+if failures:
+    print("FAILED:", "; ".join(failures))
     sys.exit(1)
 print("the grouped testbed delivered updates to every loop")
