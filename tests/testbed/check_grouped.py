@@ -25,6 +25,8 @@ import sqlite3
 import subprocess
 import sys
 
+from overload_retry import overloaded_timers, verdict
+
 ncsmac, scenario, workdir = sys.argv[1:4]
 os.makedirs(workdir, exist_ok=True)
 db = os.path.join(workdir, "grouped.sqlite")
@@ -69,27 +71,12 @@ def attempt():
         print(f"timing {quantity}: {timing.get(quantity, 0)} samples")
         if not timing.get(quantity):
             failed.append(f"no {quantity} samples")
-    overloaded = store.execute("SELECT coalesce(sum(value), 0) FROM testbed_counters "
-                               "WHERE counter LIKE '%.overloaded_timers'").fetchone()[0]
-    return failed, overloaded
+    return failed, overloaded_timers(db)
 
 
-# As check_realtime.py: only a run that did not keep real time (its overload counters say so)
-# is tried again, up to three runs; a run that kept real time must pass. Under load a first
+# Only a run that did not keep real time is tried again (overload_retry.py). Under load a first
 # beacon late by several ms leaves every node's grid that late, and round-robin nodes
 # counting on it then send over every later beacon, so no node hears one again and the loops
 # of the slots that overlap it get nothing (docs/testbed.md): a failure of real time, not of
 # grouping.
-for run_index in range(3):
-    failures, overloaded = attempt()
-    if not failures or overloaded == 0:
-        break
-    print(f"run {run_index + 1}: {overloaded} timers a sampling period late (overload); "
-          f"failed: {'; '.join(failures)}; trying again")
-if failures and overloaded > 0:
-    print("SKIPPED: the testbed could not keep real time on this machine in 3 runs")
-    sys.exit(0)
-if failures:
-    print("FAILED:", "; ".join(failures))
-    sys.exit(1)
-print("the grouped testbed delivered updates to every loop")
+verdict(attempt, "the grouped testbed delivered updates to every loop")

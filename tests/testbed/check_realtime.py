@@ -28,6 +28,8 @@ import sqlite3
 import subprocess
 import sys
 
+from overload_retry import overloaded_timers, verdict
+
 ncsmac, scenario, protocol, workdir = sys.argv[1:5]
 os.makedirs(workdir, exist_ok=True)
 common = ["--set", "network.loops=4", "--set", f"protocol.name={protocol}",
@@ -79,24 +81,7 @@ def attempt():
         print(f"timing {quantity}: {timing.get(quantity, 0)} samples")
         if timing.get(quantity, 0) == 0:
             failed.append(quantity)
-    overloaded = store.execute("SELECT coalesce(sum(value), 0) FROM testbed_counters "
-                               "WHERE counter LIKE '%.overloaded_timers'").fetchone()[0]
-    return failed, overloaded
+    return failed, overloaded_timers(testbed_db)
 
 
-# A run that did not keep real time (the machine is shared) says so in its overload counters;
-# only such a run is tried again, up to twice. A run that kept real time must pass.
-for run in range(3):
-    failures, overloaded = attempt()
-    if not failures or overloaded == 0:
-        break
-    print(f"run {run + 1}: {overloaded} timers more than one sampling period late (overload); trying again")
-if failures and overloaded > 0:
-    # Not a verdict on the testbed: the machine did not let it run in real time three times
-    # over (ctest marks the test skipped; the overload warnings above say how late).
-    print("SKIPPED: the testbed could not keep real time on this machine in 3 runs")
-    sys.exit(0)
-if failures:
-    print("FAILED:", ", ".join(failures))
-    sys.exit(1)
-print("testbed agrees with the simulator")
+verdict(attempt, "testbed agrees with the simulator")
