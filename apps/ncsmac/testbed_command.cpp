@@ -1,6 +1,7 @@
 // `ncsmac testbed FILE.toml`: the orchestrator of the real-time testbed (docs/testbed.md).
 // For every sweep point and repetition it starts the air, the gateway and, per loop, a radio,
-// a controller and a plant (one process each, as in the paper's lab), hands them one epoch,
+// a controller and a plant (one process each, as in the paper's lab; for large N grouped, one
+// process per role for each group of --loops-per-process loops), hands them one epoch,
 // waits until every plant and controller has run the scenario's steps, stops the rest, and
 // stores the repetition in the same result store as `ncsmac run --db`.
 #include <fmt/format.h>
@@ -37,6 +38,7 @@
 #include "report_command.hpp"
 #include "testbed_commands.hpp"
 #include "testbed_run_result.hpp"
+#include "testbed_process.hpp"
 #include "testbed_scenario.hpp"
 #include "testbed_timing_report.hpp"
 #include "testbed_verdict.hpp"
@@ -55,6 +57,9 @@ struct TestbedOptions {
   std::string log_level = "warn";
   std::string work_dir;
   std::string capture;  // --pcap
+  std::size_t loops_per_process = 0;  // 0: kAutoGroupingAbove decides
+  int rt_priority = 0;                // handed to every process
+  std::int64_t spin_us = 0;           // handed to every process
   bool quiet = false;
 };
 
@@ -70,15 +75,31 @@ std::string capture_path(const std::string& given, std::size_t repetitions_total
       .string();
 }
 
+// Grouped mode by default: one process per loop up to this N (the paper's lab has 15 loops),
+// beyond it kAutoGroups processes per role, so a 2-core machine runs 2 + 3·4 processes rather
+// than 2 + 3N.
+constexpr std::size_t kAutoGroupingAbove = 15;
+constexpr std::size_t kAutoGroups = 4;
+
+// How many loops each plant, controller and radio process serves.
+std::size_t loops_per_process(const TestbedOptions& options, std::size_t loops) {
+  if (options.loops_per_process != 0) return std::min(options.loops_per_process, loops);
+  if (loops <= kAutoGroupingAbove) return 1;
+  return (loops + kAutoGroups - 1) / kAutoGroups;
+}
+
 std::atomic<bool> g_stop_requested{false};
 
 extern "C" void request_testbed_stop(int) {
   g_stop_requested = true;
 }
 
-// Time for every child to start and bind before scenario time 0.
+// Time for every child to start and bind before scenario time 0. Each child needs ~20 ms of
+// CPU to load the scenario; with 47 of them (N = 15) starting beside other work on 2 cores,
+// 15 ms per process left the first sampling instants of some plants 0.5 s late (measured,
+// load average 19), so 30.
 constexpr std::chrono::milliseconds kStartMargin{400};
-constexpr std::chrono::milliseconds kStartMarginPerProcess{15};
+constexpr std::chrono::milliseconds kStartMarginPerProcess{30};
 // How long after the last step a child may take to end before it counts as hung.
 constexpr std::chrono::seconds kEndMargin{10};
 
@@ -125,7 +146,9 @@ RepetitionRun run_repetition(const TestbedOptions& options,
   const std::uint16_t base = free_base_port(address, n);
   const fs::path dir = fs::path(options.work_dir) / fmt::format("rep{}-{}", repetition, getpid());
   fs::create_directories(dir);
-  const auto processes = static_cast<int>(2 + 3 * n);
+  const std::size_t group = loops_per_process(options, n);
+  const std::size_t groups = (n + group - 1) / group;
+  const auto processes = static_cast<int>(2 + 3 * groups);
   const std::int64_t epoch = testbed::TestbedClock::steady_now_ns() +
                              std::chrono::duration_cast<std::chrono::nanoseconds>(
                                  kStartMargin + processes * kStartMarginPerProcess)
@@ -141,7 +164,8 @@ RepetitionRun run_repetition(const TestbedOptions& options,
        {std::string("--repetition"), std::to_string(repetition), std::string("--epoch-ns"),
         std::to_string(epoch), std::string("--time-scale"), fmt::format("{}", options.time_scale),
         std::string("--base-port"), std::to_string(base), std::string("--log-level"),
-        options.log_level}) {
+        options.log_level, std::string("--rt-priority"), std::to_string(options.rt_priority),
+        std::string("--spin-us"), std::to_string(options.spin_us)}) {
     common.push_back(a);
   }
   if (!options.address.empty()) {
@@ -152,31 +176,46 @@ RepetitionRun run_repetition(const TestbedOptions& options,
   ChildProcesses children;
   std::vector<fs::path> report_files;
   std::vector<std::size_t> finite;  // plants and controllers: they end by themselves
-  const auto start = [&](const std::string& role, mac::LoopId loop) {
+  // One process of `role` for loops first..last (first = 0: the air or the gateway).
+  const auto start = [&](const std::string& role, mac::LoopId first, mac::LoopId last) {
     std::vector<std::string> args{role};
     args.insert(args.end(), common.begin(), common.end());
-    const fs::path report = dir / (loop ? fmt::format("{}-{}.json", role, loop) : role + ".json");
+    const std::string name = first == 0      ? role
+                             : first == last ? fmt::format("{} {}", role, first)
+                                             : fmt::format("{} {}-{}", role, first, last);
+    const fs::path report = dir / (first == 0      ? role + ".json"
+                                   : first == last ? fmt::format("{}-{}.json", role, first)
+                                                   : fmt::format("{}-{}-{}.json", role, first, last));
     fs::remove(report);
     args.push_back("--report");
     args.push_back(report.string());
-    if (loop) {
+    if (first != 0) {
       args.push_back("--loop");
-      args.push_back(std::to_string(loop));
+      args.push_back(std::to_string(first));
+    }
+    if (last != first) {
+      args.push_back("--last-loop");
+      args.push_back(std::to_string(last));
     }
     if (role == "air" && !capture.empty()) {
       args.push_back("--pcap");
       args.push_back(capture);
     }
     report_files.push_back(report);
-    const std::size_t index =
-        children.start(loop ? fmt::format("{} {}", role, loop) : role, program, args);
+    const std::size_t index = children.start(name, program, args);
     if (role == "plant" || role == "controller") finite.push_back(index);
   };
-  start("air", 0);
-  start("gateway", 0);
-  for (mac::LoopId i = 1; i <= n; ++i) start("radio", i);
-  for (mac::LoopId i = 1; i <= n; ++i) start("controller", i);
-  for (mac::LoopId i = 1; i <= n; ++i) start("plant", i);
+  const auto start_groups = [&](const std::string& role) {
+    for (std::size_t first = 1; first <= n; first += group) {
+      start(role, static_cast<mac::LoopId>(first),
+            static_cast<mac::LoopId>(std::min(n, first + group - 1)));
+    }
+  };
+  start("air", 0, 0);
+  start("gateway", 0, 0);
+  start_groups("radio");
+  start_groups("controller");
+  start_groups("plant");
 
   const DurationNs run_ns = setup.step_count * setup.sample_period;
   const auto end_by = clock.to_steady(run_ns) + kEndMargin;
@@ -236,8 +275,12 @@ RepetitionRun run_repetition(const TestbedOptions& options,
     std::ifstream in(file);
     if (!in)
       throw std::runtime_error(fmt::format("{}: the process wrote no report", file.string()));
-    reports.push_back(report_from_json(nlohmann::json::parse(in), file.string()));
-    run.timing.add(reports.back(), clock.real_ns(setup.sample_period));
+    // A grouped process writes an array: one report per loop it served.
+    const nlohmann::json json = nlohmann::json::parse(in);
+    for (const nlohmann::json& one : json.is_array() ? json : nlohmann::json::array({json})) {
+      reports.push_back(report_from_json(one, file.string()));
+      run.timing.add(reports.back(), clock.real_ns(setup.sample_period));
+    }
   }
   run.result = testbed_run_result(setup, reports);
   run.real_time = assess_real_time(run.timing, clock.real_ns(timing_tolerance(setup)),
@@ -355,6 +398,12 @@ void add_testbed_command(CLI::App& app) {
   command->add_option("--pcap", options->capture,
                       "Write every frame on the air with its time and outcome to this pcap file "
                       "(one per repetition when there are several: FILE-p<point>-r<rep>.pcap)");
+  command->add_option(
+      "--loops-per-process", options->loops_per_process,
+      "Grouped mode: each plant, controller and radio process serves this many loops (default: "
+      "1 up to N = 15, beyond it N/4 rounded up, four processes per role)")
+      ->check(CLI::PositiveNumber);
+  add_real_time_options(*command, options->rt_priority, options->spin_us);
   command->add_flag("--quiet", options->quiet, "No progress output");
   command->callback([options] { run_testbed(*options); });
 }
