@@ -48,6 +48,29 @@ else()
 endif()
 message(STATUS "ncsmac: GNU Radio module (NCSMAC_GNURADIO=${NCSMAC_GNURADIO}): ${NCSMAC_WITH_GNURADIO}")
 
+# Sweeps over the ranks of an MPI job (docs/mpi.md): AUTO (the default) builds it when
+# Debian's OpenMPI (openmpi-bin, libopenmpi-dev) is installed, except under the sanitizers
+# (OpenMPI's uninstrumented runtime keeps allocations past MPI_Finalize, which LeakSanitizer
+# reports; the parts without MPI, the result codec and the simulation pool, are tested there
+# all the same); ON requires it, OFF drops it. Without it, or when ncsmac is not started by an
+# MPI launcher, `run` uses its threads only.
+set(NCSMAC_MPI AUTO CACHE STRING "Spread ncsmac run over MPI ranks: AUTO, ON or OFF")
+set_property(CACHE NCSMAC_MPI PROPERTY STRINGS AUTO ON OFF)
+if(NCSMAC_MPI STREQUAL "AUTO")
+  find_package(MPI QUIET COMPONENTS CXX)
+  if(MPI_CXX_FOUND AND NOT NCSMAC_SANITIZE)
+    set(NCSMAC_WITH_MPI ON)
+  else()
+    set(NCSMAC_WITH_MPI OFF)
+  endif()
+elseif(NCSMAC_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  set(NCSMAC_WITH_MPI ON)
+else()
+  set(NCSMAC_WITH_MPI OFF)
+endif()
+message(STATUS "ncsmac: MPI sweeps (NCSMAC_MPI=${NCSMAC_MPI}): ${NCSMAC_WITH_MPI}")
+
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)
 

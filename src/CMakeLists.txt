@@ -96,7 +96,8 @@ add_dependencies(ncsmac_store ncsmac_version_header)
 target_include_directories(ncsmac_store PRIVATE ${PROJECT_BINARY_DIR}/include)
 
 ncsmac_add_layer(experiment
-  SOURCES point_record.cpp progress_text.cpp repetitions.cpp task_runner.cpp
+  SOURCES point_record.cpp progress_text.cpp repetitions.cpp run_result_codec.cpp
+          simulation_pool.cpp task_runner.cpp
   LINKS ncsmac_scenario ncsmac_store Threads::Threads)
 
 # Standalone Asio (Debian's libasio-dev: headers only) and spdlog (libspdlog-dev).

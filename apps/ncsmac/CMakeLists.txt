@@ -5,6 +5,14 @@ add_executable(ncsmac main.cpp bound_command.cpp inspect_command.cpp path_checks
                testbed_process.cpp testbed_run_result.cpp testbed_scenario.cpp
                testbed_timing_report.cpp)
 target_link_libraries(ncsmac PRIVATE ncsmac_experiment ncsmac_testbed CLI11::CLI11 nlohmann_json::nlohmann_json)
+# Where `run` simulates (task_distribution.hpp): over MPI ranks with NCSMAC_MPI, else on this
+# process's threads only.
+if(NCSMAC_WITH_MPI)
+  target_sources(ncsmac PRIVATE mpi_task_distribution.cpp)
+  target_link_libraries(ncsmac PRIVATE MPI::MPI_CXX)
+else()
+  target_sources(ncsmac PRIVATE local_task_distribution.cpp)
+endif()
 add_dependencies(ncsmac ncsmac_version_header)
 target_include_directories(ncsmac PRIVATE ${PROJECT_BINARY_DIR}/include)
 ncsmac_warnings(ncsmac)

@@ -9,6 +9,7 @@
 #include "protocols_command.hpp"
 #include "report_command.hpp"
 #include "run_command.hpp"
+#include "task_distribution.hpp"
 #include "testbed_commands.hpp"
 #include "ncsmac/core/config_error.hpp"
 #include "ncsmac/version.hpp"
@@ -28,19 +29,21 @@ int main(int argc, char** argv) {
   ncsmac::cli::add_radio_command(app);
   ncsmac::cli::add_gateway_command(app);
   ncsmac::cli::add_air_command(app);
+  int status = 0;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    status = app.exit(e);
   } catch (const ncsmac::cli::CommandExit& e) {
     std::cerr << e.message << '\n';
-    return e.code;
+    status = e.code;
   } catch (const ncsmac::ConfigError& e) {
     std::cerr << "error: " << e.what() << '\n';
-    return 2;
+    status = 2;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << '\n';
-    return 1;
+    status = 1;
   }
-  return 0;
+  // A run spread over MPI ranks (task_distribution.hpp) ends MPI here.
+  return ncsmac::cli::end_task_distribution(status);
 }

@@ -26,6 +26,7 @@
 #include "ncsmac/scenario/sweep.hpp"
 #include "ncsmac/store/result_store.hpp"
 #include "report_command.hpp"
+#include "task_distribution.hpp"
 #include "ncsmac/sim/confidence_interval.hpp"
 #include "ncsmac/sim/attach_protocol.hpp"
 #include "ncsmac/sim/run_kpis.hpp"
@@ -291,9 +292,8 @@ void announce_work(const RunOptions& options, const std::vector<PreparedPoint>& 
                                                     : fmt::format(", a store of about {}", bytes_text(store_bytes)));
 }
 
-void run_scenario(const RunOptions& options) {
-  check_paths(options);
-  const StopSignals signals;
+// Every sweep point's scenario, its protocol attached; an invalid point keeps its error.
+std::vector<PreparedPoint> prepare_points(const RunOptions& options) {
   const Sweep sweep = load_sweep(options.file, options.overrides);
   std::vector<PreparedPoint> prepared;
   for (const SweepPoint& point : sweep.points) {
@@ -314,9 +314,40 @@ void run_scenario(const RunOptions& options) {
   if (std::none_of(prepared.begin(), prepared.end(), [](const PreparedPoint& p) { return p.scenario.has_value(); })) {
     throw std::runtime_error("every sweep point is invalid; the first: " + prepared.front().error);
   }
-  const RunScenario& first = *std::find_if(prepared.begin(), prepared.end(), [](const PreparedPoint& p) {
-                                 return p.scenario.has_value();
-                               })->scenario;
+  return prepared;
+}
+
+const RunScenario& first_valid(const std::vector<PreparedPoint>& prepared) {
+  return *std::find_if(prepared.begin(), prepared.end(), [](const PreparedPoint& p) {
+            return p.scenario.has_value();
+          })->scenario;
+}
+
+// A worker of a distributed run (task_distribution.hpp): the same points as the coordinator,
+// simulated as it hands them out; it reads the scenario only and writes nothing.
+void serve_as_worker(const RunOptions& options, TaskDistribution& distribution) {
+  check_input_path(options.file, "scenario", PathKind::scenario);
+  const StopSignals signals;
+  const std::vector<PreparedPoint> prepared = prepare_points(options);
+  std::vector<const sim::SimulationConfig*> configs;
+  for (const PreparedPoint& p : prepared) {
+    if (configs.size() <= p.point.index) configs.resize(p.point.index + 1, nullptr);
+    if (p.scenario) configs[p.point.index] = &p.scenario->simulation;
+  }
+  distribution.serve(configs, options.threads.value_or(first_valid(prepared).threads),
+                     store::scenario_hash(read_text(options.file), options.overrides), g_stop_requested);
+}
+
+void run_scenario(const RunOptions& options) {
+  TaskDistribution& distribution = task_distribution();
+  if (!distribution.coordinates()) {
+    serve_as_worker(options, distribution);
+    return;
+  }
+  check_paths(options);
+  const StopSignals signals;
+  const std::vector<PreparedPoint> prepared = prepare_points(options);
+  const RunScenario& first = first_valid(prepared);
   const bool single = prepared.size() == 1;
   if (!options.trace_file.empty()) {
     if (!single) throw ConfigError(options.file, "sweep", "--trace writes one point's trace; for a sweep use --db (table traces)");
@@ -391,7 +422,9 @@ void run_scenario(const RunOptions& options) {
   callbacks.on_progress = [&](std::size_t finished, std::size_t) { progress.update(finished); };
 
   const std::size_t threads = options.threads.value_or(first.threads);
-  const experiment::RunSummary summary = experiment::run_tasks(tasks, threads, g_stop_requested, callbacks);
+  const experiment::RunSummary summary =
+      distribution.run(tasks, threads, store::scenario_hash(experiment.scenario_text, experiment.overrides),
+                       g_stop_requested, callbacks);
 
   if (summary.stopped || g_stop_requested) {
     progress.end_line();

@@ -4,5 +4,7 @@ ncsmac_add_test_program(experiment_tests TEST_PREFIX "experiment." LINKS ncsmac_
   point_record_test.cpp
   progress_text_test.cpp
   repetitions_test.cpp
+  run_result_codec_test.cpp
+  simulation_pool_test.cpp
   task_runner_test.cpp
 )
