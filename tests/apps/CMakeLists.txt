@@ -66,6 +66,16 @@ add_test(NAME cli.store_resumes_fails_points_and_refuses_other_scenarios
 set_tests_properties(cli.store_resumes_fails_points_and_refuses_other_scenarios PROPERTIES
   PASS_REGULAR_EXPRESSION "all store checks passed" TIMEOUT 600)
 
+# Sweeps over MPI ranks (docs/mpi.md): -np 2 and -np 3 give the threads' store and output bit
+# for bit, a stopped MPI run resumes under MPI, a rank of another scenario is refused.
+if(NCSMAC_WITH_MPI)
+  add_test(NAME cli.mpi_run_equals_threads_resumes_and_refuses
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_mpi.py $<TARGET_FILE:ncsmac>
+            ${MPIEXEC_EXECUTABLE} ${small_sweep} ${CMAKE_CURRENT_BINARY_DIR}/check_mpi)
+  set_tests_properties(cli.mpi_run_equals_threads_resumes_and_refuses PROPERTIES
+    PASS_REGULAR_EXPRESSION "all MPI checks passed" TIMEOUT 600)
+endif()
+
 add_test(NAME cli.sweep_without_db_prints_every_point
   COMMAND ncsmac run ${small_sweep} --set run.repetitions=2 --quiet)
 set_tests_properties(cli.sweep_without_db_prints_every_point PROPERTIES PASS_REGULAR_EXPRESSION
