@@ -21,15 +21,6 @@ namespace {
 // Doubles compared by their bits: NaN equals itself and -0.0 differs from 0.0.
 std::uint64_t bits(double value) { return std::bit_cast<std::uint64_t>(value); }
 
-void expect_same_bits(const KpiMeans& a, const KpiMeans& b) {
-  EXPECT_EQ(bits(a.mean_aoi), bits(b.mean_aoi));
-  EXPECT_EQ(bits(a.mean_mse), bits(b.mean_mse));
-  EXPECT_EQ(bits(a.mean_nmse), bits(b.mean_nmse));
-  EXPECT_EQ(bits(a.mean_estimation_error_sq), bits(b.mean_estimation_error_sq));
-  EXPECT_EQ(bits(a.mean_lqg_cost), bits(b.mean_lqg_cost));
-  EXPECT_EQ(a.max_aoi, b.max_aoi);
-}
-
 KpiMeans means_from(double base) {
   return KpiMeans{base + 0.1, base + 0.2, base + 0.3, base + 0.4, base + 0.5, static_cast<Step>(base) + 6};
 }
@@ -71,42 +62,15 @@ TEST(RunResultCodec, EveryFieldOfAHandFilledResultComesBackBitForBit) {
   const sim::RunResult original = hand_filled();
   const std::string bytes = encode_run_result(original);
   const sim::RunResult back = decode_run_result(bytes);
-  EXPECT_EQ(back.repetition, 7u);
+  // Where == cannot tell: the NaN's payload and the signed zero.
+  EXPECT_EQ(bits(back.mean_poll_round_trip_ms), bits(original.mean_poll_round_trip_ms));
   ASSERT_EQ(back.loops.size(), 2u);
-  for (std::size_t i = 0; i < 2; ++i) {
-    SCOPED_TRACE("loop " + std::to_string(i + 1));
-    const sim::LoopResult& a = original.loops[i];
-    const sim::LoopResult& b = back.loops[i];
-    expect_same_bits(a, b);
-    EXPECT_EQ(a.class_name, b.class_name);
-    EXPECT_EQ(a.transmissions, b.transmissions);
-    EXPECT_EQ(a.deliveries, b.deliveries);
-    EXPECT_EQ(a.collisions, b.collisions);
-    EXPECT_EQ(a.link_losses, b.link_losses);
-    EXPECT_EQ(a.half_duplex_losses, b.half_duplex_losses);
-    EXPECT_EQ(bits(a.delivery_share), bits(b.delivery_share));
-  }
-  expect_same_bits(original.network, back.network);
-  EXPECT_EQ(back.transmissions, 201u);
-  EXPECT_EQ(back.deliveries, 202u);
-  EXPECT_EQ(back.collisions, 203u);
-  EXPECT_EQ(back.poll_round_trips, 204u);
-  EXPECT_EQ(bits(back.mean_poll_round_trip_ms), 0x7ff8000000000abcULL);
-  EXPECT_EQ(back.max_poll_round_trip_ms, 3.5);
-  EXPECT_EQ(back.poll_timeouts, 205u);
-  EXPECT_EQ(back.late_poll_answers, 206u);
-  EXPECT_TRUE(back.diverged);
-  EXPECT_EQ(back.divergence, original.divergence);
-  EXPECT_EQ(back.steps_simulated, 18);
-  ASSERT_EQ(back.trace.size(), 2u);
-  for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_EQ(back.trace[i].loop, original.trace[i].loop);
-    EXPECT_EQ(back.trace[i].step, original.trace[i].step);
-    EXPECT_EQ(back.trace[i].age, original.trace[i].age);
-    EXPECT_EQ(back.trace[i].state, original.trace[i].state);
-    EXPECT_EQ(back.trace[i].estimate, original.trace[i].estimate);
-    EXPECT_EQ(back.trace[i].input, original.trace[i].input);
-  }
+  EXPECT_EQ(bits(back.loops[0].delivery_share), bits(-0.0));
+  // Every field, the NaN aside (it equals nothing).
+  sim::RunResult expected = original;
+  sim::RunResult got = back;
+  expected.mean_poll_round_trip_ms = got.mean_poll_round_trip_ms = 0;
+  sim::testing::expect_identical(got, expected);
   EXPECT_EQ(encode_run_result(back), bytes);
 }
 
