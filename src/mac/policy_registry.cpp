@@ -3,15 +3,17 @@
 #include <array>
 #include <stdexcept>
 
+#include "ncsmac/mac/max_weight_policy.hpp"
 #include "ncsmac/mac/ranked_policy.hpp"
 #include "ncsmac/mac/round_robin_policy.hpp"
+#include "ncsmac/mac/whittle_index_policy.hpp"
 
 namespace ncsmac::mac {
 namespace {
 
 using Made = std::unique_ptr<SchedulingPolicy>;
 
-constexpr std::array<PolicyInfo, 5> kPolicies = {{
+constexpr std::array<PolicyInfo, 7> kPolicies = {{
     {"round_robin", false, "the loops in id order, one per grant, continuing (eq. roundrobin)",
      [](RankingMetric) -> Made { return std::make_unique<RoundRobinPolicy>(); }},
     {"max_age", false, "the largest estimated AoI, channel-unaware",
@@ -30,6 +32,14 @@ constexpr std::array<PolicyInfo, 5> kPolicies = {{
      [](RankingMetric metric) -> Made {
        return std::make_unique<RankedPolicy>("pmef", pmef(metric));
      }},
+    {"whittle", true,
+     "the largest Whittle index of the metric (nMSE, MSE, AoI or control cost) at the "
+     "estimated AoI with r^ch as success probability (Tripathi & Modiano 2019)",
+     [](RankingMetric metric) -> Made { return std::make_unique<WhittleIndexPolicy>(metric); }},
+    {"max_weight", true,
+     "the largest r^ch times the drop of (AoI times metric) a delivery brings, "
+     "r (h+1) f(h+1) - r f(1) (Kadota et al. 2018's max-weight for f = AoI)",
+     [](RankingMetric metric) -> Made { return std::make_unique<MaxWeightPolicy>(metric); }},
 }};
 
 }  // namespace

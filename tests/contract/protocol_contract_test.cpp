@@ -1,6 +1,7 @@
-// The sans-I/O contract of every protocol's machines, observed inside real simulator runs
-// (lab preset, N = 5, 2 s): a recording wrapper decorates the factory's NodeMac and GatewayMac
-// and checks, after every call returns,
+// The sans-I/O contract of every protocol's machines, and of every scheduling policy on both
+// scheduled mechanisms, observed inside real simulator runs (lab preset, N = 5, 2 s): a
+// recording wrapper decorates the factory's NodeMac and GatewayMac and checks, after every
+// call returns,
 //   - deadlines move forward: next_wakeup() never lies before the `now` of that call (the
 //     simulator clamps such a value to now, so a run alone would not show it), and the runtime
 //     calls handle_timer only once it is due;
@@ -19,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "ncsmac/mac/policy_registry.hpp"
 #include "ncsmac/sim/simulator.hpp"
 #include "sim/sim_test_support.hpp"
 
@@ -50,8 +52,8 @@ struct Recorder {
   void check_timer_due(std::uint32_t machine, TimeNs now, std::optional<TimeNs> wakeup) {
     if (!wakeup || *wakeup > now) {
       std::ostringstream message;
-      message << "machine " << machine << " got handle_timer at " << now
-              << " ns before its wakeup " << (wakeup ? std::to_string(*wakeup) : "none");
+      message << "machine " << machine << " got handle_timer at " << now << " ns before its wakeup "
+              << (wakeup ? std::to_string(*wakeup) : "none");
       violations.push_back(message.str());
     }
   }
@@ -152,9 +154,47 @@ class RecordingGateway final : public mac::GatewayMac {
   std::shared_ptr<Recorder> recorder_;
 };
 
-// The config of `name` with every machine wrapped, recording into `recorder`.
-SimulationConfig recorded_config(const std::string& name, const std::shared_ptr<Recorder>& recorder) {
-  SimulationConfig config = make_config(5, spec_of(name), "lab", {"easy", "mid", "hard"});
+// A case is a registered protocol ("pmef") or a scheduled protocol with another registered
+// policy in place of its own ("pmef+whittle", protocol.policy).
+std::string protocol_of_case(const std::string& name) {
+  return name.substr(0, name.find('+'));
+}
+
+mac::ProtocolSpec spec_of_case(const std::string& name) {
+  mac::ProtocolSpec spec = spec_of(protocol_of_case(name));
+  if (const std::size_t plus = name.find('+'); plus != std::string::npos) {
+    spec.policy = name.substr(plus + 1);
+  }
+  return spec;
+}
+
+// Every protocol, and every policy that is no protocol's own on one protocol of each scheduled
+// mechanism (the first registered: RR for the beacon schedule, WiFresh for polling), so each
+// policy runs on both mechanisms.
+std::vector<std::string> all_cases() {
+  std::vector<std::string> cases = all_protocols();
+  for (const mac::PolicyInfo& policy : mac::registered_policies()) {
+    bool own = false;
+    for (const mac::ProtocolInfo& protocol : mac::registered_protocols()) {
+      own = own || protocol.policy == policy.name;
+    }
+    if (own) continue;
+    for (const mac::Mechanism mechanism :
+         {mac::Mechanism::beacon_schedule, mac::Mechanism::polling}) {
+      for (const mac::ProtocolInfo& protocol : mac::registered_protocols()) {
+        if (protocol.mechanism != mechanism) continue;
+        cases.push_back(std::string(protocol.name) + "+" + std::string(policy.name));
+        break;
+      }
+    }
+  }
+  return cases;
+}
+
+// The config of case `name` with every machine wrapped, recording into `recorder`.
+SimulationConfig recorded_config(const std::string& name,
+                                 const std::shared_ptr<Recorder>& recorder) {
+  SimulationConfig config = make_config(5, spec_of_case(name), "lab", {"easy", "mid", "hard"});
   config.step_count = 200;  // 2 s at 100 Hz
   config.window = EvaluationWindow{21, 199};
   // ALOHA's hard loop passes the default divergence threshold within these steps (the run
@@ -172,12 +212,14 @@ SimulationConfig recorded_config(const std::string& name, const std::shared_ptr<
   return config;
 }
 
-bool is_data(const mac::Frame& frame) { return frame.type() == mac::FrameType::data; }
+bool is_data(const mac::Frame& frame) {
+  return frame.type() == mac::FrameType::data;
+}
 
 // Whether a node of protocol `name` may emit a data frame from this call, by its mechanism
 // (mac/protocol_registry.hpp).
 bool may_send_data(const std::string& name, const Action& a) {
-  switch (mac::find_protocol(name)->mechanism) {
+  switch (mac::find_protocol(protocol_of_case(name))->mechanism) {
     case mac::Mechanism::pure_aloha:
       return a.call == Call::update;
     case mac::Mechanism::slotted_aloha:
@@ -253,8 +295,8 @@ class BrokenNode final : public mac::NodeMac {
  public:
   explicit BrokenNode(mac::LoopId loop) : loop_(loop) {}
   bool handle_update(TimeNs now, const mac::Data& update, mac::MacActions& out) override {
-    out.transmit.push_back(mac::Frame{
-        mac::MacHeader{0, mac::node_address(loop_), mac::gateway_address}, update});
+    out.transmit.push_back(
+        mac::Frame{mac::MacHeader{0, mac::node_address(loop_), mac::gateway_address}, update});
     wake_ = now - kMillisecond;
     return false;
   }
@@ -292,9 +334,13 @@ TEST(ProtocolContractChecks, CatchABrokenNode) {
   EXPECT_GT(wrong_origin, 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllProtocols, ProtocolContract, ::testing::ValuesIn(all_protocols()),
+INSTANTIATE_TEST_SUITE_P(AllProtocols, ProtocolContract, ::testing::ValuesIn(all_cases()),
                          [](const ::testing::TestParamInfo<std::string>& param) {
-                           return std::string(param.param);
+                           std::string name = param.param;
+                           if (const std::size_t plus = name.find('+'); plus != std::string::npos) {
+                             name.replace(plus, 1, "_with_");
+                           }
+                           return name;
                          });
 
 }  // namespace

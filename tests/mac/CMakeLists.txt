@@ -14,6 +14,7 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac." LINKS ncsmac_mac
   random_access_gateway_test.cpp
   random_access_network_test.cpp
   gateway_age_tracker_test.cpp
+  max_weight_policy_test.cpp
   polling_gateway_test.cpp
   policy_registry_test.cpp
   polling_node_test.cpp
@@ -27,6 +28,7 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac." LINKS ncsmac_mac
   slot_start_timer_test.cpp
   slotted_aloha_node_test.cpp
   update_buffer_test.cpp
+  whittle_index_policy_test.cpp
   wire_format_test.cpp
 )
 
