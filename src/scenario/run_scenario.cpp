@@ -19,8 +19,11 @@ namespace {
 
 const std::vector<std::string> kTopLevelKeys = {"scenario", "loop_class", "network", "protocol",
                                                 "timing",   "medium",     "run",     "sweep"};
-const std::vector<std::string> kNetworkKeys = {"classes", "loops", "loop"};
-const std::vector<std::string> kLoopOverrideKeys = {"class", "rx_power_dbm", "loss_probability"};
+const std::vector<std::string> kNetworkKeys = {"classes", "loops", "loop", "links", "link"};
+const std::vector<std::string> kLoopOverrideKeys = {"class", "rx_power_dbm", "loss_probability",
+                                                    "gilbert_elliott"};
+const std::vector<std::string> kLinkClassKeys = {"rx_power_dbm", "loss_probability",
+                                                 "gilbert_elliott"};
 const std::vector<std::string> kProtocolKeys = {
     "name",          "metric",   "access_probability", "age_threshold", "stagger_initial_ages",
     "frame_length_slots", "slot_ms", "poll_timeout_ms", "reliability_window_ms", "queue",
@@ -59,6 +62,87 @@ double non_negative(TomlReader& reader, const std::string& key, double fallback,
   return v;
 }
 
+medium::GilbertElliott read_gilbert_elliott(TomlReader& ge) {
+  medium::GilbertElliott model;
+  model.mean_good_s = positive(ge, "mean_good_s", model.mean_good_s, "seconds");
+  model.mean_bad_s = positive(ge, "mean_bad_s", model.mean_bad_s, "seconds");
+  model.loss_good = probability(ge, "loss_good", model.loss_good);
+  model.loss_bad = probability(ge, "loss_bad", model.loss_bad);
+  ge.finish(kGilbertElliottKeys);
+  return model;
+}
+
+// The uplink keys of a link class or of one loop, each left unset where the table has none.
+RunScenario::LoopOverride read_uplink(TomlReader& table, std::size_t loop) {
+  RunScenario::LoopOverride link{loop, table.number("rx_power_dbm"), std::nullopt, std::nullopt};
+  if (table.has("loss_probability")) {
+    link.loss_probability = probability(table, "loss_probability", 0.0);
+  }
+  if (link.rx_power_dbm && !std::isfinite(*link.rx_power_dbm)) {
+    throw table.error("rx_power_dbm", "must be finite (dBm)");
+  }
+  if (auto ge = table.table("gilbert_elliott")) link.gilbert_elliott = read_gilbert_elliott(*ge);
+  return link;
+}
+
+bool sets_anything(const RunScenario::LoopOverride& link) {
+  return link.rx_power_dbm || link.loss_probability || link.gilbert_elliott;
+}
+
+// `over`'s keys replace `base`'s where set.
+RunScenario::LoopOverride merged(RunScenario::LoopOverride base,
+                                 const RunScenario::LoopOverride& over) {
+  if (over.rx_power_dbm) base.rx_power_dbm = over.rx_power_dbm;
+  if (over.loss_probability) base.loss_probability = over.loss_probability;
+  if (over.gilbert_elliott) base.gilbert_elliott = over.gilbert_elliott;
+  return base;
+}
+
+// [network] links = ["lossy", "clean"] cycled over the loops as `classes` is, each name a
+// [network.link.NAME] table of uplink keys; one override per loop that a class changes.
+std::vector<RunScenario::LoopOverride> read_link_pattern(TomlReader& network, std::size_t loops) {
+  std::vector<std::pair<std::string, RunScenario::LoopOverride>> classes;
+  std::vector<std::string> defined;
+  if (auto link = network.table("link")) {
+    for (const std::string& name : link->keys_in_file_order()) {
+      auto one = link->table(name);
+      if (!one) throw link->error(name, "must be a table of uplink keys, e.g. [network.link.lossy]");
+      classes.emplace_back(name, read_uplink(*one, 0));
+      one->finish(kLinkClassKeys);
+      defined.push_back(name);
+    }
+  }
+  const auto pattern = network.strings("links");
+  if (!pattern) {
+    if (!classes.empty()) {
+      throw network.error("link", fmt::format("link classes ({}) are defined but network.links "
+                                              "names none of them",
+                                              fmt::join(defined, ", ")));
+    }
+    return {};
+  }
+  if (pattern->empty()) throw network.error("links", "must name at least one link class");
+  for (const std::string& name : *pattern) {
+    if (std::find(defined.begin(), defined.end(), name) == defined.end()) {
+      const std::string known =
+          defined.empty() ? "none" : fmt::format("{}", fmt::join(defined, ", "));
+      throw network.error("links", fmt::format("\"{}\" is not a link class of this file "
+                                               "([network.link.NAME]); defined: {}",
+                                               name, known));
+    }
+  }
+  std::vector<RunScenario::LoopOverride> links;
+  for (std::size_t i = 0; i < loops; ++i) {
+    const std::string& name = (*pattern)[i % pattern->size()];
+    const auto found = std::find_if(classes.begin(), classes.end(),
+                                    [&](const auto& c) { return c.first == name; });
+    RunScenario::LoopOverride link = found->second;
+    link.loop = i + 1;
+    if (sets_anything(link)) links.push_back(link);
+  }
+  return links;
+}
+
 void read_network(TomlReader& top, RunScenario& scenario) {
   auto network = top.table("network");
   if (!network) {
@@ -80,7 +164,8 @@ void read_network(TomlReader& top, RunScenario& scenario) {
   for (std::int64_t i = 0; i < loops; ++i) {
     scenario.loop_classes.push_back(pattern[static_cast<std::size_t>(i) % pattern.size()]);
   }
-  // [network.loop.K]: loop K's own class or uplink (node K → gateway).
+  scenario.link_overrides = read_link_pattern(*network, static_cast<std::size_t>(loops));
+  // [network.loop.K]: loop K's own class or uplink (node K → gateway), over its link class.
   if (auto per_loop = network->table("loop")) {
     for (const std::string& key : per_loop->keys_in_file_order()) {
       std::int64_t k = 0;
@@ -97,11 +182,18 @@ void read_network(TomlReader& top, RunScenario& scenario) {
         }
         scenario.loop_classes[static_cast<std::size_t>(k - 1)] = *name;
       }
-      RunScenario::LoopOverride link{static_cast<std::size_t>(k), one->number("rx_power_dbm"), std::nullopt};
-      if (one->has("loss_probability")) link.loss_probability = probability(*one, "loss_probability", 0.0);
-      if (link.rx_power_dbm && !std::isfinite(*link.rx_power_dbm)) throw one->error("rx_power_dbm", "must be finite (dBm)");
-      if (link.rx_power_dbm || link.loss_probability) scenario.link_overrides.push_back(link);
+      const RunScenario::LoopOverride own = read_uplink(*one, static_cast<std::size_t>(k));
       one->finish(kLoopOverrideKeys);
+      if (!sets_anything(own)) continue;
+      auto& overrides = scenario.link_overrides;
+      const auto of_class = std::find_if(overrides.begin(), overrides.end(), [&](const auto& o) {
+        return o.loop == own.loop;
+      });
+      if (of_class == overrides.end()) {
+        overrides.push_back(own);
+      } else {
+        *of_class = merged(*of_class, own);
+      }
     }
   }
   network->finish(kNetworkKeys);
@@ -184,13 +276,7 @@ std::string read_timing_and_medium(TomlReader& top, const mac::ProtocolSpec& pro
     if (medium->has("data_airtime_ms")) sim.data_airtime = from_ms(positive(*medium, "data_airtime_ms", 1.0, "milliseconds"));
     if (medium->has("control_airtime_ms")) sim.control_airtime = from_ms(positive(*medium, "control_airtime_ms", 1.0, "milliseconds"));
     if (auto ge = medium->table("gilbert_elliott")) {
-      medium::GilbertElliott model;
-      model.mean_good_s = positive(*ge, "mean_good_s", model.mean_good_s, "seconds");
-      model.mean_bad_s = positive(*ge, "mean_bad_s", model.mean_bad_s, "seconds");
-      model.loss_good = probability(*ge, "loss_good", model.loss_good);
-      model.loss_bad = probability(*ge, "loss_bad", model.loss_bad);
-      ge->finish(kGilbertElliottKeys);
-      m.default_link.gilbert_elliott = model;
+      m.default_link.gilbert_elliott = read_gilbert_elliott(*ge);
     }
     medium->finish(kMediumKeys);
   }
@@ -324,6 +410,7 @@ RunScenario load_run_scenario(const std::string& file, const std::vector<std::st
     medium::LinkModel link = scenario.simulation.medium.default_link;
     if (o.rx_power_dbm) link.rx_power_dbm = *o.rx_power_dbm;
     if (o.loss_probability) link.loss_probability = *o.loss_probability;
+    if (o.gilbert_elliott) link.gilbert_elliott = *o.gilbert_elliott;
     scenario.simulation.loops[o.loop - 1].uplink = link;
   }
   // The protocol's values as its factory checks them (an unknown policy, p outside [0, 1], ...),

@@ -217,9 +217,89 @@ name = "round_robin"
   EXPECT_THAT(run_error(base + "[network.loop.2]\nclass = \"mid\"\n").what(),
               HasSubstr("network.loop.2.class: \"mid\" is not a loop class of this file; defined: easy"));
   EXPECT_THAT(run_error(base + "[network.loop.2]\nphase = 3\n").what(),
-              HasSubstr("network.loop.2.phase: unknown key; allowed here: class, rx_power_dbm, loss_probability"));
+              HasSubstr("network.loop.2.phase: unknown key; allowed here: class, rx_power_dbm, loss_probability, gilbert_elliott"));
   EXPECT_THAT(run_error(base + "[network.loop.2]\nloss_probability = 2\n").what(),
               HasSubstr("network.loop.2.loss_probability: must be a probability in [0, 1]"));
+}
+
+// [network] links cycles link classes over the loops as classes cycles loop classes; a loop's
+// own keys go over its class's.
+constexpr const char* kWithLinkClasses = R"(
+[loop_class.easy]
+builtin = "easy"
+[network]
+classes = ["easy"]
+loops = 5
+links = ["lossy", "clean", "bursty"]
+[network.link.lossy]
+loss_probability = 0.2
+[network.link.clean]
+[network.link.bursty]
+gilbert_elliott = { mean_good_s = 2.0, mean_bad_s = 0.5, loss_good = 0.01, loss_bad = 0.9 }
+[network.loop.4]
+rx_power_dbm = -70
+[network.loop.5]
+loss_probability = 0.5
+[protocol]
+name = "pmef"
+[medium]
+preset = "lab"
+loss_probability = 0.05
+)";
+
+TEST(RunScenarioLinkClasses, CycleOverTheLoopsUnderEachLoopsOwnKeys) {
+  const RunScenario s = load_run_scenario(testing::write_temp_toml(kWithLinkClasses));
+  const auto& loops = s.simulation.loops;
+  ASSERT_EQ(loops.size(), 5u);
+  ASSERT_TRUE(loops[0].uplink.has_value());
+  EXPECT_EQ(loops[0].uplink->loss_probability, 0.2);
+  EXPECT_FALSE(loops[0].uplink->gilbert_elliott.has_value());
+  EXPECT_FALSE(loops[1].uplink.has_value());  // "clean" sets nothing: the medium's 0.05
+  ASSERT_TRUE(loops[2].uplink.has_value());
+  ASSERT_TRUE(loops[2].uplink->gilbert_elliott.has_value());
+  EXPECT_EQ(loops[2].uplink->gilbert_elliott->mean_good_s, 2.0);
+  EXPECT_EQ(loops[2].uplink->gilbert_elliott->loss_bad, 0.9);
+  ASSERT_TRUE(loops[3].uplink.has_value());  // "lossy" with its own power
+  EXPECT_EQ(loops[3].uplink->loss_probability, 0.2);
+  EXPECT_EQ(loops[3].uplink->rx_power_dbm, -70.0);
+  ASSERT_TRUE(loops[4].uplink.has_value());  // "clean" with its own loss
+  EXPECT_EQ(loops[4].uplink->loss_probability, 0.5);
+}
+
+TEST(RunScenarioLinkClasses, ErrorsNameTheKeyAndWhatIsAllowed) {
+  const std::string base = R"(
+[loop_class.easy]
+builtin = "easy"
+[protocol]
+name = "pmef"
+[network]
+classes = ["easy"]
+loops = 4
+)";
+  EXPECT_THAT(run_error(base + "links = [\"lossy\"]\n").what(),
+              HasSubstr("network.links: \"lossy\" is not a link class of this file "
+                        "([network.link.NAME]); defined: none"));
+  EXPECT_THAT(run_error(base + "links = [\"x\"]\n[network.link.lossy]\nloss_probability = 0.2\n")
+                  .what(),
+              HasSubstr("network.links: \"x\" is not a link class of this file "
+                        "([network.link.NAME]); defined: lossy"));
+  EXPECT_THAT(run_error(base + "links = []\n").what(),
+              HasSubstr("network.links: must name at least one link class"));
+  EXPECT_THAT(run_error(base + "[network.link.lossy]\nloss_probability = 0.2\n").what(),
+              HasSubstr("network.link: link classes (lossy) are defined but network.links names "
+                        "none of them"));
+  EXPECT_THAT(run_error(base + "links = [\"a\"]\n[network.link.a]\nloss = 0.2\n").what(),
+              HasSubstr("network.link.a.loss: unknown key; allowed here: rx_power_dbm, "
+                        "loss_probability, gilbert_elliott"));
+  EXPECT_THAT(run_error(base + "links = [\"a\"]\n[network.link.a]\nloss_probability = 1.5\n")
+                  .what(),
+              HasSubstr("network.link.a.loss_probability: must be a probability in [0, 1]"));
+  EXPECT_THAT(
+      run_error(base + "links = [\"a\"]\n[network.link.a]\ngilbert_elliott = { loss_bad = 2 }\n")
+          .what(),
+      HasSubstr("network.link.a.gilbert_elliott.loss_bad: must be a probability in [0, 1]"));
+  EXPECT_THAT(run_error(base + "[network.loop.2]\ngilbert_elliott = { mean_bad_s = 0 }\n").what(),
+              HasSubstr("network.loop.2.gilbert_elliott.mean_bad_s: must be > 0 (seconds)"));
 }
 
 }  // namespace

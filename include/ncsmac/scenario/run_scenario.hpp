@@ -44,11 +44,15 @@ struct RunScenario {
   // Everything but the MAC factories (sim/attach_protocol.hpp adds them).
   sim::SimulationConfig simulation;
   std::string medium_preset;
-  // [network.loop.K] uplink settings, applied to the medium's default link of loop K.
+  // Loop K's uplink settings, applied to the medium's default link of loop K: its link class
+  // ([network] links = [...] cycled over the loops, each a [network.link.NAME]), then its own
+  // [network.loop.K] keys over them. A Gilbert–Elliott model, when set, replaces
+  // loss_probability (docs/medium.md).
   struct LoopOverride {
     std::size_t loop = 0;  // 1-based
     std::optional<double> rx_power_dbm;
     std::optional<double> loss_probability;
+    std::optional<medium::GilbertElliott> gilbert_elliott;
   };
   std::vector<LoopOverride> link_overrides;
   std::size_t repetitions = 20;
