@@ -74,7 +74,8 @@ ncsmac_add_layer(mac
           frame_schedule.cpp gateway_age_tracker.cpp gateway_loop_views.cpp
           polling_gateway.cpp polling_node.cpp protocol_factory.cpp protocol_registry.cpp
           max_weight_policy.cpp policy_registry.cpp random_access_gateway.cpp ranked_policy.cpp
-          ranking_policy.cpp round_robin_policy.cpp slot_clock.cpp slot_start_timer.cpp
+          ranking_policy.cpp round_robin_policy.cpp scored_policy.cpp slot_clock.cpp
+          slot_start_timer.cpp
           slotted_aloha_node.cpp time_contract.cpp update_buffer.cpp whittle_index_policy.cpp
           wire_format.cpp
   LINKS ncsmac_control ncsmac_theory)

@@ -24,6 +24,7 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac." LINKS ncsmac_mac
   ranking_policy_test.cpp
   round_robin_policy_test.cpp
   scheduling_policy_test.cpp
+  scored_policy_test.cpp
   slot_clock_test.cpp
   slot_start_timer_test.cpp
   slotted_aloha_node_test.cpp

@@ -23,7 +23,7 @@ ErrorModel scalar_model(double a, double sigma = 1.0) {
 
 double index_of(const WhittleIndexPolicy& policy, Step age, double r,
                 const ErrorModel* model = nullptr) {
-  return std::exp(policy.log_index(LoopView{1, age, r, model}));
+  return std::exp(policy.log_score(LoopView{1, age, r, model}));
 }
 
 // f(h) = h: W(h) = (r h / 2)(h + (2 − r)/r) (Kadota et al. 2018, Whittle index with unit
@@ -104,7 +104,7 @@ TEST(WhittleIndexPolicy, CapsTheEstimateAtOneAndRaisesItWhereTheSeriesDiverges) 
   }
   // Only p = 1 is left for r = 0.01 and q = 1e6 (A = 1000): (1 − p) q < 1 needs p > 1 − 1e-6.
   const ErrorModel wild = scalar_model(1000.0);
-  EXPECT_TRUE(std::isfinite(mse.log_index(LoopView{1, 3, 0.01, &wild})));
+  EXPECT_TRUE(std::isfinite(mse.log_score(LoopView{1, 3, 0.01, &wild})));
 }
 
 // MSE(Δ) of A = 1.2 overflows a double near Δ ≈ 1950; the logarithm of the index stays finite
@@ -113,8 +113,8 @@ TEST(WhittleIndexPolicy, RanksPastTheOverflowOfTheMse) {
   const ErrorModel hard = scalar_model(1.2);
   WhittleIndexPolicy policy(RankingMetric::mse);
   ASSERT_TRUE(std::isinf(hard.mse(2100)));
-  const double older = policy.log_index(LoopView{1, 2100, 0.9, &hard});
-  const double younger = policy.log_index(LoopView{2, 2099, 0.9, &hard});
+  const double older = policy.log_score(LoopView{1, 2100, 0.9, &hard});
+  const double younger = policy.log_score(LoopView{2, 2099, 0.9, &hard});
   EXPECT_TRUE(std::isfinite(older));
   EXPECT_GT(older, younger);
   const std::vector<LoopView> views{{1, 2099, 0.9, &hard}, {2, 2100, 0.9, &hard}};
@@ -127,8 +127,8 @@ TEST(WhittleIndexPolicy, ZeroGainsAndTiesGoToTheLowestLoop) {
   const ErrorModel easy = scalar_model(1.0);
   WhittleIndexPolicy policy(RankingMetric::nmse);
   constexpr double minus_infinity = -std::numeric_limits<double>::infinity();
-  EXPECT_EQ(policy.log_index(LoopView{1, 0, 1.0, &easy}), minus_infinity);
-  EXPECT_EQ(policy.log_index(LoopView{1, 9, 1.0, &noiseless}), minus_infinity);
+  EXPECT_EQ(policy.log_score(LoopView{1, 0, 1.0, &easy}), minus_infinity);
+  EXPECT_EQ(policy.log_score(LoopView{1, 9, 1.0, &noiseless}), minus_infinity);
   EXPECT_EQ(policy.select(0, 0,
                           std::vector<LoopView>{
                               {1, 9, 1.0, &noiseless}, {2, 0, 1.0, &easy}, {3, 1, 0.1, &easy}}),
@@ -145,11 +145,11 @@ TEST(WhittleIndexPolicy, NeedsErrorModelsForTheErrorMetrics) {
        {RankingMetric::mse, RankingMetric::nmse, RankingMetric::control_cost}) {
     const WhittleIndexPolicy policy(metric);
     EXPECT_TRUE(policy.needs_error_models());
-    EXPECT_THROW((void)policy.log_index(LoopView{1, 3, 1.0, nullptr}), std::invalid_argument);
+    EXPECT_THROW((void)policy.log_score(LoopView{1, 3, 1.0, nullptr}), std::invalid_argument);
   }
   const ErrorModel without_weight = scalar_model(1.1);
   EXPECT_THROW(
-      (void)WhittleIndexPolicy(RankingMetric::control_cost).log_index({1, 3, 1.0, &without_weight}),
+      (void)WhittleIndexPolicy(RankingMetric::control_cost).log_score({1, 3, 1.0, &without_weight}),
       std::logic_error);
 }
 

@@ -131,7 +131,8 @@ def channel_section(store: Store, name: str, what: str, figures: str) -> list[st
             lines.append(
                 f"Goal (a new policy ≥ {GOAL_REDUCTION:.0%} below pMEF's LQG cost, 99 % "
                 f"intervals apart): **{'met' if met else 'not met'}**. Best new policy: "
-                f"{best[0]}, {reduction:+.1%} below pMEF ({best[1].mean:.4g} ± "
+                f"{best[0]}, {abs(reduction):.1%} {'below' if reduction >= 0 else 'above'} "
+                f"pMEF ({best[1].mean:.4g} ± "
                 f"{best[1].half_width:.2g} against {ref.mean:.4g} ± {ref.half_width:.2g}); "
                 f"intervals {'apart' if apart else 'overlapping'}.")
             lines.append("")
@@ -188,7 +189,7 @@ def share_section(store: Store, figures: str) -> list[str]:
                   [f"{i}\n{classes.get(i, '')}\n{links[i - 1]}" for i in range(1, loops + 1)],
                   fontsize=6)
     ax.set_ylabel("share of deliveries")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     ax.set_title("share of the channel per loop (loop, class, link)")
     figure = save(fig, figures, "unequal_channels_share")
     return lines + table + ["", f"![share per loop](figures/{figure}.png)", ""]

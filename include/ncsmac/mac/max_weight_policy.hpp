@@ -9,26 +9,19 @@
 // gateway's channel estimate r_i^ch (eq. channelrel) as pMEF uses it; Δ̃_i is in sampling
 // periods. Δ̃ = 0 scores 0. Compared as logarithms (overflow-free, as mac/ranking_policy.hpp):
 //   ln score = ln p + ln f(Δ̃+1) + ln((Δ̃+1) − f(1)/f(Δ̃+1)).
-// Stateless; ties go to the lowest loop id (LoopArgmax).
+// Ranked as every ScoredPolicy (mac/scored_policy.hpp).
 #pragma once
 
-#include "ncsmac/mac/scheduling_policy.hpp"
+#include "ncsmac/mac/scored_policy.hpp"
 
 namespace ncsmac::mac {
 
-class MaxWeightPolicy final : public SchedulingPolicy {
+class MaxWeightPolicy final : public ScoredPolicy {
  public:
-  explicit MaxWeightPolicy(RankingMetric metric);
+  explicit MaxWeightPolicy(RankingMetric metric) : ScoredPolicy(metric) {}
 
   std::string_view name() const override { return "max_weight"; }
-  bool needs_error_models() const override { return metric_ != RankingMetric::age; }
-  LoopId select(TimeNs now, std::uint64_t grant, std::span<const LoopView> loops) override;
-
-  // ln score of one view as select() ranks it; the errors of RankingPolicy::log_metric.
-  double log_score(const LoopView& view) const;
-
- private:
-  RankingMetric metric_;
+  double log_score(const LoopView& view) const override;
 };
 
 }  // namespace ncsmac::mac

@@ -19,28 +19,21 @@
 // halfway to 1 (p ← (1 + p)/2) until the series converges, which at p = 1 it always does.
 //
 // Scores are compared as logarithms: the index is computed for f / f(Δ̃) (values near 1 even
-// where MSE(Δ) overflows a double) and ln f(Δ̃) added back. Stateless: it ignores `now`,
-// `grant` and the feedback; ties go to the lowest loop id (LoopArgmax).
+// where MSE(Δ) overflows a double) and ln f(Δ̃) added back. Ranked as every ScoredPolicy
+// (mac/scored_policy.hpp).
 #pragma once
 
-#include "ncsmac/mac/scheduling_policy.hpp"
+#include "ncsmac/mac/scored_policy.hpp"
 
 namespace ncsmac::mac {
 
-class WhittleIndexPolicy final : public SchedulingPolicy {
+class WhittleIndexPolicy final : public ScoredPolicy {
  public:
-  explicit WhittleIndexPolicy(RankingMetric metric);
+  explicit WhittleIndexPolicy(RankingMetric metric) : ScoredPolicy(metric) {}
 
   std::string_view name() const override { return "whittle"; }
-  bool needs_error_models() const override { return metric_ != RankingMetric::age; }
-  LoopId select(TimeNs now, std::uint64_t grant, std::span<const LoopView> loops) override;
-
-  // ln W(Δ̃) of one view as select() ranks it; the errors of RankingPolicy::log_metric (no
-  // error model, no control-cost weight).
-  double log_index(const LoopView& view) const;
-
- private:
-  RankingMetric metric_;
+  // ln W(Δ̃) of one view.
+  double log_score(const LoopView& view) const override;
 };
 
 }  // namespace ncsmac::mac
