@@ -11,18 +11,13 @@
 #include <vector>
 
 #include "ncsmac/mac/frame_schedule.hpp"
+#include "scored_policy_testing.hpp"
 
 namespace ncsmac::mac {
 namespace {
 
-ErrorModel scalar_model(double a, double sigma = 1.0) {
-  return ErrorModel(Matrix::Constant(1, 1, a), Matrix::Constant(1, 1, sigma));
-}
-
-double score_of(const MaxWeightPolicy& policy, Step age, double r,
-                const ErrorModel* model = nullptr) {
-  return std::exp(policy.log_score(LoopView{1, age, r, model}));
-}
+using testing::scalar_model;
+using testing::score_of;
 
 TEST(MaxWeightPolicy, AgeMetricIsKadotasMaxWeight) {
   const MaxWeightPolicy policy(RankingMetric::age);

@@ -13,18 +13,13 @@
 
 #include "ncsmac/mac/frame_schedule.hpp"
 #include "ncsmac/mac/policy_registry.hpp"
+#include "scored_policy_testing.hpp"
 
 namespace ncsmac::mac {
 namespace {
 
-ErrorModel scalar_model(double a, double sigma = 1.0) {
-  return ErrorModel(Matrix::Constant(1, 1, a), Matrix::Constant(1, 1, sigma));
-}
-
-double index_of(const WhittleIndexPolicy& policy, Step age, double r,
-                const ErrorModel* model = nullptr) {
-  return std::exp(policy.log_score(LoopView{1, age, r, model}));
-}
+using testing::scalar_model;
+using testing::score_of;
 
 // f(h) = h: W(h) = (r h / 2)(h + (2 − r)/r) (Kadota et al. 2018, Whittle index with unit
 // weight), from T(h+1) = (h+1)/r + (1−r)/r² and S(h) = h(h+1)/2.
@@ -35,7 +30,7 @@ TEST(WhittleIndexPolicy, AgeMetricIsKadotasClosedForm) {
       const double hd = static_cast<double>(h);
       const double expected = r * hd / 2.0 * (hd + (2.0 - r) / r);
       // The series is summed to 1e-13 relative; exp(log(·)) adds a few ulps.
-      EXPECT_NEAR(index_of(policy, h, r) / expected, 1.0, 1e-11) << "h " << h << ", r " << r;
+      EXPECT_NEAR(score_of(policy, h, r) / expected, 1.0, 1e-11) << "h " << h << ", r " << r;
     }
   }
 }
@@ -60,12 +55,12 @@ TEST(WhittleIndexPolicy, MseOfAScalarLoopIsTheGeometricClosedForm) {
         const double s = (q * (qh - 1.0) / (q - 1.0) - hd) / (q - 1.0);
         const double t = (q * qh / (1.0 - (1.0 - r) * q) - 1.0 / r) / (q - 1.0);
         const double expected = r * (r * hd * t - s);
-        SCOPED_TRACE(testing::Message() << "a " << a << ", r " << r << ", h " << h);
+        SCOPED_TRACE(::testing::Message() << "a " << a << ", r " << r << ", h " << h);
         // Closed form and series agree to ~1e-12; the closed form's own cancellation
         // (r h T − S at h = 1, q near 1) costs a few more digits, hence 1e-9.
-        EXPECT_NEAR(index_of(mse, h, r, &model) / expected, 1.0, 1e-9);
-        EXPECT_NEAR(index_of(mse, h, r, &doubled_noise) / (2.0 * expected), 1.0, 1e-9);
-        EXPECT_NEAR(index_of(nmse, h, r, &doubled_noise) / expected, 1.0, 1e-9);
+        EXPECT_NEAR(score_of(mse, h, r, &model) / expected, 1.0, 1e-9);
+        EXPECT_NEAR(score_of(mse, h, r, &doubled_noise) / (2.0 * expected), 1.0, 1e-9);
+        EXPECT_NEAR(score_of(nmse, h, r, &doubled_noise) / expected, 1.0, 1e-9);
       }
     }
   }
@@ -95,12 +90,12 @@ TEST(WhittleIndexPolicy, FillsABeaconFrameByHandComputedIndices) {
 // r = 0.2 gives 0.8 · 1.44 ≥ 1, so p = 0.6 (0.4 · 1.44 < 1), the closed form at r = 0.6.
 TEST(WhittleIndexPolicy, CapsTheEstimateAtOneAndRaisesItWhereTheSeriesDiverges) {
   const WhittleIndexPolicy age(RankingMetric::age);
-  EXPECT_EQ(index_of(age, 7, 1.5), index_of(age, 7, 1.0));
+  EXPECT_EQ(score_of(age, 7, 1.5), score_of(age, 7, 1.0));
   const ErrorModel hard = scalar_model(1.2);
   const WhittleIndexPolicy mse(RankingMetric::mse);
   for (const Step h : {1, 4, 30}) {
-    EXPECT_EQ(index_of(mse, h, 0.2, &hard), index_of(mse, h, 0.6, &hard)) << h;
-    EXPECT_LT(index_of(mse, h, 0.6, &hard), index_of(mse, h, 0.4, &hard)) << h;  // converges
+    EXPECT_EQ(score_of(mse, h, 0.2, &hard), score_of(mse, h, 0.6, &hard)) << h;
+    EXPECT_LT(score_of(mse, h, 0.6, &hard), score_of(mse, h, 0.4, &hard)) << h;  // converges
   }
   // Only p = 1 is left for r = 0.01 and q = 1e6 (A = 1000): (1 − p) q < 1 needs p > 1 − 1e-6.
   const ErrorModel wild = scalar_model(1000.0);
