@@ -56,6 +56,7 @@ std::string estimate_text(const sim::Estimate& e) {
 void print_store_report(store::ResultStore& store, bool json, std::ostream& out) {
   const store::ExperimentRecord experiment = store.experiment();
   const std::vector<store::StoredPoint> points = store.points();
+  StoredPointBounds bounds_of(experiment);
   if (json) {
     nlohmann::json doc;
     doc["experiment"] = experiment.name;
@@ -74,7 +75,7 @@ void print_store_report(store::ResultStore& store, bool json, std::ostream& out)
                                     {"unit", kpi.unit}};
       }
       std::string why_not;
-      if (const auto bounds = stored_point_bounds(experiment, p.point_id, why_not)) {
+      if (const auto bounds = bounds_of.of(p.point_id, why_not)) {
         nlohmann::json bound = {{"deliveries_per_sample_period",
                                  number_json(bounds->deliveries_per_sample_period)}};
         for (const auto& [column, metric] : kBoundedKpis) {
@@ -120,7 +121,7 @@ void print_store_report(store::ResultStore& store, bool json, std::ostream& out)
       out << ' ' << estimate_text(sim::estimate_mean(store.repetition_column(p.point_id, std::string(kpi->name))));
     }
     std::string why_not;
-    const std::optional<PointBounds> bounds = stored_point_bounds(experiment, p.point_id, why_not);
+    const std::optional<PointBounds> bounds = bounds_of.of(p.point_id, why_not);
     if (!bounds) unbounded.push_back(fmt::format("#{}: {}", p.point_id, why_not));
     out << ' ' << ratio_text(sim::estimate_mean(store.repetition_column(p.point_id, "mean_mse")), bounds,
                              sim::BoundMetric::mse);
