@@ -114,22 +114,25 @@ std::vector<theory::BoundLoop> bound_loops(const SimulationConfig& config, Bound
   if (max_age < 1) throw std::invalid_argument("bound_loops: max_age must be >= 1");
   std::vector<theory::BoundLoop> loops;
   loops.reserve(config.loops.size());
-  // Loops of one model (a class's loops differ only in their links) share their table.
+  // Loops of one model (a class's loops differ only in their links) share their table; the
+  // search looks at the few models made last, as the simulator's does, so that N distinct
+  // loops cost O(N).
   struct SharedTable {
     const LoopSetup* model;
     std::vector<double> table;
   };
   std::vector<SharedTable> tables;
   const auto same_model = [](const LoopSetup& a, const LoopSetup& b) {
-    const auto same = [](const Matrix& x, const Matrix& y) {
-      return x.rows() == y.rows() && x.cols() == y.cols() && x == y;
-    };
-    return same(a.system.A(), b.system.A()) && same(a.system.sigma(), b.system.sigma()) &&
-           same(a.design.P, b.design.P) &&
-           same(a.design.control_cost_weight, b.design.control_cost_weight);
+    return same_matrix(a.system.A(), b.system.A()) &&
+           same_matrix(a.system.sigma(), b.system.sigma()) && same_matrix(a.design.P, b.design.P) &&
+           same_matrix(a.design.control_cost_weight, b.design.control_cost_weight);
   };
+  constexpr std::size_t kRecent = 8;
   for (const LoopSetup& loop : config.loops) {
-    auto table = std::find_if(tables.begin(), tables.end(),
+    const auto recent = tables.size() > kRecent
+                            ? tables.end() - static_cast<std::ptrdiff_t>(kRecent)
+                            : tables.begin();
+    auto table = std::find_if(recent, tables.end(),
                               [&](const SharedTable& t) { return same_model(*t.model, loop); });
     if (table == tables.end()) {
       tables.push_back({&loop, metric_table(loop, metric, max_age)});

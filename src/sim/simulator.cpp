@@ -262,14 +262,12 @@ std::shared_ptr<ErrorModel> Simulation::shared_error_model(const LoopSetup& setu
   const Matrix& A = setup.system.A();
   const Matrix& sigma = setup.system.sigma();
   const Matrix& weight = setup.design.control_cost_weight;
-  const auto same = [](const Matrix& x, const Matrix& y) {
-    return x.rows() == y.rows() && x.cols() == y.cols() && x == y;
-  };
   constexpr std::size_t kRecent = 8;  // bounds the search: O(N) setup for N distinct loops
   const std::size_t first = error_models_.size() > kRecent ? error_models_.size() - kRecent : 0;
   for (std::size_t k = error_models_.size(); k-- > first;) {
     const SharedErrorModel& shared = error_models_[k];
-    if (same(shared.A, A) && same(shared.sigma, sigma) && same(shared.weight, weight)) {
+    if (same_matrix(shared.A, A) && same_matrix(shared.sigma, sigma) &&
+        same_matrix(shared.weight, weight)) {
       return shared.model;
     }
   }

@@ -18,6 +18,11 @@ bool all_finite(const Matrix& m);
 // max |m(i,j) − m(j,i)| over all entries of a square matrix.
 double asymmetry(const Matrix& square);
 
+// Same shape and the same entries (Eigen's == requires the same shape).
+inline bool same_matrix(const Matrix& a, const Matrix& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() && a == b;
+}
+
 // Smallest eigenvalue of the symmetric part of a square matrix.
 double min_symmetric_eigenvalue(const Matrix& square);
 
