@@ -109,23 +109,20 @@ ProtocolFactory::ProtocolFactory(ProtocolSpec spec, MacNetwork network, PolicyMa
   if (spec_.poll_timeout <= 0) fail("poll_timeout_ms", "must be > 0");
   if (spec_.reliability_window <= 0) fail("reliability_window_ms", "must be > 0");
 
-  if (custom_policy_) {
-    if (!is_scheduled(protocol_->mechanism)) {
+  if (!is_scheduled(protocol_->mechanism)) {
+    if (custom_policy_ || spec_.policy) {
       fail("policy", fmt::format("\"{}\" is random access and has no scheduling policy; a policy "
                                  "applies to the beacon schedule and polling protocols",
                                  protocol_->name));
     }
+  } else if (custom_policy_) {
     spec_.policy = std::string(make_policy()->name());
-  } else if (is_scheduled(protocol_->mechanism)) {
+  } else {
     if (!spec_.policy) spec_.policy = std::string(protocol_->policy);
     if (find_policy(*spec_.policy) == nullptr) {
       fail("policy", fmt::format("unknown scheduling policy \"{}\"; allowed: {}", *spec_.policy,
                                  registered_policy_names()));
     }
-  } else if (spec_.policy) {
-    fail("policy", fmt::format("\"{}\" is random access and has no scheduling policy; a policy "
-                               "applies to the beacon schedule and polling protocols",
-                               protocol_->name));
   }
 
   const int n = static_cast<int>(network_.loop_count);
