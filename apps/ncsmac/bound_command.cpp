@@ -53,16 +53,6 @@ PointBound bound_of_point(const BoundOptions& options, const SweepPoint& point) 
   return result;
 }
 
-// The point's label without its protocol.* parameters: the bound depends on the network only.
-std::string network_label(const SweepPoint& point) {
-  std::string label;
-  for (const SweepParameter& parameter : point.parameters) {
-    if (parameter.key.starts_with("protocol.")) continue;
-    label += fmt::format("{}{}={}", label.empty() ? "" : " ", parameter.key, parameter.value_label);
-  }
-  return label;
-}
-
 void run_bound(const BoundOptions& options) {
   const Sweep sweep = load_sweep(options.file, options.overrides);
   std::vector<PointBound> points;

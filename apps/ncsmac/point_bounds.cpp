@@ -18,6 +18,15 @@ std::map<sim::BoundMetric, theory::SchedulingBound> network_bounds(
   return bounds;
 }
 
+std::string network_label(const SweepPoint& point) {
+  std::string label;
+  for (const SweepParameter& parameter : point.parameters) {
+    if (parameter.key.starts_with("protocol.")) continue;
+    label += fmt::format("{}{}={}", label.empty() ? "" : " ", parameter.key, parameter.value_label);
+  }
+  return label;
+}
+
 StoredPointBounds::StoredPointBounds(const store::ExperimentRecord& experiment)
     : experiment_(experiment) {
   try {
@@ -40,18 +49,13 @@ std::optional<PointBounds> StoredPointBounds::of(std::size_t point_id, std::stri
     return std::nullopt;
   }
   try {
+    const SweepPoint& point = sweep_->points[point_id];
     std::vector<std::string> overrides = experiment_.overrides;
-    std::string network;  // the point's values but its protocol's
-    for (const SweepParameter& parameter : sweep_->points[point_id].parameters) {
-      overrides.push_back(parameter.key + "=" + parameter.value_text);
-      if (!parameter.key.starts_with("protocol.")) {
-        network += parameter.key + "=" + parameter.value_text + "\n";
-      }
-    }
+    for (const std::string& assignment : point.assignments()) overrides.push_back(assignment);
     const RunScenario scenario =
         load_run_scenario_text(experiment_.scenario_text, experiment_.file, overrides);
     const double budget = sim::deliveries_per_sample_period(scenario.simulation, scenario.protocol);
-    network += fmt::format("budget={}", budget);
+    const std::string network = fmt::format("{} budget={}", network_label(point), budget);
     if (const auto known = by_network_.find(network); known != by_network_.end()) {
       return known->second;
     }

@@ -2,9 +2,9 @@
 // them and `ncsmac report` divides each point's KPIs by.
 #pragma once
 
+#include <array>
 #include <map>
 #include <optional>
-#include <array>
 #include <span>
 #include <string>
 
@@ -22,6 +22,10 @@ namespace ncsmac::cli {
 std::map<sim::BoundMetric, theory::SchedulingBound> network_bounds(
     const RunScenario& scenario, double deliveries_per_slot, Step max_age,
     std::span<const sim::BoundMetric> metrics = sim::kBoundMetrics);
+
+// The point's label without its protocol.* parameters: the bound depends on the network only
+// (and, through the budget, on the protocol's mechanism and slot).
+std::string network_label(const SweepPoint& point);
 
 struct PointBounds {
   double deliveries_per_sample_period = 0;  // the budget c, from the point's protocol

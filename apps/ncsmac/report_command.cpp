@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string_view>
@@ -117,16 +118,16 @@ void print_store_report(store::ResultStore& store, bool json, std::ostream& out)
     for (const double d : store.repetition_column(p.point_id, "diverged")) diverged += d;
     out << fmt::format("{:>4}  {:<{}}  {:<7} {:>5} ", p.point_id, p.label.empty() ? p.protocol : p.label,
                        label_width, p.status, fmt::format("{}/{}", p.finished, p.repetitions));
+    std::map<std::string_view, sim::Estimate> estimates;
     for (const auto* kpi : kTableKpis) {
-      out << ' ' << estimate_text(sim::estimate_mean(store.repetition_column(p.point_id, std::string(kpi->name))));
+      estimates[kpi->name] = sim::estimate_mean(store.repetition_column(p.point_id, std::string(kpi->name)));
+      out << ' ' << estimate_text(estimates[kpi->name]);
     }
     std::string why_not;
     const std::optional<PointBounds> bounds = bounds_of.of(p.point_id, why_not);
     if (!bounds) unbounded.push_back(fmt::format("#{}: {}", p.point_id, why_not));
-    out << ' ' << ratio_text(sim::estimate_mean(store.repetition_column(p.point_id, "mean_mse")), bounds,
-                             sim::BoundMetric::mse);
-    out << ' ' << ratio_text(sim::estimate_mean(store.repetition_column(p.point_id, "mean_lqg_cost")),
-                             bounds, sim::BoundMetric::lqg_cost);
+    out << ' ' << ratio_text(estimates.at("mean_mse"), bounds, sim::BoundMetric::mse);
+    out << ' ' << ratio_text(estimates.at("mean_lqg_cost"), bounds, sim::BoundMetric::lqg_cost);
     out << fmt::format(" {:>8}\n", static_cast<long>(diverged));
     if (!p.error.empty()) out << fmt::format("      error: {}\n", p.error);
   }
