@@ -14,7 +14,8 @@ data-frame start against the gateway's beacon grid), of the sampling-instant lat
 plants' timers) and of every process's timer lateness, the sampling instants missed (a plant
 timer that fired one sampling period or more late: its sample went out after the next
 instant was due) and the inputs the plants missed, with the load average before and after
-each run. Targets: N = 15 p99 slot-start error < 0.5 ms and no sampling instant missed;
+each run, and the frames that reached the air after their timed start (late: begun on
+arrival). Targets: N = 15 p99 slot-start error < 0.5 ms and no sampling instant missed;
 N = 100 grouped p99 < 1 ms. Options after `--` go to `ncsmac testbed` unchanged (e.g.
 `-- --rt-priority 10`), so a lever can be measured against the run without it.
 
@@ -35,6 +36,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENARIO = os.path.join(ROOT, "experiments", "paper", "contention_free.toml")
 CONFIGS = (("N = 15, one process per loop", 15, 1), ("N = 100, grouped by 25", 100, 25))
 QUANTITIES = (("slot-start error", "air.slot_start_error"),
+              ("frame start lateness at the air", "air.start_lateness"),
               ("sampling-instant lateness", "plant.timer_lateness"),
               ("radio timer lateness", "radio.timer_lateness"),
               ("air timer lateness", "air.timer_lateness"),
@@ -71,6 +73,8 @@ def run(ncsmac, loops, group, duration_s, protocol, extra):
             "load_after": [round(x, 2) for x in load_after], "timing": timing,
             "missed_sampling_instants": counters.get("plant.overloaded_timers", 0),
             "inputs_missed": counters.get("plant.inputs_missed", 0),
+            "late_starts": counters.get("air.late_starts", 0),
+            "frames_heard": counters.get("air.frames_heard", 0),
             "overloaded_timers": {k: v for k, v in counters.items()
                                   if k.endswith(".overloaded_timers")},
             "mean_aoi": aoi}
@@ -104,6 +108,8 @@ def main():
     print("| sampling instants missed | " +
           " | ".join(str(r["missed_sampling_instants"]) for r in results) + " |")
     print("| plant inputs missed | " + " | ".join(str(r["inputs_missed"]) for r in results) + " |")
+    print("| frames late at the air (of all heard) | " +
+          " | ".join(f"{r['late_starts']} of {r['frames_heard']}" for r in results) + " |")
     print("| load average before → after (1 min) | " +
           " | ".join(f"{r['load_before'][0]:.2f} → {r['load_after'][0]:.2f}" for r in results) + " |")
     print("| mean AoI | " + " | ".join(f"{r['mean_aoi']:.2f}" for r in results) + " |")

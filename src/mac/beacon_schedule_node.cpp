@@ -70,6 +70,10 @@ std::optional<bool> BeaconScheduleNode::is_mine(std::uint64_t slot) const {
   // A frame's first slot waits for its beacon, even where eq. roundrobin could decide it.
   if (clock_.awaits_beacon(slot)) return std::nullopt;
   if (config_.round_robin_loop_count > 0) {
+    // Counting through a lost beacon, the grid may lag the GW's (a late beacon moves it): a
+    // frame sent in the slot before the next beacon could then run into that beacon and hide
+    // it from every node, frame after frame. That slot stays unused.
+    if (clock_.awaits_beacon(slot + 1)) return false;
     return round_robin_loop(slot, config_.round_robin_loop_count) == loop_;
   }
   return std::nullopt;
@@ -131,7 +135,10 @@ void BeaconScheduleNode::update_wakeup(TimeNs now) {
   // Past the last beacon's schedule eq. roundrobin decides every slot: this loop's next one.
   const std::uint64_t count = config_.round_robin_loop_count;
   slot += (static_cast<std::uint64_t>(loop_) - 1 + count - slot % count) % count;
-  while (slot < horizon && clock_.awaits_beacon(slot)) slot += count;  // for its beacon
+  // Past a frame's first slot (it waits for its beacon) and its last (left unused, is_mine).
+  while (slot < horizon && (clock_.awaits_beacon(slot) || clock_.awaits_beacon(slot + 1))) {
+    slot += count;
+  }
   if (slot < horizon) {
     next_wakeup_ = clock_.slot_start(slot);
     remember(slot);

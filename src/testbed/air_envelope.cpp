@@ -36,6 +36,7 @@ std::vector<std::uint8_t> encode(const AirEnvelope& envelope) {
   if (envelope.airtime_ns <= 0) throw std::invalid_argument("air envelope: airtime must be > 0 ns");
   if (envelope.added_delay_ns < 0)
     throw std::invalid_argument("air envelope: added delay must be >= 0 ns");
+  if (envelope.time_ns < 0) throw std::invalid_argument("air envelope: time must be >= 0 ns");
   const std::vector<std::uint8_t> frame = mac::encode(envelope.frame);
   std::vector<std::uint8_t> out;
   out.reserve(air_header_bytes + frame.size());
@@ -46,6 +47,7 @@ std::vector<std::uint8_t> encode(const AirEnvelope& envelope) {
   bytes::put<std::uint32_t>(out, envelope.sequence);
   bytes::put<std::int64_t>(out, envelope.airtime_ns);
   bytes::put<std::int64_t>(out, envelope.added_delay_ns);
+  bytes::put<std::int64_t>(out, envelope.time_ns);
   bytes::put<std::uint16_t>(out, static_cast<std::uint16_t>(frame.size()));
   out.insert(out.end(), frame.begin(), frame.end());
   return out;
@@ -64,8 +66,10 @@ AirDecodeResult decode_air_envelope(std::span<const std::uint8_t> in) noexcept {
   envelope.sequence = bytes::get<std::uint32_t>(in, 8);
   envelope.airtime_ns = bytes::get<std::int64_t>(in, 12);
   envelope.added_delay_ns = bytes::get<std::int64_t>(in, 20);
-  if (envelope.airtime_ns <= 0 || envelope.added_delay_ns < 0) return AirDecodeError::bad_airtime;
-  const std::size_t length = air_header_bytes + bytes::get<std::uint16_t>(in, 28);
+  envelope.time_ns = bytes::get<std::int64_t>(in, 28);
+  if (envelope.airtime_ns <= 0 || envelope.added_delay_ns < 0 || envelope.time_ns < 0)
+    return AirDecodeError::bad_airtime;
+  const std::size_t length = air_header_bytes + bytes::get<std::uint16_t>(in, 36);
   if (in.size() < length) return AirDecodeError::truncated;
   if (in.size() > length) return AirDecodeError::trailing_bytes;
   mac::DecodeResult frame = mac::decode(in.subspan(air_header_bytes));

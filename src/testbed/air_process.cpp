@@ -20,7 +20,7 @@ AirProcess::AirProcess(asio::io_context& io, const TestbedSetup& setup, const Te
       socket_(io, address, ports.air(),
               [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
       timer_(io, clock, report_.timings[timing::timer_lateness],
-             [this](TimeNs now) { on_end(now); }) {
+             [this](TimeNs) { advance(clock_.now()); }) {
   if (!capture_path.empty()) capture_.emplace(capture_path, pcap_linktype_user0);
   report_.role = "air";
   for (const char* counter :
@@ -47,14 +47,15 @@ void AirProcess::on_datagram(std::span<const std::uint8_t> datagram) {
   gaps_.count_into(report_.counters);
   if (!SequenceGaps::use(verdict)) return;
   ++report_.counters["frames_heard"];
-  air_.begin(now, envelope->radio, envelope->airtime_ns, envelope->added_delay_ns, envelope->frame);
-  if (const std::optional<TimeNs> end = air_.next_end()) timer_.arm(*end);
+  air_.hear(now, envelope->time_ns, envelope->radio, envelope->airtime_ns,
+            envelope->added_delay_ns, envelope->frame);
+  advance(now);
 }
 
-void AirProcess::on_end(TimeNs now) {
+void AirProcess::advance(TimeNs now) {
   deliveries_.clear();
   records_.clear();
-  air_.finish(now, deliveries_, capture_ ? &records_ : nullptr);
+  air_.advance(now, deliveries_, capture_ ? &records_ : nullptr);
   for (const AirFrameRecord& record : records_)
     capture_->write(std::max<TimeNs>(record.start, 0), encode_capture(record));
   for (const AirDelivery& delivery : deliveries_) {
@@ -63,16 +64,18 @@ void AirProcess::on_end(TimeNs now) {
     envelope.radio = delivery.receiver;
     envelope.sequence = sequences_[delivery.receiver]++;
     envelope.airtime_ns = delivery.airtime;
+    envelope.time_ns = delivery.end;
     envelope.frame = delivery.frame;
     socket_.send(ports_.radio_or_gateway(delivery.receiver), encode(envelope));
   }
-  if (const std::optional<TimeNs> end = air_.next_end()) timer_.arm(*end);
+  if (const std::optional<TimeNs> next = air_.next_event()) timer_.arm(*next);
 }
 
 ProcessReport AirProcess::report() const {
   ProcessReport report = report_;
   report.counters["transmissions"] = air_.transmissions();
   report.counters["clamped_starts"] = air_.clamped_starts();
+  report.counters["late_starts"] = air_.late_starts();
   for (const mac::FrameType type :
        {mac::FrameType::beacon, mac::FrameType::poll, mac::FrameType::data, mac::FrameType::ack}) {
     for (std::size_t k = 1; k <= air_outcome_count; ++k) {
@@ -85,6 +88,8 @@ ProcessReport AirProcess::report() const {
   TimingSamples& slot = report.timings[timing::slot_start_error];
   for (const std::int64_t error : air_.slot_start_errors().samples())
     slot.add(clock_.real_ns(error));
+  TimingSamples& lateness = report.timings["start_lateness"];
+  for (const std::int64_t late : air_.start_lateness().samples()) lateness.add(clock_.real_ns(late));
   for (std::size_t loop = 1; loop < sequences_.size(); ++loop) {
     const AirLoopCounters& c = air_.loop_counters(static_cast<mac::LoopId>(loop));
     const std::string prefix = "loop" + std::to_string(loop) + ".";

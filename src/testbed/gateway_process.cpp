@@ -36,14 +36,16 @@ GatewayProcess::GatewayProcess(asio::io_context& io, const TestbedSetup& setup,
       poll_sent_(setup.loop_count()),
       socket_(io, address, ports.gateway(),
               [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
-      transmitter_(io, setup, clock, socket_, ports.air(), 0, report_.timings["transmit_lateness"],
+      transmitter_(setup, socket_, ports.air(), 0,
                    [this](TimeNs start, const mac::Frame& frame) { on_sent(start, frame); }),
       timer_(io, clock, report_.timings[timing::timer_lateness],
-             [this](TimeNs now) {
+             [this](TimeNs wanted) {
+               const TimeNs now = machine_time_.at(wanted);
                mac_->handle_timer(now, actions_);
                after_call(now);
              }),
-      starter_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs now) {
+      starter_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs wanted) {
+        const TimeNs now = machine_time_.at(wanted);
         mac_->start(now, actions_);
         after_call(now);
       }) {
@@ -61,11 +63,10 @@ void GatewayProcess::start() {
 }
 
 void GatewayProcess::on_datagram(std::span<const std::uint8_t> datagram) {
-  const TimeNs now = clock_.now();
   const AirDecodeResult air = decode_air_envelope(datagram);
   const auto* envelope = std::get_if<AirEnvelope>(&air);
-  if (envelope == nullptr || envelope->direction != AirDirection::from_air || now < 0 ||
-      starter_.armed()) {
+  if (envelope == nullptr || envelope->direction != AirDirection::from_air ||
+      clock_.now() < 0 || starter_.armed()) {
     ++report_.counters["datagrams_rejected"];
     return;
   }
@@ -81,6 +82,8 @@ void GatewayProcess::on_datagram(std::span<const std::uint8_t> datagram) {
   gaps_.count_into(report_.counters);
   if (!SequenceGaps::use(verdict)) return;
   ++report_.counters["frames_received"];
+  // At the frame's end on the air, where a radio's receiver timestamps it.
+  const TimeNs now = machine_time_.at(envelope->time_ns);
   if (const auto* data = std::get_if<mac::Data>(&frame.payload);
       data != nullptr && data->loop_id >= 1 && data->loop_id <= poll_sent_.size() &&
       frame.header.source == mac::node_address(data->loop_id)) {

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "ncsmac/core/random_stream.hpp"
 #include "ncsmac/testbed/air_envelope.hpp"
 #include "ncsmac/testbed/app_protocol.hpp"
@@ -17,18 +19,18 @@ constexpr std::uint64_t kAirKeyOffset = 1 << 8;
 NodeRadioProcess::NodeRadioProcess(asio::io_context& io, const TestbedSetup& setup,
                                    const TestbedClock& clock, const PortLayout& ports,
                                    const asio::ip::address& address, mac::LoopId loop)
-    : clock_(clock),
+    : setup_(setup),
+      clock_(clock),
       loop_(loop),
-      sample_period_(setup.sample_period),
       factory_(setup.protocol, mac::MacNetwork{setup.loop_count(), setup.sample_period}),
       // The simulator's node stream: (seed, mac_node, loop, repetition).
       mac_(factory_.make_node(
           loop, RandomStream(setup.seed, StreamPurpose::mac_node, loop, setup.repetition))),
       socket_(io, address, ports.radio(loop),
               [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
-      transmitter_(io, setup, clock, socket_, ports.air(), loop,
-                   report_.timings["transmit_lateness"]),
-      timer_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs now) {
+      transmitter_(setup, socket_, ports.air(), loop),
+      timer_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs wanted) {
+        const TimeNs now = machine_time_.at(wanted);
         mac_->handle_timer(now, actions_);
         after_call(now);
       }) {
@@ -39,18 +41,18 @@ NodeRadioProcess::NodeRadioProcess(asio::io_context& io, const TestbedSetup& set
     report_.counters[counter] = 0;
   }
   gaps_.count_into(report_.counters);
-  after_call(clock_.now() < 0 ? 0 : clock_.now());
+  after_call(machine_time_.at(std::max<TimeNs>(clock_.now(), 0)));
 }
 
 void NodeRadioProcess::on_datagram(std::span<const std::uint8_t> datagram) {
-  const TimeNs now = clock_.now();
-  if (now < 0) return;  // before the epoch nothing runs (the machines start at time 0)
+  const TimeNs arrival = clock_.now();
+  if (arrival < 0) return;  // before the epoch nothing runs (the machines start at time 0)
   if (const AppDecodeResult app = decode_app_message(datagram);
       const auto* sample = std::get_if<AppMessage>(&app)) {
     // A plant samples step t at its instant t (≤ now / T_s + its phase): a step outside
     // [0, now / T_s + 1] is not from this loop's plant.
     if (sample->type != AppMessageType::sample || sample->loop_id != loop_ || sample->step < 0 ||
-        sample->step > now / sample_period_ + 1) {
+        sample->step > arrival / setup_.sample_period + 1) {
       ++report_.counters["datagrams_rejected"];
       return;
     }
@@ -65,6 +67,8 @@ void NodeRadioProcess::on_datagram(std::span<const std::uint8_t> datagram) {
     update.generation_step = sample->step;
     update.state.assign(sample->values.begin(), sample->values.end());
     // false: the wakeup is unchanged and nothing was asked (mac/node_mac.hpp).
+    // At its sampling instant, where the plant's sample is timestamped.
+    const TimeNs now = machine_time_.at(sampling_instant(setup_, loop_, sample->step));
     if (mac_->handle_update(now, update, actions_)) after_call(now);
   } else if (const AirDecodeResult air = decode_air_envelope(datagram);
              const auto* envelope = std::get_if<AirEnvelope>(&air)) {
@@ -81,6 +85,8 @@ void NodeRadioProcess::on_datagram(std::span<const std::uint8_t> datagram) {
     gaps_.count_into(report_.counters);
     if (!SequenceGaps::use(verdict)) return;
     ++report_.counters["frames_received"];
+    // At the frame's end on the air, where a radio's receiver timestamps it.
+    const TimeNs now = machine_time_.at(envelope->time_ns);
     mac_->handle_frame(now, envelope->frame, actions_);
     after_call(now);
   } else {

@@ -11,6 +11,7 @@ PlantProcess::PlantProcess(asio::io_context& io, const TestbedSetup& setup,
                            const asio::ip::address& address, mac::LoopId loop,
                            std::function<void()> done)
     : setup_(setup),
+      clock_(clock),
       ports_(ports),
       loop_(loop),
       done_(std::move(done)),
@@ -22,7 +23,7 @@ PlantProcess::PlantProcess(asio::io_context& io, const TestbedSetup& setup,
       socket_(io, address, ports.plant(loop),
               [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
       timer_(io, clock, report_.timings[timing::timer_lateness],
-             [this](TimeNs now) { on_instant(now); }) {
+             [this](TimeNs instant) { on_instant(instant); }) {
   report_.role = "plant";
   report_.loop = loop;
   for (const char* counter :
@@ -36,7 +37,7 @@ void PlantProcess::start() {
   timer_.arm(sampling_instant(setup_, loop_, 0));
 }
 
-void PlantProcess::on_instant(TimeNs now) {
+void PlantProcess::on_instant(TimeNs) {
   const Step t = next_step_;
   if (t > 0) {
     // u[t − 1], or the actuation rule: hold the last applied input.
@@ -53,7 +54,7 @@ void PlantProcess::on_instant(TimeNs now) {
   AppMessage message;
   message.loop_id = loop_;
   message.step = t;
-  message.sent_ns = now;
+  message.sent_ns = clock_.now();
   const Vector& x = plant_.state();
   message.values.assign(x.data(), x.data() + x.size());
   message.type = AppMessageType::sample;

@@ -24,13 +24,13 @@ void RealTimeTimer::arm(TimeNs at) {
   const std::uint64_t generation = ++generation_;
   const TestbedClock::SteadyTime wanted = clock_.to_steady(at);
   timer_.expires_at(wanted - g_spin_margin);
-  timer_.async_wait([this, generation, wanted](std::error_code error) {
+  timer_.async_wait([this, generation, wanted, at](std::error_code error) {
     if (error || generation != generation_) return;  // cancelled or re-armed
     auto fired = std::chrono::steady_clock::now();
     while (fired < wanted) fired = std::chrono::steady_clock::now();
     lateness_.add(std::chrono::duration_cast<std::chrono::nanoseconds>(fired - wanted).count());
     armed_.reset();
-    handler_(clock_.to_scenario(fired));
+    handler_(at);
   });
 }
 

@@ -80,6 +80,41 @@ void VirtualAir::begin(TimeNs now, std::uint16_t sender, DurationNs airtime, Dur
   on_air_.push_back(OnAir{id, start, medium_.end_time(id), airtime, sender, frame});
 }
 
+void VirtualAir::hear(TimeNs now, TimeNs start, std::uint16_t sender, DurationNs airtime,
+                      DurationNs added_delay, const mac::Frame& frame) {
+  if (sender >= radio_count_)
+    throw std::out_of_range("virtual air: no radio " + std::to_string(sender));
+  const DurationNs late = std::max<DurationNs>(now - start, 0);
+  start_lateness_.add(late);
+  if (late > 0) ++late_starts_;
+  const TimeNs begins = start + late;
+  const auto after = std::upper_bound(heard_.begin(), heard_.end(), begins,
+                                      [](TimeNs t, const Heard& h) { return t < h.start; });
+  heard_.insert(after, Heard{begins, sender, airtime, added_delay, frame});
+}
+
+std::optional<TimeNs> VirtualAir::next_event() const {
+  std::optional<TimeNs> next = next_end();
+  if (!heard_.empty() && (!next || heard_.front().start < *next)) next = heard_.front().start;
+  return next;
+}
+
+void VirtualAir::advance(TimeNs now, std::vector<AirDelivery>& out,
+                         std::vector<AirFrameRecord>* records) {
+  for (;;) {
+    const std::optional<TimeNs> end = next_end();
+    if (!heard_.empty() && heard_.front().start <= now && (!end || heard_.front().start < *end)) {
+      const Heard next = std::move(heard_.front());
+      heard_.pop_front();
+      begin(next.start, next.sender, next.airtime, next.added_delay, next.frame);
+    } else if (end && *end <= now) {
+      finish(*end, out, records);
+    } else {
+      return;
+    }
+  }
+}
+
 std::optional<TimeNs> VirtualAir::next_end() const {
   if (on_air_.empty()) return std::nullopt;
   return std::min_element(on_air_.begin(), on_air_.end(),
@@ -104,7 +139,7 @@ void VirtualAir::finish(TimeNs now, std::vector<AirDelivery>& out,
       const medium::Reception reception = medium_.outcome(frame.id, receiver);
       if (reception == medium::Reception::received) {
         receivers_.push_back(receiver);
-        out.push_back({receiver, frame.airtime, frame.frame});
+        out.push_back({receiver, frame.airtime, frame.end, frame.frame});
       } else if (!first_miss) {
         first_miss = reception;
       }

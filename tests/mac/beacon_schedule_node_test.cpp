@@ -33,41 +33,101 @@ Data sent_data(const MacActions& out, LoopId loop, std::uint16_t sequence) {
   return std::get<Data>(frame.payload);
 }
 
-// RR, N = 3, node of loop 2 (slots 1, 4, 7, 10, ... by eq. roundrobin). Slot 4 is a frame's
-// first: only its beacon gives it to loop 2, and that beacon is lost, so the node sends in
-// slot 7 next:
-//   time (ms)  0       5    10    35   40         65   70     81           101
-//   slot       0            1          4          7      8 (resync)   10
-//   GW         B(0)                   B(4) lost          B(8) [3 1 2 3]
-//   plant           ν=0        ν=3            ν=6
-//   node 2                  tx ν=0     silent     tx ν=6              next wakeup
+// RR, N = 3, node of loop 3 (slots 2, 5, 8, 11, ... by eq. roundrobin). The beacon of the
+// frame of slots 4..7 is lost; the node keeps counting and sends in slot 5 by eq. roundrobin;
+// slot 8 is the next frame's first, which only its beacon decides:
+//   time (ms)  0       15   20    45   50         80 81                  111
+//   slot       0            2          5          8  (resync)            11
+//   GW         B(0)                   (B(4) lost)    B(8) [3 1 2 3]
+//   plant           ν=1        ν=4
+//   node 3                  tx ν=1     tx ν=4        tx at once (slot 8)  next wakeup (slot 11)
 TEST(BeaconScheduleNode, RoundRobinKeepsItsSlotsThroughALostBeacon) {
-  BeaconScheduleNode node(2, BeaconScheduleNodeConfig{3});
+  BeaconScheduleNode node(3, BeaconScheduleNodeConfig{3});
   MacActions out;
   EXPECT_EQ(node.next_wakeup(), std::nullopt);  // no beacon yet
   node.handle_frame(0, beacon_frame(0, {1, 2, 3, 1}), out);
   EXPECT_TRUE(out.empty());
-  EXPECT_EQ(node.next_wakeup(), 10 * ms);
+  EXPECT_EQ(node.next_wakeup(), 20 * ms);
+  node.handle_update(15 * ms, update(3, 1), out);
+  node.handle_timer(20 * ms, out);
+  EXPECT_EQ(sent_data(out, 3, 0), update(3, 1));
+  EXPECT_EQ(node.next_wakeup(), 50 * ms);  // slot 5: beyond the frame, by eq. roundrobin
+
+  out.clear();
+  node.handle_update(45 * ms, update(3, 4), out);
+  node.handle_timer(50 * ms, out);
+  EXPECT_EQ(sent_data(out, 3, 1), update(3, 4));
+  // Slot 8 is a frame's first and waits for its beacon, slot 11 its last (left unused without
+  // that beacon, as the next test shows): slot 14 is the next by the count.
+  EXPECT_EQ(node.next_wakeup(), 140 * ms);
+
+  out.clear();
+  node.handle_update(79 * ms, update(3, 7), out);
+  node.handle_frame(81 * ms, beacon_frame(8, {3, 1, 2, 3}), out);
+  EXPECT_EQ(sent_data(out, 3, 2), update(3, 7));  // slot 8 is the beacon's own: at once
+  EXPECT_EQ(node.next_wakeup(), 111 * ms);         // slot 11 on the new grid
+  EXPECT_EQ(node.stats().data_frames_sent, 3u);
+}
+
+// RR, N = 3, node of loop 2 (slots 1, 4, 7, 10, ...). Slot 4 is a frame's first and its beacon
+// is lost; slot 7, the frame's last, is left unused: counting on without a beacon, the node's
+// grid may lag the GW's, and a frame there could run into the beacon of slot 8. The next
+// slot by the count, 10, is in the middle of a frame:
+//   time (ms)  0       5    10    35   40         65   70     81           101
+//   slot       0            1          4          7      8 (resync)   10
+//   GW         B(0)                   B(4) lost          B(8) [3 1 2 3]
+//   plant           ν=0        ν=3            ν=6
+//   node 2                  tx ν=0     silent     unused              tx ν=6
+TEST(BeaconScheduleNode, RoundRobinLeavesTheLastSlotBeforeAMissedBeaconUnused) {
+  BeaconScheduleNode node(2, BeaconScheduleNodeConfig{3});
+  MacActions out;
+  node.handle_frame(0, beacon_frame(0, {1, 2, 3, 1}), out);
   node.handle_update(5 * ms, update(2, 0), out);
-  EXPECT_EQ(node.next_wakeup(), 10 * ms);
   node.handle_timer(10 * ms, out);
   EXPECT_EQ(sent_data(out, 2, 0), update(2, 0));
-  EXPECT_EQ(node.next_wakeup(), 70 * ms);  // slot 7: beyond the frame, by eq. roundrobin
+  EXPECT_EQ(node.next_wakeup(), 100 * ms);  // past slot 4 (a first) and slot 7 (a last)
 
   out.clear();
   node.handle_update(35 * ms, update(2, 3), out);
-  node.handle_timer(40 * ms, out);  // slot 4 waits for its beacon: nothing without it
-  EXPECT_TRUE(out.empty());
+  node.handle_timer(40 * ms, out);  // a spurious call: early, nothing
   node.handle_update(65 * ms, update(2, 6), out);
   node.handle_timer(70 * ms, out);
-  EXPECT_EQ(sent_data(out, 2, 1), update(2, 6));
-  EXPECT_EQ(node.next_wakeup(), 100 * ms);  // slot 10 on the old grid
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.next_wakeup(), 100 * ms);
 
-  out.clear();
   node.handle_frame(81 * ms, beacon_frame(8, {3, 1, 2, 3}), out);
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(node.next_wakeup(), 101 * ms);  // slot 10 on the new grid
+  node.handle_timer(101 * ms, out);
+  EXPECT_EQ(sent_data(out, 2, 1), update(2, 6));
   EXPECT_EQ(node.stats().data_frames_sent, 2u);
+}
+
+// The failure the rule above prevents, on a lagging grid. RR, N = 4, frames of 4 slots, node
+// of loop 4. B(0) came 7 ms late (at 7 ms where the GW's slot 0 began at 0), so the node's slot
+// 3 starts at 37 ms; the GW's B(4) is due at 40 ms and is lost to the node (it collides); the
+// node's slot 7, the last before B(8), would start at 77 ms and its frame run into B(8) at
+// 80 ms. It stays unused, so B(8) is heard and the node is back on the GW's grid:
+//   time (ms)  7          37        40          77        80          110
+//   node grid  slot 0     slot 3              slot 7
+//   GW                              B(4) lost             B(8) [1 2 3 4]
+//   node 4     B(0) late  tx                  unused      resync      tx (slot 11)
+TEST(BeaconScheduleNode, RoundRobinComesBackFromALateBeaconWithinTwoFrames) {
+  BeaconScheduleNode node(4, BeaconScheduleNodeConfig{4});
+  MacActions out;
+  node.handle_update(1 * ms, update(4, 0), out);
+  node.handle_frame(7 * ms, beacon_frame(0, {1, 2, 3, 4}), out);
+  EXPECT_EQ(node.next_wakeup(), 37 * ms);
+  node.handle_timer(37 * ms, out);
+  EXPECT_EQ(sent_data(out, 4, 0), update(4, 0));
+  out.clear();
+  node.handle_update(60 * ms, update(4, 6), out);
+  EXPECT_NE(node.next_wakeup(), 77 * ms);  // slot 7 stays unused
+  node.handle_frame(80 * ms, beacon_frame(8, {1, 2, 3, 4}), out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(node.next_wakeup(), 110 * ms);  // slot 11 on the GW's grid
+  node.handle_timer(110 * ms, out);
+  EXPECT_EQ(sent_data(out, 4, 1), update(4, 6));
 }
 
 // RR, the node's own count reaches its slot 4, a frame's first, before that frame's beacon: it
@@ -105,11 +165,13 @@ TEST(BeaconScheduleNode, ALateTimerStillSendsInItsSlotAndAnEarlyOneDoesNothing) 
   EXPECT_EQ(node.next_wakeup(), 10 * ms);
   node.handle_timer(16 * ms, out);
   EXPECT_EQ(sent_data(out, 2, 0), update(2, 1));
-  EXPECT_EQ(node.next_wakeup(), 70 * ms);  // slot 7 (slot 4, a frame's first, waits for B(4))
+  // Slot 10: slot 4, a frame's first, waits for B(4), and slot 7, that frame's last, is left
+  // unused unless B(4) comes.
+  EXPECT_EQ(node.next_wakeup(), 100 * ms);
   out.clear();
   node.handle_timer(20 * ms, out);
   EXPECT_TRUE(out.empty());
-  EXPECT_EQ(node.next_wakeup(), 70 * ms);
+  EXPECT_EQ(node.next_wakeup(), 100 * ms);
 }
 
 // MEF (no round-robin fallback), node of loop 2:

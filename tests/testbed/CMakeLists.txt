@@ -5,6 +5,7 @@ ncsmac_add_test_program(testbed_tests TEST_PREFIX "testbed." LINKS ncsmac_testbe
   air_capture_test.cpp
   air_envelope_test.cpp
   app_protocol_test.cpp
+  machine_time_test.cpp
   pcap_writer_test.cpp
   port_layout_test.cpp
   real_time_priority_test.cpp

@@ -23,6 +23,7 @@ AirEnvelope data_envelope() {
   e.sequence = 5;
   e.airtime_ns = 3'000'000;
   e.added_delay_ns = 812'345;
+  e.time_ns = 1'234'567'890;
   e.frame = mac::Frame{mac::MacHeader{11, mac::node_address(2), mac::gateway_address}, data};
   return e;
 }
@@ -40,7 +41,7 @@ TEST(AirEnvelope, HeaderThenTheWireFormatFrameUnchanged) {
   const std::vector<std::uint8_t> frame = mac::encode(e.frame);
   ASSERT_EQ(bytes.size(), air_header_bytes + frame.size());
   EXPECT_EQ(std::vector<std::uint8_t>(bytes.begin() + air_header_bytes, bytes.end()), frame);
-  EXPECT_EQ(bytes[28] | (bytes[29] << 8), static_cast<int>(frame.size()));
+  EXPECT_EQ(bytes[36] | (bytes[37] << 8), static_cast<int>(frame.size()));
   const AirDecodeResult back = decode_air_envelope(bytes);
   ASSERT_TRUE(std::holds_alternative<AirEnvelope>(back));
   const AirEnvelope& d = std::get<AirEnvelope>(back);
@@ -49,6 +50,7 @@ TEST(AirEnvelope, HeaderThenTheWireFormatFrameUnchanged) {
   EXPECT_EQ(d.sequence, e.sequence);
   EXPECT_EQ(d.airtime_ns, e.airtime_ns);
   EXPECT_EQ(d.added_delay_ns, e.added_delay_ns);
+  EXPECT_EQ(d.time_ns, e.time_ns);
   EXPECT_EQ(d.frame, e.frame);
 }
 
@@ -74,6 +76,9 @@ TEST(AirEnvelope, MalformedEnvelopesAreRejectedWithTheirReason) {
   EXPECT_EQ(error_of(bad), AirDecodeError::bad_airtime);
   bad = good;
   bad[27] = 0x80;  // added delay < 0
+  EXPECT_EQ(error_of(bad), AirDecodeError::bad_airtime);
+  bad = good;
+  bad[35] = 0x80;  // time < 0
   EXPECT_EQ(error_of(bad), AirDecodeError::bad_airtime);
   bad = good;
   bad.back() ^= 1;  // the frame's CRC

@@ -66,7 +66,7 @@ BEACON = wire_frame(1, 0, 0xFFFF, struct.pack("<HIQH", 20, 10000, 0, 0))
 
 
 def envelope(direction, radio, frame, sequence=0):
-    return (b"NCAR" + struct.pack("<BBHIqqH", 1, direction, radio, sequence, 1_000_000, 0,
+    return (b"NCAR" + struct.pack("<BBHIqqqH", 2, direction, radio, sequence, 1_000_000, 0, 0,
                                   len(frame)) + frame)
 
 
@@ -84,7 +84,7 @@ def bad_datagrams():
     rng = random.Random(14)
     good_sample = app_message(1, 1, 5, [0.5])
     bad = [b"", b"\x00", good_sample[:29], good_sample[:-1], good_sample + b"\x00",
-           b"NCAR" + bytes(40), b"NCAR" + struct.pack("<BBHIqqH", 1, 2, 0, 0, 1000, 0, 4) + b"\x01\x03\x00\x00"]
+           b"NCAR" + bytes(40), b"NCAR" + struct.pack("<BBHIqqqH", 2, 2, 0, 0, 1000, 0, 0, 4) + b"\x01\x03\x00\x00"]
     bad += [bytes(rng.randrange(256) for _ in range(rng.randrange(1, 120))) for _ in range(40)]
     base = free_base(2 + 3 * LOOPS)
     ports = {"air": base, "gateway": base + 1, "radio": base + 2, "plant": base + 2 + LOOPS,

@@ -7,25 +7,36 @@
 namespace ncsmac::testbed {
 namespace {
 
-// Fires the timer once at 2 ms of scenario time after a fresh epoch; returns the scenario
-// time the handler was given and the lateness recorded.
-std::pair<TimeNs, std::int64_t> fire_once() {
+struct Fired {
+  TimeNs wanted = -1;    // the time the handler was given
+  TimeNs fired_at = -1;  // the clock when it ran
+  std::int64_t late_ns = -1;
+};
+
+// Fires the timer once at 2 ms of scenario time after a fresh epoch.
+Fired fire_once() {
   asio::io_context io;
   const TestbedClock clock(TestbedClock::steady_now_ns(), 1.0);
   TimingSamples lateness;
-  TimeNs fired_at = -1;
-  RealTimeTimer timer(io, clock, lateness, [&](TimeNs now) { fired_at = now; });
+  Fired fired;
+  RealTimeTimer timer(io, clock, lateness, [&](TimeNs wanted) {
+    fired.wanted = wanted;
+    fired.fired_at = clock.now();
+  });
   timer.arm(2 * kMillisecond);
   io.run();
   EXPECT_EQ(lateness.samples().size(), 1u);
-  return {fired_at, lateness.samples().empty() ? -1 : lateness.samples().front()};
+  if (!lateness.samples().empty()) fired.late_ns = lateness.samples().front();
+  return fired;
 }
 
+// The handler is told the time it was armed for, however late it runs.
 TEST(RealTimeTimer, FiresNoEarlierThanItsTimeAndRecordsTheLateness) {
   RealTimeTimer::set_spin_margin(0);
-  const auto [fired_at, late_ns] = fire_once();
-  EXPECT_GE(fired_at, 2 * kMillisecond);
-  EXPECT_GE(late_ns, 0);
+  const Fired fired = fire_once();
+  EXPECT_EQ(fired.wanted, 2 * kMillisecond);
+  EXPECT_GE(fired.fired_at, 2 * kMillisecond);
+  EXPECT_GE(fired.late_ns, 0);
 }
 
 // With a spin margin larger than the whole wait the Asio timer expires at once and the
@@ -33,10 +44,11 @@ TEST(RealTimeTimer, FiresNoEarlierThanItsTimeAndRecordsTheLateness) {
 // runs depends on the machine's load, so only the lower bound is checked.)
 TEST(RealTimeTimer, SpinMarginWakesEarlyButNeverFiresEarly) {
   RealTimeTimer::set_spin_margin(5'000'000);
-  const auto [fired_at, late_ns] = fire_once();
+  const Fired fired = fire_once();
   RealTimeTimer::set_spin_margin(0);
-  EXPECT_GE(fired_at, 2 * kMillisecond);
-  EXPECT_GE(late_ns, 0);
+  EXPECT_EQ(fired.wanted, 2 * kMillisecond);
+  EXPECT_GE(fired.fired_at, 2 * kMillisecond);
+  EXPECT_GE(fired.late_ns, 0);
 }
 
 TEST(RealTimeTimer, NegativeSpinMarginIsRefused) {

@@ -173,6 +173,86 @@ TEST(VirtualAir, AFrameNobodyDecodesIsNamedByItsFirstReceiversReason) {
   EXPECT_TRUE(records[1].receivers.empty());
 }
 
+// Timed transmissions, µs on the air's clock (B beacon, 1 and 2 the nodes' data frames):
+//
+//   heard at      0      200         1300
+//   wanted start  1000 (B)  1100 (1)   1200 (2, late: begins at 1300)
+//   on the air    |1000 B=========2000|
+//                       |1100 1=========2100|
+//                               |1300 2=========2300|
+//
+// Each frame heard before its start begins exactly at it; the late one begins when it is
+// heard, and only it counts as late, by 100 µs.
+TEST(VirtualAir, TimedFramesBeginAtTheirStartAndLateOnesOnArrival) {
+  VirtualAir air(two_loops());
+  std::vector<AirDelivery> out;
+  std::vector<AirFrameRecord> records;
+  air.hear(0, 1000 * kMicrosecond, 0, kAirtime, 0, beacon(10'000));
+  air.hear(200 * kMicrosecond, 1100 * kMicrosecond, 1, kAirtime, 0, data_from(1));
+  EXPECT_EQ(air.next_event(), 1000 * kMicrosecond);
+  air.advance(999 * kMicrosecond, out, &records);
+  EXPECT_EQ(air.transmissions(), 0u);
+  air.advance(1250 * kMicrosecond, out, &records);
+  EXPECT_EQ(air.transmissions(), 2u);
+  EXPECT_EQ(air.next_event(), 2000 * kMicrosecond);  // the beacon's end
+  air.hear(1300 * kMicrosecond, 1200 * kMicrosecond, 2, kAirtime, 0, data_from(2));
+  EXPECT_EQ(air.next_event(), 1300 * kMicrosecond);
+  air.advance(3 * kMillisecond, out, &records);
+  ASSERT_EQ(records.size(), 3u);
+  EXPECT_EQ(records[0].start, 1000 * kMicrosecond);
+  EXPECT_EQ(records[1].start, 1100 * kMicrosecond);
+  EXPECT_EQ(records[2].start, 1300 * kMicrosecond);
+  EXPECT_EQ(air.late_starts(), 1u);
+  EXPECT_EQ(air.start_lateness().samples(),
+            (std::vector<std::int64_t>{0, 0, 100 * kMicrosecond}));
+  // Every delivery carries its frame's end on the air.
+  for (const AirDelivery& delivery : out) {
+    EXPECT_TRUE(delivery.end == 2000 * kMicrosecond || delivery.end == 2100 * kMicrosecond ||
+                delivery.end == 2300 * kMicrosecond);
+  }
+}
+
+// The air woke late (at 5 ms) for frames due long before: it replays them in time order, so
+// node 2's frame, wanted at 2.5 ms, starts after node 1's ended at 2 ms and both arrive whole,
+// as they would have had the air kept time; the second of two frames heard out of order of
+// their starts still begins second.
+TEST(VirtualAir, ALateWakeupReplaysStartsAndEndsInTimeOrder) {
+  VirtualAir air(two_loops());
+  air.hear(0, 2500 * kMicrosecond, 2, kAirtime, 0, data_from(2));
+  air.hear(10 * kMicrosecond, 1000 * kMicrosecond, 1, kAirtime, 0, data_from(1));
+  EXPECT_EQ(air.next_event(), 1000 * kMicrosecond);
+  std::vector<AirDelivery> out;
+  std::vector<AirFrameRecord> records;
+  air.advance(5 * kMillisecond, out, &records);
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[0].sender, 1);
+  EXPECT_EQ(records[0].start, 1000 * kMicrosecond);
+  EXPECT_EQ(records[1].sender, 2);
+  EXPECT_EQ(records[1].start, 2500 * kMicrosecond);
+  EXPECT_EQ(records[0].outcome, AirOutcome::delivered);
+  EXPECT_EQ(records[1].outcome, AirOutcome::delivered);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].end, 2000 * kMicrosecond);
+  EXPECT_EQ(out[1].end, 3500 * kMicrosecond);
+  EXPECT_EQ(air.late_starts(), 0u);
+  EXPECT_FALSE(air.next_event().has_value());
+}
+
+// A data frame timed at its slot start less nothing: the slot-start error is 0 when the node's
+// grid is the beacon's end, and the processing delay its radio added is taken off.
+TEST(VirtualAir, ATimedFrameOnTheBeaconGridHasNoSlotStartError) {
+  VirtualAir air(two_loops());
+  std::vector<AirDelivery> out;
+  air.hear(0, 0, 0, kAirtime, 0, beacon(10'000));
+  air.advance(kAirtime, out);
+  // Slot 2 of the grid starts at 1 ms + 20 ms; the radio added 700 µs on purpose.
+  const TimeNs slot_start = kAirtime + 20 * kMillisecond;
+  air.hear(slot_start, slot_start + 700 * kMicrosecond, 1, kAirtime, 700 * kMicrosecond,
+           data_from(1));
+  air.advance(slot_start + 2 * kMillisecond, out);
+  EXPECT_EQ(air.slot_start_errors().samples(), std::vector<std::int64_t>{0});
+}
+
 TEST(VirtualAir, OutcomeNames) {
   EXPECT_STREQ(name(AirOutcome::delivered), "delivered");
   EXPECT_STREQ(name(AirOutcome::partly_delivered), "partly_delivered");

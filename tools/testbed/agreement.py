@@ -72,12 +72,31 @@ def scenario_sets(protocol, loops, duration_s):
 
 
 def simulate(ncsmac, sets, repetitions):
-    out = subprocess.run([ncsmac, "run", SCENARIO, *sets, "--set", f"run.repetitions={repetitions}",
-                          "--json", "--quiet"], check=True, capture_output=True, text=True).stdout
+    """The simulator's 99 % intervals, and its per-repetition KPIs (repetition r has the seed
+    and random streams of the testbed's repetition r)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        db = os.path.join(tmp, "sim.sqlite")
+        out = subprocess.run([ncsmac, "run", SCENARIO, *sets, "--set", f"run.repetitions={repetitions}",
+                              "--json", "--quiet", "--db", db],
+                             check=True, capture_output=True, text=True).stdout
+        store = sqlite3.connect(db)
+        rows = store.execute("SELECT mean_aoi, mean_mse, mean_lqg_cost FROM repetitions "
+                             "ORDER BY repetition").fetchall()
+        store.close()
     network = json.loads(out)["network"]
-    return {k: (network[k]["mean"], network[k]["ci99_half_width"]) for k in
-            ("mean_aoi", "mean_mse", "mean_lqg_cost", "deliveries", "poll_round_trips",
-             "mean_poll_round_trip_ms", "poll_timeouts")}
+    result = {k: (network[k]["mean"], network[k]["ci99_half_width"]) for k in
+              ("mean_aoi", "mean_mse", "mean_lqg_cost", "deliveries", "poll_round_trips",
+               "mean_poll_round_trip_ms", "poll_timeouts")}
+    result["per_repetition"] = {k: [r[i] for r in rows] for i, (k, _) in enumerate(KPIS)}
+    return result
+
+
+def paired_gap(sim_values, tb_values):
+    """Mean and 99 % half-width of the testbed's per-repetition gap (%) to the simulator's
+    repetition with the same seed: the same plant noise, phases and jitter, so what is left
+    is what real time changed."""
+    gaps = [100.0 * (t - s) / s for s, t in zip(sim_values, tb_values)]
+    return interval(gaps)
 
 
 def testbed(ncsmac, sets, repetitions, time_scale, db, extra, resume):
@@ -112,7 +131,9 @@ def testbed(ncsmac, sets, repetitions, time_scale, db, extra, resume):
     counters = dict(store.execute("SELECT counter, sum(value) FROM testbed_counters GROUP BY counter"))
     return {"per_repetition": per_rep, "timing": timing, "load": (load_before, load_after),
             "overloaded": sum(v for k, v in counters.items() if k.endswith(".overloaded_timers")),
-            "inputs_missed": counters.get("plant.inputs_missed", 0)}
+            "inputs_missed": counters.get("plant.inputs_missed", 0),
+            "late_starts": counters.get("air.late_starts", 0),
+            "frames_heard": counters.get("air.frames_heard", 0)}
 
 
 def verdict(tb_mean, sim_mean, sim_half):
@@ -133,22 +154,27 @@ def markdown(results, args):
              f" evaluated), simulator {args.sim_repetitions} repetitions (99 % interval of the "
              f"mean), testbed {args.repetitions} repetitions at --time-scale {args.time_scale:g}"
              + (f", testbed options `{' '.join(args.extra)}`" if args.extra else "") + ".", "",
-             "| protocol | KPI | simulator (99 % CI) | testbed mean (99 % CI) | gap | inside |",
-             "|---|---|---:|---:|---:|---|"]
+             "| protocol | KPI | simulator (99 % CI) | testbed mean (99 % CI) | gap | inside | "
+             "gap to the same repetitions (99 % CI) |",
+             "|---|---|---:|---:|---:|---|---:|"]
     for protocol, r in results.items():
         for key, label in KPIS:
             sim_mean, sim_half = r["sim"][key]
             tb_mean, tb_half = interval(r["testbed"]["per_repetition"][key])
             gap, inside = verdict(tb_mean, sim_mean, sim_half)
             tb_text = f"{tb_mean:.4g}" + (f" ± {tb_half:.3g}" if tb_half is not None else "")
+            pair_mean, pair_half = paired_gap(r["sim"]["per_repetition"][key],
+                                              r["testbed"]["per_repetition"][key])
+            pair_text = f"{pair_mean:+.2f} %" + (f" ± {pair_half:.2f}" if pair_half is not None else "")
             lines.append(f"| {LABELS.get(protocol, protocol)} | {label} | {sim_mean:.4g} ± "
-                         f"{sim_half:.3g} | {tb_text} | {gap:+.1f} % | {'yes' if inside else 'no'} |")
+                         f"{sim_half:.3g} | {tb_text} | {gap:+.1f} % | {'yes' if inside else 'no'} | "
+                         f"{pair_text} |")
     lines += ["", "What the timing says (testbed means over its repetitions; real-time ms, p50 / "
               "p99 of the repetitions averaged, max of all):", "",
               "| protocol | deliveries sim / testbed | poll round trips sim / testbed | mean poll round"
               " trip ms sim / testbed | slot-start error | poll round trip (real) | sampling → "
-              "controller | timers ≥ T_s late | inputs missed | load avg |",
-              "|---|---:|---:|---:|---|---|---|---:|---:|---|"]
+              "controller | frames late at the air | timers ≥ T_s late | inputs missed | load avg |",
+              "|---|---:|---:|---:|---|---|---|---:|---:|---:|---|"]
     for protocol, r in results.items():
         tb = r["testbed"]
         pr = tb["per_repetition"]
@@ -167,7 +193,8 @@ def markdown(results, args):
                f"{r['sim']['mean_poll_round_trip_ms'][0]:.2f} / {mean('mean_poll_round_trip_ms'):.2f} | "
                if polled else "— | — | ")
             + f"{timing('air.slot_start_error')} | {timing('gateway.poll_round_trip')} | "
-            f"{timing('controller.sample_to_controller')} | {tb['overloaded']} | {tb['inputs_missed']} | "
+            f"{timing('controller.sample_to_controller')} | {tb['late_starts']} of {tb['frames_heard']} | "
+            f"{tb['overloaded']} | {tb['inputs_missed']} | "
             f"{tb['load'][0]:.1f} → {tb['load'][1]:.1f} |")
     return "\n".join(lines) + "\n"
 

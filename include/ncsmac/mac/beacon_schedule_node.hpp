@@ -13,7 +13,10 @@
 //   round_robin_loop_count = 0      (MEF) it stays silent until the next beacon.
 // A beacon without a schedule is treated like a lost one. Either way a frame's first slot is
 // decided only by its own beacon (SlotClock::awaits_beacon): the GW sends it then, and a node
-// whose count runs ahead of a late beacon would otherwise send while the GW does.
+// whose count runs ahead of a late beacon would otherwise send while the GW does. Through a
+// lost beacon RR also leaves a frame's last slot unused: its grid may lag the GW's by as much
+// as the beacon it last heard was late, and a frame in that slot would then run into the next
+// beacon, hide it from every other node and keep the whole network on the lagging grid.
 //
 // At most one data frame per slot. An update handed over after a slot's start waits for the
 // node's next scheduled slot. A sent update leaves the buffer, so an empty buffer sends nothing.

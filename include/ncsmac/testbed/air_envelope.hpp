@@ -1,10 +1,16 @@
-// The air envelope, version 1 (docs/app-protocol.md, "Air envelope"): how a radio or the
+// The air envelope, version 2 (docs/app-protocol.md, "Air envelope"): how a radio or the
 // gateway hands a frame to the virtual air, and how the air hands a decoded frame to a
 // receiver. The frame inside is the project's wire format (mac/wire_format.hpp), unchanged,
 // so the GNU Radio stack can take the air's place behind the same sockets.
 //
-// Little-endian; a 30-byte header (magic "NCAR", version, direction, radio, sequence, airtime,
-// added delay, frame length) and the frame's bytes.
+// Every envelope carries a time on the testbed's shared clock, as an SDR's samples carry
+// hardware timestamps: to the air, the instant the frame is to go on the air (a timed
+// transmission, like UHD's tx_time); from the air, the instant the frame ended on the air
+// (like UHD's rx_time). The host's scheduling delays then move a frame only when they exceed
+// the lead time the sender gave it.
+//
+// Little-endian; a 38-byte header (magic "NCAR", version, direction, radio, sequence, airtime,
+// added delay, time, frame length) and the frame's bytes.
 #pragma once
 
 #include <cstddef>
@@ -19,12 +25,12 @@
 
 namespace ncsmac::testbed {
 
-inline constexpr std::uint8_t air_envelope_version = 1;
-inline constexpr std::size_t air_header_bytes = 30;
+inline constexpr std::uint8_t air_envelope_version = 2;
+inline constexpr std::size_t air_header_bytes = 38;
 
 enum class AirDirection : std::uint8_t {
-  to_air = 1,    // a radio puts the frame on the air now
-  from_air = 2,  // the air delivers a frame the receiver decoded, at the frame's end
+  to_air = 1,    // a radio puts the frame on the air at `time_ns`
+  from_air = 2,  // the air delivers a frame the receiver decoded; it ended at `time_ns`
 };
 
 struct AirEnvelope {
@@ -36,11 +42,14 @@ struct AirEnvelope {
   // The processing delay the sender waited on purpose before the frame (the scenario's
   // processing_delay + jitter), ≥ 0; the air subtracts it from the slot-start error.
   DurationNs added_delay_ns = 0;
+  // ≥ 0, scenario ns on the shared testbed clock: to the air, the frame's wanted start (the
+  // air starts it then, or on arrival if the envelope comes later); from the air, its end.
+  TimeNs time_ns = 0;
   mac::Frame frame;
 };
 
-// Throws std::invalid_argument for a non-positive airtime, a negative delay or a frame that
-// mac::encode refuses.
+// Throws std::invalid_argument for a non-positive airtime, a negative delay or time, or a frame
+// that mac::encode refuses.
 std::vector<std::uint8_t> encode(const AirEnvelope& envelope);
 
 enum class AirDecodeError {
@@ -48,7 +57,7 @@ enum class AirDecodeError {
   bad_magic,  // not "NCAR"
   bad_version,
   bad_direction,
-  bad_airtime,     // airtime ≤ 0 or added delay < 0
+  bad_airtime,     // airtime ≤ 0, added delay < 0 or time < 0
   trailing_bytes,  // longer than header + frame length
   bad_frame,       // the frame is not one valid wire-format frame (mac::decode)
 };

@@ -30,7 +30,8 @@ class AirProcess {
 
  private:
   void on_datagram(std::span<const std::uint8_t> datagram);
-  void on_end(TimeNs now);
+  // Moves the air on to `now` and sends what ended: deliveries, capture records.
+  void advance(TimeNs now);
 
   const TestbedClock& clock_;
   const PortLayout& ports_;

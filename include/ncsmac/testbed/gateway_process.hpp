@@ -15,6 +15,7 @@
 #include "ncsmac/mac/protocol_factory.hpp"
 #include "ncsmac/testbed/port_layout.hpp"
 #include "ncsmac/testbed/process_report.hpp"
+#include "ncsmac/testbed/machine_time.hpp"
 #include "ncsmac/testbed/radio_transmitter.hpp"
 #include "ncsmac/testbed/real_time_timer.hpp"
 #include "ncsmac/testbed/sequence_gaps.hpp"
@@ -38,6 +39,7 @@ class GatewayProcess {
   void on_sent(TimeNs start, const mac::Frame& frame);
 
   const TestbedClock& clock_;
+  MachineTime machine_time_;
   const PortLayout& ports_;
   ProcessReport report_;
   std::vector<std::unique_ptr<ErrorModel>> error_models_;

@@ -13,6 +13,7 @@
 #include "ncsmac/mac/protocol_factory.hpp"
 #include "ncsmac/testbed/port_layout.hpp"
 #include "ncsmac/testbed/process_report.hpp"
+#include "ncsmac/testbed/machine_time.hpp"
 #include "ncsmac/testbed/radio_transmitter.hpp"
 #include "ncsmac/testbed/real_time_timer.hpp"
 #include "ncsmac/testbed/sequence_gaps.hpp"
@@ -32,9 +33,10 @@ class NodeRadioProcess {
   void on_datagram(std::span<const std::uint8_t> datagram);
   void after_call(TimeNs now);
 
+  const TestbedSetup& setup_;
   const TestbedClock& clock_;
+  MachineTime machine_time_;
   mac::LoopId loop_;
-  DurationNs sample_period_;
   ProcessReport report_;
   mac::ProtocolFactory factory_;
   std::unique_ptr<mac::NodeMac> mac_;

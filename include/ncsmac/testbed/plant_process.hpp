@@ -36,10 +36,11 @@ class PlantProcess {
   ProcessReport report() const;
 
  private:
-  void on_instant(TimeNs now);
+  void on_instant(TimeNs instant);
   void on_datagram(std::span<const std::uint8_t> datagram);
 
   const TestbedSetup& setup_;
+  const TestbedClock& clock_;
   const PortLayout& ports_;
   mac::LoopId loop_;
   std::function<void()> done_;

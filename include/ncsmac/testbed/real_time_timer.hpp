@@ -1,6 +1,8 @@
 // A one-shot timer at a scenario time (TestbedClock), on an Asio steady_timer: arming it again
 // replaces the armed time. When it fires it records its lateness (steady-clock ns after the
-// wanted time) and calls the handler with the scenario time it fired at.
+// wanted time) and calls the handler with the wanted time: the instant the handler acts for,
+// as a radio whose transmissions are timed acts for a slot start however late its host woke
+// (the lateness shows where a frame reaches the air after its start, air_process.hpp).
 //
 // With a spin margin (set_spin_margin, once per process, 0 by default) the Asio timer wakes
 // the process that much real time early and the timer busy-waits on the steady clock for the
@@ -22,7 +24,7 @@ namespace ncsmac::testbed {
 
 class RealTimeTimer {
  public:
-  using Handler = std::function<void(TimeNs now)>;
+  using Handler = std::function<void(TimeNs wanted)>;
 
   RealTimeTimer(asio::io_context& io, const TestbedClock& clock, TimingSamples& lateness,
                 Handler handler);

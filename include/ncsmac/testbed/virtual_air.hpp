@@ -1,6 +1,7 @@
 // The virtual air without I/O: the simulator's packet-level medium (medium/medium.hpp) fed
-// with frames as they arrive in real time. A frame begins when the air hears it and ends one
-// airtime later; at its end every radio that decodes it, by the medium's rules (half-duplex,
+// with frames as they arrive in real time. Radios hand it timed transmissions (hear): a frame
+// begins at the start its radio asked for, or when the air hears it if that start has passed
+// (the envelope came late: counted, with its lateness), and ends one airtime later; at its end every radio that decodes it, by the medium's rules (half-duplex,
 // collisions with capture, link loss, Gilbert–Elliott), gets it: every radio but the sender
 // for a broadcast frame, the destination alone otherwise, as in the simulator. The links are
 // set as the simulator sets them (default link, rx_power_spread_db draw, loop uplinks), so a
@@ -14,6 +15,7 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <vector>
 
@@ -61,12 +63,25 @@ struct AirFrameRecord {
 struct AirDelivery {
   std::uint16_t receiver = 0;  // 0 the gateway, i loop i's node
   DurationNs airtime = 0;      // the frame's, as its sender gave it
+  TimeNs end = 0;              // when the frame ended on the air
   mac::Frame frame;
 };
 
 class VirtualAir {
  public:
   explicit VirtualAir(const TestbedSetup& setup);
+
+  // Radio `sender` hands the air, at `now`, `frame` to go on the air at `start`: it begins
+  // then (advance), or at `now` if `start` has passed; start_lateness() records max(0, now −
+  // start) and late_starts() counts the late ones. Frames begin in the order of their starts.
+  void hear(TimeNs now, TimeNs start, std::uint16_t sender, DurationNs airtime,
+            DurationNs added_delay, const mac::Frame& frame);
+  // The next instant the air acts at: a heard frame's start or a frame's end; nullopt for none.
+  std::optional<TimeNs> next_event() const;
+  // Begins every heard frame and finishes every frame on the air (finish) due at or before
+  // `now`, in time order (at equal times the end first).
+  void advance(TimeNs now, std::vector<AirDelivery>& out,
+               std::vector<AirFrameRecord>* records = nullptr);
 
   // Radio `sender` (0..N) puts `frame` on the air, heard at `now`, for `airtime`. A start
   // that would go before the medium allows (the sender's previous frame has not ended on the
@@ -91,8 +106,18 @@ class VirtualAir {
   }
   // |error| of every data frame sent while the nodes had a beacon grid, in scenario ns.
   const TimingSamples& slot_start_errors() const { return slot_errors_; }
+  // How late each heard frame reached the air after its wanted start (0 when in time).
+  const TimingSamples& start_lateness() const { return start_lateness_; }
+  std::uint64_t late_starts() const { return late_starts_; }
 
  private:
+  struct Heard {
+    TimeNs start;
+    std::uint16_t sender;
+    DurationNs airtime;
+    DurationNs added_delay;
+    mac::Frame frame;
+  };
   struct OnAir {
     medium::TransmissionId id;
     TimeNs start;
@@ -103,6 +128,7 @@ class VirtualAir {
   };
   std::size_t radio_count_;
   medium::Medium medium_;
+  std::deque<Heard> heard_;    // the frames heard and not yet begun, by start (then arrival)
   std::vector<OnAir> on_air_;  // the frames begun and not yet finished
   std::vector<AirLoopCounters> loops_;
   std::uint64_t transmissions_ = 0;
@@ -114,6 +140,8 @@ class VirtualAir {
   std::optional<TimeNs> grid_origin_;  // end of the last beacon: a slot start on the grid
   DurationNs slot_ns_ = 0;
   TimingSamples slot_errors_;
+  TimingSamples start_lateness_;
+  std::uint64_t late_starts_ = 0;
   std::uint64_t frames_since_forget_ = 0;
 };
 
