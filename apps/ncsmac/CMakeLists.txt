@@ -2,7 +2,7 @@ add_executable(ncsmac main.cpp bound_command.cpp inspect_command.cpp path_checks
                run_command.cpp
                air_command.cpp child_processes.cpp controller_command.cpp gateway_command.cpp
                plant_command.cpp process_report_json.cpp radio_command.cpp testbed_command.cpp
-               testbed_process.cpp testbed_run_result.cpp testbed_scenario.cpp
+               start_barrier.cpp testbed_process.cpp testbed_run_result.cpp testbed_scenario.cpp
                testbed_timing_report.cpp testbed_verdict.cpp)
 target_link_libraries(ncsmac PRIVATE ncsmac_experiment ncsmac_testbed CLI11::CLI11 nlohmann_json::nlohmann_json)
 # Where `run` simulates (task_distribution.hpp): over MPI ranks with NCSMAC_MPI, else on this

@@ -36,6 +36,7 @@
 #include "ncsmac/testbed/udp_endpoint.hpp"
 #include "process_report_json.hpp"
 #include "report_command.hpp"
+#include "start_barrier.hpp"
 #include "testbed_commands.hpp"
 #include "testbed_run_result.hpp"
 #include "testbed_process.hpp"
@@ -98,8 +99,10 @@ extern "C" void request_testbed_stop(int) {
 // CPU to load the scenario; with 47 of them (N = 15) starting beside other work on 2 cores,
 // 15 ms per process left the first sampling instants of some plants 0.5 s late (measured,
 // load average 19), so 30.
-constexpr std::chrono::milliseconds kStartMargin{400};
-constexpr std::chrono::milliseconds kStartMarginPerProcess{30};
+// After the start barrier: what a ready process still does before the epoch (bind, build its
+// machines, arm its first timer).
+constexpr std::chrono::milliseconds kStartMargin{100};
+constexpr std::chrono::milliseconds kStartMarginPerProcess{2};
 // How long after the last step a child may take to end before it counts as hung.
 constexpr std::chrono::seconds kEndMargin{10};
 
@@ -148,12 +151,10 @@ RepetitionRun run_repetition(const TestbedOptions& options,
   fs::create_directories(dir);
   const std::size_t group = loops_per_process(options, n);
   const std::size_t groups = (n + group - 1) / group;
-  const auto processes = static_cast<int>(2 + 3 * groups);
-  const std::int64_t epoch = testbed::TestbedClock::steady_now_ns() +
-                             std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                 kStartMargin + processes * kStartMarginPerProcess)
-                                 .count();
-  const testbed::TestbedClock clock(epoch, options.time_scale);
+  const auto processes = static_cast<std::size_t>(2 + 3 * groups);
+  const fs::path barrier_dir = dir / "start";
+  fs::create_directories(barrier_dir);
+  const StartBarrier barrier(barrier_dir);
 
   std::vector<std::string> common{options.file};
   for (const std::string& a : assignments) {
@@ -161,8 +162,8 @@ RepetitionRun run_repetition(const TestbedOptions& options,
     common.push_back(a);
   }
   for (const std::string& a :
-       {std::string("--repetition"), std::to_string(repetition), std::string("--epoch-ns"),
-        std::to_string(epoch), std::string("--time-scale"), fmt::format("{}", options.time_scale),
+       {std::string("--repetition"), std::to_string(repetition), std::string("--start-barrier"),
+        barrier_dir.string(), std::string("--time-scale"), fmt::format("{}", options.time_scale),
         std::string("--base-port"), std::to_string(base), std::string("--log-level"),
         options.log_level, std::string("--rt-priority"), std::to_string(options.rt_priority),
         std::string("--spin-us"), std::to_string(options.spin_us)}) {
@@ -216,6 +217,33 @@ RepetitionRun run_repetition(const TestbedOptions& options,
   start_groups("radio");
   start_groups("controller");
   start_groups("plant");
+
+  // The epoch once every process has loaded its scenario and waits, a little ahead of now so
+  // that each can bind its sockets and arm its first timers before it.
+  const auto stop_children = [&]() {
+    children.stop_all(std::chrono::milliseconds(2000));
+  };
+  for (;;) {
+    children.poll();
+    if (g_stop_requested) {
+      stop_children();
+      throw CommandExit{130, "interrupted while the testbed processes started; all were stopped"};
+    }
+    if (const Child* failed = children.failed()) {
+      const std::string name = failed->name;
+      stop_children();
+      throw std::runtime_error(
+          fmt::format("testbed process {} failed while starting; see its messages above", name));
+    }
+    if (barrier.ready_count() >= processes) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  const std::int64_t epoch = testbed::TestbedClock::steady_now_ns() +
+                             std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 kStartMargin + static_cast<int>(processes) * kStartMarginPerProcess)
+                                 .count();
+  barrier.publish_epoch(epoch);
+  const testbed::TestbedClock clock(epoch, options.time_scale);
 
   const DurationNs run_ns = setup.step_count * setup.sample_period;
   const auto end_by = clock.to_steady(run_ns) + kEndMargin;

@@ -4,6 +4,8 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include <asio/signal_set.hpp>
 #include <asio/steady_timer.hpp>
 #include <fstream>
@@ -15,6 +17,7 @@
 #include "ncsmac/testbed/real_time_timer.hpp"
 #include "ncsmac/testbed/udp_endpoint.hpp"
 #include "process_report_json.hpp"
+#include "start_barrier.hpp"
 #include "testbed_scenario.hpp"
 
 namespace ncsmac::cli {
@@ -22,6 +25,7 @@ namespace {
 
 constexpr std::int64_t kUnattendedStartNs = 200'000'000;
 constexpr std::int64_t kDeadlineMarginNs = 10'000'000'000;
+constexpr std::chrono::milliseconds kBarrierTimeout{120'000};
 
 // Loops first..last of a per-loop role (one loop unless --last-loop groups them), checked
 // against the scenario's N.
@@ -62,9 +66,14 @@ void run_process(const TestbedProcessOptions& options, const std::string& role, 
   if (options.base_port == 0)
     throw ConfigError(options.file, "--base-port",
                       "required: the first port of the run's layout, 1..65535");
-  const std::int64_t epoch = options.epoch_ns != 0
-                                 ? options.epoch_ns
-                                 : testbed::TestbedClock::steady_now_ns() + kUnattendedStartNs;
+  std::int64_t epoch = options.epoch_ns;
+  if (!options.start_barrier.empty()) {
+    const StartBarrier barrier(options.start_barrier);
+    barrier.announce_ready(name);
+    epoch = barrier.await_epoch(kBarrierTimeout);
+  } else if (epoch == 0) {
+    epoch = testbed::TestbedClock::steady_now_ns() + kUnattendedStartNs;
+  }
   const testbed::TestbedClock clock(epoch, options.time_scale);
   const testbed::PortLayout ports(options.base_port, setup.loop_count());
   const asio::ip::address address = testbed::endpoint_address(options.address);
@@ -95,14 +104,24 @@ void run_process(const TestbedProcessOptions& options, const std::string& role, 
     io.stop();
   });
   spdlog::info("{}: started, epoch {} ns, time scale {}", role, epoch, options.time_scale);
+  // A process ready only after the epoch finds its first instants due at once: say by how much.
+  const std::int64_t ready_after_epoch_ns =
+      std::max<std::int64_t>(0, testbed::TestbedClock::steady_now_ns() - epoch);
+  if (ready_after_epoch_ns > 0)
+    spdlog::warn("{}: ready {:.1f} ms after the epoch", role,
+                 static_cast<double>(ready_after_epoch_ns) / 1e6);
   io.run();
   spdlog::info("{}: {}", role, done ? "done" : "stopped");
+  const auto with_start = [&](testbed::ProcessReport report) {
+    report.counters["ready_after_epoch_us"] = static_cast<std::uint64_t>(ready_after_epoch_ns / 1000);
+    return report_json(report);
+  };
   nlohmann::json json;
   if (reports.size() == 1) {
-    json = report_json(reports.front()());
+    json = with_start(reports.front()());
   } else {
     json = nlohmann::json::array();
-    for (const ProcessReportFn& report : reports) json.push_back(report_json(report()));
+    for (const ProcessReportFn& report : reports) json.push_back(with_start(report()));
   }
   const std::string text = json.dump();
   if (options.report_file.empty()) {
@@ -149,6 +168,9 @@ CLI::App* add_testbed_process_command(CLI::App& app, const std::string& name,
   command->add_option("--epoch-ns", options->epoch_ns,
                       "Scenario time 0 as a steady-clock reading in ns (the orchestrator's); "
                       "default: 0.2 s from now");
+  command->add_option("--start-barrier", options->start_barrier,
+                      "Directory of the orchestrator's start barrier: once the scenario is "
+                      "loaded, say ready there and wait for the epoch it writes");
   command
       ->add_option("--time-scale", options->time_scale,
                    "Run scenario time this many times faster than real time (>= 1)")

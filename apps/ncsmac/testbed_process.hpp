@@ -33,6 +33,7 @@ struct TestbedProcessOptions {
   std::vector<std::string> overrides;
   std::uint64_t repetition = 0;
   std::int64_t epoch_ns = 0;  // steady-clock ns; 0: now + 0.2 s (a process run by hand)
+  std::string start_barrier;  // a StartBarrier's directory: announce, then await the epoch
   double time_scale = 1.0;
   std::uint16_t base_port = 0;
   std::string address;  // empty: loopback

@@ -71,23 +71,26 @@ def scenario_sets(protocol, loops, duration_s):
             "--set", f"run.evaluation_last_step={steps - cut}"]
 
 
+SIM_COLUMNS = ("mean_aoi", "mean_mse", "mean_lqg_cost", "deliveries", "poll_round_trips",
+               "mean_poll_round_trip_ms", "poll_timeouts")
+
+
 def simulate(ncsmac, sets, repetitions):
-    """The simulator's 99 % intervals, and its per-repetition KPIs (repetition r has the seed
-    and random streams of the testbed's repetition r)."""
+    """The simulator's 99 % t intervals of the mean (the CLI's), and its per-repetition KPIs:
+    repetition r has the seed and random streams of the testbed's repetition r."""
     with tempfile.TemporaryDirectory() as tmp:
         db = os.path.join(tmp, "sim.sqlite")
-        out = subprocess.run([ncsmac, "run", SCENARIO, *sets, "--set", f"run.repetitions={repetitions}",
-                              "--json", "--quiet", "--db", db],
-                             check=True, capture_output=True, text=True).stdout
+        subprocess.run([ncsmac, "run", SCENARIO, *sets, "--set", f"run.repetitions={repetitions}",
+                        "--quiet", "--db", db], check=True, stdout=subprocess.DEVNULL)
         store = sqlite3.connect(db)
-        rows = store.execute("SELECT mean_aoi, mean_mse, mean_lqg_cost FROM repetitions "
+        rows = store.execute(f"SELECT {', '.join(SIM_COLUMNS)} FROM repetitions "
                              "ORDER BY repetition").fetchall()
         store.close()
-    network = json.loads(out)["network"]
-    result = {k: (network[k]["mean"], network[k]["ci99_half_width"]) for k in
-              ("mean_aoi", "mean_mse", "mean_lqg_cost", "deliveries", "poll_round_trips",
-               "mean_poll_round_trip_ms", "poll_timeouts")}
-    result["per_repetition"] = {k: [r[i] for r in rows] for i, (k, _) in enumerate(KPIS)}
+    # A mean poll round trip is NULL where no poll was made (the beacon protocols): 0.
+    per_rep = {c: [r[i] if r[i] is not None else 0.0 for r in rows]
+               for i, c in enumerate(SIM_COLUMNS)}
+    result = {c: interval(values) for c, values in per_rep.items()}
+    result["per_repetition"] = per_rep
     return result
 
 
