@@ -62,6 +62,9 @@ void check_config(const MediumConfig& c) {
   if (!std::isfinite(c.capture_threshold_db)) {
     throw std::invalid_argument("MediumConfig: capture_threshold_db must be finite");
   }
+  if (c.capture_window_ns && *c.capture_window_ns < 0) {
+    throw std::invalid_argument("MediumConfig: capture_window_ns must be ≥ 0");
+  }
   if (c.fixed_airtime_ns && *c.fixed_airtime_ns <= 0) {
     throw std::invalid_argument("MediumConfig: fixed_airtime_ns must be > 0");
   }
@@ -244,13 +247,14 @@ Reception Medium::outcome(TransmissionId id, RadioId receiver) {
   const LinkModel& own = link(frame.sender, receiver);
   bool overlapped = false;
   bool captures = config_.capture_enabled;
+  const DurationNs window = capture_window();
   // An overlapping frame g (other than the receiver's own) interferes at the receiver.
   const auto interfere = [&](const Transmission& other) {
     overlapped = true;
     if (!captures) return;
     const double margin = own.rx_power_dbm - link(other.sender, receiver).rx_power_dbm;
     if (margin < config_.capture_threshold_db - kCaptureToleranceDb ||
-        frame.start > other.start + config_.preamble_ns) {
+        frame.start > other.start + window) {
       captures = false;
     }
   };

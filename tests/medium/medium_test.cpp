@@ -259,6 +259,106 @@ TEST(Capture, ThreeFramePileUpStartWithinEveryPreamble) {
   EXPECT_EQ(m.outcome(c, kGw), Reception::collision);
 }
 
+// The capture window (capture_window_ns): the GMSK stack's receiver locks on a frame's access
+// code once its 4-byte preamble is over, so a stronger frame captures only if it starts within
+// that window, not within the whole PHY overhead (docs/calibration.md). Here: preamble 192 µs
+// (the overhead), window 128 µs, threshold 10 dB, as the gmsk preset sets them.
+Medium window_medium(double strong_dbm) {
+  MediumConfig c = one_ms_frames();
+  c.capture_threshold_db = 10.0;
+  c.capture_window_ns = us(128);
+  Medium m(c, 4, 1);
+  m.set_link(1, kGw, at_power(strong_dbm));
+  m.set_link(2, kGw, at_power(-60.0));
+  return m;
+}
+
+//   time (µs)   0     100  128                1000  1100
+//   node 2      [win==|====|==== W ===========)           -60 dBm
+//   node 1            [==== S ======================)     -50 dBm, starts inside W's window
+//   GW          S captured, W lost
+TEST(CaptureWindow, StrongerStartingInsideTheWindowCaptures) {
+  Medium m = window_medium(-50.0);
+  const TransmissionId w = m.begin(us(0), 2, 20);
+  const TransmissionId s = m.begin(us(100), 1, 20);
+  EXPECT_EQ(m.outcome(s, kGw), Reception::received);
+  EXPECT_EQ(m.outcome(w, kGw), Reception::collision);
+}
+
+//   time (µs)   0          128               1000  1128
+//   node 2      [win=======|==== W ==========)            -60 dBm
+//   node 1                 [==== S ==========)            -50 dBm, as W's window ends
+//   GW          S captured (start ≤ other.start + window), W lost
+TEST(CaptureWindow, StrongerStartingExactlyAtTheWindowsEndCaptures) {
+  Medium m = window_medium(-50.0);
+  const TransmissionId w = m.begin(us(0), 2, 20);
+  const TransmissionId s = m.begin(us(128), 1, 20);
+  EXPECT_EQ(m.outcome(s, kGw), Reception::received);
+  EXPECT_EQ(m.outcome(w, kGw), Reception::collision);
+}
+
+//   time (µs)   0          128 150  192       1000  1150
+//   node 2      [win=======|===|====|== W ====)            -60 dBm
+//   node 1                     [==== S ===========)        -50 dBm: after the window, inside
+//                                                          the 192 µs preamble
+//   GW          both lost (the preamble alone would have let S capture)
+TEST(CaptureWindow, StrongerStartingAfterTheWindowButInsideThePreambleLosesBoth) {
+  Medium m = window_medium(-50.0);
+  const TransmissionId w = m.begin(us(0), 2, 20);
+  const TransmissionId s = m.begin(us(150), 1, 20);
+  EXPECT_EQ(m.outcome(s, kGw), Reception::collision);
+  EXPECT_EQ(m.outcome(w, kGw), Reception::collision);
+}
+
+//   time (µs)   0    100                1000  1100
+//   node 2      [====|==== W ===========)            -60 dBm
+//   node 1           [==== S ================)       -50.1 dBm: 9.9 dB, below the 10 dB
+//   GW          both lost, though S starts inside the window
+TEST(CaptureWindow, MarginBelowTheThresholdInsideTheWindowLosesBoth) {
+  Medium m = window_medium(-50.1);
+  const TransmissionId w = m.begin(us(0), 2, 20);
+  const TransmissionId s = m.begin(us(100), 1, 20);
+  EXPECT_EQ(m.outcome(s, kGw), Reception::collision);
+  EXPECT_EQ(m.outcome(w, kGw), Reception::collision);
+}
+
+//   time (ms)   0    0.5    1    1.5
+//   node 1      [=== S ===)               -50 dBm at the GW (10 dB stronger), first
+//   node 2           [=== W ===)          -60 dBm
+//   GW          S captured: the window concerns only a later start; W lost
+TEST(CaptureWindow, StrongerStartingFirstCapturesAtTheThreshold) {
+  Medium m = window_medium(-50.0);
+  const TransmissionId s = m.begin(ms(0), 1, 20);
+  const TransmissionId w = m.begin(us(500), 2, 20);
+  EXPECT_EQ(m.outcome(s, kGw), Reception::received);
+  EXPECT_EQ(m.outcome(w, kGw), Reception::collision);
+}
+
+// Without capture_window_ns the window is the preamble (the lab preset's rule, unchanged); a
+// zero window lets only a frame that starts first (or together) capture.
+TEST(CaptureWindow, DefaultsToThePreambleAndZeroMeansStartFirst) {
+  EXPECT_EQ(Medium(one_ms_frames(), 2, 1).capture_window(), us(192));
+  MediumConfig c = one_ms_frames();
+  c.capture_window_ns = 0;
+  Medium m(c, 4, 1);
+  m.set_link(1, kGw, at_power(-50.0));
+  const TransmissionId w = m.begin(us(0), 2, 20);
+  const TransmissionId s = m.begin(us(0), 1, 20);  // together: inside a zero window
+  EXPECT_EQ(m.outcome(s, kGw), Reception::received);
+  EXPECT_EQ(m.outcome(w, kGw), Reception::collision);
+  Medium late(c, 4, 1);
+  late.set_link(1, kGw, at_power(-50.0));
+  const TransmissionId w2 = late.begin(us(0), 2, 20);
+  const TransmissionId s2 = late.begin(1, 1, 20);  // 1 ns later: outside
+  EXPECT_EQ(late.outcome(s2, kGw), Reception::collision);
+  EXPECT_EQ(late.outcome(w2, kGw), Reception::collision);
+}
+
+TEST(CaptureWindow, NegativeIsRejected) {
+  MediumConfig c = one_ms_frames();
+  c.capture_window_ns = -1;
+  EXPECT_THROW(Medium(c, 2, 1), std::invalid_argument);
+}
 // ---------------------------------------------------------------------------------------------
 // Half-duplex radios
 

@@ -7,7 +7,8 @@
 //     (the radio is still switching from transmit to receive) → lost;
 //   - collision: another frame overlapped it in time → lost, unless this one captures: its power
 //     at r is at least capture_threshold_db above every overlapping frame's, and it started no
-//     later than the end of their preambles (start ≤ other.start + preamble_ns);
+//     later than the end of their capture windows (start ≤ other.start + capture window: the
+//     preamble, or capture_window_ns when set);
 //   - link loss: independently with the link's loss probability, or by a two-state
 //     Gilbert–Elliott link whose state changes in continuous time.
 // Randomness: each link (sender → receiver, index sender·radio_count + receiver) has a 64-bit
@@ -55,6 +56,11 @@ struct MediumConfig {
                                          // (802.15.4 aTurnaroundTime: 12 symbols = 192 µs)
   bool capture_enabled = true;
   double capture_threshold_db = 6.0;
+  // How long after a frame's start a stronger frame may still start and capture the receiver;
+  // unset: preamble_ns (the whole PHY overhead). The GMSK stack's receiver locks on the access
+  // code after its 4-byte preamble, so its window is shorter than its overhead
+  // (docs/calibration.md, "Capture through the sample-level virtual air").
+  std::optional<DurationNs> capture_window_ns;
   LinkModel default_link;                // for every (sender, receiver) pair not overridden
   // Frames of `frame_bytes` take airtime preamble + 8·bytes / bit rate; `fixed_airtime_ns`, when
   // set, replaces that for every frame (the "ideal" preset: a data frame fills its slot).
@@ -123,6 +129,8 @@ class Medium {
   std::size_t kept_transmissions() const { return transmissions_.size(); }
   std::size_t radio_count() const { return radio_count_; }
   const MediumConfig& config() const { return config_; }
+  // The capture window in effect: capture_window_ns, or preamble_ns without it.
+  DurationNs capture_window() const { return config_.capture_window_ns.value_or(config_.preamble_ns); }
 
  private:
   struct Transmission {
