@@ -56,6 +56,25 @@ if(NCSMAC_TESTS)
   set_tests_properties(gnuradio.bench_radio_nodes_offline PROPERTIES TIMEOUT 60
     ENVIRONMENT "PYTHONPATH=${python_dir};GR_CONF_LOG_LOG_LEVEL=info"
     PASS_REGULAR_EXPRESSION "\\| 1 \\| [0-9]+\\.[0-9]+ \\|")
+  # `ncsmac testbed --radio gnuradio`: the flowgraph with the testbed's plants and controllers.
+  add_test(NAME gnuradio.testbed_radio_agrees_with_the_simulator
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/ncsmac/qa_testbed_radio.py
+            $<TARGET_FILE:ncsmac> ${PROJECT_SOURCE_DIR}/experiments/paper/contention_free.toml
+            ${CMAKE_CURRENT_BINARY_DIR}/testbed_radio)
+  set_tests_properties(gnuradio.testbed_radio_agrees_with_the_simulator PROPERTIES TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "the testbed over GNU Radio agrees with the simulator"
+    SKIP_REGULAR_EXPRESSION "SKIPPED: the flowgraph could not keep real time")
+  add_test(NAME gnuradio.testbed_radio_time_scale_is_an_error
+    COMMAND ncsmac testbed ${PROJECT_SOURCE_DIR}/experiments/paper/contention_free.toml
+            --radio gnuradio --time-scale 2)
+  set_tests_properties(gnuradio.testbed_radio_time_scale_is_an_error PROPERTIES
+    PASS_REGULAR_EXPRESSION "--time-scale 2: --radio gnuradio runs in real time only.*allowed: 1")
+  add_test(NAME gnuradio.testbed_radio_unknown_radio_is_an_error
+    COMMAND ncsmac testbed ${PROJECT_SOURCE_DIR}/experiments/paper/contention_free.toml
+            --radio usrp)
+  set_tests_properties(gnuradio.testbed_radio_unknown_radio_is_an_error PROPERTIES
+    PASS_REGULAR_EXPRESSION "--radio: usrp not in \\{virtual,gnuradio\\}")
   # Real time with a margin per assertion: alone, so that other tests do not eat its slots.
-  set_tests_properties(gnuradio.qa_mac_loop gnuradio.qa_flowgraphs PROPERTIES RUN_SERIAL TRUE)
+  set_tests_properties(gnuradio.qa_mac_loop gnuradio.qa_flowgraphs
+    gnuradio.testbed_radio_agrees_with_the_simulator PROPERTIES RUN_SERIAL TRUE)
 endif()

@@ -3,7 +3,9 @@
 // a controller and a plant (one process each, as in the paper's lab; for large N grouped, one
 // process per role for each group of --loops-per-process loops), hands them one epoch,
 // waits until every plant and controller has run the scenario's steps, stops the rest, and
-// stores the repetition in the same result store as `ncsmac run --db`.
+// stores the repetition in the same result store as `ncsmac run --db`. With --radio gnuradio
+// the GNU Radio module's virtual_air flowgraph takes the air's, the gateway's and the radios'
+// places (testbed_flowgraph.hpp).
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -37,6 +39,7 @@
 #include "process_report_json.hpp"
 #include "report_command.hpp"
 #include "testbed_commands.hpp"
+#include "testbed_flowgraph.hpp"
 #include "testbed_run_result.hpp"
 #include "testbed_process.hpp"
 #include "testbed_scenario.hpp"
@@ -61,6 +64,7 @@ struct TestbedOptions {
   int rt_priority = 0;                // handed to every process
   std::int64_t spin_us = 0;           // handed to every process
   bool quiet = false;
+  std::string radio = "virtual";  // --radio: "virtual" (the testbed's air) or "gnuradio"
 };
 
 // Where the air of one repetition writes its capture: --pcap's path for a run of one
@@ -100,6 +104,11 @@ extern "C" void request_testbed_stop(int) {
 // load average 19), so 30.
 constexpr std::chrono::milliseconds kStartMargin{400};
 constexpr std::chrono::milliseconds kStartMarginPerProcess{30};
+// The flowgraph imports GNU Radio and builds 2(N + 1) PHY blocks before its MAC blocks start:
+// measured 0.9 s for N = 4 and 1.6 s for N = 15 on the idle 2-core machine, so 1.5 s plus
+// 0.1 s a loop leaves room for a loaded one.
+constexpr std::chrono::milliseconds kFlowgraphStartMargin{1500};
+constexpr std::chrono::milliseconds kFlowgraphStartMarginPerLoop{100};
 // How long after the last step a child may take to end before it counts as hung.
 constexpr std::chrono::seconds kEndMargin{10};
 
@@ -148,10 +157,15 @@ RepetitionRun run_repetition(const TestbedOptions& options,
   fs::create_directories(dir);
   const std::size_t group = loops_per_process(options, n);
   const std::size_t groups = (n + group - 1) / group;
-  const auto processes = static_cast<int>(2 + 3 * groups);
+  const bool gnuradio = options.radio == "gnuradio";
+  const auto processes = static_cast<int>(gnuradio ? 1 + 2 * groups : 2 + 3 * groups);
+  const auto flowgraph_margin =
+      gnuradio ? kFlowgraphStartMargin + static_cast<int>(n) * kFlowgraphStartMarginPerLoop
+               : std::chrono::milliseconds{0};
   const std::int64_t epoch = testbed::TestbedClock::steady_now_ns() +
                              std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                 kStartMargin + processes * kStartMarginPerProcess)
+                                 kStartMargin + processes * kStartMarginPerProcess +
+                                 flowgraph_margin)
                                  .count();
   const testbed::TestbedClock clock(epoch, options.time_scale);
 
@@ -211,9 +225,18 @@ RepetitionRun run_repetition(const TestbedOptions& options,
             static_cast<mac::LoopId>(std::min(n, first + group - 1)));
     }
   };
-  start("air", 0, 0);
-  start("gateway", 0, 0);
-  start_groups("radio");
+  if (gnuradio) {
+    const fs::path report = dir / "virtual_air.json";
+    fs::remove(report);
+    const FlowgraphCommand flowgraph =
+        virtual_air_command(setup, epoch, base, address.to_string(), report.string());
+    report_files.push_back(report);
+    children.start("virtual_air", flowgraph.program, flowgraph.arguments);
+  } else {
+    start("air", 0, 0);
+    start("gateway", 0, 0);
+    start_groups("radio");
+  }
   start_groups("controller");
   start_groups("plant");
 
@@ -299,6 +322,17 @@ void run_testbed(const TestbedOptions& given) {
         (fs::temp_directory_path() / fmt::format("ncsmac-testbed-{}", getpid())).string();
   }
   const testbed::TestbedClock check(0, options.time_scale);  // the time scale's check
+  if (options.radio == "gnuradio" && options.time_scale != 1.0) {
+    throw std::runtime_error(fmt::format(
+        "--time-scale {}: --radio gnuradio runs in real time only (its PHY's samples are "
+        "paced by the wall clock); allowed: 1",
+        options.time_scale));
+  }
+  if (options.radio == "gnuradio" && !options.capture.empty()) {
+    throw std::runtime_error(
+        "--pcap: the testbed's air writes the capture, and --radio gnuradio has none; allowed "
+        "with --radio virtual only");
+  }
   if (!options.capture.empty()) check_output_path(options.capture, "--pcap", PathKind::capture);
   const Sweep sweep = load_sweep(options.file, options.overrides);
   store::ExperimentRecord experiment;
@@ -403,6 +437,12 @@ void add_testbed_command(CLI::App& app) {
       "Grouped mode: each plant, controller and radio process serves this many loops (default: "
       "1 up to N = 15, beyond it N/4 rounded up, four processes per role)")
       ->check(CLI::PositiveNumber);
+  command
+      ->add_option("--radio", options->radio,
+                   "The radios: virtual (the testbed's air, gateway and radio processes; "
+                   "default) or gnuradio (the GNU Radio module's virtual_air flowgraph over the "
+                   "sample-level channel, docs/radios.md)")
+      ->check(CLI::IsMember({"virtual", "gnuradio"}));
   add_real_time_options(*command, options->rt_priority, options->spin_us);
   command->add_flag("--quiet", options->quiet, "No progress output");
   command->callback([options] { run_testbed(*options); });

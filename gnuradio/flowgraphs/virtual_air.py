@@ -17,9 +17,16 @@ nothing is bound and a script posts samples with post_sample() and reads app_out
 
     PYTHONPATH=build/release/gnuradio/python GR_CONF_LOG_LOG_LEVEL=info /usr/bin/python3 \\
         gnuradio/flowgraphs/virtual_air.py --protocol round_robin --loops 4 --udp-base-port 47000
+
+`ncsmac testbed FILE.toml --radio gnuradio` starts this flowgraph in place of the testbed's
+air, gateway and radio processes, with --report FILE: at the end (its duration, SIGINT or
+SIGTERM) it writes the testbed reports of an "air" and a "gateway" process (testbed_reports()),
+so that the orchestrator stores the repetition as it stores one over its own virtual air.
 """
 
+import json
 import os
+import signal
 import sys
 
 import numpy as np
@@ -90,19 +97,92 @@ class virtual_air(gr.top_block):
                 for k in range(self.app_out.num_messages())]
 
 
+def testbed_reports(tb):
+    """The run as the testbed's processes report it (docs/testbed.md; the orchestrator reads
+    them as it reads its own air's and gateway's): the "air" counts each loop's data frames
+    as the testbed's air does at the gateway — transmissions (the node's data frames sent),
+    deliveries (decoded at the gateway and delivered: one update each) and collisions (sent
+    but not decoded: in this channel overlaps, as the noise alone decodes every frame) — and
+    the signal path's own counters; the "gateway" its poll counters. The blocks keep timer
+    lateness as a summary, not samples, so it goes into counters (µs), not timings."""
+    n = len(tb.nodes)
+    gateway = pmt.to_python(tb.gateway.stats())
+    delivered = [0] * (n + 1)
+    for k in range(tb.app_out.num_messages()):
+        loop = pmt.to_python(pmt.car(tb.app_out.get_message(k))).get("loop", 0)
+        if 1 <= loop <= n:
+            delivered[loop] += 1
+    air = {"transmissions": 0}
+    for i, node in enumerate(tb.nodes, start=1):
+        stats = pmt.to_python(node.stats())
+        sent = int(stats["mac_data_frames_sent"])
+        air["loop%d.transmissions" % i] = sent
+        air["loop%d.deliveries" % i] = delivered[i]
+        air["loop%d.collisions" % i] = max(0, sent - delivered[i])
+        air["transmissions"] += int(stats["phy_sent"])
+        air["node_timer_lateness_max_us"] = max(air.get("node_timer_lateness_max_us", 0),
+                                                int(stats["timer_lateness_max_us"]))
+    air["transmissions"] += int(gateway["phy_sent"])
+    counts = tb.mixer.counts()
+    air["mixer_bursts"] = counts["bursts"]
+    air["mixer_max_lag_us"] = int(1e6 * counts["max_lag_s"])
+    air["gateway_headers_found"] = tb.rx[0].headers_found()
+    air["gateway_crc_failed"] = tb.rx[0].crc_failed()
+    air["nodes_crc_failed"] = sum(rx.crc_failed() for rx in tb.rx[1:])
+    round_trips = int(gateway["mac_poll_round_trips"])
+    gateway_counters = {
+        "poll_round_trips": round_trips,
+        "poll_timeouts": int(gateway["mac_poll_timeouts"]),
+        "late_poll_answers": int(gateway["mac_late_poll_answers"]),
+        "poll_round_trip_total_ns": int(round(gateway["mac_mean_poll_round_trip_us"] * 1e3 *
+                                              round_trips)),
+        "poll_round_trip_max_ns": int(round(gateway["mac_poll_round_trip_max_us"] * 1e3)),
+        "timer_lateness_p50_us": int(gateway["timer_lateness_p50_us"]),
+        "timer_lateness_p99_us": int(gateway["timer_lateness_p99_us"]),
+        "timer_lateness_max_us": int(gateway["timer_lateness_max_us"]),
+        "updates_delivered": sum(delivered),
+    }
+    return [{"role": "air", "loop": 0, "timings": {}, "counters": air},
+            {"role": "gateway", "loop": 0, "timings": {}, "counters": gateway_counters}]
+
+
+def write_reports(tb, path):
+    """testbed_reports() as a JSON array, written beside and renamed: never half a file."""
+    with open(path + ".part", "w") as out:
+        json.dump(testbed_reports(tb), out)
+    os.replace(path + ".part", path)
+
+
 def main():
     parser = mac_arguments("N nodes and a gateway over the channel mixer")
-    parser.add_argument("--loop-class", action="append", default=None)
+    parser.add_argument("--loop-class", action="append", default=None,
+                        help="a built-in loop class per loop, or one for all (default easy)")
+    parser.add_argument("--sample-period-ms", type=float, default=10.0)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--repetition", type=int, default=0)
     parser.add_argument("--sample-rate-hz", type=float, default=500e3)
     parser.add_argument("--samples-per-symbol", type=int, default=2)
     parser.add_argument("--udp-base-port", type=int, default=0)
+    parser.add_argument("--udp-address", default="127.0.0.1")
     parser.add_argument("--stats-period-s", type=float, default=1.0)
+    parser.add_argument("--report", default="",
+                        help="write the testbed's air and gateway reports (JSON) here at the end")
     args = parser.parse_args()
-    tb = virtual_air(args.protocol, args.options, args.loops, args.loop_class or ["easy"],
-                     epoch_steady_ns=epoch(args), sample_rate_hz=args.sample_rate_hz,
-                     samples_per_symbol=args.samples_per_symbol,
-                     udp_base_port=args.udp_base_port, stats_period_s=args.stats_period_s)
+    try:
+        tb = virtual_air(args.protocol, args.options, args.loops, args.loop_class or ["easy"],
+                         sample_period_ms=args.sample_period_ms, seed=args.seed,
+                         repetition=args.repetition, epoch_steady_ns=epoch(args),
+                         sample_rate_hz=args.sample_rate_hz,
+                         samples_per_symbol=args.samples_per_symbol,
+                         udp_base_port=args.udp_base_port, udp_address=args.udp_address,
+                         stats_period_s=args.stats_period_s)
+    except ValueError as error:
+        sys.exit("virtual_air: %s" % error)
+    # SIGTERM (the orchestrator's stop) ends the run as Ctrl-C does, so the report is written.
+    signal.signal(signal.SIGTERM, signal.default_int_handler)
     run(tb, args.duration_s)
+    if args.report:
+        write_reports(tb, args.report)
 
 
 if __name__ == "__main__":

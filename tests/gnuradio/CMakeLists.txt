@@ -10,3 +10,8 @@ ncsmac_add_test_program(gnuradio_tests TEST_PREFIX "gnuradio." LINKS ncsmac_radi
   stats_fields_test.cpp
   wakeup_thread_test.cpp
 )
+
+# The protocol as `ncsmac testbed --radio gnuradio` hands it to the blocks (the CLI's source).
+ncsmac_add_test_program(testbed_flowgraph_tests TEST_PREFIX "gnuradio." LINKS ncsmac_radio
+  SOURCES testbed_flowgraph_test.cpp ${PROJECT_SOURCE_DIR}/apps/ncsmac/testbed_flowgraph.cpp)
+target_include_directories(testbed_flowgraph_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/ncsmac)
