@@ -32,7 +32,7 @@ const std::vector<std::string> kTimingKeys = {"sample_period_ms", "phases", "pro
                                               "processing_jitter_ms"};
 const std::vector<std::string> kMediumKeys = {
     "preset",        "bit_rate_bps",       "preamble_us",     "turnaround_us",
-    "capture",       "capture_threshold_db", "loss_probability", "rx_power_dbm",
+    "capture",       "capture_threshold_db", "capture_window_us", "loss_probability", "rx_power_dbm",
     "rx_power_spread_db", "data_airtime_ms", "control_airtime_ms", "gilbert_elliott"};
 const std::vector<std::string> kGilbertElliottKeys = {"mean_good_s", "mean_bad_s", "loss_good",
                                                       "loss_bad"};
@@ -270,6 +270,7 @@ std::string read_timing_and_medium(TomlReader& top, const mac::ProtocolSpec& pro
     m.turnaround_ns = from_us(non_negative(*medium, "turnaround_us", static_cast<double>(m.turnaround_ns) / 1e3, "microseconds"));
     m.capture_enabled = medium->boolean("capture").value_or(m.capture_enabled);
     m.capture_threshold_db = non_negative(*medium, "capture_threshold_db", m.capture_threshold_db, "dB");
+    if (medium->has("capture_window_us")) m.capture_window_ns = from_us(non_negative(*medium, "capture_window_us", 0.0, "microseconds"));
     m.default_link.loss_probability = probability(*medium, "loss_probability", m.default_link.loss_probability);
     m.default_link.rx_power_dbm = medium->number("rx_power_dbm").value_or(m.default_link.rx_power_dbm);
     sim.rx_power_spread_db = non_negative(*medium, "rx_power_spread_db", sim.rx_power_spread_db, "dB");

@@ -66,6 +66,18 @@ TEST(RunScenario, IdealPresetFillsTheSlotAndAlignsPhases) {
   EXPECT_EQ(s.simulation.phases, sim::PhaseMode::aligned);
 }
 
+TEST(RunScenario, GmskPresetAndItsCaptureWindowKey) {
+  const RunScenario s = load_run_scenario(testing::write_temp_toml(
+      std::string(kMinimal) + "[medium]\npreset = \"gmsk\"\n"));
+  EXPECT_EQ(s.simulation.medium.capture_window_ns, 128 * kMicrosecond);
+  EXPECT_EQ(s.simulation.medium.capture_threshold_db, 10.0);
+  const RunScenario set = load_run_scenario(testing::write_temp_toml(
+      std::string(kMinimal) + "[medium]\npreset = \"gmsk\"\ncapture_window_us = 40\n"));
+  EXPECT_EQ(set.simulation.medium.capture_window_ns, 40 * kMicrosecond);
+  EXPECT_THAT(run_error(std::string(kMinimal) + "[medium]\ncapture_window_us = -1\n").what(),
+              HasSubstr("capture_window_us"));
+}
+
 TEST(RunScenario, SetOverridesValuesAndAddsSections) {
   const RunScenario s = load_run_scenario(
       testing::write_temp_toml(kMinimal),

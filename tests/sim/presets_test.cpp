@@ -23,11 +23,12 @@ mac::ProtocolSpec protocol(std::string name, DurationNs slot = kSlot) {
 }
 const mac::ProtocolSpec kRoundRobin = protocol("round_robin");
 
-TEST(Presets, NamesAreLabAndIdeal) {
+TEST(Presets, NamesAreLabIdealAndGmsk) {
   const auto names = preset_names();
-  ASSERT_EQ(names.size(), 2u);
+  ASSERT_EQ(names.size(), 3u);
   EXPECT_NE(std::find(names.begin(), names.end(), "lab"), names.end());
   EXPECT_NE(std::find(names.begin(), names.end(), "ideal"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "gmsk"), names.end());
   SimulationConfig config;
   for (const std::string_view name : names) EXPECT_TRUE(apply_preset(name, kRoundRobin, config));
 }
@@ -53,6 +54,48 @@ TEST(Presets, LabIsTheCalibratedTestbed) {
   EXPECT_EQ(m.default_link.loss_probability, 0.0);
   EXPECT_FALSE(m.default_link.gilbert_elliott.has_value());
   EXPECT_EQ(config.phases, PhaseMode::random);
+}
+
+// The GNU Radio module's GMSK stack (docs/radios.md): a burst is 18 bytes of framing plus the
+// frame at 250 kbit/s, so the medium's airtime must equal the PHY's 8·(18 + B)·sps / rate at
+// virtual_air's 500 kS/s and 2 samples per symbol (phy_format.airtime_s), e.g. a 4-state data
+// frame of 59 bytes: 77 bytes, 2.464 ms. Capture as measured through the channel mixer: 10 dB
+// within the 4-byte preamble (128 µs).
+TEST(Presets, GmskIsTheGnuRadioStack) {
+  SimulationConfig config;
+  config.data_airtime = 3 * kMillisecond;
+  config.processing_delay = 7;
+  ASSERT_TRUE(apply_preset("gmsk", kRoundRobin, config));
+  const medium::MediumConfig& m = config.medium;
+  const medium::Medium medium(m, 2, 1);
+  const auto phy_airtime_ns = [](std::size_t bytes) {
+    const double rate_hz = 500e3;
+    const int samples_per_symbol = 2;
+    return static_cast<DurationNs>(8.0 * static_cast<double>(18 + bytes) * samples_per_symbol /
+                                   rate_hz * 1e9);
+  };
+  for (const std::size_t bytes : {14u, 28u, 35u, 59u, 68u}) {
+    EXPECT_EQ(medium.airtime(bytes), phy_airtime_ns(bytes)) << bytes << " bytes";
+  }
+  EXPECT_EQ(medium.airtime(59), 2'464 * kMicrosecond);
+  EXPECT_FALSE(config.data_airtime.has_value());  // every frame its own airtime
+  EXPECT_FALSE(config.control_airtime.has_value());
+  EXPECT_EQ(m.turnaround_ns, 0);
+  EXPECT_TRUE(m.capture_enabled);
+  EXPECT_EQ(m.capture_threshold_db, 10.0);
+  EXPECT_EQ(medium.capture_window(), 128 * kMicrosecond);
+  EXPECT_EQ(config.rx_power_spread_db, 0.0);
+  EXPECT_EQ(config.processing_delay, 0);
+  EXPECT_EQ(config.processing_jitter, 0);
+  EXPECT_EQ(config.phases, PhaseMode::random);
+}
+
+// The lab preset keeps the whole 192 µs PHY overhead as its capture window.
+TEST(Presets, LabCapturesWithinThePreamble) {
+  SimulationConfig config;
+  ASSERT_TRUE(apply_preset("lab", kRoundRobin, config));
+  EXPECT_FALSE(config.medium.capture_window_ns.has_value());
+  EXPECT_EQ(medium::Medium(config.medium, 2, 1).capture_window(), 192 * kMicrosecond);
 }
 
 // docs/calibration.md: control frames take their size's airtime under lab: beacon with a

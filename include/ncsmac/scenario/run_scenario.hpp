@@ -14,8 +14,9 @@
 //               reliability_window_ms = 500, queue = "lcfs" | "fcfs"
 //   [timing]    sample_period_ms = 10, phases = "random" | "aligned",
 //               processing_delay_ms, processing_jitter_ms
-//   [medium]    preset = "lab" | "ideal" (docs/calibration.md), then any of bit_rate_bps,
-//               preamble_us, turnaround_us, capture, capture_threshold_db, loss_probability,
+//   [medium]    preset = "lab" | "ideal" | "gmsk" (docs/calibration.md), then any of
+//               bit_rate_bps, preamble_us, turnaround_us, capture, capture_threshold_db,
+//               capture_window_us, loss_probability,
 //               rx_power_dbm, rx_power_spread_db, data_airtime_ms, control_airtime_ms,
 //               gilbert_elliott = { mean_good_s, mean_bad_s, loss_good, loss_bad }
 //   [run]       duration_s = 30, evaluation_first_step = 501, evaluation_last_step = 2500,

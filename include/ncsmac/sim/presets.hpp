@@ -6,6 +6,9 @@
 //   ideal  for theory checks: no loss, no jitter, no capture, no processing delay, control
 //          frames of 1 µs, a data frame fills the rest of its slot (after the beacon or poll,
 //          and for ADRA the ACK, that share it), aligned sampling phases
+//   gmsk   the GNU Radio module's GMSK stack in virtual_air: 250 kbit/s, 576 µs of framing, no
+//          turnaround, every frame its own airtime, capture at 10 dB within a 128 µs window,
+//          equal powers, no deliberate delay, unsynchronised sampling phases
 #pragma once
 
 #include <optional>
