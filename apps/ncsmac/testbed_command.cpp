@@ -104,11 +104,11 @@ extern "C" void request_testbed_stop(int) {
 // load average 19), so 30.
 constexpr std::chrono::milliseconds kStartMargin{400};
 constexpr std::chrono::milliseconds kStartMarginPerProcess{30};
-// The flowgraph imports GNU Radio and builds 2(N + 1) PHY blocks before its MAC blocks start:
-// measured 0.9 s for N = 4 and 1.6 s for N = 15 on the idle 2-core machine, so 1.5 s plus
-// 0.1 s a loop leaves room for a loaded one.
-constexpr std::chrono::milliseconds kFlowgraphStartMargin{1500};
-constexpr std::chrono::milliseconds kFlowgraphStartMarginPerLoop{100};
+// The flowgraph imports GNU Radio (1.9 s) and builds and starts 2(N + 1) PHY blocks (0.9 s for
+// N = 4, 3.0 s for N = 15) before its MAC blocks run: measured at load average 13 on the
+// 2-core machine; 2.5 s plus 0.2 s a loop covers that.
+constexpr std::chrono::milliseconds kFlowgraphStartMargin{2500};
+constexpr std::chrono::milliseconds kFlowgraphStartMarginPerLoop{200};
 // How long after the last step a child may take to end before it counts as hung.
 constexpr std::chrono::seconds kEndMargin{10};
 

@@ -106,7 +106,7 @@ def interrupt_stops_everything():
     run = subprocess.Popen([ncsmac, "testbed", scenario, *common, "--set", "run.repetitions=1",
                             "--radio", "gnuradio", "--work-dir", work, "--quiet"],
                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    time.sleep(3.0)  # the flowgraph is up (its start margin is 1.9 s at N = 4)
+    time.sleep(4.0)  # the flowgraph is building or running (its start margin: 4 s at N = 4)
     run.send_signal(signal.SIGINT)
     _, err = run.communicate(timeout=30)
     left = []
