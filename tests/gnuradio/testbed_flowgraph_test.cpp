@@ -1,9 +1,13 @@
 // `ncsmac testbed --radio gnuradio` hands the scenario's protocol to the MAC blocks as an option
 // string (apps/ncsmac/testbed_flowgraph.hpp): the blocks' own parser (mac_block_config) must
 // read it back as the same ProtocolSpec, for the defaults and for every field set otherwise.
+// And the error of an ncsmac built without the module.
 #include "testbed_flowgraph.hpp"
 
 #include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
 
 #include "mac_block_config.hpp"
 
@@ -47,6 +51,22 @@ TEST(TestbedFlowgraph, EveryFieldReadsBack) {
   const std::string options = protocol_block_options(spec);
   expect_same(radio::parse_protocol_spec(spec.name, options), spec);
   EXPECT_NE(options.find("slot_ms=12.5"), std::string::npos) << options;
+}
+
+// This test program compiles testbed_flowgraph.cpp without the build's module paths, as an
+// ncsmac built without the module is: asking for the flowgraph says what to install and build.
+TEST(TestbedFlowgraph, WithoutTheModuleTheErrorSaysWhatToInstallAndBuild) {
+  testbed::TestbedSetup setup;
+  try {
+    (void)virtual_air_command(setup, 0, 30000, "127.0.0.1", "report.json");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string text = e.what();
+    EXPECT_NE(text.find("--radio gnuradio"), std::string::npos) << text;
+    EXPECT_NE(text.find("without the GNU Radio module"), std::string::npos) << text;
+    EXPECT_NE(text.find("gnuradio-dev"), std::string::npos) << text;
+    EXPECT_NE(text.find("ncsmac_python"), std::string::npos) << text;
+  }
 }
 
 }  // namespace

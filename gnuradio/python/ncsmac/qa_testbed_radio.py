@@ -124,7 +124,6 @@ def interrupt_stops_everything():
 if not interrupt_stops_everything():
     sys.exit("FAILED: Ctrl-C did not stop every process of the run with status 130")
 
-lagged_runs = 0
 for run in range(3):
     failed, lagged = attempt()
     if not failed:
@@ -132,6 +131,5 @@ for run in range(3):
         sys.exit(0)
     if not lagged:
         sys.exit("FAILED: " + ", ".join(failed))
-    lagged_runs += 1
     print(f"run {run + 1} lagged the wall clock and failed {failed}; again")
 print("SKIPPED: the flowgraph could not keep real time in three runs")
