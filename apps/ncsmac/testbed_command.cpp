@@ -334,6 +334,7 @@ void run_testbed(const TestbedOptions& given) {
         "with --radio virtual only");
   }
   if (!options.capture.empty()) check_output_path(options.capture, "--pcap", PathKind::capture);
+  if (options.radio == "gnuradio") prepare_gnuradio_module();
   const Sweep sweep = load_sweep(options.file, options.overrides);
   store::ExperimentRecord experiment;
   std::vector<std::pair<SweepPoint, RunScenario>> points;

@@ -27,13 +27,19 @@ constexpr const char* kPythonDir = nullptr;
 constexpr const char* kScript = nullptr;
 #endif
 
-void prepare_python_environment() {
+void require_module_built() {
   if (kPythonDir == nullptr) {
     throw std::runtime_error(
         "--radio gnuradio: this ncsmac was built without the GNU Radio module; install "
         "gnuradio, gnuradio-dev, libuhd-dev and pybind11-dev (scripts/apt-packages.txt), "
         "configure again with -DNCSMAC_GNURADIO=AUTO or ON and build the target ncsmac_python");
   }
+}
+
+}  // namespace
+
+void prepare_gnuradio_module() {
+  require_module_built();
   const char* old = std::getenv("PYTHONPATH");
   const std::string path =
       old == nullptr || *old == '\0' ? std::string(kPythonDir) : fmt::format("{}:{}", kPythonDir, old);
@@ -50,8 +56,6 @@ void prepare_python_environment() {
         kPython, kPythonDir));
   }
 }
-
-}  // namespace
 
 std::string protocol_block_options(const mac::ProtocolSpec& p) {
   std::string out;
@@ -75,7 +79,7 @@ std::string protocol_block_options(const mac::ProtocolSpec& p) {
 FlowgraphCommand virtual_air_command(const testbed::TestbedSetup& setup, std::int64_t epoch_ns,
                                      std::uint16_t base_port, const std::string& address,
                                      const std::string& report_file) {
-  prepare_python_environment();
+  require_module_built();
   FlowgraphCommand command{kPython, {kScript}};
   auto& a = command.arguments;
   a.insert(a.end(), {"--protocol", setup.protocol.name, "--options",

@@ -26,8 +26,11 @@ struct FlowgraphCommand {
 };
 
 // Checks that the module is built and importable (std::runtime_error saying what to install
-// or build otherwise), sets PYTHONPATH for the children, and returns the command running
-// virtual_air for one repetition until SIGTERM, writing its reports to `report_file`.
+// or build otherwise) and sets PYTHONPATH for the children: once, before the first repetition.
+void prepare_gnuradio_module();
+
+// The command running virtual_air for one repetition until SIGTERM, writing its reports to
+// `report_file`; std::runtime_error as prepare_gnuradio_module() without the module.
 FlowgraphCommand virtual_air_command(const testbed::TestbedSetup& setup, std::int64_t epoch_ns,
                                      std::uint16_t base_port, const std::string& address,
                                      const std::string& report_file);

@@ -58,6 +58,7 @@ TEST(TestbedFlowgraph, EveryFieldReadsBack) {
 TEST(TestbedFlowgraph, WithoutTheModuleTheErrorSaysWhatToInstallAndBuild) {
   testbed::TestbedSetup setup;
   try {
+    EXPECT_THROW(prepare_gnuradio_module(), std::runtime_error);
     (void)virtual_air_command(setup, 0, 30000, "127.0.0.1", "report.json");
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
