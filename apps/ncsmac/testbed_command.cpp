@@ -3,7 +3,9 @@
 // a controller and a plant (one process each, as in the paper's lab; for large N grouped, one
 // process per role for each group of --loops-per-process loops), hands them one epoch,
 // waits until every plant and controller has run the scenario's steps, stops the rest, and
-// stores the repetition in the same result store as `ncsmac run --db`.
+// stores the repetition in the same result store as `ncsmac run --db`. With --radio gnuradio
+// the GNU Radio module's virtual_air flowgraph takes the air's, the gateway's and the radios'
+// places (testbed_flowgraph.hpp).
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -38,6 +40,7 @@
 #include "report_command.hpp"
 #include "start_barrier.hpp"
 #include "testbed_commands.hpp"
+#include "testbed_flowgraph.hpp"
 #include "testbed_run_result.hpp"
 #include "testbed_process.hpp"
 #include "testbed_scenario.hpp"
@@ -62,6 +65,7 @@ struct TestbedOptions {
   int rt_priority = 0;                // handed to every process
   std::int64_t spin_us = 0;           // handed to every process
   bool quiet = false;
+  std::string radio = "virtual";  // --radio: "virtual" (the testbed's air) or "gnuradio"
 };
 
 // Where the air of one repetition writes its capture: --pcap's path for a run of one
@@ -95,14 +99,18 @@ extern "C" void request_testbed_stop(int) {
   g_stop_requested = true;
 }
 
-// Time for every child to start and bind before scenario time 0. Each child needs ~20 ms of
-// CPU to load the scenario; with 47 of them (N = 15) starting beside other work on 2 cores,
-// 15 ms per process left the first sampling instants of some plants 0.5 s late (measured,
-// load average 19), so 30.
 // After the start barrier: what a ready process still does before the epoch (bind, build its
 // machines, arm its first timer).
 constexpr std::chrono::milliseconds kStartMargin{100};
 constexpr std::chrono::milliseconds kStartMarginPerProcess{2};
+// With --radio gnuradio the epoch is fixed before the flowgraph starts, which cannot wait at
+// the barrier: the flowgraph imports GNU Radio (1.9 s) and builds and starts 2(N + 1) PHY
+// blocks (0.9 s for N = 4, 3.0 s for N = 15) before its MAC blocks run (measured at load
+// average 13 on the 2-core machine), and each C++ child needs ~20 ms of CPU to load the
+// scenario (30 ms a process left none late at load average 19).
+constexpr std::chrono::milliseconds kFlowgraphStartMargin{2900};
+constexpr std::chrono::milliseconds kFlowgraphStartMarginPerLoop{200};
+constexpr std::chrono::milliseconds kFixedStartMarginPerProcess{30};
 // How long after the last step a child may take to end before it counts as hung.
 constexpr std::chrono::seconds kEndMargin{10};
 
@@ -151,10 +159,22 @@ RepetitionRun run_repetition(const TestbedOptions& options,
   fs::create_directories(dir);
   const std::size_t group = loops_per_process(options, n);
   const std::size_t groups = (n + group - 1) / group;
-  const auto processes = static_cast<std::size_t>(2 + 3 * groups);
+  const bool gnuradio = options.radio == "gnuradio";
+  // The processes that wait at the start barrier: all but the flowgraph.
+  const auto waiting = static_cast<std::size_t>(gnuradio ? 2 * groups : 2 + 3 * groups);
   const fs::path barrier_dir = dir / "start";
   fs::create_directories(barrier_dir);
   const StartBarrier barrier(barrier_dir);
+  const auto margin_ns = [](std::chrono::milliseconds margin) {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(margin).count();
+  };
+  std::int64_t epoch = 0;
+  if (gnuradio) {
+    epoch = testbed::TestbedClock::steady_now_ns() +
+            margin_ns(kFlowgraphStartMargin + static_cast<int>(n) * kFlowgraphStartMarginPerLoop +
+                      static_cast<int>(waiting) * kFixedStartMarginPerProcess);
+    barrier.publish_epoch(epoch);
+  }
 
   std::vector<std::string> common{options.file};
   for (const std::string& a : assignments) {
@@ -212,9 +232,18 @@ RepetitionRun run_repetition(const TestbedOptions& options,
             static_cast<mac::LoopId>(std::min(n, first + group - 1)));
     }
   };
-  start("air", 0, 0);
-  start("gateway", 0, 0);
-  start_groups("radio");
+  if (gnuradio) {
+    const fs::path report = dir / "virtual_air.json";
+    fs::remove(report);
+    const FlowgraphCommand flowgraph =
+        virtual_air_command(setup, epoch, base, address.to_string(), report.string());
+    report_files.push_back(report);
+    children.start("virtual_air", flowgraph.program, flowgraph.arguments);
+  } else {
+    start("air", 0, 0);
+    start("gateway", 0, 0);
+    start_groups("radio");
+  }
   start_groups("controller");
   start_groups("plant");
 
@@ -235,14 +264,14 @@ RepetitionRun run_repetition(const TestbedOptions& options,
       throw std::runtime_error(
           fmt::format("testbed process {} failed while starting; see its messages above", name));
     }
-    if (barrier.ready_count() >= processes) break;
+    if (gnuradio || barrier.ready_count() >= waiting) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  const std::int64_t epoch = testbed::TestbedClock::steady_now_ns() +
-                             std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                 kStartMargin + static_cast<int>(processes) * kStartMarginPerProcess)
-                                 .count();
-  barrier.publish_epoch(epoch);
+  if (!gnuradio) {
+    epoch = testbed::TestbedClock::steady_now_ns() +
+            margin_ns(kStartMargin + static_cast<int>(waiting) * kStartMarginPerProcess);
+    barrier.publish_epoch(epoch);
+  }
   const testbed::TestbedClock clock(epoch, options.time_scale);
 
   const DurationNs run_ns = setup.step_count * setup.sample_period;
@@ -327,7 +356,19 @@ void run_testbed(const TestbedOptions& given) {
         (fs::temp_directory_path() / fmt::format("ncsmac-testbed-{}", getpid())).string();
   }
   const testbed::TestbedClock check(0, options.time_scale);  // the time scale's check
+  if (options.radio == "gnuradio" && options.time_scale != 1.0) {
+    throw std::runtime_error(fmt::format(
+        "--time-scale {}: --radio gnuradio runs in real time only (its PHY's samples are "
+        "paced by the wall clock); allowed: 1",
+        options.time_scale));
+  }
+  if (options.radio == "gnuradio" && !options.capture.empty()) {
+    throw std::runtime_error(
+        "--pcap: the testbed's air writes the capture, and --radio gnuradio has none; allowed "
+        "with --radio virtual only");
+  }
   if (!options.capture.empty()) check_output_path(options.capture, "--pcap", PathKind::capture);
+  if (options.radio == "gnuradio") prepare_gnuradio_module();
   const Sweep sweep = load_sweep(options.file, options.overrides);
   store::ExperimentRecord experiment;
   std::vector<std::pair<SweepPoint, RunScenario>> points;
@@ -431,6 +472,12 @@ void add_testbed_command(CLI::App& app) {
       "Grouped mode: each plant, controller and radio process serves this many loops (default: "
       "1 up to N = 15, beyond it N/4 rounded up, four processes per role)")
       ->check(CLI::PositiveNumber);
+  command
+      ->add_option("--radio", options->radio,
+                   "The radios: virtual (the testbed's air, gateway and radio processes; "
+                   "default) or gnuradio (the GNU Radio module's virtual_air flowgraph over the "
+                   "sample-level channel, docs/radios.md)")
+      ->check(CLI::IsMember({"virtual", "gnuradio"}));
   add_real_time_options(*command, options->rt_priority, options->spin_us);
   command->add_flag("--quiet", options->quiet, "No progress output");
   command->callback([options] { run_testbed(*options); });
