@@ -84,8 +84,8 @@ ncsmac_add_layer(mac
 ncsmac_add_layer(medium SOURCES medium.cpp LINKS ncsmac_core)
 
 ncsmac_add_layer(sim
-  SOURCES attach_protocol.cpp bound_inputs.cpp confidence_interval.cpp event_queue.cpp presets.cpp
-          simulator.cpp
+  SOURCES attach_protocol.cpp bound_inputs.cpp confidence_interval.cpp event_queue.cpp loop_timing.cpp
+          presets.cpp simulator.cpp
   LINKS ncsmac_mac ncsmac_medium)
 
 ncsmac_add_layer(scenario

@@ -1,10 +1,21 @@
 #include "testbed_scenario.hpp"
 
+#include <fmt/format.h>
+
 namespace ncsmac::cli {
 
 testbed::TestbedSetup testbed_setup(const RunScenario& scenario, std::uint64_t repetition) {
   const sim::SimulationConfig& sim = scenario.simulation;
   testbed::TestbedSetup setup;
+  for (std::size_t i = 0; i < sim.loops.size(); ++i) {
+    if (sim.loops[i].sample_period) {
+      throw ConfigError(scenario.file.file, "network.sample_periods_ms",
+                        fmt::format("loop {} has a sampling period of its own; the testbed runs "
+                                    "every loop at timing.sample_period_ms (per-loop periods are "
+                                    "for ncsmac run and ncsmac bound)",
+                                    i + 1));
+    }
+  }
   for (const sim::LoopSetup& loop : sim.loops) {
     setup.loops.push_back(
         testbed::TestbedLoop{loop.class_name, loop.system, loop.design, loop.uplink});

@@ -23,8 +23,12 @@ BeaconScheduleGateway::BeaconScheduleGateway(BeaconScheduleGatewayConfig config,
     : config_(std::move(config)),
       loop_count_(loop_count),
       error_models_(std::move(error_models)),
-      ages_(loop_count, config_.sample_period),
+      ages_(config_.loop_sample_periods.empty()
+                ? GatewayAgeTracker(loop_count, config_.sample_period)
+                : GatewayAgeTracker(config_.loop_sample_periods)),
       reliability_(loop_count, config_.reliability_window) {
+  check(ages_.loop_count() == loop_count,
+        "give one sampling period per loop in loop_sample_periods, or none");
   check(loop_count >= 1 && loop_count <= max_loop_id,
         "loop_count must be in 1..max_loop_id, got " + std::to_string(loop_count));
   check(config_.frame_length_slots >= 1 && config_.frame_length_slots <= max_frame_length_slots,
@@ -70,7 +74,8 @@ void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
   const std::uint64_t first_slot = current_frame_first_slot();
   if (config_.policy->reads_views()) {
     schedule_ = greedy_schedule(gateway_loop_views(now, ages_, reliability_, error_models_),
-                                config_.frame_length_slots, *config_.policy, now, first_slot);
+                                config_.frame_length_slots, *config_.policy, now, first_slot,
+                                ages_, config_.sample_period);
   } else {
     schedule_ = greedy_schedule(loop_ids_, config_.frame_length_slots, *config_.policy, now,
                                 first_slot);

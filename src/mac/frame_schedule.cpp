@@ -21,8 +21,14 @@ Schedule round_robin_schedule(std::uint64_t first_slot, std::uint16_t frame_leng
   return schedule;
 }
 
-Schedule greedy_schedule(std::span<const LoopView> frame_start, std::uint16_t frame_length_slots,
-                         SchedulingPolicy& policy, TimeNs now, std::uint64_t first_slot) {
+namespace {
+
+// Slot by slot as greedy_schedule describes; advance(predicted, k, chosen) moves the views from
+// slot k, where `chosen` was picked, to slot k + 1.
+template <typename Advance>
+Schedule greedy_schedule_with(std::span<const LoopView> frame_start,
+                              std::uint16_t frame_length_slots, SchedulingPolicy& policy,
+                              TimeNs now, std::uint64_t first_slot, Advance advance) {
   Schedule schedule;
   if (!policy.reads_views()) {
     for (std::uint16_t k = 0; k < frame_length_slots; ++k) {
@@ -34,11 +40,45 @@ Schedule greedy_schedule(std::span<const LoopView> frame_start, std::uint16_t fr
   for (std::uint16_t k = 0; k < frame_length_slots; ++k) {
     const LoopId chosen = policy.select(now, first_slot + k, predicted);
     schedule.push_back(chosen);
-    for (LoopView& view : predicted) {
-      view.estimated_age = view.loop == chosen ? 1 : view.estimated_age + 1;
-    }
+    advance(predicted, k, chosen);
   }
   return schedule;
+}
+
+}  // namespace
+
+Schedule greedy_schedule(std::span<const LoopView> frame_start, std::uint16_t frame_length_slots,
+                         SchedulingPolicy& policy, TimeNs now, std::uint64_t first_slot) {
+  return greedy_schedule_with(frame_start, frame_length_slots, policy, now, first_slot,
+                              [](std::vector<LoopView>& predicted, std::uint16_t, LoopId chosen) {
+                                for (LoopView& view : predicted) {
+                                  view.estimated_age =
+                                      view.loop == chosen ? 1 : view.estimated_age + 1;
+                                }
+                              });
+}
+
+Schedule greedy_schedule(std::span<const LoopView> frame_start, std::uint16_t frame_length_slots,
+                         SchedulingPolicy& policy, TimeNs now, std::uint64_t first_slot,
+                         const GatewayAgeTracker& ages, DurationNs slot_period) {
+  if (slot_period <= 0) throw std::invalid_argument("greedy_schedule: slot_period must be > 0");
+  // t_i of each view's loop, as predicted: the tracker's, then the end of its chosen slot.
+  std::vector<TimeNs> arrival;
+  arrival.reserve(frame_start.size());
+  for (const LoopView& view : frame_start) arrival.push_back(ages.freshest_arrival(view.loop));
+  return greedy_schedule_with(
+      frame_start, frame_length_slots, policy, now, first_slot,
+      [&](std::vector<LoopView>& predicted, std::uint16_t k, LoopId chosen) {
+        const TimeNs next_slot = now + static_cast<TimeNs>(k + 1) * slot_period;
+        for (std::size_t i = 0; i < predicted.size(); ++i) {
+          LoopView& view = predicted[i];
+          if (view.loop == chosen) arrival[i] = next_slot;
+          // GatewayAgeTracker::estimated_age at next_slot.
+          view.estimated_age = next_slot < arrival[i]
+                                   ? 1
+                                   : 1 + (next_slot - arrival[i]) / ages.sample_period(view.loop);
+        }
+      });
 }
 
 }  // namespace ncsmac::mac

@@ -32,9 +32,12 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
     : config_(config),
       loop_count_(loop_count),
       error_models_(std::move(error_models)),
-      ages_(loop_count, sample_period),
+      ages_(config.loop_sample_periods.empty() ? GatewayAgeTracker(loop_count, sample_period)
+                                               : GatewayAgeTracker(config.loop_sample_periods)),
       reliability_(loop_count, config.reliability_window) {
   check(config_.policy != nullptr, "a scheduling policy is required");
+  check(ages_.loop_count() == loop_count,
+        "give one sampling period per loop in loop_sample_periods, or none");
   ranking_ = config_.policy->ranking();
   check(loop_count >= 1 && loop_count <= max_loop_id,
         "loop_count must be in 1..max_loop_id, got " + std::to_string(loop_count));
@@ -44,7 +47,7 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
   if (config_.policy->needs_error_models()) {
     check_error_models(error_models_, loop_count, ranking_, "PollingGateway");
   }
-  static_assert(sizeof(LoopRank) == 48);
+  static_assert(sizeof(LoopRank) == 56);
   timed_out_.assign(loop_count_, 0);
   if (!ranking_) return;  // select_next asks the policy: no cached scores
   ranks_.assign(loop_count_, LoopRank{});
@@ -61,8 +64,9 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
   }
   for (std::size_t i = 0; i < loop_count_; ++i) {
     LoopRank& rank = ranks_[i];
-    // Before any update t_i = 0: Δ̃ = 1 until T_s.
-    rank.age_until = ages_.sample_period();
+    rank.period = ages_.sample_period(static_cast<LoopId>(i + 1));
+    // Before any update t_i = 0: Δ̃ = 1 until T_i.
+    rank.age_until = rank.period;
     rank.log_f = log_f(rank, i);
     if (!ranking_->channel_aware) {
       rank.reliability_until = std::numeric_limits<TimeNs>::max();
@@ -144,12 +148,12 @@ LoopId PollingGateway::select_cached(TimeNs now) {
   // −infinity never replaces loop 1, as in select(). About half the loops tick between two
   // polls, at random, so the tick and the comparison are selects, not branches (a branch
   // here mispredicted 11 times per poll).
-  const DurationNs period = ages_.sample_period();
   std::size_t best = 0;
   double best_score = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < loop_count_; ++i) {
     LoopRank& rank = ranks_[i];
-    // Δ̃ ticks T_s after t_i + age · T_s (GatewayAgeTracker::estimated_age).
+    const DurationNs period = rank.period;
+    // Δ̃ ticks T_i after t_i + age · T_i (GatewayAgeTracker::estimated_age).
     const TimeNs overdue = now - rank.age_until;
     if (overdue >= period) [[unlikely]] {
       // Two ticks or more since the last poll: estimated_age's division; now > t_i.
@@ -228,11 +232,11 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
   }
   out.deliver.push_back(*data);
   if (ages_.on_data(now, loop, data->generation_step) && ranking_) {
-    // A fresher update: t_i = now, Δ̃ = 1 until now + T_s (an older or repeated one changes
+    // A fresher update: t_i = now, Δ̃ = 1 until now + T_i (an older or repeated one changes
     // nothing).
     LoopRank& rank = ranks_[loop - 1U];
     rank.age = 1;
-    rank.age_until = now + ages_.sample_period();
+    rank.age_until = now + rank.period;
     rank.log_f = log_f(rank, loop - 1U);
   }
   if (!ranking_) config_.policy->on_update_delivered(now, loop);

@@ -92,6 +92,21 @@ ProtocolFactory::ProtocolFactory(ProtocolSpec spec, MacNetwork network, PolicyMa
   if (network_.sample_period <= 0) {
     throw ModelError("timing.sample_period_ms", "the sample period must be > 0");
   }
+  if (!network_.loop_sample_periods.empty()) {
+    if (network_.loop_sample_periods.size() != network_.loop_count) {
+      throw ModelError("network.sample_periods_ms",
+                       fmt::format("{} periods for {} loops; give one per loop or none",
+                                   network_.loop_sample_periods.size(), network_.loop_count));
+    }
+    for (std::size_t i = 0; i < network_.loop_count; ++i) {
+      if (network_.loop_sample_periods[i] < network_.sample_period) {
+        throw ModelError(fmt::format("network.loop.{}.sample_period_ms", i + 1),
+                         fmt::format("{} ns is shorter than the network's period "
+                                     "timing.sample_period_ms ({} ns), which must be the shortest",
+                                     network_.loop_sample_periods[i], network_.sample_period));
+      }
+    }
+  }
   if (spec_.access_probability &&
       !(*spec_.access_probability >= 0.0 && *spec_.access_probability <= 1.0)) {
     fail("access_probability", fmt::format("{} is not in [0, 1]", *spec_.access_probability));
@@ -173,6 +188,7 @@ std::unique_ptr<GatewayMac> ProtocolFactory::make_gateway(
       gateway.frame_length_slots = spec_.frame_length_slots;
       gateway.slot_duration = spec_.slot_duration;
       gateway.sample_period = network_.sample_period;
+      gateway.loop_sample_periods = network_.loop_sample_periods;
       gateway.reliability_window = spec_.reliability_window;
       gateway.policy = make_policy();
       return std::make_unique<BeaconScheduleGateway>(gateway, network_.loop_count,
@@ -183,6 +199,7 @@ std::unique_ptr<GatewayMac> ProtocolFactory::make_gateway(
       gateway.policy = make_policy();
       gateway.poll_timeout = spec_.poll_timeout;
       gateway.reliability_window = spec_.reliability_window;
+      gateway.loop_sample_periods = network_.loop_sample_periods;
       return std::make_unique<PollingGateway>(gateway, network_.loop_count, network_.sample_period,
                                               std::move(error_models));
     }

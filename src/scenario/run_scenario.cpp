@@ -7,11 +7,13 @@
 #include <fmt/ranges.h>
 
 #include "ncsmac/control/lqr.hpp"
+#include "ncsmac/control/zero_order_hold.hpp"
 #include "ncsmac/mac/protocol_factory.hpp"
 #include "ncsmac/mac/protocol_registry.hpp"
 #include "ncsmac/scenario/run_limits.hpp"
 #include "ncsmac/scenario/toml_override.hpp"
 #include "ncsmac/scenario/toml_reader.hpp"
+#include "ncsmac/sim/loop_timing.hpp"
 #include "ncsmac/sim/presets.hpp"
 
 namespace ncsmac {
@@ -19,9 +21,10 @@ namespace {
 
 const std::vector<std::string> kTopLevelKeys = {"scenario", "loop_class", "network", "protocol",
                                                 "timing",   "medium",     "run",     "sweep"};
-const std::vector<std::string> kNetworkKeys = {"classes", "loops", "loop", "links", "link"};
+const std::vector<std::string> kNetworkKeys = {"classes", "loops", "loop", "links", "link",
+                                               "sample_periods_ms"};
 const std::vector<std::string> kLoopOverrideKeys = {"class", "rx_power_dbm", "loss_probability",
-                                                    "gilbert_elliott"};
+                                                    "gilbert_elliott", "sample_period_ms"};
 const std::vector<std::string> kLinkClassKeys = {"rx_power_dbm", "loss_probability",
                                                  "gilbert_elliott"};
 const std::vector<std::string> kProtocolKeys = {
@@ -143,7 +146,15 @@ std::vector<RunScenario::LoopOverride> read_link_pattern(TomlReader& network, st
   return links;
 }
 
-void read_network(TomlReader& top, RunScenario& scenario) {
+// A loop's own sampling period as the file gives it ([network] sample_periods_ms cycled over
+// the loops, then [network.loop.K] sample_period_ms), with the key that gave it.
+struct PeriodSetting {
+  double ms = 0;
+  std::string key;
+};
+
+// Returns each loop's period setting (index loop − 1), nullopt where the file gives none.
+std::vector<std::optional<PeriodSetting>> read_network(TomlReader& top, RunScenario& scenario) {
   auto network = top.table("network");
   if (!network) {
     throw top.error("network", "is required, e.g. [network] classes = [\"easy\", \"mid\"], loops = 15");
@@ -165,6 +176,18 @@ void read_network(TomlReader& top, RunScenario& scenario) {
     scenario.loop_classes.push_back(pattern[static_cast<std::size_t>(i) % pattern.size()]);
   }
   scenario.link_overrides = read_link_pattern(*network, static_cast<std::size_t>(loops));
+  std::vector<std::optional<PeriodSetting>> periods(static_cast<std::size_t>(loops));
+  if (const auto cycle = network->numbers("sample_periods_ms")) {
+    if (cycle->empty()) throw network->error("sample_periods_ms", "must name at least one period (ms)");
+    for (const double ms : *cycle) {
+      if (!(std::isfinite(ms) && ms > 0.0)) {
+        throw network->error("sample_periods_ms", fmt::format("{:g} is not a period > 0 (milliseconds)", ms));
+      }
+    }
+    for (std::size_t i = 0; i < periods.size(); ++i) {
+      periods[i] = PeriodSetting{(*cycle)[i % cycle->size()], "network.sample_periods_ms"};
+    }
+  }
   // [network.loop.K]: loop K's own class or uplink (node K → gateway), over its link class.
   if (auto per_loop = network->table("loop")) {
     for (const std::string& key : per_loop->keys_in_file_order()) {
@@ -182,6 +205,11 @@ void read_network(TomlReader& top, RunScenario& scenario) {
         }
         scenario.loop_classes[static_cast<std::size_t>(k - 1)] = *name;
       }
+      if (one->has("sample_period_ms")) {
+        periods[static_cast<std::size_t>(k - 1)] =
+            PeriodSetting{positive(*one, "sample_period_ms", 0.0, "milliseconds"),
+                          fmt::format("network.loop.{}.sample_period_ms", k)};
+      }
       const RunScenario::LoopOverride own = read_uplink(*one, static_cast<std::size_t>(k));
       one->finish(kLoopOverrideKeys);
       if (!sets_anything(own)) continue;
@@ -197,6 +225,7 @@ void read_network(TomlReader& top, RunScenario& scenario) {
     }
   }
   network->finish(kNetworkKeys);
+  return periods;
 }
 
 void read_protocol(TomlReader& top, mac::ProtocolSpec& protocol) {
@@ -375,6 +404,64 @@ void read_run(TomlReader& top, RunScenario& scenario) {
   run->finish(kRunKeys);
 }
 
+// Each loop's period in ns (index loop − 1): its own, checked, or the network's T_s. A loop's
+// own period is at least T_s (the shortest: the evaluation window, the beacon schedule's one
+// slot per period and the bound count in it), holds a sampling instant in the evaluation window,
+// and needs a class it can be discretised for (continuous_form) unless it equals T_s.
+std::vector<DurationNs> checked_periods(const std::string& file,
+                                        const std::vector<std::optional<PeriodSetting>>& periods,
+                                        const RunScenario& scenario) {
+  const sim::SimulationConfig& sim = scenario.simulation;
+  const double network_ms = static_cast<double>(sim.sample_period) / 1e6;
+  std::vector<DurationNs> result;
+  for (std::size_t i = 0; i < periods.size(); ++i) {
+    if (!periods[i]) {
+      result.push_back(sim.sample_period);
+      continue;
+    }
+    const PeriodSetting& setting = *periods[i];
+    const DurationNs period = from_ms(setting.ms);
+    const auto fail = [&](const std::string& problem) {
+      return ConfigError(file, setting.key, fmt::format("loop {}: {}", i + 1, problem));
+    };
+    if (period < sim.sample_period) {
+      throw fail(fmt::format("{:g} ms is shorter than timing.sample_period_ms ({:g} ms); the "
+                             "network's period must be the shortest (the evaluation window, the "
+                             "beacon schedule's one slot per period and the bound count in it): "
+                             "allowed {:g} ms and up",
+                             setting.ms, network_ms, network_ms));
+    }
+    if (period != sim.sample_period) {
+      if (scenario.file.continuous_form(scenario.loop_classes[i]) == nullptr) {
+        throw fail(fmt::format(
+            "class \"{}\" is a discrete model, defined at one period (the network's, {:g} ms), "
+            "so it cannot be sampled every {:g} ms; give the class in continuous time "
+            "(continuous = {{A, B}}, pendulum = {{...}} or builtin = \"pendulum_physical\") to "
+            "have it held at each loop's period",
+            scenario.loop_classes[i], network_ms, setting.ms));
+      }
+      if (sim::window_at(sim.window, sim.sample_period, period).length() == 0) {
+        throw fail(fmt::format("at {:g} ms it has no sampling instant in the evaluation window "
+                               "(steps {}..{} of {:g} ms, run.evaluation_first_step and "
+                               "run.evaluation_last_step); choose a shorter period or a longer "
+                               "window",
+                               setting.ms, sim.window.first, sim.window.last, network_ms));
+      }
+    }
+    result.push_back(period);
+  }
+  return result;
+}
+
+// Class c's model at `period`: its own, or the zero-order hold of its continuous form there.
+LtiSystem system_at(const ScenarioFile& file, const LoopClass& c, DurationNs period) {
+  const ScenarioFile::ContinuousForm* form = file.continuous_form(c.name);
+  if (form == nullptr || from_ms(form->sample_period_s * 1e3) == period) return c.system;
+  const DiscreteModel discrete =
+      zero_order_hold(form->A, form->B, static_cast<double>(period) / 1e9);
+  return LtiSystem(discrete.A, discrete.B, c.system.sigma(), c.system.Q(), c.system.R());
+}
+
 RunScenario run_scenario_of(toml::table root, const std::string& file,
                             const std::vector<std::string>& overrides) {
   for (const std::string& assignment : overrides) apply_override(root, assignment);
@@ -382,27 +469,38 @@ RunScenario run_scenario_of(toml::table root, const std::string& file,
   top.accept("sweep");  // scenario/sweep.hpp reads it
   RunScenario scenario;
   scenario.file = read_scenario_file(top, file);
-  read_network(top, scenario);
+  const std::vector<std::optional<PeriodSetting>> periods = read_network(top, scenario);
   read_protocol(top, scenario.protocol);
   scenario.medium_preset = read_timing_and_medium(top, scenario.protocol, scenario.simulation);
   read_run(top, scenario);
   top.finish(kTopLevelKeys);
-  // One LQR design per class, shared by its loops.
+  const std::vector<DurationNs> loop_periods = checked_periods(file, periods, scenario);
+  // One LQR design per class and period, shared by its loops.
   std::vector<sim::LoopSetup> designs;
-  for (const LoopClass& c : scenario.file.loop_classes) {
-    if (std::find(scenario.loop_classes.begin(), scenario.loop_classes.end(), c.name) ==
-        scenario.loop_classes.end()) {
+  for (std::size_t i = 0; i < scenario.loop_classes.size(); ++i) {
+    const std::string& name = scenario.loop_classes[i];
+    const DurationNs period = loop_periods[i];
+    const auto design = std::find_if(designs.begin(), designs.end(), [&](const sim::LoopSetup& d) {
+      return d.class_name == name && d.sample_period.value_or(0) == period;
+    });
+    if (design != designs.end()) {
+      scenario.simulation.loops.push_back(*design);
       continue;
     }
+    const LoopClass& c = *std::find_if(scenario.file.loop_classes.begin(),
+                                       scenario.file.loop_classes.end(),
+                                       [&](const LoopClass& one) { return one.name == name; });
     try {
-      designs.push_back(sim::LoopSetup{c.name, c.system, design_lqr(c.system), std::nullopt});
+      const LtiSystem system = system_at(scenario.file, c, period);
+      designs.push_back(sim::LoopSetup{c.name, system, design_lqr(system), std::nullopt, period});
     } catch (const ModelError& e) {
       throw ConfigError(file, "loop_class." + c.name, e.what());
     }
+    scenario.simulation.loops.push_back(designs.back());
   }
-  for (const std::string& name : scenario.loop_classes) {
-    scenario.simulation.loops.push_back(*std::find_if(
-        designs.begin(), designs.end(), [&](const sim::LoopSetup& d) { return d.class_name == name; }));
+  // A loop at the network's period has none of its own (the simulator's rounds).
+  for (sim::LoopSetup& loop : scenario.simulation.loops) {
+    if (loop.sample_period == scenario.simulation.sample_period) loop.sample_period.reset();
   }
   for (const RunScenario::LoopOverride& o : scenario.link_overrides) {
     medium::LinkModel link = scenario.simulation.medium.default_link;
@@ -414,8 +512,10 @@ RunScenario run_scenario_of(toml::table root, const std::string& file,
   // The protocol's values as its factory checks them (an unknown policy, p outside [0, 1], ...),
   // reported on their key in this file.
   try {
-    mac::ProtocolFactory(scenario.protocol, mac::MacNetwork{scenario.simulation.loops.size(),
-                                                            scenario.simulation.sample_period});
+    mac::ProtocolFactory(scenario.protocol,
+                         mac::MacNetwork{scenario.simulation.loops.size(),
+                                         scenario.simulation.sample_period,
+                                         sim::loop_sample_periods(scenario.simulation)});
   } catch (const ModelError& e) {
     throw ConfigError(file, e.field(), std::string(e.what()).substr(e.field().size() + 2));
   }

@@ -34,8 +34,10 @@ double sample_period(TomlReader& reader, double fallback) {
   return period;
 }
 
-// The model of one [loop_class.NAME] table. ModelErrors become ConfigErrors on the field.
-LoopClass read_loop_class(TomlReader& reader, const std::string& name) {
+// The model of one [loop_class.NAME] table, and its continuous form when it has one.
+// ModelErrors become ConfigErrors on the field.
+LoopClass read_loop_class(TomlReader& reader, const std::string& name,
+                          std::vector<ScenarioFile::ContinuousForm>& forms_out) {
   const int forms = int(reader.has("builtin")) + int(reader.has("A")) +
                     int(reader.has("continuous")) + int(reader.has("pendulum"));
   if (forms != 1) {
@@ -59,6 +61,10 @@ LoopClass read_loop_class(TomlReader& reader, const std::string& name) {
       if (reader.has("B") || reader.has("continuous") || reader.has("sample_period_s")) {
         throw reader.error("builtin", "a built-in class takes only sigma, Q and R as overrides");
       }
+      if (*builtin == "pendulum_physical") {
+        const ContinuousModel physical = inverted_pendulum_continuous(PendulumParameters{});
+        forms_out.push_back({name, physical.A, physical.B, kPaperSamplePeriodS});
+      }
       const LtiSystem& s = base.system;
       LtiSystem system(s.A(), s.B(), reader.matrix("sigma").value_or(s.sigma()),
                        reader.matrix("Q").value_or(s.Q()), reader.matrix("R").value_or(s.R()));
@@ -81,8 +87,10 @@ LoopClass read_loop_class(TomlReader& reader, const std::string& name) {
         throw reader.error("sample_period_s", "is required with continuous (seconds, e.g. 0.01)");
       }
       field_prefix = "continuous.";
-      const DiscreteModel discrete = zero_order_hold(Ac, Bc, sample_period(reader, 0.0));
+      const double period_s = sample_period(reader, 0.0);
+      const DiscreteModel discrete = zero_order_hold(Ac, Bc, period_s);
       field_prefix.clear();
+      forms_out.push_back({name, Ac, Bc, period_s});
       const std::string why_weights = "for a continuous loop class";
       LtiSystem system(discrete.A, discrete.B, required_matrix(reader, "sigma", why_weights),
                        required_matrix(reader, "Q", why_weights),
@@ -101,8 +109,9 @@ LoopClass read_loop_class(TomlReader& reader, const std::string& name) {
     field_prefix = "pendulum.";
     const ContinuousModel continuous = inverted_pendulum_continuous(p);
     field_prefix.clear();
-    const DiscreteModel discrete =
-        zero_order_hold(continuous.A, continuous.B, sample_period(reader, kPaperSamplePeriodS));
+    const double period_s = sample_period(reader, kPaperSamplePeriodS);
+    const DiscreteModel discrete = zero_order_hold(continuous.A, continuous.B, period_s);
+    forms_out.push_back({name, continuous.A, continuous.B, period_s});
     LtiSystem system(discrete.A, discrete.B,
                      reader.matrix("sigma").value_or(paper_pendulum_sigma()),
                      reader.matrix("Q").value_or(paper_pendulum_Q()),
@@ -140,7 +149,7 @@ ScenarioFile read_scenario_file(TomlReader& top, const std::string& file) {
   if (auto classes = top.table("loop_class")) {
     for (const std::string& name : classes->keys_in_file_order()) {
       auto table = classes->table(name);
-      scenario.loop_classes.push_back(read_loop_class(*table, name));
+      scenario.loop_classes.push_back(read_loop_class(*table, name, scenario.continuous_forms));
       table->finish(kLoopClassKeys);
     }
   }
@@ -149,6 +158,14 @@ ScenarioFile read_scenario_file(TomlReader& top, const std::string& file) {
                                           "with builtin = \"easy\"");
   }
   return scenario;
+}
+
+const ScenarioFile::ContinuousForm* ScenarioFile::continuous_form(
+    const std::string& class_name) const {
+  for (const ContinuousForm& form : continuous_forms) {
+    if (form.class_name == class_name) return &form;
+  }
+  return nullptr;
 }
 
 }  // namespace ncsmac

@@ -93,6 +93,20 @@ std::optional<double> as_number(const toml::node& node) {
 
 }  // namespace
 
+std::optional<std::vector<double>> TomlReader::numbers(const std::string& key) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return std::nullopt;
+  const auto* array = node->as_array();
+  if (array == nullptr) throw error(key, "must be an array of numbers, e.g. [10, 20]");
+  std::vector<double> values;
+  for (const auto& entry : *array) {
+    const std::optional<double> number = as_number(entry);
+    if (!number) throw error(key, "must be an array of numbers, e.g. [10, 20]");
+    values.push_back(*number);
+  }
+  return values;
+}
+
 std::optional<Matrix> TomlReader::matrix(const std::string& key) {
   const toml::node* node = find(key);
   if (node == nullptr) return std::nullopt;

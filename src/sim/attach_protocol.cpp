@@ -1,5 +1,7 @@
 #include "ncsmac/sim/attach_protocol.hpp"
 
+#include "ncsmac/sim/loop_timing.hpp"
+
 #include <stdexcept>
 #include <utility>
 
@@ -15,7 +17,9 @@ std::shared_ptr<const mac::ProtocolFactory> attach_protocol(const mac::ProtocolS
                                                             mac::PolicyMaker custom_policy) {
   if (config.loops.empty()) throw std::invalid_argument("attach_protocol: no loops");
   auto factory = std::make_shared<const mac::ProtocolFactory>(
-      spec, mac::MacNetwork{config.loops.size(), config.sample_period}, std::move(custom_policy));
+      spec,
+      mac::MacNetwork{config.loops.size(), config.sample_period, loop_sample_periods(config)},
+      std::move(custom_policy));
   config.make_node = [factory](mac::LoopId loop, RandomStream random) {
     return factory->make_node(loop, random);
   };

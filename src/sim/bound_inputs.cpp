@@ -142,6 +142,10 @@ std::vector<theory::BoundLoop> bound_loops(const SimulationConfig& config, Bound
     entry.success_probability =
         best_success_probability(loop.uplink.value_or(config.medium.default_link));
     entry.metric_by_age = table->table;
+    // T_i in slots of the network's period (docs/bound.md: per-loop periods).
+    entry.period_in_slots =
+        static_cast<double>(loop.sample_period.value_or(config.sample_period)) /
+        static_cast<double>(config.sample_period);
     loops.push_back(std::move(entry));
   }
   return loops;

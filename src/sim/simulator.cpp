@@ -13,6 +13,7 @@
 #include "ncsmac/control/scalar_loop_batch.hpp"
 #include "ncsmac/mac/wire_format.hpp"
 #include "ncsmac/sim/event_queue.hpp"
+#include "ncsmac/sim/loop_timing.hpp"
 
 namespace ncsmac::sim {
 namespace {
@@ -115,6 +116,13 @@ class Simulation {
   // After the last sampling instant of a round (`step`): the next round starts, unless the
   // stop flag is raised. Once per sampling period of simulated time.
   void next_round(Step step);
+  // The event loop up to every loop's last sampling instant: rounds of the sampling groups
+  // when every loop samples at the network's period, else each group on its own grid.
+  void run_rounds();
+  void run_own_grids();
+  // The queued event that goes before a sampling instant at `sample_time`, if any, is handled;
+  // false when the sampling instant is next.
+  bool handle_event_before(TimeNs sample_time);
   [[gnu::cold, noreturn]] void throw_stopped(Step step) const;
   // Loop `loop_id`'s next state has |x|^2 = norm_sq above the divergence threshold or not
   // finite: the first such state flags the run as diverged; the run goes on (its MAC and AoI
@@ -220,18 +228,22 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
         config.make_node(loop_id,
                          RandomStream(config.seed, StreamPurpose::mac_node, loop_id, repetition)),
         0, 0, 0, nullptr, LoopResult{}};
+    // Its window in its own steps, covering the network window's seconds (loop_timing.hpp).
+    const EvaluationWindow window = loop_window(config, i);
     if (setup.system.state_dim() == 1 && setup.system.input_dim() == 1) {
       runtime.scalar = static_cast<std::uint32_t>(scalar_loops_.add(
-          setup.system, setup.design, noise, 0.0, config.window, std::move(error_model)));
+          setup.system, setup.design, noise, 0.0, window, std::move(error_model)));
     } else {
       runtime.general = std::make_unique<ControlLoop>(
-          setup.system, setup.design, noise, Vector::Zero(setup.system.state_dim()),
-          config.window, std::move(error_model));
+          setup.system, setup.design, noise, Vector::Zero(setup.system.state_dim()), window,
+          std::move(error_model));
     }
     runtime.counters.class_name = setup.class_name;
+    const DurationNs period = loop_sample_period(config, i);
+    if (period <= 0) throw std::invalid_argument("simulation: a loop's sample period must be > 0");
     if (config.phases == PhaseMode::random) {
       RandomStream timing(config.seed, StreamPurpose::timing, loop_id, repetition);
-      runtime.phase = static_cast<TimeNs>(timing.below(static_cast<std::uint64_t>(config.sample_period)));
+      runtime.phase = static_cast<TimeNs>(timing.below(static_cast<std::uint64_t>(period)));
     }
     loops_.push_back(std::move(runtime));
     nodes_.push_back(loops_.back().mac.get());
@@ -510,21 +522,32 @@ void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs n
   }
 }
 
-RunResult Simulation::run() {
-  gateway_->start(0, actions_);
-  after_mac_call(0, 0);
-  sampling_order_.resize(loops_.size());
-  for (std::size_t i = 0; i < loops_.size(); ++i)
-    sampling_order_[i] = static_cast<std::uint32_t>(i);
-  std::stable_sort(
-      sampling_order_.begin(), sampling_order_.end(),
-      [this](std::uint32_t a, std::uint32_t b) { return loops_[a].phase < loops_[b].phase; });
-  for (std::uint32_t i = 0; i < sampling_order_.size(); ++i) {
-    if (i == 0 || loops_[sampling_order_[i]].phase != loops_[sampling_order_[i - 1]].phase) {
-      sampling_groups_.push_back(SamplingGroup{i, i});
-    }
-    ++sampling_groups_.back().end;
+bool Simulation::handle_event_before(TimeNs sample_time) {
+  // Queued events go first when earlier, or at the same instant when of an earlier kind (only
+  // frames that end: EventKind orders them before sampling instants).
+  if (events_.empty()) return false;
+  if (events_.top_time() > sample_time ||
+      (events_.top_time() == sample_time && events_.top_kind() >= EventKind::sampling_instant)) {
+    return false;
   }
+  const Event event = events_.pop();
+  switch (event.kind) {
+    case EventKind::mac_timer:
+      on_timer(static_cast<RadioId>(event.target), event.tag, event.time);
+      break;
+    case EventKind::transmission_start:
+      on_transmission_start(static_cast<RadioId>(event.target), event.time);
+      break;
+    case EventKind::transmission_end:
+      on_transmission_end(static_cast<RadioId>(event.target), event.tag, event.time);
+      break;
+    case EventKind::sampling_instant:
+      break;  // never queued
+  }
+  return true;
+}
+
+void Simulation::run_rounds() {
   // Rounds left: every loop samples once per round.
   Step rounds_left = config_.step_count;
   const DurationNs period = config_.sample_period;
@@ -535,28 +558,7 @@ RunResult Simulation::run() {
   SamplingGroup sampled = sampling_groups_[0];
   TimeNs sample_time = phase_of(sampled);
   while (rounds_left > 0 && !ended_) {
-    // Queued events go first when earlier, or at the same instant when of an earlier kind
-    // (only frames that end: EventKind orders them before sampling instants).
-    if (!events_.empty()) {
-      if (events_.top_time() < sample_time ||
-          (events_.top_time() == sample_time && events_.top_kind() < EventKind::sampling_instant)) {
-        const Event event = events_.pop();
-        switch (event.kind) {
-          case EventKind::mac_timer:
-            on_timer(static_cast<RadioId>(event.target), event.tag, event.time);
-            break;
-          case EventKind::transmission_start:
-            on_transmission_start(static_cast<RadioId>(event.target), event.time);
-            break;
-          case EventKind::transmission_end:
-            on_transmission_end(static_cast<RadioId>(event.target), event.tag, event.time);
-            break;
-          case EventKind::sampling_instant:
-            break;  // never queued
-        }
-        continue;
-      }
-    }
+    if (handle_event_before(sample_time)) continue;
     const Step step = sampling_round_;
     const SamplingGroup sampling = sampled;
     const TimeNs now = sample_time;
@@ -567,6 +569,75 @@ RunResult Simulation::run() {
     sampled = sampling_groups_[sampling_cursor_];
     sample_time = phase_of(sampled) + sampling_round_ * period;
     on_sampling_group(sampling, step, now);
+  }
+}
+
+// Each group (loops of one phase and period) on its own grid, phase + t · T_i for its steps
+// t = 0 .. loop_step_count − 1: the next instant is the earliest group's, of equal instants the
+// group first in sampling order (loops of one instant sample in (phase, index) order, as in
+// rounds). The stop flag is read once per network period of simulated time.
+void Simulation::run_own_grids() {
+  struct Grid {
+    TimeNs next;
+    std::uint32_t group;
+    Step step;
+    bool operator>(const Grid& other) const {
+      return next != other.next ? next > other.next : group > other.group;
+    }
+  };
+  std::vector<Grid> heap;
+  std::vector<DurationNs> periods;
+  std::vector<Step> step_counts;
+  for (std::uint32_t g = 0; g < sampling_groups_.size(); ++g) {
+    const std::uint32_t first = sampling_order_[sampling_groups_[g].begin];
+    periods.push_back(loop_sample_period(config_, first));
+    step_counts.push_back(loop_step_count(config_, first));
+    if (step_counts.back() > 0) heap.push_back(Grid{loops_[first].phase, g, 0});
+  }
+  const auto later = [](const Grid& a, const Grid& b) { return a > b; };
+  std::make_heap(heap.begin(), heap.end(), later);
+  TimeNs stop_check_at = config_.sample_period;
+  while (!heap.empty() && !ended_) {
+    const Grid next = heap.front();
+    if (handle_event_before(next.next)) continue;
+    std::pop_heap(heap.begin(), heap.end(), later);
+    heap.pop_back();
+    if (next.next >= stop_check_at) {
+      stop_check_at = next.next + config_.sample_period;
+      if (stop_.load(std::memory_order_relaxed)) throw_stopped(next.step);
+    }
+    if (next.step + 1 < step_counts[next.group]) {
+      const std::uint32_t first = sampling_order_[sampling_groups_[next.group].begin];
+      heap.push_back(Grid{loops_[first].phase + (next.step + 1) * periods[next.group], next.group,
+                          next.step + 1});
+      std::push_heap(heap.begin(), heap.end(), later);
+    }
+    on_sampling_group(sampling_groups_[next.group], next.step, next.next);
+  }
+}
+
+RunResult Simulation::run() {
+  gateway_->start(0, actions_);
+  after_mac_call(0, 0);
+  sampling_order_.resize(loops_.size());
+  for (std::size_t i = 0; i < loops_.size(); ++i)
+    sampling_order_[i] = static_cast<std::uint32_t>(i);
+  std::stable_sort(
+      sampling_order_.begin(), sampling_order_.end(),
+      [this](std::uint32_t a, std::uint32_t b) { return loops_[a].phase < loops_[b].phase; });
+  // Groups of loops of one phase and period (with one period for all: of one phase).
+  for (std::uint32_t i = 0; i < sampling_order_.size(); ++i) {
+    if (i == 0 || loops_[sampling_order_[i]].phase != loops_[sampling_order_[i - 1]].phase ||
+        loop_sample_period(config_, sampling_order_[i]) !=
+            loop_sample_period(config_, sampling_order_[i - 1])) {
+      sampling_groups_.push_back(SamplingGroup{i, i});
+    }
+    ++sampling_groups_.back().end;
+  }
+  if (loop_sample_periods(config_).empty()) {
+    run_rounds();
+  } else {
+    run_own_grids();
   }
   std::vector<LoopMetrics> metrics;
   for (std::size_t i = 0; i < loops_.size(); ++i) {

@@ -12,14 +12,22 @@ namespace {
 // One loop's cumulative metric and the inner minimum of the dual at a price.
 class LoopTerm {
  public:
-  LoopTerm(const BoundLoop& loop, std::size_t index, double attempts_per_slot)
-      : q_(loop.success_probability) {
+  LoopTerm(const BoundLoop& loop, std::size_t index, double attempts_per_slot) {
     const std::string name = "scheduling_lower_bound: loop " + std::to_string(index + 1);
     if (loop.metric_by_age.empty()) throw std::invalid_argument(name + ": empty metric table");
-    if (!(q_ > 0.0 && q_ <= 1.0)) {
+    const double q = loop.success_probability;
+    if (!(q > 0.0 && q <= 1.0)) {
       throw std::invalid_argument(name + ": success probability must be in (0, 1], got " +
-                                  std::to_string(q_));
+                                  std::to_string(q));
     }
+    const double rho = loop.period_in_slots;
+    if (!(rho > 0.0 && std::isfinite(rho))) {
+      throw std::invalid_argument(name + ": period_in_slots must be > 0 and finite, got " +
+                                  std::to_string(rho));
+    }
+    // A delivery per own step costs 1 / (q ρ) attempts per slot: the price and the budget see
+    // the loop as one of ρ = 1 with success probability q ρ.
+    q_ = q * rho;
     cumulative_.reserve(loop.metric_by_age.size() + 1);
     metric_.reserve(loop.metric_by_age.size());
     cumulative_.push_back(0.0);
@@ -38,17 +46,17 @@ class LoopTerm {
       cumulative_.push_back(cumulative_.back() + f);
       metric_.push_back(f);
     }
-    // The fastest delivery rate: once per slot, and no more attempts than fit a slot.
+    // The fastest delivery rate: once per own step, and no more attempts than fit its slots.
     rate_limit_ = std::min(1.0, attempts_per_slot * q_);
     shortest_gap_ = static_cast<std::size_t>(std::ceil(1.0 / rate_limit_ - 1e-12));
   }
 
   struct Choice {
-    double cost;  // h(x) + p x / q
+    double cost;  // h(x) + p x / (q ρ)
     double rate;  // x
   };
 
-  // min over x in [0, q] of h(x) + p x / q.
+  // min over x in [0, rate limit] of h(x) + p x / (q ρ).
   Choice minimum(double price) const {
     const std::size_t longest = cumulative_.size() - 1;  // K
     const double tail = metric(longest);                 // f(K): the cost of never serving
@@ -84,6 +92,7 @@ class LoopTerm {
     return best;
   }
 
+  // q ρ: deliveries per own step of one attempt per slot.
   double success_probability() const { return q_; }
 
  private:
@@ -92,7 +101,7 @@ class LoopTerm {
     return (cumulative_[k] + price / q_) / static_cast<double>(k);
   }
 
-  double q_;
+  double q_ = 1.0;  // q ρ
   double rate_limit_ = 1.0;
   std::vector<double> cumulative_;  // S(0) = 0, S(1), …, S(K)
   std::vector<double> metric_;      // f(1), …, f(K)
@@ -101,7 +110,7 @@ class LoopTerm {
 
 struct DualPoint {
   double value;     // Σ_i m_i(p) − p c
-  double slope;     // Σ_i x_i / q_i − c, a supergradient
+  double slope;     // Σ_i x_i / (q_i ρ_i) − c, a supergradient
   std::vector<double> rates;
 };
 

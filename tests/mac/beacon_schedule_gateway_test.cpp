@@ -471,5 +471,46 @@ TEST(BeaconScheduleGateway, CountsBeaconsAndRejectsDataFromUnknownSources) {
   EXPECT_EQ(gw.stats(), expected);
 }
 
+// MEF by age on the beacon schedule, loop 1 at T_1 = 10 ms, loop 2 at T_2 = 20 ms, slots of
+// 10 ms: the schedule predicts each Δ̃ in its loop's own periods, so loop 2 ages one step every
+// two slots and gets every third slot; with both counted in 10 ms they alternate.
+//   slot (time ms)   0     1 (10)  2 (20)  3 (30)  4 (40)  5 (50)
+//   predicted Δ̃ 1    1     1       1       2       1       1
+//   predicted Δ̃ 2    1     1       2       1       1       2
+//   schedule         1     1       2       1       1       2
+//   (T_s for both)   1     2       1       2       1       2
+TEST(BeaconScheduleGateway, PredictsEachLoopsAgeInItsOwnPeriods) {
+  const auto first_schedule = [](std::vector<DurationNs> periods) {
+    BeaconScheduleGatewayConfig config;
+    config.frame_length_slots = 6;
+    config.policy = std::make_shared<RankedPolicy>("mef", mef(RankingMetric::age));
+    config.loop_sample_periods = std::move(periods);
+    BeaconScheduleGateway gw(config, 2);
+    MacActions out;
+    gw.start(0, out);
+    return only_beacon(out).schedule;
+  };
+  EXPECT_EQ(first_schedule({10 * ms, 20 * ms}), (Schedule{1, 1, 2, 1, 1, 2}));
+  EXPECT_EQ(first_schedule({}), (Schedule{1, 2, 1, 2, 1, 2}));
+  EXPECT_EQ(first_schedule({10 * ms, 10 * ms}), (Schedule{1, 2, 1, 2, 1, 2}));
+}
+
+// The prediction from the tracker's arrivals: loop 2 (20 ms) heard at 5 ms, loop 1 (10 ms)
+// never; the frame starts at 30 ms.
+//   slot (time ms)   0 (30)  1 (40)  2 (50)  3 (60)
+//   predicted Δ̃ 1    4       1       2       1
+//   predicted Δ̃ 2    2       2       1       1
+//   schedule         1       2       1       1 (a tie: the lower id)
+TEST(BeaconScheduleGateway, PredictsFromTheLastArrivalOfEachLoop) {
+  GatewayAgeTracker ages(std::vector<DurationNs>{10 * ms, 20 * ms});
+  ASSERT_TRUE(ages.on_data(5 * ms, 2, 0));
+  RankedPolicy policy("mef", mef(RankingMetric::age));
+  std::vector<LoopView> views{LoopView{1, ages.estimated_age(1, 30 * ms)},
+                              LoopView{2, ages.estimated_age(2, 30 * ms)}};
+  EXPECT_EQ(views[0].estimated_age, 4);
+  EXPECT_EQ(views[1].estimated_age, 2);
+  EXPECT_EQ(greedy_schedule(views, 4, policy, 30 * ms, 0, ages, 10 * ms), (Schedule{1, 2, 1, 1}));
+}
+
 }  // namespace
 }  // namespace ncsmac::mac

@@ -782,5 +782,56 @@ TEST(PollingGateway, RejectsDataFromUnknownSources) {
   EXPECT_EQ(gw.stats().poll_round_trip_total_ns, 2 * ms);
 }
 
+// MEF by age with loop 1 at T_1 = 10 ms and loop 2 at T_2 = 20 ms, poll timeout 12 ms: each
+// Δ̃ counts its loop's own periods. Counted in 10 ms for both (the network's T_s), loop 2 would
+// be polled at 41 ms.
+//   time (ms)   0        5             17          29          41          53
+//   GW          P(1)     rx 1 → P(1)   timeout     timeout     timeout     timeout
+//   Δ̃ 1, 2      1  1     1  1          2  1        3  2        4  3        5  3
+//   polled      1        1 (tie)       1           1           1           1
+//   (T_s only)  1        1             1 (2 2)     1 (3 3)     2 (4 5)     2 (5 6)
+TEST(PollingGateway, RanksEachLoopByTheAgeInItsOwnPeriods) {
+  const auto run = [](std::vector<DurationNs> periods) {
+    PollingGatewayConfig config{ranked(mef(RankingMetric::age)), 12 * ms};
+    config.loop_sample_periods = std::move(periods);
+    PollingGateway gw(config, 2, 10 * ms);
+    std::vector<LoopId> polls;
+    std::vector<std::pair<Step, Step>> ages;
+    MacActions out;
+    const auto note = [&](TimeNs now) {
+      polls.push_back(std::get<Poll>(out.transmit.at(0).payload).loop_id);
+      const std::vector<LoopView> views = gw.loop_views(now);
+      ages.emplace_back(views[0].estimated_age, views[1].estimated_age);
+      out.clear();
+    };
+    gw.start(0, out);
+    note(0);
+    gw.handle_frame(5 * ms, data_frame(1, 0), out);
+    out.deliver.clear();
+    note(5 * ms);
+    for (const TimeNs at : {17 * ms, 29 * ms, 41 * ms, 53 * ms}) {
+      EXPECT_EQ(gw.next_wakeup(), at);
+      gw.handle_timer(at, out);
+      note(at);
+    }
+    return std::make_pair(polls, ages);
+  };
+  const auto [own, own_ages] = run({10 * ms, 20 * ms});
+  EXPECT_EQ(own, (std::vector<LoopId>{1, 1, 1, 1, 1, 1}));
+  EXPECT_EQ(own_ages, (std::vector<std::pair<Step, Step>>{
+                          {1, 1}, {1, 1}, {2, 1}, {3, 2}, {4, 3}, {5, 3}}));
+  const auto [network, network_ages] = run({});
+  EXPECT_EQ(network, (std::vector<LoopId>{1, 1, 1, 1, 2, 2}));
+  EXPECT_EQ(network_ages[4], (std::pair<Step, Step>{4, 5}));
+}
+
+TEST(PollingGateway, RefusesPeriodsThatDoNotMatchTheLoops) {
+  PollingGatewayConfig config{ranked(wifresh())};
+  config.loop_sample_periods = {10 * ms};
+  EXPECT_THROW(PollingGateway(config, 2, 10 * ms), std::invalid_argument);
+  config.loop_sample_periods = {10 * ms, 0};
+  EXPECT_THROW(PollingGateway(config, 2, 10 * ms), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ncsmac::mac

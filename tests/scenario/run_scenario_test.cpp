@@ -304,3 +304,93 @@ loops = 4
 
 }  // namespace
 }  // namespace ncsmac
+
+// Per-loop sampling periods: [network] sample_periods_ms cycled over the loops, then
+// [network.loop.K] sample_period_ms; a class given in continuous time is held at each loop's
+// own period, a discrete one only runs at the network's.
+constexpr const char* kPeriods = R"(
+[loop_class.fast]
+continuous = { A = 5.0, B = 1.0 }
+sample_period_s = 0.01
+sigma = 1
+Q = 100
+R = 1
+[loop_class.easy]
+builtin = "easy"
+[network]
+classes = ["fast"]
+loops = 4
+sample_periods_ms = [10, 20]
+[network.loop.3]
+sample_period_ms = 30
+[protocol]
+name = "pmef"
+)";
+
+TEST(RunScenarioPeriods, CycleOverTheLoopsAndHoldEachAtItsOwnPeriod) {
+  const RunScenario s = load_run_scenario(testing::write_temp_toml(kPeriods));
+  const auto& loops = s.simulation.loops;
+  ASSERT_EQ(loops.size(), 4u);
+  EXPECT_EQ(loops[0].sample_period, std::nullopt);  // the network's 10 ms
+  EXPECT_EQ(loops[1].sample_period, 20 * kMillisecond);
+  EXPECT_EQ(loops[2].sample_period, 30 * kMillisecond);
+  EXPECT_EQ(loops[3].sample_period, 20 * kMillisecond);
+  // Zero-order hold of dx/dt = 5x + u: A = e^{5T}, B = (e^{5T} − 1)/5.
+  for (const auto& [index, period_s] : std::vector<std::pair<std::size_t, double>>{
+           {0, 0.01}, {1, 0.02}, {2, 0.03}, {3, 0.02}}) {
+    SCOPED_TRACE(index);
+    EXPECT_NEAR(loops[index].system.A()(0, 0), std::exp(5 * period_s), 1e-12);
+    EXPECT_NEAR(loops[index].system.B()(0, 0), (std::exp(5 * period_s) - 1) / 5, 1e-12);
+    EXPECT_EQ(loops[index].system.sigma()(0, 0), 1.0);  // Σ, Q, R per sample, as the class says
+    EXPECT_EQ(loops[index].system.Q()(0, 0), 100.0);
+  }
+  // The class's own model at its own period, unchanged.
+  EXPECT_EQ(loops[0].system.A(), s.file.loop_classes[0].system.A());
+  // The LQR design follows the model: its own gain, stabilising at its period.
+  EXPECT_NE(loops[2].design.L(0, 0), loops[1].design.L(0, 0));
+  for (const sim::LoopSetup& loop : loops) EXPECT_LT(loop.design.closed_loop_spectral_radius, 1.0);
+}
+
+TEST(RunScenarioPeriods, ErrorsNameTheKeyAndWhatIsAllowed) {
+  const ConfigError shorter = run_error(kPeriods, {"network.loop.3.sample_period_ms=5"});
+  EXPECT_EQ(shorter.key(), "network.loop.3.sample_period_ms");
+  EXPECT_THAT(shorter.problem(), HasSubstr("shorter than timing.sample_period_ms (10 ms)"));
+  EXPECT_THAT(shorter.problem(), HasSubstr("allowed 10 ms and up"));
+
+  const ConfigError discrete = run_error(kPeriods, {"network.classes=[\"easy\"]"});
+  EXPECT_EQ(discrete.key(), "network.sample_periods_ms");
+  EXPECT_THAT(discrete.problem(), HasSubstr("loop 2: class \"easy\" is a discrete model"));
+  EXPECT_THAT(discrete.problem(), HasSubstr("continuous = {A, B}"));
+  // A discrete class at the network's period is fine.
+  EXPECT_NO_THROW(load_run_scenario(testing::write_temp_toml(kPeriods),
+                                    {"network.classes=[\"easy\"]", "network.sample_periods_ms=[10]",
+                                     "network.loop.3.sample_period_ms=10"}));
+
+  const ConfigError window = run_error(
+      kPeriods, {"run.evaluation_first_step=501", "run.evaluation_last_step=501"});
+  EXPECT_EQ(window.key(), "network.sample_periods_ms");
+  EXPECT_THAT(window.problem(), HasSubstr("no sampling instant in the evaluation window"));
+
+  for (const char* bad : {"[0]", "[-10]", "[]", "[\"fast\"]", "20"}) {
+    SCOPED_TRACE(bad);
+    EXPECT_EQ(run_error(kPeriods, {std::string("network.sample_periods_ms=") + bad}).key(),
+              "network.sample_periods_ms");
+  }
+  EXPECT_EQ(run_error(kPeriods, {"network.loop.3.sample_period_ms=0"}).key(),
+            "network.loop.3.sample_period_ms");
+  EXPECT_EQ(run_error(kPeriods, {"network.loop.3.sample_period_ms=\"slow\""}).key(),
+            "network.loop.3.sample_period_ms");
+}
+
+// The periods reach the simulator and the gateway: a run of the scenario simulates, each loop
+// on its own grid.
+TEST(RunScenarioPeriods, RunsInTheSimulator) {
+  RunScenario s = load_run_scenario(testing::write_temp_toml(kPeriods),
+                                    {"run.duration_s=2", "run.evaluation_first_step=50",
+                                     "run.evaluation_last_step=150"});
+  sim::attach_protocol(s.protocol, s.simulation);
+  const sim::RunResult result = sim::simulate(s.simulation, 0);
+  EXPECT_GT(result.deliveries, 0u);
+  EXPECT_EQ(result.steps_simulated, 200);  // the 10 ms loop's
+  for (const sim::LoopResult& loop : result.loops) EXPECT_GE(loop.mean_aoi, 1.0);
+}

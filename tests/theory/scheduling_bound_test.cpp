@@ -219,6 +219,59 @@ TEST(SchedulingBound, MoreAttemptsPerSlotServeEachLoopMoreOften) {
 
 // Every price gives a valid bound, so a shorter table (ages beyond it priced at its last
 // value, lower than the truth for a growing metric) gives a lower or equal bound.
+// Per-loop periods: a loop of period ρ slots served x times per own step takes x / ρ
+// deliveries per slot. N identical loops at ρ = 2 served in turn are each served every N slots,
+// N / 2 of their own steps, so with N / 2 = k whole the bound is RR's S(k) / k (tight, as for
+// ρ = 1), the same as for loops at ρ = 1 with 2 deliveries per slot.
+TEST(SchedulingBound, CountsALoopOfLongerPeriodInItsOwnSteps) {
+  for (const std::size_t n : {2, 4, 6, 8}) {
+    std::vector<BoundLoop> loops(n, loop(1.2, 200));
+    for (BoundLoop& l : loops) l.period_in_slots = 2.0;
+    const std::size_t k = n / 2;
+    double cumulative = 0.0;
+    for (std::size_t age = 1; age <= k; ++age) cumulative += metric(loops[0], age);
+    const SchedulingBound bound = scheduling_lower_bound(loops);
+    EXPECT_NEAR(bound.value, cumulative / static_cast<double>(k), 1e-9 * cumulative) << n;
+    EXPECT_NEAR(bound.attempts_per_slot, 1.0, 1e-9);
+    for (const double rate : bound.delivery_rates) {
+      EXPECT_NEAR(rate, 1.0 / static_cast<double>(k), 1e-12);
+    }
+    std::vector<BoundLoop> one_slot(n, loop(1.2, 200));
+    EXPECT_NEAR(scheduling_lower_bound(one_slot, 2.0).value, bound.value, 1e-9 * bound.value);
+  }
+}
+
+// One loop at ρ = 1 and two at ρ = 2, metric f(Δ) = Δ (the AoI): h(x) = (1/x + 1) / 2 at
+// x = 1/k, affine between. The schedule A B1 A B2 serves A every 2 slots and each B every 4
+// slots = 2 of its steps: every mean age is 1.5. No rate change helps: h falls by 1 per unit
+// of x above x = 1/2 and by 3 below it, and a unit of x costs A one unit of the slot budget and
+// a B half a unit, so moving budget from A to a B gains 2 and costs 3 per unit, the other way
+// gains 1 and costs 6. The relaxation's optimum, and the bound, is 1.5.
+TEST(SchedulingBound, MixedPeriodsMeetTheClosedForm) {
+  std::vector<double> age(50);
+  for (std::size_t k = 0; k < age.size(); ++k) age[k] = static_cast<double>(k + 1);
+  std::vector<BoundLoop> loops = {BoundLoop{age, 1.0, 1.0}, BoundLoop{age, 1.0, 2.0},
+                                  BoundLoop{age, 1.0, 2.0}};
+  const SchedulingBound bound = scheduling_lower_bound(loops);
+  EXPECT_NEAR(bound.value, 1.5, 1e-9);
+  EXPECT_NEAR(bound.delivery_rates[0], 0.5, 1e-9);
+  EXPECT_NEAR(bound.delivery_rates[1], 0.5, 1e-9);
+  EXPECT_NEAR(bound.delivery_rates[2], 0.5, 1e-9);
+  EXPECT_NEAR(bound.attempts_per_slot, 1.0, 1e-9);
+  // The same loops all sampling every slot are dearer: each served every 3 slots, S(3)/3 = 2.
+  const std::vector<BoundLoop> one_period(3, BoundLoop{age, 1.0, 1.0});
+  EXPECT_NEAR(scheduling_lower_bound(one_period).value, 2.0, 1e-9);
+}
+
+TEST(SchedulingBound, RejectsABadPeriod) {
+  for (const double rho : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::infinity()}) {
+    EXPECT_THROW(scheduling_lower_bound(std::vector<BoundLoop>{BoundLoop{{1.0}, 1.0, rho}}),
+                 std::invalid_argument)
+        << rho;
+  }
+}
+
 TEST(SchedulingBound, AShorterTableGivesALowerBound) {
   std::vector<BoundLoop> full;
   std::vector<BoundLoop> short_tables;

@@ -38,6 +38,10 @@ struct BeaconScheduleGatewayConfig {
   // Non-null. A policy may keep state: give each gateway its own (policy_registry.hpp).
   std::shared_ptr<SchedulingPolicy> policy = std::make_shared<RoundRobinPolicy>();
   DurationNs sample_period = 10 * kMillisecond;  // T_s of Δ̃ (paper: = slot duration)
+  // Each loop's own period T_i, the unit of its Δ̃ (index loop − 1); empty: every loop at
+  // sample_period. The schedule predicts Δ̃ as if a slot lasted sample_period (the paper's
+  // one slot per sampling period; with per-loop periods the shortest one).
+  std::vector<DurationNs> loop_sample_periods{};
   DurationNs reliability_window = default_reliability_window;  // eq. channelrel: 0.5 s
 };
 

@@ -9,6 +9,7 @@
 
 #include "ncsmac/core/time.hpp"
 #include "ncsmac/mac/frame.hpp"
+#include "ncsmac/mac/gateway_age_tracker.hpp"
 #include "ncsmac/mac/loop_view.hpp"
 #include "ncsmac/mac/scheduling_policy.hpp"
 
@@ -34,5 +35,15 @@ Schedule round_robin_schedule(std::uint64_t first_slot, std::uint16_t frame_leng
 // With RoundRobinPolicy this is round_robin_schedule(first_slot, ...) (eq. roundrobin); with mef() eq. mef.
 Schedule greedy_schedule(std::span<const LoopView> frame_start, std::uint16_t frame_length_slots,
                          SchedulingPolicy& policy, TimeNs now = 0, std::uint64_t first_slot = 0);
+
+// The same with each loop's Δ̃ in its own sampling period (GatewayAgeTracker::sample_period):
+// `frame_start` holds the views of `ages` at `now`; at slot k, time now + k · slot_period, a
+// loop's predicted Δ̃ is the tracker's then, and a loop chosen at slot k counts as received at
+// now + (k + 1) · slot_period. With every loop at slot_period this is the schedule above (Δ̃
+// grows by one a slot, the chosen loop's is 1 at the next slot); a loop at twice that period
+// ages one step every two slots.
+Schedule greedy_schedule(std::span<const LoopView> frame_start, std::uint16_t frame_length_slots,
+                         SchedulingPolicy& policy, TimeNs now, std::uint64_t first_slot,
+                         const GatewayAgeTracker& ages, DurationNs slot_period);
 
 }  // namespace ncsmac::mac

@@ -22,8 +22,12 @@ namespace ncsmac::mac {
 
 class GatewayAgeTracker {
  public:
-  // Loops 1..loop_count (1..max_loop_id); sample_period T_s > 0 (std::invalid_argument).
+  // Loops 1..loop_count (1..max_loop_id), all with the sampling period T_s > 0
+  // (std::invalid_argument).
   GatewayAgeTracker(std::size_t loop_count, DurationNs sample_period);
+  // Loop i + 1 with its own period sample_periods[i] (each > 0, at most max_loop_id loops;
+  // std::invalid_argument naming the loop).
+  explicit GatewayAgeTracker(const std::vector<DurationNs>& sample_periods);
 
   // An update of `loop` generated at step ν = generation_step arrived at `now`. Returns true
   // when it is fresher than every earlier one (and so restarts the count). Throws
@@ -37,12 +41,12 @@ class GatewayAgeTracker {
     return true;
   }
 
-  // Δ̃ at `now`, in sampling periods, ≥ 1 for now ≥ t_i (clamped to 1 before t_i).
-  // Throws std::out_of_range for a loop outside 1..loop_count.
+  // Δ̃ at `now`, in the loop's sampling periods, ≥ 1 for now ≥ t_i (clamped to 1 before
+  // t_i). Throws std::out_of_range for a loop outside 1..loop_count.
   Step estimated_age(LoopId loop, TimeNs now) const {
     const Entry& e = entries_[index(loop)];
     if (now < e.freshest_arrival) return 1;
-    return 1 + (now - e.freshest_arrival) / sample_period_;
+    return 1 + (now - e.freshest_arrival) / e.sample_period;
   }
 
   // ν of the freshest update received, nullopt before the first one.
@@ -54,12 +58,14 @@ class GatewayAgeTracker {
   TimeNs freshest_arrival(LoopId loop) const { return entries_[index(loop)].freshest_arrival; }
 
   std::size_t loop_count() const { return entries_.size(); }
-  DurationNs sample_period() const { return sample_period_; }
+  // T_i: the loop's sampling period, the unit of its Δ̃.
+  DurationNs sample_period(LoopId loop) const { return entries_[index(loop)].sample_period; }
 
  private:
   struct Entry {
     Step freshest_step = 0;  // ν of the freshest update, when has_step
     TimeNs freshest_arrival = 0;
+    DurationNs sample_period = 0;  // T_i
     bool has_step = false;
   };
   // loop − 1, or std::out_of_range.
@@ -69,7 +75,6 @@ class GatewayAgeTracker {
   }
   [[noreturn]] void throw_out_of_range(LoopId loop) const;
 
-  DurationNs sample_period_;
   std::vector<Entry> entries_;  // index loop − 1
 };
 

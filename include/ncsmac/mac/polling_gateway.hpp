@@ -43,11 +43,15 @@ struct PollingGatewayConfig {
   std::shared_ptr<SchedulingPolicy> policy = std::make_shared<RankedPolicy>("pmef", pmef());
   DurationNs poll_timeout = 8 * kMillisecond;  // > 0; the paper's poll round trip was < 1 slot
   DurationNs reliability_window = default_reliability_window;  // eq. channelrel: 0.5 s
+  // Each loop's own period T_i, the unit of its Δ̃ (index loop − 1); empty: every loop at the
+  // constructor's sample_period.
+  std::vector<DurationNs> loop_sample_periods{};
 };
 
 class PollingGateway final : public GatewayMac {
  public:
-  // loop_count 1..max_loop_id; sample_period T_s > 0 for Δ̃ (paper: 10 ms); error_models:
+  // loop_count 1..max_loop_id; sample_period T_s > 0 for Δ̃ (paper: 10 ms; each loop's own
+  // with config.loop_sample_periods); error_models:
   // empty, or one per loop (index loop − 1), each non-null when the policy's metric is mse or
   // nmse. The models must outlive the gateway. std::invalid_argument for a bad config.
   PollingGateway(PollingGatewayConfig config, std::size_t loop_count, DurationNs sample_period,
@@ -73,7 +77,7 @@ class PollingGateway final : public GatewayMac {
 
  private:
   CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
-  // Δ̃ (kept as age with the time it next ticks, age_until = t_i + age · T_s, so t_i need not
+  // Δ̃ (kept as age with the time it next ticks, age_until = t_i + age · T_i, so t_i need not
   // be kept: Δ̃ = age for now < age_until, also before t_i where Δ̃ is clamped to 1), its
   // log f and log r, with when log r goes stale: the inputs of one loop's score, in one dense
   // array that a poll reads front to back.
@@ -84,6 +88,7 @@ class PollingGateway final : public GatewayMac {
     double log_f = 0.0;          // log f(age); −infinity where f's logarithm is NaN
     double log_r = 0.0;          // log r; 0 and never stale for channel-unaware policies
     std::size_t log_f_base = 0;  // where its table starts in log_f_
+    DurationNs period = 0;       // T_i, the unit of its Δ̃
   };
   static constexpr TimeNs stale = std::numeric_limits<TimeNs>::min();
 

@@ -25,6 +25,10 @@ namespace ncsmac::mac {
 struct MacNetwork {
   std::size_t loop_count = 0;                    // N: loops 1..N, 1..max_loop_id
   DurationNs sample_period = 10 * kMillisecond;  // T_s, > 0: the unit of the gateway's Δ̃
+  // Each loop's own sampling period T_i (index loop − 1), the unit of its Δ̃, each ≥ T_s (the
+  // network's is the shortest: the beacon schedule predicts one slot per T_s); empty: every
+  // loop at T_s.
+  std::vector<DurationNs> loop_sample_periods{};
 };
 
 // Makes a fresh scheduling policy that is not in the registry (mac/policy_registry.hpp), for

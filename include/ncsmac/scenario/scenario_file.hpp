@@ -28,6 +28,17 @@ struct ScenarioFile {
   std::string name;
   std::string description;
   std::vector<LoopClass> loop_classes;  // in file order
+  // The continuous-time model of each class given as one (continuous = {A, B}, pendulum = {...},
+  // builtin = "pendulum_physical"), in file order: its loop_classes entry is the zero-order hold
+  // at sample_period_s, and a loop at another period is held at its own (run_scenario.hpp).
+  struct ContinuousForm {
+    std::string class_name;
+    Matrix A, B;
+    double sample_period_s = 0;
+  };
+  std::vector<ContinuousForm> continuous_forms;
+  // The form of class `name`, nullptr for a class given in discrete time.
+  const ContinuousForm* continuous_form(const std::string& class_name) const;
 };
 
 // Throws ConfigError. The sections of a run scenario (network, protocol, timing, medium, run;

@@ -24,9 +24,10 @@ class TomlReader {
   std::optional<double> number(const std::string& key);
   std::optional<std::int64_t> integer(const std::string& key);
   std::optional<bool> boolean(const std::string& key);
-  // An array of strings / of whole numbers (may be empty).
+  // An array of strings / of whole numbers / of numbers (may be empty).
   std::optional<std::vector<std::string>> strings(const std::string& key);
   std::optional<std::vector<std::int64_t>> integers(const std::string& key);
+  std::optional<std::vector<double>> numbers(const std::string& key);
   // A matrix: a number (1×1), an array of equally long rows [[1, 0], [0, 1]], or a table
   // { diag = [d1, d2, ...] }.
   std::optional<Matrix> matrix(const std::string& key);

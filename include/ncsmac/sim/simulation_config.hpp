@@ -33,13 +33,16 @@ struct LoopSetup {
   // This node's link to the gateway, replacing the medium's default link and the random
   // rx_power_spread_db draw; nullopt: the default.
   std::optional<medium::LinkModel> uplink;
+  // This loop's own sampling period T_i (≥ the config's sample_period, the shortest; `system`
+  // is its model at T_i); nullopt: the config's. sim/loop_timing.hpp says what follows from it.
+  std::optional<DurationNs> sample_period{};
 };
 
 // How loops' sampling instants sit relative to each other (each plant was its own process in
 // the paper's lab, so phases were unsynchronised).
 enum class PhaseMode {
-  random,   // phase_i uniform in [0, T_s), drawn per loop and repetition
-  aligned,  // every loop samples at t·T_s
+  random,   // phase_i uniform in [0, T_i), drawn per loop and repetition
+  aligned,  // every loop samples at t·T_i
 };
 
 // What the protocol factory gets to build the machines of one run.

@@ -4,13 +4,14 @@
 // instance MSE(Δ) of the paper's eq. MSEage; its deliveries succeed with probability q_i per
 // attempt.
 //
-// Relaxation: served with long-run delivery rate x_i, loop i pays at least h_i(x_i) = x_i ·
-// S̃_i(1/x_i) per slot, S̃_i the linear interpolation of the cumulative metric S_i(k) = f_i(1) +
-// … + f_i(k) (convex for a nondecreasing f_i; Jensen over the gaps between deliveries), and the
-// attempts obey Σ_i x_i / q_i ≤ 1. The bound is the Lagrange dual of that budget,
-//   max over p ≥ 0 of (1/N) (Σ_i min over x_i of [h_i(x_i) + p x_i / q_i] − p),
+// Relaxation: served with long-run delivery rate x_i per own step, loop i pays at least
+// h_i(x_i) = x_i · S̃_i(1/x_i) per own step, S̃_i the linear interpolation of the cumulative
+// metric S_i(k) = f_i(1) + … + f_i(k) (convex for a nondecreasing f_i; Jensen over the gaps
+// between deliveries), and the attempts obey Σ_i x_i / (q_i ρ_i) ≤ 1 per slot (ρ_i its period
+// in slots, 1 in the paper). The bound is the Lagrange dual of that budget,
+//   max over p ≥ 0 of (1/N) (Σ_i min over x_i of [h_i(x_i) + p x_i / (q_i ρ_i)] − p),
 // h_i piecewise affine in x_i with breaks at 1/k, so each inner minimum lies at some x_i = 1/k
-// (or at x_i = 0, or x_i = q_i when q_i < 1). Every p gives a valid bound; the value returned is
+// (or at x_i = 0, or x_i = q_i ρ_i when that is below 1). Every p gives a valid bound; the value returned is
 // the dual at the best p found, never a primal value at rounded rates.
 //
 // A table that ends at age K (f_i known for Δ = 1..K) is extended as if f_i stayed at f_i(K)
@@ -31,6 +32,10 @@ struct BoundLoop {
   std::vector<double> metric_by_age;
   // q, the probability that an attempt delivers, in (0, 1].
   double success_probability = 1.0;
+  // ρ = T_i / slot: the loop's own sampling period in slots, > 0 (1: one step per slot). Its
+  // metric table, its rate x and its share of the network mean are in its own steps; a loop
+  // served x times per own step uses x / ρ deliveries (x / (q ρ) attempts) per slot.
+  double period_in_slots = 1.0;
 };
 
 struct SchedulingBound {
@@ -48,7 +53,8 @@ struct SchedulingBound {
 // T_s / round trip for polling with shorter frames); a loop is delivered at most once per slot
 // (its age cannot fall below 1). std::invalid_argument naming the loop (1-based) and the age for
 // a table that is empty, not finite, negative or decreasing, a success probability outside
-// (0, 1], or attempts_per_slot not positive and finite.
+// (0, 1], a period_in_slots not positive and finite, or attempts_per_slot not positive and
+// finite.
 SchedulingBound scheduling_lower_bound(std::span<const BoundLoop> loops,
                                        double attempts_per_slot = 1.0);
 
