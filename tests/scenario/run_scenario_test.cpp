@@ -302,9 +302,6 @@ loops = 4
               HasSubstr("network.loop.2.gilbert_elliott.mean_bad_s: must be > 0 (seconds)"));
 }
 
-}  // namespace
-}  // namespace ncsmac
-
 // Per-loop sampling periods: [network] sample_periods_ms cycled over the loops, then
 // [network.loop.K] sample_period_ms; a class given in continuous time is held at each loop's
 // own period, a discrete one only runs at the network's.
@@ -394,3 +391,6 @@ TEST(RunScenarioPeriods, RunsInTheSimulator) {
   EXPECT_EQ(result.steps_simulated, 200);  // the 10 ms loop's
   for (const sim::LoopResult& loop : result.loops) EXPECT_GE(loop.mean_aoi, 1.0);
 }
+
+}  // namespace
+}  // namespace ncsmac

@@ -99,7 +99,9 @@ TEST(LoopPeriods, RoundRobinGivesTheClosedFormAgeInEachLoopsOwnSteps) {
   EXPECT_EQ(result.trace.front().step, 0);
   EXPECT_EQ(result.trace.back().step, 1499);
   for (const TraceRow& row : result.trace) {
-    if (row.step >= 2) EXPECT_EQ(row.age, row.step % 2 == 0 ? 1 : 2) << row.step;
+    if (row.step >= 2) {
+      EXPECT_EQ(row.age, row.step % 2 == 0 ? 1 : 2) << row.step;
+    }
   }
 }
 
