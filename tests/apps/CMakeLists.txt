@@ -18,6 +18,13 @@ add_test(NAME cli.inspect_unknown_key_names_file_and_key COMMAND ncsmac inspect 
 set_tests_properties(cli.inspect_unknown_key_names_file_and_key PROPERTIES PASS_REGULAR_EXPRESSION
   "unknown_key.toml: loop_class.easy.sgima: unknown key; allowed here: builtin, A, B, sigma")
 
+# The testbed runs every loop at the network's period and refuses per-loop periods by name.
+add_test(NAME cli.testbed_refuses_per_loop_periods
+  COMMAND ncsmac testbed ${PROJECT_SOURCE_DIR}/experiments/beyond/two_periods.toml
+          --set "network.sample_periods_ms=[10, 20]" --set protocol.name=pmef)
+set_tests_properties(cli.testbed_refuses_per_loop_periods PROPERTIES PASS_REGULAR_EXPRESSION
+  "two_periods.toml: network.sample_periods_ms: loop 2 has a sampling period of its own; the testbed runs every loop at timing.sample_period_ms")
+
 add_test(NAME cli.inspect_unstabilisable_is_a_clear_error COMMAND ncsmac inspect ${data}/unstabilisable.toml)
 set_tests_properties(cli.inspect_unstabilisable_is_a_clear_error PROPERTIES PASS_REGULAR_EXPRESSION
   "unstabilisable.toml: loop_class.stuck: .*not stabilisable")
