@@ -574,8 +574,9 @@ void Simulation::run_rounds() {
 
 // Each group (loops of one phase and period) on its own grid, phase + t · T_i for its steps
 // t = 0 .. loop_step_count − 1: the next instant is the earliest group's, of equal instants the
-// group first in sampling order (loops of one instant sample in (phase, index) order, as in
-// rounds). The stop flag is read once per network period of simulated time.
+// group first in sampling order (loops of one instant sample in (phase, period, index) order;
+// in rounds, of one period, that is (phase, index)). The stop flag is read once per network
+// period of simulated time.
 void Simulation::run_own_grids() {
   struct Grid {
     TimeNs next;
@@ -622,10 +623,13 @@ RunResult Simulation::run() {
   sampling_order_.resize(loops_.size());
   for (std::size_t i = 0; i < loops_.size(); ++i)
     sampling_order_[i] = static_cast<std::uint32_t>(i);
-  std::stable_sort(
-      sampling_order_.begin(), sampling_order_.end(),
-      [this](std::uint32_t a, std::uint32_t b) { return loops_[a].phase < loops_[b].phase; });
-  // Groups of loops of one phase and period (with one period for all: of one phase).
+  // By phase, then (with periods of their own) by period, then by index: loops of one phase and
+  // period form one group (with one period for all: of one phase).
+  std::stable_sort(sampling_order_.begin(), sampling_order_.end(),
+                   [this](std::uint32_t a, std::uint32_t b) {
+                     if (loops_[a].phase != loops_[b].phase) return loops_[a].phase < loops_[b].phase;
+                     return loop_sample_period(config_, a) < loop_sample_period(config_, b);
+                   });
   for (std::uint32_t i = 0; i < sampling_order_.size(); ++i) {
     if (i == 0 || loops_[sampling_order_[i]].phase != loops_[sampling_order_[i - 1]].phase ||
         loop_sample_period(config_, sampling_order_[i]) !=
