@@ -49,6 +49,38 @@ TEST(BoundInputs, TablesAreEachLoopsMetricAndLinkSuccess) {
   EXPECT_THROW(bound_loops(config, BoundMetric::mse, 0), std::invalid_argument);
 }
 
+// Loops at 10 and 20 ms on a 10 ms network: the 20 ms loops' periods are 2 slots, their tables
+// their own model's. On the ideal preset no simulated schedule (RR, MEF by MSE) goes below the
+// bound of the same network.
+TEST(BoundInputs, PerLoopPeriodsCountInSlotsOfTheNetworksPeriod) {
+  for (const char* protocol : {"round_robin", "mef"}) {
+    SCOPED_TRACE(protocol);
+    mac::ProtocolSpec spec = spec_of(protocol);
+    spec.metric = mac::RankingMetric::mse;
+    SimulationConfig config;
+    const double a = 1.21;  // the mid loop's A = 1.1 over two of its 10 ms steps
+    const LtiSystem slow(Matrix::Constant(1, 1, a), Matrix::Constant(1, 1, 2.1),
+                         Matrix::Constant(1, 1, 1.0), Matrix::Constant(1, 1, 100.0),
+                         Matrix::Constant(1, 1, 1.0));
+    for (int i = 0; i < 6; ++i) {
+      config.loops.push_back(testing::loop_of("mid"));
+      config.loops.push_back(LoopSetup{"slow", slow, design_lqr(slow), std::nullopt, 20 * kMillisecond});
+    }
+    config.sample_period = testing::kSlot;
+    ASSERT_TRUE(apply_preset("ideal", spec, config));
+    attach_protocol(spec, config);
+    const auto loops = bound_loops(config, BoundMetric::mse, 400);
+    EXPECT_EQ(loops[0].period_in_slots, 1.0);
+    EXPECT_EQ(loops[1].period_in_slots, 2.0);
+    EXPECT_DOUBLE_EQ(loops[1].metric_by_age[1], 1.0 + a * a);  // MSE(2) of the 20 ms model
+    const double bound = theory::scheduling_lower_bound(loops).value;
+    const RunResult result = simulate(config, 0);
+    std::printf("%s, 10 and 20 ms: simulated MSE %.4f, bound %.4f\n", protocol,
+                result.network.mean_mse, bound);
+    EXPECT_GE(result.network.mean_mse, bound);
+  }
+}
+
 // A scalar loop x+ = a x + b u + w, w ~ N(0, s), stage cost q x² + r u², against the closed
 // form: the DARE p = q + a²p − (abp)²/(r + b²p) is the quadratic b²p² + (r − a²r − qb²)p − qr = 0
 // (its positive root), L = abp/(r + b²p), M = L²(r + b²p), C(Δ) = M s Σ_{d<Δ} a^{2d} and the LQG
