@@ -74,10 +74,16 @@ TEST(BoundInputs, PerLoopPeriodsCountInSlotsOfTheNetworksPeriod) {
     EXPECT_EQ(loops[1].period_in_slots, 2.0);
     EXPECT_DOUBLE_EQ(loops[1].metric_by_age[1], 1.0 + a * a);  // MSE(2) of the 20 ms model
     const double bound = theory::scheduling_lower_bound(loops).value;
+    // The bound is on the long-run mean; a window's mean of a periodic schedule differs from
+    // it by an edge term of order (schedule period / window). MEF by MSE here meets the bound:
+    // 8e-5 below it on the paper's window of 2000 steps, 4.5e-6 above it on 50 times that
+    // window, where the edge term is about 2e-6; hence the tolerance of 1e-5.
+    config.step_count = 101'000;
+    config.window = EvaluationWindow{1001, 101'000 - 1};
     const RunResult result = simulate(config, 0);
-    std::printf("%s, 10 and 20 ms: simulated MSE %.4f, bound %.4f\n", protocol,
+    std::printf("%s, 10 and 20 ms: simulated MSE %.7f, bound %.7f\n", protocol,
                 result.network.mean_mse, bound);
-    EXPECT_GE(result.network.mean_mse, bound);
+    EXPECT_GE(result.network.mean_mse, bound * (1 - 1e-5));
   }
 }
 
