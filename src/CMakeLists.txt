@@ -78,7 +78,7 @@ ncsmac_add_layer(mac
           ranking_policy.cpp round_robin_policy.cpp scored_policy.cpp slot_clock.cpp
           slot_start_timer.cpp
           slotted_aloha_node.cpp time_contract.cpp update_buffer.cpp whittle_index_policy.cpp
-          wire_format.cpp
+          wire_format.cpp bound_rate_policy.cpp
   LINKS ncsmac_control ncsmac_theory)
 
 ncsmac_add_layer(medium SOURCES medium.cpp LINKS ncsmac_core)

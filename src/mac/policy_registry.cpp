@@ -3,6 +3,7 @@
 #include <array>
 #include <stdexcept>
 
+#include "ncsmac/mac/bound_rate_policy.hpp"
 #include "ncsmac/mac/max_weight_policy.hpp"
 #include "ncsmac/mac/ranked_policy.hpp"
 #include "ncsmac/mac/round_robin_policy.hpp"
@@ -13,7 +14,7 @@ namespace {
 
 using Made = std::unique_ptr<SchedulingPolicy>;
 
-constexpr std::array<PolicyInfo, 7> kPolicies = {{
+constexpr std::array<PolicyInfo, 8> kPolicies = {{
     {"round_robin", false, "the loops in id order, one per grant, continuing (eq. roundrobin)",
      [](RankingMetric) -> Made { return std::make_unique<RoundRobinPolicy>(); }},
     {"max_age", false, "the largest estimated AoI, channel-unaware",
@@ -40,6 +41,10 @@ constexpr std::array<PolicyInfo, 7> kPolicies = {{
      "the largest r^ch times the drop of (AoI times metric) a delivery brings, "
      "r (h+1) f(h+1) - r f(1) (Kadota et al. 2018's max-weight for f = AoI)",
      [](RankingMetric metric) -> Made { return std::make_unique<MaxWeightPolicy>(metric); }},
+    {"bound_rate", true,
+     "the largest rate times estimated AoI, each loop's rate the lower bound's relaxed "
+     "delivery rate for the metric (docs/bound.md)",
+     [](RankingMetric metric) -> Made { return std::make_unique<BoundRatePolicy>(metric); }},
 }};
 
 }  // namespace

@@ -13,9 +13,10 @@ namespace {
 class LoopTerm {
  public:
   LoopTerm(const BoundLoop& loop, std::size_t index, double attempts_per_slot)
-      : q_(loop.success_probability) {
+      : q_(loop.success_probability), copies_(static_cast<double>(loop.copies)) {
     const std::string name = "scheduling_lower_bound: loop " + std::to_string(index + 1);
     if (loop.metric_by_age.empty()) throw std::invalid_argument(name + ": empty metric table");
+    if (loop.copies == 0) throw std::invalid_argument(name + ": copies must be >= 1, got 0");
     if (!(q_ > 0.0 && q_ <= 1.0)) {
       throw std::invalid_argument(name + ": success probability must be in (0, 1], got " +
                                   std::to_string(q_));
@@ -85,6 +86,7 @@ class LoopTerm {
   }
 
   double success_probability() const { return q_; }
+  double copies() const { return copies_; }
 
  private:
   double metric(std::size_t age) const { return metric_[age - 1]; }
@@ -93,6 +95,7 @@ class LoopTerm {
   }
 
   double q_;
+  double copies_;
   double rate_limit_ = 1.0;
   std::vector<double> cumulative_;  // S(0) = 0, S(1), …, S(K)
   std::vector<double> metric_;      // f(1), …, f(K)
@@ -110,8 +113,8 @@ DualPoint dual_at(const std::vector<LoopTerm>& terms, double price, double attem
   point.rates.reserve(terms.size());
   for (const LoopTerm& term : terms) {
     const LoopTerm::Choice choice = term.minimum(price);
-    point.value += choice.cost;
-    point.slope += choice.rate / term.success_probability();
+    point.value += term.copies() * choice.cost;
+    point.slope += term.copies() * choice.rate / term.success_probability();
     point.rates.push_back(choice.rate);
   }
   return point;
@@ -130,7 +133,8 @@ SchedulingBound scheduling_lower_bound(std::span<const BoundLoop> loops,
   terms.reserve(loops.size());
   for (std::size_t i = 0; i < loops.size(); ++i) terms.emplace_back(loops[i], i, attempts_per_slot);
   const double c = attempts_per_slot;
-  const auto n = static_cast<double>(loops.size());
+  double n = 0.0;
+  for (const LoopTerm& term : terms) n += term.copies();
 
   SchedulingBound bound;
   DualPoint low = dual_at(terms, 0.0, c);
@@ -171,7 +175,8 @@ SchedulingBound scheduling_lower_bound(std::span<const BoundLoop> loops,
   bound.attempts_per_slot = 0.0;
   for (std::size_t i = 0; i < terms.size(); ++i) {
     bound.delivery_rates[i] = theta * low.rates[i] + (1.0 - theta) * high.rates[i];
-    bound.attempts_per_slot += bound.delivery_rates[i] / terms[i].success_probability();
+    bound.attempts_per_slot +=
+        terms[i].copies() * bound.delivery_rates[i] / terms[i].success_probability();
   }
   return bound;
 }

@@ -3,6 +3,7 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac." LINKS ncsmac_mac
   SOURCES
   adra_node_test.cpp
   aloha_node_test.cpp
+  bound_rate_policy_test.cpp
   beacon_schedule_gateway_test.cpp
   beacon_schedule_node_test.cpp
   channel_reliability_test.cpp

@@ -20,7 +20,7 @@ TEST(PolicyRegistry, NamesAreUniqueAndFindable) {
     EXPECT_EQ(find_policy(policy.name), &policy);
     EXPECT_FALSE(policy.description.empty());
   }
-  EXPECT_EQ(registered_policy_names(), "round_robin, max_age, mef, wifresh, pmef, whittle, max_weight");
+  EXPECT_EQ(registered_policy_names(), "round_robin, max_age, mef, wifresh, pmef, whittle, max_weight, bound_rate");
   EXPECT_EQ(find_policy("lottery"), nullptr);
   EXPECT_THROW((void)make_policy("lottery"), std::invalid_argument);
 }

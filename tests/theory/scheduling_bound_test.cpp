@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace ncsmac::theory {
@@ -238,6 +239,69 @@ TEST(SchedulingBound, ScalesToManyLoops) {
   const SchedulingBound bound = scheduling_lower_bound(loops);
   EXPECT_TRUE(std::isfinite(bound.value));
   EXPECT_NEAR(bound.attempts_per_slot, 1.0, 0.01);
+}
+
+// h(x) = x S̃(1/x) of docs/bound.md step 1, S̃ the linear interpolation of S(k) = f(1) + … +
+// f(k), the table extended at its last value; h(0) is the table's last value.
+double relaxed_cost(const BoundLoop& l, double rate) {
+  if (rate == 0.0) return l.metric_by_age.back();
+  const double gap = 1.0 / rate;
+  const auto whole = static_cast<std::size_t>(std::floor(gap + 1e-12));
+  double cumulative = 0.0;
+  for (std::size_t age = 1; age <= whole; ++age) cumulative += metric(l, age);
+  return rate * (cumulative + std::max(0.0, gap - static_cast<double>(whole)) * metric(l, whole + 1));
+}
+
+// The rates solve the relaxation: they fill the budget, respect each loop's limit, and their
+// relaxed cost (1/N) Σ h_i(x_i) equals the dual value (strong duality), which is what the
+// bound-rate policy (mac/bound_rate_policy.hpp) relies on. Checked on reliable and lossy
+// networks where the price falls between two whole gaps of some loop, so the rates are mixed.
+TEST(SchedulingBound, RatesAttainTheBoundInTheRelaxation) {
+  const std::vector<std::vector<BoundLoop>> networks = {
+      {loop(1.0, 400), loop(1.1, 400), loop(1.2, 400), loop(1.0, 400), loop(1.1, 400)},
+      {loop(0.9, 400), loop(1.1, 400), loop(1.3, 400)},
+      {loop(0.9, 400, 0.6), loop(1.2, 400, 0.9), loop(1.1, 400, 0.75)},
+  };
+  for (const auto& loops : networks) {
+    const SchedulingBound bound = scheduling_lower_bound(loops);
+    double attempts = 0.0;
+    double cost = 0.0;
+    for (std::size_t i = 0; i < loops.size(); ++i) {
+      const double x = bound.delivery_rates[i];
+      EXPECT_GE(x, 0.0);
+      EXPECT_LE(x, std::min(1.0, loops[i].success_probability) + 1e-12);
+      attempts += x / loops[i].success_probability;
+      cost += relaxed_cost(loops[i], x);
+    }
+    cost /= static_cast<double>(loops.size());
+    EXPECT_NEAR(attempts, 1.0, 1e-9);
+    EXPECT_NEAR(bound.attempts_per_slot, attempts, 1e-12);
+    // The bisection stops within 1e-15 of the price; the value is then exact to ~1e-12.
+    EXPECT_NEAR(cost / bound.value, 1.0, 1e-9) << loops.size();
+  }
+}
+
+// An entry with copies = k is k identical loops: the same value, and the rate each of the k
+// loops gets.
+TEST(SchedulingBound, CopiesStandForIdenticalLoops) {
+  std::vector<BoundLoop> expanded;
+  std::vector<BoundLoop> grouped;
+  for (const auto& [a, k] : {std::pair{1.0, 5u}, std::pair{1.1, 5u}, std::pair{1.2, 5u}}) {
+    for (std::size_t j = 0; j < k; ++j) expanded.push_back(loop(a, 600, 0.8));
+    grouped.push_back(loop(a, 600, 0.8));
+    grouped.back().copies = k;
+  }
+  const SchedulingBound full = scheduling_lower_bound(expanded);
+  const SchedulingBound compact = scheduling_lower_bound(grouped);
+  EXPECT_NEAR(compact.value / full.value, 1.0, 1e-12);
+  EXPECT_NEAR(compact.attempts_per_slot, full.attempts_per_slot, 1e-12);
+  ASSERT_EQ(compact.delivery_rates.size(), 3u);
+  for (std::size_t g = 0; g < 3; ++g) {
+    EXPECT_NEAR(compact.delivery_rates[g], full.delivery_rates[5 * g], 1e-12) << g;
+  }
+  BoundLoop none = loop(1.0, 3);
+  none.copies = 0;
+  EXPECT_THROW(scheduling_lower_bound(std::vector<BoundLoop>{none}), std::invalid_argument);
 }
 
 TEST(SchedulingBound, RejectsBadTables) {

@@ -31,14 +31,21 @@ struct BoundLoop {
   std::vector<double> metric_by_age;
   // q, the probability that an attempt delivers, in (0, 1].
   double success_probability = 1.0;
+  // How many identical loops this entry stands for (≥ 1): they count `copies` times in the
+  // mean and in the budget and share one rate, so a network of a few loop classes needs one
+  // table per class (mac/bound_rate_policy.hpp).
+  std::size_t copies = 1;
 };
 
 struct SchedulingBound {
   double value = 0.0;       // the lower bound on the mean over loops of the per-slot metric
   double price = 0.0;       // the multiplier p of the attempt budget where it was attained
-  // At that price, each loop's minimising delivery rate x_i (0: never served) and the
-  // attempts Σ x_i / q_i they ask for (about 1 at the optimum; the rates are the relaxation's,
-  // shown to explain the bound, not a schedule).
+  // Each loop's delivery rate x_i (0: never served; one per entry of `loops`) and the attempts
+  // Σ x_i / q_i they ask for. They solve the relaxation (its primal): the minimising rates at
+  // the two ends of the price interval, mixed so that the attempts fill the budget when it
+  // binds, so (1/N) Σ_i h_i(x_i) equals `value` (strong duality; tests/theory checks it). A
+  // schedule that serves loop i at gaps alternating between ⌊1/x_i⌋ and ⌈1/x_i⌉ would pay
+  // exactly the bound, if the gaps of all loops fitted together (mac/bound_rate_policy.hpp).
   std::vector<double> delivery_rates;
   double attempts_per_slot = 0.0;
 };
@@ -48,7 +55,7 @@ struct SchedulingBound {
 // T_s / round trip for polling with shorter frames); a loop is delivered at most once per slot
 // (its age cannot fall below 1). std::invalid_argument naming the loop (1-based) and the age for
 // a table that is empty, not finite, negative or decreasing, a success probability outside
-// (0, 1], or attempts_per_slot not positive and finite.
+// (0, 1], copies of 0, or attempts_per_slot not positive and finite.
 SchedulingBound scheduling_lower_bound(std::span<const BoundLoop> loops,
                                        double attempts_per_slot = 1.0);
 
