@@ -43,7 +43,7 @@ def main(out: str) -> int:
     except (OSError, ValueError, KeyError) as error:
         problems.append(f"{bound_path}: {error}")
     figures = [f"{name}_lqg_cost" for name, _ in CHANNEL_SCENARIOS]
-    figures += ["unequal_channels_share", "scaling_mse_ratio"]
+    figures += ["unequal_channels_share", "scaling_mse_ratio", "bound_ideal_mse_ratio"]
     for figure in figures:
         for extension in ("png", "svg"):
             path = os.path.join(out, "figures", f"{figure}.{extension}")
@@ -59,8 +59,11 @@ def main(out: str) -> int:
     for figure in figures:
         if f"figures/{figure}.png" not in report:
             problems.append(f"report does not show {figure}")
-    if "| Whittle (polling, nmse) |" not in report.split("## Distance to the lower bound")[-1]:
-        problems.append("report has no ratio to the bound for the Whittle policy")
+    for name, row in (("scaling", "| Whittle (polling, nmse) |"),
+                      ("bound_ideal", "| bound-rate (polling, mse) |")):
+        section = report.split(f"## Distance to the lower bound against N ({name})")
+        if len(section) < 2 or row not in section[1].split("\n## ")[0]:
+            problems.append(f"report has no ratio to the bound for {row} in {name}")
     for problem in problems:
         print(problem)
     print("beyond: ok" if not problems else f"beyond: {len(problems)} problems")

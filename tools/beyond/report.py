@@ -45,9 +45,13 @@ CHANNEL_SCENARIOS = [
 ]
 MECHANISM = {"mef": "beacon", "pmef": "polling", "round_robin": "beacon", "wifresh": "polling"}
 POLICY_LABEL = {"round_robin": "RR", "max_age": "max-age", "mef": "MEF", "wifresh": "WiFresh",
-                "pmef": "pMEF", "whittle": "Whittle", "max_weight": "max-weight"}
+                "pmef": "pMEF", "whittle": "Whittle", "max_weight": "max-weight",
+                "bound_rate": "bound-rate"}
 METRIC_BLIND = {"round_robin", "wifresh", "max_age"}  # policies that ignore protocol.metric
-NEW_POLICIES = {"whittle", "max_weight"}
+NEW_POLICIES = {"whittle", "max_weight", "bound_rate"}
+# Scenarios whose report section is each policy's ratio to the bound against N, from
+# DIR/<name>_bound.json (`ncsmac bound experiments/beyond/<name>.toml --json`).
+BOUND_SCENARIOS = ["scaling", "bound_ideal"]
 GOAL_REDUCTION = 0.10
 
 
@@ -195,8 +199,8 @@ def share_section(store: Store, figures: str) -> list[str]:
     return lines + table + ["", f"![share per loop](figures/{figure}.png)", ""]
 
 
-def scaling_section(store: Store, bound_file: str, figures: str) -> list[str]:
-    lines = ["## Distance to the lower bound against N (scaling)", ""]
+def scaling_section(store: Store, bound_file: str, figures: str, name: str = "scaling") -> list[str]:
+    lines = [f"## Distance to the lower bound against N ({name})", ""]
     if not os.path.isfile(bound_file):
         return lines + [f"{bound_file} is missing (ncsmac bound --json); skipped.", ""]
     with open(bound_file, encoding="utf-8") as f:
@@ -243,7 +247,7 @@ def scaling_section(store: Store, bound_file: str, figures: str) -> list[str]:
         ax.set_ylabel(f"mean {metric} / lower bound")
         ax.axhline(1.0, color="black", linewidth=0.8)
         ax.legend(fontsize=7)
-        figure = save(fig, figures, f"scaling_{metric}_ratio")
+        figure = save(fig, figures, f"{name}_{metric}_ratio")
         lines += table + ["", f"![ratio to the bound, {metric}](figures/{figure}.png)", ""]
     lines += lqg_against_pmef(store, curves, sorted(by_loops))
     return lines
@@ -295,12 +299,13 @@ def main() -> int:
         if name == "unequal_channels":
             lines += share_section(store, figures)
         store.close()
-    store = Store.find(args.results, "scaling")
-    if store is None:
-        lines += ["## scaling", "", "scaling.sqlite is missing; skipped.", ""]
-    else:
-        lines += scaling_section(store, os.path.join(args.results, "scaling_bound.json"),
-                                 figures)
+    for name in BOUND_SCENARIOS:
+        store = Store.find(args.results, name)
+        if store is None:
+            lines += [f"## {name}", "", f"{name}.sqlite is missing; skipped.", ""]
+            continue
+        lines += scaling_section(store, os.path.join(args.results, f"{name}_bound.json"),
+                                 figures, name)
         store.close()
     text = "\n".join(lines) + "\n"
 
