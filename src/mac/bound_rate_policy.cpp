@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "ncsmac/theory/scheduling_bound.hpp"
 
@@ -26,11 +28,12 @@ double metric_at(RankingMetric metric, const LoopView& view, Step age) {
     case RankingMetric::control_cost:
       break;
   }
-  // The same errors as the rankings for a missing model or a model without M.
   if (view.error_model == nullptr) {
-    (void)RankingPolicy{metric, false}.log_metric(view);  // throws: no error model
+    throw std::invalid_argument("bound_rate policy: loop " + std::to_string(view.loop) +
+                                " has no error model; the metric " + name(metric) +
+                                " needs one");
   }
-  const ErrorModel& model = *view.error_model;
+  const ErrorModel& model = *view.error_model;  // control_cost: std::logic_error without M
   if (metric == RankingMetric::mse) return model.mse(age);
   if (metric == RankingMetric::nmse) return model.nmse(age);
   return model.control_cost(age);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "ncsmac/mac/frame_schedule.hpp"
@@ -175,8 +176,14 @@ TEST(BoundRatePolicy, TiesNeedsAndErrors) {
   EXPECT_FALSE(BoundRatePolicy(RankingMetric::age).needs_error_models());
   EXPECT_EQ(policy.name(), "bound_rate");
   BoundRatePolicy by_mse(RankingMetric::mse);
-  EXPECT_THROW((void)by_mse.select(0, 0, views_of({nullptr, nullptr}, {1, 2})),
-               std::invalid_argument);
+  try {
+    (void)by_mse.select(0, 0, views_of({nullptr, nullptr}, {1, 2}));
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("loop 1 has no error model; the metric mse"),
+              std::string::npos)
+        << error.what();
+  }
   // The AoI metric needs no model: two loops alternate.
   BoundRatePolicy by_age(RankingMetric::age);
   EXPECT_EQ(greedy_schedule(views_of({nullptr, nullptr}, {1, 2}), 4, by_age),
