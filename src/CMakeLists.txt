@@ -84,7 +84,7 @@ ncsmac_add_layer(mac
 ncsmac_add_layer(medium SOURCES medium.cpp LINKS ncsmac_core)
 
 ncsmac_add_layer(sim
-  SOURCES attach_protocol.cpp bound_inputs.cpp confidence_interval.cpp event_queue.cpp presets.cpp
+  SOURCES attach_protocol.cpp batched_ideal_engine.cpp bound_inputs.cpp confidence_interval.cpp event_queue.cpp presets.cpp
           simulator.cpp
   LINKS ncsmac_mac ncsmac_medium)
 

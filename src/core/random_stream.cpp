@@ -29,6 +29,11 @@ RandomStream::RandomStream(std::uint64_t seed, StreamPurpose purpose, std::uint6
                            std::uint64_t repetition)
     : engine_(make_engine(seed, purpose, index, repetition)) {}
 
+double RandomStream::normal_again() {
+  engine_.step_back();
+  return boost::random::normal_distribution<double>(0.0, 1.0)(engine_);
+}
+
 std::uint64_t RandomStream::below(std::uint64_t n) {
   // Lemire, "Fast random integer generation in an interval", ACM TOMACS 2019.
   using u128 = pcg_extras::pcg128_t;

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "ncsmac/sim/batched_ideal_engine.hpp"
+
 namespace ncsmac::sim {
 
 std::shared_ptr<const mac::ProtocolFactory> attach_protocol(const mac::ProtocolSpec& spec,
@@ -14,14 +16,11 @@ std::shared_ptr<const mac::ProtocolFactory> attach_protocol(const mac::ProtocolS
                                                             SimulationConfig& config,
                                                             mac::PolicyMaker custom_policy) {
   if (config.loops.empty()) throw std::invalid_argument("attach_protocol: no loops");
+  const bool custom = static_cast<bool>(custom_policy);
   auto factory = std::make_shared<const mac::ProtocolFactory>(
       spec, mac::MacNetwork{config.loops.size(), config.sample_period}, std::move(custom_policy));
-  config.make_node = [factory](mac::LoopId loop, RandomStream random) {
-    return factory->make_node(loop, random);
-  };
-  config.make_gateway = [factory](const GatewayContext& context, RandomStream) {
-    return factory->make_gateway(context.error_models);
-  };
+  config.make_node = ProtocolNodeMaker{factory};
+  config.make_gateway = ProtocolGatewayMaker{factory, custom, std::make_shared<IdealScheduleCache>()};
   return factory;
 }
 

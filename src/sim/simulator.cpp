@@ -12,6 +12,7 @@
 #include "ncsmac/control/control_loop.hpp"
 #include "ncsmac/control/scalar_loop_batch.hpp"
 #include "ncsmac/mac/wire_format.hpp"
+#include "ncsmac/sim/batched_ideal_engine.hpp"
 #include "ncsmac/sim/event_queue.hpp"
 
 namespace ncsmac::sim {
@@ -100,7 +101,7 @@ struct SamplingGroup {
 class Simulation {
  public:
   Simulation(const SimulationConfig& config, std::uint64_t repetition,
-             const std::atomic<bool>& stop);
+             const std::atomic<bool>& stop, DeliveryLog* log);
   RunResult run();
 
  private:
@@ -189,15 +190,17 @@ class Simulation {
   Step sampling_round_ = 0;
   // Last, so that the members the event loop touches keep their places.
   const std::atomic<bool>& stop_;
+  DeliveryLog* delivery_log_;  // null unless recording for the batched ideal engine
 };
 
 Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
-                       const std::atomic<bool>& stop)
+                       const std::atomic<bool>& stop, DeliveryLog* log)
     : config_(config),
       repetition_(repetition),
       divergence_limit_(std::min(config.divergence_threshold, std::numeric_limits<double>::max())),
       medium_(config.medium, config.loops.size() + 1, config.seed, repetition),
-      stop_(stop) {
+      stop_(stop),
+      delivery_log_(log) {
   if (config.loops.empty()) throw std::invalid_argument("simulation: no loops");
   if (config.loops.size() > mac::max_loop_id) throw std::invalid_argument("simulation: too many loops");
   if (config.sample_period <= 0) throw std::invalid_argument("simulation: sample period must be > 0");
@@ -314,6 +317,9 @@ void Simulation::deliver_to_controller(const mac::Data& update) {
   LoopRuntime& loop = loops_[update.loop_id - 1];
   if (!loop.general) {
     if (update.state.size() != 1) return;  // malformed: not this loop's
+    if (delivery_log_ != nullptr) {
+      delivery_log_->deliveries.push_back({sampling_round_, update.loop_id - 1U, update.generation_step});
+    }
     scalar_loops_.offer_update(loop.scalar, update.generation_step, update.state[0]);
     return;
   }
@@ -525,6 +531,7 @@ RunResult Simulation::run() {
     }
     ++sampling_groups_.back().end;
   }
+  if (delivery_log_ != nullptr) delivery_log_->one_sampling_instant = sampling_groups_.size() == 1;
   // Rounds left: every loop samples once per round.
   Step rounds_left = config_.step_count;
   const DurationNs period = config_.sample_period;
@@ -599,7 +606,13 @@ RunResult Simulation::run() {
 
 RunResult simulate(const SimulationConfig& config, std::uint64_t repetition,
                    const std::atomic<bool>& stop) {
-  return Simulation(config, repetition, stop).run();
+  if (std::optional<RunResult> batched = simulate_batched_ideal(config, repetition, stop)) return *std::move(batched);
+  return Simulation(config, repetition, stop, nullptr).run();
+}
+
+RunResult simulate_events(const SimulationConfig& config, std::uint64_t repetition,
+                          const std::atomic<bool>& stop, DeliveryLog* log) {
+  return Simulation(config, repetition, stop, log).run();
 }
 
 }  // namespace ncsmac::sim

@@ -1,6 +1,7 @@
 # tests/sim
 ncsmac_add_test_program(sim_tests TEST_PREFIX "sim." LINKS ncsmac_experiment
   SOURCES
+  batched_ideal_engine_test.cpp
   bound_inputs_test.cpp
   confidence_interval_test.cpp
   event_queue_test.cpp

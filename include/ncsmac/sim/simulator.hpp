@@ -14,6 +14,7 @@
 #include <atomic>
 #include <stdexcept>
 
+#include "ncsmac/sim/delivery_log.hpp"
 #include "ncsmac/sim/run_result.hpp"
 #include "ncsmac/sim/simulation_config.hpp"
 
@@ -31,7 +32,15 @@ inline const std::atomic<bool> kNeverStop{false};
 
 // The run reads `stop` once per sampling period of simulated time (at the end of each round of
 // the loops' sampling instants) and throws SimulationStopped once it is true.
+// Where the batched ideal engine applies (sim/batched_ideal_engine.hpp: the ideal preset with a
+// scheduled protocol, among others) it runs the repetition, with the same result bit for bit;
+// elsewhere the event engine does.
 RunResult simulate(const SimulationConfig& config, std::uint64_t repetition,
                    const std::atomic<bool>& stop = kNeverStop);
+
+// The event engine alone, whatever the configuration; with `log`, it records there what the
+// batched ideal engine replays (sim/delivery_log.hpp).
+RunResult simulate_events(const SimulationConfig& config, std::uint64_t repetition,
+                          const std::atomic<bool>& stop = kNeverStop, DeliveryLog* log = nullptr);
 
 }  // namespace ncsmac::sim
