@@ -10,7 +10,12 @@
 //                                   (3000 steps); N = 1000: 3 s (300 steps).
 //   BM_Ideal/<protocol>/15          15 scalar loops, 30 s, the ideal preset: every loop samples
 //                                   at t·T_s (one batched sampling instant per period) on a
-//                                   lossless medium; bench/compare_numpy's simulator figure.
+//                                   lossless medium; the event engine (simulate_events).
+//   BM_IdealBatched/<protocol>/15   the same scenarios of the scheduled protocols through
+//                                   simulate(), one repetition after another (0, 1, 2, ...):
+//                                   the batched ideal engine, whose first repetition records the
+//                                   schedule (sim/batched_ideal_engine.hpp). bench/compare_numpy
+//                                   measures both.
 //   BM_Scaling/<protocol>/<N>       3 s simulated, N = 15, 100, 1000, scalar loops, for one
 //                                   scheduled (round_robin) and one polling (pmef) protocol;
 //                                   the complexity fit reports the cost per run (= per 3
@@ -29,14 +34,21 @@
 namespace ncsmac::sim {
 namespace {
 
-void run_simulations(benchmark::State& state, const SimulationConfig& config) {
+// How an iteration runs: simulate(config, 0) each time, the event engine alone, or simulate()
+// for repetitions 0, 1, 2, ... (the batched ideal engine's case: many repetitions).
+enum class Runs { simulate, events, repetitions };
+
+void run_simulations(benchmark::State& state, const SimulationConfig& config,
+                     Runs how = Runs::simulate) {
   const auto n = static_cast<std::int64_t>(config.loops.size());
   std::int64_t loop_steps = 0;
   std::int64_t runs = 0;
   std::int64_t diverged = 0;
   double mean_aoi = 0;
   for (auto _ : state) {
-    RunResult result = simulate(config, 0);
+    RunResult result = how == Runs::events        ? simulate_events(config, 0)
+                       : how == Runs::repetitions ? simulate(config, static_cast<std::uint64_t>(runs))
+                                                  : simulate(config, 0);
     const Step counted = result.diverged ? result.steps_simulated - 1 : result.steps_simulated;
     loop_steps += counted * n;
     diverged += result.diverged ? 1 : 0;
@@ -76,8 +88,18 @@ void register_all() {
   for (const mac::ProtocolInfo& protocol : mac::registered_protocols()) {
     const std::string name(protocol.name);
     const SimulationConfig config = make_config(name, false, 15, bench_steps(15), "ideal");
-    benchmark::RegisterBenchmark(("BM_Ideal/" + name + "/15").c_str(),
-                                 [config](benchmark::State& state) { run_simulations(state, config); })
+    benchmark::RegisterBenchmark(
+        ("BM_Ideal/" + name + "/15").c_str(),
+        [config](benchmark::State& state) { run_simulations(state, config, Runs::events); })
+        ->Unit(benchmark::kMillisecond);
+  }
+  for (const mac::ProtocolInfo& protocol : mac::registered_protocols()) {
+    if (!mac::is_scheduled(protocol.mechanism)) continue;
+    const std::string name(protocol.name);
+    const SimulationConfig config = make_config(name, false, 15, bench_steps(15), "ideal");
+    benchmark::RegisterBenchmark(
+        ("BM_IdealBatched/" + name + "/15").c_str(),
+        [config](benchmark::State& state) { run_simulations(state, config, Runs::repetitions); })
         ->Unit(benchmark::kMillisecond);
   }
   for (const char* protocol : {"round_robin", "pmef"}) {

@@ -76,6 +76,8 @@ bool step_loops(KernelLoop* loops, std::size_t n, double* states, double* inputs
   bool large = false;
   for (std::size_t k = 0; k < n; ++k) {
     KernelLoop& loop = loops[k];
+    // The draw first: its rare out-of-line path then finds no other value to save around it.
+    const double z = loop.noise.normal();
     const double x = loop.x;
     const double estimate = loop.estimate;
     const double u = 0.0 + loop.minus_l * estimate;
@@ -86,7 +88,7 @@ bool step_loops(KernelLoop* loops, std::size_t n, double* states, double* inputs
     }
     states[k] = x;
     inputs[k] = u;
-    const double w = 0.0 + loop.f * loop.noise.normal();
+    const double w = 0.0 + loop.f * z;
     const double x_next = ((0.0 + loop.a * x) + loop.b * u) + w;
     loop.x = x_next;
     loop.estimate = (0.0 + loop.a * estimate) + loop.b * u;
