@@ -59,41 +59,56 @@ ScheduleKey key_of(const SimulationConfig& config) {
   return key;
 }
 
-// One loop's working set in the kernel: the state x[t] and the estimate x̂[t] of the coming
-// step, the two noise-dependent KPI sums, the constants and the plant-noise stream.
-struct KernelLoop {
-  double x = 0, estimate = 0, error_sum = 0, lqg_sum = 0;
-  double a = 0, b = 0, f = 0, minus_l = 0, q = 0, r = 0;
-  RandomStream noise;
+// The loops' working set in the kernel, one array per field (loop k at index k): the state
+// x[t] and the estimate x̂[t] of the coming step, the two noise-dependent KPI sums, the
+// constants, the step's normal draws and the plant-noise streams.
+struct KernelLoops {
+  std::vector<double> x, estimate, error_sum, lqg_sum, a, b, f, minus_l, q, r, draws;
+  std::vector<RandomStream> noise;
 };
 
 // Step t of every loop, ScalarLoopBatch::control's operations in its order (the MSE/nMSE and
-// AoI sums left out: the schedule fixes them). Records x[t] and u[t] in the history row, leaves
-// x[t+1] and x̂[t+1] (the estimate's usual step; a delivery before t + 1 replaces it) in the
-// loop. True when some |x[t+1]|² is not at most `limit` (NaN included).
+// AoI sums left out: the schedule fixes them). Records x[t] and u[t] in the history rows,
+// leaves x[t+1] and x̂[t+1] (the estimate's usual step; a delivery before t + 1 replaces it) in
+// the arrays. The normal draws come first, one loop after another (each from its own stream);
+// the arithmetic then runs over arrays in the same order per loop as ScalarLoopBatch's, which
+// the compiler does two loops at a time (SSE2: each lane the same IEEE operation). True when
+// some |x[t+1]|² is not at most `limit` (NaN included).
 template <bool kInWindow>
-bool step_loops(KernelLoop* loops, std::size_t n, double* states, double* inputs, double limit) {
-  bool large = false;
+bool step_loops(KernelLoops& loops, double* states, double* inputs, double limit) {
+  const std::size_t n = loops.x.size();
+  RandomStream* noise = loops.noise.data();
+  double* draws = loops.draws.data();
+  for (std::size_t k = 0; k < n; ++k) draws[k] = noise[k].normal();
+  double* __restrict xs = loops.x.data();
+  double* __restrict estimates = loops.estimate.data();
+  double* __restrict error_sums = loops.error_sum.data();
+  double* __restrict lqg_sums = loops.lqg_sum.data();
+  const double* __restrict a = loops.a.data();
+  const double* __restrict b = loops.b.data();
+  const double* __restrict f = loops.f.data();
+  const double* __restrict minus_l = loops.minus_l.data();
+  const double* __restrict q = loops.q.data();
+  const double* __restrict r = loops.r.data();
+  double* __restrict state_row = states;
+  double* __restrict input_row = inputs;
   for (std::size_t k = 0; k < n; ++k) {
-    KernelLoop& loop = loops[k];
-    // The draw first: its rare out-of-line path then finds no other value to save around it.
-    const double z = loop.noise.normal();
-    const double x = loop.x;
-    const double estimate = loop.estimate;
-    const double u = 0.0 + loop.minus_l * estimate;
+    const double x = xs[k];
+    const double estimate = estimates[k];
+    const double u = 0.0 + minus_l[k] * estimate;
     if constexpr (kInWindow) {
       const double error = x - estimate;
-      loop.error_sum += error * error;
-      loop.lqg_sum += (0.0 + (0.0 + loop.q * x) * x) + (0.0 + (0.0 + loop.r * u) * u);
+      error_sums[k] += error * error;
+      lqg_sums[k] += (0.0 + (0.0 + q[k] * x) * x) + (0.0 + (0.0 + r[k] * u) * u);
     }
-    states[k] = x;
-    inputs[k] = u;
-    const double w = 0.0 + loop.f * z;
-    const double x_next = ((0.0 + loop.a * x) + loop.b * u) + w;
-    loop.x = x_next;
-    loop.estimate = (0.0 + loop.a * estimate) + loop.b * u;
-    large |= !(x_next * x_next <= limit);
+    state_row[k] = x;
+    input_row[k] = u;
+    const double w = 0.0 + f[k] * draws[k];
+    xs[k] = ((0.0 + a[k] * x) + b[k] * u) + w;
+    estimates[k] = (0.0 + a[k] * estimate) + b[k] * u;
   }
+  bool large = false;
+  for (std::size_t k = 0; k < n; ++k) large |= !(xs[k] * xs[k] <= limit);
   return large;
 }
 
@@ -170,15 +185,20 @@ std::optional<RunResult> run_ideal_schedule(const IdealSchedule& schedule,
                                             std::uint64_t repetition,
                                             const std::atomic<bool>& stop) {
   const std::size_t n = config.loops.size();
-  std::vector<KernelLoop> loops;
-  loops.reserve(n);
+  KernelLoops loops;
   for (std::size_t i = 0; i < n; ++i) {
     const LoopSetup& setup = config.loops[i];
     const LtiSystem& system = setup.system;
-    loops.push_back(KernelLoop{0.0, 0.0, 0.0, 0.0, system.A()(0, 0), system.B()(0, 0),
-                               noise_factor(system.sigma())(0, 0), -setup.design.L(0, 0),
-                               system.Q()(0, 0), system.R()(0, 0),
-                               RandomStream(config.seed, StreamPurpose::plant_noise, i + 1, repetition)});
+    loops.a.push_back(system.A()(0, 0));
+    loops.b.push_back(system.B()(0, 0));
+    loops.f.push_back(noise_factor(system.sigma())(0, 0));
+    loops.minus_l.push_back(-setup.design.L(0, 0));
+    loops.q.push_back(system.Q()(0, 0));
+    loops.r.push_back(system.R()(0, 0));
+    loops.noise.emplace_back(config.seed, StreamPurpose::plant_noise, i + 1, repetition);
+  }
+  for (std::vector<double>* field : {&loops.x, &loops.estimate, &loops.error_sum, &loops.lqg_sum, &loops.draws}) {
+    field->assign(n, 0.0);
   }
   // x[s] and u[s] of every loop for the last `depth` steps: row s mod depth.
   const auto depth = std::bit_ceil(static_cast<std::size_t>(schedule.history_steps) + 1);
@@ -204,22 +224,21 @@ std::optional<RunResult> run_ideal_schedule(const IdealSchedule& schedule,
       const Step nu = delivery->generated_step;
       if (nu <= freshest[k]) continue;
       freshest[k] = nu;
-      KernelLoop& loop = loops[k];
       double estimate = states[(static_cast<std::size_t>(nu) & (depth - 1)) * n + k];
       for (Step s = nu; s < t; ++s) {
-        estimate = (0.0 + loop.a * estimate) +
-                   loop.b * inputs[(static_cast<std::size_t>(s) & (depth - 1)) * n + k];
+        estimate = (0.0 + loops.a[k] * estimate) +
+                   loops.b[k] * inputs[(static_cast<std::size_t>(s) & (depth - 1)) * n + k];
       }
-      loop.estimate = estimate;
+      loops.estimate[k] = estimate;
     }
     const std::size_t row = (static_cast<std::size_t>(t) & (depth - 1)) * n;
     const bool large = config.window.contains(t)
-                           ? step_loops<true>(loops.data(), n, &states[row], &inputs[row], limit)
-                           : step_loops<false>(loops.data(), n, &states[row], &inputs[row], limit);
+                           ? step_loops<true>(loops, &states[row], &inputs[row], limit)
+                           : step_loops<false>(loops, &states[row], &inputs[row], limit);
     if (!large) [[likely]] continue;
     // As the event engine's divergence check, loop by loop in index order.
     for (std::size_t k = 0; k < n; ++k) {
-      const double norm_sq = loops[k].x * loops[k].x;
+      const double norm_sq = loops.x[k] * loops.x[k];
       if (norm_sq <= limit) continue;
       if (!std::isfinite(norm_sq)) return std::nullopt;
       if (!result.diverged) {
@@ -239,8 +258,8 @@ std::optional<RunResult> run_ideal_schedule(const IdealSchedule& schedule,
   for (std::size_t k = 0; k < n; ++k) {
     LoopResult& out = result.loops[k];
     out.class_name = config.loops[k].class_name;
-    out.mean_estimation_error_sq = samples > 0 ? loops[k].error_sum / samples : nan;
-    out.mean_lqg_cost = samples > 0 ? loops[k].lqg_sum / samples : nan;
+    out.mean_estimation_error_sq = samples > 0 ? loops.error_sum[k] / samples : nan;
+    out.mean_lqg_cost = samples > 0 ? loops.lqg_sum[k] / samples : nan;
     result.network.mean_estimation_error_sq += out.mean_estimation_error_sq;
     result.network.mean_lqg_cost += out.mean_lqg_cost;
   }
