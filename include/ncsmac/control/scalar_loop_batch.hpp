@@ -41,6 +41,9 @@ class ScalarLoopBatch {
   // ControlLoop::control for loop k: x̂[t], u[t] = −L x̂[t], the KPIs of step t, x[t+1].
   [[gnu::flatten]] void control(std::size_t k) {
     Loop& loop = loops_[k];
+    // The plant's draw first: the normal draw's rare out-of-line path then finds no value of
+    // this step to save around it (the stream gives the same number whenever it is drawn).
+    const double z = loop.noise.normal();
     const Step t = loop.step;
     const double estimate = estimate_at(loop, t);
     const double u = 0.0 + (-loop.l) * estimate;  // as Eigen's −L x̂, which starts from 0
@@ -57,7 +60,7 @@ class ScalarLoopBatch {
     sample.lqg_cost = (0.0 + (0.0 + loop.q * x) * x) + (0.0 + (0.0 + loop.r * u) * u);
     loop.metrics.record(t, sample);
     // The plant, as Plant::advance_scalar: w = 0 + F z, x' = ((0 + A x) + B u) + w.
-    const double w = 0.0 + loop.f * loop.noise.normal();
+    const double w = 0.0 + loop.f * z;
     loop.x = ((0.0 + loop.a * x) + loop.b * u) + w;
     loop.step = t + 1;
   }
