@@ -28,6 +28,7 @@
 #include "ncsmac/core/config_error.hpp"
 #include "ncsmac/experiment/point_record.hpp"
 #include "ncsmac/experiment/progress_text.hpp"
+#include "ncsmac/mac/wire_format.hpp"
 #include "ncsmac/scenario/run_scenario.hpp"
 #include "ncsmac/scenario/sweep.hpp"
 #include "ncsmac/store/result_store.hpp"
@@ -307,6 +308,13 @@ void run_testbed(const TestbedOptions& given) {
     std::vector<std::string> assignments = options.overrides;
     for (const std::string& a : point.assignments()) assignments.push_back(a);
     points.emplace_back(point, load_run_scenario(options.file, assignments));
+    const std::size_t loops = points.back().second.simulation.loops.size();
+    if (loops > mac::wire_max_loop_id) {
+      throw ConfigError(options.file, "network.loops",
+                        fmt::format("{} loops; the testbed sends the wire format, whose loop ids "
+                                    "are 1..{} (`ncsmac run` simulates more)",
+                                    loops, mac::wire_max_loop_id));
+    }
   }
   const RunScenario& first = points.front().second;
   experiment = store::ExperimentRecord{first.file.name,   first.file.description,

@@ -8,6 +8,7 @@
 
 #include "ncsmac/control/loop_catalogue.hpp"
 #include "ncsmac/mac/frame.hpp"
+#include "ncsmac/mac/wire_format.hpp"
 #include "ncsmac/mac/protocol_registry.hpp"
 #include "ncsmac/mac/ranking_policy.hpp"
 
@@ -127,9 +128,11 @@ mac::ProtocolSpec parse_protocol_spec(const std::string& name, std::string_view 
 MacBlockConfig make_mac_block_config(const std::string& protocol, std::string_view options,
                                      int loop_count, double sample_period_ms, std::uint64_t seed,
                                      std::uint64_t repetition) {
-  if (loop_count < 1 || loop_count > static_cast<int>(mac::max_loop_id)) {
-    throw std::invalid_argument(
-        fmt::format("loop_count: {} loops; allowed: 1..{}", loop_count, mac::max_loop_id));
+  // The radios send frames in the wire format, whose loop ids are 16 bits.
+  if (loop_count < 1 || loop_count > static_cast<int>(mac::wire_max_loop_id)) {
+    throw std::invalid_argument(fmt::format(
+        "loop_count: {} loops; allowed: 1..{} (the loop ids the wire format carries)", loop_count,
+        mac::wire_max_loop_id));
   }
   if (!(sample_period_ms > 0.0) || !std::isfinite(sample_period_ms)) {
     throw std::invalid_argument(fmt::format(

@@ -76,7 +76,7 @@ const char* name(FrameType type) {
 std::optional<std::string> frame_problem(const Frame& frame) {
   if (frame.header.source == broadcast_address) {
     return std::string(
-        "header.source is the broadcast address 0xFFFF, which is only a destination");
+        "header.source is the broadcast address, which is only a destination");
   }
   return std::visit([](const auto& payload) { return payload_problem(payload); }, frame.payload);
 }

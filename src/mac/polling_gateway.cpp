@@ -46,6 +46,11 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
   }
   static_assert(sizeof(LoopRank) == 48);
   timed_out_.assign(loop_count_, 0);
+  if (!config_.policy->reads_views()) {
+    for (std::size_t i = 1; i <= loop_count_; ++i) {
+      loop_ids_.push_back(LoopView{static_cast<LoopId>(i)});
+    }
+  }
   if (!ranking_) return;  // select_next asks the policy: no cached scores
   ranks_.assign(loop_count_, LoopRank{});
   log_f_table_.assign(loop_count_, 0);
@@ -187,7 +192,9 @@ LoopId PollingGateway::select_cached(TimeNs now) {
 
 LoopId PollingGateway::select_next(TimeNs now) {
   if (!ranking_ || now < last_select_) {
-    // Another policy, or time went back (the trackers report it as the views would).
+    // Another policy, or time went back (the trackers report it as the views would). A policy
+    // that reads only the ids gets the ids, without building N views per poll.
+    if (!loop_ids_.empty()) return config_.policy->select(now, stats_.polls_sent, loop_ids_);
     return config_.policy->select(now, stats_.polls_sent, loop_views(now));
   }
   last_select_ = now;

@@ -42,6 +42,50 @@ void require_valid(const Frame& frame) {
   if (auto problem = frame_problem(frame)) {
     throw std::invalid_argument("mac::encode: " + *problem);
   }
+  if (auto problem = wire_problem(frame)) {
+    throw std::invalid_argument("mac::encode: " + *problem);
+  }
+}
+
+std::optional<std::string> wire_loop_problem(const char* field, LoopId id) {
+  if (id <= wire_max_loop_id) return std::nullopt;
+  return fmt::format("{} is {}, the wire format carries loop ids up to {}", field, id,
+                     wire_max_loop_id);
+}
+
+std::optional<std::string> wire_payload_problem(const Beacon& beacon) {
+  for (std::size_t slot = 0; slot < beacon.schedule.size(); ++slot) {
+    if (beacon.schedule[slot] > wire_max_loop_id) {
+      return wire_loop_problem(fmt::format("beacon.schedule[{}]", slot).c_str(),
+                               beacon.schedule[slot]);
+    }
+  }
+  return std::nullopt;
+}
+std::optional<std::string> wire_payload_problem(const Poll& poll) {
+  return wire_loop_problem("poll.loop_id", poll.loop_id);
+}
+std::optional<std::string> wire_payload_problem(const Data& data) {
+  return wire_loop_problem("data.loop_id", data.loop_id);
+}
+std::optional<std::string> wire_payload_problem(const Ack& ack) {
+  return wire_loop_problem("ack.loop_id", ack.loop_id);
+}
+
+std::optional<std::string> wire_address_problem(const char* field, NodeAddress address) {
+  if (address == broadcast_address || address <= wire_max_loop_id) return std::nullopt;
+  return fmt::format("{} is {}, the wire format carries addresses up to {} and the broadcast "
+                     "address",
+                     field, address, wire_max_loop_id);
+}
+
+// An address's 16 bits on the air and back (the broadcast address is all ones in both).
+std::uint16_t wire_address(NodeAddress address) {
+  return address == broadcast_address ? wire_broadcast_address
+                                      : static_cast<std::uint16_t>(address);
+}
+NodeAddress memory_address(std::uint16_t bits) {
+  return bits == wire_broadcast_address ? broadcast_address : NodeAddress{bits};
 }
 
 // Appends little-endian values.
@@ -109,16 +153,16 @@ void write_payload(ByteWriter& out, const Beacon& beacon) {
   out.u64(beacon.slot_index);
   out.u16(static_cast<std::uint16_t>(beacon.schedule.size()));  // ≤ 1024 (validated)
   for (const LoopId loop : beacon.schedule) {
-    out.u16(loop);
+    out.u16(static_cast<std::uint16_t>(loop));  // ≤ wire_max_loop_id (validated)
   }
 }
 
 void write_payload(ByteWriter& out, const Poll& poll) {
-  out.u16(poll.loop_id);
+  out.u16(static_cast<std::uint16_t>(poll.loop_id));
 }
 
 void write_payload(ByteWriter& out, const Data& data) {
-  out.u16(data.loop_id);
+  out.u16(static_cast<std::uint16_t>(data.loop_id));
   out.u32(data.update_sequence);
   out.i64(data.generation_step);
   out.u8(static_cast<std::uint8_t>(data.state.size()));  // ≤ 16 (validated)
@@ -128,7 +172,7 @@ void write_payload(ByteWriter& out, const Data& data) {
 }
 
 void write_payload(ByteWriter& out, const Ack& ack) {
-  out.u16(ack.loop_id);
+  out.u16(static_cast<std::uint16_t>(ack.loop_id));
   out.u32(ack.acked_update_sequence);
   out.i64(ack.generation_step);
 }
@@ -236,8 +280,8 @@ std::vector<std::uint8_t> encode(const Frame& frame) {
   out.u8(wire_format_version);
   out.u8(static_cast<std::uint8_t>(frame.type()));
   out.u16(frame.header.sequence);
-  out.u16(frame.header.source);
-  out.u16(frame.header.destination);
+  out.u16(wire_address(frame.header.source));
+  out.u16(wire_address(frame.header.destination));
   out.u16(static_cast<std::uint16_t>(payload_bytes));  // ≤ 16 + 2·1024 (validated)
   std::visit([&out](const auto& payload) { write_payload(out, payload); }, frame.payload);
   out.u16(crc16_kermit(out.bytes()));
@@ -269,8 +313,8 @@ DecodeResult decode(std::span<const std::uint8_t> bytes) noexcept {
   const std::uint8_t type = in.u8();
   MacHeader header;
   header.sequence = in.u16();
-  header.source = in.u16();
-  header.destination = in.u16();
+  header.source = memory_address(in.u16());
+  header.destination = memory_address(in.u16());
   const std::size_t payload_bytes = in.u16();
   const std::size_t frame_bytes = frame_overhead_bytes + payload_bytes;
   if (bytes.size() < frame_bytes) {
@@ -321,7 +365,19 @@ DecodeResult decode(std::span<const std::uint8_t> bytes) noexcept {
   if (auto limit = frame_problem(frame)) {
     return error(DecodeErrorCode::bad_field, std::move(*limit));
   }
+  if (auto limit = wire_problem(frame)) {
+    return error(DecodeErrorCode::bad_field, std::move(*limit));
+  }
   return frame;
+}
+
+std::optional<std::string> wire_problem(const Frame& frame) {
+  if (auto problem = wire_address_problem("header.source", frame.header.source)) return problem;
+  if (auto problem = wire_address_problem("header.destination", frame.header.destination)) {
+    return problem;
+  }
+  return std::visit([](const auto& payload) { return wire_payload_problem(payload); },
+                    frame.payload);
 }
 
 }  // namespace ncsmac::mac

@@ -20,6 +20,9 @@ namespace {
 const std::vector<std::string> kTopLevelKeys = {"scenario", "loop_class", "network", "protocol",
                                                 "timing",   "medium",     "run",     "sweep"};
 const std::vector<std::string> kNetworkKeys = {"classes", "loops", "loop", "links", "link"};
+// The simulator's network size: a memory bound (bench/README.md, "N up to 10^5 loops": a few
+// KiB per loop), not an id width; the testbed takes 1..mac::wire_max_loop_id of them.
+constexpr std::int64_t kMaxLoops = 1'000'000;
 const std::vector<std::string> kLoopOverrideKeys = {"class", "rx_power_dbm", "loss_probability",
                                                     "gilbert_elliott"};
 const std::vector<std::string> kLinkClassKeys = {"rx_power_dbm", "loss_probability",
@@ -160,7 +163,9 @@ void read_network(TomlReader& top, RunScenario& scenario) {
   }
   const std::int64_t loops =
       network->integer("loops").value_or(static_cast<std::int64_t>(pattern.size()));
-  if (loops < 1 || loops > 65534) throw network->error("loops", "must be a whole number 1..65534");
+  if (loops < 1 || loops > kMaxLoops) {
+    throw network->error("loops", fmt::format("must be a whole number 1..{}", kMaxLoops));
+  }
   for (std::int64_t i = 0; i < loops; ++i) {
     scenario.loop_classes.push_back(pattern[static_cast<std::size_t>(i) % pattern.size()]);
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <deque>
 #include <fmt/format.h>
 #include <limits>
 #include <optional>
@@ -25,13 +26,37 @@ using medium::TransmissionId;
 constexpr std::uint64_t kJitterStreamOffset = 1'000'000;
 constexpr TimeNs kNoTimer = std::numeric_limits<TimeNs>::max();
 
-// One radio: the gateway (index 0) or a loop's node (index i). Its frames are in `ring`, in
-// order: the one on the air first while `sending` (from its transmission_start until its
-// receivers handled it at its transmission_end; a half-duplex radio has one frame on the air
-// at most, the medium refuses a second), then the ones waiting until the radio is free. A
-// frame is copied into the ring (its used part: frames hold their state inline), and the
-// element of one that ends is the next one's. The timer's fields come first: every call into
-// a MAC reads them (one cache line per radio, not three, for a beacon heard by N nodes).
+// The frames every radio has queued or on the air, in one pool: a Frame holds a beacon's
+// schedule inline (4 KiB), so that a ring of frames per radio cost N times that, while the
+// frames queued at one time are few. A frame stays at its element from enqueue until its
+// transmission ends, and a std::deque keeps elements in place as it grows: the sender's frame
+// stays valid while its receivers queue theirs.
+class FramePool {
+ public:
+  std::uint32_t add(const Frame& frame) {
+    if (free_.empty()) {
+      frames_.push_back(frame);
+      return static_cast<std::uint32_t>(frames_.size() - 1);
+    }
+    const std::uint32_t index = free_.back();
+    free_.pop_back();
+    frames_[index] = frame;
+    return index;
+  }
+  void release(std::uint32_t index) { free_.push_back(index); }
+  const Frame& operator[](std::uint32_t index) const { return frames_[index]; }
+
+ private:
+  std::deque<Frame> frames_;
+  std::vector<std::uint32_t> free_;
+};
+
+// One radio: the gateway (index 0) or a loop's node (index i). Its frames are the pool's
+// elements in `ring`, in order: the one on the air first while `sending` (from its
+// transmission_start until its receivers handled it at its transmission_end; a half-duplex
+// radio has one frame on the air at most, the medium refuses a second), then the ones waiting
+// until the radio is free. The timer's fields come first: every call into a MAC reads them
+// (one cache line per radio, not three, for a beacon heard by N nodes).
 //
 // Timers are re-armed lazily. A MAC that moves its wakeup later while its timer event is
 // queued (a polling gateway moves its timeout at every poll) leaves that event in the queue:
@@ -47,33 +72,30 @@ struct Radio {
   bool start_pending = false;
   bool sending = false;  // ring's front is on the air
   TimeNs free_at = 0;    // end of its last transmission
-  std::vector<Frame> ring;  // a power of two of elements, or none
+  std::vector<std::uint32_t> ring;  // FramePool elements; a power of two of them, or none
   std::size_t head = 0;     // the front's element
   std::size_t count = 0;    // frames in the ring, the one on the air included
   RandomStream jitter;
 
   std::size_t waiting() const { return count - (sending ? 1 : 0); }
-  Frame& front() { return ring[head]; }
-  void enqueue(const Frame& frame) {
+  std::uint32_t front() const { return ring[head]; }
+  void enqueue(std::uint32_t frame) {
     if (count == ring.size()) grow();
     ring[(head + count) & (ring.size() - 1)] = frame;
     ++count;
   }
-  // After the front's transmission_end: its element becomes the ring's free end.
-  void release_front() {
+  // After the front's transmission_end; returns its element for the pool.
+  std::uint32_t release_front() {
+    const std::uint32_t frame = ring[head];
     head = (head + 1) & (ring.size() - 1);
     --count;
     sending = false;
+    return frame;
   }
-  // Doubles the ring, its frames in order from element 0. The free elements start as copies
-  // of a poll, which writes a few bytes each: a default Frame (a value-initialised beacon)
-  // would zero all of its 2 KiB of inline schedule.
+  // Doubles the ring, its frames in order from element 0.
   void grow() {
-    const std::size_t size = std::max<std::size_t>(2, 2 * ring.size());
-    std::vector<Frame> grown;
-    grown.reserve(size);
-    for (std::size_t k = 0; k < count; ++k) grown.push_back(ring[(head + k) & (ring.size() - 1)]);
-    grown.resize(size, Frame{mac::MacHeader{}, mac::Poll{}});
+    std::vector<std::uint32_t> grown(std::max<std::size_t>(1, 2 * ring.size()));
+    for (std::size_t k = 0; k < count; ++k) grown[k] = ring[(head + k) & (ring.size() - 1)];
     ring = std::move(grown);
     head = 0;
   }
@@ -168,6 +190,7 @@ class Simulation {
   std::vector<mac::NodeMac*> nodes_;  // loops_[i].mac, packed: the event loop's lookups
   std::unique_ptr<mac::GatewayMac> gateway_;
   std::vector<Radio> radios_;
+  FramePool frames_;
   medium::Medium medium_;
   EventQueue events_;
   MacActions actions_;  // every MAC call's, carried out and cleared after the call
@@ -201,6 +224,12 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
   if (config.loops.empty()) throw std::invalid_argument("simulation: no loops");
   if (config.loops.size() > mac::max_loop_id) throw std::invalid_argument("simulation: too many loops");
   if (config.sample_period <= 0) throw std::invalid_argument("simulation: sample period must be > 0");
+  for (const mac::LoopId traced : config.traced_loops) {
+    if (traced > std::numeric_limits<decltype(TraceRow::loop)>::max()) {
+      throw std::invalid_argument(fmt::format(
+          "simulation: traced loop {}: a trace row names loops 1..65535", traced));
+    }
+  }
   if (!config.make_node || !config.make_gateway) {
     throw std::invalid_argument("simulation: node and gateway factories are required");
   }
@@ -330,7 +359,7 @@ void Simulation::deliver_to_controller(const mac::Data& update) {
 // with queued frames always has its start pending (set when frames are queued, renewed when
 // one of several starts).
 void Simulation::take_actions(RadioId radio, TimeNs now) {
-  for (const Frame& frame : actions_.transmit) radios_[radio].enqueue(frame);
+  for (const Frame& frame : actions_.transmit) radios_[radio].enqueue(frames_.add(frame));
   for (const mac::Data& update : actions_.deliver) deliver_to_controller(update);
   actions_.clear();
   schedule_start(radio, now);
@@ -416,14 +445,16 @@ void Simulation::record_trace(const LoopRuntime& loop, mac::LoopId loop_id, Step
     if (traced != loop_id) continue;
     std::vector<double> x(update.state.begin(), update.state.end());
     if (!loop.general) {
-      result_.trace.push_back(TraceRow{loop_id, step, scalar_loops_.age(loop.scalar), std::move(x),
+      result_.trace.push_back(TraceRow{static_cast<std::uint16_t>(loop_id), step,
+                                       scalar_loops_.age(loop.scalar), std::move(x),
                                        {scalar_loops_.estimate(loop.scalar)},
                                        {scalar_loops_.input(loop.scalar)}});
       continue;
     }
     const Vector& xh = loop.general->estimate();
     const Vector& u = loop.general->input();
-    result_.trace.push_back(TraceRow{loop_id, step, loop.general->age(), std::move(x),
+    result_.trace.push_back(TraceRow{static_cast<std::uint16_t>(loop_id), step,
+                                     loop.general->age(), std::move(x),
                                      std::vector<double>(xh.data(), xh.data() + xh.size()),
                                      std::vector<double>(u.data(), u.data() + u.size())});
   }
@@ -455,7 +486,7 @@ void Simulation::on_transmission_start(RadioId radio, TimeNs now) {
   r.start_pending = false;
   if (r.waiting() == 0) return;
   r.sending = true;
-  const Frame& frame = r.front();
+  const Frame& frame = frames_[r.front()];
   const TransmissionId id = medium_.begin_with_airtime(now, radio, airtime_of(frame));
   const TimeNs end = medium_.end_time(id);
   r.free_at = end;
@@ -468,9 +499,9 @@ void Simulation::on_transmission_start(RadioId radio, TimeNs now) {
 }
 
 // The sender's frame stays in place while the receivers handle it: their calls add frames to
-// their own rings only (a receiver is never the sender).
+// the pool and to their own rings only (a receiver is never the sender).
 void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs now) {
-  const Frame& frame = radios_[sender].front();
+  const Frame& frame = frames_[radios_[sender].front()];
   const mac::NodeAddress destination = frame.header.destination;
   const auto* data = std::get_if<mac::Data>(&frame.payload);
   if (destination == mac::broadcast_address) {
@@ -502,7 +533,7 @@ void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs n
     }
     if (reception == medium::Reception::received) hand_frame(destination, frame, now);
   }
-  radios_[sender].release_front();
+  frames_.release(radios_[sender].release_front());
   // Every frame still in flight ends after now, so nothing asked later ended before now.
   if (++events_since_forget_ >= 1024) {
     events_since_forget_ = 0;

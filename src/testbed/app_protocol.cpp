@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "byte_order.hpp"
+#include "ncsmac/mac/wire_format.hpp"
 
 namespace ncsmac::testbed {
 namespace {
@@ -48,9 +49,9 @@ const char* name(AppDecodeError error) {
 }
 
 std::vector<std::uint8_t> encode(const AppMessage& message) {
-  if (message.loop_id == mac::no_loop || message.loop_id > mac::max_loop_id) {
-    throw std::invalid_argument(
-        fmt::format("app message: loop id {} outside 1..{}", message.loop_id, mac::max_loop_id));
+  if (message.loop_id == mac::no_loop || message.loop_id > mac::wire_max_loop_id) {
+    throw std::invalid_argument(fmt::format("app message: loop id {} outside 1..{}",
+                                            message.loop_id, mac::wire_max_loop_id));
   }
   if (message.values.empty()) throw std::invalid_argument("app message: no values (1..16 allowed)");
   std::vector<std::uint8_t> out;
@@ -58,7 +59,7 @@ std::vector<std::uint8_t> encode(const AppMessage& message) {
   for (const std::uint8_t byte : kMagic) out.push_back(byte);
   bytes::put<std::uint8_t>(out, app_protocol_version);
   bytes::put<std::uint8_t>(out, static_cast<std::uint8_t>(message.type));
-  bytes::put<std::uint16_t>(out, message.loop_id);
+  bytes::put<std::uint16_t>(out, static_cast<std::uint16_t>(message.loop_id));
   bytes::put<std::uint32_t>(out, message.sequence);
   bytes::put<std::int64_t>(out, message.step);
   bytes::put<std::int64_t>(out, message.sent_ns);
@@ -78,7 +79,7 @@ AppDecodeResult decode_app_message(std::span<const std::uint8_t> in) noexcept {
   AppMessage message;
   message.type = static_cast<AppMessageType>(type);
   message.loop_id = bytes::get<std::uint16_t>(in, 6);
-  if (message.loop_id == mac::no_loop || message.loop_id > mac::max_loop_id)
+  if (message.loop_id == mac::no_loop || message.loop_id > mac::wire_max_loop_id)
     return AppDecodeError::bad_loop;
   const auto count = bytes::get<std::uint16_t>(in, 28);
   if (count == 0 || count > app_max_entries) return AppDecodeError::bad_count;

@@ -46,8 +46,9 @@ TEST(Frame, LoopNodesHaveTheLoopIdAsAddress) {
   EXPECT_EQ(node_address(1), 1);
   EXPECT_EQ(node_address(15), 15);
   EXPECT_EQ(gateway_address, 0);
-  EXPECT_EQ(broadcast_address, 0xFFFF);
+  EXPECT_EQ(broadcast_address, 0xFFFF'FFFFU);
   EXPECT_NE(node_address(max_loop_id), broadcast_address);
+  EXPECT_EQ(node_address(100'000), 100'000U);  // past the wire format's 16 bits
 }
 
 TEST(FrameProblem, AcceptsFramesAtTheLimits) {
@@ -68,8 +69,8 @@ TEST(FrameProblem, RejectsBeaconsOutsideTheLimits) {
               HasSubstr("frame_length_slots is 1025"));
   EXPECT_THAT(frame_problem(beacon_frame(4, {1, 2, 3})).value(),
               HasSubstr("schedule has 3 entries"));
-  EXPECT_THAT(frame_problem(beacon_frame(2, {1, 0xFFFF})).value(),
-              HasSubstr("schedule[1] is 65535"));
+  EXPECT_THAT(frame_problem(beacon_frame(2, {1, 0xFFFF'FFFF})).value(),
+              HasSubstr("schedule[1] is 4294967295"));
   Frame zero_slot = beacon_frame(20, {});
   std::get<Beacon>(zero_slot.payload).slot_duration_us = 0;
   EXPECT_THAT(frame_problem(zero_slot).value(), HasSubstr("slot_duration_us"));
@@ -85,7 +86,8 @@ TEST(FrameProblem, RejectsDataWithoutStateAndTooLargeFieldsCannotBeBuilt) {
 
 TEST(FrameProblem, RejectsLoopIdsThatNameNoLoop) {
   EXPECT_THAT(frame_problem(Frame{{}, Poll{0}}).value(), HasSubstr("poll.loop_id is 0"));
-  EXPECT_THAT(frame_problem(Frame{{}, Poll{0xFFFF}}).value(), HasSubstr("poll.loop_id is 65535"));
+  EXPECT_THAT(frame_problem(Frame{{}, Poll{0xFFFF'FFFF}}).value(),
+              HasSubstr("poll.loop_id is 4294967295"));
   EXPECT_THAT(frame_problem(Frame{{}, Data{0, 0, 0, {1.0}}}).value(),
               HasSubstr("data.loop_id is 0"));
   EXPECT_THAT(frame_problem(Frame{{}, Ack{0, 0, 0}}).value(), HasSubstr("ack.loop_id is 0"));

@@ -230,7 +230,7 @@ TEST(ProtocolFactory, ImpossibleValuesThrowNamingTheKey) {
   using ::testing::HasSubstr;
   EXPECT_THAT(message(spec_of("token_ring")),
               HasSubstr("protocol.name: unknown protocol \"token_ring\"; allowed: aloha, slotted_aloha"));
-  EXPECT_THAT(message(spec_of("pmef"), 0), HasSubstr("network.loops: 0 loops; allowed: 1..65534"));
+  EXPECT_THAT(message(spec_of("pmef"), 0), HasSubstr("network.loops: 0 loops; allowed: 1..4294967294"));
   ProtocolSpec sa = spec_of("slotted_aloha");
   sa.access_probability = 1.5;
   EXPECT_THAT(message(sa), HasSubstr("protocol.access_probability: 1.5 is not in [0, 1]"));

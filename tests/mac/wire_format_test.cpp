@@ -192,7 +192,7 @@ Frame unscheduled_beacon() {
 Frame max_beacon() {
   Schedule schedule(max_frame_length_slots);
   for (std::size_t slot = 0; slot < schedule.size(); ++slot) {
-    schedule[slot] = static_cast<LoopId>(slot % 2 == 0 ? max_loop_id - slot : slot);
+    schedule[slot] = static_cast<LoopId>(slot % 2 == 0 ? wire_max_loop_id - slot : slot);
   }
   return Frame{{0xFFFF, gateway_address, broadcast_address},
                Beacon{static_cast<std::uint16_t>(max_frame_length_slots),
@@ -211,8 +211,8 @@ Frame special_values_data_frame() {
   for (const std::uint64_t b : bits) {
     state.push_back(std::bit_cast<double>(b));
   }
-  return Frame{{0, max_loop_id, gateway_address},
-               Data{max_loop_id, std::numeric_limits<std::uint32_t>::max(),
+  return Frame{{0, wire_max_loop_id, gateway_address},
+               Data{wire_max_loop_id, std::numeric_limits<std::uint32_t>::max(),
                     std::numeric_limits<Step>::min(), state}};
 }
 
@@ -234,14 +234,15 @@ std::vector<NamedFrame> frames_of_every_kind() {
       {"pendulum_data", pendulum_data_frame()},
       {"twenty_slot_beacon", twenty_slot_beacon()},
       {"unscheduled_beacon", unscheduled_beacon()},
-      {"one_slot_beacon", Frame{{0, 0, 0xFFFF}, Beacon{1, 1, 0, {}}}},
+      {"one_slot_beacon", Frame{{0, 0, broadcast_address}, Beacon{1, 1, 0, {}}}},
       {"max_beacon", max_beacon()},
       {"special_values_data", special_values_data_frame()},
       {"max_step_data", Frame{{1, 1, 0}, Data{1, 0, std::numeric_limits<Step>::max(), {-0.0}}}},
-      {"max_loop_poll", Frame{{0xFFFF, 0, max_loop_id}, Poll{max_loop_id}}},
+      {"max_loop_poll", Frame{{0xFFFF, 0, wire_max_loop_id}, Poll{wire_max_loop_id}}},
       {"min_step_ack", Frame{{0, 0, 1}, Ack{1, 0, std::numeric_limits<Step>::min()}}},
       {"max_step_ack",
-       Frame{{0xFFFF, 0, 0xFFFF}, Ack{max_loop_id, 0xFFFFFFFF, std::numeric_limits<Step>::max()}}},
+       Frame{{0xFFFF, 0, broadcast_address},
+             Ack{wire_max_loop_id, 0xFFFFFFFF, std::numeric_limits<Step>::max()}}},
       {"negative_step_ack", Frame{{5, 0, 4}, Ack{4, 9, -1}}},
   };
 }
@@ -483,9 +484,42 @@ TEST(WireFormatEncode, RefusesFramesOutsideTheLimits) {
   const Frame empty_state{{1, 1, 0}, Data{1, 0, 0, {}}};
   EXPECT_THROW(encode(empty_state), std::invalid_argument);
   EXPECT_THROW(encoded_size(empty_state), std::invalid_argument);
-  const Frame huge_schedule{{1, 0, 0xFFFF}, Beacon{20, 10'000, 0, Schedule(1024, 1)}};
+  const Frame huge_schedule{{1, 0, broadcast_address}, Beacon{20, 10'000, 0, Schedule(1024, 1)}};
   EXPECT_THROW(encode(huge_schedule), std::invalid_argument);
   EXPECT_THROW(encoded_size(huge_schedule), std::invalid_argument);
+}
+
+// In memory loop ids and addresses are 32 bits (the simulator's 10^5 loops); on the air 16.
+// A frame past them is valid (frame_problem) but refused by the wire format, naming the field.
+TEST(WireFormatEncode, RefusesLoopIdsAndAddressesPastSixteenBits) {
+  const auto message = [](const Frame& frame) {
+    EXPECT_EQ(frame_problem(frame), std::nullopt);
+    try {
+      encode(frame);
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THROW(encoded_size(frame), std::invalid_argument);
+      return std::string(e.what());
+    }
+    return std::string("encoded");
+  };
+  EXPECT_THAT(message(Frame{{0, 0, 100'000}, Poll{100'000}}),
+              HasSubstr("header.destination is 100000"));
+  EXPECT_THAT(message(Frame{{0, 0, 1}, Poll{0x1'0000}}),
+              HasSubstr("poll.loop_id is 65536, the wire format carries loop ids up to 65534"));
+  EXPECT_THAT(message(Frame{{0, 70'000, 0}, Data{1, 0, 0, {1.0}}}),
+              HasSubstr("header.source is 70000"));
+  EXPECT_THAT(message(Frame{{0, 1, 0}, Data{65'535, 0, 0, {1.0}}}),
+              HasSubstr("data.loop_id is 65535"));
+  EXPECT_THAT(message(Frame{{0, 0, 1}, Ack{123'456, 0, 0}}), HasSubstr("ack.loop_id is 123456"));
+  EXPECT_THAT(message(Frame{{0, 0, broadcast_address}, Beacon{2, 10'000, 0, {1, 65'535}}}),
+              HasSubstr("beacon.schedule[1] is 65535"));
+  // The limits themselves go on the air, the broadcast address as 0xFFFF.
+  EXPECT_EQ(message(Frame{{0, wire_max_loop_id, broadcast_address}, Poll{wire_max_loop_id}}),
+            "encoded");
+  const Bytes bytes = encode(Frame{{0, 0, broadcast_address}, Poll{1}});
+  EXPECT_EQ(bytes[6], 0xFF);
+  EXPECT_EQ(bytes[7], 0xFF);
+  EXPECT_EQ(decode(bytes).frame().header.destination, broadcast_address);
 }
 
 // ---------------------------------------------------------------------------------------------

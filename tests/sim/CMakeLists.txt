@@ -9,3 +9,7 @@ ncsmac_add_test_program(sim_tests TEST_PREFIX "sim." LINKS ncsmac_experiment
   simulator_test.cpp
   simulator_digest_test.cpp
 )
+
+# Its own program: it replaces the global operator new to measure the heap per loop.
+ncsmac_add_test_program(sim_memory_tests TEST_PREFIX "sim." LINKS ncsmac_experiment
+  SOURCES simulator_memory_test.cpp)

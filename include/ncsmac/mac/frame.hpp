@@ -23,15 +23,19 @@
 namespace ncsmac::mac {
 
 // Control loops are numbered 1..N (paper: i ∈ {1, ..., N}); 0 means "no loop" where a field
-// allows it (an unassigned slot of a schedule).
-using LoopId = std::uint16_t;
+// allows it (an unassigned slot of a schedule). In memory a loop id and an address are 32
+// bits, so that the simulator, which never encodes a frame, runs networks of more than 2^16
+// loops; the wire format carries 16 bits and refuses larger ids (mac/wire_format.hpp:
+// wire_max_loop_id), and so do the testbed and the radios when they are configured.
+using LoopId = std::uint32_t;
 inline constexpr LoopId no_loop = 0;
-inline constexpr LoopId max_loop_id = 0xFFFE;  // 0xFFFF stays free: it is the broadcast address
+inline constexpr LoopId max_loop_id = 0xFFFF'FFFE;  // the largest value stays the broadcast address
 
-// A radio's MAC address: the gateway is 0, loop i's node is i, and 0xFFFF reaches everyone.
-using NodeAddress = std::uint16_t;
+// A radio's MAC address: the gateway is 0, loop i's node is i, and broadcast_address reaches
+// everyone (0xFFFF on the wire).
+using NodeAddress = std::uint32_t;
 inline constexpr NodeAddress gateway_address = 0;
-inline constexpr NodeAddress broadcast_address = 0xFFFF;
+inline constexpr NodeAddress broadcast_address = 0xFFFF'FFFF;
 constexpr NodeAddress node_address(LoopId loop) {
   return loop;
 }

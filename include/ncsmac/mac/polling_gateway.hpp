@@ -136,6 +136,8 @@ class PollingGateway final : public GatewayMac {
   // counts as late (once).
   std::vector<std::uint8_t> timed_out_;
   std::vector<LoopRank> ranks_;  // index loop − 1
+  // Loops 1..N as views with only their ids, for a policy that does not read_views().
+  std::vector<LoopView> loop_ids_;
   TimeNs last_select_ = std::numeric_limits<TimeNs>::min();
   // log f(Δ) by Δ = 0..log_f_entries_ − 1: one table for the age metric (log Δ), else one per
   // distinct error model (its log_mse or log_nmse), shared by the loops of that model. Table t

@@ -5,7 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <deque>
+#include <vector>
 
 #include "ncsmac/mac/frame.hpp"
 
@@ -34,11 +34,11 @@ class UpdateBuffer {
   }
   bool empty() const { return size() == 0; }
   std::size_t size() const {
-    return discipline_ == QueueDiscipline::lcfs ? (lcfs_held_ ? 1 : 0) : updates_.size();
+    return discipline_ == QueueDiscipline::lcfs ? (lcfs_held_ ? 1 : 0) : fcfs_count_;
   }
   // The update to send next (LCFS: the only one; FCFS: the oldest). Requires !empty().
   const Data& front() const {
-    return discipline_ == QueueDiscipline::lcfs ? lcfs_update_ : updates_.front();
+    return discipline_ == QueueDiscipline::lcfs ? lcfs_update_ : fcfs_[fcfs_head_];
   }
   // Removes front() (a node sends a copy of front(), then drops it). Requires !empty()
   // (std::logic_error).
@@ -63,7 +63,12 @@ class UpdateBuffer {
   // deque cost more than the copy itself on the per-sample path).
   Data lcfs_update_;
   std::size_t capacity_;
-  std::deque<Data> updates_;  // FCFS
+  // FCFS: a ring of fcfs_count_ updates from fcfs_head_, its elements allocated as the queue
+  // grows (up to capacity_): an LCFS buffer allocates nothing (a std::deque's first block,
+  // about 0.5 KiB, would be most of a node's memory).
+  std::vector<Data> fcfs_;
+  std::size_t fcfs_head_ = 0;
+  std::size_t fcfs_count_ = 0;
 };
 
 }  // namespace ncsmac::mac

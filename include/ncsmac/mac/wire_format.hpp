@@ -11,7 +11,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "ncsmac/mac/decode_result.hpp"
@@ -24,7 +26,18 @@ inline constexpr std::size_t header_size_bytes = 10;  // version .. payload leng
 inline constexpr std::size_t crc_size_bytes = 2;
 inline constexpr std::size_t frame_overhead_bytes = header_size_bytes + crc_size_bytes;
 
-// The bytes of `frame`. Throws std::invalid_argument if frame_problem(frame) finds a problem.
+// Loop ids and addresses are 16-bit fields on the air: loops 1..wire_max_loop_id, addresses
+// 0..wire_max_loop_id, and wire_broadcast_address for mac::broadcast_address. A network of
+// more loops runs in the simulator only; the testbed and the radios refuse it when configured.
+inline constexpr LoopId wire_max_loop_id = 0xFFFE;
+inline constexpr std::uint16_t wire_broadcast_address = 0xFFFF;
+
+// What keeps a frame that passes frame_problem() off the air (a sentence naming the field:
+// a loop id, schedule entry or address past wire_max_loop_id), or nullopt.
+std::optional<std::string> wire_problem(const Frame& frame);
+
+// The bytes of `frame`. Throws std::invalid_argument if frame_problem(frame) or
+// wire_problem(frame) finds a problem.
 std::vector<std::uint8_t> encode(const Frame& frame);
 
 // encode(frame).size() without building the bytes, e.g. for a frame's airtime. Throws like

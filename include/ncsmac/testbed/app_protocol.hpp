@@ -37,7 +37,7 @@ const char* name(AppMessageType type);
 
 struct AppMessage {
   AppMessageType type = AppMessageType::sample;
-  mac::LoopId loop_id = 1;  // 1..max_loop_id
+  mac::LoopId loop_id = 1;  // 1..mac::wire_max_loop_id
   // Per sender and message type, counting up from 0: a receiver counts the gaps as lost.
   std::uint32_t sequence = 0;
   Step step = 0;       // t (sample, truth, input) or ν (update)
@@ -47,7 +47,7 @@ struct AppMessage {
   friend bool operator==(const AppMessage&, const AppMessage&) = default;
 };
 
-// Throws std::invalid_argument for a loop id outside 1..max_loop_id or 0 values.
+// Throws std::invalid_argument for a loop id outside 1..mac::wire_max_loop_id or 0 values.
 std::vector<std::uint8_t> encode(const AppMessage& message);
 
 enum class AppDecodeError {
