@@ -29,7 +29,7 @@ testbed::ProcessReport report_from_json(const nlohmann::json& json, const std::s
   try {
     testbed::ProcessReport report;
     report.role = json.at("role").get<std::string>();
-    report.loop = json.at("loop").get<std::uint16_t>();
+    report.loop = json.at("loop").get<std::uint32_t>();
     for (const auto& [name, samples] : json.at("timings").items()) {
       testbed::TimingSamples& into = report.timings[name];
       for (const auto& ns : samples) into.add(ns.get<std::int64_t>());

@@ -78,8 +78,8 @@ Medium::Medium(MediumConfig config, std::size_t radio_count, std::uint64_t seed,
                std::uint64_t repetition)
     : config_(std::move(config)), radio_count_(radio_count), seed_(seed), repetition_(repetition) {
   check_config(config_);
-  if (radio_count_ < 1 || radio_count_ > 65'536) {
-    throw std::invalid_argument("Medium: radio_count must be in 1..65536");
+  if (radio_count_ < 1 || radio_count_ > std::numeric_limits<RadioId>::max()) {
+    throw std::invalid_argument("Medium: radio_count must be in 1..4294967295");
   }
   last_start_.assign(radio_count_, kNever);
   last_end_.assign(radio_count_, kNever);

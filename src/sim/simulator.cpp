@@ -237,7 +237,13 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
   GatewayContext context;
   context.loop_count = n;
   context.sample_period = config.sample_period;
+  // Every per-loop array at its final size at once: one that doubles holds the old and the
+  // new elements at its peak (bench/README.md, "N up to 10^5 loops").
   loops_.reserve(n);
+  nodes_.reserve(n);
+  radios_.reserve(n + 1);
+  scalar_loops_.reserve(n);
+  context.error_models.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto loop_id = static_cast<mac::LoopId>(i + 1);
     const LoopSetup& setup = config.loops[i];
@@ -600,6 +606,7 @@ RunResult Simulation::run() {
     on_sampling_group(sampling, step, now);
   }
   std::vector<LoopMetrics> metrics;
+  metrics.reserve(loops_.size());
   for (std::size_t i = 0; i < loops_.size(); ++i) {
     const LoopRuntime& loop = loops_[i];
     const LoopMetrics& m = loop.general ? loop.general->metrics() : scalar_loops_.metrics(loop.scalar);

@@ -399,8 +399,8 @@ TEST(Contract, ConfigurationIsValidated) {
   c.preamble_ns = -1;
   EXPECT_THROW(Medium(c, 2, 1), std::invalid_argument);
   EXPECT_THROW(Medium(MediumConfig{}, 0, 1), std::invalid_argument);
-  EXPECT_THROW(Medium(MediumConfig{}, 65'537, 1), std::invalid_argument);
-  EXPECT_NO_THROW(Medium(MediumConfig{}, 65'536, 1));
+  EXPECT_THROW(Medium(MediumConfig{}, std::size_t{1} << 32, 1), std::invalid_argument);
+  EXPECT_NO_THROW(Medium(MediumConfig{}, 100'001, 1));  // 10^5 loops and their gateway
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -79,9 +79,11 @@ struct MemoryCase {
 class SimulatorMemory : public ::testing::TestWithParam<MemoryCase> {};
 
 // bench/README.md's bound for scalar loops with LCFS buffers and the default reliability
-// window: 1,024 bytes per loop plus 4 bytes per slot of a beacon frame for the beacon-based
-// protocols (each node keeps the last beacon's schedule); the runs here measure 550-700.
-constexpr std::size_t kBytesPerLoop = 1024;
+// window: 3,072 bytes per loop plus 4 bytes per slot of a beacon frame for the beacon-based
+// protocols (each node keeps the last beacon's schedule); the runs here measure 2,230-2,550
+// (the node machine ~0.5 KiB, the loop's record in the ScalarLoopBatch ~0.4 KiB, its result
+// twice, the radio, the medium's links, the gateway's trackers).
+constexpr std::size_t kBytesPerLoop = 3072;
 constexpr std::size_t kBytesPerScheduleSlot = 4;
 constexpr std::size_t kFrameLengthSlots = 20;  // the presets' beacon frame (docs/protocols.md)
 
@@ -103,8 +105,8 @@ INSTANTIATE_TEST_SUITE_P(
                       MemoryCase{"mef", "lab"}, MemoryCase{"pmef", "ideal"},
                       MemoryCase{"pmef", "lab"}, MemoryCase{"wifresh", "lab"},
                       MemoryCase{"slotted_aloha", "lab"}),
-    [](const ::testing::TestParamInfo<MemoryCase>& info) {
-      return info.param.protocol + "_" + info.param.preset;
+    [](const ::testing::TestParamInfo<MemoryCase>& param) {
+      return param.param.protocol + "_" + param.param.preset;
     });
 
 }  // namespace

@@ -31,6 +31,12 @@ class ScalarLoopBatch {
   // Adds a loop at x[0] = initial_state, which its controller knows (ν(1) = 0), and returns
   // its index (0, 1, ...). ModelError on "system" unless the system is scalar (n = m = 1);
   // std::invalid_argument for a null error model.
+  // Room for `count` loops: add() then never moves the array (whose growth would hold the old
+  // and the new array at once).
+  void reserve(std::size_t count) {
+    loops_.reserve(count);
+    owners_.reserve(count);
+  }
   std::size_t add(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
                   double initial_state, EvaluationWindow window,
                   std::shared_ptr<const ErrorModel> error_model);

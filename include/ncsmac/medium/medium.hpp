@@ -30,7 +30,7 @@
 
 namespace ncsmac::medium {
 
-using RadioId = std::uint16_t;
+using RadioId = std::uint32_t;  // 0 the gateway, i loop i's node (as mac::NodeAddress)
 using TransmissionId = std::uint64_t;
 
 // A two-state link: in the good state frames are lost with loss_good, in the bad state with

@@ -24,7 +24,7 @@ inline constexpr const char* update_interval = "update_interval";
 
 struct ProcessReport {
   std::string role;        // "plant", "controller", "radio", "gateway", "air"
-  std::uint16_t loop = 0;  // 0 for the gateway and the air
+  std::uint32_t loop = 0;  // a mac::LoopId; 0 for the gateway and the air
   std::map<std::string, TimingSamples> timings;
   std::map<std::string, std::uint64_t> counters;
   std::optional<KpiMeans> kpis;
