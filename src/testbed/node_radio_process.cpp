@@ -26,7 +26,7 @@ NodeRadioProcess::NodeRadioProcess(asio::io_context& io, const TestbedSetup& set
           loop, RandomStream(setup.seed, StreamPurpose::mac_node, loop, setup.repetition))),
       socket_(io, address, ports.radio(loop),
               [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
-      transmitter_(io, setup, clock, socket_, ports.air(), loop,
+      transmitter_(io, setup, clock, socket_, ports.air(), static_cast<std::uint16_t>(loop),
                    report_.timings["transmit_lateness"]),
       timer_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs now) {
         mac_->handle_timer(now, actions_);

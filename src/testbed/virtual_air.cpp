@@ -115,7 +115,8 @@ void VirtualAir::finish(TimeNs now, std::vector<AirDelivery>& out,
         if (r != frame.sender) hear(static_cast<std::uint16_t>(r));
       }
     } else if (destination < radio_count_ && destination != frame.sender) {
-      const medium::Reception reception = hear(destination);
+      // The testbed runs 1..mac::wire_max_loop_id loops: a radio id fits 16 bits.
+      const medium::Reception reception = hear(static_cast<std::uint16_t>(destination));
       if (destination == 0 && std::holds_alternative<mac::Data>(frame.frame.payload)) {
         AirLoopCounters& counters = loops_[frame.sender - 1];
         switch (reception) {
