@@ -76,7 +76,7 @@ NetworkResult run_driver_network(const MacBlockConfig& config, DurationNs airtim
         send(now, 0);
       }
       for (NodeDriver& node : nodes) {
-        if (node.loop() == frame.sender) continue;
+        if (static_cast<int>(node.loop()) == frame.sender) continue;
         node.on_phy_frame(now, frame.bytes, out);
         send(now, node.loop());
       }
