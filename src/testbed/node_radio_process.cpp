@@ -28,7 +28,7 @@ NodeRadioProcess::NodeRadioProcess(asio::io_context& io, const TestbedSetup& set
           loop, RandomStream(setup.seed, StreamPurpose::mac_node, loop, setup.repetition))),
       socket_(io, address, ports.radio(loop),
               [this](std::span<const std::uint8_t> d) { on_datagram(d); }),
-      transmitter_(setup, socket_, ports.air(), loop),
+      transmitter_(setup, socket_, ports.air(), static_cast<std::uint16_t>(loop)),
       timer_(io, clock, report_.timings[timing::timer_lateness], [this](TimeNs wanted) {
         const TimeNs now = machine_time_.at(wanted);
         mac_->handle_timer(now, actions_);
