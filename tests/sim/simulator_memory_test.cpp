@@ -43,12 +43,27 @@ void counted_free(void* p) noexcept {
 
 }  // namespace
 
+// Every form a standard container or algorithm may call, the nothrow ones included
+// (std::stable_sort's buffer): AddressSanitizer replaces each form it is not given, and a block
+// from its allocator must never reach counted_free.
 void* operator new(std::size_t size_bytes) { return counted_allocation(size_bytes); }
 void* operator new[](std::size_t size_bytes) { return counted_allocation(size_bytes); }
+void* operator new(std::size_t size_bytes, const std::nothrow_t&) noexcept {
+  try {
+    return counted_allocation(size_bytes);
+  } catch (const std::bad_alloc&) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t size_bytes, const std::nothrow_t& tag) noexcept {
+  return operator new(size_bytes, tag);
+}
 void operator delete(void* p) noexcept { counted_free(p); }
 void operator delete[](void* p) noexcept { counted_free(p); }
 void operator delete(void* p, std::size_t) noexcept { counted_free(p); }
 void operator delete[](void* p, std::size_t) noexcept { counted_free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { counted_free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { counted_free(p); }
 
 namespace ncsmac::sim {
 namespace {
