@@ -248,42 +248,14 @@ RepetitionRun run_repetition(const TestbedOptions& options,
   start_groups("controller");
   start_groups("plant");
 
-  // The epoch once every process has loaded its scenario and waits, a little ahead of now so
-  // that each can bind its sockets and arm its first timers before it.
-  const auto stop_children = [&]() {
-    children.stop_all(std::chrono::milliseconds(2000));
-  };
-  for (;;) {
-    children.poll();
-    if (g_stop_requested) {
-      stop_children();
-      throw CommandExit{130, "interrupted while the testbed processes started; all were stopped"};
-    }
-    if (const Child* failed = children.failed()) {
-      const std::string name = failed->name;
-      stop_children();
-      throw std::runtime_error(
-          fmt::format("testbed process {} failed while starting; see its messages above", name));
-    }
-    if (gnuradio || barrier.ready_count() >= waiting) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  if (!gnuradio) {
-    epoch = testbed::TestbedClock::steady_now_ns() +
-            margin_ns(kStartMargin + static_cast<int>(waiting) * kStartMarginPerProcess);
-    barrier.publish_epoch(epoch);
-  }
-  const testbed::TestbedClock clock(epoch, options.time_scale);
-
-  const DurationNs run_ns = setup.step_count * setup.sample_period;
-  const auto end_by = clock.to_steady(run_ns) + kEndMargin;
   const bool terminal = isatty(STDERR_FILENO) != 0 && !options.quiet;
-  auto last_print = std::chrono::steady_clock::now();
-  for (;;) {
+  // Ctrl-C, or a child that failed: every child is stopped and the run ends, saying why.
+  // `progress_shown`: a progress line is open on the terminal, to end first.
+  const auto stop_if_interrupted_or_failed = [&](bool progress_shown) {
     children.poll();
     if (g_stop_requested) {
       children.stop_all(std::chrono::milliseconds(2000));
-      if (terminal) std::cerr << '\n';
+      if (progress_shown) std::cerr << '\n';
       throw CommandExit{
           130, options.database.empty()
                    ? std::string("interrupted; every testbed process was stopped and nothing was "
@@ -301,6 +273,27 @@ RepetitionRun run_repetition(const TestbedOptions& options,
                       WIFEXITED(status) ? fmt::format("exit status {}", WEXITSTATUS(status))
                                         : fmt::format("signal {}", WTERMSIG(status))));
     }
+  };
+
+  // The epoch once every process has loaded its scenario and waits, a little ahead of now so
+  // that each can bind its sockets and arm its first timers before it.
+  for (;;) {
+    stop_if_interrupted_or_failed(false);
+    if (gnuradio || barrier.ready_count() >= waiting) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  if (!gnuradio) {
+    epoch = testbed::TestbedClock::steady_now_ns() +
+            margin_ns(kStartMargin + static_cast<int>(waiting) * kStartMarginPerProcess);
+    barrier.publish_epoch(epoch);
+  }
+  const testbed::TestbedClock clock(epoch, options.time_scale);
+
+  const DurationNs run_ns = setup.step_count * setup.sample_period;
+  const auto end_by = clock.to_steady(run_ns) + kEndMargin;
+  auto last_print = std::chrono::steady_clock::now();
+  for (;;) {
+    stop_if_interrupted_or_failed(terminal);
     if (std::none_of(finite.begin(), finite.end(),
                      [&](std::size_t k) { return children.running(k); }))
       break;
