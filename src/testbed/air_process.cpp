@@ -88,7 +88,7 @@ ProcessReport AirProcess::report() const {
   TimingSamples& slot = report.timings[timing::slot_start_error];
   for (const std::int64_t error : air_.slot_start_errors().samples())
     slot.add(clock_.real_ns(error));
-  TimingSamples& lateness = report.timings["start_lateness"];
+  TimingSamples& lateness = report.timings[timing::start_lateness];
   for (const std::int64_t late : air_.start_lateness().samples()) lateness.add(clock_.real_ns(late));
   for (std::size_t loop = 1; loop < sequences_.size(); ++loop) {
     const AirLoopCounters& c = air_.loop_counters(static_cast<mac::LoopId>(loop));

@@ -17,6 +17,7 @@ namespace ncsmac::testbed {
 namespace timing {
 inline constexpr const char* timer_lateness = "timer_lateness";
 inline constexpr const char* slot_start_error = "slot_start_error";
+inline constexpr const char* start_lateness = "start_lateness";
 inline constexpr const char* poll_round_trip = "poll_round_trip";
 inline constexpr const char* sample_to_controller = "sample_to_controller";
 inline constexpr const char* update_interval = "update_interval";
