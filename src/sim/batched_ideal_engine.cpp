@@ -1,5 +1,7 @@
 #include "ncsmac/sim/batched_ideal_engine.hpp"
 
+#include "ncsmac/sim/loop_timing.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -141,6 +143,8 @@ std::string batched_ideal_refusal(const SimulationConfig& config) {
     return "the MAC machines were made for another network";
   }
   if (!config.traced_loops.empty()) return "a trace is asked for";
+  // Loops on grids of their own sample at more than one instant per network period.
+  if (!loop_sample_periods(config).empty()) return "a loop samples at a period of its own";
   if (config.phases != PhaseMode::aligned) return "the sampling phases are random";
   if (config.processing_jitter != 0) return "the radios have a processing jitter";
   if (config.rx_power_spread_db != 0) return "the received powers are spread";

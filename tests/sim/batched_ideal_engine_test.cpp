@@ -159,6 +159,9 @@ TEST(BatchedIdealEngine, RefusesWhatItCannotReplay) {
   config.traced_loops = {1};
   refused(config, "a trace is asked for");
   config = ideal;
+  config.loops[1].sample_period = 2 * config.sample_period;
+  refused(config, "a loop samples at a period of its own");
+  config = ideal;
   config.processing_jitter = kMicrosecond;
   refused(config, "the radios have a processing jitter");
   config = ideal;
