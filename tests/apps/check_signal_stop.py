@@ -4,8 +4,9 @@
     check_signal_stop.py NCSMAC SCENARIO WORKDIR
 
 SCENARIO (data/stop_sweep.toml) has four short points, then one long repetition, on one
-thread. The signal is sent as soon as the four short rows are stored, so it reaches a
-repetition that has just started. Checked for each signal: the exit status (130 / 143)
+thread. The signal is sent START_WAIT_S after the four short rows are stored, so it reaches
+a repetition that has just started (sent at once, it could reach the worker between handing
+over the fourth result and taking the fifth: then nothing runs and nothing is abandoned). Checked for each signal: the exit status (130 / 143)
 within BOUND_S of the signal; the message says what was kept; the store holds exactly the
 four finished repetitions, equal to an uninterrupted run's, and nothing of the abandoned one
 (no repetition, loop or trace row, its point still pending); a resume completes the sweep
@@ -28,6 +29,7 @@ import sys
 import time
 
 BOUND_S = 1.0
+START_WAIT_S = 0.3
 SHORT_POINTS = 4
 SKIPPED = 77
 
@@ -64,7 +66,7 @@ def main() -> int:
     subprocess.run([ncsmac, "run", scenario, "--db", reference, "--quiet"], check=True,
                    stdout=subprocess.DEVNULL)
     whole_s = time.monotonic() - started
-    if whole_s < 2 * BOUND_S:
+    if whole_s < 2 * BOUND_S + START_WAIT_S:
         print(f"skipped: the sweep took {whole_s:.2f} s here, too short to tell a prompt stop")
         return SKIPPED
 
@@ -78,6 +80,11 @@ def main() -> int:
             if process.poll() is not None or time.monotonic() > deadline:
                 fail(f"{name}: the short points were not stored (status {process.poll()})")
             time.sleep(0.01)
+        # The worker hands over the fourth result and only then takes the long repetition;
+        # a signal in between would stop the run with nothing running, the other path. The
+        # long repetition runs for seconds (at least BOUND_S, checked above), so a short wait
+        # puts the signal inside it on any host that is not stalled for that long.
+        time.sleep(START_WAIT_S)
         sent = time.monotonic()
         process.send_signal(signum)
         try:
@@ -94,7 +101,8 @@ def main() -> int:
         expected = (f"stopped by {name}: {SHORT_POINTS} of {SHORT_POINTS + 1} repetitions "
                     f"finished and are stored in {db}; 1 running repetition was abandoned")
         if expected not in err or "Run the same command again to resume" not in err:
-            fail(f"{name}: the message does not say what was kept: {err!r}")
+            fail(f"{name}: the message does not say what was kept (or the long repetition had "
+                 f"not started {START_WAIT_S} s after the fourth row was stored): {err!r}")
         long_point = SHORT_POINTS
         for table in ("repetitions", "loop_results", "traces"):
             if count(db, table, f"point_id = {long_point}"):
