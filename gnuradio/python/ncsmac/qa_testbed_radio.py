@@ -21,9 +21,11 @@ failures a run at the gateway under load), which cost RR up to a third of its de
 on the loaded machine, and MSE and LQG cost grow faster than the AoI. The bands are
 about those gaps and still fail for a broken run: a controller without updates has an AoI
 of about 330 (60 times the simulator's), one that gets every other update about twice.
-A run whose flowgraph lagged the wall clock (the machine could not keep real time: the
-mixer's max lag over 50 ms) and misses a band is run again, at most three runs; when all
-three lag, the test is skipped, never passed.
+A run that did not keep real time and misses a band is run again, at most three runs; when
+all three lag, the test is skipped, never passed. Not keeping real time: the mixer's max lag
+over one slot (10 ms: beyond it a node's slots start in its neighbour's; quiet runs lag
+under 4 ms, docs/radios.md), or any process's timer fired more than a sampling period late
+(the testbed's own overload verdict, the `*.overloaded_timers` counters).
 """
 import os
 import signal
@@ -35,6 +37,7 @@ import time
 ncsmac, scenario, workdir = sys.argv[1:4]
 os.makedirs(workdir, exist_ok=True)
 N = 4
+SLOT_US = 10_000  # the gmsk preset's slot
 common = ["--set", f"network.loops={N}", "--set", "protocol.name=round_robin",
           "--set", "medium.preset=gmsk", "--set", "run.duration_s=4",
           "--set", "run.evaluation_first_step=51", "--set", "run.evaluation_last_step=380"]
@@ -95,7 +98,12 @@ def attempt():
               f"(ratio {ratio:.3f}, band ±{band:.0%})")
         if abs(ratio - 1) > band:
             failed.append(kpi)
-    return failed, counters.get("air.mixer_max_lag_us", 0) > 50_000
+    overloaded = sum(value for counter, value in counters.items()
+                     if counter.endswith(".overloaded_timers"))
+    lagged = counters.get("air.mixer_max_lag_us", 0) > SLOT_US or overloaded > 0
+    if lagged:
+        print(f"did not keep real time: {overloaded} overloaded timer(s)")
+    return failed, lagged
 
 
 def interrupt_stops_everything():
