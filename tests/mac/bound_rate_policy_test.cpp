@@ -147,6 +147,83 @@ TEST(BoundRatePolicy, RatesCountAttemptsAndFollowTheEstimate) {
   for (const double rate : policy.delivery_rates()) EXPECT_NEAR(rate, 1.0 / 2.0, 1e-12);
 }
 
+// Loops with their own periods: loop i samples every ρ_i slots and, as GatewayAgeTracker
+// counts it, has Δ̃_i = 1 + ⌊(t − a_i) / ρ_i⌋ in slot t, a_i the slot after its last delivery;
+// it pays f_i(Δ̃_i) in every slot, so the mean over slots is its mean per own step and the
+// result is the network mean the bound bounds (docs/bound.md, "Per-loop sampling periods").
+// `frame` receives the grants after the warm-up.
+double mean_with_periods(BoundRatePolicy& policy, std::vector<LoopView> views, int warmup,
+                         int slots, Schedule* frame = nullptr) {
+  std::vector<int> arrival(views.size());
+  for (std::size_t i = 0; i < views.size(); ++i) arrival[i] = -static_cast<int>(i);
+  double total = 0.0;
+  for (int t = 0; t < warmup + slots; ++t) {
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      views[i].estimated_age =
+          1 + (t - arrival[i]) / static_cast<int>(views[i].period_in_slots);
+    }
+    const LoopId chosen = policy.select(0, static_cast<std::uint64_t>(t), views);
+    if (t >= warmup) {
+      for (const LoopView& v : views) total += v.error_model->mse(v.estimated_age);
+      if (frame != nullptr) frame->push_back(chosen);
+    }
+    arrival[static_cast<std::size_t>(chosen - 1)] = t + 1;
+  }
+  return total / static_cast<double>(slots) / static_cast<double>(views.size());
+}
+
+// Two hard loops (a = 1.2) at the network's period and two easy ones (a = 1.0) sampled every
+// 3 slots. With the periods, the relaxation's rates are 1/3 per own step for the hard loops
+// and 1/2 for the easy ones (x / ρ per slot: 1/3 + 1/3 + 1/6 + 1/6 = 1), and the policy finds
+// the frame that serves each at exactly its rate, 4 2 1 3 2 1 (the hard loops every 3 slots,
+// the easy ones every 6 slots = 2 own steps), paying the bound. Read as loops of ρ = 1 (the
+// periods ignored, as the policy did before) the rates are 0.3, 0.3, 0.2, 0.2 and the frame
+// they give pays 2.1 % more (measured: 2.1193 against 2.0756).
+TEST(BoundRatePolicy, RatesAndAgesInEachLoopsOwnPeriod) {
+  const ErrorModel hard = scalar_model(1.2);
+  const ErrorModel easy = scalar_model(1.0);
+  const std::vector<const ErrorModel*> models{&hard, &hard, &easy, &easy};
+  const std::vector<double> periods{1, 1, 3, 3};
+  std::vector<theory::BoundLoop> loops;
+  std::vector<LoopView> views = views_of(models, std::vector<Step>(models.size(), 1));
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    theory::BoundLoop loop;
+    for (Step age = 1; age <= 400; ++age) loop.metric_by_age.push_back(models[i]->mse(age));
+    loop.period_in_slots = periods[i];
+    loops.push_back(loop);
+    views[i].period_in_slots = periods[i];
+  }
+  const double bound = theory::scheduling_lower_bound(loops).value;
+
+  BoundRatePolicy policy(RankingMetric::mse);
+  Schedule frame;
+  const double mean = mean_with_periods(policy, views, 60, 120, &frame);
+  const std::vector<double> expected_rates{1.0 / 3, 1.0 / 3, 0.5, 0.5};
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    EXPECT_NEAR(policy.delivery_rates()[i], expected_rates[i], 1e-12) << i;
+  }
+  EXPECT_EQ(Schedule(frame.begin(), frame.begin() + 12),
+            (Schedule{4, 2, 1, 3, 2, 1, 4, 2, 1, 3, 2, 1}));
+  EXPECT_NEAR(mean / bound, 1.0, 1e-12);  // 120 slots: 20 whole frames
+
+  std::vector<LoopView> ignoring = views;
+  for (LoopView& view : ignoring) view.period_in_slots = 1.0;
+  BoundRatePolicy blind(RankingMetric::mse);
+  (void)blind.select(0, 0, ignoring);
+  EXPECT_NEAR(blind.delivery_rates()[0], 0.3, 1e-12);
+  EXPECT_NEAR(blind.delivery_rates()[2], 0.2, 1e-12);
+
+  views[2].period_in_slots = 0.0;
+  BoundRatePolicy refusing(RankingMetric::mse);
+  try {
+    (void)refusing.select(0, 0, views);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("loop 3 has period_in_slots 0"), std::string::npos)
+        << error.what();
+  }
+}
+
 // A loop whose relaxed rate is 0 is never granted while others score. Beside 40 loops with
 // a = 1.5 (MSE(40) ≈ 1e14) the bound's price is about 40·MSE(41), and an easy loop (MSE(Δ) = Δ)
 // served every k slots pays (k(k+1)/2 + p)/k, least near k = √(2p) ≈ 1e8: past the longest
