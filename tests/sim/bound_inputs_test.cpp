@@ -91,6 +91,16 @@ TEST(BoundInputs, PerLoopPeriodsCountInSlotsOfTheNetworksPeriod) {
 // form: the DARE p = q + a²p − (abp)²/(r + b²p) is the quadratic b²p² + (r − a²r − qb²)p − qr = 0
 // (its positive root), L = abp/(r + b²p), M = L²(r + b²p), C(Δ) = M s Σ_{d<Δ} a^{2d} and the LQG
 // stage cost at age Δ is p s + C(Δ) (docs/control.md).
+struct ScalarLqr {
+  double p, gain, weight;  // the DARE's positive root, L and M
+};
+ScalarLqr scalar_lqr(double a, double b, double q, double r) {
+  const double linear = r - a * a * r - q * b * b;
+  const double p = (-linear + std::sqrt(linear * linear + 4 * b * b * q * r)) / (2 * b * b);
+  const double gain = a * b * p / (r + b * b * p);
+  return {p, gain, gain * gain * (r + b * b * p)};
+}
+
 TEST(BoundInputs, ControlAndLqgCostTablesMatchTheScalarClosedForm) {
   const double a = 1.1, b = 0.5, s = 0.3, q = 2.0, r = 0.7;
   SimulationConfig config = make_config(2, spec_of("round_robin"), "ideal", {"easy"});
@@ -98,10 +108,7 @@ TEST(BoundInputs, ControlAndLqgCostTablesMatchTheScalarClosedForm) {
                          Matrix::Constant(1, 1, s), Matrix::Constant(1, 1, q),
                          Matrix::Constant(1, 1, r));
   config.loops[1] = LoopSetup{"scalar", scalar, design_lqr(scalar), std::nullopt};
-  const double linear = r - a * a * r - q * b * b;
-  const double p = (-linear + std::sqrt(linear * linear + 4 * b * b * q * r)) / (2 * b * b);
-  const double gain = a * b * p / (r + b * b * p);
-  const double weight = gain * gain * (r + b * b * p);
+  const auto [p, gain, weight] = scalar_lqr(a, b, q, r);
   const auto control = bound_loops(config, BoundMetric::control_cost, 30);
   const auto lqg = bound_loops(config, BoundMetric::lqg_cost, 30);
   double growth = 0;  // Σ_{d<Δ} a^{2d}
@@ -185,6 +192,65 @@ TEST(BoundInputs, NoSimulatedSchedulerBeatsTheLqgCostBound) {
       std::printf("N=%zu %s (control_cost): mean LQG cost %.4f ± %.4f, bound %.4f, ratio %.4f\n",
                   n, protocol, cost.mean, cost.half_width, bound, cost.mean / bound);
       EXPECT_GE(cost.mean + cost.half_width, bound) << protocol << ", N = " << n;
+    }
+  }
+}
+
+// The LQG cost of a known periodic schedule: N hard loops (A = 1.2, B = Σ = R = 1, Q = 100) in
+// round robin on the ideal preset, each served every N steps, so at every step the loops' ages
+// are 1..N and the network's expected LQG cost is the closed form p + M Σ_{Δ=1..N} Σ(Δ) / N,
+// Σ(Δ) = Σ_{d<Δ} 1.44^d, which the bound equals (identical loops: the relaxation is exact).
+//   - N = 30: the simulated LQG cost (an empirical mean) meets it; its 99 % interval over 20
+//     repetitions must hold it, widened by 1 % for the interval's own error at 20 samples.
+//   - N = 250: each loop's state reaches |x| ≈ 1.2^250 ≈ 1e20 before its update, past 2^53
+//     (9e15) noise standard deviations. A double then cannot hold x + w: the unit noise is
+//     rounded away while the state is that large, which it stays for the first steps after
+//     each delivery (u = −L x̂ shrinks it by A − BL = 0.0117 per step), so the next gap's error
+//     misses its earliest and largest terms. The simulated LQG cost and estimation error come
+//     out at about half their expectation (measured 0.52; at N = 1000 in docs/bound.md, with
+//     |x| ≈ 1e39, 0.05): a limit of the simulator's arithmetic, not of the schedule or the
+//     bound. The expectation from the ages (p + M · mean MSE) still equals the bound: that is
+//     the LQG cost an exact simulation would converge to (docs/bound.md, "The LQG cost beyond
+//     N = 15").
+TEST(BoundInputs, LqgCostOfRoundRobinMeetsTheClosedFormUntilTheStateOutgrowsTheNoise) {
+  const ScalarLqr hard = scalar_lqr(1.2, 1.0, 100.0, 1.0);
+  for (const std::size_t n : {std::size_t{30}, std::size_t{250}}) {
+    SCOPED_TRACE(n);
+    SimulationConfig config = make_config(n, spec_of("round_robin"), "ideal", {"hard"});
+    config.step_count = 5000;
+    config.window = EvaluationWindow{1001, 4999};
+    double sum_of_sigma = 0, sigma = 0;  // Σ_{Δ≤N} Σ(Δ), Σ(Δ)
+    for (std::size_t age = 1; age <= n; ++age) {
+      sigma = 1.0 + 1.44 * sigma;
+      sum_of_sigma += sigma;
+    }
+    const double closed_form = hard.p + hard.weight * sum_of_sigma / static_cast<double>(n);
+    const double bound = theory::scheduling_lower_bound(
+                             bound_loops(config, BoundMetric::lqg_cost, 2 * n))
+                             .value;
+    EXPECT_NEAR(bound, closed_form, 1e-9 * closed_form);
+    std::vector<double> costs, errors;
+    double expected_from_ages = 0, mean_mse = 0;
+    for (std::uint64_t repetition = 0; repetition < (n == 30 ? 20u : 4u); ++repetition) {
+      const RunResult result = simulate(config, repetition);
+      costs.push_back(result.network.mean_lqg_cost);
+      errors.push_back(result.network.mean_estimation_error_sq);
+      mean_mse = result.network.mean_mse;
+      expected_from_ages = hard.p + hard.weight * mean_mse;
+    }
+    EXPECT_NEAR(expected_from_ages, closed_form, 1e-9 * closed_form);
+    const Estimate cost = estimate_mean(costs);
+    const Estimate error = estimate_mean(errors);
+    std::printf("N=%zu hard loops, RR: LQG cost %.6g ± %.2g, closed form %.6g, ratio %.4f; "
+                "estimation error %.6g, mean MSE %.6g, ratio %.4f\n",
+                n, cost.mean, cost.half_width, closed_form, cost.mean / closed_form, error.mean,
+                mean_mse, error.mean / mean_mse);
+    if (n == 30) {
+      EXPECT_NEAR(cost.mean, closed_form, cost.half_width + 0.01 * closed_form);
+      EXPECT_NEAR(error.mean, mean_mse, error.half_width + 0.01 * mean_mse);
+    } else {
+      EXPECT_LT(cost.mean, 0.7 * closed_form);
+      EXPECT_LT(error.mean, 0.7 * mean_mse);
     }
   }
 }
