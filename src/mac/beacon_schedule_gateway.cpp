@@ -73,8 +73,7 @@ std::optional<TimeNs> BeaconScheduleGateway::next_wakeup() const {
 void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
   const std::uint64_t first_slot = current_frame_first_slot();
   if (config_.policy->reads_views()) {
-    schedule_ = greedy_schedule(gateway_loop_views(now, ages_, reliability_, error_models_,
-                                                   config_.sample_period),
+    schedule_ = greedy_schedule(gateway_loop_views(now, ages_, reliability_, error_models_),
                                 config_.frame_length_slots, *config_.policy, now, first_slot,
                                 ages_, config_.sample_period);
   } else {

@@ -39,12 +39,10 @@ double metric_at(RankingMetric metric, const LoopView& view, Step age) {
   return model.control_cost(age);
 }
 
-// One table per distinct (error model, success probability, period): the loops of a class
-// share it.
+// One table per distinct (error model, success probability): the loops of a class share it.
 struct Group {
   const ErrorModel* model;
   double q;
-  double period_in_slots;
   const LoopView* first;  // a view of the group, to look the metric up with
   std::size_t copies = 0;
 };
@@ -58,17 +56,10 @@ void BoundRatePolicy::compute_rates(std::span<const LoopView> loops) {
     const LoopView& view = loops[i];
     const ErrorModel* model = metric_ == RankingMetric::age ? nullptr : view.error_model;
     const double q = success_probability(view);
-    const double period = view.period_in_slots;
-    if (!(period > 0.0) || !std::isfinite(period)) {
-      throw std::invalid_argument("bound_rate policy: loop " + std::to_string(view.loop) +
-                                  " has period_in_slots " + std::to_string(period) +
-                                  "; it must be positive and finite");
-    }
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) {
-      return g.model == model && g.q == q && g.period_in_slots == period;
-    });
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const Group& g) { return g.model == model && g.q == q; });
     if (it == groups.end()) {
-      groups.push_back(Group{model, q, period, &view, 0});
+      groups.push_back(Group{model, q, &view, 0});
       it = groups.end() - 1;
     }
     ++it->copies;
@@ -82,7 +73,6 @@ void BoundRatePolicy::compute_rates(std::span<const LoopView> loops) {
     for (std::size_t g = 0; g < groups.size(); ++g) {
       std::vector<double>& f = tables[g].metric_by_age;
       tables[g].success_probability = groups[g].q;
-      tables[g].period_in_slots = groups[g].period_in_slots;
       tables[g].copies = groups[g].copies;
       for (std::size_t age = f.size() + 1; age <= ages; ++age) {
         const double value = metric_at(metric_, *groups[g].first, static_cast<Step>(age));

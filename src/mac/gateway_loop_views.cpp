@@ -7,20 +7,13 @@ namespace ncsmac::mac {
 
 std::vector<LoopView> gateway_loop_views(TimeNs now, const GatewayAgeTracker& ages,
                                          const ChannelReliability& reliability,
-                                         const std::vector<const ErrorModel*>& error_models,
-                                         DurationNs network_period) {
-  if (network_period <= 0) {
-    throw std::invalid_argument("gateway_loop_views: the network period must be > 0 ns, got " +
-                                std::to_string(network_period));
-  }
+                                         const std::vector<const ErrorModel*>& error_models) {
   std::vector<LoopView> views;
   views.reserve(ages.loop_count());
   for (std::size_t i = 0; i < ages.loop_count(); ++i) {
     const auto loop = static_cast<LoopId>(i + 1);
     views.push_back({loop, ages.estimated_age(loop, now), reliability.reliability(loop, now),
-                     error_models.empty() ? nullptr : error_models[i],
-                     static_cast<double>(ages.sample_period(loop)) /
-                         static_cast<double>(network_period)});
+                     error_models.empty() ? nullptr : error_models[i]});
   }
   return views;
 }

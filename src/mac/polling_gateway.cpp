@@ -31,7 +31,6 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
                                std::vector<const ErrorModel*> error_models)
     : config_(config),
       loop_count_(loop_count),
-      sample_period_(sample_period),
       error_models_(std::move(error_models)),
       ages_(config.loop_sample_periods.empty() ? GatewayAgeTracker(loop_count, sample_period)
                                                : GatewayAgeTracker(config.loop_sample_periods)),
@@ -40,7 +39,6 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
   check(ages_.loop_count() == loop_count,
         "give one sampling period per loop in loop_sample_periods, or none");
   ranking_ = config_.policy->ranking();
-  check(sample_period > 0, "sample_period must be > 0 ns, got " + std::to_string(sample_period));
   check(loop_count >= 1 && loop_count <= max_loop_id,
         "loop_count must be in 1..max_loop_id, got " + std::to_string(loop_count));
   check(config_.poll_timeout > 0, "poll_timeout must be > 0 ns");
@@ -82,7 +80,7 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
 }
 
 std::vector<LoopView> PollingGateway::loop_views(TimeNs now) const {
-  return gateway_loop_views(now, ages_, reliability_, error_models_, sample_period_);
+  return gateway_loop_views(now, ages_, reliability_, error_models_);
 }
 
 double PollingGateway::log_f_slow(std::size_t index) {

@@ -20,11 +20,9 @@ double WhittleIndexPolicy::log_score(const LoopView& view) const {
     return std::exp(log_metric_at(view, static_cast<Step>(age)) - log_f_h);
   };
   double p = std::min(view.reliability, 1.0);
-  // ρ W: the index is in the loop's own steps, the budget in slots (header).
-  const double log_period = std::log(view.period_in_slots);
   for (;;) {
     try {
-      return log_f_h + std::log(theory::whittle_index(h, p, scaled_f)) + log_period;
+      return log_f_h + std::log(theory::whittle_index(h, p, scaled_f));
     } catch (const std::domain_error&) {
       if (p == 1.0) throw;  // one term at p = 1: cannot diverge for a finite f
       p = 0.5 * (1.0 + p);

@@ -7,8 +7,6 @@
 
 #include <gtest/gtest.h>
 
-#include <stdexcept>
-
 namespace ncsmac::mac {
 namespace {
 
@@ -23,8 +21,7 @@ TEST(GatewayLoopViews, OneViewPerLoopFromTrackerReliabilityAndModels) {
   const ErrorModel easy(Matrix::Constant(1, 1, 1.0), Matrix::Constant(1, 1, 1.0));
   const std::vector<const ErrorModel*> models = {&easy, &easy};
 
-  const std::vector<LoopView> views = gateway_loop_views(40 * kMillisecond, ages, reliability, models,
-                                                         10 * kMillisecond);
+  const std::vector<LoopView> views = gateway_loop_views(40 * kMillisecond, ages, reliability, models);
   ASSERT_EQ(views.size(), 2u);
   EXPECT_EQ(views[0].loop, 1);
   EXPECT_EQ(views[0].estimated_age, 2);
@@ -34,24 +31,8 @@ TEST(GatewayLoopViews, OneViewPerLoopFromTrackerReliabilityAndModels) {
   EXPECT_EQ(views[1].estimated_age, 5);
   EXPECT_DOUBLE_EQ(views[1].reliability, 1.0 / 3.0);
 
-  const std::vector<LoopView> without = gateway_loop_views(40 * kMillisecond, ages, reliability, {},
-                                                           10 * kMillisecond);
+  const std::vector<LoopView> without = gateway_loop_views(40 * kMillisecond, ages, reliability, {});
   EXPECT_EQ(without[1].error_model, nullptr);
-  EXPECT_EQ(views[0].period_in_slots, 1.0);
-  EXPECT_EQ(views[1].period_in_slots, 1.0);
-}
-
-// Loops with their own periods: each view's period is the tracker's over the network's, the
-// unit a policy converts the loop's own steps with; a network period of 0 is refused.
-TEST(GatewayLoopViews, PeriodInSlotsIsTheLoopsPeriodOverTheNetworks) {
-  const GatewayAgeTracker ages({10 * kMillisecond, 20 * kMillisecond, 30 * kMillisecond});
-  const ChannelReliability reliability(3);
-  const std::vector<LoopView> views = gateway_loop_views(0, ages, reliability, {}, 10 * kMillisecond);
-  ASSERT_EQ(views.size(), 3u);
-  EXPECT_EQ(views[0].period_in_slots, 1.0);
-  EXPECT_EQ(views[1].period_in_slots, 2.0);
-  EXPECT_EQ(views[2].period_in_slots, 3.0);
-  EXPECT_THROW((void)gateway_loop_views(0, ages, reliability, {}, 0), std::invalid_argument);
 }
 
 }  // namespace

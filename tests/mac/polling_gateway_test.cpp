@@ -402,7 +402,7 @@ TEST(PollingGateway, EveryPollGoesToTheReferenceArgmax) {
       MacActions out;
       // The reference's choice at `now`, sent as the GW sends its poll.
       const auto expect_poll = [&](TimeNs now) {
-        const LoopId expected = select(gateway_loop_views(now, ages, reliability, models, timing.period), policy);
+        const LoopId expected = select(gateway_loop_views(now, ages, reliability, models), policy);
         reliability.on_poll_sent(now, expected);
         polled_loop = expected;
         deadline = now + timing.timeout;
@@ -446,7 +446,7 @@ TEST(PollingGateway, EveryPollGoesToTheReferenceArgmax) {
         }
         // The views the GW would rank now, as the reference has them.
         const std::vector<LoopView> views = gw.loop_views(now);
-        const std::vector<LoopView> reference = gateway_loop_views(now, ages, reliability, models, timing.period);
+        const std::vector<LoopView> reference = gateway_loop_views(now, ages, reliability, models);
         ASSERT_EQ(views.size(), reference.size());
         for (std::size_t i = 0; i < views.size(); ++i) {
           ASSERT_EQ(views[i].estimated_age, reference[i].estimated_age) << "loop " << i + 1;
@@ -469,7 +469,7 @@ TEST(PollingGateway, WiFreshWithoutModelsMatchesTheReference) {
   TimeNs now = 0;
   gw.start(now, out);
   for (int k = 0; k < 2000; ++k) {
-    const LoopId expected = select(gateway_loop_views(now, ages, reliability, {}, 3 * ms), wifresh());
+    const LoopId expected = select(gateway_loop_views(now, ages, reliability, {}), wifresh());
     ASSERT_EQ(out.transmit.size(), 1u);
     ASSERT_EQ(std::get<Poll>(out.transmit[0].payload).loop_id, expected) << "poll " << k;
     reliability.on_poll_sent(now, expected);

@@ -35,24 +35,6 @@ TEST(WhittleIndexPolicy, AgeMetricIsKadotasClosedForm) {
   }
 }
 
-// A loop sampled every ρ network periods ranks by ρ · W (its index in its own steps against a
-// price per slot): Kadota's closed form times ρ, and a loop at ρ = 2 beats one at ρ = 1 of the
-// same age, which it would tie without its period.
-TEST(WhittleIndexPolicy, ALoopsOwnPeriodScalesItsIndex) {
-  const WhittleIndexPolicy policy(RankingMetric::age);
-  for (const double period : {1.0, 2.0, 3.5}) {
-    for (Step h = 1; h <= 20; ++h) {
-      const double hd = static_cast<double>(h);
-      const double expected = period * 0.8 * hd / 2.0 * (hd + 1.2 / 0.8);
-      LoopView view{1, h, 0.8, nullptr, period};
-      EXPECT_NEAR(std::exp(policy.log_score(view)) / expected, 1.0, 1e-11) << period << " " << h;
-    }
-  }
-  WhittleIndexPolicy ranking(RankingMetric::age);
-  const std::vector<LoopView> views{{1, 5, 1.0, nullptr, 1.0}, {2, 5, 1.0, nullptr, 2.0}};
-  EXPECT_EQ(ranking.select(0, 0, views), 2);
-}
-
 // A scalar loop x' = a x + w, σ = 1: MSE(h) = (q^h − 1)/(q − 1), q = a² (eq. MSEage), so
 //   S(h)   = [q (q^h − 1)/(q − 1) − h] / (q − 1),
 //   T(h+1) = [q^{h+1} / (1 − (1 − r) q) − 1/r] / (q − 1)      ((1 − r) q < 1),

@@ -5,18 +5,15 @@
 // the bound. This policy grants the loop that is furthest through its period:
 //   score_i = x_i · Δ̃_i,
 // the number of its periods 1/x_i that have passed since its last delivery as the gateway
-// estimates it (Δ̃_i and x_i both in the loop's own sampling periods, so the score is a
-// fraction of the loop's relaxed period whatever its sampling period). A loop whose attempt fails keeps its age growing and
+// estimates it (Δ̃_i in sampling periods). A loop whose attempt fails keeps its age growing and
 // so its priority, which is how its attempts exceed its deliveries by 1/q_i. For identical
 // loops (every x_i = 1/N) the order is round robin's, which is optimal there.
 //
 // The rates are computed from the views, once the policy sees the network: the metric f of
 // protocol.metric (AoI, MSE, nMSE or the control cost, mac/ranking_policy.hpp; the LQG cost's
 // rates are the control cost's, the two differ by a constant), each loop's error model and its
-// channel estimate r^ch (capped at 1) as success probability, its period ρ_i in network periods
-// (LoopView::period_in_slots: a loop at ρ_i takes x_i / ρ_i deliveries per slot of the budget,
-// BoundLoop::period_in_slots), one attempt per grant. Loops that share an error model, an
-// estimate and a period share one table (BoundLoop::copies). Tables start at
+// channel estimate r^ch (capped at 1) as success probability, one attempt per grant. Loops that
+// share an error model and an estimate share one table (BoundLoop::copies). Tables start at
 // 8N + 64 ages and double, up to 2^16, while a loop whose table is not cut by an overflow gets
 // no rate at all. The rates are computed again when the loop count changes, or when some
 // loop's estimate has moved by more than 10 % from the one they were made with (checked at

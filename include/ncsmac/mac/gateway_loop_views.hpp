@@ -15,12 +15,10 @@
 
 namespace ncsmac::mac {
 
-// One view per loop 1..ages.loop_count(); error_models is empty or has one entry per loop;
-// each view's period_in_slots is the tracker's period of the loop over network_period (T_s > 0).
+// One view per loop 1..ages.loop_count(); error_models is empty or has one entry per loop.
 std::vector<LoopView> gateway_loop_views(TimeNs now, const GatewayAgeTracker& ages,
                                          const ChannelReliability& reliability,
-                                         const std::vector<const ErrorModel*>& error_models,
-                                         DurationNs network_period);
+                                         const std::vector<const ErrorModel*>& error_models);
 
 // What both gateways require of their error models when the policy needs them: one per loop,
 // none null, and, when the policy ranks by control_cost, each made with the control-cost

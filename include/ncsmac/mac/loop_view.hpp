@@ -13,9 +13,6 @@ struct LoopView {
   Step estimated_age = 1;                   // Δ̃, in sampling periods, ≥ 0
   double reliability = 1.0;                 // r^ch (eq. channelrel), > 0
   const ErrorModel* error_model = nullptr;  // required by the mse, nmse, control_cost metrics
-  // ρ = T_i / T_s: the loop's own sampling period (the unit of its Δ̃ and of its error model's
-  // ages) in the network's periods, > 0; 1 in the paper, where every loop samples at T_s.
-  double period_in_slots = 1.0;
 };
 
 }  // namespace ncsmac::mac

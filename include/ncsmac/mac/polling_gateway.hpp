@@ -130,7 +130,6 @@ class PollingGateway final : public GatewayMac {
   PollingGatewayConfig config_;
   std::optional<RankingPolicy> ranking_;  // config_.policy->ranking(): the cached scorer's
   std::size_t loop_count_;
-  DurationNs sample_period_;  // T_s: the views' unit of period_in_slots
   std::vector<const ErrorModel*> error_models_;
   GatewayAgeTracker ages_;
   ChannelReliability reliability_;

@@ -12,13 +12,6 @@
 //         approximation for polling, where several polls fall in one period.
 // Δ̃ = 0 gives W = 0 (nothing to gain), compared as −infinity like a zero score elsewhere.
 //
-// A loop with its own sampling period (ρ_i = T_i / T_s network periods, LoopView::
-// period_in_slots) has f_i, Δ̃_i and W_i in its own steps, and it ranks by ρ_i · W_i: in the
-// Lagrangian relaxation a price λ per slot of channel is λ / ρ_i per delivery in the loop's
-// own-step problem (a delivery per own step is 1 / ρ_i per slot; docs/bound.md, "Per-loop
-// sampling periods"), and the loop is served exactly when W_i ≥ λ / ρ_i. With every ρ_i = 1 the
-// ranking is the paper-network one unchanged.
-//
 // The index is finite only while (1 − p)·(growth factor of f) < 1; for an unstable loop f
 // grows like ρ(A)^{2Δ}, so a low estimate p (a Gilbert–Elliott burst) makes T diverge. An
 // infinite index would then give such a loop every grant for as long as its estimate stays
