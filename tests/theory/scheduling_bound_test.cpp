@@ -334,6 +334,77 @@ TEST(SchedulingBound, RatesAttainTheBoundInTheRelaxation) {
   }
 }
 
+// The rates with per-loop periods are attainable, but only by ages counted from each loop's
+// sampling instants. Slot model: ten loops, every other one sampled every ρ = 4 slots (the
+// paper's mid loop held at 10 ms and at 40 ms: a = 1.1 and 1.1⁴, Σ = 1 per own step), phases
+// aligned. Served in slot t, a loop delivers the sample of its own step k = ⌊t/ρ⌋, which sets its
+// age to 1 from own step k + 1; it pays f(age) in every slot (its mean per own step). Each
+// slot goes to the largest x_i · Δ_i (earliest deadline first on the relaxed periods 1/x_i,
+// as mac/bound_rate_policy.hpp ranks), ties to the lowest loop, where Δ_i is either
+//   - the true age as the scheduler would see it after this slot's delivery (own step − k), or
+//   - a gateway's count from the arrival, 1 + ⌊(t − arrival)/ρ⌋ (mac/gateway_age_tracker.hpp,
+//     which does not know the sampling instants).
+// With the bound's rates for these periods and true ages the schedule pays the bound (to the
+// edge of a 100 000-slot window); with the gateway's count it pays 7.8 % more (6.7235 against
+// 6.2358), and rates made as if every ρ were 1 pay 2.6 % more (6.3972). The simulator on the
+// ideal preset gave 1.078 and 1.025 for the two rankings on the gateway's count
+// (docs/beyond.md), as this model does.
+double edf_slot_cost(const std::vector<BoundLoop>& loops, const std::vector<long>& periods,
+                     const std::vector<double>& rates, bool true_ages) {
+  const std::size_t n = loops.size();
+  std::vector<long> served(n, -1), previous(n, -1), arrival(n, 0);
+  const long slots = 120'000, warmup = 20'000;
+  double total = 0.0;
+  for (long t = 0; t < slots; ++t) {
+    std::size_t best = 0;
+    double best_score = -1.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const long age = true_ages ? t / periods[i] - served[i] : 1 + (t - arrival[i]) / periods[i];
+      const double score = rates[i] * static_cast<double>(age);
+      if (score > best_score) {
+        best_score = score;
+        best = i;
+      }
+    }
+    if (t >= warmup) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const long own = t / periods[i];
+        const long held = served[i] < own ? served[i] : previous[i];  // delivered before `own`
+        total += metric(loops[i], static_cast<std::size_t>(own - held));
+      }
+    }
+    const long own = t / periods[best];
+    if (served[best] != own) {
+      previous[best] = served[best];
+      served[best] = own;
+    }
+    arrival[best] = t + 1;
+  }
+  return total / static_cast<double>(slots - warmup) / static_cast<double>(n);
+}
+
+TEST(SchedulingBound, PerLoopPeriodRatesAreMetOnlyByAgesFromTheSamplingInstants) {
+  std::vector<BoundLoop> loops, as_if_one_period;
+  std::vector<long> periods;
+  for (std::size_t i = 0; i < 10; ++i) {
+    const long rho = i % 2 == 0 ? 1 : 4;
+    BoundLoop l = loop(std::pow(1.1, static_cast<double>(rho)), 2000);
+    as_if_one_period.push_back(l);
+    l.period_in_slots = static_cast<double>(rho);
+    loops.push_back(l);
+    periods.push_back(rho);
+  }
+  const SchedulingBound bound = scheduling_lower_bound(loops);
+  const std::vector<double> blind = scheduling_lower_bound(as_if_one_period).delivery_rates;
+  const double exact = edf_slot_cost(loops, periods, bound.delivery_rates, true);
+  const double counted = edf_slot_cost(loops, periods, bound.delivery_rates, false);
+  const double blind_counted = edf_slot_cost(loops, periods, blind, false);
+  EXPECT_NEAR(exact / bound.value, 1.0, 1e-4);  // the window's edge: a frame in 100 000 slots
+  EXPECT_GT(counted / bound.value, 1.05);
+  EXPECT_GT(blind_counted / bound.value, 1.02);
+  EXPECT_LT(blind_counted, counted);
+}
+
 // An entry with copies = k is k identical loops: the same value, and the rate each of the k
 // loops gets.
 TEST(SchedulingBound, CopiesStandForIdenticalLoops) {
