@@ -207,8 +207,8 @@ TEST(BoundInputs, NoSimulatedSchedulerBeatsTheLqgCostBound) {
 //     rounded away while the state is that large, which it stays for the first steps after
 //     each delivery (u = −L x̂ shrinks it by A − BL = 0.0117 per step), so the next gap's error
 //     misses its earliest and largest terms. The simulated LQG cost and estimation error come
-//     out at about half their expectation (measured 0.52; at N = 1000 in docs/bound.md, with
-//     |x| ≈ 1e39, 0.05): a limit of the simulator's arithmetic, not of the schedule or the
+//     out at about half their expectation (measured 0.53; at N = 1000 in docs/bound.md, with
+//     |x| ≈ 1e40, 0.05): a limit of the simulator's arithmetic, not of the schedule or the
 //     bound. The expectation from the ages (p + M · mean MSE) still equals the bound: that is
 //     the LQG cost an exact simulation would converge to (docs/bound.md, "The LQG cost beyond
 //     N = 15").

@@ -9,7 +9,7 @@ it at ages D_1..D_T pays tr(P Sigma_w) + tr(M Sigma(D_t)) per step on average. F
 loop Sigma(D) is the MSE table itself, so the mean is tr(P Sigma_w) + M * mean_mse: what the
 simulator's mean_lqg_cost estimates, without its plant noise and without the rounding that
 drops the plant noise once |x| passes 2^53 noise standard deviations (a hard loop served every
-~480 periods at N = 1000).
+~510 periods at N = 1000).
 
 Usage: lqg_from_ages.py SCENARIO.toml STORE.sqlite
 Prints, per point and repetition, the simulated mean LQG cost and the one from the ages.
