@@ -37,6 +37,7 @@ def measure(loops, sample_rate_hz, samples_per_symbol, duration_s, chunk_s):
                      chunk_s=chunk_s)
     cpu0, wall0 = os.times(), time.monotonic()
     tb.start()
+    threads0 = thread_cpu_s()
     steps = int(duration_s * 1e9 / T_S_NS)
     for t in range(steps):
         wait_ns = epoch + t * T_S_NS + 1_000_000 - time.monotonic_ns()
@@ -46,6 +47,7 @@ def measure(loops, sample_rate_hz, samples_per_symbol, duration_s, chunk_s):
             tb.post_sample(i, qa.app_message(qa.SAMPLE, i, t, t, [float(t)]))
     wall = time.monotonic() - wall0
     counts = tb.mixer.counts()
+    parts = split(threads0, thread_cpu_s())
     tb.stop()
     tb.wait()
     cpu1 = os.times()
@@ -55,25 +57,104 @@ def measure(loops, sample_rate_hz, samples_per_symbol, duration_s, chunk_s):
     return {"loops": loops, "lag_s": counts["lag_s"], "max_lag_s": counts["max_lag_s"],
             "cpu": cpu / wall,
             "updates": len(tb.updates()), "ideal": ideal,
-            "crc_failed_gateway": tb.rx[0].crc_failed()}
+            "crc_failed_gateway": tb.rx[0].crc_failed(),
+            "parts": {k: v / wall for k, v in parts.items()}}
+
+
+# The block threads by part of the radio stack, for the CPU split. GNU Radio names each
+# thread after its block and unique id, which Linux cuts to 15 characters: 12-character
+# prefixes hold up to block id 999. The MAC blocks' timer threads are "ncsmac_wakeup".
+PARTS = [
+    ("mixer", ("ncsmac_chann",)),
+    ("rx: channel filter", ("fir_filter_b",)),
+    ("rx: gmsk_demod", ("quadrature_d", "symbol_sync", "binary_slice")),
+    ("rx: access code, crc", ("correlate_ac", "repack_bits", "crc_check", "ncsmac_pdu_c")),
+    ("rx+tx: tagged streams", ("tagged_strea",)),
+    ("tx: framing, gmsk_mod", ("protocol_for", "pdu_lambda", "pdu_to_tagge", "packed_to_un",
+                               "chunks_to_sy", "interp_fir_f", "frequency_mo", "ncsmac_pdu_g")),
+    ("MAC blocks", ("node_mac", "gateway_mac", "ncsmac_wakeup")),
+]
+
+
+def thread_cpu_s():
+    """CPU seconds of each live thread of this process so far, by (thread id, name): the
+    scheduler's own count in nanoseconds (schedstat), not stat's clock ticks, which round
+    away most of what a thread that runs for microseconds at a time uses."""
+    totals = {}
+    for tid in os.listdir("/proc/self/task"):
+        try:
+            with open("/proc/self/task/%s/comm" % tid) as comm, \
+                    open("/proc/self/task/%s/schedstat" % tid) as schedstat:
+                name, cpu_ns = comm.read().strip(), int(schedstat.read().split()[0])
+        except OSError:
+            continue  # the thread ended meanwhile
+        totals[(tid, name)] = cpu_ns / 1e9
+    return totals
+
+
+def split(before, after):
+    """CPU seconds between two thread_cpu_s() readings, summed by PARTS (the rest: "other",
+    which holds the Python main thread: the script's own work)."""
+    parts = {name: 0.0 for name, _ in PARTS}
+    parts["other"] = 0.0
+    for key, cpu in after.items():
+        used = cpu - before.get(key, 0.0)
+        name = key[1]
+        part = next((p for p, prefixes in PARTS if name.startswith(prefixes)), "other")
+        parts[part] += used
+    return parts
+
+
+def flush_argument(ncsmac, samples_per_symbol):
+    """The mixer's flush_samples as virtual_air sets it, where the module has one (a mixer
+    without, measured as the baseline, streams every sample to every receiver)."""
+    if hasattr(ncsmac.phy_format, "flush_samples"):
+        return {"flush_samples": ncsmac.phy_format.flush_samples(samples_per_symbol)}
+    return {}
+
+
+def rr_traffic(mixer, loops, sample_rate_hz, samples_per_symbol, air_s):
+    """Schedules round robin's air on the mixer: the gateway's beacon (20-slot schedule) at
+    the start of every 20-slot frame of 10 ms slots and a scalar loop's data frame from the
+    slot's node in every slot, so each receiver hears what it would in virtual_air."""
+    from gnuradio import ncsmac
+    frames = [qa.beacon_frame(20, 10_000, 0, [1 + k % loops for k in range(20)])]
+    frames += [qa.data_frame(i, 0, 0, [0.5]) for i in range(1, loops + 1)]
+    beacon, *data = ncsmac.air_trial.modulate(frames, sample_rate_hz, samples_per_symbol)
+    slot = int(0.010 * sample_rate_hz)
+    for k in range(int(air_s / 0.010)):
+        if k % 20 == 0:
+            mixer.schedule(0, beacon, k * slot)
+        node = k % loops
+        mixer.schedule(node + 1, data[node], k * slot + len(beacon) + slot // 10)
 
 
 def cpu_per_air_second(loops, sample_rate_hz, samples_per_symbol, air_s=2.0):
-    """CPU seconds the air's signal path (mixer + N + 1 receivers, noise only) takes per
-    second of air when run as fast as it goes: independent of the other load on the machine
-    as far as CPU time is (cache and frequency effects aside); real time needs it below the
-    cores there are."""
-    from gnuradio import blocks, gr, ncsmac
+    """CPU seconds the air's signal path (mixer + N + 1 receivers, round robin's bursts on
+    the air) takes per second of air when run as fast as it goes, and its split by part:
+    independent of the other load on the machine as far as CPU time is (cache and frequency
+    effects aside); real time needs it below the cores there are."""
+    from gnuradio import gr, ncsmac
     tb = gr.top_block()
-    mixer = ncsmac.channel_mixer(loops + 1, sample_rate_hz=sample_rate_hz,
-                                 length_samples=int(air_s * sample_rate_hz))
+    mixer = ncsmac.channel_mixer(loops + 1, sample_rate_hz=sample_rate_hz, noise_amplitude=0.05,
+                                 **flush_argument(ncsmac, samples_per_symbol))
+    rr_traffic(mixer, loops, sample_rate_hz, samples_per_symbol, air_s + 0.5)
     receivers = [ncsmac.phy_rx(sample_rate_hz, samples_per_symbol) for _ in range(loops + 1)]
     for radio, rx in enumerate(receivers):
         tb.connect((mixer, radio), rx)
-    cpu0 = os.times()
-    tb.run()
-    cpu1 = os.times()
-    return ((cpu1.user - cpu0.user) + (cpu1.system - cpu0.system)) / air_s
+    # The mixer runs unbounded; the reading is taken once it has made air_s of air (the
+    # receivers' buffers behind it hold a few ms more or less), before any thread ends.
+    tb.start()
+    threads0, cpu0, produced0 = thread_cpu_s(), os.times(), mixer.counts()["samples"]
+    while mixer.counts()["samples"] - produced0 < air_s * sample_rate_hz:
+        time.sleep(0.01)
+    threads1, cpu1 = thread_cpu_s(), os.times()
+    air = (mixer.counts()["samples"] - produced0) / sample_rate_hz
+    frames = sum(rx.frames_passed() for rx in receivers)
+    tb.stop()
+    tb.wait()
+    cpu = (cpu1.user - cpu0.user) + (cpu1.system - cpu0.system)
+    return cpu / air, {k: v / air for k, v in split(threads0, threads1).items()}, frames
 
 
 def main():
@@ -87,25 +168,35 @@ def main():
     parser.add_argument("--offline", action="store_true",
                         help="CPU seconds per air second of the signal path instead")
     args = parser.parse_args()
-    if args.offline:
-        print("load average at start: %.2f %.2f %.2f" % os.getloadavg())
-        print("| N | CPU s per air s (mixer + N + 1 phy_rx) |")
-        print("|---:|---:|")
-        for loops in args.loops:
-            print("| %d | %.2f |" % (loops, cpu_per_air_second(
-                loops, args.sample_rate_hz, args.samples_per_symbol)), flush=True)
-        print("load average at end: %.2f %.2f %.2f" % os.getloadavg())
-        return
     print("load average at start: %.2f %.2f %.2f" % os.getloadavg())
-    print("| N | mixer lag at end (ms) | max lag (ms) | CPU (cores) | updates delivered / RR ideal "
-          "| gateway CRC failures | real time |")
-    print("|---:|---:|---:|---:|---:|---:|---|")
-    for loops in args.loops:
-        r = measure(loops, args.sample_rate_hz, args.samples_per_symbol, args.duration_s,
-                    args.chunk_s)
-        print("| %d | %.1f | %.1f | %.2f | %d / %d | %d | %s |" % (
-            loops, 1e3 * r["lag_s"], 1e3 * r["max_lag_s"], r["cpu"], r["updates"], r["ideal"],
-            r["crc_failed_gateway"], "yes" if r["lag_s"] < 0.05 else "no"), flush=True)
+    names = [name for name, _ in PARTS] + ["other"]
+    if args.offline:
+        print("| N | CPU s per air s (mixer + N + 1 phy_rx) | frames decoded | %s |"
+              % " | ".join(names))
+        print("|---:|---:|---:|%s" % ("---:|" * len(names)))
+        for loops in args.loops:
+            cpu, parts, frames = cpu_per_air_second(loops, args.sample_rate_hz,
+                                                    args.samples_per_symbol)
+            print("| %d | %.2f | %d | %s |" % (loops, cpu, frames, " | ".join(
+                "%.2f" % parts[name] for name in names)), flush=True)
+    else:
+        print("| N | mixer lag at end (ms) | max lag (ms) | CPU (cores) | updates delivered / "
+              "RR ideal | gateway CRC failures | real time |")
+        print("|---:|---:|---:|---:|---:|---:|---|")
+        splits = []
+        for loops in args.loops:
+            r = measure(loops, args.sample_rate_hz, args.samples_per_symbol, args.duration_s,
+                        args.chunk_s)
+            splits.append((loops, r["parts"]))
+            print("| %d | %.1f | %.1f | %.2f | %d / %d | %d | %s |" % (
+                loops, 1e3 * r["lag_s"], 1e3 * r["max_lag_s"], r["cpu"], r["updates"],
+                r["ideal"], r["crc_failed_gateway"], "yes" if r["lag_s"] < 0.05 else "no"),
+                flush=True)
+        print("\nCPU (cores) by part of the stack:\n")
+        print("| N | %s |" % " | ".join(names))
+        print("|---:|%s" % ("---:|" * len(names)))
+        for loops, parts in splits:
+            print("| %d | %s |" % (loops, " | ".join("%.2f" % parts[name] for name in names)))
     print("load average at end: %.2f %.2f %.2f" % os.getloadavg())
 
 

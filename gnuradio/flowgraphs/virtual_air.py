@@ -59,7 +59,9 @@ class virtual_air(gr.top_block):
             gains[1:, 0] = uplink_gain_db
         self.mixer = ncsmac.channel_mixer(n + 1, gain_db=gains, noise_amplitude=noise_amplitude,
                                           seed=seed, sample_rate_hz=sample_rate_hz,
-                                          realtime=True, chunk_s=chunk_s)
+                                          realtime=True, chunk_s=chunk_s,
+                                          flush_samples=ncsmac.phy_format.flush_samples(
+                                              samples_per_symbol))
         self.tx = [ncsmac.phy_tx(sample_rate_hz, samples_per_symbol) for _ in range(n + 1)]
         self.rx = [ncsmac.phy_rx(sample_rate_hz, samples_per_symbol) for _ in range(n + 1)]
         macs = [self.gateway] + self.nodes

@@ -34,6 +34,10 @@ parameters:
     default: 'True'
     options: ['True', 'False']
     option_labels: ['Yes', 'No']
+-   id: flush_samples
+    label: Noise around each burst (samples)
+    dtype: int
+    default: '32'
 
 inputs:
 -   domain: message
@@ -50,9 +54,9 @@ asserts:
 templates:
     imports: from gnuradio import ncsmac
     make: ncsmac.channel_mixer(${radio_count}, ${gain_db}, ${delay_samples}, ${noise_amplitude},
-        ${seed}, ${sample_rate_hz}, ${realtime})
+        ${seed}, ${sample_rate_hz}, ${realtime}, flush_samples=${flush_samples})
 
 documentation: |-
-    The virtual air at sample level: burst PDUs (metadata `radio`: the sender) summed into one output stream per receiver with per-link gain, delay and carrier phase and each receiver's noise; half duplex; idle transmitters cost nothing (docs/radios.md, "Channel mixer").
+    The virtual air at sample level: burst PDUs (metadata `radio`: the sender) summed into one output stream per receiver with per-link gain, delay and carrier phase and each receiver's noise; half duplex; each receiver is handed only the samples within flush_samples of a burst that reaches it, so idle transmitters and idle receivers cost nothing (docs/radios.md, "Channel mixer").
 
 file_format: 1

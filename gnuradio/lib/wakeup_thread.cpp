@@ -1,5 +1,7 @@
 #include "wakeup_thread.hpp"
 
+#include <pthread.h>
+
 #include <utility>
 
 namespace ncsmac::radio {
@@ -30,6 +32,9 @@ void WakeupThread::stop() {
 }
 
 void WakeupThread::run() {
+  // Named so that a per-thread CPU reading (bench/radio_nodes.py) tells it from the block's
+  // own thread and from Python's.
+  pthread_setname_np(pthread_self(), "ncsmac_wakeup");
   std::unique_lock lock(mutex_);
   while (!stopping_) {
     const std::optional<TimeNs> wanted = next_wakeup_();

@@ -10,6 +10,7 @@ import numpy as np
 import pmt
 from gnuradio import blocks, gr
 
+from . import phy_format
 from .channel_mixer import channel_mixer
 from .phy_rx import phy_rx
 from .phy_tx import phy_tx
@@ -55,7 +56,8 @@ def receive(radio_count, placements, length_samples, receivers, gain_db=0.0,
     tb = gr.top_block()
     mixer = channel_mixer(radio_count, gain_db=gain_db, noise_amplitude=noise_amplitude,
                           seed=seed, sample_rate_hz=sample_rate_hz,
-                          length_samples=length_samples)
+                          length_samples=length_samples,
+                          flush_samples=phy_format.flush_samples(samples_per_symbol))
     for sender, samples, start in placements:
         mixer.schedule(sender, samples, start)
     chains = {}

@@ -56,3 +56,10 @@ def preamble_s(sample_rate_hz, samples_per_symbol):
     """Seconds from a burst's start to the end of its header: what the receiver needs before
     it is locked onto the burst (the counterpart of the medium's preamble_ns)."""
     return 8 * (len(PREAMBLE) + HEADER_BYTES) * samples_per_symbol / sample_rate_hz
+
+
+def flush_samples(samples_per_symbol):
+    """Samples of noise the channel mixer hands a receiver before and after each burst (its
+    flush_samples): 8 symbols, a margin over the burst's tail, which alone already pushes
+    the frame's last bits through phy_rx (measured: frames leave with nothing after them)."""
+    return 8 * samples_per_symbol

@@ -89,6 +89,81 @@ class ChannelMixerTest(unittest.TestCase):
         result = ncsmac.air_trial.receive(2, placements, 500 + 2 * len(bursts[0]) + 3000, [0])
         self.assertEqual(result[0][0], frames)
 
+    def test_an_idle_receiver_is_handed_nothing(self):
+        # One burst of node 1 that the gateway hears and node 2 does not (no link): the
+        # gateway is handed the burst with flush samples either side, the sender and node 2
+        # nothing, while 50000 samples of air pass. Without noise, what the gateway gets is
+        # the burst turned by one carrier phase between zeros.
+        burst = BURSTS[0]
+        flush = 40
+        gains = np.zeros((3, 3))
+        gains[1, 2] = -np.inf
+        tb = gr.top_block()
+        mixer = ncsmac.channel_mixer(3, gain_db=gains, noise_amplitude=0.0, length_samples=50000,
+                                     flush_samples=flush)
+        sinks = [blocks.vector_sink_c() for _ in range(3)]
+        for k, sink in enumerate(sinks):
+            tb.connect((mixer, k), sink)
+        mixer.schedule(1, burst, 10000)
+        tb.run()
+        self.assertEqual(mixer.counts()["samples"], 50000)
+        self.assertEqual(mixer.counts()["delivered"], [len(burst) + 2 * flush, 0, 0])
+        heard = np.array(sinks[0].data(), dtype=np.complex64)
+        self.assertEqual([len(s.data()) for s in sinks], [len(burst) + 2 * flush, 0, 0])
+        np.testing.assert_array_equal(heard[:flush], 0)
+        np.testing.assert_array_equal(heard[-flush:], 0)
+        turn = heard[flush] / burst[0]
+        self.assertAlmostEqual(abs(turn), 1.0, places=5)
+        np.testing.assert_allclose(heard[flush:-flush], turn * burst, atol=1e-5)
+
+    def test_a_receiver_is_handed_what_a_continuous_stream_carries(self):
+        # The same air with flush 0 and with flush 8000 (more than every gap and the first
+        # burst's start: the whole stream): the samples of each burst are the same, noise
+        # included (a function of the sample index and the seed, not of what was handed).
+        def heard(flush):
+            tb = gr.top_block()
+            mixer = ncsmac.channel_mixer(2, noise_amplitude=0.1, seed=9, length_samples=30000,
+                                         flush_samples=flush)
+            sink = blocks.vector_sink_c()
+            tb.connect((mixer, 0), sink)
+            tb.connect((mixer, 1), blocks.null_sink(gr.sizeof_gr_complex))
+            for start in (5000, 5000 + BURST + 2500, 20000):
+                mixer.schedule(1, BURSTS[0], start)
+            tb.run()
+            return np.array(sink.data(), dtype=np.complex64)
+        gated, continuous = heard(0), heard(8000)
+        self.assertEqual(len(gated), 3 * BURST)
+        self.assertEqual(len(continuous), 30000)
+        for k, start in enumerate((5000, 5000 + BURST + 2500, 20000)):
+            np.testing.assert_array_equal(
+                gated[k * BURST:(k + 1) * BURST],
+                continuous[start:start + BURST])
+
+    def test_a_frame_leaves_the_receiver_with_nothing_after_it(self):
+        # A receiver is handed nothing after a burst's flush samples: the frame must come out
+        # of phy_rx then, not when the next burst pushes it through (at both rates the
+        # module uses). The mixer runs free; each frame is waited for before the next is sent.
+        for rate_hz, sps in ((200e3, 4), (500e3, 2)):
+            frames = [qa.data_frame(1, k, k, [0.5]) for k in range(3)]
+            bursts = ncsmac.air_trial.modulate(frames, rate_hz, sps)
+            tb = gr.top_block()
+            mixer = ncsmac.channel_mixer(2, noise_amplitude=0.05, sample_rate_hz=rate_hz,
+                                         flush_samples=ncsmac.phy_format.flush_samples(sps))
+            rx = ncsmac.phy_rx(rate_hz, sps)
+            sink = blocks.message_debug()
+            tb.connect((mixer, 0), rx)
+            tb.connect((mixer, 1), blocks.null_sink(gr.sizeof_gr_complex))
+            tb.msg_connect(rx, "pdus", sink, "store")
+            tb.start()
+            alone = []  # per burst: decoded before anything followed it
+            for k, burst in enumerate(bursts):
+                mixer.schedule(1, burst)
+                alone.append(qa.wait_until(lambda: sink.num_messages() > k, 2.0))
+            tb.stop()
+            tb.wait()
+            self.assertEqual(alone, [True] * 3, sps)
+            self.assertEqual([qa.pdu_data(sink.get_message(k)) for k in range(3)], frames)
+
     def test_malformed_messages_are_counted(self):
         tb = gr.top_block()
         mixer = ncsmac.channel_mixer(3, length_samples=20000)
@@ -122,6 +197,10 @@ class ChannelMixerTest(unittest.TestCase):
             ncsmac.channel_mixer(3, delay_samples=-1)
         with self.assertRaisesRegex(ValueError, "noise_amplitude: allowed"):
             ncsmac.channel_mixer(3, noise_amplitude=[0.1, -1, 0])
+        with self.assertRaisesRegex(ValueError, "flush_samples: -1; allowed"):
+            ncsmac.channel_mixer(3, flush_samples=-1)
+        with self.assertRaisesRegex(ValueError, r"schedule: sender 3; allowed: 0..2"):
+            ncsmac.channel_mixer(3).schedule(3, BURSTS[0])
 
 
 if __name__ == "__main__":
