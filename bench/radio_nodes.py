@@ -5,8 +5,15 @@ For each N: virtual_air (gnuradio/flowgraphs) with N round-robin nodes and the g
 plants' samples posted every 10 ms, for --duration-s. The channel mixer paces itself to the
 wall clock; when the receivers behind it cannot keep up, their buffers fill and the mixer
 falls behind. Real time holds when the mixer's output lags the wall clock by less than 50 ms
-at the end (a flowgraph that cannot keep up falls further behind every second). Also printed: the process's CPU time per wall second (2.0 = both cores) and
-the updates the gateway delivered against RR's ideal.
+at the end (a flowgraph that cannot keep up falls further behind every second). Also printed:
+the process's CPU time per wall second (2.0 = both cores) and per second of air the mixer
+made (what the flowgraph needs; the same as the cores while it keeps up, and what it would
+need when it does not), the updates the gateway delivered against RR's ideal, and the CPU
+split by part of the stack (per thread: GNU Radio runs each block on its own).
+
+--offline: the signal path alone (mixer and N + 1 receivers) over round robin's air as fast
+as it runs, in CPU seconds per air second and split the same way; it depends much less on
+the other load on the machine.
 
     PYTHONPATH=build/release/gnuradio/python GR_CONF_LOG_LOG_LEVEL=info \\
         /usr/bin/python3 bench/radio_nodes.py --loops 2 4 8 15 [--sample-rate-hz 500e3] [--samples-per-symbol 2] [--duration-s 4] [--offline]
@@ -55,7 +62,7 @@ def measure(loops, sample_rate_hz, samples_per_symbol, duration_s, chunk_s):
     # RR gives every slot of a 20-slot frame to a loop; the first 0.3 s are before the epoch.
     ideal = int((wall - start_delay_ns / 1e9) * 100)
     return {"loops": loops, "lag_s": counts["lag_s"], "max_lag_s": counts["max_lag_s"],
-            "cpu": cpu / wall,
+            "cpu": cpu / wall, "cpu_per_air_s": cpu / (counts["samples"] / sample_rate_hz),
             "updates": len(tb.updates()), "ideal": ideal,
             "crc_failed_gateway": tb.rx[0].crc_failed(),
             "parts": {k: v / wall for k, v in parts.items()}}
@@ -180,16 +187,17 @@ def main():
             print("| %d | %.2f | %d | %s |" % (loops, cpu, frames, " | ".join(
                 "%.2f" % parts[name] for name in names)), flush=True)
     else:
-        print("| N | mixer lag at end (ms) | max lag (ms) | CPU (cores) | updates delivered / "
-              "RR ideal | gateway CRC failures | real time |")
-        print("|---:|---:|---:|---:|---:|---:|---|")
+        print("| N | mixer lag at end (ms) | max lag (ms) | CPU (cores) | CPU s per air s "
+              "| updates delivered / RR ideal | gateway CRC failures | real time |")
+        print("|---:|---:|---:|---:|---:|---:|---:|---|")
         splits = []
         for loops in args.loops:
             r = measure(loops, args.sample_rate_hz, args.samples_per_symbol, args.duration_s,
                         args.chunk_s)
             splits.append((loops, r["parts"]))
-            print("| %d | %.1f | %.1f | %.2f | %d / %d | %d | %s |" % (
-                loops, 1e3 * r["lag_s"], 1e3 * r["max_lag_s"], r["cpu"], r["updates"],
+            print("| %d | %.1f | %.1f | %.2f | %.2f | %d / %d | %d | %s |" % (
+                loops, 1e3 * r["lag_s"], 1e3 * r["max_lag_s"], r["cpu"], r["cpu_per_air_s"],
+                r["updates"],
                 r["ideal"], r["crc_failed_gateway"], "yes" if r["lag_s"] < 0.05 else "no"),
                 flush=True)
         print("\nCPU (cores) by part of the stack:\n")

@@ -26,7 +26,8 @@ set_target_properties(ncsmac_radio PROPERTIES POSITION_INDEPENDENT_CODE ON)
 ncsmac_warnings(ncsmac_radio)
 
 add_library(gnuradio-ncsmac SHARED
-  lib/channel_mixer_impl.cc lib/gateway_mac_impl.cc lib/node_mac_impl.cc lib/pdu_bytes.cc)
+  lib/channel_mixer_impl.cc lib/gateway_mac_impl.cc lib/node_mac_impl.cc lib/pdu_bytes.cc
+  lib/pdu_counter_impl.cc)
 target_include_directories(gnuradio-ncsmac PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gnuradio-ncsmac PUBLIC gnuradio::gnuradio-runtime PRIVATE ncsmac_radio)
 ncsmac_warnings(gnuradio-ncsmac)

@@ -9,31 +9,10 @@ phy_in takes it); the others are counted in `crc_failed()` and leave on `failed`
 counts in `headers_found()`.
 """
 
-import threading
-
-import pmt
 from gnuradio import blocks, digital, filter, gr, pdu
 
 from . import phy_format as fmt
-
-
-class pdu_counter(gr.basic_block):
-    """Counts the messages on its `in` port (thread-safe read by count())."""
-
-    def __init__(self):
-        gr.basic_block.__init__(self, "ncsmac_pdu_counter", in_sig=None, out_sig=None)
-        self._count = 0
-        self._lock = threading.Lock()
-        self.message_port_register_in(pmt.intern("in"))
-        self.set_msg_handler(pmt.intern("in"), self._handle)
-
-    def _handle(self, _message):
-        with self._lock:
-            self._count += 1
-
-    def count(self):
-        with self._lock:
-            return self._count
+from .ncsmac_python import pdu_counter
 
 
 class phy_rx(gr.hier_block2):
@@ -55,26 +34,25 @@ class phy_rx(gr.hier_block2):
         to_bytes = blocks.repack_bits_bb(1, 8, fmt.LENGTH_TAG, False, gr.GR_MSB_FIRST)
         to_pdu = pdu.tagged_stream_to_pdu(gr.types.byte_t, fmt.LENGTH_TAG)
         crc = digital.crc_check(discard_crc=False, skip_header_bytes=0, **fmt.CRC_ARGS)
-        self.found = pdu_counter()
-        self.passed = pdu_counter()
-        self.failed = pdu_counter()
+        # One C++ counter for the three (no Python call per frame).
+        self.counter = pdu_counter(["found", "passed", "failed"])
 
         self.connect(self, channel_filter, demodulator, correlator, to_bytes, to_pdu)
         self.msg_connect(to_pdu, "pdus", crc, "in")
-        self.msg_connect(to_pdu, "pdus", self.found, "in")
+        self.msg_connect(to_pdu, "pdus", self.counter, "found")
         self.msg_connect(crc, "ok", self, "pdus")
         self.msg_connect(crc, "fail", self, "failed")
-        self.msg_connect(crc, "ok", self.passed, "in")
-        self.msg_connect(crc, "fail", self.failed, "in")
+        self.msg_connect(crc, "ok", self.counter, "passed")
+        self.msg_connect(crc, "fail", self.counter, "failed")
 
     def headers_found(self):
         """Access codes found with a valid length header: frames attempted (crc_check drops
         those shorter than the CRC itself without a message, so failed ones may be fewer
         than found − passed)."""
-        return self.found.count()
+        return self.counter.count("found")
 
     def frames_passed(self):
-        return self.passed.count()
+        return self.counter.count("passed")
 
     def crc_failed(self):
-        return self.failed.count()
+        return self.counter.count("failed")

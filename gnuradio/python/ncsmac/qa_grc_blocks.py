@@ -33,7 +33,8 @@ class GrcBlocksTest(unittest.TestCase):
     def test_every_block_yml_builds_its_block_with_its_ports(self):
         files = sorted(f for f in os.listdir(GRC_DIR) if f.endswith(".block.yml"))
         self.assertEqual(files, ["ncsmac_channel_mixer.block.yml", "ncsmac_gateway_mac.block.yml",
-                                 "ncsmac_node_mac.block.yml", "ncsmac_phy_rx.block.yml",
+                                 "ncsmac_node_mac.block.yml", "ncsmac_pdu_counter.block.yml",
+                                 "ncsmac_phy_rx.block.yml",
                                  "ncsmac_phy_tx.block.yml"])
         for name in files:
             with open(os.path.join(GRC_DIR, name), encoding="utf-8") as f:

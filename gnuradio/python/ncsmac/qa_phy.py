@@ -18,7 +18,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import pmt  # noqa: E402
-from gnuradio import blocks, gr  # noqa: E402
+from gnuradio import blocks, gr, pdu  # noqa: E402
 from gnuradio import ncsmac  # noqa: E402
 
 import qa_support as qa  # noqa: E402
@@ -152,6 +152,27 @@ class PhyTest(unittest.TestCase):
         self.assertEqual(ncsmac.phy_format.OVERHEAD_BYTES, 18)
         self.assertAlmostEqual(ncsmac.phy_format.airtime_s(14, 200e3, 4), 32 * 8 * 4 / 200e3)
         self.assertAlmostEqual(ncsmac.phy_format.airtime_s(59, 200e3, 4), 77 * 160e-6)
+
+    def test_pdu_counter_counts_each_port(self):
+        # phy_rx's counts come from it: 3 messages on one port, 1 on another, none on a third.
+        counter = ncsmac.pdu_counter(["found", "passed", "failed"])
+        tb = gr.top_block()
+        silent = pdu.pdu_filter(pmt.intern("never"), pmt.PMT_T)  # gets nothing, sends nothing
+        tb.msg_connect(silent, "pdus", counter, "failed")
+        tb.start()
+        for port, messages in (("found", 3), ("passed", 1)):
+            for _ in range(messages):
+                counter.to_basic_block()._post(pmt.intern(port), pmt.intern("anything"))
+        qa.wait_until(lambda: counter.count("found") + counter.count("passed") == 4, 5)
+        tb.stop()
+        tb.wait()
+        self.assertEqual([counter.count(p) for p in ("found", "passed", "failed")], [3, 1, 0])
+        with self.assertRaisesRegex(ValueError, "count: no port 'other'"):
+            counter.count("other")
+        with self.assertRaisesRegex(ValueError, "ports: 'a'; allowed: distinct names"):
+            ncsmac.pdu_counter(["a", "a"])
+        with self.assertRaisesRegex(ValueError, "ports: none; allowed"):
+            ncsmac.pdu_counter([])
 
     def test_bad_parameters_name_themselves(self):
         with self.assertRaisesRegex(ValueError, "samples_per_symbol: 1; allowed"):

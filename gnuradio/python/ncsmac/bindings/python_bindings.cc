@@ -3,6 +3,7 @@
 #include <gnuradio/ncsmac/channel_mixer.h>
 #include <gnuradio/ncsmac/gateway_mac.h>
 #include <gnuradio/ncsmac/node_mac.h>
+#include <gnuradio/ncsmac/pdu_counter.h>
 #include <pybind11/complex.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -18,6 +19,7 @@ PYBIND11_MODULE(ncsmac_python, m) {
 
   using gr::ncsmac::channel_mixer;
   using gr::ncsmac::gateway_mac;
+  using gr::ncsmac::pdu_counter;
   using gr::ncsmac::node_mac;
   py::class_<node_mac, gr::block, gr::basic_block, std::shared_ptr<node_mac>>(m, "node_mac")
       .def(py::init(&node_mac::make), py::arg("protocol"), py::arg("options"),
@@ -65,4 +67,9 @@ PYBIND11_MODULE(ncsmac_python, m) {
         py::arg("delay_samples"), py::arg("noise_amplitude"), py::arg("seed"),
         py::arg("sample_rate_hz"), py::arg("realtime"), py::arg("length_samples"),
         py::arg("chunk_s"), py::arg("flush_samples"));
+  py::class_<pdu_counter, gr::block, gr::basic_block, std::shared_ptr<pdu_counter>>(
+      m, "pdu_counter")
+      .def(py::init(&pdu_counter::make), py::arg("ports"),
+           "Counts the messages on each input port named in `ports`.")
+      .def("count", &pdu_counter::count, py::arg("port"), "Messages that reached `port`.");
 }
