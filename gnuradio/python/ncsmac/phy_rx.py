@@ -6,7 +6,7 @@ clock recovery, slicer) → correlate_access_code_bb_ts (access code, then the l
 → repack to bytes → tagged_stream_to_pdu → crc_check with the wire format's CRC-16/KERMIT.
 Frames whose CRC holds leave on `pdus` (the whole frame, CRC included, as the MAC blocks'
 phy_in takes it); the others are counted in `crc_failed()` and leave on `failed`; every header found
-counts in `headers_found()`.
+counts in `headers_found()` (one C++ pdu_counter keeps the three counts).
 """
 
 from gnuradio import blocks, digital, filter, gr, pdu
