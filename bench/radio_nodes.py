@@ -112,14 +112,6 @@ def split(before, after):
     return parts
 
 
-def flush_argument(ncsmac, samples_per_symbol):
-    """The mixer's flush_samples as virtual_air sets it, where the module has one (a mixer
-    without, measured as the baseline, streams every sample to every receiver)."""
-    if hasattr(ncsmac.phy_format, "flush_samples"):
-        return {"flush_samples": ncsmac.phy_format.flush_samples(samples_per_symbol)}
-    return {}
-
-
 def rr_traffic(mixer, loops, sample_rate_hz, samples_per_symbol, air_s):
     """Schedules round robin's air on the mixer: the gateway's beacon (20-slot schedule) at
     the start of every 20-slot frame of 10 ms slots and a scalar loop's data frame from the
@@ -144,7 +136,7 @@ def cpu_per_air_second(loops, sample_rate_hz, samples_per_symbol, air_s=2.0):
     from gnuradio import gr, ncsmac
     tb = gr.top_block()
     mixer = ncsmac.channel_mixer(loops + 1, sample_rate_hz=sample_rate_hz, noise_amplitude=0.05,
-                                 **flush_argument(ncsmac, samples_per_symbol))
+                                 flush_samples=ncsmac.phy_format.flush_samples(samples_per_symbol))
     rr_traffic(mixer, loops, sample_rate_hz, samples_per_symbol, air_s + 0.5)
     receivers = [ncsmac.phy_rx(sample_rate_hz, samples_per_symbol) for _ in range(loops + 1)]
     for radio, rx in enumerate(receivers):
