@@ -7,8 +7,8 @@ wall clock; when the receivers behind it cannot keep up, their buffers fill and 
 falls behind. Real time holds when the mixer's output lags the wall clock by less than 50 ms
 at the end (a flowgraph that cannot keep up falls further behind every second). Also printed:
 the process's CPU time per wall second (2.0 = both cores) and per second of air the mixer
-made (what the flowgraph needs; the same as the cores while it keeps up, and what it would
-need when it does not), the updates the gateway delivered against RR's ideal, and the CPU
+made (the same as the cores while it keeps up; a run that falls behind makes its air in
+larger steps, so there it is below what real time takes), the updates the gateway delivered against RR's ideal, and the CPU
 split by part of the stack (per thread: GNU Radio runs each block on its own).
 
 --offline: the signal path alone (mixer and N + 1 receivers) over round robin's air as fast
