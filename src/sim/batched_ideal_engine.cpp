@@ -81,7 +81,7 @@ bool step_loops(KernelLoops& loops, double* states, double* inputs, double limit
   const std::size_t n = loops.x.size();
   RandomStream* noise = loops.noise.data();
   double* draws = loops.draws.data();
-  for (std::size_t k = 0; k < n; ++k) draws[k] = noise[k].normal();
+  for (std::size_t k = 0; k < n; ++k) draws[k] = noise[k].normal_inline();
   double* __restrict xs = loops.x.data();
   double* __restrict estimates = loops.estimate.data();
   double* __restrict error_sums = loops.error_sum.data();

@@ -301,9 +301,9 @@ TEST(RandomStream, NormalPassesKolmogorovSmirnov) {
   EXPECT_LT(std::sqrt(static_cast<double>(kN)) * d, 2.225);
 }
 
-// normal() inlines the ziggurat's common case of Boost's normal_distribution<double> and hands
-// the rest back to Boost: it must give Boost's values bit for bit and consume the engine as
-// Boost does. The reference is Boost's distribution on a second stream of the same derivation,
+// normal_inline() spells out the ziggurat's common case of Boost's normal_distribution<double>
+// and hands the rest back to Boost: it must give Boost's values bit for bit and consume the
+// engine as Boost does, and so must normal() (Boost's own code, on a third stream). The reference is Boost's distribution on a second stream of the same derivation,
 // read through bits(); counting its engine calls per draw tells which branch the draw took:
 // one call is the common case, two a wedge accepted at once, more a wedge rejected or the
 // tail (layer 0 beyond x_1). 20 million draws over four streams reach each of them thousands
@@ -327,15 +327,18 @@ TEST(RandomStream, NormalIsBoostsZigguratBitForBitOnEveryBranch) {
   std::uint64_t common = 0, wedge_at_once = 0, wedge_again = 0, tail = 0, mismatches = 0;
   for (std::uint64_t index = 1; index <= 4; ++index) {
     RandomStream fast(kSeed, StreamPurpose::test, index);
+    RandomStream plain(kSeed, StreamPurpose::test, index);
     RandomStream reference(kSeed, StreamPurpose::test, index);
     normal_reference::CountingEngine engine{&reference};
     for (int i = 0; i < 5'000'000; ++i) {
       RandomStream peek = reference;  // the draw's first output, to tell its layer
       const std::uint64_t u = peek.bits();
       const std::uint64_t calls = engine.calls;
-      const double got = fast.normal();
+      const double got = fast.normal_inline();
+      const double got_plain = plain.normal();
       const double want = boost::random::normal_distribution<double>(0.0, 1.0)(engine);
       if (std::bit_cast<std::uint64_t>(got) != std::bit_cast<std::uint64_t>(want)) ++mismatches;
+      if (std::bit_cast<std::uint64_t>(got_plain) != std::bit_cast<std::uint64_t>(want)) ++mismatches;
       const std::uint64_t used = engine.calls - calls;
       if ((u & 0xffU) >> 1 == 0 &&
           static_cast<double>((u & ~std::uint64_t{1U << 11}) >> 8) * 0x1.0p-56 * layers[0] >= layers[1]) {
@@ -348,6 +351,8 @@ TEST(RandomStream, NormalIsBoostsZigguratBitForBitOnEveryBranch) {
         ++wedge_again;
       }
     }
+    EXPECT_EQ(RandomStream(plain).bits(), RandomStream(reference).bits())
+        << "normal() drifted from Boost's draws, index " << index;
     EXPECT_EQ(fast.bits(), reference.bits()) << "the streams drifted apart, index " << index;
   }
   EXPECT_EQ(mismatches, 0U);

@@ -63,15 +63,21 @@ class RandomStream {
   // Uniform integer in [0, n) for n ≥ 1, without modulo bias (Lemire's method).
   std::uint64_t below(std::uint64_t n);
 
-  // Standard normal N(0, 1): boost::random::normal_distribution<double>(0, 1) on the engine,
-  // bit for bit (Boost's normal_distribution is stateless, so the stream's whole state is the
-  // engine's and copying a RandomStream copies its future exactly). Every plant step draws
-  // one, so the ziggurat's common case is inline here: Boost turns one 64-bit output u into a
-  // layer i = (u mod 256) / 2, a sign from its lowest bit and a fraction r of the bits above
-  // its eighth (bit 11 cleared, scaled by 2^-56), and accepts x = r·x_i when x < x_{i+1}, about
-  // 99 % of the draws. Otherwise (the tail or a wedge) the engine is put back to before u and
-  // Boost's own distribution draws, so the rare paths are Boost's code itself.
-  double normal() {
+  // Standard normal N(0, 1): boost::random::normal_distribution<double>(0, 1) on the engine
+  // (Boost's normal_distribution is stateless, so the stream's whole state is the engine's and
+  // copying a RandomStream copies its future exactly). Boost's code, inline, as the event
+  // engine's control steps call it.
+  double normal() { return boost::random::normal_distribution<double>(0.0, 1.0)(engine_); }
+
+  // normal(), bit for bit and consuming the engine alike, with the ziggurat's common case
+  // spelled out for a kernel that draws for many loops in a row (the batched ideal engine):
+  // Boost turns one 64-bit output u into a layer i = (u mod 256) / 2, a sign from its lowest
+  // bit and a fraction r of the bits above its eighth (bit 11 cleared, scaled by 2^-56), and
+  // accepts x = r·x_i when x < x_{i+1}, about 99 % of the draws. Otherwise (the tail or a wedge)
+  // the engine is put back to before u and Boost's own distribution draws, so the rare paths
+  // are Boost's code itself. The event engine keeps normal(): inlined into its sampling path
+  // this one made it 7-10 % slower (bench/README.md, issue 17's sections).
+  double normal_inline() {
     const std::uint64_t u = engine_();
     const double* const layers = boost::random::detail::normal_table<double>::table_x;
     const std::uint64_t layer = (u & 0xffU) >> 1;
@@ -94,7 +100,7 @@ class RandomStream {
         random_stream_detail::inverse_mod_2_128(multiplier());
     static_assert(kInverseMultiplier * multiplier() == 1);
   };
-  // The draw normal() did not accept: the engine stepped back before it, Boost's own draw.
+  // The draw normal_inline() did not accept: the engine stepped back before it, Boost's own draw.
   [[gnu::cold, gnu::noinline]] double normal_again();
 
   Engine engine_;
