@@ -85,7 +85,7 @@ ncsmac_add_layer(medium SOURCES medium.cpp LINKS ncsmac_core)
 
 ncsmac_add_layer(sim
   SOURCES attach_protocol.cpp batched_ideal_engine.cpp bound_inputs.cpp confidence_interval.cpp
-          event_queue.cpp loop_timing.cpp presets.cpp simulator.cpp
+          event_queue.cpp loop_replay.cpp loop_timing.cpp mac_pass_engine.cpp presets.cpp simulator.cpp
   LINKS ncsmac_mac ncsmac_medium)
 
 ncsmac_add_layer(scenario

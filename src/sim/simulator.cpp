@@ -15,6 +15,7 @@
 #include "ncsmac/mac/wire_format.hpp"
 #include "ncsmac/sim/batched_ideal_engine.hpp"
 #include "ncsmac/sim/event_queue.hpp"
+#include "ncsmac/sim/mac_pass_engine.hpp"
 #include "ncsmac/sim/loop_timing.hpp"
 
 namespace ncsmac::sim {
@@ -143,6 +144,22 @@ class Simulation {
   // when every loop samples at the network's period, else each group on its own grid.
   void run_rounds();
   void run_own_grids();
+  // A MAC pass (DeliveryLog::mac_pass): the queued events up to the last sampling instant, no
+  // sampling instant among them. A node gets the samples it has not had (feed_node) before any
+  // other call into it and at the end, each at its own instant, so it sees the calls the event
+  // engine makes, in their order and at their times. That holds while a sample asks for nothing
+  // and leaves the node's wakeup as it was (a polling node's always do; a beacon-schedule
+  // node's do but while its slot walk is unknown); a sample that does either marks the pass
+  // failed (DeliveryLog::mac_pass_failed) and ends it: the event engine then runs the repetition.
+  void run_mac_pass();
+  // Loop k's samples before `bound` (`including_bound`: at it too), handed to its node.
+  void feed_node(std::size_t k, TimeNs bound, bool including_bound);
+  // How many samples loop `loop` takes before time `at`: phase + s·T_s < at.
+  Step samples_before(const LoopRuntime& loop, TimeNs at) const {
+    if (at <= loop.phase) return 0;
+    const Step samples = (at - loop.phase + config_.sample_period - 1) / config_.sample_period;
+    return std::min(samples, config_.step_count);
+  }
   // The queued event that goes before a sampling instant at `sample_time`, if any, is handled;
   // false when the sampling instant is next.
   bool handle_event_before(TimeNs sample_time);
@@ -173,7 +190,7 @@ class Simulation {
   }
   void arm_timer(RadioId radio, TimeNs at);
   void schedule_start(RadioId radio, TimeNs now);
-  void deliver_to_controller(const mac::Data& update);
+  void deliver_to_controller(const mac::Data& update, TimeNs now);
   DurationNs airtime_of(const Frame& frame) const;
   std::optional<TimeNs> next_wakeup(RadioId radio) const {
     return radio == 0 ? gateway_->next_wakeup() : nodes_[radio - 1]->next_wakeup();
@@ -221,7 +238,9 @@ class Simulation {
   Step sampling_round_ = 0;
   // Last, so that the members the event loop touches keep their places.
   const std::atomic<bool>& stop_;
-  DeliveryLog* delivery_log_;  // null unless recording for the batched ideal engine
+  DeliveryLog* delivery_log_;  // null unless recording for an engine that replays the loops
+  // A MAC pass (DeliveryLog::mac_pass): no plant or controller is stepped, an update carries 0.
+  bool mac_pass_;
 };
 
 Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
@@ -231,7 +250,8 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
       divergence_limit_(std::min(config.divergence_threshold, std::numeric_limits<double>::max())),
       medium_(config.medium, config.loops.size() + 1, config.seed, repetition),
       stop_(stop),
-      delivery_log_(log) {
+      delivery_log_(log),
+      mac_pass_(log != nullptr && log->mac_pass) {
   if (config.loops.empty()) throw std::invalid_argument("simulation: no loops");
   if (config.loops.size() > mac::max_loop_id) throw std::invalid_argument("simulation: too many loops");
   if (config.sample_period <= 0) throw std::invalid_argument("simulation: sample period must be > 0");
@@ -255,12 +275,14 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
   radios_.reserve(n + 1);
   scalar_loops_.reserve(n);
   context.error_models.reserve(n);
+  std::vector<std::shared_ptr<const ErrorModel>> context_models;  // a MAC pass's, for its log
   for (std::size_t i = 0; i < n; ++i) {
     const auto loop_id = static_cast<mac::LoopId>(i + 1);
     const LoopSetup& setup = config.loops[i];
     // One error model per distinct (A, Σ, M) for the gateway and the controllers alike.
     std::shared_ptr<ErrorModel> error_model = shared_error_model(setup);
     context.error_models.push_back(error_model.get());
+    if (mac_pass_) context_models.push_back(error_model);
     RandomStream noise(config.seed, StreamPurpose::plant_noise, loop_id, repetition);
     LoopRuntime runtime{
         config.make_node(loop_id,
@@ -282,6 +304,10 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
     if (config.phases == PhaseMode::random) {
       RandomStream timing(config.seed, StreamPurpose::timing, loop_id, repetition);
       runtime.phase = static_cast<TimeNs>(timing.below(static_cast<std::uint64_t>(period)));
+    }
+    if (mac_pass_) {
+      delivery_log_->phases.push_back(runtime.phase);
+      delivery_log_->error_models.push_back(context_models.back());
     }
     loops_.push_back(std::move(runtime));
     nodes_.push_back(loops_.back().mac.get());
@@ -359,13 +385,17 @@ void Simulation::schedule_start(RadioId radio, TimeNs now) {
   events_.push(start, EventKind::transmission_start, radio);
 }
 
-void Simulation::deliver_to_controller(const mac::Data& update) {
+void Simulation::deliver_to_controller(const mac::Data& update, TimeNs now) {
   if (update.loop_id == mac::no_loop || update.loop_id > loops_.size()) return;
   LoopRuntime& loop = loops_[update.loop_id - 1];
   if (!loop.general) {
     if (update.state.size() != 1) return;  // malformed: not this loop's
     if (delivery_log_ != nullptr) {
-      delivery_log_->deliveries.push_back({sampling_round_, update.loop_id - 1U, update.generation_step});
+      // Its samples so far: the step its next sample is.
+      delivery_log_->deliveries.push_back(
+          {mac_pass_ ? samples_before(loop, now) : static_cast<Step>(loop.next_update_sequence),
+           update.loop_id - 1U, update.generation_step});
+      if (mac_pass_) return;  // no controller to inform
     }
     scalar_loops_.offer_update(loop.scalar, update.generation_step, update.state[0]);
     return;
@@ -384,7 +414,7 @@ void Simulation::deliver_to_controller(const mac::Data& update) {
 // one of several starts).
 void Simulation::take_actions(RadioId radio, TimeNs now) {
   for (const Frame& frame : actions_.transmit) radios_[radio].enqueue(frames_.add(frame));
-  for (const mac::Data& update : actions_.deliver) deliver_to_controller(update);
+  for (const mac::Data& update : actions_.deliver) deliver_to_controller(update, now);
   actions_.clear();
   schedule_start(radio, now);
 }
@@ -393,6 +423,8 @@ void Simulation::hand_frame(RadioId receiver, const Frame& frame, TimeNs now) {
   if (receiver == 0) {
     gateway_->handle_frame(now, frame, actions_);
   } else {
+    // A frame ends before the samples of its instant (EventKind).
+    if (mac_pass_) feed_node(receiver - 1, now, false);
     nodes_[receiver - 1]->handle_frame(now, frame, actions_);
   }
   after_mac_call(receiver, now);
@@ -500,6 +532,8 @@ void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {
   if (radio == 0) {
     gateway_->handle_timer(now, actions_);
   } else {
+    // A timer fires after the samples of its instant.
+    if (mac_pass_) feed_node(radio - 1, now, true);
     nodes_[radio - 1]->handle_timer(now, actions_);
   }
   after_mac_call(radio, now);
@@ -663,6 +697,50 @@ void Simulation::run_own_grids() {
   }
 }
 
+void Simulation::feed_node(std::size_t k, TimeNs bound, bool including_bound) {
+  LoopRuntime& loop = loops_[k];
+  const auto radio = static_cast<RadioId>(k + 1);
+  const double placeholder = 0.0;  // the state an update carries: the MAC never reads it
+  while (loop.next_update_sequence < config_.step_count) {
+    const TimeNs at = loop.phase + static_cast<Step>(loop.next_update_sequence) * config_.sample_period;
+    if (at > bound || (at == bound && !including_bound)) return;
+    mac::Data& update = update_;
+    update.loop_id = static_cast<mac::LoopId>(k + 1);
+    update.update_sequence = loop.next_update_sequence;
+    update.generation_step = static_cast<Step>(loop.next_update_sequence);
+    update.state.assign(&placeholder, &placeholder + 1);
+    ++loop.next_update_sequence;
+    if (!loop.mac->handle_update(at, update, actions_)) continue;
+    const std::optional<TimeNs> wake = next_wakeup(radio);
+    if (actions_.empty() && (wake ? std::max(*wake, at) : kNoTimer) == radios_[radio].timer_at) continue;
+    // What the sample asked for would have been queued at `at`, before events already handled.
+    delivery_log_->mac_pass_failed = true;
+    ended_ = true;
+    actions_.clear();
+    return;
+  }
+}
+
+void Simulation::run_mac_pass() {
+  if (config_.step_count <= 0) return;
+  const DurationNs period = config_.sample_period;
+  TimeNs last_sample = 0;
+  for (const LoopRuntime& loop : loops_) {
+    last_sample = std::max(last_sample, loop.phase + (config_.step_count - 1) * period);
+  }
+  // The stop flag once per sampling period of simulated time, as the rounds read it.
+  TimeNs stop_check_at = period;
+  while (!ended_ && !events_.empty()) {
+    const TimeNs next = events_.top_time();
+    if (next >= stop_check_at) {
+      stop_check_at = next + period;
+      if (stop_.load(std::memory_order_relaxed)) throw_stopped(next / period);
+    }
+    if (!handle_event_before(last_sample)) break;
+  }
+  for (std::size_t k = 0; k < loops_.size() && !ended_; ++k) feed_node(k, last_sample, true);
+}
+
 RunResult Simulation::run() {
   gateway_->start(0, actions_);
   after_mac_call(0, 0);
@@ -684,7 +762,9 @@ RunResult Simulation::run() {
     }
     ++sampling_groups_.back().end;
   }
-  if (loop_sample_periods(config_).empty()) {
+  if (mac_pass_) {
+    run_mac_pass();
+  } else if (loop_sample_periods(config_).empty()) {
     run_rounds();
   } else {
     run_own_grids();
@@ -722,6 +802,7 @@ RunResult Simulation::run() {
 RunResult simulate(const SimulationConfig& config, std::uint64_t repetition,
                    const std::atomic<bool>& stop) {
   if (std::optional<RunResult> batched = simulate_batched_ideal(config, repetition, stop)) return *std::move(batched);
+  if (std::optional<RunResult> passed = simulate_mac_pass(config, repetition, stop)) return *std::move(passed);
   return Simulation(config, repetition, stop, nullptr).run();
 }
 

@@ -6,6 +6,7 @@ ncsmac_add_test_program(sim_tests TEST_PREFIX "sim." LINKS ncsmac_experiment
   confidence_interval_test.cpp
   event_queue_test.cpp
   loop_timing_test.cpp
+  mac_pass_engine_test.cpp
   presets_test.cpp
   run_kpis_test.cpp
   simulator_test.cpp

@@ -1,0 +1,213 @@
+#include "ncsmac/sim/loop_replay.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+#include "ncsmac/control/plant.hpp"
+#include "ncsmac/core/random_stream.hpp"
+#include "ncsmac/sim/simulator.hpp"
+
+namespace ncsmac::sim {
+namespace {
+
+// The loops' working set, one array per field (loop k at index k): the state x[t] and the
+// estimate x̂[t] of the coming step, the two noise-dependent KPI sums, the constants, the
+// step's normal draws and the plant-noise streams.
+struct KernelLoops {
+  std::vector<double> x, estimate, error_sum, lqg_sum, a, b, f, minus_l, q, r, draws;
+  std::vector<RandomStream> noise;
+};
+
+// Step t of every loop, ScalarLoopBatch::control's operations in its order (the MSE/nMSE and
+// AoI sums apart: they depend on the deliveries only). Records x[t] and u[t] in the history
+// rows, leaves x[t+1] and x̂[t+1] (the estimate's usual step; a delivery before t + 1 replaces
+// it) in the arrays. The normal draws come first, one loop after another (each from its own
+// stream); the arithmetic then runs over arrays in the same order per loop as
+// ScalarLoopBatch's, which the compiler does two loops at a time (SSE2: each lane the same
+// IEEE operation). True when some |x[t+1]|² is not at most `limit` (NaN included).
+template <bool kInWindow>
+bool step_loops(KernelLoops& loops, double* states, double* inputs, double limit) {
+  const std::size_t n = loops.x.size();
+  RandomStream* noise = loops.noise.data();
+  double* draws = loops.draws.data();
+  for (std::size_t k = 0; k < n; ++k) draws[k] = noise[k].normal_inline();
+  double* __restrict xs = loops.x.data();
+  double* __restrict estimates = loops.estimate.data();
+  double* __restrict error_sums = loops.error_sum.data();
+  double* __restrict lqg_sums = loops.lqg_sum.data();
+  const double* __restrict a = loops.a.data();
+  const double* __restrict b = loops.b.data();
+  const double* __restrict f = loops.f.data();
+  const double* __restrict minus_l = loops.minus_l.data();
+  const double* __restrict q = loops.q.data();
+  const double* __restrict r = loops.r.data();
+  double* __restrict state_row = states;
+  double* __restrict input_row = inputs;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = xs[k];
+    const double estimate = estimates[k];
+    const double u = 0.0 + minus_l[k] * estimate;
+    if constexpr (kInWindow) {
+      const double error = x - estimate;
+      error_sums[k] += error * error;
+      lqg_sums[k] += (0.0 + (0.0 + q[k] * x) * x) + (0.0 + (0.0 + r[k] * u) * u);
+    }
+    state_row[k] = x;
+    input_row[k] = u;
+    const double w = 0.0 + f[k] * draws[k];
+    xs[k] = ((0.0 + a[k] * x) + b[k] * u) + w;
+    estimates[k] = (0.0 + a[k] * estimate) + b[k] * u;
+  }
+  bool large = false;
+  for (std::size_t k = 0; k < n; ++k) large |= !(xs[k] * xs[k] <= limit);
+  return large;
+}
+
+// The AoI-driven sums of LoopMetrics::record, each in step order per loop as there.
+struct AgeSums {
+  std::vector<double> aoi, mse, nmse;
+  std::vector<Step> max_aoi;
+};
+
+}  // namespace
+
+Step replay_history_steps(std::span<const ControllerDelivery> deliveries, std::size_t loop_count) {
+  Step history = 1;
+  for (const ControllerDelivery& d : deliveries) {
+    if (d.generated_step >= d.before_step || d.generated_step < 0 || d.loop_index >= loop_count) return 0;
+    history = std::max(history, d.before_step - d.generated_step);
+  }
+  return history;
+}
+
+bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
+                  std::span<const ControllerDelivery> deliveries, Step history_steps,
+                  std::span<const ErrorModel* const> error_models, std::span<const TimeNs> phases,
+                  const std::atomic<bool>& stop, RunResult& result) {
+  const std::size_t n = config.loops.size();
+  KernelLoops loops;
+  for (std::size_t i = 0; i < n; ++i) {
+    const LoopSetup& setup = config.loops[i];
+    const LtiSystem& system = setup.system;
+    loops.a.push_back(system.A()(0, 0));
+    loops.b.push_back(system.B()(0, 0));
+    loops.f.push_back(noise_factor(system.sigma())(0, 0));
+    loops.minus_l.push_back(-setup.design.L(0, 0));
+    loops.q.push_back(system.Q()(0, 0));
+    loops.r.push_back(system.R()(0, 0));
+    loops.noise.emplace_back(config.seed, StreamPurpose::plant_noise, i + 1, repetition);
+  }
+  for (std::vector<double>* field : {&loops.x, &loops.estimate, &loops.error_sum, &loops.lqg_sum, &loops.draws}) {
+    field->assign(n, 0.0);
+  }
+  const bool ages = !error_models.empty();
+  AgeSums age_sums;
+  if (ages) {
+    for (std::vector<double>* field : {&age_sums.aoi, &age_sums.mse, &age_sums.nmse}) field->assign(n, 0.0);
+    age_sums.max_aoi.assign(n, 0);
+  }
+  // x[s] and u[s] of every loop for the last `depth` steps: row s mod depth.
+  const auto depth = std::bit_ceil(static_cast<std::size_t>(history_steps) + 1);
+  std::vector<double> states(depth * n), inputs(depth * n);
+  std::vector<Step> freshest(n, 0);  // ν of the update each controller holds (x[0] known)
+  const double limit = std::min(config.divergence_threshold, std::numeric_limits<double>::max());
+
+  result.diverged = false;
+  result.divergence.clear();
+  auto delivery = deliveries.begin();
+  const auto deliveries_end = deliveries.end();
+  for (Step t = 0; t < config.step_count; ++t) {
+    if (stop.load(std::memory_order_relaxed)) {
+      throw SimulationStopped(fmt::format("repetition {} stopped at step {} of {}", repetition,
+                                          t + 1, config.step_count));
+    }
+    // The updates delivered since each loop's step t − 1: x̂[t] replayed from the fresher ones
+    // (ScalarLoopBatch::offer_update, then its replay at step t).
+    for (; delivery != deliveries_end && delivery->before_step == t; ++delivery) {
+      const std::size_t k = delivery->loop_index;
+      const Step nu = delivery->generated_step;
+      if (nu <= freshest[k]) continue;
+      freshest[k] = nu;
+      double estimate = states[(static_cast<std::size_t>(nu) & (depth - 1)) * n + k];
+      for (Step s = nu; s < t; ++s) {
+        estimate = (0.0 + loops.a[k] * estimate) +
+                   loops.b[k] * inputs[(static_cast<std::size_t>(s) & (depth - 1)) * n + k];
+      }
+      loops.estimate[k] = estimate;
+    }
+    const bool in_window = config.window.contains(t);
+    if (ages && in_window) {
+      for (std::size_t k = 0; k < n; ++k) {
+        const Step age = t - freshest[k];
+        const double mse = error_models[k]->mse(age);
+        age_sums.aoi[k] += static_cast<double>(age);
+        age_sums.mse[k] += mse;
+        age_sums.nmse[k] += error_models[k]->nmse_of(mse);
+        age_sums.max_aoi[k] = std::max(age_sums.max_aoi[k], age);
+      }
+    }
+    const std::size_t row = (static_cast<std::size_t>(t) & (depth - 1)) * n;
+    const bool large = in_window ? step_loops<true>(loops, &states[row], &inputs[row], limit)
+                                 : step_loops<false>(loops, &states[row], &inputs[row], limit);
+    if (!large) [[likely]] continue;
+    // As the event engine's divergence check: of this step's large states the first sampled
+    // (the smallest phase, then the lowest index; a phase is below T_s, so every state of an
+    // earlier step was sampled before).
+    std::size_t first = n;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double norm_sq = loops.x[k] * loops.x[k];
+      if (norm_sq <= limit) continue;
+      if (!std::isfinite(norm_sq)) return false;
+      if (first == n || (!phases.empty() && phases[k] < phases[first])) first = k;
+    }
+    if (!result.diverged) {
+      result.diverged = true;
+      result.divergence = fmt::format("loop {} ({}) diverged at step {}: |x|^2 = {:g}", first + 1,
+                                      config.loops[first].class_name, t + 1,
+                                      loops.x[first] * loops.x[first]);
+    }
+  }
+  // LoopMetrics' means and network_metrics' mean over loops, in its order.
+  const Step first = std::max<Step>(config.window.first, 0);
+  const Step last = std::min<Step>(config.window.last, config.step_count - 1);
+  const double samples = last >= first ? static_cast<double>(last - first + 1) : 0.0;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto mean = [&](double sum) { return samples > 0 ? sum / samples : nan; };
+  KpiMeans& network = result.network;
+  network.mean_estimation_error_sq = 0;
+  network.mean_lqg_cost = 0;
+  if (ages) network = KpiMeans{};
+  for (std::size_t k = 0; k < n; ++k) {
+    LoopResult& out = result.loops[k];
+    out.class_name = config.loops[k].class_name;
+    out.mean_estimation_error_sq = mean(loops.error_sum[k]);
+    out.mean_lqg_cost = mean(loops.lqg_sum[k]);
+    if (ages) {
+      out.mean_aoi = mean(age_sums.aoi[k]);
+      out.mean_mse = mean(age_sums.mse[k]);
+      out.mean_nmse = mean(age_sums.nmse[k]);
+      out.max_aoi = age_sums.max_aoi[k];
+      network.mean_aoi += out.mean_aoi;
+      network.mean_mse += out.mean_mse;
+      network.mean_nmse += out.mean_nmse;
+      network.max_aoi = std::max(network.max_aoi, out.max_aoi);
+    }
+    network.mean_estimation_error_sq += out.mean_estimation_error_sq;
+    network.mean_lqg_cost += out.mean_lqg_cost;
+  }
+  const auto count = static_cast<double>(n);
+  if (ages) {
+    network.mean_aoi /= count;
+    network.mean_mse /= count;
+    network.mean_nmse /= count;
+  }
+  network.mean_estimation_error_sq /= count;
+  network.mean_lqg_cost /= count;
+  result.steps_simulated = config.step_count;
+  return true;
+}
+
+}  // namespace ncsmac::sim
