@@ -1,6 +1,5 @@
 #include "ncsmac/sim/mac_pass_engine.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
 #include <limits>
 #include <vector>
@@ -56,11 +55,16 @@ std::optional<RunResult> simulate_mac_pass(const SimulationConfig& config, std::
   log.mac_pass = true;
   RunResult result = simulate_events(config, repetition, stop, &log);
   if (log.mac_pass_failed) return std::nullopt;
-  // By the step each update comes before; of one loop they stay in the order delivered.
-  std::stable_sort(log.deliveries.begin(), log.deliveries.end(),
-                   [](const ControllerDelivery& a, const ControllerDelivery& b) {
-                     return a.before_step < b.before_step;
-                   });
+  // By the step each update comes before; of one loop they stay in the order delivered. The
+  // log is in time order, so an update is out of place only among the few delivered within
+  // one sampling period: an insertion sort, stable, moves it there in a step or two.
+  std::vector<ControllerDelivery>& deliveries = log.deliveries;
+  for (std::size_t i = 1; i < deliveries.size(); ++i) {
+    const ControllerDelivery d = deliveries[i];
+    std::size_t j = i;
+    for (; j > 0 && deliveries[j - 1].before_step > d.before_step; --j) deliveries[j] = deliveries[j - 1];
+    deliveries[j] = d;
+  }
   const Step history = replay_history_steps(log.deliveries, config.loops.size());
   if (history == 0) return std::nullopt;
   std::vector<const ErrorModel*> models;

@@ -700,15 +700,15 @@ void Simulation::run_own_grids() {
 void Simulation::feed_node(std::size_t k, TimeNs bound, bool including_bound) {
   LoopRuntime& loop = loops_[k];
   const auto radio = static_cast<RadioId>(k + 1);
-  const double placeholder = 0.0;  // the state an update carries: the MAC never reads it
-  while (loop.next_update_sequence < config_.step_count) {
-    const TimeNs at = loop.phase + static_cast<Step>(loop.next_update_sequence) * config_.sample_period;
-    if (at > bound || (at == bound && !including_bound)) return;
-    mac::Data& update = update_;
-    update.loop_id = static_cast<mac::LoopId>(k + 1);
+  // update_.state holds the pass's placeholder (run_mac_pass); the rest is this sample's.
+  mac::Data& update = update_;
+  update.loop_id = static_cast<mac::LoopId>(k + 1);
+  const Step steps = config_.step_count;
+  TimeNs at = loop.phase + static_cast<Step>(loop.next_update_sequence) * config_.sample_period;
+  for (; loop.next_update_sequence < steps && (at < bound || (at == bound && including_bound));
+       at += config_.sample_period) {
     update.update_sequence = loop.next_update_sequence;
     update.generation_step = static_cast<Step>(loop.next_update_sequence);
-    update.state.assign(&placeholder, &placeholder + 1);
     ++loop.next_update_sequence;
     if (!loop.mac->handle_update(at, update, actions_)) continue;
     const std::optional<TimeNs> wake = next_wakeup(radio);
@@ -728,6 +728,8 @@ void Simulation::run_mac_pass() {
   for (const LoopRuntime& loop : loops_) {
     last_sample = std::max(last_sample, loop.phase + (config_.step_count - 1) * period);
   }
+  const double placeholder = 0.0;  // the state every update carries: the MAC never reads it
+  update_.state.assign(&placeholder, &placeholder + 1);
   // The stop flag once per sampling period of simulated time, as the rounds read it.
   TimeNs stop_check_at = period;
   while (!ended_ && !events_.empty()) {
