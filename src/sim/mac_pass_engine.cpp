@@ -25,7 +25,7 @@ std::string mac_pass_refusal(const SimulationConfig& config) {
   if (gateway->custom_policy) return "the scheduling policy is not a registered one";
   const mac::ProtocolFactory& factory = *gateway->factory;
   if (!mac::is_scheduled(factory.protocol().mechanism)) {
-    return fmt::format("{} is random access: its nodes draw random numbers", factory.protocol().name);
+    return fmt::format("{} is random access: its nodes act on their samples, by random draws", factory.protocol().name);
   }
   if (factory.network().loop_count != config.loops.size() ||
       factory.network().sample_period != config.sample_period) {

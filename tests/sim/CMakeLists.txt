@@ -5,6 +5,7 @@ ncsmac_add_test_program(sim_tests TEST_PREFIX "sim." LINKS ncsmac_experiment
   bound_inputs_test.cpp
   confidence_interval_test.cpp
   event_queue_test.cpp
+  loop_replay_test.cpp
   loop_timing_test.cpp
   mac_pass_engine_test.cpp
   presets_test.cpp

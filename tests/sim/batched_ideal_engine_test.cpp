@@ -144,8 +144,8 @@ TEST(BatchedIdealEngine, RefusesWhatItCannotReplay) {
   };
   refused(make_config(3, spec_of("round_robin"), "lab"), "the sampling phases are random");
   refused(make_config(3, spec_of("slotted_aloha")),
-          "slotted_aloha is random access: its nodes draw random numbers");
-  refused(make_config(3, spec_of("adra")), "adra is random access: its nodes draw random numbers");
+          "slotted_aloha is random access: its nodes act on their samples, by random draws");
+  refused(make_config(3, spec_of("adra")), "adra is random access: its nodes act on their samples, by random draws");
   SimulationConfig config = ideal;
   config.medium.default_link.loss_probability = 0.1;
   refused(config, "the default link loses frames");

@@ -118,6 +118,11 @@ TEST(MacPassEngine, DivergingLoopsAreFlaggedAsTheEventEngineFlagsThem) {
     }
     EXPECT_TRUE(any_diverged) << "the case no longer diverges: it tests nothing";
   }
+  // Every state past a threshold below 0: the first flagged is the loop sampled first.
+  SimulationConfig every_state = config_of(spec_of("pmef"), 15, "lab", 3);
+  every_state.divergence_threshold = -1.0;
+  ASSERT_TRUE(simulate_events(every_state, 0).diverged);
+  EXPECT_TRUE(expect_pass_matches(every_state, 0));
 }
 
 TEST(MacPassEngine, AStateThatStopsBeingFiniteGoesBackToTheEventEngine) {
@@ -143,8 +148,8 @@ TEST(MacPassEngine, RefusesWhatItCannotTake) {
     EXPECT_FALSE(simulate_mac_pass(config, 0, kNeverStop).has_value());
   };
   refused(make_config(3, spec_of("slotted_aloha"), "lab"),
-          "slotted_aloha is random access: its nodes draw random numbers");
-  refused(make_config(3, spec_of("aloha"), "lab"), "aloha is random access: its nodes draw random numbers");
+          "slotted_aloha is random access: its nodes act on their samples, by random draws");
+  refused(make_config(3, spec_of("aloha"), "lab"), "aloha is random access: its nodes act on their samples, by random draws");
   SimulationConfig config = lab;
   config.traced_loops = {1};
   refused(config, "a trace is asked for");

@@ -34,12 +34,13 @@ inline const std::atomic<bool> kNeverStop{false};
 // the loops' sampling instants) and throws SimulationStopped once it is true.
 // Where the batched ideal engine applies (sim/batched_ideal_engine.hpp: the ideal preset with a
 // scheduled protocol, among others) it runs the repetition, with the same result bit for bit;
-// elsewhere the event engine does.
+// else where the MAC-pass engine does (sim/mac_pass_engine.hpp: a scheduled protocol on any
+// medium, the lab preset included), that one; elsewhere the event engine.
 RunResult simulate(const SimulationConfig& config, std::uint64_t repetition,
                    const std::atomic<bool>& stop = kNeverStop);
 
 // The event engine alone, whatever the configuration; with `log`, it records there what the
-// batched ideal engine replays (sim/delivery_log.hpp).
+// batched ideal engine replays, or (log->mac_pass) runs a MAC pass (sim/delivery_log.hpp).
 RunResult simulate_events(const SimulationConfig& config, std::uint64_t repetition,
                           const std::atomic<bool>& stop = kNeverStop, DeliveryLog* log = nullptr);
 
