@@ -1,18 +1,10 @@
 #include "ncsmac/sim/batched_ideal_engine.hpp"
 
-#include "ncsmac/sim/loop_timing.hpp"
-
 #include <algorithm>
-#include <bit>
-#include <cmath>
 #include <fmt/format.h>
-#include <limits>
 #include <stdexcept>
 #include <utility>
 
-#include "ncsmac/control/plant.hpp"
-#include "ncsmac/core/random_stream.hpp"
-#include "ncsmac/mac/protocol_registry.hpp"
 #include "ncsmac/sim/attach_protocol.hpp"
 #include "ncsmac/sim/loop_replay.hpp"
 #include "ncsmac/sim/mac_pass_engine.hpp"

@@ -148,9 +148,10 @@ class Simulation {
   // sampling instant among them. A node gets the samples it has not had (feed_node) before any
   // other call into it and at the end, each at its own instant, so it sees the calls the event
   // engine makes, in their order and at their times. That holds while a sample asks for nothing
-  // and leaves the node's wakeup as it was (a polling node's always do; a beacon-schedule
-  // node's do but while its slot walk is unknown); a sample that does either marks the pass
-  // failed (DeliveryLog::mac_pass_failed) and ends it: the event engine then runs the repetition.
+  // and leaves the node's wakeup as it was: a polling node's samples always do, a
+  // beacon-schedule node's do except while its slot walk is unknown. A sample that does not
+  // marks the pass failed (DeliveryLog::mac_pass_failed) and ends it: the event engine then
+  // runs the repetition.
   void run_mac_pass();
   // Loop k's samples before `bound` (`including_bound`: at it too), handed to its node.
   void feed_node(std::size_t k, TimeNs bound, bool including_bound);

@@ -10,7 +10,9 @@
 // (DeliveryLog). The loops do not interact otherwise, so the replay (sim/loop_replay.hpp)
 // then steps every loop over arrays, each on its own plant-noise stream and phase, and adds
 // the KPI sums, the AoI ones included. A repetition whose state stops being finite (the
-// event engine ends it early) is run again by the event engine.
+// event engine ends it early), or in which a node's sample asked for something or moved its
+// wakeup (it would have been queued before events the pass had handled), is run again by the
+// event engine.
 //
 // It applies (mac_pass_refusal returns "") when the machines are attach_protocol's for a
 // beacon-schedule or polling protocol with a registered policy, every loop is scalar
