@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -130,9 +131,18 @@ void channel_mixer_impl::schedule(int sender, std::vector<gr_complex> samples,
   const auto burst = std::make_shared<const std::vector<gr_complex>>(std::move(samples));
   const std::lock_guard lock(mutex_);
   const auto s = static_cast<std::size_t>(sender);
+  // In real time a burst begins at the wall clock's sample: while every receiver is idle the
+  // scheduler does not call the block, so produced_ stays where the last burst's samples
+  // ended, and a burst placed there would close the idle gap before it (two bursts that
+  // overlap on the wall clock would not overlap in the signal).
+  std::int64_t now_sample = 0;
+  if (realtime_ && started_) {
+    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - *started_;
+    now_sample = static_cast<std::int64_t>(elapsed.count() * sample_rate_hz_);
+  }
   // A radio sends one burst at a time: one that comes while the sender's previous burst is
   // still on the air follows it, as a radio's transmit queue would.
-  const std::int64_t start = std::max({start_sample, produced_, busy_until_[s]});
+  const std::int64_t start = std::max({start_sample, produced_, now_sample, busy_until_[s]});
   busy_until_[s] = start + length;
   ++counts_.bursts;
   deaf_[s].emplace_back(start, start + length);
@@ -155,11 +165,11 @@ void channel_mixer_impl::schedule(int sender, std::vector<gr_complex> samples,
 std::int64_t channel_mixer_impl::samples_allowed(std::int64_t wanted) {
   if (!realtime_) return wanted;
   const auto now = std::chrono::steady_clock::now();
-  if (!started_) started_ = now;
-  const std::chrono::duration<double> elapsed = now - *started_;
   std::int64_t due;
   {
     const std::lock_guard lock(mutex_);
+    if (!started_) started_ = now;
+    const std::chrono::duration<double> elapsed = now - *started_;
     due = static_cast<std::int64_t>(elapsed.count() * sample_rate_hz_) - produced_;
   }
   if (due < chunk_) {
@@ -226,7 +236,19 @@ void channel_mixer_impl::signal(int r, gr_complex* out, std::int64_t first,
 int channel_mixer_impl::general_work(int noutput_items, gr_vector_int& /*ninput_items*/,
                                      gr_vector_const_void_star& /*input_items*/,
                                      gr_vector_void_star& output_items) {
+  // In real time the samples before the first gate are handed to nobody: the count jumps over
+  // them (an idle stretch costs one call), and at most noutput_items are handed from there on.
   std::int64_t n = noutput_items;
+  if (realtime_) {
+    const std::lock_guard lock(mutex_);
+    std::int64_t gate_start = std::numeric_limits<std::int64_t>::max();
+    for (const auto& gates : gates_) {
+      if (!gates.empty()) gate_start = std::min(gate_start, gates.front().first);
+    }
+    n = gate_start == std::numeric_limits<std::int64_t>::max()
+            ? std::numeric_limits<std::int64_t>::max() / 2
+            : std::max<std::int64_t>(gate_start - produced_, 0) + noutput_items;
+  }
   if (length_samples_ > 0) {
     std::int64_t left;
     {
@@ -240,6 +262,7 @@ int channel_mixer_impl::general_work(int noutput_items, gr_vector_int& /*ninput_
   const std::lock_guard lock(mutex_);
   const std::int64_t first = produced_;
   const std::int64_t end = first + n;
+  std::int64_t handed_to_all = 0;
   for (int r = 0; r < radios_; ++r) {
     const auto rr = static_cast<std::size_t>(r);
     auto* out = static_cast<gr_complex*>(output_items[rr]);
@@ -249,12 +272,15 @@ int channel_mixer_impl::general_work(int noutput_items, gr_vector_int& /*ninput_
       handed += hi - lo;
     }
     produce(r, static_cast<int>(handed));
+    handed_to_all += handed;
     counts_.delivered[rr] += handed;
     std::erase_if(pending_[rr], [end](const Arrival& a) { return a.end() <= end; });
     std::erase_if(deaf_[rr], [end](const Span& d) { return d.second <= end; });
   }
   produced_ = end;
-  if (realtime_ && started_) {
+  // The lag that matters is that of samples a receiver is handed: after an idle stretch, in
+  // which the block is not called, the sample count catches up without handing anything.
+  if (realtime_ && started_ && handed_to_all > 0) {
     const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - *started_;
     counts_.lag_s = elapsed.count() - static_cast<double>(end) / sample_rate_hz_;
     counts_.max_lag_s = std::max(counts_.max_lag_s, counts_.lag_s);

@@ -19,9 +19,11 @@ already pushes its last bits through phy_rx's filters, so flush_samples is a mar
 (phy_format.flush_samples).
 
 Time is the mixer's sample count (`counts()["samples"]`). A burst starts at the first sample
-not yet produced (or at metadata `start_sample` when that is later, or when the sender's
-previous burst ends: one burst at a time per radio), plus the link delay. With realtime the
-block advances no faster than the wall clock (as a radio does), in steps of about chunk_s;
+not yet produced, with realtime at the wall clock's sample if that is later (or at metadata
+`start_sample` when that is later, or when the sender's previous burst ends: one burst at a
+time per radio), plus the link delay. With realtime the block advances no faster than the
+wall clock (as a radio does), in steps of about chunk_s, and its lag (`max_lag_s`) is that of
+the samples it hands to receivers;
 without it, as fast as the flowgraph takes its samples, and length_samples ends the stream
 (for measurements and tests that place their bursts with `start_sample` or `schedule()`).
 """

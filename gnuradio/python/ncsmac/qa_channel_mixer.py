@@ -12,6 +12,7 @@ the whole table, docs/calibration.md), so a PHY or mixer change that moves it fa
 
 import os
 import sys
+import time
 import unittest
 
 import numpy as np
@@ -163,6 +164,34 @@ class ChannelMixerTest(unittest.TestCase):
             tb.wait()
             self.assertEqual(alone, [True] * 3, sps)
             self.assertEqual([qa.pdu_data(sink.get_message(k)) for k in range(3)], frames)
+
+    def test_in_real_time_a_burst_after_an_idle_stretch_starts_on_the_wall_clock(self):
+        # 0.3 s of idle air, then one burst: the scheduler does not call the mixer while it
+        # hands nothing, so the burst is placed at the wall clock's sample and the count jumps
+        # over the idle stretch. Placed at the count where the air fell idle, the burst would
+        # be handed 0.3 s late by the wall clock (the lag) and close the gap before it. The
+        # bounds: the count has passed 0.3 s of samples once the burst is handed, and the lag
+        # of the handed samples stays under 50 ms (a work call a loaded host delays by tens
+        # of ms; a burst handed at the stale count lags by the whole 0.3 s).
+        rate = 200e3
+        tb = gr.top_block()
+        mixer = ncsmac.channel_mixer(2, noise_amplitude=0.0, sample_rate_hz=rate, realtime=True)
+        for k in range(2):
+            tb.connect((mixer, k), blocks.null_sink(gr.sizeof_gr_complex))
+        tb.start()
+        time.sleep(0.3)
+        # Through the message port, as phy_tx sends (a message wakes the block's thread;
+        # schedule() called from here would wait for the scheduler's next periodic wakeup).
+        radio = pmt.dict_add(pmt.make_dict(), pmt.intern("radio"), pmt.from_long(1))
+        mixer.to_basic_block()._post(
+            pmt.intern("bursts"), pmt.cons(radio, pmt.init_c32vector(BURST, list(BURSTS[0]))))
+        handed = qa.wait_until(lambda: mixer.counts()["delivered"][0] >= BURST, 2.0)
+        tb.stop()
+        tb.wait()
+        counts = mixer.counts()
+        self.assertTrue(handed, counts)
+        self.assertGreaterEqual(counts["samples"], 0.3 * rate)
+        self.assertLess(counts["max_lag_s"], 0.05)
 
     def test_malformed_messages_are_counted(self):
         tb = gr.top_block()
