@@ -21,27 +21,11 @@ namespace {
 
 using testing::expect_identical;
 using testing::make_config;
+using testing::scheduled_specs;
 using testing::spec_of;
 
-// The scheduled protocols and, on the beacon schedule, the policies beyond the paper.
-std::vector<mac::ProtocolSpec> scheduled_specs() {
-  std::vector<mac::ProtocolSpec> specs;
-  for (const char* name : {"round_robin", "mef", "wifresh", "pmef"}) specs.push_back(spec_of(name));
-  for (const char* policy : {"max_age", "whittle", "max_weight"}) {
-    mac::ProtocolSpec spec = spec_of("mef");
-    spec.policy = policy;
-    specs.push_back(spec);
-  }
-  return specs;
-}
-
 SimulationConfig ideal_config(const mac::ProtocolSpec& spec, std::size_t n, std::uint64_t seed) {
-  SimulationConfig config = make_config(n, spec, "ideal", {"easy", "mid", "hard"});
-  config.seed = seed;
-  // 20 s at N ≤ 15, 3 s at N = 100; the paper's window scaled to the run.
-  config.step_count = n <= 15 ? 2000 : 300;
-  config.window = EvaluationWindow{config.step_count / 6, config.step_count * 5 / 6 - 1};
-  return config;
+  return testing::three_class_config(spec, n, "ideal", seed, 2000);  // 20 s at N ≤ 15
 }
 
 // Every repetition replayed from one recording equals the event engine's, repetition 0 (the

@@ -19,26 +19,12 @@ namespace {
 
 using testing::expect_identical;
 using testing::make_config;
+using testing::scheduled_specs;
 using testing::spec_of;
-
-std::vector<mac::ProtocolSpec> scheduled_specs() {
-  std::vector<mac::ProtocolSpec> specs;
-  for (const char* name : {"round_robin", "mef", "wifresh", "pmef"}) specs.push_back(spec_of(name));
-  for (const char* policy : {"max_age", "whittle", "max_weight"}) {
-    mac::ProtocolSpec spec = spec_of("mef");
-    spec.policy = policy;
-    specs.push_back(spec);
-  }
-  return specs;
-}
 
 SimulationConfig config_of(const mac::ProtocolSpec& spec, std::size_t n, const std::string& preset,
                            std::uint64_t seed) {
-  SimulationConfig config = make_config(n, spec, preset, {"easy", "mid", "hard"});
-  config.seed = seed;
-  config.step_count = n <= 15 ? 1500 : 300;
-  config.window = EvaluationWindow{config.step_count / 6, config.step_count * 5 / 6 - 1};
-  return config;
+  return testing::three_class_config(spec, n, preset, seed, 1500);
 }
 
 // The pass applies and equals the event engine. Returns false when the pass gave way to the

@@ -105,6 +105,31 @@ inline void expect_identical(const RunResult& a, const RunResult& b) {
   }
 }
 
+// The scheduled protocols and, on the beacon schedule, the policies beyond the paper: what the
+// batched ideal engine and the MAC-pass engine take.
+inline std::vector<mac::ProtocolSpec> scheduled_specs() {
+  std::vector<mac::ProtocolSpec> specs;
+  for (const char* name : {"round_robin", "mef", "wifresh", "pmef"}) specs.push_back(spec_of(name));
+  for (const char* policy : {"max_age", "whittle", "max_weight"}) {
+    mac::ProtocolSpec spec = spec_of("mef");
+    spec.policy = policy;
+    specs.push_back(spec);
+  }
+  return specs;
+}
+
+// The paper's three classes repeating, `steps` steps up to N = 15 and 300 beyond (3 s), the
+// paper's window scaled to the run.
+inline SimulationConfig three_class_config(const mac::ProtocolSpec& spec, std::size_t n,
+                                           const std::string& preset, std::uint64_t seed,
+                                           Step steps) {
+  SimulationConfig config = make_config(n, spec, preset, {"easy", "mid", "hard"});
+  config.seed = seed;
+  config.step_count = n <= 15 ? steps : 300;
+  config.window = EvaluationWindow{config.step_count / 6, config.step_count * 5 / 6 - 1};
+  return config;
+}
+
 // Standard error of the mean of `values` (sample standard deviation / √n).
 inline double standard_error(const std::vector<double>& values) {
   double mean = 0;
