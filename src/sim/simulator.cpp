@@ -276,14 +276,13 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
   radios_.reserve(n + 1);
   scalar_loops_.reserve(n);
   context.error_models.reserve(n);
-  std::vector<std::shared_ptr<const ErrorModel>> context_models;  // a MAC pass's, for its log
   for (std::size_t i = 0; i < n; ++i) {
     const auto loop_id = static_cast<mac::LoopId>(i + 1);
     const LoopSetup& setup = config.loops[i];
     // One error model per distinct (A, Σ, M) for the gateway and the controllers alike.
     std::shared_ptr<ErrorModel> error_model = shared_error_model(setup);
     context.error_models.push_back(error_model.get());
-    if (mac_pass_) context_models.push_back(error_model);
+    if (mac_pass_) delivery_log_->error_models.push_back(error_model);  // for the replay
     RandomStream noise(config.seed, StreamPurpose::plant_noise, loop_id, repetition);
     LoopRuntime runtime{
         config.make_node(loop_id,
@@ -306,10 +305,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
       RandomStream timing(config.seed, StreamPurpose::timing, loop_id, repetition);
       runtime.phase = static_cast<TimeNs>(timing.below(static_cast<std::uint64_t>(period)));
     }
-    if (mac_pass_) {
-      delivery_log_->phases.push_back(runtime.phase);
-      delivery_log_->error_models.push_back(context_models.back());
-    }
+    if (mac_pass_) delivery_log_->phases.push_back(runtime.phase);
     loops_.push_back(std::move(runtime));
     nodes_.push_back(loops_.back().mac.get());
   }
