@@ -135,11 +135,8 @@ void channel_mixer_impl::schedule(int sender, std::vector<gr_complex> samples,
   // scheduler does not call the block, so produced_ stays where the last burst's samples
   // ended, and a burst placed there would close the idle gap before it (two bursts that
   // overlap on the wall clock would not overlap in the signal).
-  std::int64_t now_sample = 0;
-  if (realtime_ && started_) {
-    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - *started_;
-    now_sample = static_cast<std::int64_t>(elapsed.count() * sample_rate_hz_);
-  }
+  const std::int64_t now_sample =
+      realtime_ && started_ ? wall_sample(std::chrono::steady_clock::now()) : 0;
   // A radio sends one burst at a time: one that comes while the sender's previous burst is
   // still on the air follows it, as a radio's transmit queue would.
   const std::int64_t start = std::max({start_sample, produced_, now_sample, busy_until_[s]});
@@ -162,6 +159,11 @@ void channel_mixer_impl::schedule(int sender, std::vector<gr_complex> samples,
   }
 }
 
+std::int64_t channel_mixer_impl::wall_sample(std::chrono::steady_clock::time_point now) const {
+  const std::chrono::duration<double> elapsed = now - *started_;
+  return static_cast<std::int64_t>(elapsed.count() * sample_rate_hz_);
+}
+
 std::int64_t channel_mixer_impl::samples_allowed(std::int64_t wanted) {
   if (!realtime_) return wanted;
   const auto now = std::chrono::steady_clock::now();
@@ -169,8 +171,7 @@ std::int64_t channel_mixer_impl::samples_allowed(std::int64_t wanted) {
   {
     const std::lock_guard lock(mutex_);
     if (!started_) started_ = now;
-    const std::chrono::duration<double> elapsed = now - *started_;
-    due = static_cast<std::int64_t>(elapsed.count() * sample_rate_hz_) - produced_;
+    due = wall_sample(now) - produced_;
   }
   if (due < chunk_) {
     std::this_thread::sleep_for(

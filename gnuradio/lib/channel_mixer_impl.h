@@ -41,6 +41,9 @@ class channel_mixer_impl : public channel_mixer {
   // How many samples the wall clock allows now (sleeps until a chunk is due); all of
   // `wanted` when not in real time.
   std::int64_t samples_allowed(std::int64_t wanted);
+  // The wall clock's sample at `now`, counted from the first work call (started_ set; the
+  // caller holds mutex_).
+  std::int64_t wall_sample(std::chrono::steady_clock::time_point now) const;
   // The parts of [first, end) receiver r is handed, merged and in order; drops the gates that
   // end within it.
   std::vector<Span> take_spans(int r, std::int64_t first, std::int64_t end);
