@@ -10,6 +10,7 @@
 #include <asio/steady_timer.hpp>
 #include <fstream>
 #include <iostream>
+#include <thread>
 
 #include "ncsmac/core/config_error.hpp"
 #include "ncsmac/scenario/run_scenario.hpp"
@@ -75,6 +76,8 @@ void run_process(const TestbedProcessOptions& options, const std::string& role, 
     epoch = testbed::TestbedClock::steady_now_ns() + kUnattendedStartNs;
   }
   const testbed::TestbedClock clock(epoch, options.time_scale);
+  const TimeNs run_end = setup.step_count * setup.sample_period;
+  testbed::RealTimeTimer::set_measured_until(run_end);
   const testbed::PortLayout ports(options.base_port, setup.loop_count());
   const asio::ip::address address = testbed::endpoint_address(options.address);
 
@@ -96,7 +99,7 @@ void run_process(const TestbedProcessOptions& options, const std::string& role, 
     io.stop();
   });
   asio::steady_timer deadline(io);
-  deadline.expires_at(clock.to_steady(setup.step_count * setup.sample_period) +
+  deadline.expires_at(clock.to_steady(run_end) +
                       std::chrono::nanoseconds(kDeadlineMarginNs));
   deadline.async_wait([&](std::error_code error) {
     if (error) return;
@@ -112,6 +115,9 @@ void run_process(const TestbedProcessOptions& options, const std::string& role, 
                  static_cast<double>(ready_after_epoch_ns) / 1e6);
   io.run();
   spdlog::info("{}: {}", role, done ? "done" : "stopped");
+  // A plant or controller done with its last instant writes its report only once every loop's
+  // last instant has passed: its serialising and exit would otherwise delay the other loops'.
+  if (done) std::this_thread::sleep_until(clock.to_steady(run_end));
   const auto with_start = [&](testbed::ProcessReport report) {
     report.counters["ready_after_epoch_us"] = static_cast<std::uint64_t>(ready_after_epoch_ns / 1000);
     return report_json(report);

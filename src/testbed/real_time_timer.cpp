@@ -1,13 +1,19 @@
 #include "ncsmac/testbed/real_time_timer.hpp"
 
+#include <limits>
 #include <stdexcept>
 
 namespace ncsmac::testbed {
 namespace {
 
 std::chrono::nanoseconds g_spin_margin{0};
+TimeNs g_measured_until = std::numeric_limits<TimeNs>::max();
 
 }  // namespace
+
+void RealTimeTimer::set_measured_until(TimeNs end) {
+  g_measured_until = end;
+}
 
 void RealTimeTimer::set_spin_margin(std::int64_t real_ns) {
   if (real_ns < 0) throw std::invalid_argument("spin margin below 0");
@@ -28,7 +34,8 @@ void RealTimeTimer::arm(TimeNs at) {
     if (error || generation != generation_) return;  // cancelled or re-armed
     auto fired = std::chrono::steady_clock::now();
     while (fired < wanted) fired = std::chrono::steady_clock::now();
-    lateness_.add(std::chrono::duration_cast<std::chrono::nanoseconds>(fired - wanted).count());
+    if (at < g_measured_until)
+      lateness_.add(std::chrono::duration_cast<std::chrono::nanoseconds>(fired - wanted).count());
     armed_.reset();
     handler_(at);
   });

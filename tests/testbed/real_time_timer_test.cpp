@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <asio/io_context.hpp>
+#include <limits>
 
 namespace ncsmac::testbed {
 namespace {
@@ -13,8 +14,9 @@ struct Fired {
   std::int64_t late_ns = -1;
 };
 
-// Fires the timer once at 2 ms of scenario time after a fresh epoch.
-Fired fire_once() {
+// Fires the timer once at 2 ms of scenario time after a fresh epoch; `samples` how many
+// lateness samples that is expected to record.
+Fired fire_once(std::size_t samples = 1) {
   asio::io_context io;
   const TestbedClock clock(TestbedClock::steady_now_ns(), 1.0);
   TimingSamples lateness;
@@ -25,7 +27,7 @@ Fired fire_once() {
   });
   timer.arm(2 * kMillisecond);
   io.run();
-  EXPECT_EQ(lateness.samples().size(), 1u);
+  EXPECT_EQ(lateness.samples().size(), samples);
   if (!lateness.samples().empty()) fired.late_ns = lateness.samples().front();
   return fired;
 }
@@ -49,6 +51,19 @@ TEST(RealTimeTimer, SpinMarginWakesEarlyButNeverFiresEarly) {
   EXPECT_EQ(fired.wanted, 2 * kMillisecond);
   EXPECT_GE(fired.fired_at, 2 * kMillisecond);
   EXPECT_GE(fired.late_ns, 0);
+}
+
+// A timer for the run's end or later still fires on time but is not measured; one before it is.
+TEST(RealTimeTimer, TimersFromTheRunsEndOnFireUnmeasured) {
+  RealTimeTimer::set_measured_until(2 * kMillisecond);
+  const Fired at_end = fire_once(0);
+  RealTimeTimer::set_measured_until(2 * kMillisecond + 1);
+  const Fired before_end = fire_once(1);
+  RealTimeTimer::set_measured_until(std::numeric_limits<TimeNs>::max());
+  EXPECT_EQ(at_end.wanted, 2 * kMillisecond);
+  EXPECT_GE(at_end.fired_at, 2 * kMillisecond);
+  EXPECT_EQ(at_end.late_ns, -1);
+  EXPECT_GE(before_end.late_ns, 0);
 }
 
 TEST(RealTimeTimer, NegativeSpinMarginIsRefused) {

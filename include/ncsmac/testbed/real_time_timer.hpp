@@ -8,6 +8,11 @@
 // the process that much real time early and the timer busy-waits on the steady clock for the
 // rest, so the kernel's wakeup latency (a few tens of µs when idle) falls inside the margin;
 // the cost is up to the margin in CPU time per timer.
+//
+// Only timers for instants before the run's end (set_measured_until, once per process; no
+// bound by default) record their lateness: past the end the plants and controllers stop and
+// write their reports while the MAC processes run on until they are stopped, and those
+// timers measure the shutdown, not the run.
 #pragma once
 
 #include <asio/io_context.hpp>
@@ -44,6 +49,8 @@ class RealTimeTimer {
 
   // Every timer of this process wakes `real_ns` (steady-clock ns, ≥ 0) early and spins.
   static void set_spin_margin(std::int64_t real_ns);
+  // Timers of this process armed for `end` or later fire without recording their lateness.
+  static void set_measured_until(TimeNs end);
 
  private:
   asio::steady_timer timer_;
