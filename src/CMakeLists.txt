@@ -73,7 +73,7 @@ ncsmac_add_layer(mac
   SOURCES adra_node.cpp aloha_node.cpp beacon_schedule_gateway.cpp beacon_schedule_node.cpp
           channel_reliability.cpp crc16.cpp data_frame_sequencer.cpp frame.cpp
           frame_schedule.cpp gateway_age_tracker.cpp gateway_loop_views.cpp
-          polling_gateway.cpp polling_node.cpp protocol_factory.cpp protocol_registry.cpp
+          grouped_ranking_index.cpp polling_gateway.cpp polling_node.cpp protocol_factory.cpp protocol_registry.cpp
           max_weight_policy.cpp policy_registry.cpp random_access_gateway.cpp ranked_policy.cpp
           ranking_policy.cpp round_robin_policy.cpp scored_policy.cpp slot_clock.cpp
           slot_start_timer.cpp

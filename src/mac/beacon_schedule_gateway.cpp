@@ -46,6 +46,10 @@ BeaconScheduleGateway::BeaconScheduleGateway(BeaconScheduleGatewayConfig config,
   for (std::size_t i = 1; i <= loop_count_; ++i) {
     loop_ids_.push_back(LoopView{static_cast<LoopId>(i)});
   }
+  if (const std::optional<RankingPolicy> ranking = config_.policy->ranking();
+      ranking && loop_count_ >= grouped_min_loops) {
+    index_.emplace(*ranking, ages_, error_models_);
+  }
 }
 
 void BeaconScheduleGateway::start(TimeNs now, MacActions& out) {
@@ -72,7 +76,17 @@ std::optional<TimeNs> BeaconScheduleGateway::next_wakeup() const {
 
 void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
   const std::uint64_t first_slot = current_frame_first_slot();
-  if (config_.policy->reads_views()) {
+  std::optional<Schedule> grouped;
+  if (index_) {
+    index_->refresh_reliability(now, reliability_);
+    if (index_->group_count() * scan_groups_per_loop <= loop_count_) {
+      grouped = greedy_schedule(*index_, config_.frame_length_slots, now, config_.sample_period);
+    }
+  }
+  if (grouped) {
+    schedule_ = std::move(*grouped);
+    ++grouped_schedules_;
+  } else if (config_.policy->reads_views()) {
     schedule_ = greedy_schedule(gateway_loop_views(now, ages_, reliability_, error_models_),
                                 config_.frame_length_slots, *config_.policy, now, first_slot,
                                 ages_, config_.sample_period);
@@ -81,7 +95,9 @@ void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
                                 first_slot);
   }
   for (LoopId loop : schedule_) {
-    if (loop != no_loop) reliability_.on_poll_sent(now, loop);
+    if (loop == no_loop) continue;
+    reliability_.on_poll_sent(now, loop);
+    if (index_) index_->reliability_changed(loop);
   }
 
   Beacon& beacon = std::get<Beacon>(
@@ -109,8 +125,11 @@ void BeaconScheduleGateway::handle_frame(TimeNs now, const Frame& frame, MacActi
     return;
   }
   out.deliver.push_back(*data);
-  ages_.on_data(now, data->loop_id, data->generation_step);
+  if (ages_.on_data(now, data->loop_id, data->generation_step) && index_) {
+    index_->set_arrival(data->loop_id, now);
+  }
   reliability_.on_data_received(now, data->loop_id);
+  if (index_) index_->reliability_changed(data->loop_id);
   config_.policy->on_update_delivered(now, data->loop_id);
 }
 

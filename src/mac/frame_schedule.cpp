@@ -1,6 +1,8 @@
 #include "ncsmac/mac/frame_schedule.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace ncsmac::mac {
@@ -79,6 +81,32 @@ Schedule greedy_schedule(std::span<const LoopView> frame_start, std::uint16_t fr
                                    : 1 + (next_slot - arrival[i]) / ages.sample_period(view.loop);
         }
       });
+}
+
+std::optional<Schedule> greedy_schedule(GroupedRankingIndex& index,
+                                        std::uint16_t frame_length_slots, TimeNs now,
+                                        DurationNs slot_period) {
+  if (slot_period <= 0) throw std::invalid_argument("greedy_schedule: slot_period must be > 0");
+  Schedule schedule;
+  // The loops chosen and their true t_i, to put back.
+  std::vector<std::pair<LoopId, TimeNs>> chosen_arrivals;
+  bool exact = true;
+  for (std::uint16_t k = 0; k < frame_length_slots; ++k) {
+    const LoopId chosen = index.best(now + static_cast<TimeNs>(k) * slot_period);
+    if (chosen == no_loop) {
+      exact = false;
+      break;
+    }
+    schedule.push_back(chosen);
+    const bool first_time =
+        std::none_of(chosen_arrivals.begin(), chosen_arrivals.end(),
+                     [chosen](const auto& entry) { return entry.first == chosen; });
+    if (first_time) chosen_arrivals.emplace_back(chosen, index.arrival(chosen));
+    index.set_arrival(chosen, now + static_cast<TimeNs>(k + 1) * slot_period);
+  }
+  for (const auto& [loop, arrival] : chosen_arrivals) index.set_arrival(loop, arrival);
+  if (!exact) return std::nullopt;
+  return schedule;
 }
 
 }  // namespace ncsmac::mac

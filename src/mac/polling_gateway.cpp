@@ -77,6 +77,7 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
       rank.reliability_until = std::numeric_limits<TimeNs>::max();
     }
   }
+  if (loop_count_ >= grouped_min_loops) index_.emplace(*ranking_, ages_, error_models_);
 }
 
 std::vector<LoopView> PollingGateway::loop_views(TimeNs now) const {
@@ -202,6 +203,16 @@ LoopId PollingGateway::select_next(TimeNs now) {
     return config_.policy->select(now, stats_.polls_sent, loop_views(now));
   }
   last_select_ = now;
+  if (index_) {
+    index_->refresh_reliability(now, reliability_);
+    if (index_->group_count() * scan_groups_per_loop <= loop_count_) {
+      const LoopId loop = index_->best(now);
+      if (loop != no_loop) {
+        ++grouped_selections_;
+        return loop;
+      }
+    }
+  }
   return ranking_->channel_aware ? select_cached<true>(now) : select_cached<false>(now);
 }
 
@@ -245,6 +256,7 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
     rank.age = 1;
     rank.age_until = now + rank.period;
     rank.log_f = log_f(rank, loop - 1U);
+    if (index_) index_->set_arrival(loop, now);
   }
   if (!ranking_) config_.policy->on_update_delivered(now, loop);
   if (!started_) return;

@@ -10,6 +10,7 @@ ncsmac_add_test_program(mac_tests TEST_PREFIX "mac." LINKS ncsmac_mac
   crc16_test.cpp
   data_frame_sequencer_test.cpp
   frame_schedule_test.cpp
+  grouped_ranking_index_test.cpp
   frame_test.cpp
   gateway_loop_views_test.cpp
   random_access_gateway_test.cpp

@@ -26,6 +26,7 @@
 #include "ncsmac/mac/channel_reliability.hpp"
 #include "ncsmac/mac/gateway_age_tracker.hpp"
 #include "ncsmac/mac/gateway_mac.hpp"
+#include "ncsmac/mac/grouped_ranking_index.hpp"
 #include "ncsmac/mac/round_robin_policy.hpp"
 #include "ncsmac/mac/scheduling_policy.hpp"
 #include "ncsmac/mac/time_contract.hpp"
@@ -72,6 +73,12 @@ class BeaconScheduleGateway final : public GatewayMac {
     return frame_index_ * config_.frame_length_slots;
   }
 
+  // As PollingGateway's (measured, bench/README.md, issue 17, session of 2026-12-24).
+  static constexpr std::size_t grouped_min_loops = 64;
+  static constexpr std::size_t scan_groups_per_loop = 4;
+  // Frames the index scheduled (the others ranked the views), for tests and benchmarks.
+  std::uint64_t grouped_schedules() const { return grouped_schedules_; }
+
  private:
   CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   DurationNs frame_duration() const { return config_.slot_duration * config_.frame_length_slots; }
@@ -87,6 +94,8 @@ class BeaconScheduleGateway final : public GatewayMac {
   std::uint64_t frame_index_ = 0;
   Schedule schedule_;
   std::vector<LoopView> loop_ids_;  // loops 1..N with default views, for !reads_views()
+  std::optional<GroupedRankingIndex> index_;  // a ranking policy from grouped_min_loops on
+  std::uint64_t grouped_schedules_ = 0;
   std::uint16_t next_sequence_ = 0;
 };
 

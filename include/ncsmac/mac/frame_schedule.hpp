@@ -5,11 +5,13 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 
 #include "ncsmac/core/time.hpp"
 #include "ncsmac/mac/frame.hpp"
 #include "ncsmac/mac/gateway_age_tracker.hpp"
+#include "ncsmac/mac/grouped_ranking_index.hpp"
 #include "ncsmac/mac/loop_view.hpp"
 #include "ncsmac/mac/scheduling_policy.hpp"
 
@@ -45,5 +47,14 @@ Schedule greedy_schedule(std::span<const LoopView> frame_start, std::uint16_t fr
 Schedule greedy_schedule(std::span<const LoopView> frame_start, std::uint16_t frame_length_slots,
                          SchedulingPolicy& policy, TimeNs now, std::uint64_t first_slot,
                          const GatewayAgeTracker& ages, DurationNs slot_period);
+
+// The schedule above for a policy of the ranking family, from an index that holds the loops'
+// arrivals and log r at `now` (GroupedRankingIndex, refreshed at `now`): slot k goes to
+// index.best(now + k · slot_period), and the chosen loop counts as received at the end of
+// its slot, so the same schedule, ties included, in O(L (G + log N)) instead of O(L N).
+// nullopt when the index cannot tell (then build the views). The index is left as it was.
+std::optional<Schedule> greedy_schedule(GroupedRankingIndex& index,
+                                        std::uint16_t frame_length_slots, TimeNs now,
+                                        DurationNs slot_period);
 
 }  // namespace ncsmac::mac

@@ -17,8 +17,10 @@
 //
 // A policy of the ranking family (SchedulingPolicy::ranking(), e.g. RankedPolicy) is ranked by
 // the gateway's cached scorer, which keeps each loop's log f(Δ̃) and log r between polls and
-// makes the same choice as the policy's select() over loop_views(now); any other policy is
-// asked select(now, stats().polls_sent, loop_views(now)) at each poll.
+// makes the same choice as the policy's select() over loop_views(now): a scan of the N loops,
+// or, from grouped_min_loops loops on while the loops fall into few groups, a
+// GroupedRankingIndex (O(G + log N) per poll); any other policy is asked
+// select(now, stats().polls_sent, loop_views(now)) at each poll.
 #pragma once
 
 #include <cstddef>
@@ -32,6 +34,7 @@
 #include "ncsmac/mac/channel_reliability.hpp"
 #include "ncsmac/mac/gateway_age_tracker.hpp"
 #include "ncsmac/mac/gateway_mac.hpp"
+#include "ncsmac/mac/grouped_ranking_index.hpp"
 #include "ncsmac/mac/ranked_policy.hpp"
 #include "ncsmac/mac/scheduling_policy.hpp"
 #include "ncsmac/mac/time_contract.hpp"
@@ -74,6 +77,14 @@ class PollingGateway final : public GatewayMac {
 
   // The views the policy selects from at `now` (index loop − 1), for inspection and tests.
   std::vector<LoopView> loop_views(TimeNs now) const;
+
+  // From this many loops on a ranking policy keeps a GroupedRankingIndex, and a poll asks it
+  // while it holds at most loop_count / scan_groups_per_loop groups (else the scan is
+  // cheaper). Both measured (bench/README.md, issue 17, session of 2026-12-24).
+  static constexpr std::size_t grouped_min_loops = 64;
+  static constexpr std::size_t scan_groups_per_loop = 4;
+  // Polls the index answered (the others scanned), for tests and benchmarks.
+  std::uint64_t grouped_selections() const { return grouped_selections_; }
 
  private:
   CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
@@ -125,6 +136,7 @@ class PollingGateway final : public GatewayMac {
     if (!ranking_ || !ranking_->channel_aware) return;
     LoopRank& rank = ranks_[loop - 1U];
     rank.reliability_until = stale;
+    if (index_) index_->reliability_changed(loop);
   }
 
   PollingGatewayConfig config_;
@@ -141,6 +153,8 @@ class PollingGateway final : public GatewayMac {
   // counts as late (once).
   std::vector<std::uint8_t> timed_out_;
   std::vector<LoopRank> ranks_;  // index loop − 1
+  std::optional<GroupedRankingIndex> index_;  // a ranking policy from grouped_min_loops on
+  std::uint64_t grouped_selections_ = 0;
   // Loops 1..N as views with only their ids, for a policy that does not read_views().
   std::vector<LoopView> loop_ids_;
   TimeNs last_select_ = std::numeric_limits<TimeNs>::min();
