@@ -88,11 +88,11 @@ void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
     ++grouped_schedules_;
   } else if (config_.policy->reads_views()) {
     schedule_ = greedy_schedule(gateway_loop_views(now, ages_, reliability_, error_models_),
-                                config_.frame_length_slots, *config_.policy, now, first_slot,
-                                ages_, config_.sample_period);
+                                config_.frame_length_slots, *config_.policy, now, first_slot, ages_,
+                                config_.sample_period);
   } else {
-    schedule_ = greedy_schedule(loop_ids_, config_.frame_length_slots, *config_.policy, now,
-                                first_slot);
+    schedule_ =
+        greedy_schedule(loop_ids_, config_.frame_length_slots, *config_.policy, now, first_slot);
   }
   for (LoopId loop : schedule_) {
     if (loop == no_loop) continue;

@@ -68,7 +68,8 @@ GroupedRankingIndex::GroupedRankingIndex(RankingPolicy ranking, const GatewayAge
 bool GroupedRankingIndex::grow_to(Table& table, Step age) {
   const auto size = table.log_f.size();
   if (age >= 0 && static_cast<std::size_t>(age) < size) return true;
-  const std::size_t limit = std::max(std::size_t{64}, std::min(max_entries, max_total / tables_.size()));
+  const std::size_t limit =
+      std::max(std::size_t{64}, std::min(max_entries, max_total / tables_.size()));
   const auto needed = static_cast<std::size_t>(age) + 1;
   if (age < 0 || needed > limit) return false;
   const std::size_t entries = std::min(limit, std::max({needed, 2 * size, std::size_t{64}}));
@@ -96,7 +97,8 @@ bool GroupedRankingIndex::grow_to(Table& table, Step age) {
 
 std::uint32_t GroupedRankingIndex::group_of(std::size_t table, DurationNs period, double log_r) {
   const GroupKey key{table, period, std::bit_cast<std::uint64_t>(log_r)};
-  const auto [it, added] = group_index_.try_emplace(key, static_cast<std::uint32_t>(groups_.size()));
+  const auto [it, added] =
+      group_index_.try_emplace(key, static_cast<std::uint32_t>(groups_.size()));
   if (added) {
     Group& group = groups_.emplace_back();
     group.table = table;
@@ -297,8 +299,8 @@ LoopId GroupedRankingIndex::best(TimeNs at) {
     }
     const Step plateau = low;
     // Δ̃ ≥ plateau exactly for t_i ≤ at − (plateau − 1) · T_i; every loop when plateau ≤ 1.
-    const TimeNs by = plateau <= 1 ? std::numeric_limits<TimeNs>::max()
-                                   : at - (plateau - 1) * group.period;
+    const TimeNs by =
+        plateau <= 1 ? std::numeric_limits<TimeNs>::max() : at - (plateau - 1) * group.period;
     lowest = std::min(lowest, lowest_arrived_by(group, by));
   }
   return static_cast<LoopId>(lowest + 1);

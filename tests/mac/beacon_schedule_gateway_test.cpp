@@ -7,13 +7,16 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <random>
 #include <span>
+#include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
 #include "ncsmac/mac/beacon_schedule_node.hpp"
 #include "ncsmac/mac/frame_schedule.hpp"
+#include "ncsmac/mac/gateway_loop_views.hpp"
 #include "ncsmac/mac/policy_registry.hpp"
 #include "ncsmac/mac/ranked_policy.hpp"
 #include "ncsmac/mac/round_robin_policy.hpp"
@@ -510,6 +513,70 @@ TEST(BeaconScheduleGateway, PredictsFromTheLastArrivalOfEachLoop) {
   EXPECT_EQ(views[0].estimated_age, 4);
   EXPECT_EQ(views[1].estimated_age, 2);
   EXPECT_EQ(greedy_schedule(views, 4, policy, 30 * ms, 0, ages, 10 * ms), (Schedule{1, 2, 1, 1}));
+}
+
+// From grouped_min_loops loops on the gateway schedules a ranking policy through its
+// GroupedRankingIndex: every beacon carries the schedule greedy_schedule builds from the
+// views of a tracker and a ChannelReliability fed the same events (random deliveries, fresh,
+// repeated and lost, some from loops not scheduled; two classes of models and two periods;
+// skipped frames), for MEF, pMEF and WiFresh on beacons.
+TEST(BeaconScheduleGateway, GroupedSchedulesAreTheViewsSchedules) {
+  const ErrorModel easy = scalar_model(1.0);
+  const ErrorModel hard = scalar_model(1.2);
+  constexpr std::size_t loops = 100;
+  std::vector<const ErrorModel*> models;
+  std::vector<DurationNs> periods;
+  for (std::size_t i = 0; i < loops; ++i) {
+    models.push_back(i % 3 == 0 ? &hard : &easy);
+    periods.push_back(i % 4 == 0 ? 20 * ms : 10 * ms);
+  }
+  const RankingPolicy policies[] = {mef(), pmef(), wifresh()};
+  std::uint64_t seed = 7;
+  for (const RankingPolicy& ranking : policies) {
+    SCOPED_TRACE(name(ranking.metric) + std::string(ranking.channel_aware ? " r" : ""));
+    BeaconScheduleGatewayConfig config;
+    config.policy = std::make_shared<RankedPolicy>("ranked", ranking);
+    config.loop_sample_periods = periods;
+    config.reliability_window = 300 * ms;
+    BeaconScheduleGateway gw(config, loops, models);
+    GatewayAgeTracker ages(periods);
+    ChannelReliability reliability(loops, config.reliability_window);
+    RankedPolicy reference("ranked", ranking);
+    std::mt19937_64 rng(seed++);
+    std::vector<Step> newest(loops, 0);
+    const DurationNs frame = 20 * config.slot_duration;
+    MacActions out;
+    TimeNs now = 0;
+    gw.start(now, out);
+    std::uint64_t beacons = 0;
+    for (int f = 0; f < 300 && !testing::Test::HasFailure(); ++f) {
+      const TimeNs frame_start = now;
+      const std::vector<LoopView> views = gateway_loop_views(now, ages, reliability, models);
+      const Schedule expected =
+          greedy_schedule(views, 20, reference, now, gw.current_frame_first_slot(), ages, 10 * ms);
+      ASSERT_EQ(only_beacon(out).schedule, expected) << "frame " << f;
+      for (LoopId loop : expected) reliability.on_poll_sent(now, loop);
+      ++beacons;
+      // Data in the frame's slots: most scheduled loops answer, some others send too.
+      for (std::size_t k = 0; k < 20; ++k) {
+        out.clear();
+        now = frame_start + static_cast<TimeNs>(k) * config.slot_duration + 3 * ms;
+        const LoopId loop = rng() % 5 == 0 ? static_cast<LoopId>(1 + rng() % loops) : expected[k];
+        if (rng() % 4 == 0) continue;  // lost
+        const Step nu = rng() % 6 == 0 ? newest[loop - 1] : newest[loop - 1] + 1;
+        newest[loop - 1] = std::max(newest[loop - 1], nu);
+        gw.handle_frame(now, data_frame(loop, nu), out);
+        ages.on_data(now, loop, nu);
+        reliability.on_data_received(now, loop);
+      }
+      out.clear();
+      // The next frame's start, or now and then one later (a skipped frame).
+      now = frame_start + (rng() % 10 == 0 ? 2 : 1) * frame;
+      gw.handle_timer(now, out);
+    }
+    EXPECT_EQ(beacons, 300u);
+    EXPECT_GT(gw.grouped_schedules(), 200u);
+  }
 }
 
 }  // namespace

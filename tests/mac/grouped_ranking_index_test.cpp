@@ -115,7 +115,7 @@ TEST(GroupedRankingIndex, EveryChoiceAndScheduleIsTheScans) {
   const RankingPolicy policies[] = {wifresh(), pmef(), pmef(RankingMetric::mse), mef(),
                                     RankingPolicy{RankingMetric::age, false}};
   const Case cases[] = {
-      {1, 1, false, 500 * ms},   {7, 5, true, 500 * ms},   {64, 3, false, 500 * ms},
+      {1, 1, false, 500 * ms},   {7, 5, true, 500 * ms},    {64, 3, false, 500 * ms},
       {64, 5, true, 30 * ms},    {300, 1, false, 500 * ms}, {300, 3, true, 500 * ms},
       {1000, 2, false, 60 * ms},
   };
@@ -164,7 +164,7 @@ TEST(GroupedRankingIndex, GroupsFollowTheReliability) {
   index.reliability_changed(1);
   index.refresh_reliability(0, reliability);
   EXPECT_EQ(index.group_count(), 2u);
-  EXPECT_EQ(index.best(5 * ms), 2u);  // equal ages: r = 1 beats 1/2
+  EXPECT_EQ(index.best(5 * ms), 2u);                 // equal ages: r = 1 beats 1/2
   index.refresh_reliability(100 * ms, reliability);  // the poll left the window
   EXPECT_EQ(index.group_count(), 1u);
   EXPECT_EQ(index.best(100 * ms), 1u);

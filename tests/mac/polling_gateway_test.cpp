@@ -358,6 +358,7 @@ TEST(PollingGateway, AnUnansweringLoopCostsATimeoutPerPoll) {
 // −infinity whatever its age) and one is 2×2; data comes from polled and unpolled loops, as
 // repeats, older updates and late answers, polls time out, and windows and periods are short
 // enough that Δ̃ ticks and events leave the window between polls, also exactly at a poll.
+// With 9 loops the gateway scans; with 160 it asks its GroupedRankingIndex.
 TEST(PollingGateway, EveryPollGoesToTheReferenceArgmax) {
   const ErrorModel easy = scalar_model(1.0);
   const ErrorModel hard = scalar_model(1.2);
@@ -367,94 +368,102 @@ TEST(PollingGateway, EveryPollGoesToTheReferenceArgmax) {
   a2 << 1.1, 0.2, 0.0, 0.9;
   const ErrorModel planar(a2, Matrix::Identity(2, 2));
   const std::vector<const ErrorModel*> kinds = {&easy, &hard, &stable, &noiseless, &planar};
-  constexpr std::size_t loops = 9;
-  std::vector<const ErrorModel*> models;
-  for (std::size_t i = 0; i < loops; ++i) models.push_back(kinds[i % kinds.size()]);
+  for (const std::size_t loops : {std::size_t{9}, std::size_t{160}}) {
+    std::vector<const ErrorModel*> models;
+    for (std::size_t i = 0; i < loops; ++i) models.push_back(kinds[i % kinds.size()]);
 
-  const RankingPolicy policies[] = {wifresh(),
-                                    pmef(),
-                                    pmef(RankingMetric::mse),
-                                    mef(),
-                                    mef(RankingMetric::mse),
-                                    RankingPolicy{RankingMetric::age, false}};
-  struct Timing {
-    DurationNs window;
-    DurationNs period;
-    DurationNs timeout;
-  };
-  const Timing timings[] = {
-      {500 * ms, 10 * ms, 8 * ms}, {20 * ms, 7 * ms, 3 * ms}, {3 * ms, 1 * ms, 1 * ms}};
-  std::uint64_t seed = 1;
-  for (const RankingPolicy& policy : policies) {
-    for (const Timing& timing : timings) {
-      SCOPED_TRACE(testing::Message()
-                   << name(policy.metric) << (policy.channel_aware ? " r" : "") << " window "
-                   << timing.window << " period " << timing.period);
-      PollingGatewayConfig config{ranked(policy), timing.timeout, timing.window};
-      PollingGateway gw(config, loops, timing.period, models);
-      GatewayAgeTracker ages(loops, timing.period);
-      ChannelReliability reliability(loops, timing.window);
-      std::mt19937_64 rng(seed++);
-      std::vector<Step> newest(loops, 0);
-      LoopId polled_loop = no_loop;
-      TimeNs deadline = 0;
-      std::uint64_t polls = 0;
-      MacActions out;
-      // The reference's choice at `now`, sent as the GW sends its poll.
-      const auto expect_poll = [&](TimeNs now) {
-        const LoopId expected = select(gateway_loop_views(now, ages, reliability, models), policy);
-        reliability.on_poll_sent(now, expected);
-        polled_loop = expected;
-        deadline = now + timing.timeout;
-        ASSERT_EQ(out.transmit.size(), 1u);
-        ASSERT_EQ(std::get<Poll>(out.transmit[0].payload).loop_id, expected) << "poll " << polls;
-        ASSERT_EQ(gw.polled_loop(), expected);
-        ++polls;
-      };
-      TimeNs now = static_cast<TimeNs>(rng() % 8) * (ms / 4);
-      gw.start(now, out);
-      expect_poll(now);
-      for (int k = 0; k < 4000 && !testing::Test::HasFatalFailure(); ++k) {
-        out.clear();
-        now += static_cast<TimeNs>(rng() % 9) * (ms / 4);
-        const std::uint64_t action = rng() % 8;
-        if (action < 4) {
-          // Data: from the polled loop (an answer), or from any loop, loop N + 1 included.
-          const LoopId loop =
-              action < 3 ? polled_loop : static_cast<LoopId>(1 + rng() % (loops + 1));
-          Step nu = rng() % 4 == 0 ? 0 : 1;
-          if (loop <= loops) {
-            nu = action == 3 && rng() % 2 == 0 ? newest[loop - 1] - 1 : newest[loop - 1] + nu;
-            newest[loop - 1] = std::max(newest[loop - 1], nu);
+    const RankingPolicy policies[] = {wifresh(),
+                                      pmef(),
+                                      pmef(RankingMetric::mse),
+                                      mef(),
+                                      mef(RankingMetric::mse),
+                                      RankingPolicy{RankingMetric::age, false}};
+    struct Timing {
+      DurationNs window;
+      DurationNs period;
+      DurationNs timeout;
+    };
+    const Timing timings[] = {
+        {500 * ms, 10 * ms, 8 * ms}, {20 * ms, 7 * ms, 3 * ms}, {3 * ms, 1 * ms, 1 * ms}};
+    std::uint64_t seed = 1;
+    for (const RankingPolicy& policy : policies) {
+      for (const Timing& timing : timings) {
+        SCOPED_TRACE(testing::Message() << loops << " loops " << name(policy.metric)
+                                        << (policy.channel_aware ? " r" : "") << " window "
+                                        << timing.window << " period " << timing.period);
+        PollingGatewayConfig config{ranked(policy), timing.timeout, timing.window};
+        PollingGateway gw(config, loops, timing.period, models);
+        GatewayAgeTracker ages(loops, timing.period);
+        ChannelReliability reliability(loops, timing.window);
+        std::mt19937_64 rng(seed++);
+        std::vector<Step> newest(loops, 0);
+        LoopId polled_loop = no_loop;
+        TimeNs deadline = 0;
+        std::uint64_t polls = 0;
+        MacActions out;
+        // The reference's choice at `now`, sent as the GW sends its poll.
+        const auto expect_poll = [&](TimeNs now) {
+          const LoopId expected =
+              select(gateway_loop_views(now, ages, reliability, models), policy);
+          reliability.on_poll_sent(now, expected);
+          polled_loop = expected;
+          deadline = now + timing.timeout;
+          ASSERT_EQ(out.transmit.size(), 1u);
+          ASSERT_EQ(std::get<Poll>(out.transmit[0].payload).loop_id, expected) << "poll " << polls;
+          ASSERT_EQ(gw.polled_loop(), expected);
+          ++polls;
+        };
+        TimeNs now = static_cast<TimeNs>(rng() % 8) * (ms / 4);
+        gw.start(now, out);
+        expect_poll(now);
+        for (int k = 0; k < 4000 && !testing::Test::HasFatalFailure(); ++k) {
+          out.clear();
+          now += static_cast<TimeNs>(rng() % 9) * (ms / 4);
+          const std::uint64_t action = rng() % 8;
+          if (action < 4) {
+            // Data: from the polled loop (an answer), or from any loop, loop N + 1 included.
+            const LoopId loop =
+                action < 3 ? polled_loop : static_cast<LoopId>(1 + rng() % (loops + 1));
+            Step nu = rng() % 4 == 0 ? 0 : 1;
+            if (loop <= loops) {
+              nu = action == 3 && rng() % 2 == 0 ? newest[loop - 1] - 1 : newest[loop - 1] + nu;
+              newest[loop - 1] = std::max(newest[loop - 1], nu);
+            }
+            gw.handle_frame(now, data_frame(loop, nu), out);
+            ASSERT_EQ(out.deliver.size(), loop <= loops ? 1u : 0u);  // loop N + 1: rejected
+            if (loop <= loops) ages.on_data(now, loop, nu);
+            if (loop == polled_loop) {
+              reliability.on_data_received(now, loop);
+              expect_poll(now);
+            } else {
+              ASSERT_TRUE(out.transmit.empty());
+            }
+          } else if (action < 6) {
+            gw.handle_timer(now, out);
+            if (now >= deadline) {
+              expect_poll(now);
+            } else {
+              ASSERT_TRUE(out.empty());
+            }
           }
-          gw.handle_frame(now, data_frame(loop, nu), out);
-          ASSERT_EQ(out.deliver.size(), loop <= loops ? 1u : 0u);  // loop N + 1: rejected
-          if (loop <= loops) ages.on_data(now, loop, nu);
-          if (loop == polled_loop) {
-            reliability.on_data_received(now, loop);
-            expect_poll(now);
-          } else {
-            ASSERT_TRUE(out.transmit.empty());
-          }
-        } else if (action < 6) {
-          gw.handle_timer(now, out);
-          if (now >= deadline) {
-            expect_poll(now);
-          } else {
-            ASSERT_TRUE(out.empty());
+          // The views the GW would rank now, as the reference has them.
+          const std::vector<LoopView> views = gw.loop_views(now);
+          const std::vector<LoopView> reference =
+              gateway_loop_views(now, ages, reliability, models);
+          ASSERT_EQ(views.size(), reference.size());
+          for (std::size_t i = 0; i < views.size(); ++i) {
+            ASSERT_EQ(views[i].estimated_age, reference[i].estimated_age) << "loop " << i + 1;
+            ASSERT_EQ(views[i].reliability, reference[i].reliability) << "loop " << i + 1;
           }
         }
-        // The views the GW would rank now, as the reference has them.
-        const std::vector<LoopView> views = gw.loop_views(now);
-        const std::vector<LoopView> reference = gateway_loop_views(now, ages, reliability, models);
-        ASSERT_EQ(views.size(), reference.size());
-        for (std::size_t i = 0; i < views.size(); ++i) {
-          ASSERT_EQ(views[i].estimated_age, reference[i].estimated_age) << "loop " << i + 1;
-          ASSERT_EQ(views[i].reliability, reference[i].reliability) << "loop " << i + 1;
+        EXPECT_GT(polls, 1000u);
+        EXPECT_EQ(gw.stats().polls_sent, polls);
+        if (loops >= PollingGateway::grouped_min_loops) {
+          EXPECT_GT(gw.grouped_selections(), polls / 2);
+        } else {
+          EXPECT_EQ(gw.grouped_selections(), 0u);
         }
       }
-      EXPECT_GT(polls, 1000u);
-      EXPECT_EQ(gw.stats().polls_sent, polls);
     }
   }
 }
@@ -818,8 +827,8 @@ TEST(PollingGateway, RanksEachLoopByTheAgeInItsOwnPeriods) {
   };
   const auto [own, own_ages] = run({10 * ms, 20 * ms});
   EXPECT_EQ(own, (std::vector<LoopId>{1, 1, 1, 1, 1, 1}));
-  EXPECT_EQ(own_ages, (std::vector<std::pair<Step, Step>>{
-                          {1, 1}, {1, 1}, {2, 1}, {3, 2}, {4, 3}, {5, 3}}));
+  EXPECT_EQ(own_ages,
+            (std::vector<std::pair<Step, Step>>{{1, 1}, {1, 1}, {2, 1}, {3, 2}, {4, 3}, {5, 3}}));
   const auto [network, network_ages] = run({});
   EXPECT_EQ(network, (std::vector<LoopId>{1, 1, 1, 1, 2, 2}));
   EXPECT_EQ(network_ages[4], (std::pair<Step, Step>{4, 5}));

@@ -93,7 +93,7 @@ class BeaconScheduleGateway final : public GatewayMac {
   TimeNs frame_start_ = 0;  // of the frame of the last beacon
   std::uint64_t frame_index_ = 0;
   Schedule schedule_;
-  std::vector<LoopView> loop_ids_;  // loops 1..N with default views, for !reads_views()
+  std::vector<LoopView> loop_ids_;            // loops 1..N with default views, for !reads_views()
   std::optional<GroupedRankingIndex> index_;  // a ranking policy from grouped_min_loops on
   std::uint64_t grouped_schedules_ = 0;
   std::uint16_t next_sequence_ = 0;

@@ -34,7 +34,8 @@ Schedule round_robin_schedule(std::uint64_t first_slot, std::uint16_t frame_leng
 // frame's start (Δ̃ from the GatewayAgeTracker, r from ChannelReliability), or only the loop
 // ids when the policy does not read_views() (nothing is predicted then); reliabilities are
 // kept for the whole frame. Assumes one slot = one sampling period (the paper: both 10 ms).
-// With RoundRobinPolicy this is round_robin_schedule(first_slot, ...) (eq. roundrobin); with mef() eq. mef.
+// With RoundRobinPolicy this is round_robin_schedule(first_slot, ...) (eq. roundrobin); with mef()
+// eq. mef.
 Schedule greedy_schedule(std::span<const LoopView> frame_start, std::uint16_t frame_length_slots,
                          SchedulingPolicy& policy, TimeNs now = 0, std::uint64_t first_slot = 0);
 

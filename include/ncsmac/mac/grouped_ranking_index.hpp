@@ -74,8 +74,8 @@ class GroupedRankingIndex {
   static constexpr TimeNs stale = std::numeric_limits<TimeNs>::min();
 
   struct Loop {
-    TimeNs arrival = 0;                 // t_i, the key with the loop's index
-    TimeNs reliability_until = stale;   // log r is valid for now < reliability_until
+    TimeNs arrival = 0;                // t_i, the key with the loop's index
+    TimeNs reliability_until = stale;  // log r is valid for now < reliability_until
     double log_r = 0.0;
     std::uint32_t left = nil, right = nil;  // the group's treap
     std::uint32_t priority = 0;             // a hash of the index: a max-heap order
@@ -94,7 +94,7 @@ class GroupedRankingIndex {
     DurationNs period = 0;
     double log_r = 0.0;
     std::uint32_t root = nil;
-    std::uint32_t head = nil;  // the earliest arrival, nil when empty
+    std::uint32_t head = nil;   // the earliest arrival, nil when empty
     std::size_t active_at = 0;  // its place in active_ while non-empty
   };
   struct GroupKey {
@@ -126,9 +126,9 @@ class GroupedRankingIndex {
   bool grow_to(Table& table, Step age);
 
   RankingPolicy ranking_;
-  std::vector<Loop> loops_;  // index loop − 1
-  std::vector<std::size_t> table_of_;      // per loop
-  std::vector<DurationNs> period_of_;      // per loop
+  std::vector<Loop> loops_;            // index loop − 1
+  std::vector<std::size_t> table_of_;  // per loop
+  std::vector<DurationNs> period_of_;  // per loop
   std::vector<Table> tables_;
   std::vector<Group> groups_;
   std::unordered_map<GroupKey, std::uint32_t, GroupKeyHash> group_index_;
@@ -138,8 +138,8 @@ class GroupedRankingIndex {
   std::priority_queue<std::pair<TimeNs, std::uint32_t>,
                       std::vector<std::pair<TimeNs, std::uint32_t>>, std::greater<>>
       expiries_;
-  std::vector<std::uint32_t> path_;                // insert's and erase's path, reused
-  std::vector<std::pair<double, Step>> scores_;    // best's per active group: score, age
+  std::vector<std::uint32_t> path_;              // insert's and erase's path, reused
+  std::vector<std::pair<double, Step>> scores_;  // best's per active group: score, age
 };
 
 }  // namespace ncsmac::mac

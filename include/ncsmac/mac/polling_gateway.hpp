@@ -7,9 +7,9 @@
 // without data in ChannelReliability (eq. channelrel).
 //
 // Every data frame from a node of loops 1..N (is_from_a_node_of, mac/gateway_mac.hpp) is
-// delivered and updates Δ̃ (GatewayAgeTracker), also one from a loop that was not polled (e.g. an answer after its
-// timeout); only the answer to the outstanding poll counts as RX^D, as a round trip in
-// stats(), and triggers the next poll. An answer after its poll's timeout counts as late
+// delivered and updates Δ̃ (GatewayAgeTracker), also one from a loop that was not polled (e.g. an
+// answer after its timeout); only the answer to the outstanding poll counts as RX^D, as a round
+// trip in stats(), and triggers the next poll. An answer after its poll's timeout counts as late
 // (MacStats::late_poll_answers). Any other data frame is rejected
 // (not delivered). The policy hears every poll sent, answered and
 // timed out and every delivered update (its feedback hooks), unless it is of the ranking
@@ -152,7 +152,7 @@ class PollingGateway final : public GatewayMac {
   // Per loop (index loop − 1): 1 while its last poll timed out unanswered, so that its answer
   // counts as late (once).
   std::vector<std::uint8_t> timed_out_;
-  std::vector<LoopRank> ranks_;  // index loop − 1
+  std::vector<LoopRank> ranks_;               // index loop − 1
   std::optional<GroupedRankingIndex> index_;  // a ranking policy from grouped_min_loops on
   std::uint64_t grouped_selections_ = 0;
   // Loops 1..N as views with only their ids, for a policy that does not read_views().
