@@ -74,17 +74,19 @@ std::optional<TimeNs> BeaconScheduleGateway::next_wakeup() const {
   return frame_start_ + frame_duration();
 }
 
+bool BeaconScheduleGateway::schedule_with_index(TimeNs now) {
+  index_->refresh_reliability(now, reliability_);
+  if (index_->group_count() * scan_groups_per_loop > loop_count_) return false;
+  std::optional<Schedule> schedule =
+      greedy_schedule(*index_, config_.frame_length_slots, now, config_.sample_period);
+  if (!schedule) return false;
+  schedule_ = *schedule;
+  return true;
+}
+
 void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
   const std::uint64_t first_slot = current_frame_first_slot();
-  std::optional<Schedule> grouped;
-  if (index_) {
-    index_->refresh_reliability(now, reliability_);
-    if (index_->group_count() * scan_groups_per_loop <= loop_count_) {
-      grouped = greedy_schedule(*index_, config_.frame_length_slots, now, config_.sample_period);
-    }
-  }
-  if (grouped) {
-    schedule_ = std::move(*grouped);
+  if (index_ && schedule_with_index(now)) {
     ++grouped_schedules_;
   } else if (config_.policy->reads_views()) {
     schedule_ = greedy_schedule(gateway_loop_views(now, ages_, reliability_, error_models_),

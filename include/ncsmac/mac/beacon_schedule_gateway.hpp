@@ -83,6 +83,9 @@ class BeaconScheduleGateway final : public GatewayMac {
   CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   DurationNs frame_duration() const { return config_.slot_duration * config_.frame_length_slots; }
   void send_beacon(TimeNs now, MacActions& out);
+  // schedule_ from index_ (its reliabilities refreshed at `now`); false when the scan is
+  // cheaper (too many groups) or the index cannot tell.
+  bool schedule_with_index(TimeNs now);
 
   BeaconScheduleGatewayConfig config_;
   std::size_t loop_count_;
