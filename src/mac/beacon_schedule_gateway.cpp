@@ -48,7 +48,7 @@ BeaconScheduleGateway::BeaconScheduleGateway(BeaconScheduleGatewayConfig config,
   }
   if (const std::optional<RankingPolicy> ranking = config_.policy->ranking();
       ranking && loop_count_ >= grouped_min_loops) {
-    index_.emplace(*ranking, ages_, error_models_);
+    index_ = std::make_unique<GroupedRankingIndex>(*ranking, ages_, error_models_);
   }
 }
 

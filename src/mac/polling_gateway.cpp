@@ -77,7 +77,8 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
       rank.reliability_until = std::numeric_limits<TimeNs>::max();
     }
   }
-  if (loop_count_ >= grouped_min_loops) index_.emplace(*ranking_, ages_, error_models_);
+  if (loop_count_ >= grouped_min_loops)
+    index_ = std::make_unique<GroupedRankingIndex>(*ranking_, ages_, error_models_);
 }
 
 std::vector<LoopView> PollingGateway::loop_views(TimeNs now) const {

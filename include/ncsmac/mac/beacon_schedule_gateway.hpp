@@ -97,7 +97,7 @@ class BeaconScheduleGateway final : public GatewayMac {
   std::uint64_t frame_index_ = 0;
   Schedule schedule_;
   std::vector<LoopView> loop_ids_;            // loops 1..N with default views, for !reads_views()
-  std::optional<GroupedRankingIndex> index_;  // a ranking policy from grouped_min_loops on
+  std::unique_ptr<GroupedRankingIndex> index_;  // a ranking policy from grouped_min_loops on
   std::uint64_t grouped_schedules_ = 0;
   std::uint16_t next_sequence_ = 0;
 };

@@ -153,7 +153,7 @@ class PollingGateway final : public GatewayMac {
   // counts as late (once).
   std::vector<std::uint8_t> timed_out_;
   std::vector<LoopRank> ranks_;               // index loop − 1
-  std::optional<GroupedRankingIndex> index_;  // a ranking policy from grouped_min_loops on
+  std::unique_ptr<GroupedRankingIndex> index_;  // a ranking policy from grouped_min_loops on
   std::uint64_t grouped_selections_ = 0;
   // Loops 1..N as views with only their ids, for a policy that does not read_views().
   std::vector<LoopView> loop_ids_;
