@@ -108,14 +108,6 @@ std::uint32_t GroupedRankingIndex::group_of(std::size_t table, DurationNs period
   return it->second;
 }
 
-void GroupedRankingIndex::pull(std::uint32_t node) {
-  Loop& n = loops_[node];
-  std::uint32_t lowest = node;
-  if (n.left != nil) lowest = std::min(lowest, loops_[n.left].lowest);
-  if (n.right != nil) lowest = std::min(lowest, loops_[n.right].lowest);
-  n.lowest = lowest;
-}
-
 void GroupedRankingIndex::split(std::uint32_t node, std::uint32_t key, std::uint32_t& left_out,
                                 std::uint32_t& right_out) {
   if (node == nil) {

@@ -25,6 +25,7 @@
 // Protocol logic: no clock, no randomness (the treap's priorities are a hash of the loop).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -112,7 +113,14 @@ class GroupedRankingIndex {
     const Loop& y = loops_[b];
     return x.arrival < y.arrival || (x.arrival == y.arrival && a < b);
   }
-  void pull(std::uint32_t node);
+  // The subtree's lowest index from the node's and its children's.
+  void pull(std::uint32_t node) {
+    Loop& n = loops_[node];
+    std::uint32_t lowest = node;
+    if (n.left != nil) lowest = std::min(lowest, loops_[n.left].lowest);
+    if (n.right != nil) lowest = std::min(lowest, loops_[n.right].lowest);
+    n.lowest = lowest;
+  }
   // Nodes of the tree at `node` keyed before `key` go to `left_out`, the others to `right_out`.
   void split(std::uint32_t node, std::uint32_t key, std::uint32_t& left_out,
              std::uint32_t& right_out);
