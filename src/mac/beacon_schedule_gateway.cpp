@@ -46,6 +46,10 @@ BeaconScheduleGateway::BeaconScheduleGateway(BeaconScheduleGatewayConfig config,
   for (std::size_t i = 1; i <= loop_count_; ++i) {
     loop_ids_.push_back(LoopView{static_cast<LoopId>(i)});
   }
+  if (const std::optional<RankingPolicy> ranking = config_.policy->ranking();
+      ranking && loop_count_ >= grouped_min_loops) {
+    index_ = std::make_unique<GroupedRankingIndex>(*ranking, ages_, error_models_);
+  }
 }
 
 void BeaconScheduleGateway::start(TimeNs now, MacActions& out) {
@@ -70,18 +74,32 @@ std::optional<TimeNs> BeaconScheduleGateway::next_wakeup() const {
   return frame_start_ + frame_duration();
 }
 
+bool BeaconScheduleGateway::schedule_with_index(TimeNs now) {
+  index_->refresh_reliability(now, reliability_);
+  if (index_->group_count() * scan_groups_per_loop > loop_count_) return false;
+  std::optional<Schedule> schedule =
+      greedy_schedule(*index_, config_.frame_length_slots, now, config_.sample_period);
+  if (!schedule) return false;
+  schedule_ = *schedule;
+  return true;
+}
+
 void BeaconScheduleGateway::send_beacon(TimeNs now, MacActions& out) {
   const std::uint64_t first_slot = current_frame_first_slot();
-  if (config_.policy->reads_views()) {
+  if (index_ && schedule_with_index(now)) {
+    ++grouped_schedules_;
+  } else if (config_.policy->reads_views()) {
     schedule_ = greedy_schedule(gateway_loop_views(now, ages_, reliability_, error_models_),
-                                config_.frame_length_slots, *config_.policy, now, first_slot,
-                                ages_, config_.sample_period);
+                                config_.frame_length_slots, *config_.policy, now, first_slot, ages_,
+                                config_.sample_period);
   } else {
-    schedule_ = greedy_schedule(loop_ids_, config_.frame_length_slots, *config_.policy, now,
-                                first_slot);
+    schedule_ =
+        greedy_schedule(loop_ids_, config_.frame_length_slots, *config_.policy, now, first_slot);
   }
   for (LoopId loop : schedule_) {
-    if (loop != no_loop) reliability_.on_poll_sent(now, loop);
+    if (loop == no_loop) continue;
+    reliability_.on_poll_sent(now, loop);
+    if (index_) index_->reliability_changed(loop);
   }
 
   Beacon& beacon = std::get<Beacon>(
@@ -109,8 +127,11 @@ void BeaconScheduleGateway::handle_frame(TimeNs now, const Frame& frame, MacActi
     return;
   }
   out.deliver.push_back(*data);
-  ages_.on_data(now, data->loop_id, data->generation_step);
+  if (ages_.on_data(now, data->loop_id, data->generation_step) && index_) {
+    index_->set_arrival(data->loop_id, now);
+  }
   reliability_.on_data_received(now, data->loop_id);
+  if (index_) index_->reliability_changed(data->loop_id);
   config_.policy->on_update_delivered(now, data->loop_id);
 }
 

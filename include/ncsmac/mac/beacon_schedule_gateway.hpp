@@ -26,6 +26,7 @@
 #include "ncsmac/mac/channel_reliability.hpp"
 #include "ncsmac/mac/gateway_age_tracker.hpp"
 #include "ncsmac/mac/gateway_mac.hpp"
+#include "ncsmac/mac/grouped_ranking_index.hpp"
 #include "ncsmac/mac/round_robin_policy.hpp"
 #include "ncsmac/mac/scheduling_policy.hpp"
 #include "ncsmac/mac/time_contract.hpp"
@@ -72,10 +73,21 @@ class BeaconScheduleGateway final : public GatewayMac {
     return frame_index_ * config_.frame_length_slots;
   }
 
+  // The index pays for its upkeep from 32 loops on (MEF on the lab preset: fewer instructions
+  // than the views' ranking at 32 loops, more at 15); the groups' bound as PollingGateway's
+  // (bench/README.md, issue 17, session of 2026-12-24).
+  static constexpr std::size_t grouped_min_loops = 32;
+  static constexpr std::size_t scan_groups_per_loop = 4;
+  // Frames the index scheduled (the others ranked the views), for tests and benchmarks.
+  std::uint64_t grouped_schedules() const { return grouped_schedules_; }
+
  private:
   CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
   DurationNs frame_duration() const { return config_.slot_duration * config_.frame_length_slots; }
   void send_beacon(TimeNs now, MacActions& out);
+  // schedule_ from index_ (its reliabilities refreshed at `now`); false when the scan is
+  // cheaper (too many groups) or the index cannot tell.
+  bool schedule_with_index(TimeNs now);
 
   BeaconScheduleGatewayConfig config_;
   std::size_t loop_count_;
@@ -86,7 +98,9 @@ class BeaconScheduleGateway final : public GatewayMac {
   TimeNs frame_start_ = 0;  // of the frame of the last beacon
   std::uint64_t frame_index_ = 0;
   Schedule schedule_;
-  std::vector<LoopView> loop_ids_;  // loops 1..N with default views, for !reads_views()
+  std::vector<LoopView> loop_ids_;            // loops 1..N with default views, for !reads_views()
+  std::unique_ptr<GroupedRankingIndex> index_;  // a ranking policy from grouped_min_loops on
+  std::uint64_t grouped_schedules_ = 0;
   std::uint16_t next_sequence_ = 0;
 };
 

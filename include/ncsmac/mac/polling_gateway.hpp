@@ -7,9 +7,9 @@
 // without data in ChannelReliability (eq. channelrel).
 //
 // Every data frame from a node of loops 1..N (is_from_a_node_of, mac/gateway_mac.hpp) is
-// delivered and updates Δ̃ (GatewayAgeTracker), also one from a loop that was not polled (e.g. an answer after its
-// timeout); only the answer to the outstanding poll counts as RX^D, as a round trip in
-// stats(), and triggers the next poll. An answer after its poll's timeout counts as late
+// delivered and updates Δ̃ (GatewayAgeTracker), also one from a loop that was not polled (e.g. an
+// answer after its timeout); only the answer to the outstanding poll counts as RX^D, as a round
+// trip in stats(), and triggers the next poll. An answer after its poll's timeout counts as late
 // (MacStats::late_poll_answers). Any other data frame is rejected
 // (not delivered). The policy hears every poll sent, answered and
 // timed out and every delivered update (its feedback hooks), unless it is of the ranking
@@ -17,8 +17,10 @@
 //
 // A policy of the ranking family (SchedulingPolicy::ranking(), e.g. RankedPolicy) is ranked by
 // the gateway's cached scorer, which keeps each loop's log f(Δ̃) and log r between polls and
-// makes the same choice as the policy's select() over loop_views(now); any other policy is
-// asked select(now, stats().polls_sent, loop_views(now)) at each poll.
+// makes the same choice as the policy's select() over loop_views(now): a scan of the N loops,
+// or, from grouped_min_loops loops on while the loops fall into few groups, a
+// GroupedRankingIndex (O(G + log N) per poll); any other policy is asked
+// select(now, stats().polls_sent, loop_views(now)) at each poll.
 #pragma once
 
 #include <cstddef>
@@ -32,6 +34,7 @@
 #include "ncsmac/mac/channel_reliability.hpp"
 #include "ncsmac/mac/gateway_age_tracker.hpp"
 #include "ncsmac/mac/gateway_mac.hpp"
+#include "ncsmac/mac/grouped_ranking_index.hpp"
 #include "ncsmac/mac/ranked_policy.hpp"
 #include "ncsmac/mac/scheduling_policy.hpp"
 #include "ncsmac/mac/time_contract.hpp"
@@ -74,6 +77,16 @@ class PollingGateway final : public GatewayMac {
 
   // The views the policy selects from at `now` (index loop − 1), for inspection and tests.
   std::vector<LoopView> loop_views(TimeNs now) const;
+
+  // From this many loops on a ranking policy keeps a GroupedRankingIndex, and a poll asks it
+  // while it holds at most loop_count / scan_groups_per_loop groups (else the scan is
+  // cheaper). Measured (bench/README.md, issue 17, session of 2026-12-24): pMEF on the lab
+  // preset breaks even at 64 loops (its upkeep, a few regroupings per poll, against the
+  // scan), and at 15 loops the index would answer 4 of 5,300 polls (G > N/4).
+  static constexpr std::size_t grouped_min_loops = 64;
+  static constexpr std::size_t scan_groups_per_loop = 4;
+  // Polls the index answered (the others scanned), for tests and benchmarks.
+  std::uint64_t grouped_selections() const { return grouped_selections_; }
 
  private:
   CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
@@ -125,6 +138,7 @@ class PollingGateway final : public GatewayMac {
     if (!ranking_ || !ranking_->channel_aware) return;
     LoopRank& rank = ranks_[loop - 1U];
     rank.reliability_until = stale;
+    if (index_) index_->reliability_changed(loop);
   }
 
   PollingGatewayConfig config_;
@@ -140,7 +154,9 @@ class PollingGateway final : public GatewayMac {
   // Per loop (index loop − 1): 1 while its last poll timed out unanswered, so that its answer
   // counts as late (once).
   std::vector<std::uint8_t> timed_out_;
-  std::vector<LoopRank> ranks_;  // index loop − 1
+  std::vector<LoopRank> ranks_;               // index loop − 1
+  std::unique_ptr<GroupedRankingIndex> index_;  // a ranking policy from grouped_min_loops on
+  std::uint64_t grouped_selections_ = 0;
   // Loops 1..N as views with only their ids, for a policy that does not read_views().
   std::vector<LoopView> loop_ids_;
   TimeNs last_select_ = std::numeric_limits<TimeNs>::min();
