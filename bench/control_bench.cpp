@@ -16,7 +16,7 @@ void run_loop_steps(benchmark::State& state, const char* class_name) {
   const LqrDesign design = design_lqr(loop_class.system);
   const auto delivery_period = static_cast<Step>(state.range(0));
   // A window that covers the whole run, so that every step does the metrics work.
-  ControlLoop loop(loop_class.system, design, RandomStream(1, StreamPurpose::plant_noise, 1),
+  ControlLoop loop(loop_class.system, design, NoiseStream(1, 1),
                    Vector::Zero(loop_class.system.state_dim()),
                    EvaluationWindow{0, std::numeric_limits<Step>::max()});
   Vector last_sample = loop.sample();

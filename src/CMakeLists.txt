@@ -58,7 +58,7 @@ find_package(SQLite3 REQUIRED)
 ncsmac_add_layer(theory SOURCES aoi_formulas.cpp scheduling_bound.cpp)
 
 ncsmac_add_layer(core
-  SOURCES config_error.cpp linalg.cpp random_stream.cpp
+  SOURCES config_error.cpp linalg.cpp noise_stream.cpp noise_stream_batch.cpp random_stream.cpp
   LINKS Eigen3::Eigen fmt::fmt)
 target_include_directories(ncsmac_core SYSTEM PUBLIC ${PCG_INCLUDE_DIR} ${Boost_INCLUDE_DIRS})
 

@@ -6,13 +6,13 @@
 
 namespace ncsmac {
 
-ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
+ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, NoiseStream noise,
                          const Vector& initial_state, EvaluationWindow window)
     : ControlLoop(system, design, noise, initial_state, window,
                   std::make_shared<const ErrorModel>(system.A(), system.sigma(),
                                                      design.control_cost_weight)) {}
 
-ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
+ControlLoop::ControlLoop(const LtiSystem& system, const LqrDesign& design, NoiseStream noise,
                          const Vector& initial_state, EvaluationWindow window,
                          std::shared_ptr<const ErrorModel> error_model)
     : error_model_(std::move(error_model)),

@@ -17,7 +17,7 @@ Matrix noise_factor(const Matrix& sigma) {
   return P.transpose() * factor * P;
 }
 
-Plant::Plant(const LtiSystem& system, RandomStream noise, const Vector& initial_state)
+Plant::Plant(const LtiSystem& system, NoiseStream noise, const Vector& initial_state)
     : rng_(noise),
       state_(initial_state),
       noise_(Vector::Zero(system.state_dim())),

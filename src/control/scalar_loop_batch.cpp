@@ -11,7 +11,7 @@
 namespace ncsmac {
 
 std::size_t ScalarLoopBatch::add(const LtiSystem& system, const LqrDesign& design,
-                                 RandomStream noise, double initial_state,
+                                 NoiseStream noise, double initial_state,
                                  EvaluationWindow window,
                                  std::shared_ptr<const ErrorModel> error_model) {
   if (system.state_dim() != 1 || system.input_dim() != 1) {

@@ -9,15 +9,21 @@ std::uint64_t mix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-namespace {
-
-// Seed and stream selector of a PCG64 for (seed, purpose, index, repetition): chained mixing
-// keeps nearby inputs (loop 1 vs loop 2) far apart in the generator's state space.
-pcg64 make_engine(std::uint64_t seed, StreamPurpose purpose, std::uint64_t index,
-                  std::uint64_t repetition) {
+StreamDigest stream_digest(std::uint64_t seed, StreamPurpose purpose, std::uint64_t index,
+                           std::uint64_t repetition) {
+  // Chained mixing keeps nearby inputs (loop 1 vs loop 2) far apart in a generator's state space.
   const std::uint64_t a = mix64(seed ^ mix64(static_cast<std::uint64_t>(purpose)));
   const std::uint64_t b = mix64(a ^ mix64(index + 0x632be59bd9b4e019ULL));
   const std::uint64_t c = mix64(b ^ mix64(repetition + 0x2545f4914f6cdd1dULL));
+  return {a, b, c};
+}
+
+namespace {
+
+// Seed and stream selector of a PCG64 for (seed, purpose, index, repetition).
+pcg64 make_engine(std::uint64_t seed, StreamPurpose purpose, std::uint64_t index,
+                  std::uint64_t repetition) {
+  const auto [a, b, c] = stream_digest(seed, purpose, index, repetition);
   const pcg_extras::pcg128_t state = (pcg_extras::pcg128_t(mix64(c)) << 64) | mix64(c ^ a);
   const pcg_extras::pcg128_t stream = (pcg_extras::pcg128_t(b) << 64) | c;
   return pcg64(state, stream);
@@ -28,11 +34,6 @@ pcg64 make_engine(std::uint64_t seed, StreamPurpose purpose, std::uint64_t index
 RandomStream::RandomStream(std::uint64_t seed, StreamPurpose purpose, std::uint64_t index,
                            std::uint64_t repetition)
     : engine_(make_engine(seed, purpose, index, repetition)) {}
-
-double RandomStream::normal_again() {
-  engine_.step_back();
-  return boost::random::normal_distribution<double>(0.0, 1.0)(engine_);
-}
 
 std::uint64_t RandomStream::below(std::uint64_t n) {
   // Lemire, "Fast random integer generation in an interval", ACM TOMACS 2019.

@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "ncsmac/control/plant.hpp"
-#include "ncsmac/core/random_stream.hpp"
+#include "ncsmac/core/noise_stream_batch.hpp"
 #include "ncsmac/sim/simulator.hpp"
 
 namespace ncsmac::sim {
@@ -18,22 +18,24 @@ namespace {
 // step's normal draws and the plant-noise streams.
 struct KernelLoops {
   std::vector<double> x, estimate, error_sum, lqg_sum, a, b, f, minus_l, q, r, draws;
-  std::vector<RandomStream> noise;
+  NoiseStreamBatch noise;
 };
 
 // Step t of every loop, ScalarLoopBatch::control's operations in its order (the MSE/nMSE and
 // AoI sums apart: they depend on the deliveries only). Records x[t] and u[t] in the history
 // rows, leaves x[t+1] and x̂[t+1] (the estimate's usual step; a delivery before t + 1 replaces
 // it) in the arrays. The normal draws come first, one loop after another (each from its own
-// stream); the arithmetic then runs over arrays in the same order per loop as
-// ScalarLoopBatch's, which the compiler does two loops at a time (SSE2: each lane the same
-// IEEE operation). True when some |x[t+1]|² is not at most `limit` (NaN included).
+// stream, several streams per instruction: NoiseStreamBatch); the arithmetic then runs over
+// arrays in the same order per loop as ScalarLoopBatch's, which the compiler does two loops at
+// a time (SSE2), or four in step_loops_avx2 (each lane the same IEEE operation, and AVX2
+// without FMA contracts nothing). True when some |x[t+1]|² is not at most `limit` (NaN
+// included).
 template <bool kInWindow>
-bool step_loops(KernelLoops& loops, double* states, double* inputs, double limit) {
+[[gnu::always_inline]] inline bool step_loops(KernelLoops& loops, double* states, double* inputs,
+                                              double limit) {
   const std::size_t n = loops.x.size();
-  RandomStream* noise = loops.noise.data();
-  double* draws = loops.draws.data();
-  for (std::size_t k = 0; k < n; ++k) draws[k] = noise[k].normal_inline();
+  loops.noise.normals(loops.draws.data());
+  const double* __restrict draws = loops.draws.data();
   double* __restrict xs = loops.x.data();
   double* __restrict estimates = loops.estimate.data();
   double* __restrict error_sums = loops.error_sum.data();
@@ -64,6 +66,16 @@ bool step_loops(KernelLoops& loops, double* states, double* inputs, double limit
   bool large = false;
   for (std::size_t k = 0; k < n; ++k) large |= !(xs[k] * xs[k] <= limit);
   return large;
+}
+
+template <bool kInWindow>
+[[gnu::target("avx2")]] bool step_loops_avx2(KernelLoops& loops, double* states, double* inputs,
+                                             double limit) {
+  return step_loops<kInWindow>(loops, states, inputs, limit);
+}
+template <bool kInWindow>
+bool step_loops_sse2(KernelLoops& loops, double* states, double* inputs, double limit) {
+  return step_loops<kInWindow>(loops, states, inputs, limit);
 }
 
 // The AoI-driven sums of LoopMetrics::record, each in step order per loop as there.
@@ -98,11 +110,12 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
     loops.minus_l.push_back(-setup.design.L(0, 0));
     loops.q.push_back(system.Q()(0, 0));
     loops.r.push_back(system.R()(0, 0));
-    loops.noise.emplace_back(config.seed, StreamPurpose::plant_noise, i + 1, repetition);
+    loops.noise.add(NoiseStream(config.seed, i + 1, repetition));
   }
-  for (std::vector<double>* field : {&loops.x, &loops.estimate, &loops.error_sum, &loops.lqg_sum, &loops.draws}) {
+  for (std::vector<double>* field : {&loops.x, &loops.estimate, &loops.error_sum, &loops.lqg_sum}) {
     field->assign(n, 0.0);
   }
+  loops.draws.assign(loops.noise.padded_size(), 0.0);
   const bool ages = !error_models.empty();
   AgeSums age_sums;
   if (ages) {
@@ -115,6 +128,7 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
   std::vector<Step> freshest(n, 0);  // ν of the update each controller holds (x[0] known)
   const double limit = std::min(config.divergence_threshold, std::numeric_limits<double>::max());
 
+  const bool avx2 = loops.noise.vectorised();  // the CPU has AVX2
   result.diverged = false;
   result.divergence.clear();
   auto delivery = deliveries.begin();
@@ -150,8 +164,11 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
       }
     }
     const std::size_t row = (static_cast<std::size_t>(t) & (depth - 1)) * n;
-    const bool large = in_window ? step_loops<true>(loops, &states[row], &inputs[row], limit)
-                                 : step_loops<false>(loops, &states[row], &inputs[row], limit);
+    const bool large =
+        avx2 ? (in_window ? step_loops_avx2<true>(loops, &states[row], &inputs[row], limit)
+                          : step_loops_avx2<false>(loops, &states[row], &inputs[row], limit))
+             : (in_window ? step_loops_sse2<true>(loops, &states[row], &inputs[row], limit)
+                          : step_loops_sse2<false>(loops, &states[row], &inputs[row], limit));
     if (!large) [[likely]] continue;
     // As the event engine's divergence check: of this step's large states the first sampled
     // (the smallest phase, then the lowest index; a phase is below T_s, so every state of an

@@ -283,7 +283,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
     std::shared_ptr<ErrorModel> error_model = shared_error_model(setup);
     context.error_models.push_back(error_model.get());
     if (mac_pass_) delivery_log_->error_models.push_back(error_model);  // for the replay
-    RandomStream noise(config.seed, StreamPurpose::plant_noise, loop_id, repetition);
+    NoiseStream noise(config.seed, loop_id, repetition);
     LoopRuntime runtime{
         config.make_node(loop_id,
                          RandomStream(config.seed, StreamPurpose::mac_node, loop_id, repetition)),

@@ -17,7 +17,7 @@ PlantProcess::PlantProcess(asio::io_context& io, const TestbedSetup& setup,
       done_(std::move(done)),
       // The simulator's plant: its noise stream and x[0] = 0.
       plant_(setup.loop(loop).system,
-             RandomStream(setup.seed, StreamPurpose::plant_noise, loop, setup.repetition),
+             NoiseStream(setup.seed, loop, setup.repetition),
              Vector::Zero(setup.loop(loop).system.state_dim())),
       applied_(Vector::Zero(setup.loop(loop).system.input_dim())),
       socket_(io, address, ports.plant(loop),

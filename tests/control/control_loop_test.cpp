@@ -50,7 +50,7 @@ TEST(ControlLoop, StartsFromTheKnownInitialState) {
   // t = 1 without any update Δ[1] = 1 as in the paper's Fig. AoI.
   const Designed d = designed("pendulum");
   const Vector x0 = initial_state_for(d.system);
-  ControlLoop loop(d.system, d.design, RandomStream(kSeed, StreamPurpose::plant_noise, 0), x0);
+  ControlLoop loop(d.system, d.design, NoiseStream(kSeed, 0), x0);
   EXPECT_EQ(loop.step(), 0);
   EXPECT_EQ(loop.sample(), x0);
   EXPECT_FALSE(loop.offer_update(0, x0));  // not fresher than what the controller knows
@@ -66,7 +66,7 @@ TEST(ControlLoop, StartsFromTheKnownInitialState) {
 TEST(ControlLoop, DelayOneUpdatesGiveAgeOneAndFiniteCost) {
   for (const std::string name : {"easy", "mid", "hard", "pendulum", "pendulum_physical"}) {
     const Designed d = designed(name);
-    ControlLoop loop(d.system, d.design, RandomStream(kSeed, StreamPurpose::plant_noise, 1),
+    ControlLoop loop(d.system, d.design, NoiseStream(kSeed, 1),
                      initial_state_for(d.system));
     Vector previous_x, previous_u;
     for (Step t = 0; t < 3000; ++t) {
@@ -117,7 +117,7 @@ TEST(ControlLoop, LqgCostWithDelayOneMatchesClosedForm) {
                           R * L * L * sigma2 * A * A / (1.0 - c * c);
   constexpr Step kBatches = 200, kBatch = 500, kFirst = 100;
   const EvaluationWindow window{kFirst, kFirst + kBatches * kBatch - 1};
-  ControlLoop loop(d.system, d.design, RandomStream(kSeed, StreamPurpose::plant_noise, 2),
+  ControlLoop loop(d.system, d.design, NoiseStream(kSeed, 2),
                    initial_state_for(d.system), window);
   std::vector<double> batch(kBatches, 0.0);
   double total = 0.0;
@@ -178,7 +178,7 @@ TEST(ControlLoop, ModelMseMatchesEmpiricalSquaredError) {
     const Designed d = designed(name);
     for (Step age = 1; age <= 8; ++age) {
       ControlLoop loop(d.system, d.design,
-                       RandomStream(kSeed, StreamPurpose::plant_noise, static_cast<std::uint64_t>(age)),
+                       NoiseStream(kSeed, static_cast<std::uint64_t>(age)),
                        initial_state_for(d.system), window);
       run_fixed_delay(loop, window.last + 1, age);
       const LoopMetrics& m = loop.metrics();
@@ -235,7 +235,7 @@ TEST(ControlLoop, LqgCostExceedsFullInformationCostByTheControlCost) {
     for (const Step age : ages) {
       SCOPED_TRACE(testing::Message() << name << " age " << age);
       ControlLoop loop(d.system, d.design,
-                       RandomStream(kSeed, StreamPurpose::plant_noise, 40 + static_cast<std::uint64_t>(age)),
+                       NoiseStream(kSeed, 40 + static_cast<std::uint64_t>(age)),
                        initial_state_for(d.system), window);
       const auto slots = static_cast<std::size_t>(age) + 1;
       std::vector<Vector> sent(slots, Vector::Zero(d.system.state_dim()));
@@ -293,7 +293,7 @@ struct RunResult {
 class PatternedLoop {
  public:
   PatternedLoop(const Designed& d, std::uint64_t seed, std::uint64_t loop_id)
-      : loop_(d.system, d.design, RandomStream(seed, StreamPurpose::plant_noise, loop_id),
+      : loop_(d.system, d.design, NoiseStream(seed, loop_id),
               initial_state_for(d.system), EvaluationWindow{100, 1500}),
         network_(seed, StreamPurpose::medium, loop_id) {}
 
@@ -410,7 +410,7 @@ TEST(ControlLoop, DivergesWithoutUpdatesOnlyForUnstablePlant) {
   // A − BL while the true state's error grows like 1.2^t, so Q x² overflows once
   // 1.2^{2t} ≳ 1e306, near t ≈ 1930. At t = 1000 the cost (≈ 1e160) is still finite.
   const Designed hard = designed("hard");
-  ControlLoop loop(hard.system, hard.design, RandomStream(kSeed, StreamPurpose::plant_noise, 5),
+  ControlLoop loop(hard.system, hard.design, NoiseStream(kSeed, 5),
                    initial_state_for(hard.system));
   for (Step t = 0; t < 1000; ++t) loop.control();
   EXPECT_FALSE(loop.diverged());
@@ -419,7 +419,7 @@ TEST(ControlLoop, DivergesWithoutUpdatesOnlyForUnstablePlant) {
   EXPECT_TRUE(loop.diverged());
   // The easy loop (A = 1) without updates drifts like a random walk but stays finite.
   const Designed easy = designed("easy");
-  ControlLoop drift(easy.system, easy.design, RandomStream(kSeed, StreamPurpose::plant_noise, 6),
+  ControlLoop drift(easy.system, easy.design, NoiseStream(kSeed, 6),
                     initial_state_for(easy.system));
   for (Step t = 0; t < 2500; ++t) drift.control();
   EXPECT_FALSE(drift.diverged());

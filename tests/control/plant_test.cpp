@@ -62,7 +62,7 @@ TEST(NoiseFactor, DiagonalCovarianceGivesItsSquareRoot) {
 TEST(Plant, StartsAtInitialStateWithoutNoise) {
   const Vector x0{{1.0, -2.0, 0.5}};
   const Plant plant(system_with_sigma(full_covariance()),
-                    RandomStream(kSeed, StreamPurpose::plant_noise, 0), x0);
+                    NoiseStream(kSeed, 0), x0);
   EXPECT_EQ(plant.step(), 0);
   EXPECT_EQ(plant.state(), x0);
   EXPECT_EQ(plant.last_noise(), Vector::Zero(3));
@@ -70,7 +70,7 @@ TEST(Plant, StartsAtInitialStateWithoutNoise) {
 
 TEST(Plant, RejectsWrongInitialStateSize) {
   try {
-    Plant(system_with_sigma(full_covariance()), RandomStream(kSeed, StreamPurpose::plant_noise, 0),
+    Plant(system_with_sigma(full_covariance()), NoiseStream(kSeed, 0),
           Vector::Zero(2));
     FAIL() << "no exception";
   } catch (const ModelError& e) {
@@ -82,7 +82,7 @@ TEST(Plant, AdvanceFollowsStateSpaceEquation) {
   // x[t+1] = A x[t] + B u[t] + w[t] with w[t] = last_noise(), to rounding (the terms are
   // O(1) and summed once: 1e-14 relative).
   const LtiSystem system = system_with_sigma(full_covariance());
-  Plant plant(system, RandomStream(kSeed, StreamPurpose::plant_noise, 1), Vector{{0.1, 0.2, 0.3}});
+  Plant plant(system, NoiseStream(kSeed, 1), Vector{{0.1, 0.2, 0.3}});
   for (int t = 0; t < 200; ++t) {
     const Vector x = plant.state();
     const Vector u = Vector::Constant(1, std::sin(0.1 * t));
@@ -99,8 +99,8 @@ TEST(Plant, AdvanceFollowsStateSpaceEquation) {
 TEST(Plant, NoiseIsFactorTimesStandardNormalsOfItsStream) {
   // The plant copies the stream it is given and draws n standard normals per step.
   const Matrix sigma = full_covariance();
-  const RandomStream stream(kSeed, StreamPurpose::plant_noise, 2);
-  RandomStream replica = stream;
+  const NoiseStream stream(kSeed, 2);
+  NoiseStream replica = stream;
   Plant plant(system_with_sigma(sigma), stream, Vector::Zero(3));
   const Matrix F = noise_factor(sigma);
   for (int t = 0; t < 50; ++t) {
@@ -116,10 +116,10 @@ TEST(Plant, SingularCovarianceNoiseStaysInItsRange) {
   // v × u, the null vector of Σ. Checked relative to ‖w‖ at rounding level.
   const Vector v{{0.6, -1.2, 0.3}};
   const Vector u{{1.0, 0.0, 2.0}};
-  Plant rank1(system_with_sigma(v * v.transpose()), RandomStream(kSeed, StreamPurpose::plant_noise, 3),
+  Plant rank1(system_with_sigma(v * v.transpose()), NoiseStream(kSeed, 3),
               Vector::Zero(3));
   Plant rank2(system_with_sigma(v * v.transpose() + u * u.transpose()),
-              RandomStream(kSeed, StreamPurpose::plant_noise, 4), Vector::Zero(3));
+              NoiseStream(kSeed, 4), Vector::Zero(3));
   const Eigen::Vector3d null = Eigen::Vector3d(v).cross(Eigen::Vector3d(u)).normalized();
   for (int t = 0; t < 1000; ++t) {
     rank1.advance(Vector::Zero(1));
@@ -139,7 +139,7 @@ TEST(Plant, NoiseHasZeroMeanAndCovarianceSigma) {
   // entry must lie within 5 SE (false alarm ≈ 6e-7 per entry).
   constexpr int kN = 200000;
   const Matrix sigma = full_covariance();
-  Plant plant(system_with_sigma(sigma), RandomStream(kSeed, StreamPurpose::plant_noise, 5),
+  Plant plant(system_with_sigma(sigma), NoiseStream(kSeed, 5),
               Vector::Zero(3));
   Vector sum = Vector::Zero(3);
   Matrix second = Matrix::Zero(3, 3);

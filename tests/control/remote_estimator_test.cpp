@@ -68,7 +68,7 @@ LoopStatistics run_random_aoi_loop(const LtiSystem& system, std::uint64_t seed, 
   const LqrDesign design = design_lqr(system);
   const Matrix& A = system.A();
   const Vector x0 = Vector::LinSpaced(system.state_dim(), 0.01, 0.02);
-  Plant plant(system, RandomStream(seed, StreamPurpose::plant_noise, 0), x0);
+  Plant plant(system, NoiseStream(seed, 0), x0);
   RemoteEstimator estimator(A, system.B(), 0, x0);
   RandomStream network(seed, StreamPurpose::medium, 0);
   std::multimap<Step, std::pair<Step, Vector>> in_flight;  // delivery period → (ν, x[ν])

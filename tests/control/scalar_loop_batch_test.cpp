@@ -14,6 +14,7 @@
 #include "ncsmac/control/control_loop.hpp"
 #include "ncsmac/control/loop_catalogue.hpp"
 #include "ncsmac/core/config_error.hpp"
+#include "ncsmac/core/random_stream.hpp"
 
 namespace ncsmac {
 namespace {
@@ -48,7 +49,7 @@ void expect_same_as_control_loops(Step steps, Step max_delay, double loss, Step 
   for (std::size_t k = 0; k < names.size(); ++k) {
     refs.push_back(reference(names[k]));
     const Reference& r = refs.back();
-    const RandomStream noise(kSeed, StreamPurpose::plant_noise, k + 1, 0);
+    const NoiseStream noise(kSeed, k + 1, 0);
     const double x0 = 0.25 * static_cast<double>(k);
     EXPECT_EQ(batch.add(r.system, r.design, noise, x0, window, r.model), k);
     loops.emplace_back(r.system, r.design, noise, Vector::Constant(1, x0), window, r.model);
@@ -117,7 +118,7 @@ TEST(ScalarLoopBatch, RefusesAStateOfMoreThanOneEntry) {
   auto model = std::make_shared<const ErrorModel>(pendulum.A(), pendulum.sigma());
   ScalarLoopBatch batch;
   try {
-    batch.add(pendulum, design, RandomStream(kSeed, StreamPurpose::plant_noise, 1, 0), 0.0, {},
+    batch.add(pendulum, design, NoiseStream(kSeed, 1, 0), 0.0, {},
               model);
     FAIL() << "a 4-state loop was accepted";
   } catch (const ModelError& e) {
@@ -130,7 +131,7 @@ TEST(ScalarLoopBatch, RefusesAStateOfMoreThanOneEntry) {
 TEST(ScalarLoopBatch, RefusesANullErrorModel) {
   const Reference r = reference("easy");
   ScalarLoopBatch batch;
-  EXPECT_THROW(batch.add(r.system, r.design, RandomStream(kSeed, StreamPurpose::plant_noise, 1, 0),
+  EXPECT_THROW(batch.add(r.system, r.design, NoiseStream(kSeed, 1, 0),
                          0.0, {}, nullptr),
                std::invalid_argument);
 }

@@ -5,4 +5,6 @@ ncsmac_add_test_program(core_tests TEST_PREFIX "core." LINKS ncsmac_core
   config_error_test.cpp
   kpi_test.cpp
   linalg_test.cpp
+  noise_stream_batch_test.cpp
+  noise_stream_test.cpp
   random_stream_test.cpp)

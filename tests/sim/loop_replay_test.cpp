@@ -56,7 +56,7 @@ TEST(LoopReplay, EqualsScalarLoopBatchWithTheSameDeliveries) {
                                                         setup.design.control_cost_weight));
     model_pointers.push_back(models.back().get());
     batch.add(setup.system, setup.design,
-              RandomStream(config.seed, StreamPurpose::plant_noise, k + 1, kRepetition), 0.0,
+              NoiseStream(config.seed, k + 1, kRepetition), 0.0,
               config.window, models.back());
   }
   std::vector<std::vector<double>> states(3);

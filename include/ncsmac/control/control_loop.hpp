@@ -21,13 +21,13 @@ namespace ncsmac {
 class ControlLoop {
  public:
   // The plant starts at x[0] = initial_state, which the controller knows (ν(1) = 0).
-  ControlLoop(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
+  ControlLoop(const LtiSystem& system, const LqrDesign& design, NoiseStream noise,
               const Vector& initial_state, EvaluationWindow window = {});
   // The same, with the error model of (system.A(), system.sigma(), design's control-cost
   // weight) given: loops of one class can share one table (a lookup depends on A, Σ, M and Δ
   // only, so the values are the same). The first form makes that model itself.
   // Copies of a loop share its model, which is not thread-safe (lookups grow the table).
-  ControlLoop(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
+  ControlLoop(const LtiSystem& system, const LqrDesign& design, NoiseStream noise,
               const Vector& initial_state, EvaluationWindow window,
               std::shared_ptr<const ErrorModel> error_model);
 

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "ncsmac/control/lti_system.hpp"
-#include "ncsmac/core/random_stream.hpp"
+#include "ncsmac/core/noise_stream.hpp"
 #include "ncsmac/core/step.hpp"
 
 namespace ncsmac {
@@ -15,7 +15,7 @@ Matrix noise_factor(const Matrix& sigma);
 class Plant {
  public:
   // Starts at step 0 in `initial_state` (n entries; ModelError otherwise).
-  Plant(const LtiSystem& system, RandomStream noise, const Vector& initial_state);
+  Plant(const LtiSystem& system, NoiseStream noise, const Vector& initial_state);
 
   Step step() const { return step_; }            // t
   const Vector& state() const { return state_; }  // x[t]
@@ -45,7 +45,7 @@ class Plant {
   bool scalar_ = false;
   double a_ = 0, b_ = 0, f_ = 0;
   Step step_ = 0;
-  RandomStream rng_;
+  NoiseStream rng_;
   Vector state_, noise_;
   Matrix A_, B_, F_;
   Vector next_, standard_normal_;

@@ -21,7 +21,7 @@
 #include "ncsmac/control/loop_metrics.hpp"
 #include "ncsmac/control/lqr.hpp"
 #include "ncsmac/control/lti_system.hpp"
-#include "ncsmac/core/random_stream.hpp"
+#include "ncsmac/core/noise_stream.hpp"
 #include "ncsmac/core/step.hpp"
 
 namespace ncsmac {
@@ -37,7 +37,7 @@ class ScalarLoopBatch {
     loops_.reserve(count);
     owners_.reserve(count);
   }
-  std::size_t add(const LtiSystem& system, const LqrDesign& design, RandomStream noise,
+  std::size_t add(const LtiSystem& system, const LqrDesign& design, NoiseStream noise,
                   double initial_state, EvaluationWindow window,
                   std::shared_ptr<const ErrorModel> error_model);
   std::size_t size() const { return loops_.size(); }
@@ -95,7 +95,7 @@ class ScalarLoopBatch {
   // field: with an array each, every field's base address is one more load per step, and the
   // control step measured 239 instructions against this layout's 204; bench/README.md).
   struct Loop {
-    Loop(RandomStream stream, EvaluationWindow window) : noise(std::move(stream)), metrics(window) {}
+    Loop(NoiseStream stream, EvaluationWindow window) : noise(std::move(stream)), metrics(window) {}
     double x = 0, estimate = 0, input = 0;  // x[t], x̂ and u of the last control()
     double a = 0, b = 0, f = 0, l = 0, q = 0, r = 0;
     Step step = 0, estimate_step = 0, freshest_step = 0, used_step = 0;  // t, and ν's
@@ -103,7 +103,7 @@ class ScalarLoopBatch {
     double freshest_state = 0;  // x[ν]
     const ErrorModel* error_model = nullptr;
     InputRing ring;
-    RandomStream noise;
+    NoiseStream noise;
     LoopMetrics metrics;
   };
   // x̂[t]: one step on from the last estimate with its input (the usual step), or the replay
