@@ -89,13 +89,17 @@ TEST_F(ContentionFreeAtN15, MefsMeanAoiIsAboveRoundRobins) {
 
 TEST(ContentionBased, SlottedAlohaLqgCostDivergesByN8) {
   // The paper: "already for N = 8, SA reaches an LQG cost up to 1e16". Diverging is the
-  // simulator's flag (a state passed |x|^2 = 1e10, docs/divergence.md): some repetitions at
-  // N = 8, none at N = 3, whose mean LQG cost (about 2e6 here, with long outages of a hard
-  // loop) stays well below what a diverged loop reaches (Q |x|^2 = 1e12 with Q = 100).
+  // simulator's flag (a state passed |x|^2 = 1e10, docs/divergence.md): nearly every
+  // repetition at N = 8 (19 or 20 of 20), rarely one at N = 3, where a hard loop's long outage
+  // now and then lets it pass the threshold: 1.25-3 % of repetitions (400 repetitions of seeds
+  // 1 and 2: 11 and 7 with the plant noise of PCG64, 12 and 5 with NoiseStream's). Binomial
+  // tails (scipy): more than 4 of 20 at p = 3 % and fewer than 15 of 20 at p = 95 % each have
+  // probability below 4e-4. The mean LQG cost at N = 3 stays
+  // well below what a loop diverged for good reaches (Q |x|^2 = 1e12 with Q = 100).
   const Kpis n3 = run("random_access.toml", {"protocol.name=slotted_aloha", "network.loops=3"});
   const Kpis n8 = run("random_access.toml", {"protocol.name=slotted_aloha", "network.loops=8"});
-  EXPECT_GT(n8.diverged, 0u) << show(n8.lqg);
-  EXPECT_EQ(n3.diverged, 0u) << show(n3.lqg);
+  EXPECT_GE(n8.diverged, 15u) << show(n8.lqg);
+  EXPECT_LE(n3.diverged, 4u) << show(n3.lqg);
   EXPECT_LT(n3.lqg.mean, 1e10) << show(n3.lqg);
 }
 
