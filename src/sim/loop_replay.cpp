@@ -15,39 +15,26 @@ namespace {
 
 // The loops' working set, one array per field (loop k at index k): the state x[t] and the
 // estimate x̂[t] of the coming step, the two noise-dependent KPI sums, the constants, the
-// step's normal draws and the plant-noise streams.
+// step's normal draws.
 struct KernelLoops {
   std::vector<double> x, estimate, error_sum, lqg_sum, a, b, f, minus_l, q, r, draws;
-  NoiseStreamBatch noise;
 };
 
-// Step t of every loop, ScalarLoopBatch::control's operations in its order (the MSE/nMSE and
-// AoI sums apart: they depend on the deliveries only). Records x[t] and u[t] in the history
-// rows, leaves x[t+1] and x̂[t+1] (the estimate's usual step; a delivery before t + 1 replaces
-// it) in the arrays. The normal draws come first, one loop after another (each from its own
-// stream, several streams per instruction: NoiseStreamBatch); the arithmetic then runs over
-// arrays in the same order per loop as ScalarLoopBatch's, which the compiler does two loops at
-// a time (SSE2), or four in step_loops_avx2 (each lane the same IEEE operation, and AVX2
-// without FMA contracts nothing). True when some |x[t+1]|² is not at most `limit` (NaN
-// included).
+// Step t of every loop after its draw, ScalarLoopBatch::control's operations in its order (the
+// MSE/nMSE and AoI sums apart: they depend on the deliveries only). Records x[t] and u[t] in
+// the history rows, leaves x[t+1] and x̂[t+1] (the estimate's usual step; a delivery before
+// t + 1 replaces it) in the arrays. The compiler does four loops per instruction in the AVX2
+// clone and two in the default one (SSE2); each lane is the same IEEE operation as the scalar
+// code's, and AVX2 without FMA contracts nothing, so every clone gives the same bits. Plain
+// pointers, not KernelLoops: through a struct's vectors GCC 12 vectorised neither clone.
+// True when some |x[t+1]|² is not at most `limit` (NaN included).
 template <bool kInWindow>
-[[gnu::always_inline]] inline bool step_loops(KernelLoops& loops, double* states, double* inputs,
-                                              double limit) {
-  const std::size_t n = loops.x.size();
-  loops.noise.normals(loops.draws.data());
-  const double* __restrict draws = loops.draws.data();
-  double* __restrict xs = loops.x.data();
-  double* __restrict estimates = loops.estimate.data();
-  double* __restrict error_sums = loops.error_sum.data();
-  double* __restrict lqg_sums = loops.lqg_sum.data();
-  const double* __restrict a = loops.a.data();
-  const double* __restrict b = loops.b.data();
-  const double* __restrict f = loops.f.data();
-  const double* __restrict minus_l = loops.minus_l.data();
-  const double* __restrict q = loops.q.data();
-  const double* __restrict r = loops.r.data();
-  double* __restrict state_row = states;
-  double* __restrict input_row = inputs;
+[[gnu::target_clones("avx2", "default")]] bool advance_loops(
+    std::size_t n, const double* __restrict draws, double* __restrict xs,
+    double* __restrict estimates, double* __restrict error_sums, double* __restrict lqg_sums,
+    const double* __restrict a, const double* __restrict b, const double* __restrict f,
+    const double* __restrict minus_l, const double* __restrict q, const double* __restrict r,
+    double* __restrict state_row, double* __restrict input_row, double limit) {
   for (std::size_t k = 0; k < n; ++k) {
     const double x = xs[k];
     const double estimate = estimates[k];
@@ -68,14 +55,17 @@ template <bool kInWindow>
   return large;
 }
 
+// Step t of every loop: the normal draws first (each loop from its own stream, four streams
+// per instruction where the CPU has AVX2: NoiseStreamBatch), then advance_loops.
 template <bool kInWindow>
-[[gnu::target("avx2")]] bool step_loops_avx2(KernelLoops& loops, double* states, double* inputs,
-                                             double limit) {
-  return step_loops<kInWindow>(loops, states, inputs, limit);
-}
-template <bool kInWindow>
-bool step_loops_sse2(KernelLoops& loops, double* states, double* inputs, double limit) {
-  return step_loops<kInWindow>(loops, states, inputs, limit);
+bool step_loops(KernelLoops& loops, NoiseStreamBatch& noise, double* states, double* inputs,
+                double limit) {
+  noise.normals(loops.draws.data());
+  return advance_loops<kInWindow>(loops.x.size(), loops.draws.data(), loops.x.data(),
+                                  loops.estimate.data(), loops.error_sum.data(),
+                                  loops.lqg_sum.data(), loops.a.data(), loops.b.data(),
+                                  loops.f.data(), loops.minus_l.data(), loops.q.data(),
+                                  loops.r.data(), states, inputs, limit);
 }
 
 // The AoI-driven sums of LoopMetrics::record, each in step order per loop as there.
@@ -101,6 +91,7 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
                   const std::atomic<bool>& stop, RunResult& result) {
   const std::size_t n = config.loops.size();
   KernelLoops loops;
+  NoiseStreamBatch noise;  // the plant-noise streams, loop k's at k
   for (std::size_t i = 0; i < n; ++i) {
     const LoopSetup& setup = config.loops[i];
     const LtiSystem& system = setup.system;
@@ -110,12 +101,18 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
     loops.minus_l.push_back(-setup.design.L(0, 0));
     loops.q.push_back(system.Q()(0, 0));
     loops.r.push_back(system.R()(0, 0));
-    loops.noise.add(NoiseStream(config.seed, i + 1, repetition));
+    noise.add(NoiseStream(config.seed, i + 1, repetition));
   }
-  for (std::vector<double>* field : {&loops.x, &loops.estimate, &loops.error_sum, &loops.lqg_sum}) {
-    field->assign(n, 0.0);
+  // Every array, the history rows too, padded to the batch's lanes with loops that stay at 0
+  // (their constants 0, their draws 0): the arithmetic then runs in whole vectors.
+  const std::size_t lanes = noise.padded_size();
+  for (std::vector<double>* field : {&loops.a, &loops.b, &loops.f, &loops.minus_l, &loops.q, &loops.r}) {
+    field->resize(lanes, 0.0);
   }
-  loops.draws.assign(loops.noise.padded_size(), 0.0);
+  for (std::vector<double>* field :
+       {&loops.x, &loops.estimate, &loops.error_sum, &loops.lqg_sum, &loops.draws}) {
+    field->assign(lanes, 0.0);
+  }
   const bool ages = !error_models.empty();
   AgeSums age_sums;
   if (ages) {
@@ -124,11 +121,10 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
   }
   // x[s] and u[s] of every loop for the last `depth` steps: row s mod depth.
   const auto depth = std::bit_ceil(static_cast<std::size_t>(history_steps) + 1);
-  std::vector<double> states(depth * n), inputs(depth * n);
+  std::vector<double> states(depth * lanes), inputs(depth * lanes);
   std::vector<Step> freshest(n, 0);  // ν of the update each controller holds (x[0] known)
   const double limit = std::min(config.divergence_threshold, std::numeric_limits<double>::max());
 
-  const bool avx2 = loops.noise.vectorised();  // the CPU has AVX2
   result.diverged = false;
   result.divergence.clear();
   auto delivery = deliveries.begin();
@@ -145,10 +141,10 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
       const Step nu = delivery->generated_step;
       if (nu <= freshest[k]) continue;
       freshest[k] = nu;
-      double estimate = states[(static_cast<std::size_t>(nu) & (depth - 1)) * n + k];
+      double estimate = states[(static_cast<std::size_t>(nu) & (depth - 1)) * lanes + k];
       for (Step s = nu; s < t; ++s) {
         estimate = (0.0 + loops.a[k] * estimate) +
-                   loops.b[k] * inputs[(static_cast<std::size_t>(s) & (depth - 1)) * n + k];
+                   loops.b[k] * inputs[(static_cast<std::size_t>(s) & (depth - 1)) * lanes + k];
       }
       loops.estimate[k] = estimate;
     }
@@ -163,12 +159,9 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
         age_sums.max_aoi[k] = std::max(age_sums.max_aoi[k], age);
       }
     }
-    const std::size_t row = (static_cast<std::size_t>(t) & (depth - 1)) * n;
-    const bool large =
-        avx2 ? (in_window ? step_loops_avx2<true>(loops, &states[row], &inputs[row], limit)
-                          : step_loops_avx2<false>(loops, &states[row], &inputs[row], limit))
-             : (in_window ? step_loops_sse2<true>(loops, &states[row], &inputs[row], limit)
-                          : step_loops_sse2<false>(loops, &states[row], &inputs[row], limit));
+    const std::size_t row = (static_cast<std::size_t>(t) & (depth - 1)) * lanes;
+    const bool large = in_window ? step_loops<true>(loops, noise, &states[row], &inputs[row], limit)
+                          : step_loops<false>(loops, noise, &states[row], &inputs[row], limit);
     if (!large) [[likely]] continue;
     // As the event engine's divergence check: of this step's large states the first sampled
     // (the smallest phase, then the lowest index; a phase is below T_s, so every state of an
