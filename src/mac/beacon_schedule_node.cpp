@@ -36,6 +36,43 @@ bool BeaconScheduleNode::handle_update(TimeNs now, const Data& update, MacAction
   return true;
 }
 
+std::uint32_t BeaconScheduleNode::quiet_samples(TimeNs first, DurationNs period,
+                                                std::uint32_t count) const {
+  const auto due = [this](TimeNs at) { return next_wakeup_ && *next_wakeup_ <= at; };
+  if (due(first)) return count;
+  if (!walk_valid_ || walk_made_at_ > first || first > walk_end_start_) return 0;
+  const auto within = static_cast<std::uint64_t>((walk_end_start_ - first) / period) + 1;
+  if (within >= count) return count;
+  // The first sample past the walk's validity is quiet only if the wakeup is due by then.
+  return due(first + static_cast<DurationNs>(within) * period) ? count : static_cast<std::uint32_t>(within);
+}
+
+std::uint32_t BeaconScheduleNode::handle_updates(TimeNs first, DurationNs period,
+                                                 std::uint32_t count, Data& update,
+                                                 MacActions& out) {
+  if (count == 0) return 0;
+  if (buffer_.discipline() != QueueDiscipline::lcfs) {
+    return NodeMac::handle_updates(first, period, count, update, out);
+  }
+  time_.enter(first, "BeaconScheduleNode", loop_, "handle_update");
+  const std::uint32_t quiet = quiet_samples(first, period, count);
+  if (quiet > 0) {
+    // Each of the quiet samples but the last is replaced by the next one, unsent.
+    const std::uint32_t replaced = quiet - 1;
+    update.update_sequence += replaced;
+    update.generation_step += replaced;
+    time_.enter(first + static_cast<DurationNs>(replaced) * period, "BeaconScheduleNode", loop_,
+                "handle_update");
+    stats_.updates_received += quiet;
+    stats_.updates_dropped += replaced + buffer_.push(update);
+    if (quiet == count) return count;
+    ++update.update_sequence;
+    ++update.generation_step;
+  }
+  handle_update(first + static_cast<DurationNs>(quiet) * period, update, out);  // true: not quiet
+  return quiet;
+}
+
 void BeaconScheduleNode::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
   time_.enter(now, "BeaconScheduleNode", loop_, "handle_frame");
   ++stats_.frames_received;

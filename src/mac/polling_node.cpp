@@ -21,6 +21,22 @@ bool PollingNode::handle_update(TimeNs now, const Data& update, MacActions&) {
   return false;  // a polling node never has a wakeup and answers polls only
 }
 
+std::uint32_t PollingNode::handle_updates(TimeNs first, DurationNs period, std::uint32_t count,
+                                          Data& update, MacActions&) {
+  if (count == 0) return 0;
+  time_.enter(first, "PollingNode", loop_, "handle_update");
+  // Each sample but the last is replaced by the next one before any poll could ask for it.
+  const std::uint32_t replaced = count - 1;
+  update.update_sequence += replaced;
+  update.generation_step += replaced;
+  time_.enter(first + static_cast<DurationNs>(replaced) * period, "PollingNode", loop_, "handle_update");
+  stats_.updates_received += count;
+  stats_.updates_dropped += replaced + (newest_unsent_ ? 1 : 0);
+  newest_unsent_ = true;
+  newest_ = update;
+  return count;
+}
+
 void PollingNode::handle_frame(TimeNs now, const Frame& frame, MacActions& out) {
   time_.enter(now, "PollingNode", loop_, "handle_frame");
   ++stats_.frames_received;

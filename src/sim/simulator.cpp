@@ -700,14 +700,24 @@ void Simulation::feed_node(std::size_t k, TimeNs bound, bool including_bound) {
   // update_.state holds the pass's placeholder (run_mac_pass); the rest is this sample's.
   mac::Data& update = update_;
   update.loop_id = static_cast<mac::LoopId>(k + 1);
-  const Step steps = config_.step_count;
-  TimeNs at = loop.phase + static_cast<Step>(loop.next_update_sequence) * config_.sample_period;
-  for (; loop.next_update_sequence < steps && (at < bound || (at == bound && including_bound));
-       at += config_.sample_period) {
+  // Samples at time t ≤ bound are those before bound + 1 (times are whole nanoseconds).
+  const Step end = samples_before(loop, including_bound ? bound + 1 : bound);
+  const DurationNs period = config_.sample_period;
+  while (static_cast<Step>(loop.next_update_sequence) < end) {
+    const Step first = loop.next_update_sequence;
     update.update_sequence = loop.next_update_sequence;
-    update.generation_step = static_cast<Step>(loop.next_update_sequence);
-    ++loop.next_update_sequence;
-    if (!loop.mac->handle_update(at, update, actions_)) continue;
+    update.generation_step = first;
+    const auto count = static_cast<std::uint32_t>(end - first);
+    // The node takes the run of samples in one call, up to the first that may have changed
+    // something (NodeMac::handle_updates).
+    const std::uint32_t quiet =
+        loop.mac->handle_updates(loop.phase + first * period, period, count, update, actions_);
+    if (quiet == count) {
+      loop.next_update_sequence += count;
+      return;
+    }
+    loop.next_update_sequence += quiet + 1;
+    const TimeNs at = loop.phase + (first + quiet) * period;
     const std::optional<TimeNs> wake = next_wakeup(radio);
     if (actions_.empty() && (wake ? std::max(*wake, at) : kNoTimer) == radios_[radio].timer_at) continue;
     // What the sample asked for would have been queued at `at`, before events already handled.

@@ -45,6 +45,10 @@ class BeaconScheduleNode final : public NodeMac {
   explicit BeaconScheduleNode(LoopId loop, BeaconScheduleNodeConfig config = {});
 
   bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
+  // With the LCFS buffer the calls that return false are counted and the last of them buffered
+  // at once (quiet_samples finds them); an FCFS buffer takes them one by one.
+  std::uint32_t handle_updates(TimeNs first, DurationNs period, std::uint32_t count, Data& update,
+                               MacActions& out) override;
   // Beacons from the GW re-synchronise the clock; every other frame is ignored, a beacon with a
   // slot duration of 0 rejected.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
@@ -65,6 +69,10 @@ class BeaconScheduleNode final : public NodeMac {
   // Whether `slot` is this loop's, by the last beacon's schedule or the RR fallback; nullopt
   // when the node cannot know (MEF outside the last beacon's frame).
   std::optional<bool> is_mine(std::uint64_t slot) const;
+  // How many of `count` samples every `period` from `first` handle_update answers with false:
+  // those within the last walk's validity (an interval of time) or at or after a due wakeup
+  // (every time from it on), neither of which such a call changes.
+  std::uint32_t quiet_samples(TimeNs first, DurationNs period, std::uint32_t count) const;
   // Decides slot `slot` (which has started): sends if it is this loop's.
   void decide(std::uint64_t slot, MacActions& out);
   // Not inlined: handle_update calls it only when a sample passed the walk's slot, and inlined

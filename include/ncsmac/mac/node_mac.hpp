@@ -19,6 +19,7 @@
 // unchanged overdue time, nullopt, or ≥ now, and after handle_timer(now) it is nullopt or > now.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 
 #include "ncsmac/core/time.hpp"
@@ -34,6 +35,25 @@ class NodeMac {
   // Returns false only if next_wakeup() is the same as before the call and nothing was added
   // to `out`; true when either may have changed.
   virtual bool handle_update(TimeNs now, const Data& update, MacActions& out) = 0;
+  // `count` samples of the loop, taken every `period` (> 0) from `first` with nothing else
+  // between them: handle_update(first, update), then at first + period with update's
+  // update_sequence and generation_step one more, and so on, until a call returns true.
+  // Returns how many calls returned false before it (count when none did); `update` is then
+  // the last sample handled, the one whose call returned true if any. A machine may override
+  // it with what those calls do in one go: a runtime that hands a node the samples it missed
+  // (sim/simulator.cpp's MAC pass) then pays per run of samples, not per sample.
+  virtual std::uint32_t handle_updates(TimeNs first, DurationNs period, std::uint32_t count,
+                                       Data& update, MacActions& out) {
+    TimeNs at = first;
+    for (std::uint32_t quiet = 0; quiet < count; ++quiet, at += period) {
+      if (quiet > 0) {
+        ++update.update_sequence;
+        ++update.generation_step;
+      }
+      if (handle_update(at, update, out)) return quiet;
+    }
+    return count;
+  }
   virtual void handle_frame(TimeNs now, const Frame& frame, MacActions& out) = 0;
   virtual void handle_timer(TimeNs now, MacActions& out) = 0;
   // The earliest time the machine wants handle_timer, or nullopt for none. Non-decreasing

@@ -18,6 +18,9 @@ class PollingNode final : public NodeMac {
   explicit PollingNode(LoopId loop);
 
   bool handle_update(TimeNs now, const Data& update, MacActions& out) override;
+  // Every sample returns false: counted, and the last one kept, at once.
+  std::uint32_t handle_updates(TimeNs first, DurationNs period, std::uint32_t count, Data& update,
+                               MacActions& out) override;
   // A Poll from the GW for this loop (source gateway_address, destination its address or
   // broadcast, loop_id its loop) is answered at once with the newest update; without any
   // update yet it is not answered. Every other frame is ignored.
