@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <stdexcept>
 #include <vector>
 
 namespace ncsmac::mac {
@@ -266,6 +268,116 @@ TEST(BeaconScheduleNode, CountsUpdatesFramesAndRejectsABeaconWithoutSlotDuration
   expected.frames_rejected = 1;
   expected.frames_ignored = 1;
   EXPECT_EQ(node.stats(), expected);
+}
+
+// handle_updates against handle_update called per sample (NodeMac's own handle_updates, which
+// is exactly that), on twin nodes driven alike as the simulator's MAC pass drives one: runs of
+// samples (of 1 to 7, cut where a call returned true) before every beacon and timer. Beacons
+// every frame of 4 slots, some late (the grid moves), every fifth lost; samples at a phase of
+// 3 ms every `period`: within a walk's slot, across it and past a due wakeup.
+struct TwinRun {
+  std::uint32_t runs = 0;
+  std::uint32_t many_quiet = 0;   // runs of which more than one sample was quiet
+  std::uint32_t cut_short = 0;    // runs ended by a call that returned true
+};
+
+TwinRun run_twins(BeaconScheduleNodeConfig config, DurationNs period, bool mef) {
+  constexpr LoopId loop = 2;
+  BeaconScheduleNode batched(loop, config);
+  BeaconScheduleNode single(loop, config);
+  MacActions out_batched;
+  MacActions out_single;
+  TwinRun seen;
+  const auto expect_same = [&](const char* after) {
+    SCOPED_TRACE(after);
+    EXPECT_EQ(batched.stats(), single.stats());
+    EXPECT_EQ(batched.next_wakeup(), single.next_wakeup());
+    ASSERT_EQ(batched.buffer().size(), single.buffer().size());
+    if (!single.buffer().empty()) {
+      EXPECT_EQ(batched.buffer().front(), single.buffer().front());
+    }
+    EXPECT_EQ(out_batched.transmit, out_single.transmit);
+  };
+  const TimeNs phase = 3 * ms;
+  const std::uint32_t run_lengths[] = {1, 3, 2, 7, 4};
+  std::size_t run_index = 0;
+  Step next_sample = 0;
+  TimeNs last_call = 0;
+  // The samples at phase + s·period before `bound` (at it too when `including`), in runs.
+  const auto feed_before = [&](TimeNs bound, bool including) {
+    for (;;) {
+      const TimeNs first = phase + next_sample * period;
+      if (first > bound || (first == bound && !including)) return;
+      const Step last = (bound - phase - (including ? 0 : 1)) / period;
+      const auto available = static_cast<std::uint32_t>(last - next_sample + 1);
+      const std::uint32_t count = std::min(available, run_lengths[run_index++ % 5]);
+      Data u_batched = update(loop, next_sample);
+      Data u_single = u_batched;
+      const std::uint32_t quiet = batched.handle_updates(first, period, count, u_batched, out_batched);
+      const std::uint32_t quiet_single =
+          single.NodeMac::handle_updates(first, period, count, u_single, out_single);
+      EXPECT_EQ(quiet, quiet_single);
+      EXPECT_EQ(u_batched, u_single);
+      expect_same("a run of samples");
+      ++seen.runs;
+      if (quiet > 1) ++seen.many_quiet;
+      if (quiet_single < count) ++seen.cut_short;
+      next_sample += quiet_single < count ? quiet_single + 1 : count;
+      last_call = phase + (next_sample - 1) * period;
+    }
+  };
+  for (std::uint64_t k = 0; k < 30; ++k) {
+    const TimeNs beacon_at = static_cast<TimeNs>(k) * 40 * ms + static_cast<TimeNs>(k % 3) * ms;
+    while (const auto wake = single.next_wakeup()) {
+      const TimeNs at = std::max(*wake, last_call);
+      if (at >= beacon_at) break;
+      feed_before(at, true);
+      batched.handle_timer(at, out_batched);
+      single.handle_timer(at, out_single);
+      last_call = at;
+      expect_same("a timer");
+    }
+    feed_before(beacon_at, false);
+    if (k % 5 == 3) continue;  // lost
+    const std::uint64_t slot = 4 * k;
+    Schedule schedule;
+    for (std::uint64_t i = 0; i < 4; ++i) {
+      schedule.push_back(mef ? static_cast<LoopId>(k % 2 == 0 ? (i % 2 == 0 ? 2 : 1) : 1 + 2 * (i % 2))
+                             : static_cast<LoopId>((slot + i) % 3 + 1));
+    }
+    batched.handle_frame(beacon_at, beacon_frame(slot, schedule), out_batched);
+    single.handle_frame(beacon_at, beacon_frame(slot, schedule), out_single);
+    last_call = beacon_at;
+    expect_same("a beacon");
+  }
+  EXPECT_GT(out_single.transmit.size(), 5u);
+  return seen;
+}
+
+TEST(BeaconScheduleNode, HandlesARunOfSamplesAsOneCallPerSample) {
+  for (const DurationNs period : {7 * ms, 10 * ms, 25 * ms}) {
+    SCOPED_TRACE(period);
+    const TwinRun rr = run_twins(BeaconScheduleNodeConfig{3}, period, false);
+    const TwinRun mef = run_twins(BeaconScheduleNodeConfig{0}, period, true);
+    const TwinRun fcfs =
+        run_twins(BeaconScheduleNodeConfig{3, QueueDiscipline::fcfs, 4}, period, false);
+    // Both ways out of a run are taken: many quiet samples at once (in every case), and a call
+    // that moved the walk on in the middle of one (MEF past its frame's schedule, where the
+    // walk ends without a wakeup).
+    for (const TwinRun& seen : {rr, mef, fcfs}) EXPECT_GT(seen.many_quiet, 0u);
+    EXPECT_GT(mef.cut_short, 0u);
+  }
+}
+
+TEST(BeaconScheduleNode, ARunOfSamplesKeepsTheTimeContract) {
+  BeaconScheduleNode node(1, BeaconScheduleNodeConfig{2});
+  MacActions out;
+  node.handle_frame(10 * ms, beacon_frame(0, Schedule{1, 2, 1, 2}), out);
+  Data u = update(1, 0);
+  EXPECT_THROW(node.handle_updates(5 * ms, ms, 3, u, out), std::logic_error);
+  EXPECT_EQ(node.stats().updates_received, 0u);
+  EXPECT_EQ(node.handle_updates(11 * ms, ms, 0, u, out), 0u);
+  EXPECT_EQ(node.stats().updates_received, 0u);
 }
 
 }  // namespace

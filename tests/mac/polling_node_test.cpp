@@ -11,6 +11,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "same_update.hpp"
@@ -142,6 +143,39 @@ TEST(PollingNode, CountsUpdatesAnswersAndIgnoredFrames) {
   expected.frames_received = 4;
   expected.frames_ignored = 2;
   EXPECT_EQ(node.stats(), expected);
+}
+
+// handle_updates against handle_update called per sample (NodeMac's own handle_updates), on
+// twin nodes: runs of 1 to 5 samples every 3 ms, a poll for the loop every 7 ms, so that runs
+// come with and without an update left unsent.
+TEST(PollingNode, HandlesARunOfSamplesAsOneCallPerSample) {
+  PollingNode batched(2);
+  PollingNode single(2);
+  MacActions out_batched;
+  MacActions out_single;
+  Step next_sample = 0;
+  for (std::uint32_t k = 0; k < 40; ++k) {
+    const std::uint32_t count = k % 5 + (k % 7 == 3 ? 0 : 1);
+    Data u_batched = update(2, next_sample);
+    Data u_single = u_batched;
+    const TimeNs first = next_sample * 3 * ms;
+    EXPECT_EQ(batched.handle_updates(first, 3 * ms, count, u_batched, out_batched), count);
+    EXPECT_EQ(single.NodeMac::handle_updates(first, 3 * ms, count, u_single, out_single), count);
+    ASSERT_NO_FATAL_FAILURE(expect_same_update(u_batched, u_single));
+    next_sample += count;
+    if (k % 3 != 1) {
+      const TimeNs poll_at = next_sample * 3 * ms;
+      batched.handle_frame(poll_at, poll_frame(2, node_address(2)), out_batched);
+      single.handle_frame(poll_at, poll_frame(2, node_address(2)), out_single);
+    }
+    EXPECT_EQ(batched.stats(), single.stats());
+    EXPECT_EQ(batched.newest_update(), single.newest_update());
+    EXPECT_EQ(out_batched.transmit, out_single.transmit);
+  }
+  EXPECT_GT(single.stats().updates_dropped, 0u);
+  EXPECT_GT(single.stats().data_frames_sent, 10u);
+  Data u = update(2, 0);
+  EXPECT_THROW(batched.handle_updates(0, ms, 2, u, out_batched), std::logic_error);  // time went back
 }
 
 }  // namespace
