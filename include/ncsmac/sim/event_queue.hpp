@@ -136,12 +136,33 @@ class EventQueue {
     free_ = nodes_[node].next;
     return node;
   }
-  // Out of line: the pool grows only until it holds the most events ever queued at once.
+  // Out of line: the pool and the heap grow only until they hold the most events (buckets)
+  // ever queued at once.
   std::uint32_t grow();
-  void push_key(const Key& key);
-  void pop_key();
+  void grow_heap();
+  // Inline, with the heap's size kept apart from its vector's: with the few buckets a MAC
+  // pass of a polling protocol queues (one or two), the call and the vector's bookkeeping cost
+  // more than the sifting.
+  void push_key(const Key& key) {
+    if (heap_size_ == heap_.size()) grow_heap();
+    Key* const heap = heap_.data();
+    std::size_t hole = heap_size_++;
+    while (hole > 0) {
+      const std::size_t parent = (hole - 1) / 2;
+      if (!later(heap[parent], key)) break;
+      heap[hole] = heap[parent];
+      hole = parent;
+    }
+    heap[hole] = key;
+  }
+  void pop_key() {
+    if (--heap_size_ > 0) refill_front();
+  }
+  // After the front left: the last key takes a place in heap_[0, heap_size_).
+  void refill_front();
 
-  std::vector<Key> heap_;  // a binary min-heap by (time, kind_and_sequence)
+  std::vector<Key> heap_;  // a binary min-heap by (time, kind_and_sequence) in [0, heap_size_)
+  std::size_t heap_size_ = 0;
   std::vector<Node> nodes_;
   std::uint32_t free_ = kNone;       // the first free node
   std::uint32_t open_tail_ = kNone;  // the node of the last push, while its bucket is queued
