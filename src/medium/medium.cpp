@@ -121,8 +121,10 @@ const LinkModel& Medium::link(RadioId sender, RadioId receiver) const {
   if (sender >= radio_count_ || receiver >= radio_count_) {
     throw std::out_of_range("Medium::link: radio id ≥ radio_count");
   }
-  if (receiver == 0) return links_to_zero_[sender];
-  if (sender == 0) return links_from_zero_[receiver];
+  return link_of(sender, receiver);
+}
+
+const LinkModel& Medium::other_link(RadioId sender, RadioId receiver) const {
   if (other_links_.empty()) return config_.default_link;
   const auto it = other_links_.find(link_index(sender, receiver));
   return it == other_links_.end() ? config_.default_link : it->second;
@@ -244,7 +246,7 @@ Reception Medium::outcome(TransmissionId id, RadioId receiver) {
   asked_until_ = std::max(asked_until_, frame.end);
   if (receiver == frame.sender) return Reception::half_duplex;
 
-  const LinkModel& own = link(frame.sender, receiver);
+  const LinkModel& own = link_of(frame.sender, receiver);
   bool overlapped = false;
   bool captures = config_.capture_enabled;
   const DurationNs window = capture_window();
@@ -252,7 +254,7 @@ Reception Medium::outcome(TransmissionId id, RadioId receiver) {
   const auto interfere = [&](const Transmission& other) {
     overlapped = true;
     if (!captures) return;
-    const double margin = own.rx_power_dbm - link(other.sender, receiver).rx_power_dbm;
+    const double margin = own.rx_power_dbm - link_of(other.sender, receiver).rx_power_dbm;
     if (margin < config_.capture_threshold_db - kCaptureToleranceDb ||
         frame.start > other.start + window) {
       captures = false;
@@ -289,11 +291,11 @@ Reception Medium::outcome(TransmissionId id, RadioId receiver) {
   }
   if (overlapped && !captures) return Reception::collision;
 
-  const std::uint64_t link = link_index(frame.sender, receiver);
   double loss = own.loss_probability;
   if (own.gilbert_elliott) {
     const GilbertElliott& ge = *own.gilbert_elliott;
-    loss = gilbert_elliott_bad(link, ge, frame.start) ? ge.loss_bad : ge.loss_good;
+    loss = gilbert_elliott_bad(link_index(frame.sender, receiver), ge, frame.start) ? ge.loss_bad
+                                                                                     : ge.loss_good;
   }
   if (loss <= 0.0) return Reception::received;
   const double u =

@@ -157,6 +157,14 @@ class Medium {
   [[noreturn]] void throw_unknown(TransmissionId id) const;
   [[noreturn]] void throw_bad_begin(TimeNs start, RadioId sender, DurationNs duration) const;
   std::uint64_t link_index(RadioId sender, RadioId receiver) const;
+  // link() for radios known to exist (outcome's sender and receiver): the star's links from
+  // their vectors inline, any other one by other_link.
+  const LinkModel& link_of(RadioId sender, RadioId receiver) const {
+    if (receiver == 0) return links_to_zero_[sender];
+    if (sender == 0) return links_from_zero_[receiver];
+    return other_link(sender, receiver);
+  }
+  const LinkModel& other_link(RadioId sender, RadioId receiver) const;
   std::uint64_t link_key(std::uint64_t link_index) const;
   // link_key of sender → receiver, kept for links to and from radio 0 (every link a star
   // around the gateway uses; one per outcome with a loss probability).
