@@ -36,7 +36,7 @@ bool BeaconScheduleNode::handle_update(TimeNs now, const Data& update, MacAction
   return true;
 }
 
-std::uint32_t BeaconScheduleNode::quiet_samples(TimeNs first, DurationNs period,
+inline std::uint32_t BeaconScheduleNode::quiet_samples(TimeNs first, DurationNs period,
                                                 std::uint32_t count) const {
   const auto due = [this](TimeNs at) { return next_wakeup_ && *next_wakeup_ <= at; };
   if (due(first)) return count;

@@ -72,7 +72,8 @@ class BeaconScheduleNode final : public NodeMac {
   // How many of `count` samples every `period` from `first` handle_update answers with false:
   // those within the last walk's validity (an interval of time) or at or after a due wakeup
   // (every time from it on), neither of which such a call changes.
-  std::uint32_t quiet_samples(TimeNs first, DurationNs period, std::uint32_t count) const;
+  [[gnu::always_inline]] std::uint32_t quiet_samples(TimeNs first, DurationNs period,
+                                                     std::uint32_t count) const;
   // Decides slot `slot` (which has started): sends if it is this loop's.
   void decide(std::uint64_t slot, MacActions& out);
   // Not inlined: handle_update calls it only when a sample passed the walk's slot, and inlined
