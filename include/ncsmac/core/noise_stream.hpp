@@ -11,9 +11,9 @@
 // normal_rejected(). Every path uses the same integer and IEEE double operations (no fused
 // multiply-add), so the scalar draw and a SIMD lane's give the same double.
 //
-// Plant noise drew from a RandomStream (PCG64 and Boost's ziggurat) before this generator:
-// seeded results whose KPIs depend on the plants' noise (the MSE and LQG cost means) differ
-// from those of that version; deliveries and ages, drawn from the other streams, do not.
+// Only the plants' noise comes from here; every other stream (the MACs', the medium's, the
+// phases) is a RandomStream, so who transmits and when never depends on this generator
+// (docs/control.md, "Reproducible randomness", says which seeded results it set).
 #pragma once
 
 #include <bit>
