@@ -23,13 +23,7 @@ void EventQueue::refill_front() {
     heap_[hole] = heap_[child];
     hole = child;
   }
-  while (hole > 0) {
-    const std::size_t parent = (hole - 1) / 2;
-    if (!later(heap_[parent], last)) break;
-    heap_[hole] = heap_[parent];
-    hole = parent;
-  }
-  heap_[hole] = last;
+  rise(hole, last);
 }
 
 }  // namespace ncsmac::sim

@@ -145,8 +145,11 @@ class EventQueue {
   // more than the sifting.
   void push_key(const Key& key) {
     if (heap_size_ == heap_.size()) grow_heap();
+    rise(heap_size_++, key);
+  }
+  // `key` into the heap at `hole` or above it: the parents later than it move down.
+  void rise(std::size_t hole, const Key& key) {
     Key* const heap = heap_.data();
-    std::size_t hole = heap_size_++;
     while (hole > 0) {
       const std::size_t parent = (hole - 1) / 2;
       if (!later(heap[parent], key)) break;
