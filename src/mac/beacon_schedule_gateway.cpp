@@ -76,7 +76,7 @@ std::optional<TimeNs> BeaconScheduleGateway::next_wakeup() const {
 
 bool BeaconScheduleGateway::schedule_with_index(TimeNs now) {
   index_->refresh_reliability(now, reliability_);
-  if (index_->group_count() * scan_groups_per_loop > loop_count_) return false;
+  if (!index_->beats_scan()) return false;
   std::optional<Schedule> schedule =
       greedy_schedule(*index_, config_.frame_length_slots, now, config_.sample_period);
   if (!schedule) return false;

@@ -206,7 +206,7 @@ LoopId PollingGateway::select_next(TimeNs now) {
   last_select_ = now;
   if (index_) {
     index_->refresh_reliability(now, reliability_);
-    if (index_->group_count() * scan_groups_per_loop <= loop_count_) {
+    if (index_->beats_scan()) {
       const LoopId loop = index_->best(now);
       if (loop != no_loop) {
         ++grouped_selections_;

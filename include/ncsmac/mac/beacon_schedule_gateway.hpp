@@ -74,10 +74,10 @@ class BeaconScheduleGateway final : public GatewayMac {
   }
 
   // The index pays for its upkeep from 32 loops on (MEF on the lab preset: fewer instructions
-  // than the views' ranking at 32 loops, more at 15); the groups' bound as PollingGateway's
-  // (bench/README.md, issue 17, session of 2026-12-24).
+  // than the views' ranking at 32 loops, more at 15), and a frame asks it while it beats the
+  // views' ranking (GroupedRankingIndex::beats_scan; bench/README.md, issue 17, session of
+  // 2026-12-24).
   static constexpr std::size_t grouped_min_loops = 32;
-  static constexpr std::size_t scan_groups_per_loop = 4;
   // Frames the index scheduled (the others ranked the views), for tests and benchmarks.
   std::uint64_t grouped_schedules() const { return grouped_schedules_; }
 

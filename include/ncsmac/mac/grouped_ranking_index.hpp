@@ -69,6 +69,11 @@ class GroupedRankingIndex {
 
   // Groups that hold a loop now.
   std::size_t group_count() const { return active_.size(); }
+  // Whether a decision here costs less than the gateways' scan of every loop: with at most one
+  // group per scan_loops_per_group loops (measured on pMEF and MEF, bench/README.md, issue 17,
+  // session of 2026-12-24; with more groups the scan is cheaper).
+  static constexpr std::size_t scan_loops_per_group = 4;
+  bool beats_scan() const { return group_count() * scan_loops_per_group <= loops_.size(); }
 
  private:
   static constexpr std::uint32_t nil = std::numeric_limits<std::uint32_t>::max();

@@ -79,12 +79,11 @@ class PollingGateway final : public GatewayMac {
   std::vector<LoopView> loop_views(TimeNs now) const;
 
   // From this many loops on a ranking policy keeps a GroupedRankingIndex, and a poll asks it
-  // while it holds at most loop_count / scan_groups_per_loop groups (else the scan is
-  // cheaper). Measured (bench/README.md, issue 17, session of 2026-12-24): pMEF on the lab
-  // preset breaks even at 64 loops (its upkeep, a few regroupings per poll, against the
-  // scan), and at 15 loops the index would answer 4 of 5,300 polls (G > N/4).
+  // while it beats the scan (GroupedRankingIndex::beats_scan: few groups). Measured
+  // (bench/README.md, issue 17, session of 2026-12-24): pMEF on the lab preset breaks even at
+  // 64 loops (its upkeep, a few regroupings per poll, against the scan), and at 15 loops the
+  // index would answer 4 of 5,300 polls (G > N/4).
   static constexpr std::size_t grouped_min_loops = 64;
-  static constexpr std::size_t scan_groups_per_loop = 4;
   // Polls the index answered (the others scanned), for tests and benchmarks.
   std::uint64_t grouped_selections() const { return grouped_selections_; }
 
