@@ -1,6 +1,7 @@
 #include "ncsmac/mac/beacon_schedule_node.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -93,6 +94,28 @@ void BeaconScheduleNode::handle_frame(TimeNs now, const Frame& frame, MacActions
   update_wakeup(now);
 }
 
+std::optional<TimeNs> BeaconScheduleNode::unnamed_quiet_until(TimeNs now, const Frame& frame) const {
+  const auto* beacon = std::get_if<Beacon>(&frame.payload);
+  if (beacon == nullptr || frame.header.source != gateway_address ||
+      beacon->slot_duration_us == 0 || beacon->schedule.empty()) {
+    return std::nullopt;
+  }
+  constexpr TimeNs kNever = std::numeric_limits<TimeNs>::max();
+  if (config_.round_robin_loop_count == 0) return kNever;
+  // Offsets from the beacon's slot; the schedule covers offsets below its size. A frame's
+  // first slot awaits its beacon, its last stays unused through a lost beacon (is_mine): of
+  // three consecutive offsets one is neither once a frame has 3 slots or more.
+  const std::uint64_t length = beacon->frame_length_slots;
+  const auto frame_start = [length](std::uint64_t offset) { return length != 0 && offset % length == 0; };
+  std::uint64_t offset = beacon->schedule.size();
+  for (int step = 0; step < 3; ++step, ++offset) {
+    if (!frame_start(offset) && !frame_start(offset + 1)) {
+      return now + static_cast<TimeNs>(offset) * static_cast<TimeNs>(beacon->slot_duration_us) * kMicrosecond;
+    }
+  }
+  return kNever;
+}
+
 void BeaconScheduleNode::handle_timer(TimeNs now, MacActions& out) {
   time_.enter(now, "BeaconScheduleNode", loop_, "handle_timer");
   // An early call (a clock that stood still, a spurious wakeup) does nothing: the slot at
@@ -130,10 +153,18 @@ void BeaconScheduleNode::decide(std::uint64_t slot, MacActions& out) {
 }
 
 void BeaconScheduleNode::update_wakeup(TimeNs now) {
+  // A walk that ends where the node cannot know ends so from any later start, until a beacon
+  // changes the clock: valid for every slot and time from here on.
+  constexpr std::uint64_t kEveryLaterSlot = std::numeric_limits<std::uint64_t>::max();
+  constexpr TimeNs kEveryLaterTime = std::numeric_limits<TimeNs>::max();
   const auto first = clock_.next_slot(now);
-  if (!first) {
+  if (!first) {  // before the first beacon
     next_wakeup_.reset();
-    walk_valid_ = false;
+    walk_valid_ = true;
+    walk_made_at_ = now;
+    walk_end_start_ = kEveryLaterTime;
+    walk_start_ = 0;
+    walk_end_ = kEveryLaterSlot;
     return;
   }
   std::uint64_t slot = decided_through_ ? std::max(*first, *decided_through_ + 1) : *first;
@@ -144,7 +175,7 @@ void BeaconScheduleNode::update_wakeup(TimeNs now) {
   const auto remember = [&](std::uint64_t end) {
     walk_valid_ = true;
     walk_made_at_ = now;
-    walk_end_start_ = clock_.slot_start(end);
+    walk_end_start_ = end == kEveryLaterSlot ? kEveryLaterTime : clock_.slot_start(end);
     walk_start_ = start;
     walk_end_ = end;
   };
@@ -166,7 +197,7 @@ void BeaconScheduleNode::update_wakeup(TimeNs now) {
   }
   if (slot >= horizon) return;
   if (config_.round_robin_loop_count == 0) {
-    remember(slot);  // MEF past the beacon's frame: cannot know, silent until the next beacon
+    remember(kEveryLaterSlot);  // MEF past the beacon's frame: silent until the next beacon
     return;
   }
   // Past the last beacon's schedule eq. roundrobin decides every slot: this loop's next one.

@@ -290,7 +290,10 @@ Reception Medium::outcome(TransmissionId id, RadioId receiver) {
     if (receiver_quiet && !captures) return Reception::collision;
   }
   if (overlapped && !captures) return Reception::collision;
+  return link_outcome(IsolatedFrame{id, frame.start, frame.sender}, receiver, own);
+}
 
+Reception Medium::link_outcome(const IsolatedFrame& frame, RadioId receiver, const LinkModel& own) {
   double loss = own.loss_probability;
   if (own.gilbert_elliott) {
     const GilbertElliott& ge = *own.gilbert_elliott;
@@ -299,8 +302,35 @@ Reception Medium::outcome(TransmissionId id, RadioId receiver) {
   }
   if (loss <= 0.0) return Reception::received;
   const double u =
-      unit(counter_bits(cached_link_key(frame.sender, receiver), kFrameLossDomain, id));
+      unit(counter_bits(cached_link_key(frame.sender, receiver), kFrameLossDomain, frame.id));
   return u < loss ? Reception::link_loss : Reception::received;
+}
+
+std::optional<IsolatedFrame> Medium::isolated(TransmissionId id) {
+  const Transmission& frame = at(id);
+  const auto index = static_cast<std::size_t>(id - first_id_);
+  // outcome() looks at the earlier frames that start within this reach before the frame and
+  // at the later ones that start before its end; the nearest of each is the first it meets.
+  const TimeNs reach = max_airtime_ + config_.turnaround_ns;
+  if (index > 0 && transmissions_[index - 1].start + reach > frame.start) return std::nullopt;
+  if (index + 1 < transmissions_.size() && transmissions_[index + 1].start < frame.end) {
+    return std::nullopt;
+  }
+  asked_until_ = std::max(asked_until_, frame.end);
+  return IsolatedFrame{id, frame.start, frame.sender};
+}
+
+Reception Medium::isolated_outcome(const IsolatedFrame& frame, RadioId receiver) {
+  if (receiver >= radio_count_) {
+    throw std::out_of_range("Medium::isolated_outcome: receiver ≥ radio_count");
+  }
+  if (receiver == frame.sender) return Reception::half_duplex;
+  return link_outcome(frame, receiver, link_of(frame.sender, receiver));
+}
+
+bool Medium::lossless(RadioId sender, RadioId receiver) const {
+  const LinkModel& link = this->link(sender, receiver);
+  return !link.gilbert_elliott && link.loss_probability <= 0.0;
 }
 
 bool Medium::transmitting(RadioId radio, TimeNs time) const {

@@ -74,6 +74,9 @@ struct Radio {
   std::uint64_t timer_sequence = 0;    // reserved for timer_at, when later than queued_at
   bool start_pending = false;
   bool sending = false;  // ring's front is on the air
+  // The queued timer's place among events of its instant came from a catch-up (MAC pass,
+  // Simulation::catch_up), not from the call that set it in the event engine.
+  bool lazy_sequence = false;
   TimeNs free_at = 0;    // end of its last transmission
   std::vector<std::uint32_t> ring;  // FramePool elements; a power of two of them, or none
   std::size_t head = 0;     // the front's element
@@ -153,8 +156,29 @@ class Simulation {
   // marks the pass failed (DeliveryLog::mac_pass_failed) and ends it: the event engine then
   // runs the repetition.
   void run_mac_pass();
-  // Loop k's samples before `bound` (`including_bound`: at it too), handed to its node.
+  // Loop k's samples before `bound` (`including_bound`: at it too), handed to its node after
+  // the beacons it is owed (catch_up).
   void feed_node(std::size_t k, TimeNs bound, bool including_bound);
+  // Loop k's samples of steps before `end`; `checked`: each must ask for nothing (else the
+  // pass fails), unchecked: it only must not transmit (samples before a deferred beacon).
+  void feed_samples(std::size_t k, Step end, bool checked);
+  // The MAC pass's deferred fan-out. A beacon that isolated on the air (Medium::isolated) and
+  // that the nodes promise to take late (NodeMac::unnamed_quiet_until) goes at its end only to
+  // the loops its schedule names; it is logged for the others. A node takes the beacons it is
+  // owed before its next call, through catch_up: the last it received (their outcomes are
+  // decided then, as the medium would have decided them at the end), the earlier ones counted
+  // as superseded. Returns false when the beacon goes to every node, each caught up first.
+  bool defer_beacon(TransmissionId id, const Frame& frame, TimeNs now);
+  // Loop k's node takes its deferred beacons before a call at `now`, and its timer is re-armed
+  // for the wakeup then wanted. The pass fails (for the event engine) if that wakeup passed
+  // before `now`, a replayed call asked for something, or the beacon it received last has left
+  // the frames kept.
+  void catch_up(std::size_t k, TimeNs now);
+  std::uint64_t deferred_end() const { return deferred_base_ + deferred_.size(); }
+  // Drops the deferred beacons that every node has taken, when the log has doubled.
+  void trim_deferred();
+  // The MAC pass cannot follow the event engine here: the event engine runs the repetition.
+  void fail_pass();
   // How many samples loop `loop` takes before time `at`: phase + s·T_s < at.
   Step samples_before(const LoopRuntime& loop, TimeNs at) const {
     if (at <= loop.phase) return 0;
@@ -237,6 +261,32 @@ class Simulation {
   std::vector<SamplingGroup> sampling_groups_;
   std::size_t sampling_cursor_ = 0;  // the next group
   Step sampling_round_ = 0;
+  // The MAC pass's deferred beacons (defer_beacon), beacon g at deferred_[g − deferred_base_],
+  // its schedule in deferred_schedules_ (not the frame: a Frame holds room for the longest
+  // schedule); loop k has taken those before beacon_cursor_[k]. Every deferred beacon arrived
+  // before the previous one's unnamed_quiet_until, the last one's is deferred_quiet_until_.
+  struct DeferredBeacon {
+    medium::IsolatedFrame air;
+    TimeNs arrival = 0;
+    mac::MacHeader header;
+    std::uint16_t frame_length_slots = 0;
+    std::uint32_t slot_duration_us = 0;
+    std::uint64_t slot_index = 0;
+    std::size_t schedule_begin = 0;  // in deferred_schedules_
+    std::size_t schedule_size = 0;
+  };
+  std::vector<DeferredBeacon> deferred_;
+  std::uint64_t deferred_base_ = 0;
+  std::size_t deferred_trim_at_ = 64;
+  TimeNs deferred_quiet_until_ = 0;
+  std::vector<mac::LoopId> deferred_schedules_;
+  Frame replayed_beacon_;  // scratch of catch_up
+  std::vector<std::uint64_t> beacon_cursor_;
+  std::vector<mac::LoopId> named_;  // scratch of defer_beacon
+  // The last timer that called a MAC in a MAC pass: two at one instant are in the event
+  // engine's order only if neither took its place from a catch-up.
+  TimeNs last_fired_at_ = std::numeric_limits<TimeNs>::min();
+  bool last_fired_lazy_ = false;
   // Last, so that the members the event loop touches keep their places.
   const std::atomic<bool>& stop_;
   DeliveryLog* delivery_log_;  // null unless recording for an engine that replays the loops
@@ -312,7 +362,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
   gateway_ = config.make_gateway(
       context, RandomStream(config.seed, StreamPurpose::mac_gateway, 0, repetition));
   for (std::size_t r = 0; r <= n; ++r) {
-    radios_.push_back(Radio{kNoTimer, kNoTimer, 0, 0, false, false, 0, {}, 0, 0,
+    radios_.push_back(Radio{kNoTimer, kNoTimer, 0, 0, false, false, false, 0, {}, 0, 0,
                             RandomStream(config.seed, StreamPurpose::timing,
                                          kJitterStreamOffset + r, repetition)});
   }
@@ -329,6 +379,7 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
   }
   result_.repetition = repetition;
   result_.loops.resize(n);
+  if (mac_pass_) beacon_cursor_.assign(n, 0);
 }
 
 std::shared_ptr<ErrorModel> Simulation::shared_error_model(const LoopSetup& setup) {
@@ -359,6 +410,7 @@ DurationNs Simulation::airtime_of(const Frame& frame) const {
 void Simulation::arm_timer(RadioId radio, TimeNs at) {
   Radio& r = radios_[radio];
   r.timer_at = at;
+  r.lazy_sequence = false;
   if (at == kNoTimer) return;  // a queued event fires and finds no wakeup
   if (r.queued_at < at) {
     r.timer_sequence = events_.reserve_sequence();  // re-queued when the queued event fires
@@ -517,6 +569,11 @@ void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {
   Radio& r = radios_[radio];
   if (generation != r.timer_generation) return;  // superseded by an earlier wakeup
   r.queued_at = kNoTimer;
+  if (mac_pass_ && radio != 0 && beacon_cursor_[radio - 1] < deferred_end()) {
+    // Set before the beacons the node is owed: their wakeup, if another, is queued now.
+    catch_up(radio - 1, now);
+    if (ended_ || r.queued_at != kNoTimer) return;
+  }
   if (r.timer_at == kNoTimer) return;
   if (now < r.timer_at) {  // the wakeup moved later: its event, where it would have been
     r.queued_at = r.timer_at;
@@ -526,6 +583,15 @@ void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {
     return;
   }
   r.timer_at = kNoTimer;
+  if (mac_pass_) {
+    if (now == last_fired_at_ && (r.lazy_sequence || last_fired_lazy_)) {
+      fail_pass();
+      return;
+    }
+    last_fired_at_ = now;
+    last_fired_lazy_ = r.lazy_sequence;
+    r.lazy_sequence = false;
+  }
   if (radio == 0) {
     gateway_->handle_timer(now, actions_);
   } else {
@@ -560,10 +626,19 @@ void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs n
   const mac::NodeAddress destination = frame.header.destination;
   const auto* data = std::get_if<mac::Data>(&frame.payload);
   if (destination == mac::broadcast_address) {
-    for (std::size_t r = 0; r < radios_.size(); ++r) {
-      const auto receiver = static_cast<RadioId>(r);
-      if (receiver == sender) continue;
-      if (medium_.outcome(id, receiver) == medium::Reception::received) hand_frame(receiver, frame, now);
+    if (!mac_pass_ || sender != 0 || !defer_beacon(id, frame, now)) {
+      for (std::size_t r = 0; r < radios_.size(); ++r) {
+        const auto receiver = static_cast<RadioId>(r);
+        if (receiver == sender) continue;
+        // Every node takes the beacons it is owed first, whether it receives this frame or not.
+        if (mac_pass_ && receiver != 0) catch_up(receiver - 1, now);
+        if (medium_.outcome(id, receiver) == medium::Reception::received) hand_frame(receiver, frame, now);
+      }
+      if (mac_pass_) {
+        deferred_base_ = deferred_end();
+        deferred_.clear();
+        deferred_schedules_.clear();
+      }
     }
   } else if (destination < radios_.size() && destination != sender) {
     const medium::Reception reception = medium_.outcome(id, destination);
@@ -695,13 +770,17 @@ void Simulation::run_own_grids() {
 }
 
 void Simulation::feed_node(std::size_t k, TimeNs bound, bool including_bound) {
+  if (beacon_cursor_[k] < deferred_end()) catch_up(k, bound);
+  // Samples at time t ≤ bound are those before bound + 1 (times are whole nanoseconds).
+  feed_samples(k, samples_before(loops_[k], including_bound ? bound + 1 : bound), true);
+}
+
+void Simulation::feed_samples(std::size_t k, Step end, bool checked) {
   LoopRuntime& loop = loops_[k];
   const auto radio = static_cast<RadioId>(k + 1);
   // update_.state holds the pass's placeholder (run_mac_pass); the rest is this sample's.
   mac::Data& update = update_;
   update.loop_id = static_cast<mac::LoopId>(k + 1);
-  // Samples at time t ≤ bound are those before bound + 1 (times are whole nanoseconds).
-  const Step end = samples_before(loop, including_bound ? bound + 1 : bound);
   const DurationNs period = config_.sample_period;
   while (static_cast<Step>(loop.next_update_sequence) < end) {
     const Step first = loop.next_update_sequence;
@@ -719,13 +798,119 @@ void Simulation::feed_node(std::size_t k, TimeNs bound, bool including_bound) {
     loop.next_update_sequence += quiet + 1;
     const TimeNs at = loop.phase + (first + quiet) * period;
     const std::optional<TimeNs> wake = next_wakeup(radio);
-    if (actions_.empty() && (wake ? std::max(*wake, at) : kNoTimer) == radios_[radio].timer_at) continue;
+    if (actions_.empty() &&
+        (!checked || (wake ? std::max(*wake, at) : kNoTimer) == radios_[radio].timer_at)) {
+      continue;
+    }
     // What the sample asked for would have been queued at `at`, before events already handled.
-    delivery_log_->mac_pass_failed = true;
-    ended_ = true;
-    actions_.clear();
+    fail_pass();
     return;
   }
+}
+
+void Simulation::fail_pass() {
+  delivery_log_->mac_pass_failed = true;
+  ended_ = true;
+  actions_.clear();
+}
+
+bool Simulation::defer_beacon(TransmissionId id, const Frame& frame, TimeNs now) {
+  const auto* beacon = std::get_if<mac::Beacon>(&frame.payload);
+  if (beacon == nullptr) return false;
+  // The promise is the same for every node of the protocol: any one answers it.
+  const std::optional<TimeNs> quiet = nodes_[0]->unnamed_quiet_until(now, frame);
+  if (!quiet || *quiet <= now) return false;
+  // A node owed beacons follows the last it took only until that one's quiet time.
+  if (!deferred_.empty() && deferred_quiet_until_ <= now) return false;
+  const std::optional<medium::IsolatedFrame> air = medium_.isolated(id);
+  if (!air) return false;
+  named_.clear();
+  for (const mac::LoopId loop : beacon->schedule) {
+    if (loop != mac::no_loop && loop <= loops_.size()) named_.push_back(loop);
+  }
+  std::sort(named_.begin(), named_.end());
+  named_.erase(std::unique(named_.begin(), named_.end()), named_.end());
+  for (const mac::LoopId loop : named_) catch_up(loop - 1, now);
+  if (ended_) return true;
+  const std::uint64_t index = deferred_end();
+  deferred_.push_back(DeferredBeacon{*air, now, frame.header, beacon->frame_length_slots,
+                                     beacon->slot_duration_us, beacon->slot_index,
+                                     deferred_schedules_.size(), beacon->schedule.size()});
+  deferred_schedules_.insert(deferred_schedules_.end(), beacon->schedule.begin(), beacon->schedule.end());
+  deferred_quiet_until_ = *quiet;
+  // The named loops in index order, as the event engine hands the frame to all.
+  for (const mac::LoopId loop : named_) {
+    beacon_cursor_[loop - 1] = index + 1;
+    if (medium_.isolated_outcome(*air, loop) == medium::Reception::received) hand_frame(loop, frame, now);
+  }
+  trim_deferred();
+  return true;
+}
+
+void Simulation::catch_up(std::size_t k, TimeNs now) {
+  const std::uint64_t end = deferred_end();
+  const std::uint64_t first = beacon_cursor_[k];
+  if (first >= end) return;
+  beacon_cursor_[k] = end;
+  const auto radio = static_cast<RadioId>(k + 1);
+  // The last deferred beacon the node received, and how many it received before that one.
+  std::uint64_t last = end;
+  std::uint64_t superseded = 0;
+  if (medium_.lossless(0, radio)) {
+    last = end - 1;
+    superseded = end - 1 - first;
+  } else {
+    for (std::uint64_t g = end; g-- > first;) {
+      if (medium_.isolated_outcome(deferred_[g - deferred_base_].air, radio) !=
+          medium::Reception::received) {
+        continue;
+      }
+      if (last == end) {
+        last = g;
+      } else {
+        ++superseded;
+      }
+    }
+  }
+  if (last == end) return;  // it heard none of them
+  const DeferredBeacon& beacon = deferred_[last - deferred_base_];
+  // Its samples before that beacon, in whatever state (unnamed_quiet_until: they ask for
+  // nothing after a deferred beacon, and the beacon sets what they may have changed).
+  feed_samples(k, samples_before(loops_[k], beacon.arrival), false);
+  if (ended_) return;
+  mac::NodeMac& node = *nodes_[k];
+  node.count_superseded_frames(superseded);
+  mac::Beacon& replayed = std::get<mac::Beacon>(replayed_beacon_.payload);
+  replayed_beacon_.header = beacon.header;
+  replayed.frame_length_slots = beacon.frame_length_slots;
+  replayed.slot_duration_us = beacon.slot_duration_us;
+  replayed.slot_index = beacon.slot_index;
+  const auto schedule = deferred_schedules_.begin() + static_cast<std::ptrdiff_t>(beacon.schedule_begin);
+  replayed.schedule.assign(schedule, schedule + static_cast<std::ptrdiff_t>(beacon.schedule_size));
+  node.handle_frame(beacon.arrival, replayed_beacon_, actions_);
+  const std::optional<TimeNs> wake = node.next_wakeup();
+  if (!actions_.empty() || (wake && *wake < now)) {
+    fail_pass();
+    return;
+  }
+  const TimeNs at = wake ? *wake : kNoTimer;
+  if (at != radios_[radio].timer_at) arm_timer(radio, at);
+  radios_[radio].lazy_sequence = true;
+}
+
+void Simulation::trim_deferred() {
+  if (deferred_.size() < deferred_trim_at_) return;
+  std::uint64_t oldest = deferred_end();
+  for (const std::uint64_t cursor : beacon_cursor_) oldest = std::min(oldest, cursor);
+  deferred_.erase(deferred_.begin(),
+                  deferred_.begin() + static_cast<std::ptrdiff_t>(oldest - deferred_base_));
+  deferred_base_ = oldest;
+  // The schedules kept start at the first kept beacon's.
+  const std::size_t dropped = deferred_.empty() ? deferred_schedules_.size() : deferred_.front().schedule_begin;
+  deferred_schedules_.erase(deferred_schedules_.begin(),
+                            deferred_schedules_.begin() + static_cast<std::ptrdiff_t>(dropped));
+  for (DeferredBeacon& beacon : deferred_) beacon.schedule_begin -= dropped;
+  deferred_trim_at_ = std::max<std::size_t>(64, 2 * deferred_.size());
 }
 
 void Simulation::run_mac_pass() {

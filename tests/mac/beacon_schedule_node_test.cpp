@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -281,8 +282,7 @@ struct TwinRun {
   std::uint32_t cut_short = 0;    // runs ended by a call that returned true
 };
 
-TwinRun run_twins(BeaconScheduleNodeConfig config, DurationNs period, bool mef) {
-  constexpr LoopId loop = 2;
+TwinRun run_twins(BeaconScheduleNodeConfig config, DurationNs period, bool mef, LoopId loop = 2) {
   BeaconScheduleNode batched(loop, config);
   BeaconScheduleNode single(loop, config);
   MacActions out_batched;
@@ -361,11 +361,107 @@ TEST(BeaconScheduleNode, HandlesARunOfSamplesAsOneCallPerSample) {
     const TwinRun mef = run_twins(BeaconScheduleNodeConfig{0}, period, true);
     const TwinRun fcfs =
         run_twins(BeaconScheduleNodeConfig{3, QueueDiscipline::fcfs, 4}, period, false);
+    // RR of 4 loops in frames of 4 slots: loop 1's slots by eq. roundrobin are frames' first
+    // ones, so past the schedule its walk finds none and ends without a wakeup.
+    const TwinRun rr_first = run_twins(BeaconScheduleNodeConfig{4}, period, false, 1);
     // Both ways out of a run are taken: many quiet samples at once (in every case), and a call
-    // that moved the walk on in the middle of one (MEF past its frame's schedule, where the
-    // walk ends without a wakeup).
-    for (const TwinRun& seen : {rr, mef, fcfs}) EXPECT_GT(seen.many_quiet, 0u);
-    EXPECT_GT(mef.cut_short, 0u);
+    // that moved the walk on in the middle of one (the walk that found no slot).
+    for (const TwinRun& seen : {rr, mef, fcfs, rr_first}) EXPECT_GT(seen.many_quiet, 0u);
+    EXPECT_GT(rr_first.cut_short, 0u);
+  }
+}
+
+// NodeMac::unnamed_quiet_until, held against twins. Through a random history (beacons that
+// name loop 3 or not, lost ones, jitter, samples, timers), node `handed` takes every beacon and
+// node `skipped` is not handed those that do not name it when the next one arrives before their
+// quiet time: it only counts them. A handed unnamed beacon asks for nothing, its wakeup is
+// never before the quiet time, its samples ask for nothing; at the next beacon the twins are
+// equal again (stats, wakeup, buffer, frames sent), and stay so.
+TEST(BeaconScheduleNode, AnUnnamedBeaconIsSupersededByTheNext) {
+  for (const std::size_t rr_loops : {0U, 7U}) {
+    SCOPED_TRACE(rr_loops == 0 ? "MEF" : "RR");
+    BeaconScheduleNode handed(3, BeaconScheduleNodeConfig{rr_loops});
+    BeaconScheduleNode skipped(3, BeaconScheduleNodeConfig{rr_loops});
+    MacActions out_handed, out_skipped;
+    std::uint64_t random = 20261224;
+    const auto draw = [&random](std::uint64_t below) {
+      random = random * 6364136223846793005ULL + 1442695040888963407ULL;
+      return (random >> 33) % below;
+    };
+    const auto expect_twins = [&](const char* after) {
+      SCOPED_TRACE(after);
+      EXPECT_EQ(handed.stats(), skipped.stats());
+      EXPECT_EQ(handed.next_wakeup(), skipped.next_wakeup());
+      ASSERT_EQ(handed.buffer().size(), skipped.buffer().size());
+      if (!handed.buffer().empty()) {
+        EXPECT_EQ(handed.buffer().front(), skipped.buffer().front());
+      }
+      EXPECT_EQ(out_handed.transmit, out_skipped.transmit);
+    };
+    constexpr DurationNs period = 7 * ms;
+    Step next_sample = 0;
+    std::optional<TimeNs> quiet_until;  // while `skipped` is owed a beacon
+    int superseded = 0, named_after = 0;
+    for (std::uint64_t k = 0; k < 400; ++k) {
+      const TimeNs beacon_at = static_cast<TimeNs>(k) * 40 * ms + static_cast<TimeNs>(draw(3'000'000));
+      // Samples and timers up to the beacon, in time order.
+      for (;;) {
+        const TimeNs sample_at = next_sample * period;
+        const std::optional<TimeNs> wake = quiet_until ? handed.next_wakeup() : skipped.next_wakeup();
+        const bool timer_first = wake && *wake <= sample_at && *wake < beacon_at;
+        if (!timer_first && sample_at >= beacon_at) break;
+        if (timer_first) {
+          ASSERT_FALSE(quiet_until) << "a wakeup before the quiet time";
+          handed.handle_timer(*wake, out_handed);
+          skipped.handle_timer(*wake, out_skipped);
+          expect_twins("a timer");
+          continue;
+        }
+        const std::optional<TimeNs> wake_before = handed.next_wakeup();
+        const std::size_t sent_before = out_handed.transmit.size();
+        handed.handle_update(sample_at, update(3, next_sample), out_handed);
+        skipped.handle_update(sample_at, update(3, next_sample), out_skipped);
+        ++next_sample;
+        if (quiet_until) {
+          EXPECT_EQ(handed.next_wakeup(), wake_before) << "a sample after an unnamed beacon";
+          EXPECT_EQ(out_handed.transmit.size(), sent_before);
+        } else {
+          expect_twins("a sample");
+        }
+      }
+      if (!quiet_until && draw(6) == 0) continue;  // lost by both
+      Schedule schedule;
+      for (int slot = 0; slot < 4; ++slot) schedule.push_back(static_cast<LoopId>(1 + draw(7)));
+      const Frame beacon = beacon_frame(4 * k, schedule);
+      const bool named = std::find(schedule.begin(), schedule.end(), LoopId{3}) != schedule.end();
+      if (quiet_until) {  // the owed beacon superseded by this one
+        ASSERT_LT(beacon_at, *quiet_until);
+        skipped.count_superseded_frames(1);
+        quiet_until.reset();
+        named_after += named ? 1 : 0;
+      }
+      const std::size_t sent_before = out_handed.transmit.size();
+      handed.handle_frame(beacon_at, beacon, out_handed);
+      const std::optional<TimeNs> quiet = handed.unnamed_quiet_until(beacon_at, beacon);
+      ASSERT_TRUE(quiet.has_value());
+      EXPECT_GT(*quiet, beacon_at);
+      // The next beacon comes within 40 ms ± 3 ms: before RR's quiet time (the slot after
+      // the next frame's first, 50 ms on) and MEF's (none).
+      if (!named && draw(4) != 0) {
+        EXPECT_EQ(out_handed.transmit.size(), sent_before);
+        if (const auto wake = handed.next_wakeup()) {
+          EXPECT_GE(*wake, *quiet);
+        }
+        quiet_until = quiet;
+        ++superseded;
+        continue;
+      }
+      skipped.handle_frame(beacon_at, beacon, out_skipped);
+      expect_twins("a beacon");
+    }
+    EXPECT_GT(superseded, 100);
+    EXPECT_GT(named_after, 20);
+    EXPECT_GT(out_handed.transmit.size(), 20u);
   }
 }
 

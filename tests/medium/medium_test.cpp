@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <utility>
@@ -750,6 +751,51 @@ TEST(OrderIndependence, OutcomesDoNotDependOnTheOrderOrNumberOfQueries) {
   EXPECT_GT(kinds[Reception::collision], 1000);
   EXPECT_GT(kinds[Reception::half_duplex], 3000);
   EXPECT_GT(kinds[Reception::link_loss], 500);
+}
+
+// An isolated frame's record answers as outcome() does at every receiver (GE links and losses
+// included), also once the medium has forgotten the frame; a frame near another is not isolated.
+TEST(OrderIndependence, AnIsolatedFramesOutcomeIsItsLinksAndOutlivesTheFrame) {
+  const Scenario s = random_scenario(3000);
+  std::vector<TransmissionId> ids_a, ids_b;
+  Medium a = scenario_medium(s, ids_a);
+  Medium b = scenario_medium(s, ids_b);
+  std::vector<IsolatedFrame> records;
+  int near_another = 0;
+  for (std::size_t k = 0; k < ids_b.size(); ++k) {
+    const std::optional<IsolatedFrame> record = b.isolated(ids_b[k]);
+    // Within max airtime + turnaround (1.192 ms) of the neighbour before, or overlapping the next.
+    const bool near = (k > 0 && s.frames[k - 1].first + us(1192) > s.frames[k].first) ||
+                      (k + 1 < s.frames.size() && s.frames[k + 1].first < s.frames[k].first + ms(1));
+    EXPECT_EQ(record.has_value(), !near) << "frame " << k;
+    if (!record) {
+      ++near_another;
+      continue;
+    }
+    EXPECT_EQ(record->id, ids_b[k]);
+    EXPECT_EQ(record->start, s.frames[k].first);
+    EXPECT_EQ(record->sender, s.frames[k].second);
+    records.push_back(*record);
+  }
+  b.forget_before(s.frames.back().first + ms(10));
+  std::map<Reception, int> kinds;
+  for (const IsolatedFrame& record : records) {
+    for (RadioId r = 0; r < 6; ++r) {
+      const Reception got = b.isolated_outcome(record, r);
+      EXPECT_EQ(got, a.outcome(record.id, r)) << "frame " << record.id << " at " << r;
+      ++kinds[got];
+    }
+  }
+  EXPECT_GT(records.size(), 500u);
+  EXPECT_GT(near_another, 500);
+  EXPECT_GT(kinds[Reception::link_loss], 200);
+  EXPECT_GT(kinds[Reception::received], 1000);
+  EXPECT_EQ(kinds[Reception::collision], 0);
+  EXPECT_THROW(b.isolated_outcome(records.front(), 6), std::out_of_range);
+  // Lossless: no loss probability and no Gilbert–Elliott states.
+  EXPECT_FALSE(a.lossless(3, kGw));  // the default link, 20 % loss
+  EXPECT_FALSE(a.lossless(kGw, 2));  // Gilbert–Elliott
+  EXPECT_TRUE(a.lossless(1, kGw));   // its own link, without loss
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -79,6 +79,34 @@ TEST(MacPassEngine, EqualsTheEventEngineOnLossyLinksWithUplinksOfTheirOwn) {
   }
 }
 
+// Beyond one frame of loops a beacon goes at its end only to the loops its schedule names, and
+// every other node takes it when it next acts (Simulation::defer_beacon, catch_up): the
+// results stay the event engine's, on lossless and lossy downlinks, with Gilbert–Elliott
+// links, with jitter (lab) and without (gmsk, ideal), and the pass stays the one that runs.
+TEST(MacPassEngine, EqualsTheEventEngineWhenBeaconsReachOnlyTheLoopsTheyName) {
+  int runs = 0, passed = 0;
+  for (const mac::ProtocolSpec& spec : scheduled_specs()) {
+    if (spec.name == "wifresh" || spec.name == "pmef") continue;  // polls, no beacons
+    for (const std::size_t n : {45U, 130U}) {
+      for (const char* preset : {"lab", "gmsk", "ideal"}) {
+        for (const int link : {0, 1, 2}) {  // lossless, lossy, Gilbert–Elliott
+          SimulationConfig config = config_of(spec, n, preset, 7 + n);
+          if (link == 1) config.medium.default_link.loss_probability = 0.3;
+          if (link == 2) config.medium.default_link.gilbert_elliott = medium::GilbertElliott{0.3, 0.1, 0.0, 1.0};
+          for (const std::uint64_t repetition : {0U, 2U}) {
+            SCOPED_TRACE(spec.name + " policy " + spec.policy.value_or("-") + " N = " +
+                         std::to_string(n) + " " + preset + " link " + std::to_string(link) +
+                         " repetition " + std::to_string(repetition));
+            ++runs;
+            passed += expect_pass_matches(config, repetition) ? 1 : 0;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(passed, runs * 9 / 10) << passed << " of " << runs << " runs took the pass";
+}
+
 // N scalar loops x' = a x + u + w (Σ = Q = R = 1), lab preset.
 SimulationConfig unstable_config(const char* protocol, double a, std::size_t n, Step steps) {
   SimulationConfig config = make_config(n, spec_of(protocol), "lab");

@@ -52,6 +52,12 @@ class BeaconScheduleNode final : public NodeMac {
   // Beacons from the GW re-synchronise the clock; every other frame is ignored, a beacon with a
   // slot duration of 0 rejected.
   void handle_frame(TimeNs now, const Frame& frame, MacActions& out) override;
+  // A beacon with a schedule that does not name the loop: MEF stays silent until the next
+  // beacon (no time limit); RR first acts in the first slot past the schedule that eq.
+  // roundrobin may give it (no frame's first or last, is_mine), or never when the frame has
+  // fewer than 3 slots. The beacon resets the clock and the walk, so it supersedes every
+  // earlier one.
+  std::optional<TimeNs> unnamed_quiet_until(TimeNs now, const Frame& frame) const override;
   // At now ≥ next_wakeup(): decides the slot that contains `now` (a late call skips the slots
   // in between). An early call does nothing.
   void handle_timer(TimeNs now, MacActions& out) override;
@@ -90,7 +96,9 @@ class BeaconScheduleNode final : public NodeMac {
   // [walk_start_, walk_end_] ends the same way, so next_wakeup_ stands.
   bool walk_valid_ = false;
   TimeNs walk_made_at_ = 0;
-  TimeNs walk_end_start_ = 0;  // clock_.slot_start(walk_end_)
+  // clock_.slot_start(walk_end_); a walk that found the node cannot know (before the first
+  // beacon, MEF past the beacon's frame) ends at every later slot, valid until a beacon.
+  TimeNs walk_end_start_ = 0;
   UpdateBuffer buffer_;
   BeaconScheduleNodeConfig config_;
   SlotClock clock_;

@@ -55,6 +55,24 @@ class NodeMac {
     return count;
   }
   virtual void handle_frame(TimeNs now, const Frame& frame, MacActions& out) = 0;
+  // For a runtime that hands a broadcast frame at first only to the nodes it names (the
+  // simulator's MAC pass hands a beacon to the loops its schedule names, sim/simulator.cpp).
+  // A time t > now promises, for every node of this machine's kind whatever its loop and
+  // state, when `frame` names slots and none for the node's loop:
+  //   - handle_frame(now, frame) asks for nothing;
+  //   - after it, the node wants no wakeup before t, and samples ask for nothing;
+  //   - a frame handed after it and before t leaves the node as if `frame` had only been
+  //     counted (count_superseded_frames(1)) — with any samples in between handed before or
+  //     after `frame`, alike.
+  // So such a node may be handed only the last of a run of them, each arriving before the
+  // previous one's t. nullopt (the default): no promise, the node takes every frame.
+  virtual std::optional<TimeNs> unnamed_quiet_until(TimeNs now, const Frame& frame) const {
+    (void)now;
+    (void)frame;
+    return std::nullopt;
+  }
+  // Counts `count` frames received and superseded unhandled (unnamed_quiet_until).
+  void count_superseded_frames(std::uint64_t count) { stats_.frames_received += count; }
   virtual void handle_timer(TimeNs now, MacActions& out) = 0;
   // The earliest time the machine wants handle_timer, or nullopt for none. Non-decreasing
   // between calls that do not change the machine's state ("deadlines move forward").

@@ -74,6 +74,14 @@ enum class Reception : std::uint8_t {
   link_loss,    // lost by the link model
 };
 
+// A frame that no other frame came near (Medium::isolated): what deciding its outcome at any
+// receiver needs, kept by the caller after the medium forgets the frame.
+struct IsolatedFrame {
+  TransmissionId id = 0;
+  TimeNs start = 0;
+  RadioId sender = 0;
+};
+
 class Medium {
  public:
   // Throws std::invalid_argument for an invalid configuration or radio_count outside
@@ -108,6 +116,16 @@ class Medium {
   // Cost: proportional to the frames that start within max airtime + turnaround_ns before
   // `id` and before its end. std::out_of_range for an unknown or forgotten id.
   Reception outcome(TransmissionId id, RadioId receiver);
+  // Ask at end_time(id), as outcome(): when no other frame started within max airtime +
+  // turnaround_ns before `id` or before its end, so that at every receiver but the sender only
+  // the link decides, the record for isolated_outcome(); else nullopt.
+  std::optional<IsolatedFrame> isolated(TransmissionId id);
+  // outcome(frame.id, receiver) of an isolated frame, whenever asked (the frame may be
+  // forgotten): half-duplex at the sender, else the link's draw.
+  Reception isolated_outcome(const IsolatedFrame& frame, RadioId receiver);
+  // Whether the link from `sender` to `receiver` never loses a frame (loss probability 0 and
+  // no Gilbert–Elliott states): an isolated frame then always reaches `receiver`.
+  bool lossless(RadioId sender, RadioId receiver) const;
 
   // True while `radio` transmits at `time` (start ≤ time < end). Times before the radio's
   // last transmission are answered from the transmissions still kept (see forget_before()).
@@ -169,6 +187,8 @@ class Medium {
   // link_key of sender → receiver, kept for links to and from radio 0 (every link a star
   // around the gateway uses; one per outcome with a loss probability).
   std::uint64_t cached_link_key(RadioId sender, RadioId receiver);
+  // The link-loss rule of outcome(), for a frame that nothing overlapped at `receiver`.
+  Reception link_outcome(const IsolatedFrame& frame, RadioId receiver, const LinkModel& own);
   bool gilbert_elliott_bad(std::uint64_t link_index, const GilbertElliott& model, TimeNs time);
 
   static constexpr TimeNs kNever = std::numeric_limits<TimeNs>::min();
