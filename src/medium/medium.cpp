@@ -238,6 +238,19 @@ bool Medium::gilbert_elliott_bad(std::uint64_t index, const GilbertElliott& mode
   return is_bad(path.sojourn);
 }
 
+inline Reception Medium::link_outcome(const IsolatedFrame& frame, RadioId receiver, const LinkModel& own) {
+  double loss = own.loss_probability;
+  if (own.gilbert_elliott) {
+    const GilbertElliott& ge = *own.gilbert_elliott;
+    loss = gilbert_elliott_bad(link_index(frame.sender, receiver), ge, frame.start) ? ge.loss_bad
+                                                                                     : ge.loss_good;
+  }
+  if (loss <= 0.0) return Reception::received;
+  const double u =
+      unit(counter_bits(cached_link_key(frame.sender, receiver), kFrameLossDomain, frame.id));
+  return u < loss ? Reception::link_loss : Reception::received;
+}
+
 Reception Medium::outcome(TransmissionId id, RadioId receiver) {
   if (receiver >= radio_count_) {
     throw std::out_of_range("Medium::outcome: receiver ≥ radio_count");
@@ -291,19 +304,6 @@ Reception Medium::outcome(TransmissionId id, RadioId receiver) {
   }
   if (overlapped && !captures) return Reception::collision;
   return link_outcome(IsolatedFrame{id, frame.start, frame.sender}, receiver, own);
-}
-
-Reception Medium::link_outcome(const IsolatedFrame& frame, RadioId receiver, const LinkModel& own) {
-  double loss = own.loss_probability;
-  if (own.gilbert_elliott) {
-    const GilbertElliott& ge = *own.gilbert_elliott;
-    loss = gilbert_elliott_bad(link_index(frame.sender, receiver), ge, frame.start) ? ge.loss_bad
-                                                                                     : ge.loss_good;
-  }
-  if (loss <= 0.0) return Reception::received;
-  const double u =
-      unit(counter_bits(cached_link_key(frame.sender, receiver), kFrameLossDomain, frame.id));
-  return u < loss ? Reception::link_loss : Reception::received;
 }
 
 std::optional<IsolatedFrame> Medium::isolated(TransmissionId id) {

@@ -117,6 +117,7 @@ struct LoopRuntime {
   std::uint32_t scalar = 0;               // index in scalar_loops_ when !general
   std::unique_ptr<ControlLoop> general;  // null for a scalar loop
   LoopResult counters;
+  std::uint64_t beacon_cursor = 0;  // MAC pass: the deferred beacons it has taken (catch_up)
 };
 
 // Loops that sample at one instant: sampling_order_[begin, end), all of one phase.
@@ -161,24 +162,24 @@ class Simulation {
   void feed_node(std::size_t k, TimeNs bound, bool including_bound);
   // Loop k's samples of steps before `end`; `checked`: each must ask for nothing (else the
   // pass fails), unchecked: it only must not transmit (samples before a deferred beacon).
-  void feed_samples(std::size_t k, Step end, bool checked);
+  [[gnu::always_inline]] void feed_samples(std::size_t k, Step end, bool checked);
   // The MAC pass's deferred fan-out. A beacon that isolated on the air (Medium::isolated) and
   // that the nodes promise to take late (NodeMac::unnamed_quiet_until) goes at its end only to
   // the loops its schedule names; it is logged for the others. A node takes the beacons it is
   // owed before its next call, through catch_up: the last it received (their outcomes are
   // decided then, as the medium would have decided them at the end), the earlier ones counted
   // as superseded. Returns false when the beacon goes to every node, each caught up first.
-  bool defer_beacon(TransmissionId id, const Frame& frame, TimeNs now);
+  [[gnu::noinline]] bool defer_beacon(TransmissionId id, const Frame& frame, TimeNs now);
   // Loop k's node takes its deferred beacons before a call at `now`, and its timer is re-armed
   // for the wakeup then wanted. The pass fails (for the event engine) if that wakeup passed
   // before `now`, a replayed call asked for something, or the beacon it received last has left
   // the frames kept.
-  void catch_up(std::size_t k, TimeNs now);
-  std::uint64_t deferred_end() const { return deferred_base_ + deferred_.size(); }
+  // Out of line: the callers' common path finds nothing owed.
+  [[gnu::noinline]] void catch_up(std::size_t k, TimeNs now);
   // Drops the deferred beacons that every node has taken, when the log has doubled.
   void trim_deferred();
   // The MAC pass cannot follow the event engine here: the event engine runs the repetition.
-  void fail_pass();
+  [[gnu::cold, gnu::noinline]] void fail_pass();
   // How many samples loop `loop` takes before time `at`: phase + s·T_s < at.
   Step samples_before(const LoopRuntime& loop, TimeNs at) const {
     if (at <= loop.phase) return 0;
@@ -213,7 +214,7 @@ class Simulation {
     if (at == radios_[radio].timer_at) return;
     arm_timer(radio, at);
   }
-  void arm_timer(RadioId radio, TimeNs at);
+  [[gnu::always_inline]] void arm_timer(RadioId radio, TimeNs at);
   void schedule_start(RadioId radio, TimeNs now);
   void deliver_to_controller(const mac::Data& update, TimeNs now);
   DurationNs airtime_of(const Frame& frame) const;
@@ -263,7 +264,8 @@ class Simulation {
   Step sampling_round_ = 0;
   // The MAC pass's deferred beacons (defer_beacon), beacon g at deferred_[g − deferred_base_],
   // its schedule in deferred_schedules_ (not the frame: a Frame holds room for the longest
-  // schedule); loop k has taken those before beacon_cursor_[k]. Every deferred beacon arrived
+  // schedule); loop k has taken those before loops_[k].beacon_cursor, and deferred_end_ is the
+  // next beacon's index. Every deferred beacon arrived
   // before the previous one's unnamed_quiet_until, the last one's is deferred_quiet_until_.
   struct DeferredBeacon {
     medium::IsolatedFrame air;
@@ -277,11 +279,11 @@ class Simulation {
   };
   std::vector<DeferredBeacon> deferred_;
   std::uint64_t deferred_base_ = 0;
+  std::uint64_t deferred_end_ = 0;
   std::size_t deferred_trim_at_ = 64;
   TimeNs deferred_quiet_until_ = 0;
   std::vector<mac::LoopId> deferred_schedules_;
   Frame replayed_beacon_;  // scratch of catch_up
-  std::vector<std::uint64_t> beacon_cursor_;
   std::vector<mac::LoopId> named_;  // scratch of defer_beacon
   // The last timer that called a MAC in a MAC pass: two at one instant are in the event
   // engine's order only if neither took its place from a catch-up.
@@ -379,7 +381,6 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
   }
   result_.repetition = repetition;
   result_.loops.resize(n);
-  if (mac_pass_) beacon_cursor_.assign(n, 0);
 }
 
 std::shared_ptr<ErrorModel> Simulation::shared_error_model(const LoopSetup& setup) {
@@ -407,7 +408,7 @@ DurationNs Simulation::airtime_of(const Frame& frame) const {
   return medium_.airtime(mac::encoded_size(frame));
 }
 
-void Simulation::arm_timer(RadioId radio, TimeNs at) {
+inline void Simulation::arm_timer(RadioId radio, TimeNs at) {
   Radio& r = radios_[radio];
   r.timer_at = at;
   r.lazy_sequence = false;
@@ -569,7 +570,7 @@ void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {
   Radio& r = radios_[radio];
   if (generation != r.timer_generation) return;  // superseded by an earlier wakeup
   r.queued_at = kNoTimer;
-  if (mac_pass_ && radio != 0 && beacon_cursor_[radio - 1] < deferred_end()) {
+  if (mac_pass_ && radio != 0 && loops_[radio - 1].beacon_cursor < deferred_end_) {
     // Set before the beacons the node is owed: their wakeup, if another, is queued now.
     catch_up(radio - 1, now);
     if (ended_ || r.queued_at != kNoTimer) return;
@@ -583,7 +584,7 @@ void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {
     return;
   }
   r.timer_at = kNoTimer;
-  if (mac_pass_) {
+  if (deferred_end_ > 0) {  // catch-ups may have re-armed timers
     if (now == last_fired_at_ && (r.lazy_sequence || last_fired_lazy_)) {
       fail_pass();
       return;
@@ -631,11 +632,13 @@ void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs n
         const auto receiver = static_cast<RadioId>(r);
         if (receiver == sender) continue;
         // Every node takes the beacons it is owed first, whether it receives this frame or not.
-        if (mac_pass_ && receiver != 0) catch_up(receiver - 1, now);
+        if (mac_pass_ && receiver != 0 && loops_[receiver - 1].beacon_cursor < deferred_end_) {
+          catch_up(receiver - 1, now);
+        }
         if (medium_.outcome(id, receiver) == medium::Reception::received) hand_frame(receiver, frame, now);
       }
       if (mac_pass_) {
-        deferred_base_ = deferred_end();
+        deferred_base_ = deferred_end_;
         deferred_.clear();
         deferred_schedules_.clear();
       }
@@ -769,13 +772,7 @@ void Simulation::run_own_grids() {
   }
 }
 
-void Simulation::feed_node(std::size_t k, TimeNs bound, bool including_bound) {
-  if (beacon_cursor_[k] < deferred_end()) catch_up(k, bound);
-  // Samples at time t ≤ bound are those before bound + 1 (times are whole nanoseconds).
-  feed_samples(k, samples_before(loops_[k], including_bound ? bound + 1 : bound), true);
-}
-
-void Simulation::feed_samples(std::size_t k, Step end, bool checked) {
+inline void Simulation::feed_samples(std::size_t k, Step end, bool checked) {
   LoopRuntime& loop = loops_[k];
   const auto radio = static_cast<RadioId>(k + 1);
   // update_.state holds the pass's placeholder (run_mac_pass); the rest is this sample's.
@@ -808,6 +805,12 @@ void Simulation::feed_samples(std::size_t k, Step end, bool checked) {
   }
 }
 
+void Simulation::feed_node(std::size_t k, TimeNs bound, bool including_bound) {
+  if (loops_[k].beacon_cursor < deferred_end_) catch_up(k, bound);
+  // Samples at time t ≤ bound are those before bound + 1 (times are whole nanoseconds).
+  feed_samples(k, samples_before(loops_[k], including_bound ? bound + 1 : bound), true);
+}
+
 void Simulation::fail_pass() {
   delivery_log_->mac_pass_failed = true;
   ended_ = true;
@@ -816,7 +819,9 @@ void Simulation::fail_pass() {
 
 bool Simulation::defer_beacon(TransmissionId id, const Frame& frame, TimeNs now) {
   const auto* beacon = std::get_if<mac::Beacon>(&frame.payload);
-  if (beacon == nullptr) return false;
+  // A schedule with a slot for every loop may name them all: handed to every node, the
+  // beacon costs no more calls than its slots.
+  if (beacon == nullptr || loops_.size() <= beacon->schedule.size()) return false;
   // The promise is the same for every node of the protocol: any one answers it.
   const std::optional<TimeNs> quiet = nodes_[0]->unnamed_quiet_until(now, frame);
   if (!quiet || *quiet <= now) return false;
@@ -832,7 +837,7 @@ bool Simulation::defer_beacon(TransmissionId id, const Frame& frame, TimeNs now)
   named_.erase(std::unique(named_.begin(), named_.end()), named_.end());
   for (const mac::LoopId loop : named_) catch_up(loop - 1, now);
   if (ended_) return true;
-  const std::uint64_t index = deferred_end();
+  const std::uint64_t index = deferred_end_++;
   deferred_.push_back(DeferredBeacon{*air, now, frame.header, beacon->frame_length_slots,
                                      beacon->slot_duration_us, beacon->slot_index,
                                      deferred_schedules_.size(), beacon->schedule.size()});
@@ -840,7 +845,7 @@ bool Simulation::defer_beacon(TransmissionId id, const Frame& frame, TimeNs now)
   deferred_quiet_until_ = *quiet;
   // The named loops in index order, as the event engine hands the frame to all.
   for (const mac::LoopId loop : named_) {
-    beacon_cursor_[loop - 1] = index + 1;
+    loops_[loop - 1].beacon_cursor = index + 1;
     if (medium_.isolated_outcome(*air, loop) == medium::Reception::received) hand_frame(loop, frame, now);
   }
   trim_deferred();
@@ -848,10 +853,10 @@ bool Simulation::defer_beacon(TransmissionId id, const Frame& frame, TimeNs now)
 }
 
 void Simulation::catch_up(std::size_t k, TimeNs now) {
-  const std::uint64_t end = deferred_end();
-  const std::uint64_t first = beacon_cursor_[k];
+  const std::uint64_t end = deferred_end_;
+  const std::uint64_t first = loops_[k].beacon_cursor;
   if (first >= end) return;
-  beacon_cursor_[k] = end;
+  loops_[k].beacon_cursor = end;
   const auto radio = static_cast<RadioId>(k + 1);
   // The last deferred beacon the node received, and how many it received before that one.
   std::uint64_t last = end;
@@ -900,8 +905,8 @@ void Simulation::catch_up(std::size_t k, TimeNs now) {
 
 void Simulation::trim_deferred() {
   if (deferred_.size() < deferred_trim_at_) return;
-  std::uint64_t oldest = deferred_end();
-  for (const std::uint64_t cursor : beacon_cursor_) oldest = std::min(oldest, cursor);
+  std::uint64_t oldest = deferred_end_;
+  for (const LoopRuntime& loop : loops_) oldest = std::min(oldest, loop.beacon_cursor);
   deferred_.erase(deferred_.begin(),
                   deferred_.begin() + static_cast<std::ptrdiff_t>(oldest - deferred_base_));
   deferred_base_ = oldest;

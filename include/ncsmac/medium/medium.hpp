@@ -188,7 +188,8 @@ class Medium {
   // around the gateway uses; one per outcome with a loss probability).
   std::uint64_t cached_link_key(RadioId sender, RadioId receiver);
   // The link-loss rule of outcome(), for a frame that nothing overlapped at `receiver`.
-  Reception link_outcome(const IsolatedFrame& frame, RadioId receiver, const LinkModel& own);
+  [[gnu::always_inline]] Reception link_outcome(const IsolatedFrame& frame, RadioId receiver,
+                                                const LinkModel& own);
   bool gilbert_elliott_bad(std::uint64_t link_index, const GilbertElliott& model, TimeNs time);
 
   static constexpr TimeNs kNever = std::numeric_limits<TimeNs>::min();

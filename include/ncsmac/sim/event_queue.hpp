@@ -44,7 +44,7 @@ static_assert(sizeof(Event) == 32);
 // run touch the heap once.
 class EventQueue {
  public:
-  void push(TimeNs time, EventKind kind, std::uint32_t target, std::uint64_t tag = 0) {
+  [[gnu::always_inline]] void push(TimeNs time, EventKind kind, std::uint32_t target, std::uint64_t tag = 0) {
     const std::uint64_t sequence = next_sequence_++;
     const std::uint32_t node = store(Event{time, sequence, tag, target, kind});
     if (open_tail_ != kNone) {
