@@ -88,6 +88,17 @@ RecordedRun record_ideal_schedule(const SimulationConfig& config, std::uint64_t 
                                   const std::atomic<bool>& stop) {
   const std::string refusal = batched_ideal_refusal(config);
   if (!refusal.empty()) throw std::invalid_argument("record_ideal_schedule: " + refusal);
+  // A MAC pass records the schedule with the machines alone and replays this repetition's
+  // loops; the event engine records it where the pass gives way or the replay refuses (a state
+  // that stops being finite). Aligned phases: every loop samples at one instant.
+  std::vector<ControllerDelivery> deliveries;
+  if (std::optional<RunResult> passed = simulate_mac_pass(config, repetition, stop, deliveries)) {
+    IdealSchedule schedule;
+    schedule.history_steps = replay_history_steps(deliveries, config.loops.size());
+    schedule.deliveries = std::move(deliveries);
+    schedule.recorded = *passed;
+    return RecordedRun{*std::move(passed), std::move(schedule), true};
+  }
   DeliveryLog log;
   RecordedRun run{simulate_events(config, repetition, stop, &log), std::nullopt, false};
   run.one_sampling_instant = log.one_sampling_instant;

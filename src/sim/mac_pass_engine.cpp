@@ -50,6 +50,13 @@ std::string mac_pass_refusal(const SimulationConfig& config) {
 
 std::optional<RunResult> simulate_mac_pass(const SimulationConfig& config, std::uint64_t repetition,
                                            const std::atomic<bool>& stop) {
+  std::vector<ControllerDelivery> deliveries;
+  return simulate_mac_pass(config, repetition, stop, deliveries);
+}
+
+std::optional<RunResult> simulate_mac_pass(const SimulationConfig& config, std::uint64_t repetition,
+                                           const std::atomic<bool>& stop,
+                                           std::vector<ControllerDelivery>& kept) {
   if (!mac_pass_refusal(config).empty()) return std::nullopt;
   DeliveryLog log;
   log.mac_pass = true;
@@ -73,6 +80,7 @@ std::optional<RunResult> simulate_mac_pass(const SimulationConfig& config, std::
   if (!replay_loops(config, repetition, log.deliveries, history, models, log.phases, stop, result)) {
     return std::nullopt;
   }
+  kept = std::move(log.deliveries);
   return result;
 }
 

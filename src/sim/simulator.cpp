@@ -962,6 +962,7 @@ RunResult Simulation::run() {
     ++sampling_groups_.back().end;
   }
   if (mac_pass_) {
+    delivery_log_->one_sampling_instant = sampling_groups_.size() == 1;
     run_mac_pass();
   } else if (loop_sample_periods(config_).empty()) {
     run_rounds();

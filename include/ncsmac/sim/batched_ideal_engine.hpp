@@ -47,9 +47,10 @@ struct IdealSchedule {
   RunResult recorded;
 };
 
-// Runs repetition `repetition` with the event engine, recording its schedule. Returns the run's
-// result and the schedule, or no schedule when the run ended early (a state stopped being
-// finite) or the loops did not sample at one instant. std::invalid_argument when
+// Runs repetition `repetition` through a MAC pass and the replay (sim/mac_pass_engine.hpp), or
+// the event engine where the pass gives way, recording its schedule. Returns the run's result
+// and the schedule, or no schedule when the run ended early (a state stopped being finite) or
+// the loops did not sample at one instant. std::invalid_argument when
 // batched_ideal_refusal(config) is not empty.
 struct RecordedRun {
   RunResult result;

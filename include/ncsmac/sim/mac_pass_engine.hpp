@@ -24,7 +24,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "ncsmac/sim/delivery_log.hpp"
 #include "ncsmac/sim/run_result.hpp"
 #include "ncsmac/sim/simulation_config.hpp"
 
@@ -38,5 +40,10 @@ std::string mac_pass_refusal(const SimulationConfig& config);
 // SimulationStopped as simulate does.
 std::optional<RunResult> simulate_mac_pass(const SimulationConfig& config, std::uint64_t repetition,
                                            const std::atomic<bool>& stop);
+// The same, handing the pass's deliveries in step order to `deliveries` when it returns a result
+// (the batched ideal engine keeps them as its schedule).
+std::optional<RunResult> simulate_mac_pass(const SimulationConfig& config, std::uint64_t repetition,
+                                           const std::atomic<bool>& stop,
+                                           std::vector<ControllerDelivery>& deliveries);
 
 }  // namespace ncsmac::sim
