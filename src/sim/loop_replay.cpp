@@ -23,13 +23,14 @@ struct KernelLoops {
 // Step t of every loop after its draw, ScalarLoopBatch::control's operations in its order (the
 // MSE/nMSE and AoI sums apart: they depend on the deliveries only). Records x[t] and u[t] in
 // the history rows, leaves x[t+1] and x̂[t+1] (the estimate's usual step; a delivery before
-// t + 1 replaces it) in the arrays. The compiler does four loops per instruction in the AVX2
-// clone and two in the default one (SSE2); each lane is the same IEEE operation as the scalar
-// code's, and AVX2 without FMA contracts nothing, so every clone gives the same bits. Plain
-// pointers, not KernelLoops: through a struct's vectors GCC 12 vectorised neither clone.
-// True when some |x[t+1]|² is not at most `limit` (NaN included).
+// t + 1 replaces it) in the arrays. Compiled into two kernels: the compiler does four loops
+// per instruction in the AVX2 one and two in the portable one (SSE2); each lane is the same
+// IEEE operation as the scalar code's, and AVX2 without FMA contracts nothing, so both give
+// the same bits (tests/sim/loop_replay_test.cpp runs both). Plain pointers, not KernelLoops:
+// through a struct's vectors GCC 12 vectorised neither. True when some |x[t+1]|² is not at
+// most `limit` (NaN included).
 template <bool kInWindow>
-[[gnu::target_clones("avx2", "default")]] bool advance_loops(
+[[gnu::always_inline]] inline bool advance_loops(
     std::size_t n, const double* __restrict draws, double* __restrict xs,
     double* __restrict estimates, double* __restrict error_sums, double* __restrict lqg_sums,
     const double* __restrict a, const double* __restrict b, const double* __restrict f,
@@ -55,17 +56,40 @@ template <bool kInWindow>
   return large;
 }
 
-// Step t of every loop: the normal draws first (each loop from its own stream, four streams
-// per instruction where the CPU has AVX2: NoiseStreamBatch), then advance_loops.
+// One step's arrays and bound for advance_loops, unpacked into its restrict parameters inside
+// each kernel.
+struct StepArrays {
+  std::size_t n;
+  const double* draws;
+  double *xs, *estimates, *error_sums, *lqg_sums;
+  const double *a, *b, *f, *minus_l, *q, *r;
+  double *state_row, *input_row;
+  double limit;
+};
+
 template <bool kInWindow>
-bool step_loops(KernelLoops& loops, NoiseStreamBatch& noise, double* states, double* inputs,
-                double limit) {
+[[gnu::always_inline]] inline bool advance_step(const StepArrays& s) {
+  return advance_loops<kInWindow>(s.n, s.draws, s.xs, s.estimates, s.error_sums, s.lqg_sums, s.a,
+                                  s.b, s.f, s.minus_l, s.q, s.r, s.state_row, s.input_row, s.limit);
+}
+
+template <bool kInWindow>
+[[gnu::target("avx2")]] bool advance_step_avx2(const StepArrays& s) {
+  return advance_step<kInWindow>(s);
+}
+
+template <bool kInWindow>
+bool advance_step_portable(const StepArrays& s) {
+  return advance_step<kInWindow>(s);
+}
+
+// Step t of every loop: the normal draws first (each loop from its own stream, four streams
+// per instruction where the CPU has AVX2: NoiseStreamBatch), then advance_loops. `arrays`
+// points into `loops` (its rows are the step's).
+template <bool kInWindow>
+bool step_loops(KernelLoops& loops, NoiseStreamBatch& noise, bool avx2, const StepArrays& arrays) {
   noise.normals(loops.draws.data());
-  return advance_loops<kInWindow>(loops.x.size(), loops.draws.data(), loops.x.data(),
-                                  loops.estimate.data(), loops.error_sum.data(),
-                                  loops.lqg_sum.data(), loops.a.data(), loops.b.data(),
-                                  loops.f.data(), loops.minus_l.data(), loops.q.data(),
-                                  loops.r.data(), states, inputs, limit);
+  return avx2 ? advance_step_avx2<kInWindow>(arrays) : advance_step_portable<kInWindow>(arrays);
 }
 
 // The AoI-driven sums of LoopMetrics::record, each in step order per loop as there.
@@ -88,10 +112,13 @@ Step replay_history_steps(std::span<const ControllerDelivery> deliveries, std::s
 bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
                   std::span<const ControllerDelivery> deliveries, Step history_steps,
                   std::span<const ErrorModel* const> error_models, std::span<const TimeNs> phases,
-                  const std::atomic<bool>& stop, RunResult& result) {
+                  const std::atomic<bool>& stop, RunResult& result, ReplayKernel kernel) {
   const std::size_t n = config.loops.size();
   KernelLoops loops;
-  NoiseStreamBatch noise;  // the plant-noise streams, loop k's at k
+  // The plant-noise streams, loop k's at k.
+  NoiseStreamBatch noise(kernel == ReplayKernel::best ? NoiseStreamBatch::Path::best
+                                                      : NoiseStreamBatch::Path::scalar);
+  const bool avx2 = kernel == ReplayKernel::best && __builtin_cpu_supports("avx2");
   for (std::size_t i = 0; i < n; ++i) {
     const LoopSetup& setup = config.loops[i];
     const LtiSystem& system = setup.system;
@@ -124,6 +151,10 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
   std::vector<double> states(depth * lanes), inputs(depth * lanes);
   std::vector<Step> freshest(n, 0);  // ν of the update each controller holds (x[0] known)
   const double limit = std::min(config.divergence_threshold, std::numeric_limits<double>::max());
+  StepArrays arrays{loops.x.size(), loops.draws.data(), loops.x.data(), loops.estimate.data(),
+                    loops.error_sum.data(), loops.lqg_sum.data(), loops.a.data(), loops.b.data(),
+                    loops.f.data(), loops.minus_l.data(), loops.q.data(), loops.r.data(),
+                    nullptr, nullptr, limit};
 
   result.diverged = false;
   result.divergence.clear();
@@ -160,8 +191,10 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
       }
     }
     const std::size_t row = (static_cast<std::size_t>(t) & (depth - 1)) * lanes;
-    const bool large = in_window ? step_loops<true>(loops, noise, &states[row], &inputs[row], limit)
-                          : step_loops<false>(loops, noise, &states[row], &inputs[row], limit);
+    arrays.state_row = &states[row];
+    arrays.input_row = &inputs[row];
+    const bool large = in_window ? step_loops<true>(loops, noise, avx2, arrays)
+                                 : step_loops<false>(loops, noise, avx2, arrays);
     if (!large) [[likely]] continue;
     // As the event engine's divergence check: of this step's large states the first sampled
     // (the smallest phase, then the lowest index; a phase is below T_s, so every state of an

@@ -71,23 +71,59 @@ TEST(LoopReplay, EqualsScalarLoopBatchWithTheSameDeliveries) {
       batch.control(k);
     }
   }
-  RunResult result;
-  result.loops.resize(3);
-  ASSERT_TRUE(replay_loops(config, kRepetition, deliveries, replay_history_steps(deliveries, 3),
-                           model_pointers, {}, kNeverStop, result));
-  EXPECT_EQ(result.steps_simulated, config.step_count);
-  EXPECT_FALSE(result.diverged);
-  for (std::size_t k = 0; k < 3; ++k) {
-    SCOPED_TRACE("loop " + std::to_string(k + 1));
-    const KpiMeans want = batch.metrics(k).means();
-    const LoopResult& got = result.loops[k];
-    EXPECT_EQ(bits(got.mean_aoi), bits(want.mean_aoi));
-    EXPECT_EQ(bits(got.mean_mse), bits(want.mean_mse));
-    EXPECT_EQ(bits(got.mean_nmse), bits(want.mean_nmse));
-    EXPECT_EQ(bits(got.mean_estimation_error_sq), bits(want.mean_estimation_error_sq));
-    EXPECT_EQ(bits(got.mean_lqg_cost), bits(want.mean_lqg_cost));
-    EXPECT_EQ(got.max_aoi, want.max_aoi);
+  // The AVX2 kernel where the CPU has it, and the portable one, which every CPU runs.
+  for (const ReplayKernel kernel : {ReplayKernel::best, ReplayKernel::portable}) {
+    SCOPED_TRACE(kernel == ReplayKernel::best ? "best kernel" : "portable kernel");
+    RunResult result;
+    result.loops.resize(3);
+    ASSERT_TRUE(replay_loops(config, kRepetition, deliveries, replay_history_steps(deliveries, 3),
+                             model_pointers, {}, kNeverStop, result, kernel));
+    EXPECT_EQ(result.steps_simulated, config.step_count);
+    EXPECT_FALSE(result.diverged);
+    for (std::size_t k = 0; k < 3; ++k) {
+      SCOPED_TRACE("loop " + std::to_string(k + 1));
+      const KpiMeans want = batch.metrics(k).means();
+      const LoopResult& got = result.loops[k];
+      EXPECT_EQ(bits(got.mean_aoi), bits(want.mean_aoi));
+      EXPECT_EQ(bits(got.mean_mse), bits(want.mean_mse));
+      EXPECT_EQ(bits(got.mean_nmse), bits(want.mean_nmse));
+      EXPECT_EQ(bits(got.mean_estimation_error_sq), bits(want.mean_estimation_error_sq));
+      EXPECT_EQ(bits(got.mean_lqg_cost), bits(want.mean_lqg_cost));
+      EXPECT_EQ(got.max_aoi, want.max_aoi);
+    }
   }
+}
+
+// 37 loops of every class (lanes padded), a delivery per loop every few steps: the portable
+// kernel gives the best one's bits in every field, the first divergence included.
+TEST(LoopReplay, ThePortableKernelGivesTheBestKernelsBits) {
+  SimulationConfig config = make_config(37, spec_of("round_robin"), "lab");
+  config.seed = 5;
+  config.step_count = 600;
+  config.window = EvaluationWindow{60, 539};
+  config.divergence_threshold = 50.0;  // some states pass it: the flag and message compared too
+  std::vector<ControllerDelivery> deliveries;
+  for (Step t = 1; t < config.step_count; ++t) {
+    for (std::uint32_t k = 0; k < 37; ++k) {
+      if ((t + k) % 7 == 0) deliveries.push_back({t, k, t - 1 - (t + k) % 3});
+    }
+  }
+  std::vector<std::shared_ptr<const ErrorModel>> models;
+  std::vector<const ErrorModel*> model_pointers;
+  for (const LoopSetup& setup : config.loops) {
+    models.push_back(std::make_shared<const ErrorModel>(setup.system.A(), setup.system.sigma(),
+                                                        setup.design.control_cost_weight));
+    model_pointers.push_back(models.back().get());
+  }
+  RunResult best, portable;
+  for (RunResult* result : {&best, &portable}) {
+    result->loops.resize(37);
+    ASSERT_TRUE(replay_loops(config, 1, deliveries, replay_history_steps(deliveries, 37),
+                             model_pointers, {}, kNeverStop, *result,
+                             result == &best ? ReplayKernel::best : ReplayKernel::portable));
+  }
+  EXPECT_TRUE(best.diverged) << "no state passes the threshold: the flag is not compared";
+  testing::expect_identical(portable, best);
 }
 
 // The first divergence is the first sampled: of the first step past the threshold, the loop

@@ -36,9 +36,13 @@ Step replay_history_steps(std::span<const ControllerDelivery> deliveries, std::s
 // threshold (loops sample at phases[k] + t·T_s; `phases` empty: all at t·T_s); steps_simulated.
 // False when a state stops being finite: the event engine ends such a run early, so it has to
 // run it. Throws SimulationStopped when `stop` is raised (read once per step).
+// `kernel`: the best code the CPU has (AVX2 where it has it), or the portable one (scalar noise
+// draws, SSE2 arithmetic), which gives the same bits (for tests on a CPU with AVX2).
+enum class ReplayKernel { best, portable };
 bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
                   std::span<const ControllerDelivery> deliveries, Step history_steps,
                   std::span<const ErrorModel* const> error_models, std::span<const TimeNs> phases,
-                  const std::atomic<bool>& stop, RunResult& result);
+                  const std::atomic<bool>& stop, RunResult& result,
+                  ReplayKernel kernel = ReplayKernel::best);
 
 }  // namespace ncsmac::sim
