@@ -35,17 +35,11 @@ RandomStream::RandomStream(std::uint64_t seed, StreamPurpose purpose, std::uint6
                            std::uint64_t repetition)
     : engine_(make_engine(seed, purpose, index, repetition)) {}
 
-std::uint64_t RandomStream::below(std::uint64_t n) {
-  // Lemire, "Fast random integer generation in an interval", ACM TOMACS 2019.
-  using u128 = pcg_extras::pcg128_t;
-  u128 product = u128(engine_()) * n;
-  auto low = static_cast<std::uint64_t>(product);
-  if (low < n) {
-    const std::uint64_t threshold = (0 - n) % n;
-    while (low < threshold) {
-      product = u128(engine_()) * n;
-      low = static_cast<std::uint64_t>(product);
-    }
+std::uint64_t RandomStream::below_after(std::uint64_t n, pcg_extras::pcg128_t product) {
+  // Rejected while the low word is below 2^64 mod n (the first was below n, so maybe).
+  const std::uint64_t threshold = (0 - n) % n;
+  while (static_cast<std::uint64_t>(product) < threshold) {
+    product = pcg_extras::pcg128_t(engine_()) * n;
   }
   return static_cast<std::uint64_t>(product >> 64);
 }

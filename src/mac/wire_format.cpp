@@ -290,6 +290,10 @@ std::vector<std::uint8_t> encode(const Frame& frame) {
 
 std::size_t encoded_size(const Frame& frame) {
   require_valid(frame);
+  return encoded_size_unchecked(frame);
+}
+
+std::size_t encoded_size_unchecked(const Frame& frame) {
   return frame_overhead_bytes + payload_size(frame.payload);
 }
 

@@ -353,7 +353,8 @@ DurationNs Simulation::airtime_of(const Frame& frame) const {
   const bool is_data = std::holds_alternative<mac::Data>(frame.payload);
   if (is_data && config_.data_airtime) return *config_.data_airtime;
   if (!is_data && config_.control_airtime) return *config_.control_airtime;
-  return medium_.airtime(mac::encoded_size(frame));
+  // The MACs' frames are not checked against the wire format here: nothing is encoded.
+  return medium_.airtime(mac::encoded_size_unchecked(frame));
 }
 
 void Simulation::arm_timer(RadioId radio, TimeNs at) {

@@ -257,6 +257,32 @@ TEST(RandomStream, BelowHugeRangeHasNoModuloOrMultiplyBias) {
   EXPECT_NEAR(low, kN / 3.0, 5.0 * std::sqrt(kN * (1.0 / 3.0) * (2.0 / 3.0)));
 }
 
+// below(n) is Lemire's method on the stream's own 64-bit outputs, draw for draw: the high word
+// of x·n, with x drawn again while the low word is below 2^64 mod n. Recomputed here from a
+// copy's bits() with the 128-bit product; n = 3·2^62 rejects a quarter of the draws (low word
+// below 2^62), n = 1000 almost none, so both the first draw and the rejection path are compared.
+TEST(RandomStream, BelowIsLemiresMethodOnTheStreamsBits) {
+  __extension__ using u128 = unsigned __int128;
+  for (const std::uint64_t n : {1000ULL, 3ULL << 62, ~0ULL}) {
+    RandomStream stream(kSeed, StreamPurpose::test, 9);
+    RandomStream reference = stream;
+    const std::uint64_t threshold = (0 - n) % n;
+    int rejected = 0;
+    for (int i = 0; i < 4000; ++i) {
+      u128 product = u128(reference.bits()) * n;
+      while (static_cast<std::uint64_t>(product) < threshold) {
+        ++rejected;
+        product = u128(reference.bits()) * n;
+      }
+      ASSERT_EQ(stream.below(n), static_cast<std::uint64_t>(product >> 64)) << n << " draw " << i;
+    }
+    ASSERT_EQ(stream.bits(), reference.bits()) << n;  // as many outputs taken
+    if (n == (3ULL << 62)) {
+      EXPECT_GT(rejected, 800);  // 1000 expected
+    }
+  }
+}
+
 TEST(RandomStream, NormalMoments) {
   constexpr int kN = 200000;
   RandomStream stream(kSeed, StreamPurpose::test, 8);

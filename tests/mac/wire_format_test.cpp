@@ -264,6 +264,7 @@ TEST_P(WireFormatRoundTrip, DecodesToTheSameFrameBitForBit) {
 TEST_P(WireFormatRoundTrip, EncodedSizeIsTheSizeOfTheEncoding) {
   const Frame& frame = GetParam().frame;
   EXPECT_EQ(encoded_size(frame), encode(frame).size());
+  EXPECT_EQ(encoded_size_unchecked(frame), encode(frame).size());
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryKind, WireFormatRoundTrip,
@@ -487,6 +488,19 @@ TEST(WireFormatEncode, RefusesFramesOutsideTheLimits) {
   const Frame huge_schedule{{1, 0, broadcast_address}, Beacon{20, 10'000, 0, Schedule(1024, 1)}};
   EXPECT_THROW(encode(huge_schedule), std::invalid_argument);
   EXPECT_THROW(encoded_size(huge_schedule), std::invalid_argument);
+}
+
+// Without the checks a refused frame gets the size its fields would take: 12 bytes of header
+// and CRC around the payload's fixed part and entries.
+TEST(WireFormatEncode, UncheckedSizeCountsTheFieldsOfARefusedFrame) {
+  EXPECT_EQ(encoded_size_unchecked(Frame{{1, 1, 0}, Data{1, 0, 0, {}}}), 12U + 15U);
+  EXPECT_EQ(encoded_size_unchecked(Frame{{1, 1, 0}, Data{100'000, 0, 0, {1.0, 2.0}}}),
+            12U + 15U + 16U);
+  EXPECT_EQ(encoded_size_unchecked(Frame{{0, 0, 100'000}, Poll{100'000}}), 12U + 2U);
+  EXPECT_EQ(encoded_size_unchecked(Frame{{0, 0, 100'000}, Ack{100'000, 0, 0}}), 12U + 14U);
+  EXPECT_EQ(encoded_size_unchecked(
+                Frame{{1, 0, broadcast_address}, Beacon{20, 10'000, 0, Schedule(1024, 1)}}),
+            12U + 16U + 2U * 1024U);
 }
 
 // In memory loop ids and addresses are 32 bits (the simulator's 10^5 loops); on the air 16.

@@ -50,8 +50,16 @@ class RandomStream {
     return failures;
   }
 
-  // Uniform integer in [0, n) for n ≥ 1, without modulo bias (Lemire's method).
-  std::uint64_t below(std::uint64_t n);
+  // Uniform integer in [0, n) for n ≥ 1, without modulo bias (Lemire, "Fast random integer
+  // generation in an interval", ACM TOMACS 2019): the high word of draw · n, unless the low
+  // word falls below 2^64 mod n, where the draw is rejected and another taken (inline: the
+  // simulator draws a processing jitter per transmission; the rejection is out of line).
+  std::uint64_t below(std::uint64_t n) {
+    const pcg_extras::pcg128_t product = pcg_extras::pcg128_t(engine_()) * n;
+    const auto low = static_cast<std::uint64_t>(product);
+    if (low < n) [[unlikely]] return below_after(n, product);
+    return static_cast<std::uint64_t>(product >> 64);
+  }
 
   // Standard normal N(0, 1): boost::random::normal_distribution<double>(0, 1) on the engine
   // (Boost's normal_distribution is stateless, so the stream's whole state is the engine's and
@@ -60,6 +68,9 @@ class RandomStream {
   double normal() { return boost::random::normal_distribution<double>(0.0, 1.0)(engine_); }
 
  private:
+  // below() from its first product on, when that product's low word is below n.
+  std::uint64_t below_after(std::uint64_t n, pcg_extras::pcg128_t product);
+
   pcg64 engine_;
 };
 

@@ -44,6 +44,11 @@ std::vector<std::uint8_t> encode(const Frame& frame);
 // encode().
 std::size_t encoded_size(const Frame& frame);
 
+// The same size without the checks: encoded_size(frame) for a frame that encode() accepts, and
+// the size its fields would take for one it refuses. For the simulator, which never encodes a
+// frame and needs only its airtime (its networks may also exceed the wire's 16-bit loop ids).
+std::size_t encoded_size_unchecked(const Frame& frame);
+
 // The frame in `bytes`, which must be exactly one encoded frame, or the first reason it is
 // not (see DecodeErrorCode). Never throws (std::bad_alloc ends the program), never reads
 // outside `bytes`; fuzzed by fuzz/decode_fuzzer.cpp.
