@@ -1,6 +1,9 @@
 #include "ncsmac/mac/polling_gateway.hpp"
 
+#include <immintrin.h>
+
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <span>
@@ -47,7 +50,6 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
   if (config_.policy->needs_error_models()) {
     check_error_models(error_models_, loop_count, ranking_, "PollingGateway");
   }
-  static_assert(sizeof(LoopRank) == 56);
   timed_out_.assign(loop_count_, 0);
   if (!config_.policy->reads_views()) {
     for (std::size_t i = 1; i <= loop_count_; ++i) {
@@ -55,7 +57,19 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
     }
   }
   if (!ranking_) return;  // select_next asks the policy: no cached scores
-  ranks_.assign(loop_count_, LoopRank{});
+  // Padded to a multiple of 4: the padding never ticks (its age_until is the end of time) or
+  // goes stale, and its log r of −infinity makes its score −infinity or NaN.
+  const std::size_t padded = (loop_count_ + 3) / 4 * 4;
+  constexpr TimeNs never = std::numeric_limits<TimeNs>::max();
+  ranks_.age_until.assign(padded, never);
+  ranks_.reliability_until.assign(padded, never);
+  ranks_.age.assign(padded, 1);
+  ranks_.period.assign(padded, 1);
+  ranks_.log_f_base.assign(padded, 0);
+  ranks_.log_f.assign(padded, 0.0);
+  ranks_.log_r.assign(padded, -std::numeric_limits<double>::infinity());
+  ranks_.window_data.assign(padded, 0);
+  ranks_.window_polls.assign(padded, 0);
   log_f_table_.assign(loop_count_, 0);
   if (ranking_->metric == RankingMetric::age) {
     log_f_models_.push_back(nullptr);
@@ -68,15 +82,14 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
     }
   }
   for (std::size_t i = 0; i < loop_count_; ++i) {
-    LoopRank& rank = ranks_[i];
-    rank.period = ages_.sample_period(static_cast<LoopId>(i + 1));
+    ranks_.period[i] = ages_.sample_period(static_cast<LoopId>(i + 1));
     // Before any update t_i = 0: Δ̃ = 1 until T_i.
-    rank.age_until = rank.period;
-    rank.log_f = log_f(rank, i);
-    if (!ranking_->channel_aware) {
-      rank.reliability_until = std::numeric_limits<TimeNs>::max();
-    }
+    ranks_.age_until[i] = ranks_.period[i];
+    ranks_.log_f[i] = log_f(i);
+    ranks_.log_r[i] = 0.0;
+    if (ranking_->channel_aware) ranks_.reliability_until[i] = stale;
   }
+  avx2_ = config_.avx2_scan && __builtin_cpu_supports("avx2");
   if (loop_count_ >= grouped_min_loops)
     index_ = std::make_unique<GroupedRankingIndex>(*ranking_, ages_, error_models_);
 }
@@ -99,7 +112,7 @@ double PollingGateway::log_f_slow(std::size_t index) {
     }
     return std::isnan(value) ? -std::numeric_limits<double>::infinity() : value;
   };
-  const Step age = ranks_[index].age;
+  const Step age = ranks_.age[index];
   const auto needed = static_cast<std::size_t>(age) + 1;
   const std::size_t tables = log_f_models_.size();
   const std::size_t limit =
@@ -116,8 +129,10 @@ double PollingGateway::log_f_slow(std::size_t index) {
   }
   log_f_ = std::move(grown);
   log_f_entries_ = entries;
-  for (std::size_t i = 0; i < loop_count_; ++i) ranks_[i].log_f_base = log_f_table_[i] * entries;
-  return log_f_[ranks_[index].log_f_base + static_cast<std::size_t>(age)];
+  for (std::size_t i = 0; i < loop_count_; ++i) {
+    ranks_.log_f_base[i] = static_cast<std::int64_t>(log_f_table_[i] * entries);
+  }
+  return log_f_[static_cast<std::size_t>(ranks_.log_f_base[index]) + static_cast<std::size_t>(age)];
 }
 
 double PollingGateway::log_reliability_slow(std::size_t data, std::size_t polls) {
@@ -143,13 +158,41 @@ double PollingGateway::log_reliability_slow(std::size_t data, std::size_t polls)
   return value;
 }
 
-inline void PollingGateway::refresh_reliability(LoopRank& rank, LoopId loop, TimeNs now) {
-  const ChannelReliability::Window window = reliability_.window(loop, now);
-  rank.log_r = log_reliability(window.counts.data, window.counts.polls);
-  rank.reliability_until = window.next_expiry;
+void PollingGateway::refresh_reliability(std::size_t index, TimeNs now) {
+  const ChannelReliability::Window window = reliability_.window(static_cast<LoopId>(index + 1), now);
+  ranks_.window_data[index] = window.counts.data;
+  ranks_.window_polls[index] = window.counts.polls;
+  ranks_.log_r[index] = log_reliability(window.counts.data, window.counts.polls);
+  ranks_.reliability_until[index] = window.next_expiry;
 }
 
-template <bool channel_aware>
+inline void PollingGateway::update_rank(std::size_t index, TimeNs now) {
+  const DurationNs period = ranks_.period[index];
+  Step& age = ranks_.age[index];
+  TimeNs& age_until = ranks_.age_until[index];
+  // Δ̃ ticks T_i after t_i + age · T_i (GatewayAgeTracker::estimated_age).
+  const TimeNs overdue = now - age_until;
+  if (overdue >= period) [[unlikely]] {
+    // Two ticks or more since the last poll: estimated_age's division; now > t_i.
+    const TimeNs arrival = age_until - age * period;  // t_i
+    age = 1 + (now - arrival) / period;
+    age_until = arrival + age * period;
+    ranks_.log_f[index] = log_f(index);
+  } else {
+    // 0 or 1, as arithmetic (as a bool the compiler branches on it again).
+    const Step ticks = static_cast<Step>(static_cast<std::uint64_t>(~overdue) >> 63);
+    age += ticks;
+    age_until += period & -ticks;
+    const auto table_age = static_cast<std::size_t>(age);
+    if (table_age < log_f_entries_) {
+      ranks_.log_f[index] = log_f_[static_cast<std::size_t>(ranks_.log_f_base[index]) + table_age];
+    } else if (ticks != 0) {
+      ranks_.log_f[index] = log_f_slow(index);
+    }
+  }
+  if (now >= ranks_.reliability_until[index]) refresh_reliability(index, now);
+}
+
 LoopId PollingGateway::select_cached(TimeNs now) {
   // The first loop of largest score: a later loop must score strictly more, and one at
   // −infinity never replaces loop 1, as in select(). About half the loops tick between two
@@ -158,42 +201,100 @@ LoopId PollingGateway::select_cached(TimeNs now) {
   std::size_t best = 0;
   double best_score = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < loop_count_; ++i) {
-    LoopRank& rank = ranks_[i];
-    const DurationNs period = rank.period;
-    // Δ̃ ticks T_i after t_i + age · T_i (GatewayAgeTracker::estimated_age).
-    const TimeNs overdue = now - rank.age_until;
-    if (overdue >= period) [[unlikely]] {
-      // Two ticks or more since the last poll: estimated_age's division; now > t_i.
-      const TimeNs arrival = rank.age_until - rank.age * period;  // t_i
-      rank.age = 1 + (now - arrival) / period;
-      rank.age_until = arrival + rank.age * period;
-      rank.log_f = log_f(rank, i);
-    } else {
-      // 0 or 1, as arithmetic (as a bool the compiler branches on it again).
-      const Step ticks = static_cast<Step>(static_cast<std::uint64_t>(~overdue) >> 63);
-      rank.age += ticks;
-      rank.age_until += period & -ticks;
-      const auto age = static_cast<std::size_t>(rank.age);
-      if (age < log_f_entries_) {
-        rank.log_f = log_f_[rank.log_f_base + age];
-      } else if (ticks != 0) {
-        rank.log_f = log_f_slow(i);
-      }
-    }
-    double score = rank.log_f;  // eq. mef
-    if constexpr (channel_aware) {
-      if (now >= rank.reliability_until) {
-        refresh_reliability(rank, static_cast<LoopId>(i + 1), now);
-      }
-      // RankingPolicy::log_score: eq. polmef / eq. wifresh as log r + log f(Δ̃); never NaN
-      // (log_f_slow).
-      score = rank.log_r + rank.log_f;
-    }
+    update_rank(i, now);
+    // RankingPolicy::log_score: eq. polmef / eq. wifresh as log r + log f(Δ̃), eq. mef as
+    // 0 + log f; never NaN (log_f_slow).
+    const double score = ranks_.log_r[i] + ranks_.log_f[i];
     const bool better = score > best_score;
     best = better ? i : best;
     best_score = better ? score : best_score;
   }
   return static_cast<LoopId>(best + 1);
+}
+
+// select_cached four loops at a time: each lane does update_rank's common path (at most one
+// tick, its log f from the table), and a loop off that path (two ticks or more, a tick past
+// the table, a stale log r) is left as it was by the lanes, except its tick, and finished by
+// update_rank. Each lane keeps the first largest score of its loops (i ≡ lane mod 4) and their
+// lowest index among equal scores; the four then give select_cached's choice.
+[[gnu::target("avx2")]] LoopId PollingGateway::select_cached_avx2(TimeNs now) {
+  const __m256i now4 = _mm256_set1_epi64x(now);
+  const __m256i zero = _mm256_setzero_si256();
+  __m256i entries = _mm256_set1_epi64x(static_cast<std::int64_t>(log_f_entries_));
+  const double* table = log_f_.data();
+  __m256d best_score = _mm256_set1_pd(-std::numeric_limits<double>::infinity());
+  __m256i best = zero;
+  __m256i index = _mm256_setr_epi64x(0, 1, 2, 3);
+  const __m256i four = _mm256_set1_epi64x(4);
+  // The arrays' addresses in locals: a store through __m256i* may alias anything, the
+  // vectors' own pointers included, which the loop would then load again after every store.
+  const auto words = [](auto& v) { return reinterpret_cast<__m256i*>(v.data()); };
+  __m256i* const periods = words(ranks_.period);
+  __m256i* const ages_until = words(ranks_.age_until);
+  __m256i* const ages = words(ranks_.age);
+  __m256i* const bases = words(ranks_.log_f_base);
+  __m256i* const reliable_until = words(ranks_.reliability_until);
+  double* const log_fs = ranks_.log_f.data();
+  const double* const log_rs = ranks_.log_r.data();
+  const std::size_t blocks = ranks_.age.size() / 4;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t i = 4 * b;
+    const __m256i period = _mm256_loadu_si256(periods + b);
+    __m256i age_until = _mm256_loadu_si256(ages_until + b);
+    __m256i age = _mm256_loadu_si256(ages + b);
+    const __m256i overdue = _mm256_sub_epi64(now4, age_until);
+    const __m256i at_most_one = _mm256_cmpgt_epi64(period, overdue);  // overdue < T_i
+    const __m256i ticks = _mm256_andnot_si256(_mm256_cmpgt_epi64(zero, overdue), at_most_one);
+    age = _mm256_sub_epi64(age, ticks);  // a tick is −1 in a mask
+    age_until = _mm256_add_epi64(age_until, _mm256_and_si256(period, ticks));
+    _mm256_storeu_si256(ages + b, age);
+    _mm256_storeu_si256(ages_until + b, age_until);
+    const __m256i in_table = _mm256_cmpgt_epi64(entries, age);
+    const __m256i looked_up = _mm256_and_si256(in_table, at_most_one);
+    const __m256i slot = _mm256_add_epi64(_mm256_loadu_si256(bases + b), age);
+    const __m256d log_f = _mm256_mask_i64gather_pd(_mm256_loadu_pd(log_fs + i), table, slot,
+                                                   _mm256_castsi256_pd(looked_up), 8);
+    _mm256_storeu_pd(log_fs + i, log_f);
+    const __m256i fresh = _mm256_cmpgt_epi64(_mm256_loadu_si256(reliable_until + b), now4);
+    // Off the common path: more than one tick, log r stale, or a tick past the table (whose
+    // log f update_rank would not take: it sees the tick done).
+    const __m256i past_table = _mm256_andnot_si256(in_table, ticks);
+    const __m256i off_path = _mm256_or_si256(
+        _mm256_andnot_si256(_mm256_and_si256(at_most_one, fresh), _mm256_set1_epi64x(-1)),
+        past_table);
+    auto lanes = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(off_path)));
+    if (lanes != 0) [[unlikely]] {
+      const auto past = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(past_table)));
+      const auto one = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(at_most_one)));
+      for (; lanes != 0; lanes &= lanes - 1) {
+        const auto lane = static_cast<unsigned>(std::countr_zero(lanes));
+        const std::size_t loop = i + lane;
+        if (((one >> lane) & 1U) == 0) {
+          update_rank(loop, now);  // untouched by the lanes
+          continue;
+        }
+        if ((past >> lane) & 1U) ranks_.log_f[loop] = log_f_slow(loop);
+        if (now >= ranks_.reliability_until[loop]) refresh_reliability(loop, now);
+      }
+      table = log_f_.data();  // log_f_slow may have grown the tables
+      entries = _mm256_set1_epi64x(static_cast<std::int64_t>(log_f_entries_));
+    }
+    const __m256d score = _mm256_add_pd(_mm256_loadu_pd(log_rs + i), _mm256_loadu_pd(log_fs + i));
+    const __m256d better = _mm256_cmp_pd(score, best_score, _CMP_GT_OQ);
+    best_score = _mm256_blendv_pd(best_score, score, better);
+    best = _mm256_castpd_si256(
+        _mm256_blendv_pd(_mm256_castsi256_pd(best), _mm256_castsi256_pd(index), better));
+    index = _mm256_add_epi64(index, four);
+  }
+  alignas(32) double scores[4];
+  alignas(32) std::int64_t loops[4];
+  _mm256_store_pd(scores, best_score);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(loops), best);
+  std::size_t lane = 0;
+  for (std::size_t l = 1; l < 4; ++l) {
+    if (scores[l] > scores[lane] || (scores[l] == scores[lane] && loops[l] < loops[lane])) lane = l;
+  }
+  return static_cast<LoopId>(loops[lane] + 1);
 }
 
 LoopId PollingGateway::select_next(TimeNs now) {
@@ -214,7 +315,7 @@ LoopId PollingGateway::select_next(TimeNs now) {
       }
     }
   }
-  return ranking_->channel_aware ? select_cached<true>(now) : select_cached<false>(now);
+  return avx2_ ? select_cached_avx2(now) : select_cached(now);
 }
 
 void PollingGateway::poll_next(TimeNs now, MacActions& out) {
@@ -222,7 +323,7 @@ void PollingGateway::poll_next(TimeNs now, MacActions& out) {
   polled_loop_ = loop;
   poll_time_ = now;
   reliability_.on_poll_sent(now, loop);
-  reliability_changed(loop);  // TX^P + 1
+  reliability_changed(loop, now, true);  // TX^P + 1
   out.transmit.emplace_back(MacHeader{next_sequence_++, gateway_address, node_address(loop)},
                             Poll{loop});
   ++stats_.polls_sent;
@@ -253,10 +354,10 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
   if (ages_.on_data(now, loop, data->generation_step) && ranking_) {
     // A fresher update: t_i = now, Δ̃ = 1 until now + T_i (an older or repeated one changes
     // nothing).
-    LoopRank& rank = ranks_[loop - 1U];
-    rank.age = 1;
-    rank.age_until = now + rank.period;
-    rank.log_f = log_f(rank, loop - 1U);
+    const std::size_t index = loop - 1U;
+    ranks_.age[index] = 1;
+    ranks_.age_until[index] = now + ranks_.period[index];
+    ranks_.log_f[index] = log_f(index);
     if (index_) index_->set_arrival(loop, now);
   }
   if (!ranking_) config_.policy->on_update_delivered(now, loop);
@@ -271,7 +372,7 @@ void PollingGateway::handle_frame(TimeNs now, const Frame& frame, MacActions& ou
   stats_.poll_round_trip_total_ns += round_trip;
   stats_.poll_round_trip_max_ns = std::max(stats_.poll_round_trip_max_ns, round_trip);
   reliability_.on_data_received(now, loop);
-  reliability_changed(loop);  // RX^D + 1
+  reliability_changed(loop, now, false);  // RX^D + 1
   if (!ranking_) config_.policy->on_poll_answered(now, loop);
   poll_next(now, out);
 }

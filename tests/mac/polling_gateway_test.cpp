@@ -358,7 +358,7 @@ TEST(PollingGateway, AnUnansweringLoopCostsATimeoutPerPoll) {
 // −infinity whatever its age) and one is 2×2; data comes from polled and unpolled loops, as
 // repeats, older updates and late answers, polls time out, and windows and periods are short
 // enough that Δ̃ ticks and events leave the window between polls, also exactly at a poll.
-// With 9 loops the gateway scans; with 160 it asks its GroupedRankingIndex.
+// With 1, 6 or 9 loops the gateway scans; with 160 it asks its GroupedRankingIndex.
 TEST(PollingGateway, EveryPollGoesToTheReferenceArgmax) {
   const ErrorModel easy = scalar_model(1.0);
   const ErrorModel hard = scalar_model(1.2);
@@ -368,7 +368,16 @@ TEST(PollingGateway, EveryPollGoesToTheReferenceArgmax) {
   a2 << 1.1, 0.2, 0.0, 0.9;
   const ErrorModel planar(a2, Matrix::Identity(2, 2));
   const std::vector<const ErrorModel*> kinds = {&easy, &hard, &stable, &noiseless, &planar};
-  for (const std::size_t loops : {std::size_t{9}, std::size_t{160}}) {
+  // Both scans; 1, 6 and 9 loops pad the AVX2 scan's last four lanes with 3, 2 and 3.
+  struct Case {
+    bool avx2;
+    std::size_t loops;
+  };
+  std::vector<Case> cases;
+  for (const bool avx2 : {true, false}) {
+    for (const std::size_t loops : {1, 6, 9, 160}) cases.push_back({avx2, loops});
+  }
+  for (const auto [avx2, loops] : cases) {
     std::vector<const ErrorModel*> models;
     for (std::size_t i = 0; i < loops; ++i) models.push_back(kinds[i % kinds.size()]);
 
@@ -390,9 +399,12 @@ TEST(PollingGateway, EveryPollGoesToTheReferenceArgmax) {
       for (const Timing& timing : timings) {
         SCOPED_TRACE(testing::Message() << loops << " loops " << name(policy.metric)
                                         << (policy.channel_aware ? " r" : "") << " window "
-                                        << timing.window << " period " << timing.period);
+                                        << timing.window << " period " << timing.period
+                                        << (avx2 ? " avx2" : " scalar"));
         PollingGatewayConfig config{ranked(policy), timing.timeout, timing.window};
+        config.avx2_scan = avx2;
         PollingGateway gw(config, loops, timing.period, models);
+        ASSERT_EQ(gw.avx2_scan(), avx2 && __builtin_cpu_supports("avx2"));
         GatewayAgeTracker ages(loops, timing.period);
         ChannelReliability reliability(loops, timing.window);
         std::mt19937_64 rng(seed++);
@@ -501,21 +513,58 @@ TEST(PollingGateway, HugeAgesMatchTheReference) {
   const ErrorModel easy = scalar_model(1.0);
   const ErrorModel hard = scalar_model(1.2);
   const std::vector<const ErrorModel*> models = {&easy, &hard, &easy};
-  for (const RankingPolicy policy : {wifresh(), pmef()}) {
-    PollingGateway gw(PollingGatewayConfig{ranked(policy), 30'000, 50'000}, 3, 1, models);
-    MacActions out;
-    TimeNs now = 100'000;
-    for (int k = 0; k < 12; ++k) {
-      const LoopId expected = select(gw.loop_views(now), policy);
-      out.clear();
-      if (k == 0) {
-        gw.start(now, out);
-      } else {
-        gw.handle_timer(now, out);
+  for (const bool avx2 : {true, false}) {
+    for (const RankingPolicy policy : {wifresh(), pmef()}) {
+      PollingGatewayConfig config{ranked(policy), 30'000, 50'000};
+      config.avx2_scan = avx2;
+      PollingGateway gw(config, 3, 1, models);
+      MacActions out;
+      TimeNs now = 100'000;
+      for (int k = 0; k < 12; ++k) {
+        const LoopId expected = select(gw.loop_views(now), policy);
+        out.clear();
+        if (k == 0) {
+          gw.start(now, out);
+        } else {
+          gw.handle_timer(now, out);
+        }
+        ASSERT_EQ(out.transmit.size(), 1u);
+        EXPECT_EQ(std::get<Poll>(out.transmit[0].payload).loop_id, expected) << "poll " << k;
+        now += 30'000 + 7'919 * k;  // past the deadline, by a little more each time
       }
-      ASSERT_EQ(out.transmit.size(), 1u);
-      EXPECT_EQ(std::get<Poll>(out.transmit[0].payload).loop_id, expected) << "poll " << k;
-      now += 30'000 + 7'919 * k;  // past the deadline, by a little more each time
+    }
+  }
+}
+
+// Ages that grow one tick per poll through the ends of the log-f tables (64 entries, then
+// doubling up to 65536, past which log f is computed at each use): no node ever answers, a
+// poll times out every 8 ms and Δ̃ ticks every 10 to 14 ms (a period per loop, so the loops'
+// ages differ and tick at different polls), so every loop ticks once or not between two
+// polls, up to Δ̃ = 70,000. Each poll against select() over the gateway's views, on both
+// scans (the AVX2 lanes leave a tick past a table's end to the scalar code; a scan that kept
+// the last log f there fails here).
+TEST(PollingGateway, AgesTickingPastTheTablesMatchTheReference) {
+  const ErrorModel easy = scalar_model(1.0);
+  const std::vector<const ErrorModel*> models(5, &easy);
+  for (const bool avx2 : {true, false}) {
+    for (const RankingPolicy policy : {wifresh(), pmef(RankingMetric::mse)}) {
+      SCOPED_TRACE(testing::Message() << name(policy.metric) << (avx2 ? " avx2" : " scalar"));
+      PollingGatewayConfig config{ranked(policy), 8 * ms, 500 * ms};
+      config.avx2_scan = avx2;
+      config.loop_sample_periods = {10 * ms, 11 * ms, 12 * ms, 13 * ms, 14 * ms};
+      PollingGateway gw(config, models.size(), 10 * ms, models);
+      MacActions out;
+      gw.start(0, out);
+      std::uint64_t polls = 1;
+      for (TimeNs now = 8 * ms; now < 70'000 * 10 * ms; now += 8 * ms) {
+        const LoopId expected = select(gw.loop_views(now), policy);
+        out.clear();
+        gw.handle_timer(now, out);
+        ASSERT_EQ(out.transmit.size(), 1u);
+        ASSERT_EQ(std::get<Poll>(out.transmit[0].payload).loop_id, expected) << "poll " << polls;
+        ++polls;
+      }
+      EXPECT_GT(gw.loop_views(70'000 * 10 * ms).front().estimated_age, 65'536);
     }
   }
 }
@@ -600,8 +649,10 @@ TEST(PollingGateway, CachedSelectionEqualsThePlainSelectOfTheSamePolicy) {
       if (!policy->ranking()) continue;  // not of the ranking family: no cached scorer
       SCOPED_TRACE(testing::Message() << info.name << " " << name(metric));
       const auto plain = std::make_shared<PlainOnly>(info.make(metric));
-      PollingGateway cached_gw(PollingGatewayConfig{policy, 2 * ms, 20 * ms}, loops, 3 * ms,
-                               models);
+      // The scalar scan for every other policy and metric.
+      PollingGatewayConfig cached_config{policy, 2 * ms, 20 * ms};
+      cached_config.avx2_scan = seed % 2 == 0;
+      PollingGateway cached_gw(cached_config, loops, 3 * ms, models);
       PollingGateway plain_gw(PollingGatewayConfig{plain, 2 * ms, 20 * ms}, loops, 3 * ms, models);
       std::mt19937_64 rng(seed++);
       std::vector<Step> newest(loops, 0);

@@ -49,6 +49,9 @@ struct PollingGatewayConfig {
   // Each loop's own period T_i, the unit of its Δ̃ (index loop − 1); empty: every loop at the
   // constructor's sample_period.
   std::vector<DurationNs> loop_sample_periods{};
+  // The cached scorer's scan of the N scores runs on AVX2 where the CPU has it (the same
+  // choices as the scalar scan); false keeps it scalar, as on a CPU without AVX2 (its tests).
+  bool avx2_scan = true;
 };
 
 class PollingGateway final : public GatewayMac {
@@ -86,21 +89,28 @@ class PollingGateway final : public GatewayMac {
   static constexpr std::size_t grouped_min_loops = 64;
   // Polls the index answered (the others scanned), for tests and benchmarks.
   std::uint64_t grouped_selections() const { return grouped_selections_; }
+  // Whether the scan runs on AVX2 (config().avx2_scan and a CPU that has it).
+  bool avx2_scan() const { return avx2_; }
 
  private:
   CallTimeCheck time_;  // now never decreases between calls (mac/time_contract.hpp)
-  // Δ̃ (kept as age with the time it next ticks, age_until = t_i + age · T_i, so t_i need not
-  // be kept: Δ̃ = age for now < age_until, also before t_i where Δ̃ is clamped to 1), its
-  // log f and log r, with when log r goes stale: the inputs of one loop's score, in one dense
-  // array that a poll reads front to back.
-  struct LoopRank {
-    TimeNs age_until = 0;
-    TimeNs reliability_until = stale;  // log_r is valid for now < reliability_until
-    Step age = 1;
-    double log_f = 0.0;          // log f(age); −infinity where f's logarithm is NaN
-    double log_r = 0.0;          // log r; 0 and never stale for channel-unaware policies
-    std::size_t log_f_base = 0;  // where its table starts in log_f_
-    DurationNs period = 0;       // T_i, the unit of its Δ̃
+  // The inputs of each loop's score, one array per field (index loop − 1) for the scan, which
+  // reads them four loops at a time: Δ̃ (kept as age with the time it next ticks, age_until =
+  // t_i + age · T_i, so t_i need not be kept: Δ̃ = age for now < age_until, also before t_i
+  // where Δ̃ is clamped to 1), its log f and log r, and when log r goes stale. The arrays are
+  // padded to a multiple of 4 with loops that never tick, never go stale and score −infinity
+  // or NaN (log r = −infinity), which never wins.
+  struct Ranks {
+    std::vector<TimeNs> age_until;
+    std::vector<TimeNs> reliability_until;  // log_r is valid for now < reliability_until
+    std::vector<Step> age;
+    std::vector<DurationNs> period;         // T_i, the unit of its Δ̃
+    std::vector<std::int64_t> log_f_base;   // where its table starts in log_f_
+    std::vector<double> log_f;  // log f(age); −infinity where f's logarithm is NaN
+    std::vector<double> log_r;  // log r; 0 and never stale for channel-unaware policies
+    // RX^D and TX^P in the window, as of the last refresh and the events counted since.
+    std::vector<std::size_t> window_data;
+    std::vector<std::size_t> window_polls;
   };
   static constexpr TimeNs stale = std::numeric_limits<TimeNs>::min();
 
@@ -111,15 +121,19 @@ class PollingGateway final : public GatewayMac {
   // arithmetic, the same tie-break (the lowest loop id; a NaN score counts as −infinity).
   // Each loop's log f(Δ̃) is kept for its Δ̃, and its log r until an event leaves the window
   // or one is added; a poll moves Δ̃ on by its ticks since the last poll, refreshes the stale
-  // log r and adds the two.
-  template <bool channel_aware>
+  // log r and adds the two (log r is 0 for a channel-unaware policy: the same order as log f
+  // alone). Scalar, and on AVX2 with the same arithmetic four loops at a time.
   LoopId select_cached(TimeNs now);
+  LoopId select_cached_avx2(TimeNs now);
+  // Loop `index` moved on to `now` as the scan does it, on the scan's rare paths too: two
+  // ticks or more (a division), a tick past the log-f table, a stale log r.
+  void update_rank(std::size_t index, TimeNs now);
   // log r from the window at `now` (eq. channelrel), and when it goes stale.
-  void refresh_reliability(LoopRank& rank, LoopId loop, TimeNs now);
-  // log f(Δ) for rank = ranks_[index] at Δ = rank.age, from its table (grown on demand).
-  double log_f(const LoopRank& rank, std::size_t index) {
-    const auto age = static_cast<std::size_t>(rank.age);
-    if (age < log_f_entries_) return log_f_[rank.log_f_base + age];
+  void refresh_reliability(std::size_t index, TimeNs now);
+  // log f(Δ) for loop index + 1 at Δ = its age, from its table (grown on demand).
+  double log_f(std::size_t index) {
+    const auto age = static_cast<std::size_t>(ranks_.age[index]);
+    if (age < log_f_entries_) return log_f_[static_cast<std::size_t>(ranks_.log_f_base[index]) + age];
     return log_f_slow(index);
   }
   double log_f_slow(std::size_t index);
@@ -132,11 +146,22 @@ class PollingGateway final : public GatewayMac {
     return log_reliability_slow(data, polls);
   }
   double log_reliability_slow(std::size_t data, std::size_t polls);
-  // After an event that changes TX^P or RX^D of `loop`.
-  void reliability_changed(LoopId loop) {
+  // After a poll sent to `loop` at `now` (TX^P + 1) or its data received (RX^D + 1). While
+  // its log r is fresh, the counts beside it are the window's, so the event is added to them
+  // (it leaves the window last of those held, so the next expiry stays, or is now + window
+  // for an empty window): no refresh from the window until an event leaves it.
+  void reliability_changed(LoopId loop, TimeNs now, bool poll) {
     if (!ranking_ || !ranking_->channel_aware) return;
-    LoopRank& rank = ranks_[loop - 1U];
-    rank.reliability_until = stale;
+    const std::size_t index = loop - 1U;
+    if (now < ranks_.reliability_until[index]) {
+      ++(poll ? ranks_.window_polls : ranks_.window_data)[index];
+      ranks_.log_r[index] = log_reliability(ranks_.window_data[index], ranks_.window_polls[index]);
+      if (ranks_.reliability_until[index] == std::numeric_limits<TimeNs>::max()) {
+        ranks_.reliability_until[index] = now + reliability_.window();
+      }
+    } else {
+      ranks_.reliability_until[index] = stale;
+    }
     if (index_) index_->reliability_changed(loop);
   }
 
@@ -153,7 +178,8 @@ class PollingGateway final : public GatewayMac {
   // Per loop (index loop − 1): 1 while its last poll timed out unanswered, so that its answer
   // counts as late (once).
   std::vector<std::uint8_t> timed_out_;
-  std::vector<LoopRank> ranks_;               // index loop − 1
+  Ranks ranks_;                               // a ranking policy's
+  bool avx2_ = false;                         // avx2_scan()
   std::unique_ptr<GroupedRankingIndex> index_;  // a ranking policy from grouped_min_loops on
   std::uint64_t grouped_selections_ = 0;
   // Loops 1..N as views with only their ids, for a policy that does not read_views().
@@ -161,7 +187,7 @@ class PollingGateway final : public GatewayMac {
   TimeNs last_select_ = std::numeric_limits<TimeNs>::min();
   // log f(Δ) by Δ = 0..log_f_entries_ − 1: one table for the age metric (log Δ), else one per
   // distinct error model (its log_mse or log_nmse), shared by the loops of that model. Table t
-  // is log_f_[t · log_f_entries_ + Δ]; all grow together, and the bases in ranks_ with them.
+  // is log_f_[t · log_f_entries_ + Δ]; all grow together, and ranks_.log_f_base with them.
   std::vector<double> log_f_;
   std::size_t log_f_entries_ = 0;
   std::vector<const ErrorModel*> log_f_models_;  // per table; nullptr for the age metric
