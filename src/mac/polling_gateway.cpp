@@ -70,6 +70,7 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
   ranks_.log_r.assign(padded, -std::numeric_limits<double>::infinity());
   ranks_.window_data.assign(padded, 0);
   ranks_.window_polls.assign(padded, 0);
+  off_path_.assign((padded + 63) / 64, OffPath{});
   log_f_table_.assign(loop_count_, 0);
   if (ranking_->metric == RankingMetric::age) {
     log_f_models_.push_back(nullptr);
@@ -212,20 +213,27 @@ LoopId PollingGateway::select_cached(TimeNs now) {
   return static_cast<LoopId>(best + 1);
 }
 
-// select_cached four loops at a time: each lane does update_rank's common path (at most one
-// tick, its log f from the table), and a loop off that path (two ticks or more, a tick past
-// the table, a stale log r) is left as it was by the lanes, except its tick, and finished by
-// update_rank. Each lane keeps the first largest score of its loops (i ≡ lane mod 4) and their
-// lowest index among equal scores; the four then give select_cached's choice.
+namespace {
+
+// The lanes of a mask of four 64-bit lanes, as four bits.
+[[gnu::target("avx2")]] inline std::uint64_t lanes_of(__m256i mask) {
+  return static_cast<std::uint64_t>(_mm256_movemask_pd(_mm256_castsi256_pd(mask)));
+}
+
+}  // namespace
+
+// select_cached four loops at a time, in three passes. First each lane does update_rank's
+// common path (at most one tick, its log f from the table) and marks a loop off that path
+// (two ticks or more, a tick past the table, a stale log r), which it leaves as it was but for
+// its tick; then the scalar code finishes the marked loops, one bit of a word each (a loop over
+// the set bits: no branch per block, whose outcome would be a coin toss); last each lane keeps
+// the first largest score of its loops (i ≡ lane mod 4) and their lowest index among equal
+// scores, and the four give select_cached's choice.
 [[gnu::target("avx2")]] LoopId PollingGateway::select_cached_avx2(TimeNs now) {
   const __m256i now4 = _mm256_set1_epi64x(now);
   const __m256i zero = _mm256_setzero_si256();
-  __m256i entries = _mm256_set1_epi64x(static_cast<std::int64_t>(log_f_entries_));
-  const double* table = log_f_.data();
-  __m256d best_score = _mm256_set1_pd(-std::numeric_limits<double>::infinity());
-  __m256i best = zero;
-  __m256i index = _mm256_setr_epi64x(0, 1, 2, 3);
-  const __m256i four = _mm256_set1_epi64x(4);
+  const __m256i entries = _mm256_set1_epi64x(static_cast<std::int64_t>(log_f_entries_));
+  const double* const table = log_f_.data();
   // The arrays' addresses in locals: a store through __m256i* may alias anything, the
   // vectors' own pointers included, which the loop would then load again after every store.
   const auto words = [](auto& v) { return reinterpret_cast<__m256i*>(v.data()); };
@@ -237,8 +245,11 @@ LoopId PollingGateway::select_cached(TimeNs now) {
   double* const log_fs = ranks_.log_f.data();
   const double* const log_rs = ranks_.log_r.data();
   const std::size_t blocks = ranks_.age.size() / 4;
+  OffPath* const marked = off_path_.data();
   for (std::size_t b = 0; b < blocks; ++b) {
     const std::size_t i = 4 * b;
+    const unsigned shift = 4 * (b % 16);
+    if (shift == 0) marked[b / 16] = OffPath{};
     const __m256i period = _mm256_loadu_si256(periods + b);
     __m256i age_until = _mm256_loadu_si256(ages_until + b);
     __m256i age = _mm256_loadu_si256(ages + b);
@@ -256,29 +267,32 @@ LoopId PollingGateway::select_cached(TimeNs now) {
                                                    _mm256_castsi256_pd(looked_up), 8);
     _mm256_storeu_pd(log_fs + i, log_f);
     const __m256i fresh = _mm256_cmpgt_epi64(_mm256_loadu_si256(reliable_until + b), now4);
-    // Off the common path: more than one tick, log r stale, or a tick past the table (whose
-    // log f update_rank would not take: it sees the tick done).
+    // A tick past the table, whose log f update_rank would not take (it sees the tick done).
     const __m256i past_table = _mm256_andnot_si256(in_table, ticks);
-    const __m256i off_path = _mm256_or_si256(
-        _mm256_andnot_si256(_mm256_and_si256(at_most_one, fresh), _mm256_set1_epi64x(-1)),
-        past_table);
-    auto lanes = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(off_path)));
-    if (lanes != 0) [[unlikely]] {
-      const auto past = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(past_table)));
-      const auto one = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(at_most_one)));
-      for (; lanes != 0; lanes &= lanes - 1) {
-        const auto lane = static_cast<unsigned>(std::countr_zero(lanes));
-        const std::size_t loop = i + lane;
-        if (((one >> lane) & 1U) == 0) {
-          update_rank(loop, now);  // untouched by the lanes
-          continue;
-        }
-        if ((past >> lane) & 1U) ranks_.log_f[loop] = log_f_slow(loop);
-        if (now >= ranks_.reliability_until[loop]) refresh_reliability(loop, now);
+    OffPath& marks = marked[b / 16];
+    marks.several_ticks |= (lanes_of(at_most_one) ^ 0xFU) << shift;
+    marks.past_table |= lanes_of(past_table) << shift;
+    marks.any |= ((lanes_of(_mm256_and_si256(at_most_one, fresh)) ^ 0xFU) | lanes_of(past_table))
+                 << shift;
+  }
+  for (std::size_t w = 0; w < off_path_.size(); ++w) {
+    const OffPath marks = off_path_[w];
+    for (std::uint64_t bits = marks.any; bits != 0; bits &= bits - 1) {
+      const auto bit = static_cast<unsigned>(std::countr_zero(bits));
+      const std::size_t loop = 64 * w + bit;
+      if ((marks.several_ticks >> bit) & 1U) {
+        update_rank(loop, now);  // untouched by the lanes
+        continue;
       }
-      table = log_f_.data();  // log_f_slow may have grown the tables
-      entries = _mm256_set1_epi64x(static_cast<std::int64_t>(log_f_entries_));
+      if ((marks.past_table >> bit) & 1U) ranks_.log_f[loop] = log_f_slow(loop);
+      if (now >= ranks_.reliability_until[loop]) refresh_reliability(loop, now);
     }
+  }
+  __m256d best_score = _mm256_set1_pd(-std::numeric_limits<double>::infinity());
+  __m256i best = zero;
+  __m256i index = _mm256_setr_epi64x(0, 1, 2, 3);
+  const __m256i four = _mm256_set1_epi64x(4);
+  for (std::size_t i = 0; i < 4 * blocks; i += 4) {
     const __m256d score = _mm256_add_pd(_mm256_loadu_pd(log_rs + i), _mm256_loadu_pd(log_fs + i));
     const __m256d better = _mm256_cmp_pd(score, best_score, _CMP_GT_OQ);
     best_score = _mm256_blendv_pd(best_score, score, better);

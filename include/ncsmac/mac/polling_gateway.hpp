@@ -179,6 +179,15 @@ class PollingGateway final : public GatewayMac {
   // counts as late (once).
   std::vector<std::uint8_t> timed_out_;
   Ranks ranks_;                               // a ranking policy's
+  // The AVX2 scan's marks, a bit per loop (64 loops a word): loops off the lanes' path, and
+  // of those the ones the lanes left untouched (two ticks or more) or that ticked past the
+  // log-f table.
+  struct OffPath {
+    std::uint64_t any = 0;
+    std::uint64_t several_ticks = 0;
+    std::uint64_t past_table = 0;
+  };
+  std::vector<OffPath> off_path_;
   bool avx2_ = false;                         // avx2_scan()
   std::unique_ptr<GroupedRankingIndex> index_;  // a ranking policy from grouped_min_loops on
   std::uint64_t grouped_selections_ = 0;
