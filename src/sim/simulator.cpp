@@ -225,6 +225,9 @@ class Simulation {
   mac::Data update_;        // scratch of on_sampling_instant
   Vector delivered_state_;  // scratch of deliver_to_controller
   std::uint64_t events_since_forget_ = 0;
+  // airtime_of's last frame size and its airtime (a polling gateway's polls are all one size).
+  mutable std::size_t last_frame_bytes_ = 0;
+  mutable DurationNs last_airtime_ = 0;
   // The sampling instants, outside the event queue: loop i samples at phase_i + t·T_s, and
   // within one instant loops of equal phase sample in index order (what the queue's insertion
   // order gave them: step 0 is pushed in index order, step t + 1 when step t is handled). So
@@ -354,7 +357,12 @@ DurationNs Simulation::airtime_of(const Frame& frame) const {
   if (is_data && config_.data_airtime) return *config_.data_airtime;
   if (!is_data && config_.control_airtime) return *config_.control_airtime;
   // The MACs' frames are not checked against the wire format here: nothing is encoded.
-  return medium_.airtime(mac::encoded_size_unchecked(frame));
+  const std::size_t bytes = mac::encoded_size_unchecked(frame);
+  if (bytes != last_frame_bytes_) {
+    last_frame_bytes_ = bytes;  // never 0: every frame has its header
+    last_airtime_ = medium_.airtime(bytes);
+  }
+  return last_airtime_;
 }
 
 void Simulation::arm_timer(RadioId radio, TimeNs at) {
