@@ -17,9 +17,9 @@
 //
 // A policy of the ranking family (SchedulingPolicy::ranking(), e.g. RankedPolicy) is ranked by
 // the gateway's cached scorer, which keeps each loop's log f(Δ̃) and log r between polls and
-// makes the same choice as the policy's select() over loop_views(now): a scan of the N loops,
-// or, from grouped_min_loops loops on while the loops fall into few groups, a
-// GroupedRankingIndex (O(G + log N) per poll); any other policy is asked
+// makes the same choice as the policy's select() over loop_views(now): a scan of the N loops
+// (four at a time on AVX2), or, from grouped_min_loops loops on while the loops fall into few
+// groups, a GroupedRankingIndex (O(G + log N) per poll); any other policy is asked
 // select(now, stats().polls_sent, loop_views(now)) at each poll.
 #pragma once
 
