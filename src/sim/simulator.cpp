@@ -265,6 +265,11 @@ class Simulation {
   std::vector<SamplingGroup> sampling_groups_;
   std::size_t sampling_cursor_ = 0;  // the next group
   Step sampling_round_ = 0;
+  // Last, so that the members the event loop touches keep their places.
+  const std::atomic<bool>& stop_;
+  DeliveryLog* delivery_log_;  // null unless recording for an engine that replays the loops
+  // A MAC pass (DeliveryLog::mac_pass): no plant or controller is stepped, an update carries 0.
+  bool mac_pass_;
   // The MAC pass's deferred beacons (defer_beacon), beacon g at deferred_[g − deferred_base_],
   // its schedule in deferred_schedules_ (not the frame: a Frame holds room for the longest
   // schedule); loop k has taken those before loops_[k].beacon_cursor, and deferred_end_ is the
@@ -286,17 +291,13 @@ class Simulation {
   std::size_t deferred_trim_at_ = 64;
   TimeNs deferred_quiet_until_ = 0;
   std::vector<mac::LoopId> deferred_schedules_;
-  Frame replayed_beacon_;  // scratch of catch_up
+  // Scratch of catch_up, on the heap: a Frame holds room for the longest schedule (4 KiB).
+  std::unique_ptr<Frame> replayed_beacon_;
   std::vector<mac::LoopId> named_;  // scratch of defer_beacon
   // The last timer that called a MAC in a MAC pass: two at one instant are in the event
   // engine's order only if neither took its place from a catch-up.
   TimeNs last_fired_at_ = std::numeric_limits<TimeNs>::min();
   bool last_fired_lazy_ = false;
-  // Last, so that the members the event loop touches keep their places.
-  const std::atomic<bool>& stop_;
-  DeliveryLog* delivery_log_;  // null unless recording for an engine that replays the loops
-  // A MAC pass (DeliveryLog::mac_pass): no plant or controller is stepped, an update carries 0.
-  bool mac_pass_;
 };
 
 Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
@@ -894,14 +895,15 @@ void Simulation::catch_up(std::size_t k, TimeNs now) {
   if (ended_) return;
   mac::NodeMac& node = *nodes_[k];
   node.count_superseded_frames(superseded);
-  mac::Beacon& replayed = std::get<mac::Beacon>(replayed_beacon_.payload);
-  replayed_beacon_.header = beacon.header;
+  if (!replayed_beacon_) replayed_beacon_ = std::make_unique<Frame>();
+  mac::Beacon& replayed = std::get<mac::Beacon>(replayed_beacon_->payload);
+  replayed_beacon_->header = beacon.header;
   replayed.frame_length_slots = beacon.frame_length_slots;
   replayed.slot_duration_us = beacon.slot_duration_us;
   replayed.slot_index = beacon.slot_index;
   const auto schedule = deferred_schedules_.begin() + static_cast<std::ptrdiff_t>(beacon.schedule_begin);
   replayed.schedule.assign(schedule, schedule + static_cast<std::ptrdiff_t>(beacon.schedule_size));
-  node.handle_frame(beacon.arrival, replayed_beacon_, actions_);
+  node.handle_frame(beacon.arrival, *replayed_beacon_, actions_);
   const std::optional<TimeNs> wake = node.next_wakeup();
   if (!actions_.empty() || (wake && *wake < now)) {
     fail_pass();
