@@ -172,9 +172,8 @@ class Simulation {
   [[gnu::noinline]] bool defer_beacon(TransmissionId id, const Frame& frame, TimeNs now);
   // Loop k's node takes its deferred beacons before a call at `now`, and its timer is re-armed
   // for the wakeup then wanted. The pass fails (for the event engine) if that wakeup passed
-  // before `now`, a replayed call asked for something, or the beacon it received last has left
-  // the frames kept.
-  // Out of line: the callers' common path finds nothing owed.
+  // before `now` or a replayed call asked for something. Out of line: the callers' common path
+  // finds nothing owed.
   [[gnu::noinline]] void catch_up(std::size_t k, TimeNs now);
   // Drops the deferred beacons that every node has taken, when the log has doubled.
   void trim_deferred();
@@ -973,7 +972,6 @@ RunResult Simulation::run() {
     ++sampling_groups_.back().end;
   }
   if (mac_pass_) {
-    delivery_log_->one_sampling_instant = sampling_groups_.size() == 1;
     run_mac_pass();
   } else if (loop_sample_periods(config_).empty()) {
     run_rounds();
