@@ -5,6 +5,8 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdint>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -49,14 +51,31 @@ struct RunOptions {
 // stored. The signal's number gives the exit status, 128 + signal, as a shell reports it.
 std::atomic<bool> g_stop_requested{false};
 std::atomic<int> g_stop_signal{0};
+std::atomic<std::int64_t> g_first_signal_ns{0};
+
+// A signal this soon after the first is the same request: timeout(1) sends its signal to the
+// process and again to its process group, microseconds apart. A person's second Ctrl-C comes
+// later than this.
+constexpr std::int64_t kSameRequestNs = 250'000'000;
+
+std::int64_t monotonic_ns() {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);  // async-signal-safe (POSIX.1-2008)
+  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+}
 
 extern "C" void request_stop(int signal_number) {
-  g_stop_signal = signal_number;
-  g_stop_requested = true;
-  // A second signal of either kind ends the process at once (SQLite's journal keeps the store
-  // consistent: each repetition is one transaction).
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  const std::int64_t now_ns = monotonic_ns();
+  if (!g_stop_requested.exchange(true)) {
+    g_stop_signal = signal_number;
+    g_first_signal_ns = now_ns;
+    return;
+  }
+  // A second signal of either kind ends the process at once, by that signal (SQLite's journal
+  // keeps the store consistent: each repetition is one transaction).
+  if (now_ns - g_first_signal_ns.load() < kSameRequestNs) return;
+  std::signal(signal_number, SIG_DFL);
+  std::raise(signal_number);
 }
 
 // Handles SIGINT and SIGTERM for its lifetime.
@@ -65,6 +84,7 @@ class StopSignals {
   StopSignals() {
     g_stop_requested = false;
     g_stop_signal = 0;
+    g_first_signal_ns = 0;
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
   }

@@ -17,6 +17,11 @@ time (microseconds), and the rest is the process's exit (0.01 s measured); 1 s, 
 expects of Ctrl-C, leaves room for a loaded 2-core host. The long repetition must take at
 least twice as long in the reference run, or the test could not tell a prompt stop from a
 run that finished: then it is skipped (77).
+
+The third case sends SIGINT the way timeout(1) does, to the process and again to its group,
+here TWIN_GAP_S apart: long enough that the first has been handled, shorter than the stop
+takes. That is one request, stopped the same way; a handler that ends the process at any
+second signal fails it with status 130 and no message.
 """
 
 from __future__ import annotations
@@ -30,6 +35,7 @@ import time
 
 BOUND_S = 1.0
 START_WAIT_S = 0.3
+TWIN_GAP_S = 0.0003
 SHORT_POINTS = 4
 SKIPPED = 77
 
@@ -70,15 +76,16 @@ def main() -> int:
         print(f"skipped: the sweep took {whole_s:.2f} s here, too short to tell a prompt stop")
         return SKIPPED
 
-    for signum in (signal.SIGINT, signal.SIGTERM):
+    for signum, sends in ((signal.SIGINT, 1), (signal.SIGTERM, 1), (signal.SIGINT, 2)):
         name = signal.Signals(signum).name
-        db = os.path.join(work, f"stopped_{name}.sqlite")
+        case = name if sends == 1 else f"{name} sent twice"
+        db = os.path.join(work, f"stopped_{name}{'' if sends == 1 else '_twice'}.sqlite")
         process = subprocess.Popen([ncsmac, "run", scenario, "--db", db],
                                    stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         deadline = time.monotonic() + 60
         while count(db, "repetitions") < SHORT_POINTS:
             if process.poll() is not None or time.monotonic() > deadline:
-                fail(f"{name}: the short points were not stored (status {process.poll()})")
+                fail(f"{case}: the short points were not stored (status {process.poll()})")
             time.sleep(0.01)
         # The worker hands over the fourth result and only then takes the long repetition;
         # a signal in between would stop the run with nothing running, the other path. The
@@ -87,33 +94,36 @@ def main() -> int:
         time.sleep(START_WAIT_S)
         sent = time.monotonic()
         process.send_signal(signum)
+        for _ in range(sends - 1):
+            time.sleep(TWIN_GAP_S)
+            process.send_signal(signum)
         try:
             _, err = process.communicate(timeout=60)
         except subprocess.TimeoutExpired:
             process.kill()
-            fail(f"{name}: ncsmac still ran 60 s after the signal")
+            fail(f"{case}: ncsmac still ran 60 s after the signal")
         took_s = time.monotonic() - sent
         if process.returncode != 128 + signum:
-            fail(f"{name}: exit status {process.returncode}, expected {128 + signum}: {err}")
+            fail(f"{case}: exit status {process.returncode}, expected {128 + signum}: {err}")
         if took_s > BOUND_S:
-            fail(f"{name}: exited {took_s:.2f} s after the signal (bound {BOUND_S} s; the "
+            fail(f"{case}: exited {took_s:.2f} s after the signal (bound {BOUND_S} s; the "
                  f"uninterrupted sweep took {whole_s:.2f} s)")
         expected = (f"stopped by {name}: {SHORT_POINTS} of {SHORT_POINTS + 1} repetitions "
                     f"finished and are stored in {db}; 1 running repetition was abandoned")
         if expected not in err or "Run the same command again to resume" not in err:
-            fail(f"{name}: the message does not say what was kept (or the long repetition had "
+            fail(f"{case}: the message does not say what was kept (or the long repetition had "
                  f"not started {START_WAIT_S} s after the fourth row was stored): {err!r}")
         long_point = SHORT_POINTS
         for table in ("repetitions", "loop_results", "traces"):
             if count(db, table, f"point_id = {long_point}"):
-                fail(f"{name}: {table} holds rows of the abandoned repetition")
+                fail(f"{case}: {table} holds rows of the abandoned repetition")
             kept = rows(db, table)
             if kept != rows(reference, table, f"point_id < {long_point}"):
-                fail(f"{name}: the kept {table} rows differ from the uninterrupted run's")
+                fail(f"{case}: the kept {table} rows differ from the uninterrupted run's")
         status = query(db, f"select status from points where point_id = {long_point}")
         if status != [("pending",)]:
-            fail(f"{name}: the abandoned point is {status}, expected pending")
-        print(f"{name}: exit {process.returncode} {took_s:.2f} s after the signal, "
+            fail(f"{case}: the abandoned point is {status}, expected pending")
+        print(f"{case}: exit {process.returncode} {took_s:.2f} s after the signal, "
               f"{count(db, 'repetitions')} repetitions kept")
 
     db = os.path.join(work, "stopped_SIGINT.sqlite")
