@@ -199,6 +199,23 @@ class Simulation {
   [[gnu::noinline]] void on_timer(RadioId radio, std::uint64_t generation, TimeNs now);
   [[gnu::noinline]] void on_transmission_start(RadioId radio, TimeNs now);
   [[gnu::noinline]] void on_transmission_end(RadioId sender, TransmissionId id, TimeNs now);
+  // The medium takes radio's `frame` at `now`.
+  struct Begun {
+    TransmissionId id;
+    TimeNs end;
+  };
+  Begun begin_transmission(RadioId radio, const Frame& frame, TimeNs now);
+  // A frame to one receiver ends: its outcome there, counted for a data frame to the gateway,
+  // and the frame to the receiver if received.
+  void end_unicast(RadioId sender, TransmissionId id, const Frame& frame, TimeNs now);
+  // After a transmission's end: the medium forgets what no later question needs.
+  void after_transmission_end(TimeNs now);
+  // The MAC pass's direct transmission (direct_): its next event, as the queue's would be
+  // handled.
+  [[gnu::noinline]] void on_direct_event();
+  // The direct transmission goes into its radio's ring and its event into the queue, with the
+  // sequence number it was given: from then on it is a transmission like the others.
+  [[gnu::noinline]] void queue_direct();
 
   // After every call into a MAC: queues its frames, forwards its updates, re-reads its wakeup.
   // Inline, for the common call that asked for nothing.
@@ -215,6 +232,9 @@ class Simulation {
   }
   [[gnu::always_inline]] void arm_timer(RadioId radio, TimeNs at);
   void schedule_start(RadioId radio, TimeNs now);
+  // When radio's next frame can start, asked for at `now`: after the processing delay and its
+  // jitter (a draw of the radio's stream) and after its transmission on the air.
+  TimeNs start_time(Radio& radio, TimeNs now);
   void deliver_to_controller(const mac::Data& update, TimeNs now);
   DurationNs airtime_of(const Frame& frame) const;
   std::optional<TimeNs> next_wakeup(RadioId radio) const {
@@ -297,6 +317,25 @@ class Simulation {
   // engine's order only if neither took its place from a catch-up.
   TimeNs last_fired_at_ = std::numeric_limits<TimeNs>::min();
   bool last_fired_lazy_ = false;
+  // The MAC pass's direct transmission: one unicast frame that an idle radio was asked to send
+  // (take_actions) is kept out of the radio's ring and the frame pool, and its next event, its
+  // start and then its end, out of the queue, with the sequence number a push would have given
+  // it (EventQueue::reserve_sequence). run_mac_pass handles it when the queue has nothing
+  // before it. A poll and its answer so cost no queue trips. At most one at a time; a radio
+  // asked for another frame while its own is direct queues it first (queue_direct).
+  struct DirectTransmission {
+    bool active = false;
+    EventKind kind = EventKind::transmission_start;  // or transmission_end, once started
+    RadioId radio = 0;
+    TimeNs time = 0;
+    std::uint64_t sequence = 0;
+    TransmissionId id = 0;  // once started
+  };
+  DirectTransmission direct_;
+  // Its frame, and the frame whose end is being handled while a receiver's answer becomes the
+  // next direct transmission; on the heap, a Frame holds room for the longest schedule.
+  std::unique_ptr<Frame> direct_frame_;
+  std::unique_ptr<Frame> ending_frame_;
 };
 
 Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
@@ -382,6 +421,10 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
   for (std::size_t i = 1; i <= n; ++i) {
     if (config.loops[i - 1].uplink) medium_.set_link(static_cast<RadioId>(i), 0, *config.loops[i - 1].uplink);
   }
+  if (mac_pass_) {
+    direct_frame_ = std::make_unique<Frame>();
+    ending_frame_ = std::make_unique<Frame>();
+  }
   result_.repetition = repetition;
   result_.loops.resize(n);
 }
@@ -431,15 +474,19 @@ inline void Simulation::arm_timer(RadioId radio, TimeNs at) {
   events_.push(at, EventKind::mac_timer, radio, r.timer_generation);
 }
 
-void Simulation::schedule_start(RadioId radio, TimeNs now) {
-  Radio& r = radios_[radio];
-  if (r.start_pending || r.waiting() == 0) return;
+inline TimeNs Simulation::start_time(Radio& r, TimeNs now) {
   DurationNs delay = config_.processing_delay;
   if (config_.processing_jitter > 0) {
     delay += static_cast<DurationNs>(
         r.jitter.below(static_cast<std::uint64_t>(config_.processing_jitter) + 1));
   }
-  const TimeNs start = std::max(now + delay, r.free_at);
+  return std::max(now + delay, r.free_at);
+}
+
+void Simulation::schedule_start(RadioId radio, TimeNs now) {
+  Radio& r = radios_[radio];
+  if (r.start_pending || r.waiting() == 0) return;
+  const TimeNs start = start_time(r, now);
   r.start_pending = true;
   events_.push(start, EventKind::transmission_start, radio);
 }
@@ -472,10 +519,53 @@ void Simulation::deliver_to_controller(const mac::Data& update, TimeNs now) {
 // with queued frames always has its start pending (set when frames are queued, renewed when
 // one of several starts).
 void Simulation::take_actions(RadioId radio, TimeNs now) {
-  for (const Frame& frame : actions_.transmit) radios_[radio].enqueue(frames_.add(frame));
+  if (direct_.active && direct_.radio == radio) queue_direct();
+  Radio& r = radios_[radio];
+  if (mac_pass_ && !direct_.active && actions_.transmit.size() == 1 && r.count == 0 &&
+      !r.start_pending && actions_.transmit.front().header.destination != mac::broadcast_address) {
+    *direct_frame_ = actions_.transmit.front();
+    for (const mac::Data& update : actions_.deliver) deliver_to_controller(update, now);
+    actions_.clear();
+    // Where schedule_start would have queued its start.
+    const TimeNs start = start_time(r, now);
+    direct_ = DirectTransmission{true, EventKind::transmission_start, radio, start,
+                                 events_.reserve_sequence(), 0};
+    return;
+  }
+  for (const Frame& frame : actions_.transmit) r.enqueue(frames_.add(frame));
   for (const mac::Data& update : actions_.deliver) deliver_to_controller(update, now);
   actions_.clear();
   schedule_start(radio, now);
+}
+
+void Simulation::queue_direct() {
+  Radio& r = radios_[direct_.radio];
+  r.enqueue(frames_.add(*direct_frame_));
+  if (direct_.kind == EventKind::transmission_start) {
+    r.start_pending = true;
+  } else {
+    r.sending = true;
+  }
+  events_.push_reserved(direct_.time, direct_.kind, direct_.radio, direct_.id, direct_.sequence);
+  direct_.active = false;
+}
+
+void Simulation::on_direct_event() {
+  const RadioId radio = direct_.radio;
+  const TimeNs now = direct_.time;
+  if (direct_.kind == EventKind::transmission_start) {
+    const Begun begun = begin_transmission(radio, *direct_frame_, now);
+    direct_.kind = EventKind::transmission_end;
+    direct_.time = begun.end;
+    direct_.id = begun.id;
+    direct_.sequence = events_.reserve_sequence();  // where its end would have been queued
+    return;
+  }
+  direct_.active = false;
+  // The receiver's answer may become the next direct transmission, in the other frame.
+  std::swap(direct_frame_, ending_frame_);
+  end_unicast(radio, direct_.id, *ending_frame_, now);
+  after_transmission_end(now);
 }
 
 void Simulation::hand_frame(RadioId receiver, const Frame& frame, TimeNs now) {
@@ -612,30 +702,32 @@ void Simulation::on_timer(RadioId radio, std::uint64_t generation, TimeNs now) {
   after_mac_call(radio, now);
 }
 
+inline Simulation::Begun Simulation::begin_transmission(RadioId radio, const Frame& frame, TimeNs now) {
+  const TransmissionId id = medium_.begin_with_airtime(now, radio, airtime_of(frame));
+  const TimeNs end = medium_.end_time(id);
+  radios_[radio].free_at = end;
+  ++result_.transmissions;
+  if (radio != 0 && std::holds_alternative<mac::Data>(frame.payload)) {
+    ++loops_[radio - 1].counters.transmissions;
+  }
+  return {id, end};
+}
+
 void Simulation::on_transmission_start(RadioId radio, TimeNs now) {
   Radio& r = radios_[radio];
   r.start_pending = false;
   if (r.waiting() == 0) return;
   r.sending = true;
-  const Frame& frame = frames_[r.front()];
-  const TransmissionId id = medium_.begin_with_airtime(now, radio, airtime_of(frame));
-  const TimeNs end = medium_.end_time(id);
-  r.free_at = end;
-  ++result_.transmissions;
-  if (radio != 0 && std::holds_alternative<mac::Data>(frame.payload)) {
-    ++loops_[radio - 1].counters.transmissions;
-  }
-  events_.push(end, EventKind::transmission_end, radio, id);
-  if (r.waiting() > 0) schedule_start(radio, end);
+  const Begun begun = begin_transmission(radio, frames_[r.front()], now);
+  events_.push(begun.end, EventKind::transmission_end, radio, begun.id);
+  if (r.waiting() > 0) schedule_start(radio, begun.end);
 }
 
 // The sender's frame stays in place while the receivers handle it: their calls add frames to
 // the pool and to their own rings only (a receiver is never the sender).
 void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs now) {
   const Frame& frame = frames_[radios_[sender].front()];
-  const mac::NodeAddress destination = frame.header.destination;
-  const auto* data = std::get_if<mac::Data>(&frame.payload);
-  if (destination == mac::broadcast_address) {
+  if (frame.header.destination == mac::broadcast_address) {
     if (!mac_pass_ || sender != 0 || !defer_beacon(id, frame, now)) {
       for (std::size_t r = 0; r < radios_.size(); ++r) {
         const auto receiver = static_cast<RadioId>(r);
@@ -652,9 +744,18 @@ void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs n
         deferred_schedules_.clear();
       }
     }
-  } else if (destination < radios_.size() && destination != sender) {
+  } else {
+    end_unicast(sender, id, frame, now);
+  }
+  frames_.release(radios_[sender].release_front());
+  after_transmission_end(now);
+}
+
+void Simulation::end_unicast(RadioId sender, TransmissionId id, const Frame& frame, TimeNs now) {
+  const mac::NodeAddress destination = frame.header.destination;
+  if (destination < radios_.size() && destination != sender) {
     const medium::Reception reception = medium_.outcome(id, destination);
-    if (data != nullptr && destination == 0 && sender != 0) {
+    if (destination == 0 && sender != 0 && std::holds_alternative<mac::Data>(frame.payload)) {
       LoopResult& counters = loops_[sender - 1].counters;
       switch (reception) {
         case medium::Reception::received:
@@ -675,7 +776,9 @@ void Simulation::on_transmission_end(RadioId sender, TransmissionId id, TimeNs n
     }
     if (reception == medium::Reception::received) hand_frame(destination, frame, now);
   }
-  frames_.release(radios_[sender].release_front());
+}
+
+inline void Simulation::after_transmission_end(TimeNs now) {
   // Every frame still in flight ends after now, so nothing asked later ended before now.
   if (++events_since_forget_ >= 1024) {
     events_since_forget_ = 0;
@@ -939,13 +1042,22 @@ void Simulation::run_mac_pass() {
   update_.state.assign(&placeholder, &placeholder + 1);
   // The stop flag once per sampling period of simulated time, as the rounds read it.
   TimeNs stop_check_at = period;
-  while (!ended_ && !events_.empty()) {
-    const TimeNs next = events_.top_time();
+  while (!ended_) {
+    const bool direct =
+        direct_.active && events_.precedes_all(direct_.time, direct_.kind, direct_.sequence);
+    if (!direct && events_.empty()) break;
+    const TimeNs next = direct ? direct_.time : events_.top_time();
     if (next >= stop_check_at) {
       stop_check_at = next + period;
       if (stop_.load(std::memory_order_relaxed)) throw_stopped(next / period);
     }
-    if (!handle_event_before(last_sample)) break;
+    if (!direct) {
+      if (!handle_event_before(last_sample)) break;
+      continue;
+    }
+    // As handle_event_before: at the last sampling instant only a frame's end goes before it.
+    if (next > last_sample || (next == last_sample && direct_.kind >= EventKind::sampling_instant)) break;
+    on_direct_event();
   }
   for (std::size_t k = 0; k < loops_.size() && !ended_; ++k) feed_node(k, last_sample, true);
 }

@@ -107,6 +107,28 @@ TEST(MacPassEngine, EqualsTheEventEngineWhenBeaconsReachOnlyTheLoopsTheyName) {
   EXPECT_GT(passed, runs * 9 / 10) << passed << " of " << runs << " runs took the pass";
 }
 
+// A poll and its answer go on the air without the event queue (Simulation's direct
+// transmission) until the gateway is asked for another frame before its poll has started or
+// ended: a poll timeout shorter than the processing delay (lab: 0.5 to 1.5 ms) or than the
+// poll's airtime (gmsk: no delay, 0.9 ms for a poll) polls again while the first poll waits.
+// That poll then goes through the queue, in its place, and the results stay the event
+// engine's.
+TEST(MacPassEngine, EqualsTheEventEngineWhenAPollTimesOutBeforeItIsOnTheAir) {
+  for (const char* name : {"wifresh", "pmef"}) {
+    for (const char* preset : {"lab", "gmsk"}) {
+      for (const DurationNs timeout_us : {300, 700, 1100, 1700, 2600}) {
+        mac::ProtocolSpec spec = spec_of(name);
+        spec.poll_timeout = timeout_us * kMicrosecond;
+        SimulationConfig config = config_of(spec, 15, preset, 11);
+        config.medium.default_link.loss_probability = 0.1;
+        SCOPED_TRACE(std::string(name) + " " + preset + " poll timeout " +
+                     std::to_string(timeout_us) + " us");
+        EXPECT_TRUE(expect_pass_matches(config, 1));
+      }
+    }
+  }
+}
+
 // N scalar loops x' = a x + u + w (Σ = Q = R = 1), lab preset.
 SimulationConfig unstable_config(const char* protocol, double a, std::size_t n, Step steps) {
   SimulationConfig config = make_config(n, spec_of(protocol), "lab");

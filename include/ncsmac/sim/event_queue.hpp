@@ -72,6 +72,14 @@ class EventQueue {
     const std::uint32_t node = store(Event{time, sequence, tag, target, kind});
     push_key(Key{bias(time), pack(kind, sequence), node});
   }
+  // Whether an event of (time, kind) with `sequence` (from reserve_sequence()) would be popped
+  // before every queued one: a runtime may then handle it without queueing it.
+  bool precedes_all(TimeNs time, EventKind kind, std::uint64_t sequence) const {
+    if (size_ == 0) return true;
+    const Event& front = nodes_[heap_.front().node].event;
+    return order(Key{bias(time), pack(kind, sequence), 0}) <
+           order(Key{bias(front.time), pack(front.kind, front.sequence), 0});
+  }
   bool empty() const { return size_ == 0; }
   // top().time and top().kind, from the heap's key (no node lookup).
   TimeNs top_time() const { return heap_.front().time(); }
