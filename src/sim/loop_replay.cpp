@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <fmt/format.h>
+#include <immintrin.h>
 #include <limits>
 
 #include "ncsmac/control/plant.hpp"
@@ -92,11 +93,82 @@ bool step_loops(KernelLoops& loops, NoiseStreamBatch& noise, bool avx2, const St
   return avx2 ? advance_step_avx2<kInWindow>(arrays) : advance_step_portable<kInWindow>(arrays);
 }
 
-// The AoI-driven sums of LoopMetrics::record, each in step order per loop as there.
+// The AoI-driven sums of LoopMetrics::record, each in step order per loop as there; the
+// largest AoI as a double (every AoI is a whole number well below 2^53: exact).
 struct AgeSums {
-  std::vector<double> aoi, mse, nmse;
-  std::vector<Step> max_aoi;
+  std::vector<double> aoi, mse, nmse, max_aoi;
 };
+
+// What age_sums_at reads: per loop its controller's ν (as a step and as a double), the
+// address of its error model's MSE table (ErrorModel::mse_table, grown past every Δ the
+// replay meets) and tr(Σ).
+struct AgeArrays {
+  std::size_t n;
+  const Step* fresh;
+  const double* fresh_as_double;
+  const std::int64_t* table_address;
+  const double* noise_trace;
+  AgeSums* sums;
+};
+
+// Loop k at step t, Δ = t − ν_k, as LoopMetrics::record adds it: Δ, MSE(Δ) and nMSE(Δ)
+// (ErrorModel::nmse_of: MSE/tr(Σ), 0 for tr(Σ) = 0), and the largest Δ.
+[[gnu::always_inline]] inline void age_sums_of_loop(const AgeArrays& s, std::size_t k, Step t) {
+  const Step age = t - s.fresh[k];
+  const double mse = reinterpret_cast<const double*>(s.table_address[k])[age];
+  const double age_as_double = static_cast<double>(age);
+  AgeSums& sums = *s.sums;
+  sums.aoi[k] += age_as_double;
+  sums.mse[k] += mse;
+  sums.nmse[k] += s.noise_trace[k] == 0.0 ? 0.0 : mse / s.noise_trace[k];
+  sums.max_aoi[k] = std::max(sums.max_aoi[k], age_as_double);
+}
+
+void age_sums_portable(const AgeArrays& s, Step t) {
+  for (std::size_t k = 0; k < s.n; ++k) age_sums_of_loop(s, k, t);
+}
+
+// Four loops per instruction: the same IEEE operation per lane (a gather of each loop's
+// MSE(Δ) from its own table, Δ converted exactly as t − ν in doubles), the loops past the
+// last four as the portable code.
+[[gnu::target("avx2")]] void age_sums_avx2(const AgeArrays& s, Step t) {
+  const __m256i t4 = _mm256_set1_epi64x(t);
+  const __m256d t_as_double = _mm256_set1_pd(static_cast<double>(t));
+  const __m256d zero = _mm256_setzero_pd();
+  AgeSums& sums = *s.sums;
+  const std::size_t whole = s.n / 4 * 4;
+  for (std::size_t k = 0; k < whole; k += 4) {
+    const __m256i age = _mm256_sub_epi64(t4, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.fresh + k)));
+    const __m256i address = _mm256_add_epi64(
+        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.table_address + k)), _mm256_slli_epi64(age, 3));
+    const __m256d mse = _mm256_i64gather_pd(static_cast<const double*>(nullptr), address, 1);
+    const __m256d age_as_double = _mm256_sub_pd(t_as_double, _mm256_loadu_pd(s.fresh_as_double + k));
+    const __m256d trace = _mm256_loadu_pd(s.noise_trace + k);
+    const __m256d nmse =
+        _mm256_andnot_pd(_mm256_cmp_pd(trace, zero, _CMP_EQ_OQ), _mm256_div_pd(mse, trace));
+    _mm256_storeu_pd(&sums.aoi[k], _mm256_add_pd(_mm256_loadu_pd(&sums.aoi[k]), age_as_double));
+    _mm256_storeu_pd(&sums.mse[k], _mm256_add_pd(_mm256_loadu_pd(&sums.mse[k]), mse));
+    _mm256_storeu_pd(&sums.nmse[k], _mm256_add_pd(_mm256_loadu_pd(&sums.nmse[k]), nmse));
+    _mm256_storeu_pd(&sums.max_aoi[k], _mm256_max_pd(_mm256_loadu_pd(&sums.max_aoi[k]), age_as_double));
+  }
+  for (std::size_t k = whole; k < s.n; ++k) age_sums_of_loop(s, k, t);
+}
+
+// The largest Δ = t − ν each loop reaches in steps 0 .. step_count − 1, from the deliveries
+// as the replay applies them.
+std::vector<Step> largest_ages(std::span<const ControllerDelivery> deliveries, std::size_t n,
+                               Step step_count) {
+  std::vector<Step> fresh(n, 0), largest(n, 0);
+  for (const ControllerDelivery& d : deliveries) {
+    if (d.before_step >= step_count) break;
+    if (d.generated_step <= fresh[d.loop_index]) continue;
+    largest[d.loop_index] = std::max(largest[d.loop_index], d.before_step - 1 - fresh[d.loop_index]);
+    fresh[d.loop_index] = d.generated_step;
+  }
+  for (std::size_t k = 0; k < n; ++k) largest[k] = std::max(largest[k], step_count - 1 - fresh[k]);
+  for (Step& age : largest) age = std::max<Step>(age, 0);
+  return largest;
+}
 
 }  // namespace
 
@@ -142,14 +214,27 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
   }
   const bool ages = !error_models.empty();
   AgeSums age_sums;
+  std::vector<double> freshest_as_double(n, 0.0);
+  std::vector<std::int64_t> table_addresses;
+  std::vector<double> noise_traces;
   if (ages) {
-    for (std::vector<double>* field : {&age_sums.aoi, &age_sums.mse, &age_sums.nmse}) field->assign(n, 0.0);
-    age_sums.max_aoi.assign(n, 0);
+    for (std::vector<double>* field : {&age_sums.aoi, &age_sums.mse, &age_sums.nmse, &age_sums.max_aoi}) {
+      field->assign(n, 0.0);
+    }
+    // Every table grown first: no lookup below grows one (and moves it).
+    const std::vector<Step> largest = largest_ages(deliveries, n, config.step_count);
+    for (std::size_t k = 0; k < n; ++k) error_models[k]->mse_table(largest[k]);
+    for (std::size_t k = 0; k < n; ++k) {
+      table_addresses.push_back(reinterpret_cast<std::int64_t>(error_models[k]->mse_table(0).data()));
+      noise_traces.push_back(error_models[k]->noise_trace());
+    }
   }
   // x[s] and u[s] of every loop for the last `depth` steps: row s mod depth.
   const auto depth = std::bit_ceil(static_cast<std::size_t>(history_steps) + 1);
   std::vector<double> states(depth * lanes), inputs(depth * lanes);
   std::vector<Step> freshest(n, 0);  // ν of the update each controller holds (x[0] known)
+  const AgeArrays age_arrays{n, freshest.data(), freshest_as_double.data(), table_addresses.data(),
+                             noise_traces.data(), &age_sums};
   const double limit = std::min(config.divergence_threshold, std::numeric_limits<double>::max());
   StepArrays arrays{loops.x.size(), loops.draws.data(), loops.x.data(), loops.estimate.data(),
                     loops.error_sum.data(), loops.lqg_sum.data(), loops.a.data(), loops.b.data(),
@@ -172,6 +257,7 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
       const Step nu = delivery->generated_step;
       if (nu <= freshest[k]) continue;
       freshest[k] = nu;
+      freshest_as_double[k] = static_cast<double>(nu);
       double estimate = states[(static_cast<std::size_t>(nu) & (depth - 1)) * lanes + k];
       for (Step s = nu; s < t; ++s) {
         estimate = (0.0 + loops.a[k] * estimate) +
@@ -181,13 +267,10 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
     }
     const bool in_window = config.window.contains(t);
     if (ages && in_window) {
-      for (std::size_t k = 0; k < n; ++k) {
-        const Step age = t - freshest[k];
-        const double mse = error_models[k]->mse(age);
-        age_sums.aoi[k] += static_cast<double>(age);
-        age_sums.mse[k] += mse;
-        age_sums.nmse[k] += error_models[k]->nmse_of(mse);
-        age_sums.max_aoi[k] = std::max(age_sums.max_aoi[k], age);
+      if (avx2) {
+        age_sums_avx2(age_arrays, t);
+      } else {
+        age_sums_portable(age_arrays, t);
       }
     }
     const std::size_t row = (static_cast<std::size_t>(t) & (depth - 1)) * lanes;
@@ -232,7 +315,7 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
       out.mean_aoi = mean(age_sums.aoi[k]);
       out.mean_mse = mean(age_sums.mse[k]);
       out.mean_nmse = mean(age_sums.nmse[k]);
-      out.max_aoi = age_sums.max_aoi[k];
+      out.max_aoi = static_cast<Step>(age_sums.max_aoi[k]);
       network.mean_aoi += out.mean_aoi;
       network.mean_mse += out.mean_mse;
       network.mean_nmse += out.mean_nmse;

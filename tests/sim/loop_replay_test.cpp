@@ -115,6 +115,11 @@ TEST(LoopReplay, ThePortableKernelGivesTheBestKernelsBits) {
                                                         setup.design.control_cost_weight));
     model_pointers.push_back(models.back().get());
   }
+  // A noiseless loop's model (tr(Σ) = 0, its nMSE 0 at every Δ) among the first four, which
+  // the AVX2 code takes four at a time.
+  models.push_back(std::make_shared<const ErrorModel>(config.loops[2].system.A(),
+                                                      Matrix::Zero(1, 1)));
+  model_pointers[2] = models.back().get();
   RunResult best, portable;
   for (RunResult* result : {&best, &portable}) {
     result->loops.resize(37);

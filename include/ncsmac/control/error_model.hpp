@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "ncsmac/core/linalg.hpp"
@@ -39,6 +40,12 @@ class ErrorModel {
       return mse_.plain[static_cast<std::size_t>(age)];
     }
     return mse_slow(age);
+  }
+  // MSE(Δ) for Δ = 0 .. age, the table grown to `age` first: mse(Δ) is its entry Δ. For a
+  // caller that reads many Δ at once; valid until a larger Δ grows the table.
+  std::span<const double> mse_table(Step age) const {
+    mse(age);
+    return mse_.plain;
   }
   // 0 for every Δ when tr(Σ) = 0: a noiseless loop never loses track of its state.
   double nmse(Step age) const { return nmse_of(mse(age)); }
