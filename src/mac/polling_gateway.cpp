@@ -220,6 +220,19 @@ namespace {
   return static_cast<std::uint64_t>(_mm256_movemask_pd(_mm256_castsi256_pd(mask)));
 }
 
+// Each lane keeps the better of its (score, loop) and the other's: the higher score, of equal
+// scores the lower loop index.
+[[gnu::target("avx2")]] inline void keep_better(__m256d& score, __m256i& loop, __m256d other_score,
+                                                __m256i other_loop) {
+  const __m256d higher = _mm256_cmp_pd(other_score, score, _CMP_GT_OQ);
+  const __m256d equal = _mm256_cmp_pd(other_score, score, _CMP_EQ_OQ);
+  const __m256d lower_index = _mm256_castsi256_pd(_mm256_cmpgt_epi64(loop, other_loop));
+  const __m256d better = _mm256_or_pd(higher, _mm256_and_pd(equal, lower_index));
+  score = _mm256_blendv_pd(score, other_score, better);
+  loop = _mm256_castpd_si256(
+      _mm256_blendv_pd(_mm256_castsi256_pd(loop), _mm256_castsi256_pd(other_loop), better));
+}
+
 }  // namespace
 
 // select_cached four loops at a time, in three passes. First each lane does update_rank's
@@ -300,15 +313,13 @@ namespace {
         _mm256_blendv_pd(_mm256_castsi256_pd(best), _mm256_castsi256_pd(index), better));
     index = _mm256_add_epi64(index, four);
   }
-  alignas(32) double scores[4];
-  alignas(32) std::int64_t loops[4];
-  _mm256_store_pd(scores, best_score);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(loops), best);
-  std::size_t lane = 0;
-  for (std::size_t l = 1; l < 4; ++l) {
-    if (scores[l] > scores[lane] || (scores[l] == scores[lane] && loops[l] < loops[lane])) lane = l;
-  }
-  return static_cast<LoopId>(loops[lane] + 1);
+  // The four lanes' best by (score, then lowest index), in two rounds of pairs and without a
+  // branch: which lane wins is a coin toss at every poll, which a branch mispredicted.
+  keep_better(best_score, best, _mm256_permute2f128_pd(best_score, best_score, 1),
+              _mm256_permute2x128_si256(best, best, 1));
+  keep_better(best_score, best, _mm256_permute_pd(best_score, 0b0101),
+              _mm256_castpd_si256(_mm256_permute_pd(_mm256_castsi256_pd(best), 0b0101)));
+  return static_cast<LoopId>(_mm256_extract_epi64(best, 0) + 1);
 }
 
 LoopId PollingGateway::select_next(TimeNs now) {

@@ -225,8 +225,7 @@ class Simulation {
   }
   void take_actions(RadioId radio, TimeNs now);
   void rearm_timer(RadioId radio, TimeNs now) {
-    const std::optional<TimeNs> wake = next_wakeup(radio);
-    const TimeNs at = wake ? std::max(*wake, now) : kNoTimer;
+    const TimeNs at = wakeup_at(radio, now);
     if (at == radios_[radio].timer_at) return;
     arm_timer(radio, at);
   }
@@ -237,8 +236,16 @@ class Simulation {
   TimeNs start_time(Radio& radio, TimeNs now);
   void deliver_to_controller(const mac::Data& update, TimeNs now);
   DurationNs airtime_of(const Frame& frame) const;
-  std::optional<TimeNs> next_wakeup(RadioId radio) const {
-    return radio == 0 ? gateway_->next_wakeup() : nodes_[radio - 1]->next_wakeup();
+  // The wakeup radio's MAC wants, `now` at the earliest; kNoTimer for none. Each branch takes
+  // its call's std::optional apart at once: one optional for both calls went through the stack,
+  // and its 16-byte load waited for the two 8-byte stores (no store forwarding), at every call.
+  TimeNs wakeup_at(RadioId radio, TimeNs now) const {
+    if (radio == 0) {
+      const std::optional<TimeNs> wake = gateway_->next_wakeup();
+      return wake ? std::max(*wake, now) : kNoTimer;
+    }
+    const std::optional<TimeNs> wake = nodes_[radio - 1]->next_wakeup();
+    return wake ? std::max(*wake, now) : kNoTimer;
   }
   void hand_frame(RadioId receiver, const Frame& frame, TimeNs now);
 
@@ -332,10 +339,12 @@ class Simulation {
     TransmissionId id = 0;  // once started
   };
   DirectTransmission direct_;
-  // Its frame, and the frame whose end is being handled while a receiver's answer becomes the
-  // next direct transmission; on the heap, a Frame holds room for the longest schedule.
-  std::unique_ptr<Frame> direct_frame_;
-  std::unique_ptr<Frame> ending_frame_;
+  // Its frame, the one element of direct_frames_, and the frame whose end is being handled
+  // while a receiver's answer becomes the next direct transmission. Each comes in by swapping
+  // vectors with MacActions::transmit, not by a copy (a Frame holds room for the longest
+  // schedule, and its header was read wider than the MAC had written it: no store forwarding).
+  std::vector<Frame> direct_frames_;
+  std::vector<Frame> ending_frames_;
 };
 
 Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
@@ -422,8 +431,8 @@ Simulation::Simulation(const SimulationConfig& config, std::uint64_t repetition,
     if (config.loops[i - 1].uplink) medium_.set_link(static_cast<RadioId>(i), 0, *config.loops[i - 1].uplink);
   }
   if (mac_pass_) {
-    direct_frame_ = std::make_unique<Frame>();
-    ending_frame_ = std::make_unique<Frame>();
+    direct_frames_.reserve(1);
+    ending_frames_.reserve(1);
   }
   result_.repetition = repetition;
   result_.loops.resize(n);
@@ -523,7 +532,7 @@ void Simulation::take_actions(RadioId radio, TimeNs now) {
   Radio& r = radios_[radio];
   if (mac_pass_ && !direct_.active && actions_.transmit.size() == 1 && r.count == 0 &&
       !r.start_pending && actions_.transmit.front().header.destination != mac::broadcast_address) {
-    *direct_frame_ = actions_.transmit.front();
+    std::swap(actions_.transmit, direct_frames_);  // the MACs get an earlier frame's vector
     for (const mac::Data& update : actions_.deliver) deliver_to_controller(update, now);
     actions_.clear();
     // Where schedule_start would have queued its start.
@@ -540,7 +549,7 @@ void Simulation::take_actions(RadioId radio, TimeNs now) {
 
 void Simulation::queue_direct() {
   Radio& r = radios_[direct_.radio];
-  r.enqueue(frames_.add(*direct_frame_));
+  r.enqueue(frames_.add(direct_frames_.front()));
   if (direct_.kind == EventKind::transmission_start) {
     r.start_pending = true;
   } else {
@@ -554,7 +563,7 @@ void Simulation::on_direct_event() {
   const RadioId radio = direct_.radio;
   const TimeNs now = direct_.time;
   if (direct_.kind == EventKind::transmission_start) {
-    const Begun begun = begin_transmission(radio, *direct_frame_, now);
+    const Begun begun = begin_transmission(radio, direct_frames_.front(), now);
     direct_.kind = EventKind::transmission_end;
     direct_.time = begun.end;
     direct_.id = begun.id;
@@ -563,8 +572,8 @@ void Simulation::on_direct_event() {
   }
   direct_.active = false;
   // The receiver's answer may become the next direct transmission, in the other frame.
-  std::swap(direct_frame_, ending_frame_);
-  end_unicast(radio, direct_.id, *ending_frame_, now);
+  std::swap(direct_frames_, ending_frames_);
+  end_unicast(radio, direct_.id, ending_frames_.front(), now);
   after_transmission_end(now);
 }
 
@@ -906,9 +915,7 @@ inline void Simulation::feed_samples(std::size_t k, Step end, bool checked) {
     }
     loop.next_update_sequence += quiet + 1;
     const TimeNs at = loop.phase + (first + quiet) * period;
-    const std::optional<TimeNs> wake = next_wakeup(radio);
-    if (actions_.empty() &&
-        (!checked || (wake ? std::max(*wake, at) : kNoTimer) == radios_[radio].timer_at)) {
+    if (actions_.empty() && (!checked || wakeup_at(radio, at) == radios_[radio].timer_at)) {
       continue;
     }
     // What the sample asked for would have been queued at `at`, before events already handled.
