@@ -235,17 +235,19 @@ namespace {
 
 }  // namespace
 
-// select_cached four loops at a time, in three passes. First each lane does update_rank's
-// common path (at most one tick, its log f from the table) and marks a loop off that path
-// (two ticks or more, a tick past the table, a stale log r), which it leaves as it was but for
-// its tick; then the scalar code finishes the marked loops, one bit of a word each (a loop over
-// the set bits: no branch per block, whose outcome would be a coin toss); last each lane keeps
-// the first largest score of its loops (i ≡ lane mod 4) and their lowest index among equal
-// scores, and the four give select_cached's choice.
+// select_cached four loops at a time, in two passes. First each lane does update_rank's common
+// path (at most one tick, its log f from the table) and marks a loop off that path (two ticks
+// or more, a tick past the table, a stale log r), which it leaves as it was but for its tick;
+// each lane keeps the first largest score of its loops on the path (i ≡ lane mod 4), and the
+// four give the best of them: the highest score, of equal scores the lowest index. Then the
+// scalar code finishes the marked loops, one bit of a word each (a loop over the set bits: no
+// branch per block, whose outcome would be a coin toss), and a marked loop replaces the choice
+// when it comes first in that order. That is select_cached's choice: its first largest score.
 [[gnu::target("avx2")]] LoopId PollingGateway::select_cached_avx2(TimeNs now) {
   const __m256i now4 = _mm256_set1_epi64x(now);
   const __m256i zero = _mm256_setzero_si256();
   const __m256i entries = _mm256_set1_epi64x(static_cast<std::int64_t>(log_f_entries_));
+  const __m256d minus_infinity = _mm256_set1_pd(-std::numeric_limits<double>::infinity());
   const double* const table = log_f_.data();
   // The arrays' addresses in locals: a store through __m256i* may alias anything, the
   // vectors' own pointers included, which the loop would then load again after every store.
@@ -259,10 +261,14 @@ namespace {
   const double* const log_rs = ranks_.log_r.data();
   const std::size_t blocks = ranks_.age.size() / 4;
   OffPath* const marked = off_path_.data();
+  OffPath marks;  // of the word of 16 blocks in hand, in registers
+  __m256d best_score = minus_infinity;
+  __m256i best = zero;
+  __m256i index = _mm256_setr_epi64x(0, 1, 2, 3);
+  const __m256i four = _mm256_set1_epi64x(4);
   for (std::size_t b = 0; b < blocks; ++b) {
     const std::size_t i = 4 * b;
     const unsigned shift = 4 * (b % 16);
-    if (shift == 0) marked[b / 16] = OffPath{};
     const __m256i period = _mm256_loadu_si256(periods + b);
     __m256i age_until = _mm256_loadu_si256(ages_until + b);
     __m256i age = _mm256_loadu_si256(ages + b);
@@ -282,44 +288,50 @@ namespace {
     const __m256i fresh = _mm256_cmpgt_epi64(_mm256_loadu_si256(reliable_until + b), now4);
     // A tick past the table, whose log f update_rank would not take (it sees the tick done).
     const __m256i past_table = _mm256_andnot_si256(in_table, ticks);
-    OffPath& marks = marked[b / 16];
+    const __m256i on_path = _mm256_andnot_si256(past_table, _mm256_and_si256(at_most_one, fresh));
     marks.several_ticks |= (lanes_of(at_most_one) ^ 0xFU) << shift;
     marks.past_table |= lanes_of(past_table) << shift;
-    marks.any |= ((lanes_of(_mm256_and_si256(at_most_one, fresh)) ^ 0xFU) | lanes_of(past_table))
-                 << shift;
-  }
-  for (std::size_t w = 0; w < off_path_.size(); ++w) {
-    const OffPath marks = off_path_[w];
-    for (std::uint64_t bits = marks.any; bits != 0; bits &= bits - 1) {
-      const auto bit = static_cast<unsigned>(std::countr_zero(bits));
-      const std::size_t loop = 64 * w + bit;
-      if ((marks.several_ticks >> bit) & 1U) {
-        update_rank(loop, now);  // untouched by the lanes
-        continue;
-      }
-      if ((marks.past_table >> bit) & 1U) ranks_.log_f[loop] = log_f_slow(loop);
-      if (now >= ranks_.reliability_until[loop]) refresh_reliability(loop, now);
+    marks.any |= (lanes_of(on_path) ^ 0xFU) << shift;
+    if (shift == 60 || b + 1 == blocks) {
+      marked[b / 16] = marks;
+      marks = OffPath{};
     }
-  }
-  __m256d best_score = _mm256_set1_pd(-std::numeric_limits<double>::infinity());
-  __m256i best = zero;
-  __m256i index = _mm256_setr_epi64x(0, 1, 2, 3);
-  const __m256i four = _mm256_set1_epi64x(4);
-  for (std::size_t i = 0; i < 4 * blocks; i += 4) {
-    const __m256d score = _mm256_add_pd(_mm256_loadu_pd(log_rs + i), _mm256_loadu_pd(log_fs + i));
+    // RankingPolicy::log_score, as select_cached adds it; −infinity off the path, for now.
+    const __m256d score = _mm256_blendv_pd(minus_infinity, _mm256_add_pd(_mm256_loadu_pd(log_rs + i), log_f),
+                                           _mm256_castsi256_pd(on_path));
     const __m256d better = _mm256_cmp_pd(score, best_score, _CMP_GT_OQ);
     best_score = _mm256_blendv_pd(best_score, score, better);
     best = _mm256_castpd_si256(
         _mm256_blendv_pd(_mm256_castsi256_pd(best), _mm256_castsi256_pd(index), better));
     index = _mm256_add_epi64(index, four);
   }
-  // The four lanes' best by (score, then lowest index), in two rounds of pairs and without a
-  // branch: which lane wins is a coin toss at every poll, which a branch mispredicted.
+  // The four lanes' best in two rounds of pairs and without a branch: which lane wins is a
+  // coin toss at every poll, which a branch mispredicted.
   keep_better(best_score, best, _mm256_permute2f128_pd(best_score, best_score, 1),
               _mm256_permute2x128_si256(best, best, 1));
   keep_better(best_score, best, _mm256_permute_pd(best_score, 0b0101),
               _mm256_castpd_si256(_mm256_permute_pd(_mm256_castsi256_pd(best), 0b0101)));
-  return static_cast<LoopId>(_mm256_extract_epi64(best, 0) + 1);
+  auto chosen = static_cast<std::size_t>(_mm256_extract_epi64(best, 0));
+  double chosen_score = _mm256_cvtsd_f64(best_score);
+  for (std::size_t w = 0; w < off_path_.size(); ++w) {
+    const OffPath word = off_path_[w];
+    for (std::uint64_t bits = word.any; bits != 0; bits &= bits - 1) {
+      const auto bit = static_cast<unsigned>(std::countr_zero(bits));
+      const std::size_t loop = 64 * w + bit;
+      if ((word.several_ticks >> bit) & 1U) {
+        update_rank(loop, now);  // untouched by the lanes
+      } else {
+        if ((word.past_table >> bit) & 1U) ranks_.log_f[loop] = log_f_slow(loop);
+        if (now >= ranks_.reliability_until[loop]) refresh_reliability(loop, now);
+      }
+      const double score = ranks_.log_r[loop] + ranks_.log_f[loop];
+      if (score > chosen_score || (score == chosen_score && loop < chosen)) {
+        chosen = loop;
+        chosen_score = score;
+      }
+    }
+  }
+  return static_cast<LoopId>(chosen + 1);
 }
 
 LoopId PollingGateway::select_next(TimeNs now) {
