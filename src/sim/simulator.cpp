@@ -341,8 +341,8 @@ class Simulation {
   DirectTransmission direct_;
   // Its frame, the one element of direct_frames_, and the frame whose end is being handled
   // while a receiver's answer becomes the next direct transmission. Each comes in by swapping
-  // vectors with MacActions::transmit, not by a copy (a Frame holds room for the longest
-  // schedule, and its header was read wider than the MAC had written it: no store forwarding).
+  // vectors with MacActions::transmit, not by a copy: a Frame holds room for the longest
+  // schedule, and a copy reads the header wider than the MAC wrote it (no store forwarding).
   std::vector<Frame> direct_frames_;
   std::vector<Frame> ending_frames_;
 };
