@@ -1,6 +1,10 @@
 #include "ncsmac/core/noise_stream_batch.hpp"
 
+#include "ncsmac/core/cpu_features.hpp"
+
+#ifdef NCSMAC_AVX2_PATHS
 #include <immintrin.h>
+#endif
 
 namespace ncsmac {
 namespace {
@@ -31,6 +35,7 @@ void normals_scalar(std::uint64_t* s0, std::uint64_t* s1, std::uint64_t* s2, std
   }
 }
 
+#ifdef NCSMAC_AVX2_PATHS
 [[gnu::target("avx2")]] inline __m256i rotl_avx2(__m256i v, int bits) {
   return _mm256_or_si256(_mm256_slli_epi64(v, bits), _mm256_srli_epi64(v, 64 - bits));
 }
@@ -85,10 +90,18 @@ void normals_scalar(std::uint64_t* s0, std::uint64_t* s1, std::uint64_t* s2, std
   }
 }
 
+#else
+// Without the AVX2 paths NoiseStreamBatch is never vectorised (cpu_has_avx2).
+void normals_avx2(std::uint64_t* s0, std::uint64_t* s1, std::uint64_t* s2, std::uint64_t* s3,
+                  std::size_t lanes, double* out) {
+  normals_scalar(s0, s1, s2, s3, lanes, out);
+}
+#endif
+
 }  // namespace
 
 NoiseStreamBatch::NoiseStreamBatch(Path path)
-    : avx2_(path == Path::best && __builtin_cpu_supports("avx2")) {}
+    : avx2_(path == Path::best && cpu_has_avx2()) {}
 
 void NoiseStreamBatch::add(const NoiseStream& stream) {
   if (size_ == s0_.size()) {

@@ -1,6 +1,10 @@
 #include "ncsmac/mac/polling_gateway.hpp"
 
+#include "ncsmac/core/cpu_features.hpp"
+
+#ifdef NCSMAC_AVX2_PATHS
 #include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <bit>
@@ -90,7 +94,7 @@ PollingGateway::PollingGateway(PollingGatewayConfig config, std::size_t loop_cou
     ranks_.log_r[i] = 0.0;
     if (ranking_->channel_aware) ranks_.reliability_until[i] = stale;
   }
-  avx2_ = config_.avx2_scan && __builtin_cpu_supports("avx2");
+  avx2_ = config_.avx2_scan && cpu_has_avx2();
   if (loop_count_ >= grouped_min_loops)
     index_ = std::make_unique<GroupedRankingIndex>(*ranking_, ages_, error_models_);
 }
@@ -213,6 +217,7 @@ LoopId PollingGateway::select_cached(TimeNs now) {
   return static_cast<LoopId>(best + 1);
 }
 
+#ifdef NCSMAC_AVX2_PATHS
 namespace {
 
 // The lanes of a mask of four 64-bit lanes, as four bits.
@@ -333,6 +338,10 @@ namespace {
   }
   return static_cast<LoopId>(chosen + 1);
 }
+#else
+// Without the AVX2 paths avx2_ is always false (cpu_has_avx2): never called.
+LoopId PollingGateway::select_cached_avx2(TimeNs now) { return select_cached(now); }
+#endif
 
 LoopId PollingGateway::select_next(TimeNs now) {
   if (!ranking_ || now < last_select_) {

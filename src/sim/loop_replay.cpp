@@ -4,10 +4,15 @@
 #include <bit>
 #include <cmath>
 #include <fmt/format.h>
-#include <immintrin.h>
 #include <limits>
 
 #include "ncsmac/control/plant.hpp"
+#include "ncsmac/core/cpu_features.hpp"
+
+#ifdef NCSMAC_AVX2_PATHS
+#include <immintrin.h>
+#endif
+
 #include "ncsmac/core/noise_stream_batch.hpp"
 #include "ncsmac/sim/simulator.hpp"
 
@@ -74,10 +79,18 @@ template <bool kInWindow>
                                   s.b, s.f, s.minus_l, s.q, s.r, s.state_row, s.input_row, s.limit);
 }
 
+#ifdef NCSMAC_AVX2_PATHS
 template <bool kInWindow>
 [[gnu::target("avx2")]] bool advance_step_avx2(const StepArrays& s) {
   return advance_step<kInWindow>(s);
 }
+#else
+// Without the AVX2 paths the replay's `avx2` is always false (cpu_has_avx2): never called.
+template <bool kInWindow>
+bool advance_step_avx2(const StepArrays& s) {
+  return advance_step<kInWindow>(s);
+}
+#endif
 
 template <bool kInWindow>
 bool advance_step_portable(const StepArrays& s) {
@@ -128,6 +141,7 @@ void age_sums_portable(const AgeArrays& s, Step t) {
   for (std::size_t k = 0; k < s.n; ++k) age_sums_of_loop(s, k, t);
 }
 
+#ifdef NCSMAC_AVX2_PATHS
 // Four loops per instruction: the same IEEE operation per lane (a gather of each loop's
 // MSE(Δ) from its own table, Δ converted exactly as t − ν in doubles), the loops past the
 // last four as the portable code.
@@ -153,6 +167,10 @@ void age_sums_portable(const AgeArrays& s, Step t) {
   }
   for (std::size_t k = whole; k < s.n; ++k) age_sums_of_loop(s, k, t);
 }
+#else
+// Without the AVX2 paths never called (cpu_has_avx2).
+void age_sums_avx2(const AgeArrays& s, Step t) { age_sums_portable(s, t); }
+#endif
 
 // The largest Δ = t − ν each loop reaches in steps 0 .. step_count − 1, from the deliveries
 // as the replay applies them.
@@ -190,7 +208,7 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
   // The plant-noise streams, loop k's at k.
   NoiseStreamBatch noise(kernel == ReplayKernel::best ? NoiseStreamBatch::Path::best
                                                       : NoiseStreamBatch::Path::scalar);
-  const bool avx2 = kernel == ReplayKernel::best && __builtin_cpu_supports("avx2");
+  const bool avx2 = kernel == ReplayKernel::best && cpu_has_avx2();
   for (std::size_t i = 0; i < n; ++i) {
     const LoopSetup& setup = config.loops[i];
     const LtiSystem& system = setup.system;

@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 #include <vector>
 
+#include "ncsmac/core/cpu_features.hpp"
+
 namespace ncsmac {
 namespace {
 
@@ -59,7 +61,7 @@ Counts compare(NoiseStreamBatch::Path path, std::size_t count, int steps) {
 }
 
 TEST(NoiseStreamBatch, UsesAvx2WhereTheCpuHasIt) {
-  EXPECT_EQ(NoiseStreamBatch().vectorised(), __builtin_cpu_supports("avx2") != 0);
+  EXPECT_EQ(NoiseStreamBatch().vectorised(), cpu_has_avx2());
   EXPECT_FALSE(NoiseStreamBatch(NoiseStreamBatch::Path::scalar).vectorised());
 }
 

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "ncsmac/core/cpu_features.hpp"
 #include "ncsmac/mac/gateway_loop_views.hpp"
 #include "ncsmac/mac/policy_registry.hpp"
 #include "ncsmac/mac/polling_node.hpp"
@@ -404,7 +405,7 @@ TEST(PollingGateway, EveryPollGoesToTheReferenceArgmax) {
         PollingGatewayConfig config{ranked(policy), timing.timeout, timing.window};
         config.avx2_scan = avx2;
         PollingGateway gw(config, loops, timing.period, models);
-        ASSERT_EQ(gw.avx2_scan(), avx2 && __builtin_cpu_supports("avx2"));
+        ASSERT_EQ(gw.avx2_scan(), avx2 && cpu_has_avx2());
         GatewayAgeTracker ages(loops, timing.period);
         ChannelReliability reliability(loops, timing.window);
         std::mt19937_64 rng(seed++);
