@@ -530,21 +530,24 @@ void Simulation::deliver_to_controller(const mac::Data& update, TimeNs now) {
 void Simulation::take_actions(RadioId radio, TimeNs now) {
   if (direct_.active && direct_.radio == radio) queue_direct();
   Radio& r = radios_[radio];
-  if (mac_pass_ && !direct_.active && actions_.transmit.size() == 1 && r.count == 0 &&
-      !r.start_pending && actions_.transmit.front().header.destination != mac::broadcast_address) {
+  const bool direct = mac_pass_ && !direct_.active && actions_.transmit.size() == 1 && r.count == 0 &&
+                      !r.start_pending &&
+                      actions_.transmit.front().header.destination != mac::broadcast_address;
+  if (direct) {
     std::swap(actions_.transmit, direct_frames_);  // the MACs get an earlier frame's vector
-    for (const mac::Data& update : actions_.deliver) deliver_to_controller(update, now);
-    actions_.clear();
-    // Where schedule_start would have queued its start.
-    const TimeNs start = start_time(r, now);
-    direct_ = DirectTransmission{true, EventKind::transmission_start, radio, start,
-                                 events_.reserve_sequence(), 0};
-    return;
+  } else {
+    for (const Frame& frame : actions_.transmit) r.enqueue(frames_.add(frame));
   }
-  for (const Frame& frame : actions_.transmit) r.enqueue(frames_.add(frame));
   for (const mac::Data& update : actions_.deliver) deliver_to_controller(update, now);
   actions_.clear();
-  schedule_start(radio, now);
+  if (!direct) {
+    schedule_start(radio, now);
+    return;
+  }
+  // Where schedule_start would have queued its start.
+  const TimeNs start = start_time(r, now);
+  direct_ = DirectTransmission{true, EventKind::transmission_start, radio, start,
+                               events_.reserve_sequence(), 0};
 }
 
 void Simulation::queue_direct() {
