@@ -185,6 +185,11 @@ class Simulation {
     const Step samples = (at - loop.phase + config_.sample_period - 1) / config_.sample_period;
     return std::min(samples, config_.step_count);
   }
+  // Whether an event at `time` of `kind` goes before a sampling instant at `sample_time`:
+  // when earlier, or at that instant when of an earlier kind (only frames that end: EventKind).
+  static bool before_sampling_instant(TimeNs time, EventKind kind, TimeNs sample_time) {
+    return time < sample_time || (time == sample_time && kind < EventKind::sampling_instant);
+  }
   // The queued event that goes before a sampling instant at `sample_time`, if any, is handled;
   // false when the sampling instant is next.
   bool handle_event_before(TimeNs sample_time);
@@ -799,11 +804,7 @@ inline void Simulation::after_transmission_end(TimeNs now) {
 }
 
 bool Simulation::handle_event_before(TimeNs sample_time) {
-  // Queued events go first when earlier, or at the same instant when of an earlier kind (only
-  // frames that end: EventKind orders them before sampling instants).
-  if (events_.empty()) return false;
-  if (events_.top_time() > sample_time ||
-      (events_.top_time() == sample_time && events_.top_kind() >= EventKind::sampling_instant)) {
+  if (events_.empty() || !before_sampling_instant(events_.top_time(), events_.top_kind(), sample_time)) {
     return false;
   }
   const Event event = events_.pop();
@@ -1065,8 +1066,7 @@ void Simulation::run_mac_pass() {
       if (!handle_event_before(last_sample)) break;
       continue;
     }
-    // As handle_event_before: at the last sampling instant only a frame's end goes before it.
-    if (next > last_sample || (next == last_sample && direct_.kind >= EventKind::sampling_instant)) break;
+    if (!before_sampling_instant(next, direct_.kind, last_sample)) break;
     on_direct_event();
   }
   for (std::size_t k = 0; k < loops_.size() && !ended_; ++k) feed_node(k, last_sample, true);
