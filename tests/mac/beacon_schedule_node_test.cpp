@@ -271,6 +271,20 @@ TEST(BeaconScheduleNode, CountsUpdatesFramesAndRejectsABeaconWithoutSlotDuration
   EXPECT_EQ(node.stats(), expected);
 }
 
+// Twin nodes that took the same calls, each its own way, show the same: counters, wakeup,
+// buffered update and the frames they asked for.
+void expect_twins_agree(const BeaconScheduleNode& a, const BeaconScheduleNode& b,
+                        const MacActions& out_a, const MacActions& out_b, const char* after) {
+  SCOPED_TRACE(after);
+  EXPECT_EQ(a.stats(), b.stats());
+  EXPECT_EQ(a.next_wakeup(), b.next_wakeup());
+  ASSERT_EQ(a.buffer().size(), b.buffer().size());
+  if (!b.buffer().empty()) {
+    EXPECT_EQ(a.buffer().front(), b.buffer().front());
+  }
+  EXPECT_EQ(out_a.transmit, out_b.transmit);
+}
+
 // handle_updates against handle_update called per sample (NodeMac's own handle_updates, which
 // is exactly that), on twin nodes driven alike as the simulator's MAC pass drives one: runs of
 // samples (of 1 to 7, cut where a call returned true) before every beacon and timer. Beacons
@@ -289,14 +303,7 @@ TwinRun run_twins(BeaconScheduleNodeConfig config, DurationNs period, bool mef, 
   MacActions out_single;
   TwinRun seen;
   const auto expect_same = [&](const char* after) {
-    SCOPED_TRACE(after);
-    EXPECT_EQ(batched.stats(), single.stats());
-    EXPECT_EQ(batched.next_wakeup(), single.next_wakeup());
-    ASSERT_EQ(batched.buffer().size(), single.buffer().size());
-    if (!single.buffer().empty()) {
-      EXPECT_EQ(batched.buffer().front(), single.buffer().front());
-    }
-    EXPECT_EQ(out_batched.transmit, out_single.transmit);
+    expect_twins_agree(batched, single, out_batched, out_single, after);
   };
   const TimeNs phase = 3 * ms;
   const std::uint32_t run_lengths[] = {1, 3, 2, 7, 4};
@@ -389,14 +396,7 @@ TEST(BeaconScheduleNode, AnUnnamedBeaconIsSupersededByTheNext) {
       return (random >> 33) % below;
     };
     const auto expect_twins = [&](const char* after) {
-      SCOPED_TRACE(after);
-      EXPECT_EQ(handed.stats(), skipped.stats());
-      EXPECT_EQ(handed.next_wakeup(), skipped.next_wakeup());
-      ASSERT_EQ(handed.buffer().size(), skipped.buffer().size());
-      if (!handed.buffer().empty()) {
-        EXPECT_EQ(handed.buffer().front(), skipped.buffer().front());
-      }
-      EXPECT_EQ(out_handed.transmit, out_skipped.transmit);
+      expect_twins_agree(handed, skipped, out_handed, out_skipped, after);
     };
     constexpr DurationNs period = 7 * ms;
     Step next_sample = 0;
