@@ -112,11 +112,12 @@ struct AgeSums {
   std::vector<double> aoi, mse, nmse, max_aoi;
 };
 
-// What age_sums_at reads: per loop its controller's ν (as a step and as a double), the
-// address of its error model's MSE table (ErrorModel::mse_table, grown past every Δ the
-// replay meets) and tr(Σ).
+// What the AoI sums read: per loop its error model, its controller's ν (as a step and as a
+// double), and for the AVX2 code the address of the model's MSE table (ErrorModel::mse_table,
+// grown past every Δ the replay meets) and tr(Σ).
 struct AgeArrays {
   std::size_t n;
+  const ErrorModel* const* models;
   const Step* fresh;
   const double* fresh_as_double;
   const std::int64_t* table_address;
@@ -124,16 +125,16 @@ struct AgeArrays {
   AgeSums* sums;
 };
 
-// Loop k at step t, Δ = t − ν_k, as LoopMetrics::record adds it: Δ, MSE(Δ) and nMSE(Δ)
-// (ErrorModel::nmse_of: MSE/tr(Σ), 0 for tr(Σ) = 0), and the largest Δ.
+// Loop k at step t, Δ = t − ν_k, as LoopMetrics::record adds it: Δ, MSE(Δ) and nMSE(Δ) from
+// its error model, and the largest Δ.
 [[gnu::always_inline]] inline void age_sums_of_loop(const AgeArrays& s, std::size_t k, Step t) {
   const Step age = t - s.fresh[k];
-  const double mse = reinterpret_cast<const double*>(s.table_address[k])[age];
-  const double age_as_double = static_cast<double>(age);
+  const double mse = s.models[k]->mse(age);
+  const auto age_as_double = static_cast<double>(age);
   AgeSums& sums = *s.sums;
   sums.aoi[k] += age_as_double;
   sums.mse[k] += mse;
-  sums.nmse[k] += s.noise_trace[k] == 0.0 ? 0.0 : mse / s.noise_trace[k];
+  sums.nmse[k] += s.models[k]->nmse_of(mse);
   sums.max_aoi[k] = std::max(sums.max_aoi[k], age_as_double);
 }
 
@@ -143,8 +144,8 @@ void age_sums_portable(const AgeArrays& s, Step t) {
 
 #ifdef NCSMAC_AVX2_PATHS
 // Four loops per instruction: the same IEEE operation per lane (a gather of each loop's
-// MSE(Δ) from its own table, Δ converted exactly as t − ν in doubles), the loops past the
-// last four as the portable code.
+// MSE(Δ) from its own table, Δ converted exactly as t − ν in doubles, nMSE as
+// ErrorModel::nmse_of divides), the loops past the last four as the portable code.
 [[gnu::target("avx2")]] void age_sums_avx2(const AgeArrays& s, Step t) {
   const __m256i t4 = _mm256_set1_epi64x(t);
   const __m256d t_as_double = _mm256_set1_pd(static_cast<double>(t));
@@ -183,8 +184,7 @@ std::vector<Step> largest_ages(std::span<const ControllerDelivery> deliveries, s
     largest[d.loop_index] = std::max(largest[d.loop_index], d.before_step - 1 - fresh[d.loop_index]);
     fresh[d.loop_index] = d.generated_step;
   }
-  for (std::size_t k = 0; k < n; ++k) largest[k] = std::max(largest[k], step_count - 1 - fresh[k]);
-  for (Step& age : largest) age = std::max<Step>(age, 0);
+  for (std::size_t k = 0; k < n; ++k) largest[k] = std::max({largest[k], step_count - 1 - fresh[k], Step{0}});
   return largest;
 }
 
@@ -251,7 +251,7 @@ bool replay_loops(const SimulationConfig& config, std::uint64_t repetition,
   const auto depth = std::bit_ceil(static_cast<std::size_t>(history_steps) + 1);
   std::vector<double> states(depth * lanes), inputs(depth * lanes);
   std::vector<Step> freshest(n, 0);  // ν of the update each controller holds (x[0] known)
-  const AgeArrays age_arrays{n, freshest.data(), freshest_as_double.data(), table_addresses.data(),
+  const AgeArrays age_arrays{n, error_models.data(), freshest.data(), freshest_as_double.data(), table_addresses.data(),
                              noise_traces.data(), &age_sums};
   const double limit = std::min(config.divergence_threshold, std::numeric_limits<double>::max());
   StepArrays arrays{loops.x.size(), loops.draws.data(), loops.x.data(), loops.estimate.data(),
