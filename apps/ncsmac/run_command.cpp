@@ -66,14 +66,17 @@ std::int64_t monotonic_ns() {
 
 extern "C" void request_stop(int signal_number) {
   const std::int64_t now_ns = monotonic_ns();
-  if (!g_stop_requested.exchange(true)) {
+  // The first signal's time is set in the same step that finds it the first: a signal of the
+  // other kind that interrupts this handler sees it.
+  std::int64_t first_ns = 0;
+  if (g_first_signal_ns.compare_exchange_strong(first_ns, now_ns)) {
     g_stop_signal = signal_number;
-    g_first_signal_ns = now_ns;
+    g_stop_requested = true;
     return;
   }
   // A second signal of either kind ends the process at once, by that signal (SQLite's journal
   // keeps the store consistent: each repetition is one transaction).
-  if (now_ns - g_first_signal_ns.load() < kSameRequestNs) return;
+  if (now_ns - first_ns < kSameRequestNs) return;
   std::signal(signal_number, SIG_DFL);
   std::raise(signal_number);
 }
